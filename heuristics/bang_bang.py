@@ -1,0 +1,818 @@
+"""Time-optimal bang-bang trajectories (Purwin & D'Andrea), spec §4 and §6.4, in SI units.
+
+A 1-D trajectory drives a point from ``s0`` [m] with velocity ``v0`` [m/s] to rest at ``s1`` in
+minimum time under ``|v| <= v_max`` and ``|a| <= a_max`` (accelerating while ``|v0| > v_max`` is
+not allowed; the trajectory first brakes down to the limit). It consists of up to three *parts*,
+each of constant acceleration: accelerate (or brake) to a peak velocity, cruise, brake to rest. A
+triangular profile has two parts; this module always stores three and pads a triangular profile
+with a zero-length third part (``n_parts`` says how many are real).
+
+A 2-D trajectory runs two 1-D trajectories on x and y that share the limits: x gets
+``(v_max cos α, a_max cos α)``, y ``(v_max sin α, a_max sin α)``, with α found by bisection so
+that both axes arrive together (spec §4.2). The asynchronous variant (§4.3) solves in a frame
+rotated onto a *primary direction* and hands more of the limits to the perpendicular axis, so the
+robot first gets onto the line through the target.
+
+Everything is array-based: :func:`_generate_1d` solves any number of 1-D problems at once, and the
+scalar classes (:class:`BangBang1D`, :class:`BangBang2D`) are batches of shape ``()``, so the
+scalar and the batched solvers share one code path.
+
+Time arguments. ``t`` [s] is clamped at 0 (negative times evaluate the initial state); after
+``total_time`` a trajectory is at rest at its target. Batch classes take ``t`` as a scalar or as an
+array whose *leading* axes match the batch shape ``B`` (``t.shape = B + E``, each leading axis
+equal to the batch axis or 1); results have shape ``B + E`` (1-D) or ``B + E + (2,)`` (2-D). So a
+batch of ``n`` trajectories evaluated at ``t`` of shape ``(n, m)`` gives ``(n, m, 2)`` positions.
+
+Units: m, m/s, m/s², s; angles in rad. Computed in float64 (spec decision 4; the reference Java
+uses float32, agreement is ~1e-6).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any, NamedTuple, overload
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.int64]
+
+SYNC_ACCURACY = 1e-3
+"""|Tx - Ty| [s] at which the 2-D bisection on α stops (spec §4.2)."""
+ADAPT_VEL_MARGIN = 0.2
+"""An initial speed in (v_max, v_max + 0.2) [m/s] is snapped to v_max before solving (adaptVel)."""
+_BISECTION_START_INC = math.pi / 8
+_BISECTION_MIN_INC = 1e-7
+
+
+def _bisection_increments() -> tuple[float, ...]:
+    incs = []
+    inc = _BISECTION_START_INC
+    while inc > _BISECTION_MIN_INC:
+        incs.append(inc)
+        inc *= 0.5
+    return tuple(incs)
+
+
+_INCREMENTS = _bisection_increments()  # 22 steps, as the reference loop
+
+
+class BangBangPart(NamedTuple):
+    """One constant-acceleration piece of a 1-D trajectory.
+
+    ``t_end`` [s] is the absolute end time of the part, ``acc`` [m/s²] its acceleration, ``v0``
+    [m/s] and ``s0`` [m] the state at its start.
+    """
+
+    t_end: float
+    acc: float
+    v0: float
+    s0: float
+
+
+class _Parts(NamedTuple):
+    """Struct of arrays for a batch ``B`` of 1-D trajectories (always three parts)."""
+
+    t_end: FloatArray  # (*B, 3), non-decreasing along the last axis
+    acc: FloatArray  # (*B, 3)
+    v0: FloatArray  # (*B, 3)
+    s0: FloatArray  # (*B, 3)
+    s_end: FloatArray  # (*B,) final position (the target)
+    n_parts: IntArray  # (*B,) 2 (triangular) or 3 (trapezoidal)
+
+    @property
+    def total_time(self) -> FloatArray:
+        result: FloatArray = self.t_end[..., 2]
+        return result
+
+    def reshaped(self, shape: tuple[int, ...]) -> _Parts:
+        return _Parts(
+            self.t_end.reshape((*shape, 3)),
+            self.acc.reshape((*shape, 3)),
+            self.v0.reshape((*shape, 3)),
+            self.s0.reshape((*shape, 3)),
+            self.s_end.reshape(shape),
+            self.n_parts.reshape(shape),
+        )
+
+
+# ---------------------------------------------------------------------------------------------
+# Core solver and evaluator (array based, broadcasting)
+# ---------------------------------------------------------------------------------------------
+
+
+def _generate_1d(
+    s0: FloatArray, s1: FloatArray, v0: FloatArray, v_max: FloatArray, a_max: FloatArray
+) -> _Parts:
+    """Solve broadcast-compatible 1-D problems (spec §4.1 ``generate``); no adaptVel here.
+
+    The reference treats "go forward" and "go backward" as two mirrored code paths. Here the
+    backward problems are mirrored (s, v -> -s, -v), solved by the forward path and mirrored back,
+    which is exact in floating point. (It also avoids a sign slip of the reference's
+    ``velTriToZero`` when ``v0 == -v_max`` exactly.)
+    """
+    s0, s1, v0, v_max, a_max = np.broadcast_arrays(s0, s1, v0, v_max, a_max)
+    a = a_max
+    # Where would we stop with full braking? velChangeToZero.
+    s_stop = s0 + 0.5 * v0 * np.abs(v0) / a
+    d = np.where(s_stop <= s1, 1.0, -1.0)
+    x0, xt, u0 = d * s0, d * s1, d * v0
+
+    # Forward: distance covered by going to +v_max and braking straight away (velTriToZero).
+    t_up = np.abs(v_max - u0) / a
+    s_up = x0 + 0.5 * (u0 + v_max) * t_up
+    t_brake = v_max / a
+    s_tri_end = s_up + 0.5 * v_max * t_brake
+    is_tri = s_tri_end >= xt
+
+    # Triangular: accelerate with +a to the peak v1, brake with -a to rest at the target.
+    sq = (a * (xt - x0) + 0.5 * u0 * u0) / (a * a)
+    tri_t2 = np.sqrt(np.maximum(sq, 0.0))
+    tri_v1 = a * tri_t2
+    tri_t1 = np.maximum((tri_v1 - u0) / a, 0.0)
+    tri_s1 = x0 + 0.5 * (u0 + tri_v1) * tri_t1
+    tri_end = tri_s1 + 0.5 * tri_v1 * tri_t2
+
+    # Trapezoidal: reach +v_max (accelerating, or braking if above it), cruise, brake.
+    trap_a1 = np.where(u0 > v_max, -a, a)
+    trap_t1 = t_up
+    trap_s1 = s_up
+    trap_s2 = xt - 0.5 * v_max * t_brake
+    trap_t2 = np.maximum((trap_s2 - trap_s1) / v_max, 0.0)
+
+    zeros = np.zeros_like(x0)
+    t1 = np.where(is_tri, tri_t1, trap_t1)
+    t2 = np.where(is_tri, tri_t1 + tri_t2, trap_t1 + trap_t2)
+    t3 = np.where(is_tri, t2, t2 + t_brake)
+    acc = np.stack(
+        [np.where(is_tri, a, trap_a1), np.where(is_tri, -a, zeros), np.where(is_tri, zeros, -a)],
+        axis=-1,
+    )
+    vel = np.stack(
+        [u0, np.where(is_tri, tri_v1, v_max), np.where(is_tri, zeros, v_max)],
+        axis=-1,
+    )
+    pos = np.stack(
+        [x0, np.where(is_tri, tri_s1, trap_s1), np.where(is_tri, tri_end, trap_s2)],
+        axis=-1,
+    )
+    dd = d[..., None]
+    # Arrival is exact: the last part ends at the target up to rounding (~1e-16), and a
+    # trajectory at rest reports the target itself. (+ 0.0 turns -0.0 into 0.0.)
+    return _Parts(
+        t_end=np.stack([t1, t2, t3], axis=-1),
+        acc=dd * acc + 0.0,
+        v0=dd * vel + 0.0,
+        s0=dd * pos + 0.0,
+        s_end=s1 + 0.0,
+        n_parts=np.where(is_tri, 2, 3).astype(np.int64),
+    )
+
+
+def _evaluate(parts: _Parts, t: FloatArray, order: int) -> FloatArray:
+    """Position (order 0), velocity (1) or acceleration (2) at ``t``, numpy-broadcast vs ``B``."""
+    tau = np.maximum(t, 0.0)
+    te = parts.t_end
+    in0 = tau < te[..., 0]
+    in1 = tau < te[..., 1]
+    in2 = tau < te[..., 2]
+
+    def pick(values: FloatArray, after: FloatArray | float) -> FloatArray:
+        result: FloatArray = np.where(
+            in0,
+            values[..., 0],
+            np.where(in1, values[..., 1], np.where(in2, values[..., 2], after)),
+        )
+        return result
+
+    acc = pick(parts.acc, 0.0)
+    if order == 2:
+        return acc
+    start = pick(np.concatenate([np.zeros_like(te[..., :1]), te[..., :2]], axis=-1), 0.0)
+    dt = np.where(in2, tau - start, 0.0)
+    v0 = pick(parts.v0, 0.0)
+    if order == 1:
+        result: FloatArray = v0 + acc * dt
+        return result
+    s0 = pick(parts.s0, parts.s_end)
+    result = s0 + (v0 + 0.5 * acc * dt) * dt
+    return result
+
+
+def _adapt_vel_1d(v0: FloatArray, v_max: FloatArray) -> FloatArray:
+    """adaptVel (spec §4.1): snap v0 in (v_max, v_max + 0.2) to v_max (signed comparison)."""
+    result: FloatArray = np.where((v0 > v_max) & (v0 < v_max + ADAPT_VEL_MARGIN), v_max, v0)
+    return result
+
+
+def _adapt_vel_2d(v0: FloatArray, v_max: FloatArray) -> FloatArray:
+    """2-D adaptVel (spec §4.2): rescale v0 to |v0| = v_max if v_max < |v0| < v_max + 0.2."""
+    speed = np.linalg.norm(v0, axis=-1)
+    snap = (speed > v_max) & (speed < v_max + ADAPT_VEL_MARGIN)
+    scale = np.where(snap, v_max / np.where(snap, speed, 1.0), 1.0)
+    result: FloatArray = v0 * scale[..., None]
+    return result
+
+
+def _sync_alpha(
+    s0: FloatArray,
+    s1: FloatArray,
+    v0: FloatArray,
+    v_max: FloatArray,
+    a_max: FloatArray,
+    asynchronous: bool,
+) -> tuple[_Parts, _Parts]:
+    """Bisection on α (spec §4.2/§4.3), vectorised over the batch; returns (x parts, y parts).
+
+    Each element runs the reference loop: stop as soon as ``|Tx - Ty| < SYNC_ACCURACY``, else
+    move α by ``inc`` and halve ``inc`` while ``inc > 1e-7``; the last generated pair is kept.
+    """
+    shape = np.broadcast_shapes(s0.shape[:-1], v_max.shape, a_max.shape)
+    alpha = np.full(shape, math.pi / 4)
+    alpha_used = alpha
+    done = np.zeros(shape, dtype=bool)
+    # x and y of the whole batch in one solver call: axis 0 selects the coordinate.
+    s0_xy = np.moveaxis(np.broadcast_to(s0, (*shape, 2)), -1, 0)
+    s1_xy = np.moveaxis(np.broadcast_to(s1, (*shape, 2)), -1, 0)
+    v0_xy = np.moveaxis(np.broadcast_to(v0, (*shape, 2)), -1, 0)
+    for inc in _INCREMENTS:
+        alpha_used = alpha
+        parts = _solve_axes(s0_xy, s1_xy, v0_xy, v_max, a_max, alpha, asynchronous)
+        tx, ty = parts.total_time[0], parts.total_time[1]
+        done = done | (np.abs(tx - ty) < SYNC_ACCURACY)
+        if done.all():
+            break
+        alpha = np.where(done, alpha, np.where(tx > ty, alpha - inc, alpha + inc))
+    parts = _solve_axes(s0_xy, s1_xy, v0_xy, v_max, a_max, alpha_used, asynchronous)
+    return _take_axis(parts, 0), _take_axis(parts, 1)
+
+
+def _solve_axes(
+    s0_xy: FloatArray,
+    s1_xy: FloatArray,
+    v0_xy: FloatArray,
+    v_max: FloatArray,
+    a_max: FloatArray,
+    alpha: FloatArray,
+    asynchronous: bool,
+) -> _Parts:
+    angle = alpha + (math.pi / 2 - alpha) * 0.5 if asynchronous else alpha
+    share = np.stack([np.cos(angle), np.sin(angle)])
+    return _generate_1d(s0_xy, s1_xy, v0_xy, v_max * share, a_max * share)
+
+
+def _take_axis(parts: _Parts, i: int) -> _Parts:
+    return _Parts(*(np.array(field[i]) for field in parts))
+
+
+# ---------------------------------------------------------------------------------------------
+# Validation helpers
+# ---------------------------------------------------------------------------------------------
+
+
+def _finite(value: ArrayLike, name: str) -> FloatArray:
+    try:
+        arr = np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"{name} must be a real number or array, got {value!r}") from exc
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"{name} must be finite (no NaN/inf), got {value!r}")
+    return arr
+
+
+def _positive(value: ArrayLike, name: str) -> FloatArray:
+    arr = _finite(value, name)
+    if not np.all(arr > 0):
+        raise ValueError(f"{name} must be > 0, got {value!r}")
+    return arr
+
+
+def _scalar(value: ArrayLike, name: str, positive: bool = False) -> FloatArray:
+    arr = _positive(value, name) if positive else _finite(value, name)
+    if arr.ndim != 0:
+        raise ValueError(f"{name} must be a scalar, got shape {arr.shape}")
+    return arr
+
+
+def _vec2(value: ArrayLike, name: str) -> FloatArray:
+    arr = _finite(value, name)
+    if arr.shape != (2,):
+        raise ValueError(f"{name} must have shape (2,), got {arr.shape}")
+    return arr
+
+
+def _times(t: ArrayLike) -> FloatArray:
+    arr = np.asarray(t, dtype=np.float64)
+    if np.any(np.isnan(arr)):
+        raise ValueError("t must not be NaN")
+    return arr
+
+
+def _align_leading(t: FloatArray, batch: tuple[int, ...]) -> tuple[FloatArray, tuple[int, ...]]:
+    """Apply the leading-axes rule: return (t, shape to reshape the batch to for broadcasting)."""
+    if t.ndim == 0:
+        return t, batch
+    if t.ndim < len(batch) or not all(
+        tb in (1, b) for tb, b in zip(t.shape[: len(batch)], batch, strict=False)
+    ):
+        raise ValueError(
+            f"t must be a scalar or have leading axes matching the batch shape {batch} "
+            f"(t.shape = B + E), got {t.shape}"
+        )
+    return t, batch + (1,) * (t.ndim - len(batch))
+
+
+# ---------------------------------------------------------------------------------------------
+# 1-D
+# ---------------------------------------------------------------------------------------------
+
+
+class BangBang1DBatch:
+    """A batch of 1-D bang-bang trajectories (spec §4.1), batch shape ``B``.
+
+    ``s0``, ``s1`` [m], ``v0`` [m/s], ``v_max`` [m/s] and ``a_max`` [m/s²] broadcast against each
+    other to ``B``; limits must be > 0 and everything finite, else ``ValueError``. adaptVel
+    (``v_max < v0 < v_max + 0.2`` gives ``v0 := v_max``) is applied here.
+
+    Evaluation: ``t`` [s] is a scalar or has shape ``B + E`` (leading axes aligned with the
+    batch, see the module docstring); results have shape ``B + E``.
+    """
+
+    def __init__(
+        self, s0: ArrayLike, s1: ArrayLike, v0: ArrayLike, v_max: ArrayLike, a_max: ArrayLike
+    ) -> None:
+        s0_, s1_, v0_ = _finite(s0, "s0"), _finite(s1, "s1"), _finite(v0, "v0")
+        vm, am = _positive(v_max, "v_max"), _positive(a_max, "a_max")
+        try:
+            s0_, s1_, v0_, vm, am = np.broadcast_arrays(s0_, s1_, v0_, vm, am)
+        except ValueError as exc:
+            raise ValueError(
+                "s0, s1, v0, v_max, a_max must broadcast to one batch shape, got "
+                f"{[np.shape(x) for x in (s0, s1, v0, v_max, a_max)]}"
+            ) from exc
+        self._parts = _generate_1d(s0_, s1_, _adapt_vel_1d(v0_, vm), vm, am)
+        self._wrap = False
+
+    @classmethod
+    def _from_parts(cls, parts: _Parts, wrap: bool = False) -> BangBang1DBatch:
+        obj = cls.__new__(cls)
+        obj._parts = parts
+        obj._wrap = wrap
+        return obj
+
+    @classmethod
+    def orientation(
+        cls,
+        a0: ArrayLike,
+        a1: ArrayLike,
+        w0: ArrayLike,
+        w_max: ArrayLike,
+        alpha_max: ArrayLike,
+    ) -> BangBang1DBatch:
+        """Rotations from angle ``a0`` to ``a1`` [rad] the short way round (spec §4.1).
+
+        ``w0`` [rad/s], ``w_max`` [rad/s], ``alpha_max`` [rad/s²]. The target is
+        ``a0 + normalize(a1 - normalize(a0))``; positions are returned normalised to (-pi, pi],
+        velocities and accelerations unchanged.
+        """
+        a0_ = _finite(a0, "a0")
+        a1_ = _finite(a1, "a1")
+        target = a0_ + _normalize_angle(a1_ - _normalize_angle(a0_))
+        obj = cls(a0_, target, w0, w_max, alpha_max)
+        obj._wrap = True
+        return obj
+
+    @property
+    def batch_shape(self) -> tuple[int, ...]:
+        """The batch shape ``B``."""
+        return self._parts.s_end.shape
+
+    @property
+    def total_time(self) -> FloatArray:
+        """Time to arrive at rest [s], shape ``B``."""
+        return self._parts.total_time
+
+    @property
+    def n_parts(self) -> IntArray:
+        """2 (triangular profile) or 3 (trapezoidal), shape ``B``."""
+        return self._parts.n_parts
+
+    @property
+    def part_end_times(self) -> FloatArray:
+        """Absolute end time of each part [s], ``B + (3,)`` (part 3 zero-length if n_parts 2)."""
+        return self._parts.t_end
+
+    @property
+    def part_accelerations(self) -> FloatArray:
+        """Acceleration of each part [m/s²], ``B + (3,)``."""
+        return self._parts.acc
+
+    @property
+    def part_velocities(self) -> FloatArray:
+        """Velocity at the start of each part [m/s], ``B + (3,)``."""
+        return self._parts.v0
+
+    @property
+    def part_positions(self) -> FloatArray:
+        """Position at the start of each part [m], ``B + (3,)``."""
+        return self._parts.s0
+
+    @property
+    def final_position(self) -> FloatArray:
+        """Where the trajectory comes to rest [m], shape ``B`` (the target up to rounding)."""
+        if self._wrap:
+            return _normalize_angle(self._parts.s_end)
+        return self._parts.s_end
+
+    def _eval(self, t: ArrayLike, order: int) -> FloatArray:
+        tt, shape = _align_leading(_times(t), self.batch_shape)
+        result = _evaluate(self._parts.reshaped(shape), tt, order)
+        if order == 0 and self._wrap:
+            return _normalize_angle(result)
+        return result
+
+    def position(self, t: ArrayLike) -> FloatArray:
+        """Position [m] (or angle [rad] in (-pi, pi] for orientations) at ``t`` [s]."""
+        return self._eval(t, 0)
+
+    def velocity(self, t: ArrayLike) -> FloatArray:
+        """Velocity [m/s] at ``t`` [s]."""
+        return self._eval(t, 1)
+
+    def acceleration(self, t: ArrayLike) -> FloatArray:
+        """Acceleration [m/s²] at ``t`` [s] (0 after arrival)."""
+        return self._eval(t, 2)
+
+
+class BangBang1D:
+    """One 1-D bang-bang trajectory from ``s0`` to rest at ``s1`` (contract, spec §4.1).
+
+    Arguments are scalars: positions [m], ``v0`` [m/s], ``v_max`` [m/s] > 0, ``a_max`` [m/s²] > 0.
+    The constructor applies adaptVel (``v_max < v0 < v_max + 0.2`` gives ``v0 := v_max``; as in the
+    reference the comparison is on the signed ``v0``). ``position(t)`` etc. return a float for a
+    scalar ``t`` and an array of ``t``'s shape for an array.
+    """
+
+    def __init__(self, s0: float, s1: float, v0: float, v_max: float, a_max: float) -> None:
+        self._batch = BangBang1DBatch(
+            _scalar(s0, "s0"),
+            _scalar(s1, "s1"),
+            _scalar(v0, "v0"),
+            _scalar(v_max, "v_max", positive=True),
+            _scalar(a_max, "a_max", positive=True),
+        )
+
+    @classmethod
+    def _wrapping(cls, batch: BangBang1DBatch) -> BangBang1D:
+        obj = cls.__new__(cls)
+        obj._batch = batch
+        return obj
+
+    @classmethod
+    def orientation(
+        cls, a0: float, a1: float, w0: float, w_max: float, alpha_max: float
+    ) -> BangBang1D:
+        """Rotation from ``a0`` to ``a1`` [rad] the short way (spec §4.1, ``orientation``).
+
+        ``w0`` [rad/s], ``w_max`` [rad/s] > 0, ``alpha_max`` [rad/s²] > 0. Positions are returned
+        normalised to (-pi, pi].
+        """
+        return cls._wrapping(
+            BangBang1DBatch.orientation(
+                _scalar(a0, "a0"),
+                _scalar(a1, "a1"),
+                _scalar(w0, "w0"),
+                _scalar(w_max, "w_max", positive=True),
+                _scalar(alpha_max, "alpha_max", positive=True),
+            )
+        )
+
+    @property
+    def total_time(self) -> float:
+        """Time to arrive at rest [s]."""
+        return float(self._batch.total_time)
+
+    @property
+    def parts(self) -> tuple[BangBangPart, ...]:
+        """The 2 (triangular) or 3 (trapezoidal) parts, in time order."""
+        p = self._batch._parts
+        return tuple(
+            BangBangPart(float(p.t_end[i]), float(p.acc[i]), float(p.v0[i]), float(p.s0[i]))
+            for i in range(int(p.n_parts))
+        )
+
+    @property
+    def final_position(self) -> float:
+        """Where the trajectory comes to rest [m] (the target up to rounding)."""
+        return float(self._batch.final_position)
+
+    @overload
+    def position(self, t: float) -> float: ...
+    @overload
+    def position(self, t: NDArray[Any]) -> FloatArray: ...
+    def position(self, t: float | NDArray[Any]) -> float | FloatArray:
+        """Position [m] at ``t`` [s] (scalar -> float, array -> array of the same shape)."""
+        return _unwrap_scalar(t, self._batch.position(t))
+
+    @overload
+    def velocity(self, t: float) -> float: ...
+    @overload
+    def velocity(self, t: NDArray[Any]) -> FloatArray: ...
+    def velocity(self, t: float | NDArray[Any]) -> float | FloatArray:
+        """Velocity [m/s] at ``t`` [s]."""
+        return _unwrap_scalar(t, self._batch.velocity(t))
+
+    @overload
+    def acceleration(self, t: float) -> float: ...
+    @overload
+    def acceleration(self, t: NDArray[Any]) -> FloatArray: ...
+    def acceleration(self, t: float | NDArray[Any]) -> float | FloatArray:
+        """Acceleration [m/s²] at ``t`` [s]."""
+        return _unwrap_scalar(t, self._batch.acceleration(t))
+
+    def __repr__(self) -> str:
+        return f"BangBang1D(total_time={self.total_time:.6f}, parts={self.parts})"
+
+
+def _unwrap_scalar(t: float | NDArray[Any], value: FloatArray) -> float | FloatArray:
+    if np.ndim(t) == 0 and not isinstance(t, np.ndarray):
+        return float(value)
+    return value
+
+
+def _normalize_angle(angle: FloatArray) -> FloatArray:
+    """Spec §1.4 normalizeAngle: ``a - round(a / 2pi - 1e-6) * 2pi`` in (-pi, pi]."""
+    result: FloatArray = angle - np.round(angle / (2 * np.pi) - 1e-6) * 2 * np.pi
+    return result
+
+
+# ---------------------------------------------------------------------------------------------
+# 2-D
+# ---------------------------------------------------------------------------------------------
+
+
+class BangBang2DBatch:
+    """A batch of synchronous 2-D bang-bang trajectories (spec §4.2), batch shape ``B``.
+
+    ``s0``, ``s1`` [m] and ``v0`` [m/s] have shape ``B + (2,)``; ``v_max`` [m/s] and ``a_max``
+    [m/s²] are scalars or broadcast against ``B`` (e.g. ``(n,)``). 2-D adaptVel is applied. The
+    α bisection runs for the whole batch at once (22 fixed steps at most, no loop over elements).
+
+    Evaluation: ``t`` [s] scalar or shape ``B + E``; ``position(t)`` etc. return ``B + E + (2,)``.
+    ``total_time`` is ``max(Tx, Ty)``, shape ``B``.
+    """
+
+    def __init__(
+        self, s0: ArrayLike, s1: ArrayLike, v0: ArrayLike, v_max: ArrayLike, a_max: ArrayLike
+    ) -> None:
+        s0_, s1_, v0_, vm, am = _check_2d(s0, s1, v0, v_max, a_max)
+        self._init(s0_, s1_, v0_, vm, am, primary_direction=None)
+
+    def _init(
+        self,
+        s0: FloatArray,
+        s1: FloatArray,
+        v0: FloatArray,
+        v_max: FloatArray,
+        a_max: FloatArray,
+        primary_direction: FloatArray | None,
+    ) -> None:
+        shape = s0.shape[:-1]
+        v0 = _adapt_vel_2d(v0, v_max)
+        if primary_direction is None:
+            self._cos = np.ones(shape)
+            self._sin = np.zeros(shape)
+            self._origin = np.zeros((*shape, 2))
+            x, y = _sync_alpha(s0, s1, v0, v_max, a_max, asynchronous=False)
+        else:
+            angle = np.arctan2(primary_direction[..., 1], primary_direction[..., 0])
+            self._cos = np.broadcast_to(np.cos(angle), shape).copy()
+            self._sin = np.broadcast_to(np.sin(angle), shape).copy()
+            self._origin = s0
+            delta = self._to_local(s1 - s0)
+            x, y = _sync_alpha(np.zeros_like(s0), delta, self._to_local(v0), v_max, a_max, True)
+        self._x, self._y = x, y
+
+    def _to_local(self, vec: FloatArray) -> FloatArray:
+        c, s = self._cos, self._sin
+        return np.stack([c * vec[..., 0] + s * vec[..., 1], -s * vec[..., 0] + c * vec[..., 1]], -1)
+
+    @classmethod
+    def asynchronous(
+        cls,
+        s0: ArrayLike,
+        s1: ArrayLike,
+        v0: ArrayLike,
+        v_max: ArrayLike,
+        a_max: ArrayLike,
+        primary_direction: ArrayLike,
+    ) -> BangBang2DBatch:
+        """Asynchronous trajectories (spec §4.3); ``primary_direction`` ``B + (2,)``, non-zero.
+
+        The problem is solved in a frame whose x axis is the primary direction (``x``/``y``
+        report that frame); the perpendicular axis gets the larger share of the limits.
+        """
+        s0_, s1_, v0_, vm, am = _check_2d(s0, s1, v0, v_max, a_max)
+        pd = _finite(primary_direction, "primary_direction")
+        if pd.ndim == 0 or pd.shape[-1] != 2:
+            raise ValueError(f"primary_direction must have shape (..., 2), got {pd.shape}")
+        try:
+            pd = np.broadcast_to(pd, s0_.shape)
+        except ValueError as exc:
+            raise ValueError(
+                f"primary_direction shape {pd.shape} does not match s0 shape {s0_.shape}"
+            ) from exc
+        if np.any(np.all(pd == 0.0, axis=-1)):
+            raise ValueError("primary_direction must be a non-zero vector")
+        obj = cls.__new__(cls)
+        obj._init(s0_, s1_, v0_, vm, am, primary_direction=pd)
+        return obj
+
+    @property
+    def batch_shape(self) -> tuple[int, ...]:
+        """The batch shape ``B``."""
+        return self._x.s_end.shape
+
+    @property
+    def total_time(self) -> FloatArray:
+        """Time to arrive at rest [s], ``max(Tx, Ty)``, shape ``B``."""
+        result: FloatArray = np.maximum(self._x.total_time, self._y.total_time)
+        return result
+
+    @property
+    def total_time_to_primary_direction(self) -> FloatArray:
+        """Async: time until the robot is on the line through the target (the y axis), ``B``."""
+        return self._y.total_time
+
+    @property
+    def x(self) -> BangBang1DBatch:
+        """The x-axis trajectory (of the rotated frame for async trajectories)."""
+        return BangBang1DBatch._from_parts(self._x)
+
+    @property
+    def y(self) -> BangBang1DBatch:
+        """The y-axis trajectory (perpendicular to the primary direction for async)."""
+        return BangBang1DBatch._from_parts(self._y)
+
+    def _eval(self, t: ArrayLike, order: int) -> FloatArray:
+        tt, shape = _align_leading(_times(t), self.batch_shape)
+        lx = _evaluate(self._x.reshaped(shape), tt, order)
+        ly = _evaluate(self._y.reshaped(shape), tt, order)
+        c, s = self._cos.reshape(shape), self._sin.reshape(shape)
+        out = np.stack([c * lx - s * ly, s * lx + c * ly], axis=-1)
+        if order == 0:
+            out = out + self._origin.reshape((*shape, 2))
+        return out
+
+    def position(self, t: ArrayLike) -> FloatArray:
+        """Position [m] at ``t`` [s], shape ``B + E + (2,)``."""
+        return self._eval(t, 0)
+
+    def velocity(self, t: ArrayLike) -> FloatArray:
+        """Velocity [m/s] at ``t`` [s], shape ``B + E + (2,)``."""
+        return self._eval(t, 1)
+
+    def acceleration(self, t: ArrayLike) -> FloatArray:
+        """Acceleration [m/s²] at ``t`` [s], shape ``B + E + (2,)``."""
+        return self._eval(t, 2)
+
+
+def _check_2d(
+    s0: ArrayLike, s1: ArrayLike, v0: ArrayLike, v_max: ArrayLike, a_max: ArrayLike
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
+    arrays = []
+    for value, name in ((s0, "s0"), (s1, "s1"), (v0, "v0")):
+        arr = _finite(value, name)
+        if arr.ndim == 0 or arr.shape[-1] != 2:
+            raise ValueError(f"{name} must have shape (..., 2), got {arr.shape}")
+        arrays.append(arr)
+    vm, am = _positive(v_max, "v_max"), _positive(a_max, "a_max")
+    try:
+        shape = np.broadcast_shapes(*(a.shape[:-1] for a in arrays), vm.shape, am.shape)
+    except ValueError as exc:
+        raise ValueError(
+            "s0, s1, v0 (..., 2) and v_max, a_max must broadcast to one batch shape, got "
+            f"{[np.shape(x) for x in (s0, s1, v0, v_max, a_max)]}"
+        ) from exc
+    s0_, s1_, v0_ = (np.broadcast_to(a, (*shape, 2)) for a in arrays)
+    return s0_, s1_, v0_, np.broadcast_to(vm, shape), np.broadcast_to(am, shape)
+
+
+class BangBang2D:
+    """One synchronous 2-D bang-bang trajectory (contract, spec §4.2).
+
+    ``s0``, ``s1`` [m] and ``v0`` [m/s] shape (2,); ``v_max`` [m/s] and ``a_max`` [m/s²] positive
+    scalars. The constructor applies the 2-D adaptVel (|v0| in (v_max, v_max + 0.2) is rescaled to
+    v_max). ``position(t)`` etc. return shape (2,) for a scalar ``t`` and ``t.shape + (2,)`` for
+    an array. Use :meth:`asynchronous` for spec §4.3.
+    """
+
+    def __init__(
+        self, s0: ArrayLike, s1: ArrayLike, v0: ArrayLike, v_max: float, a_max: float
+    ) -> None:
+        self._batch = BangBang2DBatch(
+            _vec2(s0, "s0"),
+            _vec2(s1, "s1"),
+            _vec2(v0, "v0"),
+            _scalar(v_max, "v_max", positive=True),
+            _scalar(a_max, "a_max", positive=True),
+        )
+
+    @classmethod
+    def asynchronous(
+        cls,
+        s0: ArrayLike,
+        s1: ArrayLike,
+        v0: ArrayLike,
+        v_max: float,
+        a_max: float,
+        primary_direction: ArrayLike,
+    ) -> BangBang2D:
+        """Asynchronous trajectory (spec §4.3): gets onto the line through ``s1`` along
+        ``primary_direction`` (shape (2,), non-zero) first. ``x``/``y`` are in the rotated frame.
+        """
+        obj = cls.__new__(cls)
+        obj._batch = BangBang2DBatch.asynchronous(
+            _vec2(s0, "s0"),
+            _vec2(s1, "s1"),
+            _vec2(v0, "v0"),
+            _scalar(v_max, "v_max", positive=True),
+            _scalar(a_max, "a_max", positive=True),
+            _vec2(primary_direction, "primary_direction"),
+        )
+        return obj
+
+    @property
+    def total_time(self) -> float:
+        """Time to arrive at rest [s], ``max(Tx, Ty)``."""
+        return float(self._batch.total_time)
+
+    @property
+    def total_time_to_primary_direction(self) -> float:
+        """Async: time to reach the line through the target along the primary direction [s]."""
+        return float(self._batch.total_time_to_primary_direction)
+
+    @property
+    def x(self) -> BangBang1D:
+        """The x-axis 1-D trajectory (rotated frame for async)."""
+        return BangBang1D._wrapping(self._batch.x)
+
+    @property
+    def y(self) -> BangBang1D:
+        """The y-axis 1-D trajectory (perpendicular to the primary direction for async)."""
+        return BangBang1D._wrapping(self._batch.y)
+
+    def position(self, t: ArrayLike) -> FloatArray:
+        """Position [m] at ``t`` [s]: (2,) or ``t.shape + (2,)``."""
+        return self._batch.position(t)
+
+    def velocity(self, t: ArrayLike) -> FloatArray:
+        """Velocity [m/s] at ``t`` [s]: (2,) or ``t.shape + (2,)``."""
+        return self._batch.velocity(t)
+
+    def acceleration(self, t: ArrayLike) -> FloatArray:
+        """Acceleration [m/s²] at ``t`` [s]: (2,) or ``t.shape + (2,)``."""
+        return self._batch.acceleration(t)
+
+    def __repr__(self) -> str:
+        return f"BangBang2D(total_time={self.total_time:.6f})"
+
+
+def bang_bang_2d_time(
+    s0: ArrayLike, s1: ArrayLike, v0: ArrayLike, v_max: ArrayLike, a_max: ArrayLike
+) -> FloatArray:
+    """Total times [s] of synchronous 2-D trajectories: ``s0``, ``s1``, ``v0`` (n, 2) (or any
+    ``B + (2,)``), limits scalar or broadcasting against ``B`` -> shape ``B``."""
+    return BangBang2DBatch(s0, s1, v0, v_max, a_max).total_time
+
+
+# ---------------------------------------------------------------------------------------------
+# Rotation time (spec §6.4)
+# ---------------------------------------------------------------------------------------------
+
+
+def rotation_time(
+    v0: ArrayLike, s0: ArrayLike, s2: ArrayLike, v_max: ArrayLike, a_max: ArrayLike
+) -> FloatArray:
+    """Time [s] to *reach* angle ``s2`` from ``s0`` [rad] with angular velocity ``v0`` [rad/s]
+    (no stop at the end), under ``v_max`` [rad/s] and ``a_max`` [rad/s²] (spec §6.4).
+
+    All arguments broadcast; the result has the broadcast shape. The robot accelerates towards
+    the target up to ±v_max and cruises. Deviation from the reference: an angle difference of
+    exactly 0 takes 0 s (the reference formula falls into its cruise branch and returns a
+    positive time there, while any difference of ±1e-12 gives ~0 s).
+    """
+    v0_, s0_, s2_ = _finite(v0, "v0"), _finite(s0, "s0"), _finite(s2, "s2")
+    vm, am = _positive(v_max, "v_max"), _positive(a_max, "a_max")
+    s = _normalize_angle(s2_ - s0_)
+    v1 = np.where(s >= 0, vm, -vm)
+    a = np.where(v0_ < v1, am, -am)
+    t1 = (v1 - v0_) / a
+    s1 = 0.5 * (v0_ + v1) * t1
+    accelerating = (s > 0) == (s1 > s)
+    q = np.sqrt(np.maximum(2 * a * s + v0_ * v0_, 0.0))
+    t_acc = np.maximum(-(q + v0_) / a, (q - v0_) / a)
+    t_cruise = t1 + np.abs((s - s1) / v1)
+    result: FloatArray = np.where(s == 0.0, 0.0, np.where(accelerating, t_acc, t_cruise))
+    return result

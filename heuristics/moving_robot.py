@@ -1,0 +1,311 @@
+"""Reachable areas of moving robots ("horizon circles", spec §5), in SI units.
+
+A moving robot is a robot at ``pos`` [m] with velocity ``vel`` [m/s] plus a model of how far it
+can get *along its direction of travel* within a horizon ``t``: a forward distance ``F`` (keep
+going) and a backward distance ``B`` (brake and go back), both signed along ``dir = vel / |vel|``
+(the zero vector for a robot at rest, which makes the area a circle around ``pos``). The robot
+first coasts at constant velocity for its reaction time, then follows the model. The reachable
+area is approximated by
+
+* the **horizon circle**: centre ``pos + dir·(B + F)/2``, radius ``|F − B|/2 + radius``, or
+* the **horizon tube**: the capsule from ``pos + dir·B`` to ``pos + dir·F`` with radius ``radius``.
+
+Two models (spec §5.2, §5.3):
+
+* :func:`accelerating_robot` ("fast" opponent in the interception rater, goal-kick obstacles):
+  full bang-bang acceleration forwards or backwards towards a point 20 m away (never reached
+  within the horizons used), i.e. the robot need not stop.
+* :func:`stopping_robot` ("slow" opponent, pass-target generation): the robot must be at rest at
+  the horizon.
+
+Batches and broadcasting. Every argument may describe a batch of robots: ``pos`` and ``vel``
+have shape ``K + (2,)`` and the scalar parameters broadcast against ``K`` (the batch shape is
+``K = broadcast(pos.shape[:-1], vel.shape[:-1], parameter shapes)``). ``horizon(t, tadd)``
+broadcasts ``t`` and ``tadd`` against ``K`` with ordinary numpy rules: with ``S =
+broadcast(t.shape, tadd.shape, K)`` the centre has shape ``S + (2,)`` and the radius ``S``. To
+evaluate ``k`` opponents for ``n`` passes at ``m`` times each, reshape the robots to ``(k, 1)``
+with :meth:`MovingRobots.reshaped` and pass ``t`` of shape ``(n, k, m)`` (or ``(n, 1, m)``).
+
+Units: positions, distances and radii in m, speeds m/s, accelerations m/s², times s.
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from dataclasses import Field, dataclass, field, fields, replace
+from typing import Any, Self
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from heuristics.bang_bang import _adapt_vel_1d, _evaluate, _generate_1d, _Parts
+
+FloatArray = NDArray[np.float64]
+
+LARGE_DISTANCE = 20.0
+"""Target distance [m] of the accelerating robot's bang-bang trajectories (spec §5.2)."""
+
+
+def _finite(value: ArrayLike, name: str) -> FloatArray:
+    try:
+        arr = np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"{name} must be a real number or array, got {value!r}") from exc
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"{name} must be finite (no NaN/inf), got {value!r}")
+    return arr
+
+
+@dataclass(frozen=True, eq=False)
+class MovingRobots(ABC):
+    """A batch of moving robots (batch shape ``K``, see the module docstring).
+
+    Fields are stored broadcast to ``K`` (``pos``/``vel`` ``K + (2,)``, the rest ``K``).
+    ``radius`` [m] >= 0 is added to every reachable distance; ``reaction_time`` [s] >= 0 is
+    spent at constant velocity before the robot starts to react.
+    """
+
+    pos: FloatArray
+    vel: FloatArray
+    radius: FloatArray
+    reaction_time: FloatArray
+    _speed: FloatArray = field(init=False, repr=False)
+    _dir: FloatArray = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        pos = _finite(self.pos, "pos")
+        vel = _finite(self.vel, "vel")
+        for arr, name in ((pos, "pos"), (vel, "vel")):
+            if arr.ndim == 0 or arr.shape[-1] != 2:
+                raise ValueError(f"{name} must have shape (..., 2), got {arr.shape}")
+        params = {f.name: _finite(getattr(self, f.name), f.name) for f in self._param_fields()}
+        for name, arr in params.items():
+            if name in ("radius", "reaction_time"):
+                if np.any(arr < 0):
+                    raise ValueError(f"{name} must be >= 0, got {arr!r}")
+            elif np.any(arr <= 0):
+                raise ValueError(f"{name} must be > 0, got {arr!r}")
+        try:
+            shape = np.broadcast_shapes(
+                pos.shape[:-1], vel.shape[:-1], *(a.shape for a in params.values())
+            )
+        except ValueError as exc:
+            raise ValueError(
+                "pos, vel (..., 2) and the robot parameters must broadcast to one batch shape, "
+                f"got pos {pos.shape}, vel {vel.shape}, "
+                + ", ".join(f"{k} {a.shape}" for k, a in params.items())
+            ) from exc
+        object.__setattr__(self, "pos", np.broadcast_to(pos, (*shape, 2)))
+        object.__setattr__(self, "vel", np.broadcast_to(vel, (*shape, 2)))
+        for name, arr in params.items():
+            object.__setattr__(self, name, np.broadcast_to(arr, shape))
+        speed = np.linalg.norm(self.vel, axis=-1)
+        moving = speed > 0.0
+        direction = (
+            np.where(moving[..., None], self.vel, 0.0) / np.where(moving, speed, 1.0)[..., None]
+        )
+        object.__setattr__(self, "_speed", speed)
+        object.__setattr__(self, "_dir", direction)
+        self._prepare()
+
+    def _param_fields(self) -> list[Field[Any]]:
+        return [f for f in fields(self) if f.init and f.name not in ("pos", "vel")]
+
+    def _prepare(self) -> None:
+        """Precompute model data after validation (subclasses override; default: nothing)."""
+        return
+
+    @property
+    def batch_shape(self) -> tuple[int, ...]:
+        """The batch shape ``K``."""
+        return self._speed.shape
+
+    @property
+    def speed(self) -> FloatArray:
+        """|vel| [m/s], shape ``K``."""
+        return self._speed
+
+    @property
+    def direction(self) -> FloatArray:
+        """Unit vector of the velocity (zero for a robot at rest), ``K + (2,)``."""
+        return self._dir
+
+    def reshaped(self, shape: tuple[int, ...]) -> Self:
+        """The same robots with batch shape ``shape`` (same number of robots), e.g. ``(k, 1)``."""
+        params = {f.name: getattr(self, f.name).reshape(shape) for f in self._param_fields()}
+        return replace(
+            self,
+            pos=self.pos.reshape((*shape, 2)),
+            vel=self.vel.reshape((*shape, 2)),
+            **params,
+        )
+
+    @abstractmethod
+    def forward_backward(self, t: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """(forward, backward) distance [m] along the direction after ``t`` >= 0 [s] of
+        reacting (no reaction time here); ``t`` broadcasts against ``K``."""
+
+    def offsets(
+        self, t: ArrayLike, additional_reaction_time: ArrayLike = 0.0
+    ) -> tuple[FloatArray, FloatArray]:
+        """Signed forward and backward reach [m] along :attr:`direction` at horizon ``t`` [s].
+
+        The robot moves at constant velocity for ``min(reaction_time + additional, t)``, then
+        follows the model. Deviation from the reference (spec §7.3 [QUIRK]): a negative horizon
+        is clamped to 0 instead of moving the robot backwards. Shapes: ``S``.
+        """
+        th = np.maximum(_finite(t, "t"), 0.0)
+        t_add = _finite(additional_reaction_time, "additional_reaction_time")
+        if np.any(t_add < 0):
+            raise ValueError(f"additional_reaction_time must be >= 0, got {t_add!r}")
+        t_react = np.minimum(self.reaction_time + t_add, th)
+        t_model = np.maximum(th - t_react, 0.0)
+        d_react = self._speed * t_react
+        forward, backward = self.forward_backward(t_model)
+        return d_react + forward, d_react + backward
+
+    def horizon(
+        self, t: ArrayLike, additional_reaction_time: ArrayLike = 0.0
+    ) -> tuple[FloatArray, FloatArray]:
+        """Reachable circle at horizon ``t`` [s] (spec §5.1 ``movingHorizon``).
+
+        ``additional_reaction_time`` [s] extends the constant-velocity reaction phase. Returns
+        ``(center S + (2,) [m], radius S [m])``; the radius includes the robot radius.
+        """
+        forward, backward = self.offsets(t, additional_reaction_time)
+        r_dyn = 0.5 * np.abs(forward - backward)
+        center = self.pos + self._dir * (backward + r_dyn)[..., None]
+        radius: FloatArray = r_dyn + self.radius
+        return center, radius
+
+    def horizon_tube(
+        self, t: ArrayLike, additional_reaction_time: ArrayLike = 0.0
+    ) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """Reachable capsule at horizon ``t`` [s] (spec §5.1 ``movingHorizonTube``).
+
+        Returns ``(start S + (2,), end S + (2,), radius S)`` [m]: the segment from
+        ``pos + dir·B`` to ``pos + dir·F`` and the robot radius.
+        """
+        forward, backward = self.offsets(t, additional_reaction_time)
+        start = self.pos + self._dir * backward[..., None]
+        end = self.pos + self._dir * forward[..., None]
+        radius: FloatArray = np.broadcast_to(self.radius, forward.shape).copy()
+        return start, end, radius
+
+
+@dataclass(frozen=True, eq=False)
+class AcceleratingRobot(MovingRobots):
+    """Robots that may keep accelerating (spec §5.2): ``v_max`` [m/s], ``acc`` [m/s²] > 0.
+
+    Forward/backward are the positions of 1-D bang-bang trajectories from 0 towards ±20 m with
+    initial velocity ``speed`` (adaptVel applied), evaluated at the horizon.
+    """
+
+    v_max: FloatArray
+    acc: FloatArray
+    _forward: _Parts = field(init=False, repr=False)
+    _backward: _Parts = field(init=False, repr=False)
+
+    def _prepare(self) -> None:
+        v0 = _adapt_vel_1d(self._speed, self.v_max)
+        zero = np.zeros_like(v0)
+        object.__setattr__(
+            self, "_forward", _generate_1d(zero, zero + LARGE_DISTANCE, v0, self.v_max, self.acc)
+        )
+        object.__setattr__(
+            self, "_backward", _generate_1d(zero, zero - LARGE_DISTANCE, v0, self.v_max, self.acc)
+        )
+
+    def forward_backward(self, t: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """Bang-bang positions towards +20 m and −20 m at ``t`` [s] (broadcast vs ``K``)."""
+        return _evaluate(self._forward, t, 0), _evaluate(self._backward, t, 0)
+
+
+def _stop_distance(
+    v: FloatArray, t: FloatArray, v_limit: FloatArray, a: FloatArray, brk: FloatArray
+) -> FloatArray:
+    """Largest forward distance [m] from speed ``v`` ending at rest at ``t`` (spec §5.3 dist)."""
+    t_brake = v / brk
+    dv = brk * t
+    cannot_stop = (v - dv) * t + 0.5 * dv * t
+    t_rem = np.maximum(t - t_brake, 0.0)
+    t_acc = np.maximum(v_limit - v, 0.0) / a
+    t_ab = np.minimum(t_rem, 2 * t_acc)
+    t_const = t_rem - t_ab
+    v_peak = v + 0.5 * t_ab * a
+    reach = 0.5 * v * t_brake + (v * t_ab + (v_peak - v) * t_ab * 0.5) + v_peak * t_const
+    result: FloatArray = np.where(t_brake > t, cannot_stop, reach)
+    return result
+
+
+@dataclass(frozen=True, eq=False)
+class StoppingRobot(MovingRobots):
+    """Robots that must be at rest at the horizon (spec §5.3).
+
+    ``v_limit`` [m/s], ``a_limit`` [m/s²] (speeding up) and ``brk_limit`` [m/s²] (braking), > 0.
+    """
+
+    v_limit: FloatArray
+    a_limit: FloatArray
+    brk_limit: FloatArray
+
+    def forward_backward(self, t: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """Forward: keep going and stop at ``t``; backward: brake, then go back and stop."""
+        v, vl, al, bl = self._speed, self.v_limit, self.a_limit, self.brk_limit
+        t_brake = v / bl
+        braking = (v - bl * t) * t + 0.5 * bl * t * t
+        forward = _stop_distance(v, t, vl, al, bl)
+        zero = np.zeros_like(v)
+        backward = 0.5 * v * t_brake - _stop_distance(
+            zero, np.maximum(t - t_brake, 0.0), vl, al, bl
+        )
+        cannot_stop = t_brake > t
+        return np.where(cannot_stop, braking, forward), np.where(cannot_stop, braking, backward)
+
+
+def accelerating_robot(
+    pos: ArrayLike,
+    vel: ArrayLike,
+    v_max: ArrayLike,
+    acc: ArrayLike,
+    radius: ArrayLike,
+    reaction_time: ArrayLike,
+) -> AcceleratingRobot:
+    """Robot(s) that may accelerate at ``acc`` [m/s²] up to ``v_max`` [m/s] (contract, §5.2).
+
+    ``pos`` [m] and ``vel`` [m/s] shape ``K + (2,)`` (``(2,)`` for one robot); ``v_max``,
+    ``acc``, ``radius`` [m] and ``reaction_time`` [s] scalars or broadcasting against ``K``.
+    """
+    return AcceleratingRobot(
+        pos=np.asarray(pos),
+        vel=np.asarray(vel),
+        radius=np.asarray(radius),
+        reaction_time=np.asarray(reaction_time),
+        v_max=np.asarray(v_max),
+        acc=np.asarray(acc),
+    )
+
+
+def stopping_robot(
+    pos: ArrayLike,
+    vel: ArrayLike,
+    v_limit: ArrayLike,
+    a_limit: ArrayLike,
+    brk_limit: ArrayLike,
+    radius: ArrayLike,
+    reaction_time: ArrayLike,
+) -> StoppingRobot:
+    """Robot(s) that must be at rest at the horizon (contract, spec §5.3).
+
+    ``v_limit`` [m/s], ``a_limit`` / ``brk_limit`` [m/s²], ``radius`` [m], ``reaction_time``
+    [s]; shapes as for :func:`accelerating_robot`.
+    """
+    return StoppingRobot(
+        pos=np.asarray(pos),
+        vel=np.asarray(vel),
+        radius=np.asarray(radius),
+        reaction_time=np.asarray(reaction_time),
+        v_limit=np.asarray(v_limit),
+        a_limit=np.asarray(a_limit),
+        brk_limit=np.asarray(brk_limit),
+    )
