@@ -1,0 +1,934 @@
+"""Calibrated ball model (spec §2, §3): flat two-phase ball, chipped ball with hops, inverses.
+
+SI units throughout (m, s, m/s, m/s², rad, rad/s); the spec's mm figures are converted here.
+
+Batch convention (docs/internals.md, "ball.py — batch convention"). Both trajectory classes
+accept a *batch* of initial states: ``pos`` of shape ``(*B, 2)`` (chip ``from_state``: ``(*B, 3)``)
+and ``vel`` of shape ``(*B, 2)`` (chip: ``(*B, 3)``); the inputs broadcast against each other and
+``B = ()`` is the single-trajectory case. Every query broadcasts its argument (``t``, ``d``, ``v``)
+against ``B`` with numpy rules:
+
+* ``pos_at(t)``, ``vel_at(t)``, ``acc_at(t)``: ``broadcast(t.shape, B) + (2,)`` (chip: ``+ (3,)``);
+* ``spin_at(t)``: ``broadcast(t.shape, B) + (2,)``;
+* ``time_by_dist(d)``, ``time_by_vel(v)``, ``abs_vel_by_dist(d)``, ``dist_at(t)``:
+  ``broadcast(d.shape, B)``.
+
+To evaluate ``n`` trajectories at ``m`` times each, build the batch with ``B = (n, 1)`` and pass
+``t`` of shape ``(m,)`` (same times for all) or ``(n, m)``. Scalar results are 0-d arrays.
+
+The flat model is evaluated without any Python loop. The chip model precomputes, per trajectory, a
+padded hop table of shape ``(*B, n_hops)`` with a loop over the hop index only (a handful of
+hops); queries then gather from that table.
+
+Conventions kept from the reference model (spec Decision 2): the flat-ball switch from sliding to
+rolling is derived from the inertia distribution (not from the unused ``kSwitch`` 0.64), chip
+``abs_vel`` means the horizontal (xy) speed, and the acceleration reported after the ball came to
+rest is the rolling deceleration vector (the direction of the last motion).
+
+Numerical conventions of our own (not quirks, just cleaner numerics than the reference):
+
+* the inverses use the cancellation-free form ``t = 2d / (v + sqrt(v² + 2ad))`` and omit the
+  reference's ``+1e-6 s`` nudge and its snap of times below 1 ms to 0, so that
+  ``time_by_dist(dist_at(t)) == t`` up to rounding;
+* a distance counts as reachable up to 1 nm beyond the rest distance (``_DIST_TOL``) so that the
+  rest point itself is not reported unreachable because of rounding.
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+from dataclasses import dataclass, fields
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+FloatArray = NDArray[np.float64]
+BoolArray = NDArray[np.bool_]
+IntArray = NDArray[np.intp]
+
+DEFAULT_CHIP_ANGLE = math.pi / 4
+"""Chip angle of the kicker [rad] (45°, spec §3.4)."""
+
+_ROLLING_SLIP_TOL = 1e-5
+"""|contact-point velocity| [m/s] below which a ball counts as already rolling (spec: 0.01 mm/s)."""
+_DIST_TOL = 1e-9
+"""Distances [m] up to this much beyond the rest distance still count as reachable."""
+
+
+# ---------------------------------------------------------------------------------------------
+# Parameters
+# ---------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class BallParams:
+    """Ball model parameters (spec §2.1, Decision 3: a running Sumatra on a Division A field).
+
+    Attributes:
+        radius: ball radius r [m].
+        acc_slide: deceleration while sliding [m/s²], negative.
+        acc_roll: deceleration while rolling [m/s²], negative.
+        inertia_distribution: I = J / (m r²), 0.4 (solid) … 0.66 (hollow sphere); sets the
+            sliding-to-rolling switch (speed ratio ``1 / (1 + I)`` for a kick without spin).
+        chip_damping_xy_first_hop: xy speed factor at the first touchdown of a kick without spin.
+        chip_damping_xy_other_hops: xy speed factor at every other touchdown.
+        chip_damping_z: vertical speed factor at every touchdown (< 1).
+        min_hop_height: hops lower than this [m] are treated as rolling.
+        max_interceptable_height: robots can touch the ball below this height [m].
+        gravity: g [m/s²], positive.
+
+    The code defaults of the reference (chip dampings 0.8 / 0.85 / 0.47) are
+    :meth:`code_defaults`. Unknown keys raise ``TypeError``; bad values ``ValueError``.
+    """
+
+    radius: float = 0.0215
+    acc_slide: float = -3.0
+    acc_roll: float = -0.26
+    inertia_distribution: float = 0.5
+    chip_damping_xy_first_hop: float = 0.75
+    chip_damping_xy_other_hops: float = 0.95
+    chip_damping_z: float = 0.5
+    min_hop_height: float = 0.01
+    max_interceptable_height: float = 0.15
+    gravity: float = 9.81
+
+    def __post_init__(self) -> None:
+        for f in fields(self):
+            value = getattr(self, f.name)
+            if isinstance(value, bool) or not isinstance(value, numbers.Real):
+                raise ValueError(f"{f.name} must be a real number, got {value!r}")
+            value = float(value)
+            if not math.isfinite(value):
+                raise ValueError(f"{f.name} must be finite, got {value}")
+            object.__setattr__(self, f.name, value)
+        checks: dict[str, tuple[bool, str]] = {
+            "radius": (self.radius > 0, "> 0"),
+            "acc_slide": (self.acc_slide < 0, "< 0 (a deceleration)"),
+            "acc_roll": (self.acc_roll < 0, "< 0 (a deceleration)"),
+            "inertia_distribution": (self.inertia_distribution > 0, "> 0"),
+            "chip_damping_xy_first_hop": (0 < self.chip_damping_xy_first_hop <= 1, "in (0, 1]"),
+            "chip_damping_xy_other_hops": (0 < self.chip_damping_xy_other_hops <= 1, "in (0, 1]"),
+            # z damping 1 would let a chip hop forever
+            "chip_damping_z": (0 < self.chip_damping_z < 1, "in (0, 1)"),
+            "min_hop_height": (self.min_hop_height > 0, "> 0"),
+            "max_interceptable_height": (self.max_interceptable_height > 0, "> 0"),
+            "gravity": (self.gravity > 0, "> 0"),
+        }
+        for name, (ok, accepted) in checks.items():
+            if not ok:
+                raise ValueError(f"{name} must be {accepted}, got {getattr(self, name)}")
+
+    @classmethod
+    def code_defaults(cls, **overrides: Any) -> BallParams:
+        """The reference code defaults: chip dampings 0.8 (xy first), 0.85 (xy other), 0.47 (z)."""
+        values: dict[str, Any] = {
+            "chip_damping_xy_first_hop": 0.8,
+            "chip_damping_xy_other_hops": 0.85,
+            "chip_damping_z": 0.47,
+        }
+        values.update(overrides)
+        return cls(**values)
+
+    @property
+    def switch_speed_ratio(self) -> float:
+        """|v_switch| / |v0| of a flat kick without spin: ``1 / (1 + I)`` (2/3 for I = 0.5)."""
+        return 1.0 / (1.0 + self.inertia_distribution)
+
+
+_DEFAULT_PARAMS = BallParams()
+
+
+def _params(params: BallParams | None) -> BallParams:
+    if params is None:
+        return _DEFAULT_PARAMS
+    if not isinstance(params, BallParams):
+        raise ValueError(f"params must be a BallParams, got {type(params).__name__}")
+    return params
+
+
+# ---------------------------------------------------------------------------------------------
+# Input helpers
+# ---------------------------------------------------------------------------------------------
+
+
+def _as_float(value: ArrayLike, name: str) -> FloatArray:
+    try:
+        return np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"{name} must be numeric, got {value!r}") from exc
+
+
+def _as_vectors(value: ArrayLike, dim: int, name: str) -> FloatArray:
+    """``value`` as finite float64 of shape ``(..., dim)``."""
+    arr = _as_float(value, name)
+    if arr.ndim == 0 or arr.shape[-1] != dim:
+        raise ValueError(f"{name} must have shape (..., {dim}), got {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"{name} must be finite (no NaN or inf)")
+    return arr
+
+
+def _as_times(value: ArrayLike, name: str = "t") -> FloatArray:
+    """Query times: any shape, ±inf allowed, NaN rejected."""
+    arr = _as_float(value, name)
+    if np.isnan(arr).any():
+        raise ValueError(f"{name} must not contain NaN")
+    return arr
+
+
+def _as_nonneg(value: ArrayLike, name: str, *, allow_inf: bool = False) -> FloatArray:
+    """Non-negative query values (distances, speeds): any shape."""
+    arr = _as_float(value, name)
+    if np.isnan(arr).any() or (not allow_inf and np.isinf(arr).any()):
+        raise ValueError(f"{name} must be finite (no NaN{'' if allow_inf else ' or inf'})")
+    if (arr < 0).any():
+        raise ValueError(f"{name} must be >= 0")
+    return arr
+
+
+def _broadcast_batch(name_shapes: list[tuple[str, tuple[int, ...]]]) -> tuple[int, ...]:
+    try:
+        return np.broadcast_shapes(*(shape for _, shape in name_shapes))
+    except ValueError as exc:
+        desc = ", ".join(f"{n} {s}" for n, s in name_shapes)
+        raise ValueError(f"batch shapes do not broadcast: {desc}") from exc
+
+
+def _norm(v: FloatArray) -> FloatArray:
+    out: FloatArray = np.sqrt(np.sum(v * v, axis=-1))
+    return out
+
+
+def _unit(v: FloatArray) -> FloatArray:
+    """Unit vectors along the last axis; the zero vector stays zero."""
+    n = _norm(v)[..., None]
+    out: FloatArray = np.divide(v, n, out=np.zeros_like(v), where=n > 0)
+    return out
+
+
+def _time_for_dist(speed: FloatArray, acc: FloatArray | float, dist: FloatArray) -> FloatArray:
+    """Smallest t >= 0 with ``speed·t + acc·t²/2 = dist`` (caller guarantees it exists).
+
+    Uses ``2d / (v + sqrt(v² + 2ad))`` (no cancellation); 0 where ``v`` and ``d`` are both 0.
+    """
+    root = np.sqrt(np.maximum(speed * speed + 2.0 * acc * dist, 0.0))
+    den = speed + root
+    out: FloatArray = np.divide(2.0 * dist, den, out=np.zeros_like(den), where=den > 0)
+    return out
+
+
+def _arr(x: Any) -> FloatArray:
+    """Numpy reductions on 0-d inputs return scalars; we always hand out arrays."""
+    return np.asarray(x, dtype=np.float64)
+
+
+# ---------------------------------------------------------------------------------------------
+# Segments
+# ---------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class TrajectorySegments:
+    """A padded batch of straight xy travel segments and the time interval of each.
+
+    Attributes:
+        times: ``(*B, k, 2)`` (t_start, t_end) [s]; NaN where padded.
+        points: ``(*B, k, 2, 2)`` (start xy, end xy) [m]; NaN where padded.
+        count: ``(*B,)`` number of valid segments; the valid ones come first, in time order.
+    """
+
+    times: FloatArray
+    points: FloatArray
+    count: IntArray
+
+    @property
+    def t_start(self) -> FloatArray:
+        """``(*B, k)`` start times [s]."""
+        return self.times[..., 0]
+
+    @property
+    def t_end(self) -> FloatArray:
+        """``(*B, k)`` end times [s]."""
+        return self.times[..., 1]
+
+    @property
+    def start(self) -> FloatArray:
+        """``(*B, k, 2)`` start points [m]."""
+        return self.points[..., 0, :]
+
+    @property
+    def end(self) -> FloatArray:
+        """``(*B, k, 2)`` end points [m]."""
+        return self.points[..., 1, :]
+
+    @property
+    def valid(self) -> BoolArray:
+        """``(*B, k)`` whether the entry is a segment (not padding)."""
+        k = self.times.shape[-2]
+        out: BoolArray = np.arange(k) < self.count[..., None]
+        return out
+
+    def to_list(self) -> list[tuple[float, float, FloatArray, FloatArray]]:
+        """One trajectory (``B = ()``): ``[(t_start, t_end, start (2,), end (2,)), ...]``."""
+        if self.count.ndim != 0:
+            raise ValueError(
+                f"to_list needs a single trajectory, got batch shape {self.count.shape}"
+            )
+        n = int(self.count)
+        return [
+            (float(self.times[i, 0]), float(self.times[i, 1]), self.points[i, 0], self.points[i, 1])
+            for i in range(n)
+        ]
+
+
+def _compact_segments(
+    times: FloatArray, points: FloatArray, valid: BoolArray
+) -> TrajectorySegments:
+    """Move valid entries to the front (stable), NaN the rest."""
+    order = np.argsort(~valid, axis=-1, kind="stable")
+    valid_c = np.take_along_axis(valid, order, axis=-1)
+    times_c = np.take_along_axis(times, order[..., None], axis=-2)
+    points_c = np.take_along_axis(points, order[..., None, None], axis=-3)
+    times_c = np.where(valid_c[..., None], times_c, np.nan)
+    points_c = np.where(valid_c[..., None, None], points_c, np.nan)
+    count = np.sum(valid_c, axis=-1).astype(np.intp)
+    return TrajectorySegments(times=times_c, points=points_c, count=np.asarray(count))
+
+
+# ---------------------------------------------------------------------------------------------
+# Flat ball
+# ---------------------------------------------------------------------------------------------
+
+
+class FlatBallTrajectory:
+    """Flat (straight-kick) ball with a sliding and a rolling phase (spec §2.2, §2.3).
+
+    ``FlatBallTrajectory(pos, vel, spin=None, params=None)``: ``pos`` ``(*B, 2)`` [m], ``vel``
+    ``(*B, 2)`` [m/s], ``spin`` ``(*B, 2)`` [rad/s] (positive spin goes with positive linear
+    velocity: a rolling ball has ``spin = vel / r``; ``None`` = no spin). The three broadcast to
+    the batch shape ``B``. Prefer :meth:`from_kick` (no spin) and :meth:`from_rolling`.
+
+    While sliding the ball decelerates with ``acc_slide`` against the slip of its contact point
+    until the contact point sticks (for a kick without spin after ``|v0|·I / ((1 + I)·|acc_slide|)``
+    at speed ``|v0| / (1 + I)``); then it rolls with ``acc_roll`` until it stops.
+
+    The distance and speed inverses (``time_by_dist``, ``time_by_vel``, ...) treat the sliding
+    phase as a straight deceleration along ``vel``: exact without spin, for a rolling ball and
+    for spin parallel to ``vel``; approximate for side spin (the sliding path then curves).
+    """
+
+    def __init__(
+        self,
+        pos: ArrayLike,
+        vel: ArrayLike,
+        spin: ArrayLike | None = None,
+        params: BallParams | None = None,
+    ) -> None:
+        self.params = _params(params)
+        p0 = _as_vectors(pos, 2, "pos")
+        v0 = _as_vectors(vel, 2, "vel")
+        w0 = np.zeros(2) if spin is None else _as_vectors(spin, 2, "spin")
+        shape = _broadcast_batch(
+            [("pos", p0.shape[:-1]), ("vel", v0.shape[:-1]), ("spin", w0.shape[:-1])]
+        )
+        self._shape = shape
+        self._p0: FloatArray = np.array(np.broadcast_to(p0, (*shape, 2)))
+        self._v0: FloatArray = np.array(np.broadcast_to(v0, (*shape, 2)))
+        self._w0: FloatArray = np.array(np.broadcast_to(w0, (*shape, 2)))
+
+        prm = self.params
+        r, a_s, a_r, inertia = prm.radius, prm.acc_slide, prm.acc_roll, prm.inertia_distribution
+        slip = self._v0 - self._w0 * r
+        slip_speed = _norm(slip)
+        rolling = (slip_speed < _ROLLING_SLIP_TOL)[..., None]
+        self._speed0: FloatArray = _norm(self._v0)
+        self._a_slide: FloatArray = np.where(rolling, _unit(self._v0) * a_r, _unit(slip) * a_s)
+        self._a_slide_spin: FloatArray = np.where(
+            rolling, self._a_slide / r, self._a_slide / (r * inertia)
+        )
+        # The slip shrinks at |acc_slide|·(1 + 1/I); this is the reference's component ratio
+        # slideVel / aSlideVec written with norms (the two vectors are parallel).
+        self._t_switch: FloatArray = np.where(
+            rolling[..., 0], 0.0, slip_speed * (inertia / (1.0 + inertia)) / -a_s
+        )
+        ts = self._t_switch[..., None]
+        self._v_switch: FloatArray = self._v0 + self._a_slide * ts
+        self._p_switch: FloatArray = self._p0 + self._v0 * ts + 0.5 * self._a_slide * ts * ts
+        self._speed_switch: FloatArray = _norm(self._v_switch)
+        self._u_switch: FloatArray = _unit(self._v_switch)
+        self._a_roll: FloatArray = self._u_switch * a_r
+        self._t_roll: FloatArray = self._speed_switch / -a_r
+        self._t_rest: FloatArray = self._t_switch + self._t_roll
+        self._d_switch: FloatArray = 0.5 * (self._speed0 + self._speed_switch) * self._t_switch
+        self._d_roll: FloatArray = self._speed_switch * self._speed_switch / (-2.0 * a_r)
+        self._p_rest: FloatArray = self._p_switch + self._u_switch * self._d_roll[..., None]
+        # mean rate of change of the speed while sliding (= acc_slide without spin)
+        self._a_slide_along: FloatArray = np.divide(
+            self._speed_switch - self._speed0,
+            self._t_switch,
+            out=np.full(shape, a_s),
+            where=self._t_switch > 0,
+        )
+
+    # ---- construction -----------------------------------------------------------------------
+
+    @classmethod
+    def from_kick(
+        cls,
+        pos: ArrayLike,
+        vel: ArrayLike,
+        params: BallParams | None = None,
+        spin: ArrayLike | None = None,
+    ) -> FlatBallTrajectory:
+        """A ball kicked at ``pos`` ``(*B, 2)`` with ``vel`` ``(*B, 2)``; no spin unless given."""
+        return cls(pos, vel, spin, params)
+
+    @classmethod
+    def from_rolling(
+        cls, pos: ArrayLike, vel: ArrayLike, params: BallParams | None = None
+    ) -> FlatBallTrajectory:
+        """A ball already rolling (spin = vel / r, so no sliding phase)."""
+        prm = _params(params)
+        v = _as_vectors(vel, 2, "vel")
+        return cls(pos, v, v / prm.radius, prm)
+
+    def with_adjusted_initial_pos(self, pos_now: ArrayLike, t: ArrayLike) -> FlatBallTrajectory:
+        """The same motion shifted so that the ball is at ``pos_now`` ``(*B, 2)`` at time ``t``."""
+        p_now = _as_vectors(pos_now, 2, "pos_now")
+        shift = p_now - self.pos_at(_as_vectors(np.asarray(t)[..., None], 1, "t")[..., 0])
+        return FlatBallTrajectory(self._p0 + shift, self._v0, self._w0, self.params)
+
+    def __getitem__(self, index: Any) -> FlatBallTrajectory:
+        """Select trajectories of the batch with numpy indexing on the batch axes."""
+        return FlatBallTrajectory(self._p0[index], self._v0[index], self._w0[index], self.params)
+
+    # ---- properties -------------------------------------------------------------------------
+
+    @property
+    def batch_shape(self) -> tuple[int, ...]:
+        """The batch shape ``B``."""
+        return self._shape
+
+    @property
+    def initial_pos(self) -> FloatArray:
+        """``(*B, 2)`` [m]."""
+        return self._p0
+
+    @property
+    def initial_vel(self) -> FloatArray:
+        """``(*B, 2)`` [m/s]."""
+        return self._v0
+
+    @property
+    def initial_spin(self) -> FloatArray:
+        """``(*B, 2)`` [rad/s]."""
+        return self._w0
+
+    @property
+    def t_switch(self) -> FloatArray:
+        """``(*B,)`` time the ball starts rolling [s] (0 if it already rolls)."""
+        return _arr(self._t_switch)
+
+    @property
+    def pos_switch(self) -> FloatArray:
+        """``(*B, 2)`` position where rolling starts [m]."""
+        return self._p_switch
+
+    @property
+    def vel_switch(self) -> FloatArray:
+        """``(*B, 2)`` velocity when rolling starts [m/s]."""
+        return self._v_switch
+
+    @property
+    def dist_switch(self) -> FloatArray:
+        """``(*B,)`` distance travelled while sliding [m]."""
+        return _arr(self._d_switch)
+
+    @property
+    def time_at_rest(self) -> FloatArray:
+        """``(*B,)`` time the ball stops [s]."""
+        return _arr(self._t_rest)
+
+    @property
+    def final_pos(self) -> FloatArray:
+        """``(*B, 2)`` rest position [m]."""
+        return self._p_rest
+
+    @property
+    def dist_at_rest(self) -> FloatArray:
+        """``(*B,)`` total travel distance [m]."""
+        return _arr(self._d_switch + self._d_roll)
+
+    @property
+    def travel_segments(self) -> TrajectorySegments:
+        """``[p0 → p_switch, p_switch → p_rest]`` with times ``[0, t_switch], [t_switch, t_rest]``.
+
+        Only the second one when the ball already rolls (``t_switch = 0``); shapes
+        ``times (*B, 2, 2)``, ``points (*B, 2, 2, 2)`` (see :class:`TrajectorySegments`).
+        """
+        zeros = np.zeros(self._shape)
+        times = np.stack(
+            [np.stack([zeros, self._t_switch], -1), np.stack([self._t_switch, self._t_rest], -1)],
+            axis=-2,
+        )
+        points = np.stack(
+            [
+                np.stack([self._p0, self._p_switch], -2),
+                np.stack([self._p_switch, self._p_rest], -2),
+            ],
+            axis=-3,
+        )
+        valid = np.stack([self._t_switch > 0, np.ones(self._shape, dtype=bool)], axis=-1)
+        return _compact_segments(times, points, valid)
+
+    def interceptable_segments(self, height: float | None = None) -> TrajectorySegments:
+        """A flat ball is always reachable: the :attr:`travel_segments` (``height`` is ignored)."""
+        del height
+        return self.travel_segments
+
+    # ---- state at time t ----------------------------------------------------------------------
+
+    def _phase_times(self, t: ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """(t, time spent sliding, time spent rolling), each ``broadcast(t, B)``."""
+        tt = _as_times(t)
+        shape = np.broadcast_shapes(tt.shape, self._shape)
+        tt = np.broadcast_to(tt, shape)
+        s = np.clip(tt, 0.0, self._t_switch)
+        tau = np.clip(tt, self._t_switch, self._t_rest) - self._t_switch
+        return tt, s, tau
+
+    def pos_at(self, t: ArrayLike) -> FloatArray:
+        """Position [m], ``broadcast(t, B) + (2,)``; the initial position for t < 0."""
+        _, s, tau = self._phase_times(t)
+        s2, tau2 = s[..., None], tau[..., None]
+        out: FloatArray = (
+            self._p0
+            + s2 * (self._v0 + 0.5 * self._a_slide * s2)
+            + tau2 * (self._v_switch + 0.5 * self._a_roll * tau2)
+        )
+        return out
+
+    def vel_at(self, t: ArrayLike) -> FloatArray:
+        """Velocity [m/s], ``broadcast(t, B) + (2,)``; 0 after rest."""
+        tt, s, tau = self._phase_times(t)
+        v = self._v0 + self._a_slide * s[..., None] + self._a_roll * tau[..., None]
+        out: FloatArray = np.where((tt >= self._t_rest)[..., None], 0.0, v)
+        return out
+
+    def acc_at(self, t: ArrayLike) -> FloatArray:
+        """Acceleration [m/s²], ``broadcast(t, B) + (2,)``: 0 for t < 0, the rolling
+        deceleration vector also after rest (reference convention)."""
+        tt, _, _ = self._phase_times(t)
+        tt2 = tt[..., None]
+        out: FloatArray = np.where(
+            tt2 < 0, 0.0, np.where(tt2 < self._t_switch[..., None], self._a_slide, self._a_roll)
+        )
+        return out
+
+    def spin_at(self, t: ArrayLike) -> FloatArray:
+        """Spin [rad/s], ``broadcast(t, B) + (2,)`` (``vel / r`` once rolling)."""
+        tt, _, _ = self._phase_times(t)
+        tt2 = tt[..., None]
+        sliding = self._w0 - self._a_slide_spin * tt2
+        rolling = self.vel_at(t) / self.params.radius
+        out: FloatArray = np.where(
+            tt2 < 0, self._w0, np.where(tt2 < self._t_switch[..., None], sliding, rolling)
+        )
+        return out
+
+    def abs_vel_at(self, t: ArrayLike) -> FloatArray:
+        """Speed [m/s], ``broadcast(t, B)``."""
+        return _arr(_norm(self.vel_at(t)))
+
+    def dist_at(self, t: ArrayLike) -> FloatArray:
+        """Distance from the initial position [m], ``broadcast(t, B)``."""
+        return _arr(_norm(self.pos_at(t) - self._p0))
+
+    # ---- inverses -----------------------------------------------------------------------------
+
+    def time_by_dist(self, d: ArrayLike) -> FloatArray:
+        """Time [s] at which the ball is ``d`` [m] from its initial position, ``broadcast(d, B)``;
+        ``inf`` where the ball stops before (spec §2.3)."""
+        dd = _as_nonneg(d, "d", allow_inf=True)
+        shape = np.broadcast_shapes(dd.shape, self._shape)
+        dd = np.broadcast_to(dd, shape)
+        sliding = dd < self._d_switch
+        t_slide = _time_for_dist(self._speed0, self._a_slide_along, np.minimum(dd, self._d_switch))
+        p = np.clip(dd - self._d_switch, 0.0, self._d_roll)
+        t_roll = self._t_switch + _time_for_dist(self._speed_switch, self.params.acc_roll, p)
+        reachable = dd <= self._d_switch + self._d_roll + _DIST_TOL
+        return _arr(np.where(sliding, t_slide, np.where(reachable, t_roll, np.inf)))
+
+    def time_by_pos(self, p: ArrayLike) -> FloatArray:
+        """``time_by_dist(|p - p0|)`` for points ``p`` ``(..., 2)`` assumed on the travel line."""
+        pp = _as_vectors(p, 2, "p")
+        return self.time_by_dist(_norm(pp - self._p0))
+
+    def time_by_vel(self, v: ArrayLike) -> FloatArray:
+        """Time [s] at which the speed has dropped to ``v`` [m/s], ``broadcast(v, B)``: 0 if ``v``
+        exceeds the initial speed, ``time_at_rest`` for ``v = 0`` (spec §2.3)."""
+        vv = _as_nonneg(v, "v")
+        shape = np.broadcast_shapes(vv.shape, self._shape)
+        vv = np.broadcast_to(vv, shape)
+        t_slide = (self._speed0 - vv) / -self.params.acc_slide
+        t_roll = self._t_switch + (self._speed_switch - vv) / -self.params.acc_roll
+        out = np.where(vv > self._speed0, 0.0, np.where(vv > self._speed_switch, t_slide, t_roll))
+        return _arr(out)
+
+    def abs_vel_by_dist(self, d: ArrayLike) -> FloatArray:
+        """Speed [m/s] when the ball is ``d`` [m] from its start, ``broadcast(d, B)``; 0 where
+        unreachable."""
+        return self.abs_vel_at(self.time_by_dist(d))
+
+    def pos_by_vel(self, v: ArrayLike) -> FloatArray:
+        """Position where the speed has dropped to ``v``, ``broadcast(v, B) + (2,)``."""
+        return self.pos_at(self.time_by_vel(v))
+
+
+# ---------------------------------------------------------------------------------------------
+# Chip ball
+# ---------------------------------------------------------------------------------------------
+
+
+class ChipBallTrajectory:
+    """Chipped ball: ballistic hops with damped touchdowns, then rolling (spec §3.1–§3.3).
+
+    Prefer :meth:`from_kick` and :meth:`from_state`. The constructor describes the *current hop*:
+    ``kick_pos`` ``(*B, 2)`` [m] and ``kick_vel`` ``(*B, 3)`` [m/s] are the launch point and
+    velocity of that hop, launched ``t_in_air`` ``(*B,)`` [s] before t = 0; ``spin`` ``(*B, 2)``
+    [rad/s] (``None`` = no spin) picks the xy damping of the first touchdown:
+    ``chip_damping_xy_first_hop`` only for a ball without spin, ``chip_damping_xy_other_hops``
+    otherwise (after a touchdown the spin is ``v_xy / r``). ``initial_pos`` ``(*B, 3)`` and
+    ``initial_vel`` ``(*B, 3)`` are the state reported for t < 0 (default: the model at t = 0).
+
+    Hops lower than ``min_hop_height`` are not modelled: from the last real touchdown on the ball
+    rolls with ``acc_roll`` (no sliding phase). Positions, velocities, accelerations have 3
+    components (z up); speeds and distances are horizontal (xy).
+
+    Hop table (padded to ``n_hops``, the largest count in the batch; padding has ``valid``
+    False): launch times, launch xy, xy velocity, vertical launch speed, flight time, each
+    ``(*B, n_hops)`` (+ ``(2,)`` for vectors).
+    """
+
+    def __init__(
+        self,
+        kick_pos: ArrayLike,
+        kick_vel: ArrayLike,
+        params: BallParams | None = None,
+        spin: ArrayLike | None = None,
+        t_in_air: ArrayLike = 0.0,
+        initial_pos: ArrayLike | None = None,
+        initial_vel: ArrayLike | None = None,
+    ) -> None:
+        raise NotImplementedError("ChipBallTrajectory: in progress")
+
+    @classmethod
+    def from_kick(
+        cls,
+        pos: ArrayLike,
+        vel3: ArrayLike,
+        params: BallParams | None = None,
+        spin: ArrayLike | None = None,
+    ) -> ChipBallTrajectory:
+        """A chip kicked from the ground at ``pos`` ``(*B, 2)`` with ``vel3`` ``(*B, 3)``
+        (``vz >= 0``); no spin unless given (so the first touchdown uses the first-hop damping)."""
+        raise NotImplementedError
+
+    @classmethod
+    def from_state(
+        cls,
+        pos3: ArrayLike,
+        vel3: ArrayLike,
+        params: BallParams | None = None,
+        spin: ArrayLike | None = None,
+    ) -> ChipBallTrajectory:
+        """A ball currently at ``pos3`` ``(*B, 3)`` (z >= 0) moving with ``vel3`` ``(*B, 3)``.
+
+        The launch of the current hop is reconstructed (spec §3.1): ``vz_kick = sqrt(vz² + 2gz)``,
+        launched ``(vz_kick - vz) / g`` ago from ``pos_xy - vel_xy·(that time)``. Pass the current
+        ``spin`` (``vel_xy / r`` after any touchdown) to get the later-hop damping right.
+        """
+        raise NotImplementedError
+
+    # ---- API (implementation in progress) -----------------------------------------------------
+
+    @property
+    def batch_shape(self) -> tuple[int, ...]:
+        """The batch shape ``B``."""
+        raise NotImplementedError
+
+    @property
+    def time_at_rest(self) -> FloatArray:
+        """``(*B,)`` time the ball stops [s]."""
+        raise NotImplementedError
+
+    @property
+    def final_pos(self) -> FloatArray:
+        """``(*B, 3)`` rest position [m] (z = 0)."""
+        raise NotImplementedError
+
+    @property
+    def touchdown_locations(self) -> FloatArray:
+        """``(*B, n_hops, 2)`` xy landing points of the real hops [m], NaN-padded."""
+        raise NotImplementedError
+
+    @property
+    def touchdown_times(self) -> FloatArray:
+        """``(*B, n_hops)`` landing times [s], NaN-padded."""
+        raise NotImplementedError
+
+    @property
+    def rolling_segment(self) -> TrajectorySegments:
+        """Last touchdown (or the initial position) → rest, with its time interval (k = 1)."""
+        raise NotImplementedError
+
+    def interceptable_segments(self, height: float | None = None) -> TrajectorySegments:
+        """Parts of the path below ``height`` [m] (default ``max_interceptable_height``)."""
+        raise NotImplementedError
+
+    def pos_at(self, t: ArrayLike) -> FloatArray:
+        """Position [m], ``broadcast(t, B) + (3,)``."""
+        raise NotImplementedError
+
+    def vel_at(self, t: ArrayLike) -> FloatArray:
+        """Velocity [m/s], ``broadcast(t, B) + (3,)``."""
+        raise NotImplementedError
+
+    def acc_at(self, t: ArrayLike) -> FloatArray:
+        """Acceleration [m/s²], ``broadcast(t, B) + (3,)``."""
+        raise NotImplementedError
+
+    def spin_at(self, t: ArrayLike) -> FloatArray:
+        """Spin [rad/s], ``broadcast(t, B) + (2,)``."""
+        raise NotImplementedError
+
+    def abs_vel_at(self, t: ArrayLike) -> FloatArray:
+        """Horizontal speed [m/s], ``broadcast(t, B)``."""
+        raise NotImplementedError
+
+    def dist_at(self, t: ArrayLike) -> FloatArray:
+        """Horizontal distance from the initial position [m], ``broadcast(t, B)``."""
+        raise NotImplementedError
+
+    def time_by_dist(self, d: ArrayLike) -> FloatArray:
+        """Time [s] at horizontal distance ``d`` [m], ``broadcast(d, B)``; inf if unreachable."""
+        raise NotImplementedError
+
+    def time_by_vel(self, v: ArrayLike) -> FloatArray:
+        """Time [s] at which the horizontal speed has dropped below ``v``, ``broadcast(v, B)``."""
+        raise NotImplementedError
+
+    def abs_vel_by_dist(self, d: ArrayLike) -> FloatArray:
+        """Horizontal speed [m/s] at distance ``d``, ``broadcast(d, B)``; 0 if unreachable."""
+        raise NotImplementedError
+
+    def is_interceptable_at(self, t: ArrayLike) -> BoolArray:
+        """``z(t) < max_interceptable_height``, ``broadcast(t, B)``."""
+        raise NotImplementedError
+
+    def is_rolling_at(self, t: ArrayLike) -> BoolArray:
+        """``z(t) < min_hop_height``, ``broadcast(t, B)``."""
+        raise NotImplementedError
+
+
+# ---------------------------------------------------------------------------------------------
+# Consultants (inverses), vectorised over their array arguments
+# ---------------------------------------------------------------------------------------------
+
+
+def flat_kick_speed_for_dist(
+    distance: ArrayLike, end_vel: ArrayLike, params: BallParams | None = None
+) -> FloatArray:
+    """Kick speed [m/s] (no spin) so that the ball has speed ``end_vel`` [m/s] after ``distance``
+    [m] (spec §2.4 ``getInitVelForDist``). Broadcasts ``distance`` against ``end_vel``."""
+    prm = _params(params)
+    d = _as_nonneg(distance, "distance")
+    ve = _as_nonneg(end_vel, "end_vel")
+    a_s, a_r, k = prm.acc_slide, prm.acc_roll, prm.switch_speed_ratio
+    v0 = np.sqrt(ve * ve - 2.0 * a_s * d)
+    v0_rolling = np.sqrt((a_s * ve * ve - 2.0 * a_r * a_s * d) / (a_s * k * k - a_r * k * k + a_r))
+    return _arr(np.where(k * v0 > ve, v0_rolling, v0))
+
+
+def flat_time_for_kick(
+    distance: ArrayLike, kick_speed: ArrayLike, params: BallParams | None = None
+) -> FloatArray:
+    """Travel time [s] of a flat kick (no spin) of ``kick_speed`` [m/s] over ``distance`` [m];
+    ``inf`` if it stops before. Broadcasts the two arguments."""
+    d = _as_nonneg(distance, "distance", allow_inf=True)
+    v = _as_nonneg(kick_speed, "kick_speed")
+    shape = np.broadcast_shapes(d.shape, v.shape)
+    vel = np.stack([np.broadcast_to(v, shape), np.zeros(shape)], axis=-1)
+    return FlatBallTrajectory.from_kick(np.zeros(2), vel, params).time_by_dist(d)
+
+
+def flat_vel_for_kick_by_time(
+    kick_speed: ArrayLike, t: ArrayLike, params: BallParams | None = None
+) -> FloatArray:
+    """Speed [m/s] at time ``t`` [s] of a flat kick (no spin) of ``kick_speed`` [m/s]."""
+    v = _as_nonneg(kick_speed, "kick_speed")
+    tt = _as_times(t)
+    shape = np.broadcast_shapes(v.shape, tt.shape)
+    vel = np.stack([np.broadcast_to(v, shape), np.zeros(shape)], axis=-1)
+    return FlatBallTrajectory.from_kick(np.zeros(2), vel, params).abs_vel_at(tt)
+
+
+def flat_vel_for_kick(
+    distance: ArrayLike, kick_speed: ArrayLike, params: BallParams | None = None
+) -> FloatArray:
+    """Speed [m/s] of a flat kick (no spin) of ``kick_speed`` when it has travelled
+    ``distance`` [m]; 0 where it stops before."""
+    d = _as_nonneg(distance, "distance", allow_inf=True)
+    v = _as_nonneg(kick_speed, "kick_speed")
+    shape = np.broadcast_shapes(d.shape, v.shape)
+    vel = np.stack([np.broadcast_to(v, shape), np.zeros(shape)], axis=-1)
+    return FlatBallTrajectory.from_kick(np.zeros(2), vel, params).abs_vel_by_dist(d)
+
+
+def _check_chip_angle(chip_angle: float) -> float:
+    if isinstance(chip_angle, bool) or not isinstance(chip_angle, numbers.Real):
+        raise ValueError(f"chip_angle must be a real number [rad], got {chip_angle!r}")
+    a = float(chip_angle)
+    if not 0 < a < math.pi / 2:
+        raise ValueError(f"chip_angle must be in (0, pi/2) rad, got {a}")
+    return a
+
+
+def chip_kick_vel(
+    direction_xy: ArrayLike, speed: ArrayLike, chip_angle: float = DEFAULT_CHIP_ANGLE
+) -> FloatArray:
+    """Chip kick velocity ``(..., 3)`` [m/s]: ``speed·cos α`` along ``direction_xy`` ``(..., 2)``
+    (zero direction → no xy part) and ``speed·sin α`` up (spec §3.4 ``speedToVel``)."""
+    a = _check_chip_angle(chip_angle)
+    u = _unit(_as_vectors(direction_xy, 2, "direction_xy"))
+    s = _as_nonneg(speed, "speed")[..., None]
+    shape = np.broadcast_shapes(u.shape, s.shape)
+    xy = np.broadcast_to(u * s * math.cos(a), shape)
+    z = np.broadcast_to(s * math.sin(a), (*shape[:-1], 1))
+    return np.concatenate([xy, z], axis=-1)
+
+
+def chip_kick_speed_for_touchdown(
+    distance: ArrayLike,
+    touchdown_index: ArrayLike,
+    chip_angle: float = DEFAULT_CHIP_ANGLE,
+    params: BallParams | None = None,
+) -> FloatArray:
+    """Chip kick speed [m/s] (no spin) whose touchdown number ``touchdown_index`` (0 = first)
+    lies ``distance`` [m] away (spec §3.4 ``getInitVelForDistAtTouchdown``).
+
+    Like the reference it ignores ``min_hop_height``: for large indices the real ball may
+    already roll. Broadcasts ``distance`` against ``touchdown_index``.
+    """
+    prm = _params(params)
+    a = _check_chip_angle(chip_angle)
+    d = _as_nonneg(distance, "distance")
+    n_arr = np.asarray(touchdown_index)
+    if n_arr.dtype.kind not in "iu" or (n_arr < 0).any():
+        raise ValueError(f"touchdown_index must be integers >= 0, got {touchdown_index!r}")
+    n = n_arr.astype(np.float64)
+    # Σ_{i=0..n} dxy_i·dz^i with dxy_0 = 1, dxy_i = first·other^(i-1): a geometric series
+    q = prm.chip_damping_xy_other_hops * prm.chip_damping_z
+    f = 1.0 + prm.chip_damping_xy_first_hop * prm.chip_damping_z * (1.0 - q**n) / (1.0 - q)
+    return _arr(np.sqrt(d * prm.gravity / 2.0 / (f * math.cos(a) * math.sin(a))))
+
+
+def chip_kick_speed_for_peak_height(
+    height: ArrayLike, chip_angle: float = DEFAULT_CHIP_ANGLE, params: BallParams | None = None
+) -> FloatArray:
+    """Chip kick speed [m/s] whose first hop peaks at ``height`` [m]: ``sqrt(2gh) / sin α``."""
+    prm = _params(params)
+    a = _check_chip_angle(chip_angle)
+    h = _as_nonneg(height, "height")
+    return _arr(np.sqrt(2.0 * prm.gravity * h) / math.sin(a))
+
+
+def _over_chip_terms(
+    kick_speed: ArrayLike, height: ArrayLike, chip_angle: float, params: BallParams | None
+) -> tuple[FloatArray, FloatArray, FloatArray, BoolArray]:
+    prm = _params(params)
+    a = _check_chip_angle(chip_angle)
+    v = _as_nonneg(kick_speed, "kick_speed")
+    h = _as_nonneg(height, "height")
+    vz, vxy = v * math.sin(a), v * math.cos(a)
+    disc = vz * vz - 2.0 * prm.gravity * h
+    reachable = disc >= 0
+    root = np.sqrt(np.maximum(disc, 0.0))
+    return vz, vxy, root, np.asarray(reachable)
+
+
+def chip_min_distance_over(
+    kick_speed: ArrayLike,
+    height: ArrayLike,
+    chip_angle: float = DEFAULT_CHIP_ANGLE,
+    params: BallParams | None = None,
+) -> FloatArray:
+    """Horizontal distance [m] at which the first hop of a chip rises above ``height`` [m];
+    ``inf`` if it never does (spec §3.4 ``getMinimumDistanceToOverChip``)."""
+    g = _params(params).gravity
+    vz, vxy, root, ok = _over_chip_terms(kick_speed, height, chip_angle, params)
+    return _arr(np.where(ok, vxy * (vz - root) / g, np.inf))
+
+
+def chip_max_distance_over(
+    kick_speed: ArrayLike,
+    height: ArrayLike,
+    chip_angle: float = DEFAULT_CHIP_ANGLE,
+    params: BallParams | None = None,
+) -> FloatArray:
+    """Horizontal distance [m] at which the first hop falls below ``height`` [m] again; 0 if it
+    never rises above it (spec §3.4 ``getMaximumDistanceToOverChip``)."""
+    g = _params(params).gravity
+    vz, vxy, root, ok = _over_chip_terms(kick_speed, height, chip_angle, params)
+    return _arr(np.where(ok, vxy * (vz + root) / g, 0.0))
+
+
+def _chip_from_speed(
+    kick_speed: FloatArray, shape: tuple[int, ...], chip_angle: float, params: BallParams | None
+) -> ChipBallTrajectory:
+    a = _check_chip_angle(chip_angle)
+    v = np.broadcast_to(kick_speed, shape)
+    vel = np.stack([v * math.cos(a), np.zeros(shape), v * math.sin(a)], axis=-1)
+    return ChipBallTrajectory.from_kick(np.zeros(2), vel, params)
+
+
+def chip_time_for_kick(
+    distance: ArrayLike,
+    kick_speed: ArrayLike,
+    chip_angle: float = DEFAULT_CHIP_ANGLE,
+    params: BallParams | None = None,
+) -> FloatArray:
+    """Time [s] until a chip of ``kick_speed`` [m/s] (no spin) has covered the horizontal
+    ``distance`` [m]; ``inf`` if it stops before."""
+    d = _as_nonneg(distance, "distance", allow_inf=True)
+    v = _as_nonneg(kick_speed, "kick_speed")
+    shape = np.broadcast_shapes(d.shape, v.shape)
+    return _chip_from_speed(v, shape, chip_angle, params).time_by_dist(d)
+
+
+def chip_vel_for_kick(
+    distance: ArrayLike,
+    kick_speed: ArrayLike,
+    chip_angle: float = DEFAULT_CHIP_ANGLE,
+    params: BallParams | None = None,
+) -> FloatArray:
+    """Horizontal speed [m/s] of a chip of ``kick_speed`` when it has covered ``distance`` [m]."""
+    d = _as_nonneg(distance, "distance", allow_inf=True)
+    v = _as_nonneg(kick_speed, "kick_speed")
+    shape = np.broadcast_shapes(d.shape, v.shape)
+    return _chip_from_speed(v, shape, chip_angle, params).abs_vel_by_dist(d)
+
+
+def chip_vel_for_kick_by_time(
+    kick_speed: ArrayLike,
+    t: ArrayLike,
+    chip_angle: float = DEFAULT_CHIP_ANGLE,
+    params: BallParams | None = None,
+) -> FloatArray:
+    """Horizontal speed [m/s] at time ``t`` [s] of a chip of ``kick_speed`` [m/s] (no spin)."""
+    v = _as_nonneg(kick_speed, "kick_speed")
+    tt = _as_times(t)
+    shape = np.broadcast_shapes(v.shape, tt.shape)
+    return _chip_from_speed(v, shape, chip_angle, params).abs_vel_at(tt)
