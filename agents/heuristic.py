@@ -1,0 +1,112 @@
+"""The TIGERs behaviour as an agent (the baseline every learned policy is measured against).
+
+Decision rule, per robot and decision step:
+
+* **Ball carrier** (``has ball`` set in its observation):
+  1. *shoot* if the shoot action is available and the direct goal-kick score from its position
+     (the observation's ``shoot`` block, the pipeline's AngleRange rating of their goal) is at
+     least ``shoot_threshold`` (the scenario's ``shoot_threshold``, default 0.5);
+  2. else play the pass the phase selector chose (the slot flagged ``selected``);
+  3. else *hold* (keep the ball; the selector found nothing worth playing).
+* **Every other robot**:
+  1. the receiver of the chosen pass moves to that pass's target (the slot whose reception spot
+     carries the selected pass; the env's move skill times the run to the pass);
+  2. the rest take their best-rated reception spot (slot 0: spots are sorted by the
+     INTERCEPTION score of the best pass rated to them);
+  3. with no spot at all, *hold* (the env's default positioning).
+
+When the environment supplies ``info["heuristic_action"]`` (it computes the same behaviour from
+the full world state, with ``ssl_env``'s shared code) the agent returns that, so the agent and
+the env's scripted teammates can never disagree; the rule above, read from the observation, is
+the fallback for observations without that info (and is what the tests compare against it).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+
+from agents.base import action_mask_of, features_of
+
+__all__ = ["HeuristicAgent"]
+
+# Feature positions inside the observation blocks (ssl_env.observations.ObservationLayout).
+_SELF_HAS_BALL = 6
+_SHOOT_AVAILABLE = 0
+_SHOOT_SCORE = 1
+_SLOT_VALID = 0
+_SLOT_SELECTED = 14
+
+
+class HeuristicAgent:
+    """TIGERs pass selection: shoot, else the phase selector's pass, else hold (module docs).
+
+    Args:
+        layout: the env's ``ObservationLayout``, needed only to decide from the observation
+            vector when ``info`` has no ``"heuristic_action"``.
+        shoot_threshold: minimum direct goal-kick score [0, 1] for the carrier to shoot.
+        prefer_info: use ``info["heuristic_action"]`` when present (default).
+    """
+
+    def __init__(
+        self,
+        layout: Any | None = None,
+        shoot_threshold: float = 0.5,
+        prefer_info: bool = True,
+    ) -> None:
+        if not 0.0 <= shoot_threshold <= 1.0:
+            raise ValueError(f"shoot_threshold must be in [0, 1], got {shoot_threshold!r}")
+        self.layout = layout
+        self.shoot_threshold = float(shoot_threshold)
+        self.prefer_info = prefer_info
+
+    @classmethod
+    def for_env(cls, env: Any, **kwargs: Any) -> HeuristicAgent:
+        """An agent reading ``env``'s observation layout and shoot threshold (when it has them)."""
+        base = getattr(env, "unwrapped", env)
+        layout = getattr(base, "layout", None)
+        config = getattr(base, "config", None)
+        threshold = getattr(config, "shoot_threshold", 0.5)
+        kwargs.setdefault("shoot_threshold", threshold)
+        return cls(layout=layout, **kwargs)
+
+    def act(self, observation: Any, info: Mapping[str, Any] | None = None) -> int:
+        """The heuristic action (``info["heuristic_action"]`` if given, else the rule)."""
+        if self.prefer_info and info is not None and "heuristic_action" in info:
+            return int(info["heuristic_action"])
+        return self.decide(observation, info)
+
+    def decide(self, observation: Any, info: Mapping[str, Any] | None = None) -> int:
+        """Apply the decision rule of the module docstring to the observation vector."""
+        if self.layout is None:
+            raise ValueError(
+                "HeuristicAgent needs info['heuristic_action'] or an observation layout "
+                "(HeuristicAgent(layout=env.layout) or HeuristicAgent.for_env(env))"
+            )
+        vec = features_of(observation)
+        layout = self.layout
+        if vec.shape[0] != layout.size:
+            raise ValueError(
+                f"observation has {vec.shape[0]} features, the layout expects {layout.size}"
+            )
+        k = int(layout.k)
+        offsets = layout.offsets
+        slots = vec[offsets["slots"]].reshape(k, -1)
+        valid = slots[:, _SLOT_VALID] > 0.5
+        mask = action_mask_of(observation, info)
+        if mask is not None:
+            valid &= mask[:k]
+        selected = np.flatnonzero(valid & (slots[:, _SLOT_SELECTED] > 0.5))
+        shoot_idx, hold_idx = k, k + 1
+        carrier = vec[offsets["self"]][_SELF_HAS_BALL] > 0.5
+        if carrier:
+            shoot = vec[offsets["shoot"]]
+            shoot_ok = shoot[_SHOOT_AVAILABLE] > 0.5 and (mask is None or bool(mask[shoot_idx]))
+            if shoot_ok and shoot[_SHOOT_SCORE] >= self.shoot_threshold:
+                return shoot_idx
+            return int(selected[0]) if selected.size else hold_idx
+        if selected.size:
+            return int(selected[0])
+        return 0 if valid[0] else hold_idx
