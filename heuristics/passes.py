@@ -8,11 +8,16 @@ and ``PassBatch.from_passes()`` convert between the two.
 from __future__ import annotations
 
 import enum
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
+
+from heuristics.ball import BallParams
+from heuristics.bang_bang import bang_bang_2d_time, rotation_time
+from heuristics.geometry import BALL_RADIUS
+from heuristics.world import WorldState
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
@@ -207,3 +212,725 @@ class PassBatch:
 
 # --------------------------------------------------------------------------------------------
 # Pass creation (spec §6) is implemented below this line.
+
+# Names of the pass-creation rejections (spec §6.3, §8.4), in code order (code 0 = accepted).
+CREATION_REJECTION_NAMES: tuple[str, ...] = (
+    "PassDurationBelowMin",
+    "ReceivingSpeedTooLow",
+    "SourceEqualsTarget",
+)
+"""``reasons`` codes returned by :func:`create_passes`: 0 accepted, ``i >= 1`` is
+``CREATION_REJECTION_NAMES[i - 1]``."""
+
+ACCEPTED = 0
+REJECT_DURATION = 1
+REJECT_RECEIVING_SPEED = 2
+REJECT_DEGENERATE = 3
+
+
+@dataclass(frozen=True)
+class PassCreationConfig:
+    """Parameters of pass creation (spec §6.2–6.4). Speeds [m/s], times [s], angles [rad].
+
+    The kick speed caps come from the shooter's :class:`~heuristics.world.RobotLimits`
+    (``max_straight_kick`` 6.2, ``max_chip_kick`` 5.5), further capped by ``max_kick_speed``.
+    """
+
+    receiving_speed_straight: float = 3.2
+    """Desired ball speed at the target for straight passes."""
+    receiving_speed_chip: float = 2.5
+    """Maximum ball (horizontal) speed at the target for chip passes."""
+    min_receiving_speed: float = 0.1
+    """Passes arriving slower than this are rejected."""
+    touchdowns_for_passes: int = 6
+    """Chip: the first kick speed puts touchdown number ``touchdowns_for_passes`` (0 = first)
+    at the target."""
+    chip_angle: float = float(np.pi / 4)
+    """Chip elevation angle."""
+    min_pass_duration: float = 1.0
+    """Lower bound of the minimum pass duration computed by the pass creator (§6.4)."""
+    receiver_preparation_time: float = 0.3
+    """Extra time the receiver needs after reaching its spot (§6.4)."""
+    max_redirect_angle: float = 1.2
+    """Redirect (one-touch) below this angle between incoming ball and pass, else receive."""
+    straight_duration_slack: float = 0.01
+    """Straight passes may be this much shorter than the minimum duration (chips: no slack)."""
+    max_kick_speed: float = 6.2
+    """Global kick speed cap (rule-derived internal cap, spec §1.2 ``maxKickSpeed``)."""
+    speed_tolerance: float = 1e-4
+    """Width of the final bisection bracket of the kick speed searches [m/s]."""
+
+    def __post_init__(self) -> None:
+        for key in self.__dataclass_fields__:
+            value = getattr(self, key)
+            if isinstance(value, bool) or not np.isfinite(value):
+                raise ValueError(f"PassCreationConfig.{key} must be a finite number, got {value!r}")
+        if not isinstance(self.touchdowns_for_passes, int) or self.touchdowns_for_passes < 0:
+            raise ValueError(
+                "PassCreationConfig.touchdowns_for_passes must be an int >= 0, "
+                f"got {self.touchdowns_for_passes!r}"
+            )
+        if not 0.0 < self.chip_angle < np.pi / 2:
+            raise ValueError(
+                f"PassCreationConfig.chip_angle must be in (0, pi/2) rad, got {self.chip_angle!r}"
+            )
+        for key in (
+            "receiving_speed_straight",
+            "receiving_speed_chip",
+            "max_kick_speed",
+            "speed_tolerance",
+            "max_redirect_angle",
+        ):
+            if getattr(self, key) <= 0:
+                raise ValueError(
+                    f"PassCreationConfig.{key} must be > 0, got {getattr(self, key)!r}"
+                )
+        for key in (
+            "min_receiving_speed",
+            "min_pass_duration",
+            "receiver_preparation_time",
+            "straight_duration_slack",
+        ):
+            if getattr(self, key) < 0:
+                raise ValueError(
+                    f"PassCreationConfig.{key} must be >= 0, got {getattr(self, key)!r}"
+                )
+
+
+@dataclass(frozen=True)
+class KickOrigin:
+    """Where and by whom the next kick happens (spec §6.1, §7.1).
+
+    Attributes:
+        pos: (x, y) kick position [m]: the ball at rest, or the shooter's interception point on
+            the rolling ball's trajectory.
+        shooter: row index of the kicking robot in ``our_pos``.
+        impact_time: time until the ball arrives at ``pos`` [s]; 0 for a ball at rest (the spec
+            stores +inf there and uses ``impactTimeOrZero``; we store 0 and ``at_rest``).
+        at_rest: True when the ball is kicked from rest (spec: impact time infinite, "reached").
+    """
+
+    pos: tuple[float, float]
+    shooter: int
+    impact_time: float = 0.0
+    at_rest: bool = True
+
+    def __post_init__(self) -> None:
+        p = np.asarray(self.pos, dtype=np.float64)
+        if p.shape != (2,) or not np.all(np.isfinite(p)):
+            raise ValueError(f"KickOrigin.pos must be a finite (x, y) pair, got {self.pos!r}")
+        object.__setattr__(self, "pos", (float(p[0]), float(p[1])))
+        if not np.isfinite(self.impact_time) or self.impact_time < 0:
+            raise ValueError(
+                f"KickOrigin.impact_time must be finite and >= 0, got {self.impact_time!r}"
+            )
+
+    @property
+    def pos_array(self) -> FloatArray:
+        """``pos`` as a (2,) array [m]."""
+        return np.array(self.pos, dtype=np.float64)
+
+
+# --------------------------------------------------------------------------------------------
+# Vectorised travel time / arrival speed of a kick, many (distance, speed) pairs at once.
+#
+# The kick-speed searches below evaluate the ball model for every candidate pass in every
+# bisection step. Building trajectory objects of ``heuristics.ball`` per step would dominate the
+# frame budget, so the two ball models are evaluated here in closed form (same equations as
+# spec §2.2–2.3 and §3.2–3.3 for a kick without spin; tests cross-check against ball.py).
+
+_MAX_HOPS = 40
+
+
+_DEFAULT_BALL = BallParams()
+
+
+def _ball_params(ball: BallParams | None) -> BallParams:
+    return _DEFAULT_BALL if ball is None else ball
+
+
+def flat_travel(
+    distance: FloatArray, kick_speed: FloatArray, ball: BallParams | None = None
+) -> tuple[FloatArray, FloatArray]:
+    """Travel time to ``distance`` and ball speed there, for straight kicks without spin.
+
+    Args:
+        distance: (n,) distances from the kick point [m], >= 0.
+        kick_speed: (n,) initial ball speeds [m/s], >= 0.
+        ball: ball model parameters (default: :class:`~heuristics.ball.BallParams`).
+
+    Returns:
+        ``(time (n,) [s], speed (n,) [m/s])``; time is +inf and speed 0 where the ball stops
+        before ``distance``.
+    """
+    p = _ball_params(ball)
+    d = np.asarray(distance, dtype=np.float64)
+    v0 = np.asarray(kick_speed, dtype=np.float64)
+    a_s, a_r, inertia = p.acc_slide, p.acc_roll, p.inertia_distribution
+    k_s = 1.0 / (1.0 + inertia)
+    t_switch = v0 * inertia / ((1.0 + inertia) * -a_s)
+    v_switch = v0 * k_s
+    d_switch = 0.5 * (v0 + v_switch) * t_switch
+    d_rest = d_switch + v_switch * v_switch / (-2.0 * a_r)
+    sliding = d < d_switch
+    with np.errstate(invalid="ignore", divide="ignore"):
+        q_s = np.sqrt(np.maximum(v0 * v0 + 2.0 * a_s * d, 0.0))
+        t_slide = (q_s - v0) / a_s
+        rem = d - d_switch
+        q_r = np.sqrt(np.maximum(v_switch * v_switch + 2.0 * a_r * rem, 0.0))
+        t_roll = t_switch + (q_r - v_switch) / a_r
+    reach = d <= d_rest
+    time = np.where(sliding, t_slide, np.where(reach, t_roll, np.inf))
+    speed = np.where(sliding, q_s, np.where(reach, q_r, 0.0))
+    time = np.where(d <= 0, 0.0, time)
+    speed = np.where(d <= 0, v0, speed)
+    return time, speed
+
+
+def _chip_tables(ball: BallParams, chip_angle: float) -> tuple[FloatArray, ...]:
+    """Per unit kick speed: hop thresholds, cumulative hop times/distances, hop xy speeds."""
+    if not 0.0 <= ball.chip_damping_z < 1.0:
+        raise ValueError(f"BallParams.chip_damping_z must be in [0, 1), got {ball.chip_damping_z}")
+    i = np.arange(_MAX_HOPS + 1, dtype=np.float64)
+    damp_z = ball.chip_damping_z**i
+    damp_xy = np.ones(_MAX_HOPS + 1)
+    damp_xy[1:] = ball.chip_damping_xy_first_hop * ball.chip_damping_xy_other_hops ** i[:-1]
+    sin_a, cos_a = np.sin(chip_angle), np.cos(chip_angle)
+    g = ball.gravity
+    with np.errstate(divide="ignore"):
+        v_threshold = np.sqrt(2.0 * g * ball.min_hop_height) / (sin_a * damp_z)
+    hop_time = 2.0 * sin_a * damp_z / g
+    hop_speed = cos_a * damp_xy
+    hop_dist = hop_speed * hop_time
+    cum_time = np.concatenate([[0.0], np.cumsum(hop_time)])
+    cum_dist = np.concatenate([[0.0], np.cumsum(hop_dist)])
+    return v_threshold, cum_time, cum_dist, hop_speed
+
+
+def chip_travel(
+    distance: FloatArray,
+    kick_speed: FloatArray,
+    ball: BallParams | None = None,
+    chip_angle: float = float(np.pi / 4),
+) -> tuple[FloatArray, FloatArray]:
+    """Travel time to the horizontal ``distance`` and horizontal ball speed there (chip kicks).
+
+    Hops lower than ``min_hop_height`` are rolled (no sliding phase), spec §3.2.
+
+    Args:
+        distance: (n,) horizontal distances from the kick point [m], >= 0.
+        kick_speed: (n,) initial 3-D ball speeds [m/s], >= 0.
+        ball: ball model parameters.
+        chip_angle: elevation [rad].
+
+    Returns:
+        ``(time (n,) [s], speed (n,) [m/s])``; +inf / 0 where the ball stops short.
+    """
+    p = _ball_params(ball)
+    d = np.asarray(distance, dtype=np.float64)
+    v = np.asarray(kick_speed, dtype=np.float64)
+    v_thr, cum_t, cum_d, hop_v = _chip_tables(p, chip_angle)
+    # number of hops higher than min_hop_height
+    n_hops = np.minimum(np.searchsorted(v_thr, v, side="left"), _MAX_HOPS)
+    safe_v = np.where(v > 0, v, 1.0)
+    u = d / (safe_v * safe_v)
+    hop = np.minimum(np.searchsorted(cum_d, u, side="right") - 1, n_hops)
+    in_air = hop < n_hops
+    t_hop = safe_v * cum_t[hop] + (d - safe_v * safe_v * cum_d[hop]) / (safe_v * hop_v[hop])
+    v_roll = safe_v * hop_v[n_hops]
+    t0 = safe_v * cum_t[n_hops]
+    rem = d - safe_v * safe_v * cum_d[n_hops]
+    a_r = p.acc_roll
+    reach = (rem <= v_roll * v_roll / (-2.0 * a_r)) & (v > 0)
+    q = np.sqrt(np.maximum(v_roll * v_roll + 2.0 * a_r * rem, 0.0))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        t_roll = t0 + (q - v_roll) / a_r
+    time = np.where(in_air, t_hop, np.where(reach, t_roll, np.inf))
+    speed = np.where(in_air, safe_v * hop_v[np.minimum(hop, _MAX_HOPS)], np.where(reach, q, 0.0))
+    time = np.where(d <= 0, 0.0, time)
+    speed = np.where(d <= 0, v * np.cos(chip_angle), speed)
+    return time, speed
+
+
+def kick_travel(
+    distance: FloatArray,
+    kick_speed: FloatArray,
+    chip: BoolArray,
+    ball: BallParams | None = None,
+    chip_angle: float = float(np.pi / 4),
+) -> tuple[FloatArray, FloatArray]:
+    """:func:`flat_travel` or :func:`chip_travel` per row (``chip`` (n,) bool)."""
+    d = np.asarray(distance, dtype=np.float64)
+    v = np.asarray(kick_speed, dtype=np.float64)
+    c = np.asarray(chip, dtype=bool)
+    t_f, s_f = flat_travel(d, v, ball)
+    if not c.any():
+        return t_f, s_f
+    t_c, s_c = chip_travel(d, v, ball, chip_angle)
+    return np.where(c, t_c, t_f), np.where(c, s_c, s_f)
+
+
+def flat_speed_for_distance(
+    distance: FloatArray, end_speed: FloatArray, ball: BallParams | None = None
+) -> FloatArray:
+    """Straight kick speed [m/s] arriving with ``end_speed`` after ``distance`` (spec §2.4)."""
+    p = _ball_params(ball)
+    d = np.asarray(distance, dtype=np.float64)
+    ve = np.asarray(end_speed, dtype=np.float64)
+    a_s, a_r = p.acc_slide, p.acc_roll
+    k_s = 1.0 / (1.0 + p.inertia_distribution)
+    v0 = np.sqrt(ve * ve - 2.0 * a_s * d)
+    rolling = k_s * v0 > ve
+    v_roll = np.sqrt((a_s * ve * ve - 2.0 * a_r * a_s * d) / (a_s * k_s**2 - a_r * k_s**2 + a_r))
+    result: FloatArray = np.where(rolling, v_roll, v0)
+    return result
+
+
+def chip_speed_for_touchdown(
+    distance: FloatArray,
+    touchdown: int,
+    ball: BallParams | None = None,
+    chip_angle: float = float(np.pi / 4),
+) -> FloatArray:
+    """Chip kick speed [m/s] whose touchdown number ``touchdown`` (0 = first) is at
+    ``distance`` (spec §3.4; ignores the minimum hop height like the original)."""
+    p = _ball_params(ball)
+    i = np.arange(touchdown + 1, dtype=np.float64)
+    damp_xy = np.ones(touchdown + 1)
+    damp_xy[1:] = p.chip_damping_xy_first_hop * p.chip_damping_xy_other_hops ** i[:-1]
+    f = float(np.sum(damp_xy * p.chip_damping_z**i))
+    d = np.asarray(distance, dtype=np.float64)
+    result: FloatArray = np.sqrt(
+        d * p.gravity / 2.0 / (f * np.cos(chip_angle) * np.sin(chip_angle))
+    )
+    return result
+
+
+def _bisect_speed(
+    lo: FloatArray,
+    hi: FloatArray,
+    keep_lower: Callable[[FloatArray], BoolArray],
+    tolerance: float,
+) -> tuple[FloatArray, FloatArray]:
+    """Vectorised bisection on kick speed: ``keep_lower(v)`` is True on ``[lo, v*]``.
+
+    Returns the final bracket ``(lo, hi)`` with ``keep_lower(lo)`` True and ``hi - lo <=
+    tolerance`` (a substitute for the spec's Brent minimisation, §6.2).
+    """
+    width = float(np.max(hi - lo)) if lo.size else 0.0
+    steps = int(np.ceil(np.log2(max(width, tolerance) / tolerance)))
+    for _ in range(steps):
+        mid = 0.5 * (lo + hi)
+        ok = keep_lower(mid)
+        lo = np.where(ok, mid, lo)
+        hi = np.where(ok, hi, mid)
+    return lo, hi
+
+
+def _min_travel(
+    distance: FloatArray,
+    desired: FloatArray,
+    min_duration: FloatArray,
+    travel: Callable[[FloatArray, FloatArray], tuple[FloatArray, FloatArray]],
+    tolerance: float,
+) -> FloatArray:
+    """Spec §6.2 ``minTravel``: ``desired`` if the ball needs >= ``min_duration`` with it, else
+    the (largest) speed with travel time ``min_duration``.
+
+    Where no speed gives that duration (slower kicks stop short before reaching it) the result is
+    the slowest speed that still arrives, which the duration check then rejects.
+    """
+    t_desired, _ = travel(distance, desired)
+    speed = desired.copy()
+    slow = t_desired < min_duration
+    if not slow.any():
+        return speed
+    d, t_min = distance[slow], min_duration[slow]
+
+    def long_enough(v: FloatArray) -> BoolArray:
+        t, _ = travel(d, v)
+        result: BoolArray = t >= t_min
+        return result
+
+    lo, hi = _bisect_speed(np.zeros_like(d), desired[slow], long_enough, tolerance)
+    t_lo, _ = travel(d, lo)
+    speed[slow] = np.where(np.isfinite(t_lo), lo, hi)
+    return speed
+
+
+def _max_end(
+    distance: FloatArray,
+    desired: FloatArray,
+    max_end_speed: float,
+    travel: Callable[[FloatArray, FloatArray], tuple[FloatArray, FloatArray]],
+    tolerance: float,
+) -> FloatArray:
+    """Spec §6.2 ``maxEnd``: the largest speed <= ``desired`` arriving at <= ``max_end_speed``."""
+    _, v_end = travel(distance, desired)
+    speed = desired.copy()
+    fast = v_end > max_end_speed
+    if not fast.any():
+        return speed
+    d = distance[fast]
+
+    def slow_enough(v: FloatArray) -> BoolArray:
+        _, s = travel(d, v)
+        result: BoolArray = s <= max_end_speed
+        return result
+
+    lo, _ = _bisect_speed(np.zeros_like(d), desired[fast], slow_enough, tolerance)
+    speed[fast] = lo
+    return speed
+
+
+def straight_kick_speed(
+    distance: FloatArray,
+    min_duration: FloatArray,
+    max_kick_speed: FloatArray | float,
+    config: PassCreationConfig | None = None,
+    ball: BallParams | None = None,
+) -> FloatArray:
+    """Straight pass kick speed [m/s] (spec §6.2 ``KickSpeedFactory.straight``), vectorised.
+
+    The speed that arrives at ``receiving_speed_straight`` after ``distance``, reduced until the
+    ball needs at least ``min_duration``, capped at ``max_kick_speed``. All arrays (n,).
+    """
+    cfg = config or PassCreationConfig()
+    d = np.asarray(distance, dtype=np.float64)
+    desired = flat_speed_for_distance(d, np.full_like(d, cfg.receiving_speed_straight), ball)
+
+    def travel(dd: FloatArray, v: FloatArray) -> tuple[FloatArray, FloatArray]:
+        return flat_travel(dd, v, ball)
+
+    t_min = np.broadcast_to(np.asarray(min_duration, dtype=np.float64), d.shape)
+    v = _min_travel(d, desired, t_min, travel, cfg.speed_tolerance)
+    result: FloatArray = np.minimum(v, max_kick_speed)
+    return result
+
+
+def chip_kick_speed(
+    distance: FloatArray,
+    min_duration: FloatArray,
+    max_kick_speed: FloatArray | float,
+    config: PassCreationConfig | None = None,
+    ball: BallParams | None = None,
+) -> FloatArray:
+    """Chip pass kick speed [m/s] (spec §6.2 ``KickSpeedFactory.chip``), vectorised.
+
+    Touchdown ``touchdowns_for_passes`` at the target, slowed to arrive at most at
+    ``receiving_speed_chip``, then slowed until the ball needs ``min_duration``; capped.
+    """
+    cfg = config or PassCreationConfig()
+    d = np.asarray(distance, dtype=np.float64)
+    v = chip_speed_for_touchdown(d, cfg.touchdowns_for_passes, ball, cfg.chip_angle)
+
+    def travel(dd: FloatArray, vv: FloatArray) -> tuple[FloatArray, FloatArray]:
+        return chip_travel(dd, vv, ball, cfg.chip_angle)
+
+    v = _max_end(d, v, cfg.receiving_speed_chip, travel, cfg.speed_tolerance)
+    t_min = np.broadcast_to(np.asarray(min_duration, dtype=np.float64), d.shape)
+    v = _min_travel(d, v, t_min, travel, cfg.speed_tolerance)
+    result: FloatArray = np.minimum(v, max_kick_speed)
+    return result
+
+
+def redirect_angle(
+    sender: ArrayLike, receiver_pos: ArrayLike, receiver_target: ArrayLike
+) -> FloatArray:
+    """Angle between the incoming ball and the outgoing pass at the receiver (spec §6.4) [rad].
+
+    ``|angle(sender - receiver_pos, receiver_target - receiver_pos)|`` in [0, pi]; pi where one
+    of the vectors is (nearly) zero, so a ball at rest at the kick point means RECEIVE.
+    Arrays (..., 2) broadcast; result (...).
+    """
+    pos = np.asarray(receiver_pos, dtype=np.float64)
+    a = np.asarray(sender, dtype=np.float64) - pos
+    b = np.asarray(receiver_target, dtype=np.float64) - pos
+    cross = a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
+    dot = np.sum(a * b, axis=-1)
+    angle = np.abs(np.arctan2(cross, dot))
+    zero = (np.linalg.norm(a, axis=-1) < 1e-6) | (np.linalg.norm(b, axis=-1) < 1e-6)
+    result: FloatArray = np.where(zero, np.pi, angle)
+    return result
+
+
+def _index_array(value: ArrayLike, n: int, count: int, name: str) -> IntArray:
+    arr = np.asarray(value)
+    if arr.ndim == 0:
+        arr = np.full(n, arr)
+    if arr.shape != (n,) or (arr.size and not np.issubdtype(arr.dtype, np.integer)):
+        raise ValueError(
+            f"{name} must be robot indices of shape ({n},), got {arr.shape} {arr.dtype}"
+        )
+    if arr.size and (arr.min() < 0 or arr.max() >= count):
+        raise ValueError(f"{name} must be valid rows of our_pos (0..{count - 1}), got {arr}")
+    return arr.astype(np.int64)
+
+
+def _float_array(value: ArrayLike, n: int, name: str, minimum: float = 0.0) -> FloatArray:
+    arr = np.asarray(value, dtype=np.float64)
+    if arr.ndim == 0:
+        arr = np.full(n, float(arr))
+    if arr.shape != (n,):
+        raise ValueError(f"{name} must have shape ({n},), got {arr.shape}")
+    if not np.all(np.isfinite(arr)) or (arr.size and arr.min() < minimum):
+        raise ValueError(f"{name} must be finite and >= {minimum}, got {arr}")
+    return arr
+
+
+def create_passes(
+    world: WorldState,
+    sources: ArrayLike,
+    targets: ArrayLike,
+    shooters: ArrayLike,
+    receivers: ArrayLike,
+    kicks: ArrayLike,
+    min_durations: ArrayLike,
+    preparation_times: ArrayLike,
+    impact_times: ArrayLike = 0.0,
+    config: PassCreationConfig | None = None,
+    *,
+    ball: BallParams | None = None,
+    redirect: ArrayLike | None = None,
+) -> tuple[PassBatch, NDArray[np.int8]]:
+    """Build ``n`` passes at once (spec §6.2–6.3, ``PassFactory``), vectorised over passes.
+
+    Args:
+        world: the snapshot (kick speed caps from ``world.our_limits``; ball position for the
+            receive mode).
+        sources, targets: (n, 2) kick and reception points [m].
+        shooters, receivers: (n,) robot rows of ``our_pos`` (scalars broadcast).
+        kicks: (n,) ``KickType`` values (0 straight, 1 chip) or bools (True = chip).
+        min_durations: (n,) minimum ball travel times [s].
+        preparation_times: (n,) times before the kick [s] (stored in the pass).
+        impact_times: (n,) time until the ball reaches ``sources`` (0 at rest) [s] (stored).
+        config: creation parameters.
+        ball: ball model parameters.
+        redirect: (n,) bool receive modes; ``None`` decides by the redirect angle of the current
+            ball position (spec §6.4: REDIRECT below ``max_redirect_angle``).
+
+    Returns:
+        ``(batch, reasons)``: the accepted passes in input order, and (n,) int8 codes (0 =
+        accepted, ``i >= 1``: ``CREATION_REJECTION_NAMES[i - 1]``). Straight passes are rejected
+        when ``duration + straight_duration_slack < min_duration``, chips when ``duration <
+        min_duration``; both when the receiving speed is below ``min_receiving_speed`` (which
+        includes targets the ball never reaches).
+    """
+    cfg = config or PassCreationConfig()
+    src = np.asarray(sources, dtype=np.float64)
+    tgt = np.asarray(targets, dtype=np.float64)
+    if src.ndim != 2 or src.shape[1] != 2 or not np.all(np.isfinite(src)):
+        raise ValueError(f"sources must be finite points of shape (n, 2), got {src.shape}")
+    n = src.shape[0]
+    if tgt.shape != (n, 2) or not np.all(np.isfinite(tgt)):
+        raise ValueError(f"targets must be finite points of shape ({n}, 2), got {tgt.shape}")
+    shooter = _index_array(shooters, n, world.n_ours, "shooters")
+    receiver = _index_array(receivers, n, world.n_ours, "receivers")
+    kick_arr = np.asarray(kicks)
+    if kick_arr.ndim == 0:
+        kick_arr = np.full(n, kick_arr)
+    if kick_arr.shape != (n,) or (kick_arr.size and not np.all((kick_arr == 0) | (kick_arr == 1))):
+        raise ValueError(
+            f"kicks must be ({n},) KickType values (0 straight, 1 chip) or bools, got {kick_arr}"
+        )
+    chip = kick_arr.astype(bool)
+    min_dur = _float_array(min_durations, n, "min_durations")
+    prep = _float_array(preparation_times, n, "preparation_times")
+    impact = _float_array(impact_times, n, "impact_times")
+
+    delta = tgt - src
+    dist = np.hypot(delta[:, 0], delta[:, 1])
+    cap_straight = min(cfg.max_kick_speed, world.our_limits.max_straight_kick)
+    cap_chip = min(cfg.max_kick_speed, world.our_limits.max_chip_kick)
+    speed = np.zeros(n)
+    straight_idx = np.flatnonzero(~chip)
+    chip_idx = np.flatnonzero(chip)
+    if straight_idx.size:
+        speed[straight_idx] = straight_kick_speed(
+            dist[straight_idx], min_dur[straight_idx], cap_straight, cfg, ball
+        )
+    if chip_idx.size:
+        speed[chip_idx] = chip_kick_speed(dist[chip_idx], min_dur[chip_idx], cap_chip, cfg, ball)
+    duration, recv_speed = kick_travel(dist, speed, chip, ball, cfg.chip_angle)
+
+    slack = np.where(chip, 0.0, cfg.straight_duration_slack)
+    reasons = np.zeros(n, dtype=np.int8)
+    reasons[recv_speed < cfg.min_receiving_speed] = REJECT_RECEIVING_SPEED
+    reasons[duration + slack < min_dur] = REJECT_DURATION
+    reasons[dist < 1e-6] = REJECT_DEGENERATE
+
+    if redirect is None:
+        redirect_arr = redirect_angle(world.ball_pos, src, tgt) < cfg.max_redirect_angle
+    else:
+        redirect_arr = np.asarray(redirect, dtype=bool)
+        if redirect_arr.ndim == 0:
+            redirect_arr = np.full(n, bool(redirect_arr))
+        if redirect_arr.shape != (n,):
+            raise ValueError(f"redirect must have shape ({n},), got {redirect_arr.shape}")
+
+    keep = reasons == ACCEPTED
+    unit = delta[keep] / np.where(dist[keep] > 0, dist[keep], 1.0)[:, None]
+    v = speed[keep]
+    horizontal = np.where(chip[keep], np.cos(cfg.chip_angle), 1.0) * v
+    kick_vel = np.column_stack(
+        [unit * horizontal[:, None], np.where(chip[keep], np.sin(cfg.chip_angle) * v, 0.0)]
+    )
+    batch = PassBatch(
+        source=src[keep],
+        target=tgt[keep],
+        kick_vel=kick_vel,
+        kick_speed=v,
+        duration=duration[keep],
+        receiving_speed=recv_speed[keep],
+        shooter=shooter[keep],
+        receiver=receiver[keep],
+        redirect=redirect_arr[keep],
+        preparation_time=prep[keep],
+        impact_time=impact[keep],
+    )
+    return batch, reasons
+
+
+def create_pass(
+    world: WorldState,
+    source: ArrayLike,
+    target: ArrayLike,
+    shooter: int,
+    receiver: int,
+    kick: KickType,
+    min_duration: float,
+    preparation_time: float,
+    *,
+    receive_mode: ReceiveMode | None = None,
+    impact_time: float = 0.0,
+    config: PassCreationConfig | None = None,
+    ball: BallParams | None = None,
+) -> Pass | None:
+    """One pass (DESIGN.md contract; spec §6.2–6.3), or ``None`` when it is rejected.
+
+    Args:
+        world: the snapshot (kick speed caps, ball position for the receive mode).
+        source, target: (2,) kick and reception points [m].
+        shooter, receiver: rows of ``our_pos``.
+        kick: ``KickType.STRAIGHT`` or ``KickType.CHIP``.
+        min_duration: the ball must need at least this long [s] (straight: 0.01 s slack).
+        preparation_time: time before the kick [s].
+        receive_mode: ``None`` decides by the redirect angle (spec §6.4).
+        impact_time: time until the ball reaches ``source`` [s] (0 at rest).
+        config, ball: creation and ball parameters.
+
+    See :func:`create_passes` for the many-passes version used by the pipeline.
+    """
+    if not isinstance(kick, KickType):
+        raise ValueError(f"kick must be a KickType (STRAIGHT or CHIP), got {kick!r}")
+    if receive_mode is not None and not isinstance(receive_mode, ReceiveMode):
+        raise ValueError(f"receive_mode must be a ReceiveMode or None, got {receive_mode!r}")
+    src = np.asarray(source, dtype=np.float64)
+    tgt = np.asarray(target, dtype=np.float64)
+    if src.shape != (2,) or tgt.shape != (2,):
+        raise ValueError(f"source and target must have shape (2,), got {src.shape}, {tgt.shape}")
+    for name, value in (("shooter", shooter), ("receiver", receiver)):
+        if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+            raise ValueError(f"{name} must be a robot index (int), got {value!r}")
+    batch, _ = create_passes(
+        world,
+        src[None],
+        tgt[None],
+        np.array([shooter]),
+        np.array([receiver]),
+        np.array([int(kick)]),
+        np.array([min_duration], dtype=np.float64),
+        np.array([preparation_time], dtype=np.float64),
+        np.array([impact_time], dtype=np.float64),
+        config,
+        ball=ball,
+        redirect=None if receive_mode is None else np.array([receive_mode is ReceiveMode.REDIRECT]),
+    )
+    return batch.get(0) if len(batch) else None
+
+
+# --------------------------------------------------------------------------------------------
+# PassCreator (spec §6.4): minimum duration, preparation time and receive mode per target.
+
+
+def receiver_arrival_times(
+    world: WorldState, origin: ArrayLike, targets: ArrayLike, receivers: ArrayLike
+) -> FloatArray:
+    """Bang-bang time [s] each receiver needs to its reception spot (spec §6.4), (k,).
+
+    The spot lies ``center_to_dribbler + BALL_RADIUS`` behind the target, seen from ``origin``,
+    so the receiver's dribbler meets the ball at the target.
+    """
+    o = np.asarray(origin, dtype=np.float64)
+    tgt = np.asarray(targets, dtype=np.float64)
+    recv = np.asarray(receivers, dtype=np.int64)
+    if tgt.shape[0] == 0:
+        return np.zeros(0)
+    away = tgt - o
+    norm = np.hypot(away[:, 0], away[:, 1])
+    unit = away / np.where(norm > 1e-9, norm, 1.0)[:, None]
+    dest = tgt + unit * (world.our_limits.center_to_dribbler + BALL_RADIUS)
+    lim = world.our_limits
+    return bang_bang_2d_time(world.our_pos[recv], dest, world.our_vel[recv], lim.v_max, lim.acc_max)
+
+
+def create_passes_to_targets(
+    world: WorldState,
+    origin: KickOrigin,
+    targets: ArrayLike,
+    receivers: ArrayLike,
+    config: PassCreationConfig | None = None,
+    *,
+    ball: BallParams | None = None,
+) -> tuple[PassBatch, NDArray[np.int8]]:
+    """The pass creator of spec §6.4: a straight and a chip pass from ``origin`` per target.
+
+    Per target: ``min_duration = max(t_receiver - impact_time + receiver_preparation_time,
+    min_pass_duration)`` with ``t_receiver`` from :func:`receiver_arrival_times`; preparation
+    time = the shooter's rotation time to the pass direction; REDIRECT when the redirect angle
+    (current ball -> origin -> target) is below ``max_redirect_angle``.
+
+    Args:
+        world: the snapshot.
+        origin: kick point, shooter and impact time.
+        targets: (k, 2) reception points [m]; receivers: (k,) rows of ``our_pos``.
+
+    Returns:
+        ``(batch, reasons)`` as :func:`create_passes`, for the ``2k`` requests ordered
+        ``[target 0 straight, target 0 chip, target 1 straight, ...]``.
+    """
+    cfg = config or PassCreationConfig()
+    tgt = np.asarray(targets, dtype=np.float64).reshape(-1, 2)
+    k = tgt.shape[0]
+    recv = _index_array(receivers, k, world.n_ours, "receivers")
+    if not 0 <= origin.shooter < world.n_ours:
+        raise ValueError(f"origin.shooter={origin.shooter} is not a row of our_pos")
+    if k == 0:
+        return PassBatch.empty(), np.zeros(0, dtype=np.int8)
+    o = origin.pos_array
+    t_recv = receiver_arrival_times(world, o, tgt, recv)
+    min_dur = np.maximum(
+        t_recv - origin.impact_time + cfg.receiver_preparation_time, cfg.min_pass_duration
+    )
+    assert world.our_orientation is not None and world.our_angular_vel is not None
+    lim = world.our_limits
+    s = origin.shooter
+    direction = np.arctan2(tgt[:, 1] - o[1], tgt[:, 0] - o[0])
+    prep = rotation_time(
+        world.our_angular_vel[s], world.our_orientation[s], direction, lim.vel_max_w, lim.acc_max_w
+    )
+    redirect = redirect_angle(world.ball_pos, o, tgt) < cfg.max_redirect_angle
+    return create_passes(
+        world,
+        np.broadcast_to(o, (2 * k, 2)),
+        np.repeat(tgt, 2, axis=0),
+        np.full(2 * k, s),
+        np.repeat(recv, 2),
+        np.tile(np.array([KickType.STRAIGHT, KickType.CHIP], dtype=np.int64), k),
+        np.repeat(min_dur, 2),
+        np.repeat(prep, 2),
+        np.full(2 * k, origin.impact_time),
+        cfg,
+        ball=ball,
+        redirect=np.repeat(redirect, 2),
+    )
