@@ -1,0 +1,699 @@
+"""Ongoing-pass tracking and pass statistics (paper §3.2, spec §11–§12).
+
+TIGERs learn from their own passes during a game: they remember the passes they recently
+*planned*, detect kicks from the observed ball alone, decide which planned pass was actually
+played, judge whether it succeeded, and keep success statistics (globally and per zone pair)
+that feed the dynamic interception rater (spec §9.4).
+
+Pieces:
+
+* :class:`PassTracker` — call :meth:`PassTracker.update` once per observed frame with the world
+  (in our attacking frame) and the pass we currently intend to play (or ``None``). It returns the
+  passes that finished in that frame as :class:`TrackedPass` records and, when given a
+  :class:`PassStatistics`, stores them there.
+* :class:`PassStatistics` — totals and the 10 × 10 zone-pair matrices (spec §12.3 zones), kept
+  by its owner across episodes, resettable, serialisable to JSON.
+
+Kick detection uses only the observed ball state (position, velocity) and robot positions: a
+kick is a jump of the ball velocity (speed up by ``kick_speed_jump`` or a turn by more than
+``kick_direction_jump`` at speed) while the ball is near one of our robots.
+
+Matching follows spec §11 with one addition for chips (whose first frames are unstable in
+direction): besides the kick-direction angle, every buffered plan is compared with the observed
+ball positions through the ball model's prediction of *that* plan (flight and touchdowns for a
+chip, slide-then-roll for a straight kick); the fit score is the smaller of the angle score and
+the position score, so a straight and a chip plan to the same target are told apart by speed.
+
+Deliberate deviations from the Sumatra release, each covered by a test:
+
+* ``kick_start_time`` is the detected kick time, not the frame at which the match was accepted
+  (the release uses the acceptance frame, which biases the success time window by up to 0.2 s).
+* Identical consecutive plans are stored once in the buffer (the release stores one copy per
+  frame, so a steady plan fills all ten slots and pushes out the alternatives that the
+  last-moment target switches need).
+"""
+
+from __future__ import annotations
+
+import enum
+import json
+from collections.abc import Iterable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from heuristics.ball import BallParams, ChipBallTrajectory, FlatBallTrajectory
+from heuristics.geometry import BALL_RADIUS, ROBOT_RADIUS, Field, normalize_angle, relative
+from heuristics.passes import Pass, ReceiveMode
+from heuristics.world import WorldState
+from heuristics.zones import N_ZONES, NO_ZONE, ZoneGrid
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.int64]
+
+
+class PassOutcome(enum.Enum):
+    """Why a tracked pass ended (``SUCCESS`` or one failure reason)."""
+
+    SUCCESS = "success"
+    INTERCEPTED = "intercepted"
+    WRONG_RECEIVER = "wrong_receiver"
+    OUT = "out"
+    TOO_LATE = "too_late"
+    TOO_EARLY = "too_early"
+    MISSED_TARGET = "missed_target"
+    STOPPED = "stopped"
+    TIMEOUT = "timeout"
+
+
+@dataclass(frozen=True)
+class TrackingConfig:
+    """Parameters of the tracker (spec §11, §12.1); SI units, angles in rad."""
+
+    pass_buffer_horizon: float = 0.5
+    max_passes_to_remember: int = 10
+    time_receiver_has_to_arrive_before: float = 0.1
+    max_vel_to_receive: float = 0.3
+    max_kick_angle_change: float = float(np.deg2rad(45.0))
+    min_fit_score: float = 0.5
+    min_kick_velocity: float = 0.7
+    min_kick_fit_age: float = 0.2
+    keep_current_pass_hyst: float = 0.2
+    max_shooter_orientation_error: float = float(np.deg2rad(30.0))
+    success_ball_distance: float = ROBOT_RADIUS
+    success_target_distance: float = 0.5
+    success_time_tolerance: float = 0.35
+    filter_blocked_passes_min_dist: float = 0.5
+    # kick detection from the observed ball state
+    kick_speed_jump: float = 0.5
+    kick_direction_jump: float = float(np.deg2rad(25.0))
+    kick_robot_distance: float = 0.25
+    # matching by predicted positions
+    position_tolerance: float = 0.12
+    position_tolerance_per_metre: float = 0.15
+    # end of a pass
+    contact_distance_ours: float = ROBOT_RADIUS
+    contact_distance_theirs: float = ROBOT_RADIUS + BALL_RADIUS + 0.03
+    max_contact_height: float = 0.15
+    stopped_speed: float = 0.05
+    timeout_after_duration: float = 1.5
+    shooter_release_time: float = 0.25
+
+    def __post_init__(self) -> None:
+        for key in self.__dataclass_fields__:
+            value = getattr(self, key)
+            if not np.isfinite(value) or value < 0:
+                raise ValueError(f"TrackingConfig.{key} must be finite and >= 0, got {value!r}")
+        if self.max_passes_to_remember < 1:
+            raise ValueError("TrackingConfig.max_passes_to_remember must be >= 1")
+
+
+@dataclass(frozen=True)
+class KickEvent:
+    """A kick detected from the observed ball: time [s], kicking robot (our row index),
+    ball position (2,) [m] and velocity (2,) [m/s] at detection."""
+
+    time: float
+    kicker: int
+    pos: tuple[float, float]
+    vel: tuple[float, float]
+
+
+@dataclass(frozen=True)
+class TrackedPass:
+    """A pass that was played and has ended.
+
+    Attributes:
+        pass_: the matched planned pass.
+        kick_time: detected kick time [s]; end_time: when the pass ended [s].
+        kicker: robot that kicked (our row index).
+        outcome: success or the failure reason.
+        origin_zone / target_zone: zone indices of source and target (spec §12.3, -1 = none).
+        line_reached_on_time: the receiver was on the pass line, slow, before the ball (§11 step 7).
+        fit_score: the matching score of the accepted plan.
+        end_robot: who touched the ball at the end (``("ours"|"theirs", index)``) or ``None``.
+    """
+
+    pass_: Pass
+    kick_time: float
+    end_time: float
+    kicker: int
+    outcome: PassOutcome
+    origin_zone: int
+    target_zone: int
+    line_reached_on_time: bool
+    fit_score: float
+    end_robot: tuple[str, int] | None
+
+    @property
+    def success(self) -> bool:
+        """True when the pass succeeded."""
+        return self.outcome is PassOutcome.SUCCESS
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain data (JSON-friendly)."""
+        p = self.pass_
+        return {
+            "source": list(p.source),
+            "target": list(p.target),
+            "kick": p.kick.name,
+            "receiver": p.receiver,
+            "shooter": p.shooter,
+            "duration": p.duration,
+            "kick_time": self.kick_time,
+            "end_time": self.end_time,
+            "outcome": self.outcome.value,
+            "origin_zone": self.origin_zone,
+            "target_zone": self.target_zone,
+            "line_reached_on_time": self.line_reached_on_time,
+            "fit_score": self.fit_score,
+        }
+
+
+# ----------------------------------------------------------------------------------------------
+# statistics
+# ----------------------------------------------------------------------------------------------
+STATS_FORMAT_VERSION = 1
+
+
+@dataclass
+class PassStatistics:
+    """Pass success statistics (spec §12): totals and the zone-pair matrices.
+
+    ``zone_total[o, t]`` / ``zone_successful[o, t]`` count passes from origin zone ``o`` to target
+    zone ``t`` (shape (10, 10)). The owner (an agent or the environment) decides how long they
+    live; :meth:`reset` clears them. Satisfies the dynamic rater's statistics view
+    (``n_passes``, ``n_successful``, zone success/failure counts).
+    """
+
+    n_passes: int = 0
+    n_successful: int = 0
+    n_line_reached_on_time: int = 0
+    zone_total: IntArray = field(default_factory=lambda: np.zeros((N_ZONES, N_ZONES), np.int64))
+    zone_successful: IntArray = field(
+        default_factory=lambda: np.zeros((N_ZONES, N_ZONES), np.int64)
+    )
+    outcomes: dict[str, int] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        self.zone_total = np.asarray(self.zone_total, dtype=np.int64).copy()
+        self.zone_successful = np.asarray(self.zone_successful, dtype=np.int64).copy()
+        for key in ("zone_total", "zone_successful"):
+            if getattr(self, key).shape != (N_ZONES, N_ZONES):
+                raise ValueError(f"PassStatistics.{key} must have shape ({N_ZONES}, {N_ZONES})")
+        if np.any(self.zone_successful > self.zone_total) or np.any(self.zone_successful < 0):
+            raise ValueError("PassStatistics: zone_successful must lie in [0, zone_total]")
+        if not 0 <= self.n_successful <= self.n_passes:
+            raise ValueError("PassStatistics: n_successful must lie in [0, n_passes]")
+
+    @property
+    def success_ratio(self) -> float:
+        """Successful / all passes (NaN before the first pass)."""
+        return self.n_successful / self.n_passes if self.n_passes else float("nan")
+
+    @property
+    def zone_failed(self) -> IntArray:
+        """(10, 10) failed passes per zone pair."""
+        result: IntArray = self.zone_total - self.zone_successful
+        return result
+
+    def zone_counts(
+        self, origin_zone: IntArray, target_zone: IntArray
+    ) -> tuple[IntArray, IntArray]:
+        """(successes, failures) per zone pair, vectorised; pairs with a ``-1`` zone give 0."""
+        o = np.asarray(origin_zone, dtype=np.int64)
+        t = np.asarray(target_zone, dtype=np.int64)
+        valid = (o >= 0) & (t >= 0)
+        oi, ti = np.where(valid, o, 0), np.where(valid, t, 0)
+        succ = np.where(valid, self.zone_successful[oi, ti], 0)
+        fail = np.where(valid, self.zone_total[oi, ti] - self.zone_successful[oi, ti], 0)
+        return succ.astype(np.int64), fail.astype(np.int64)
+
+    def record(self, tracked: TrackedPass) -> None:
+        """Count one finished pass."""
+        self.n_passes += 1
+        self.n_line_reached_on_time += int(tracked.line_reached_on_time)
+        self.n_successful += int(tracked.success)
+        self.outcomes[tracked.outcome.value] = self.outcomes.get(tracked.outcome.value, 0) + 1
+        if tracked.origin_zone != NO_ZONE and tracked.target_zone != NO_ZONE:
+            self.zone_total[tracked.origin_zone, tracked.target_zone] += 1
+            self.zone_successful[tracked.origin_zone, tracked.target_zone] += int(tracked.success)
+
+    def reset(self) -> None:
+        """Forget everything."""
+        self.n_passes = self.n_successful = self.n_line_reached_on_time = 0
+        self.zone_total[:] = 0
+        self.zone_successful[:] = 0
+        self.outcomes.clear()
+
+    def copy(self) -> PassStatistics:
+        """An independent copy."""
+        return PassStatistics.from_dict(self.to_dict())
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain data with a format version."""
+        return {
+            "format_version": STATS_FORMAT_VERSION,
+            "n_passes": self.n_passes,
+            "n_successful": self.n_successful,
+            "n_line_reached_on_time": self.n_line_reached_on_time,
+            "zone_total": self.zone_total.tolist(),
+            "zone_successful": self.zone_successful.tolist(),
+            "outcomes": dict(self.outcomes),
+        }
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> PassStatistics:
+        """Inverse of :meth:`to_dict`; raises ``ValueError`` naming what is wrong."""
+        if not isinstance(data, dict):
+            raise ValueError(f"pass statistics must be a JSON object, got {type(data).__name__}")
+        version = data.get("format_version")
+        if version != STATS_FORMAT_VERSION:
+            raise ValueError(
+                f"pass statistics format_version {version!r} is not supported "
+                f"(accepted: {STATS_FORMAT_VERSION})"
+            )
+        known = {
+            "format_version",
+            "n_passes",
+            "n_successful",
+            "n_line_reached_on_time",
+            "zone_total",
+            "zone_successful",
+            "outcomes",
+        }
+        unknown = set(data) - known
+        if unknown:
+            raise ValueError(f"unknown pass statistics key(s): {sorted(unknown)}")
+        try:
+            return cls(
+                n_passes=int(data["n_passes"]),
+                n_successful=int(data["n_successful"]),
+                n_line_reached_on_time=int(data.get("n_line_reached_on_time", 0)),
+                zone_total=np.array(data["zone_total"], dtype=np.int64),
+                zone_successful=np.array(data["zone_successful"], dtype=np.int64),
+                outcomes={str(k): int(v) for k, v in data.get("outcomes", {}).items()},
+            )
+        except KeyError as err:
+            raise ValueError(f"pass statistics lack the key {err.args[0]!r}") from err
+
+    def to_json(self) -> str:
+        """JSON text."""
+        return json.dumps(self.to_dict())
+
+    @classmethod
+    def from_json(cls, text: str) -> PassStatistics:
+        """Parse :meth:`to_json` output; malformed text raises ``ValueError``."""
+        try:
+            data = json.loads(text)
+        except json.JSONDecodeError as err:
+            raise ValueError(f"pass statistics are not valid JSON: {err}") from err
+        return cls.from_dict(data)
+
+    def save(self, path: str | Path) -> None:
+        """Write JSON atomically (temp file + rename)."""
+        path = Path(path)
+        tmp = path.with_suffix(path.suffix + ".tmp")
+        tmp.write_text(self.to_json())
+        tmp.replace(path)
+
+    @classmethod
+    def load(cls, path: str | Path) -> PassStatistics:
+        """Read a file written by :meth:`save`."""
+        return cls.from_json(Path(path).read_text())
+
+
+# ----------------------------------------------------------------------------------------------
+# tracker
+# ----------------------------------------------------------------------------------------------
+@dataclass
+class _Ongoing:
+    pass_: Pass
+    kick: KickEvent
+    fit: float
+    origin_zone: int
+    target_zone: int
+    line_reached: bool = False
+
+
+def _predicted_xy(passes: list[Pass], age: FloatArray, params: BallParams) -> FloatArray:
+    """Ball xy of each plan at the given ages after its kick: (len(passes), len(age), 2)."""
+    out = np.empty((len(passes), age.shape[0], 2))
+    for i, p in enumerate(passes):
+        if p.kick_vel[2] > 0:
+            chip = ChipBallTrajectory.from_kick(np.array(p.source), np.array(p.kick_vel), params)
+            out[i] = chip.pos_at(age)[..., :2]
+        else:
+            flat = FlatBallTrajectory.from_kick(
+                np.array(p.source), np.array(p.kick_vel[:2]), params
+            )
+            out[i] = flat.pos_at(age)
+    return out
+
+
+class PassTracker:
+    """Tracks our passes from observed frames (spec §11); see the module docstring.
+
+    Args:
+        field: the field (for zones and the out check).
+        config: tracker parameters.
+        ball_params: the ball model used to predict each plan's trajectory.
+        statistics: where finished passes are counted (optional).
+    """
+
+    def __init__(
+        self,
+        field: Field,
+        config: TrackingConfig | None = None,
+        ball_params: BallParams | None = None,
+        statistics: PassStatistics | None = None,
+    ) -> None:
+        self.field = field
+        self.config = config or TrackingConfig()
+        self.ball_params = ball_params or BallParams()
+        self.statistics = statistics
+        self.zones = ZoneGrid(field)
+        self.reset()
+
+    def reset(self) -> None:
+        """Forget the buffer, the ongoing pass and the last frame (not the statistics)."""
+        self._buffer: list[tuple[float, Pass]] = []
+        self._kick_buffer: list[Pass] = []
+        self._kick: KickEvent | None = None
+        self._samples: list[tuple[float, float, float]] = []
+        self._ongoing: _Ongoing | None = None
+        self._prev_ball: tuple[float, float, float, float, float] | None = None
+
+    @property
+    def ongoing(self) -> Pass | None:
+        """The pass currently believed to be in progress."""
+        return self._ongoing.pass_ if self._ongoing else None
+
+    @property
+    def last_kick(self) -> KickEvent | None:
+        """The last detected kick (cleared when its pass ends)."""
+        return self._kick
+
+    # ------------------------------------------------------------------ frame update
+    def update(self, world: WorldState, planned: Pass | None = None) -> list[TrackedPass]:
+        """Process one observed frame; return the passes that ended in it.
+
+        Args:
+            world: the observed world in our attacking frame (``world.time`` increasing).
+            planned: the pass we intend to play this frame (``None`` if none).
+        """
+        finished: list[TrackedPass] = []
+        now = world.time
+        self._fill_buffer(world, planned, now)
+        kick = self._detect_kick(world)
+        if self._ongoing is not None:
+            ended = self._check_end(world, new_kick=kick)
+            if ended is not None:
+                finished.append(ended)
+        if kick is not None:
+            self._start_kick(kick)
+        if self._kick is not None:
+            self._samples.append((now, float(world.ball_pos[0]), float(world.ball_pos[1])))
+            self._match(world)
+            if self._ongoing is not None:
+                self._update_line_reached(world)
+        self._prev_ball = (
+            now,
+            float(world.ball_pos[0]),
+            float(world.ball_pos[1]),
+            float(world.ball_vel[0]),
+            float(world.ball_vel[1]),
+        )
+        if self.statistics is not None:
+            for tracked in finished:
+                if self._counts(tracked, world):
+                    self.statistics.record(tracked)
+        return finished
+
+    def _counts(self, tracked: TrackedPass, world: WorldState) -> bool:
+        # spec §12.1 store(): a pass whose source is still next to the ball was probably blocked
+        # right at the kick and tells nothing about the plan.
+        src = np.array(tracked.pass_.source)
+        return bool(
+            np.linalg.norm(src - world.ball_pos) >= self.config.filter_blocked_passes_min_dist
+        )
+
+    def _fill_buffer(self, world: WorldState, planned: Pass | None, now: float) -> None:
+        c = self.config
+        self._buffer = [(t, p) for t, p in self._buffer if now - t <= c.pass_buffer_horizon]
+        if planned is None or not 0 <= planned.shooter < world.n_ours:
+            return
+        assert world.our_orientation is not None
+        direction = np.arctan2(planned.kick_vel[1], planned.kick_vel[0])
+        error = abs(float(normalize_angle(direction - world.our_orientation[planned.shooter])))
+        if error >= c.max_shooter_orientation_error:
+            return
+        self._buffer = [(t, p) for t, p in self._buffer if p != planned]
+        self._buffer.append((now, planned))
+        self._buffer = self._buffer[-c.max_passes_to_remember :]
+
+    def _detect_kick(self, world: WorldState) -> KickEvent | None:
+        c = self.config
+        if self._prev_ball is None or world.n_ours == 0:
+            return None
+        v = world.ball_vel
+        speed = float(np.hypot(v[0], v[1]))
+        if speed < c.min_kick_velocity:
+            return None
+        pv = np.array(self._prev_ball[3:])
+        prev_speed = float(np.hypot(pv[0], pv[1]))
+        jumped = speed - prev_speed >= c.kick_speed_jump
+        if not jumped and prev_speed > 1e-6:
+            turn = abs(float(normalize_angle(np.arctan2(v[1], v[0]) - np.arctan2(pv[1], pv[0]))))
+            jumped = turn >= c.kick_direction_jump
+        if not jumped:
+            return None
+        # the ball was at the kicker one frame ago: look at the previous ball position
+        prev_pos = np.array(self._prev_ball[1:3])
+        d_ours = np.linalg.norm(world.our_pos - prev_pos, axis=1)
+        k = int(np.argmin(d_ours))
+        if d_ours[k] > c.kick_robot_distance:
+            return None
+        if world.n_theirs:
+            d_theirs = np.linalg.norm(world.their_pos - prev_pos, axis=1)
+            if float(d_theirs.min()) < d_ours[k]:
+                return None  # an opponent touched the ball, not our kick
+        return KickEvent(
+            time=float(self._prev_ball[0]),
+            kicker=k,
+            pos=(float(prev_pos[0]), float(prev_pos[1])),
+            vel=(float(v[0]), float(v[1])),
+        )
+
+    def _start_kick(self, kick: KickEvent) -> None:
+        self._kick = kick
+        self._samples = [(kick.time, kick.pos[0], kick.pos[1])]
+        # the plans made before the kick are the candidates; later plans are irrelevant to it
+        self._kick_buffer = [p for _, p in self._buffer]
+        self._ongoing = None
+
+    def _fit_scores(self, passes: list[Pass], world: WorldState) -> FloatArray:
+        """Spec §11 step 4 angle score, combined with the position score of the plan's model."""
+        assert self._kick is not None
+        c = self.config
+        kick_pos = np.array(self._kick.pos)
+        obs = np.array(self._samples)
+        travelled = world.ball_pos - kick_pos
+        if np.hypot(*travelled) > 0.05:
+            direction = float(np.arctan2(travelled[1], travelled[0]))
+        else:
+            direction = float(np.arctan2(self._kick.vel[1], self._kick.vel[0]))
+        plan_dir = np.array([np.arctan2(p.kick_vel[1], p.kick_vel[0]) for p in passes])
+        angle = np.abs(normalize_angle(plan_dir - direction))
+        angle_fit = relative(angle, c.max_kick_angle_change, 0.0)
+        age = obs[:, 0] - self._kick.time
+        pred = _predicted_xy(passes, age, self.ball_params)
+        err = np.linalg.norm(pred - obs[None, :, 1:], axis=-1)
+        dist = np.linalg.norm(obs[:, 1:] - kick_pos, axis=1)
+        tol = c.position_tolerance + c.position_tolerance_per_metre * dist
+        pos_fit = 1.0 - relative(np.mean(err / tol, axis=1), 0.0, 2.0)
+        fit: FloatArray = np.minimum(angle_fit, pos_fit)
+        return fit
+
+    def _match(self, world: WorldState) -> None:
+        assert self._kick is not None
+        c = self.config
+        considered = list(self._kick_buffer)
+        current = self._ongoing.pass_ if self._ongoing else None
+        if current is not None and current not in considered:
+            considered.append(current)
+        considered = [p for p in considered if 0 <= p.receiver < world.n_ours]
+        if not considered:
+            return
+        fit = self._fit_scores(considered, world)
+        if current is not None:
+            fit = np.where([p == current for p in considered], fit + c.keep_current_pass_hyst, fit)
+        fit = np.minimum(fit, 1.0)
+        age = world.time - self._kick.time
+        if age > c.min_kick_fit_age:
+            best = int(np.argmax(fit))
+            accept = fit[best] > c.min_fit_score
+        else:
+            aligned = [
+                p
+                for p, f in zip(considered, fit, strict=True)
+                if f > 0.0  # within the maximum angle change
+            ]
+            avg = np.mean([p.target for p in aligned], axis=0) if aligned else np.zeros(2)
+            dists = [np.hypot(p.target[0] - avg[0], p.target[1] - avg[1]) for p in considered]
+            best = int(np.argmin(dists))
+            early = c.min_kick_fit_age * 0.3
+            accept = age < early or fit[best] > c.min_fit_score + 0.2 * float(
+                relative(age, early, c.min_kick_fit_age)
+            )
+        if not accept:
+            self._ongoing = None
+            return
+        chosen = considered[best]
+        if self._ongoing is not None and self._ongoing.pass_ == chosen:
+            self._ongoing.fit = float(fit[best])
+            return
+        zo, zt = (int(z) for z in self.zones.zone_of(np.array([chosen.source, chosen.target])))
+        if zo == NO_ZONE or zt == NO_ZONE:
+            # spec §11 step 7: without zones keep the previous ongoing pass
+            if self._ongoing is None:
+                self._ongoing = _Ongoing(chosen, self._kick, float(fit[best]), zo, zt)
+            return
+        self._ongoing = _Ongoing(chosen, self._kick, float(fit[best]), zo, zt)
+
+    def _update_line_reached(self, world: WorldState) -> None:
+        assert self._ongoing is not None
+        c = self.config
+        og = self._ongoing
+        if og.line_reached:
+            return
+        r = og.pass_.receiver
+        kicker = world.kicker_pos(ours=True)[r]
+        ball = world.ball_pos
+        v = world.ball_vel
+        speed = float(np.hypot(v[0], v[1]))
+        if speed < 1e-6:
+            return
+        u = v / speed
+        along = float(np.dot(kicker - ball, u))
+        rel = kicker - ball
+        lateral = abs(float(u[0] * rel[1] - u[1] * rel[0]))
+        robot_speed = float(np.hypot(*world.our_vel[r]))
+        remaining = float(np.hypot(*(np.array(og.pass_.target) - ball)))
+        time_left = remaining / max(speed, 1e-6)
+        if (
+            along >= 0
+            and lateral < ROBOT_RADIUS
+            and robot_speed < c.max_vel_to_receive
+            and time_left > c.time_receiver_has_to_arrive_before
+        ):
+            og.line_reached = True
+
+    # ------------------------------------------------------------------ end of a pass
+    def _contact(self, world: WorldState, exclude_shooter: int | None) -> tuple[str, int] | None:
+        c = self.config
+        if world.ball_z > c.max_contact_height:
+            return None
+        d_ours = np.linalg.norm(world.kicker_pos(ours=True) - world.ball_pos, axis=1)
+        if exclude_shooter is not None and 0 <= exclude_shooter < d_ours.shape[0]:
+            d_ours[exclude_shooter] = np.inf
+        d_theirs = (
+            np.linalg.norm(world.their_pos - world.ball_pos, axis=1)
+            if world.n_theirs
+            else np.zeros(0)
+        )
+        best: tuple[str, int] | None = None
+        best_d = np.inf
+        if d_ours.size and d_ours.min() < c.contact_distance_ours:
+            best, best_d = ("ours", int(np.argmin(d_ours))), float(d_ours.min())
+        if d_theirs.size and d_theirs.min() < c.contact_distance_theirs:
+            i = int(np.argmin(d_theirs))
+            if d_theirs[i] - (c.contact_distance_theirs - c.contact_distance_ours) < best_d:
+                best = ("theirs", i)
+        return best
+
+    def _check_end(self, world: WorldState, new_kick: KickEvent | None) -> TrackedPass | None:
+        assert self._ongoing is not None
+        c = self.config
+        og = self._ongoing
+        p = og.pass_
+        now = world.time
+        age = now - og.kick.time
+        shooter_free = age < c.shooter_release_time
+        contact = self._contact(world, exclude_shooter=og.kick.kicker if shooter_free else None)
+        if new_kick is not None and contact is None:
+            contact = ("ours", new_kick.kicker)
+        outcome: PassOutcome | None = None
+        if contact is not None:
+            team, idx = contact
+            if team == "theirs":
+                outcome = PassOutcome.INTERCEPTED
+            elif idx == og.kick.kicker and idx != p.receiver:
+                outcome = None if shooter_free else PassOutcome.WRONG_RECEIVER
+            elif idx != p.receiver:
+                outcome = PassOutcome.WRONG_RECEIVER
+            else:
+                outcome = self._judge_reception(world, p, og.kick.time)
+        elif not bool(self.field.is_inside(world.ball_pos)):
+            outcome = PassOutcome.OUT
+        elif world.ball_speed < c.stopped_speed and age > c.min_kick_fit_age:
+            outcome = PassOutcome.STOPPED
+        elif age > p.duration + c.timeout_after_duration:
+            outcome = PassOutcome.TIMEOUT
+        if outcome is None:
+            return None
+        self._ongoing = None
+        self._kick = None
+        self._kick_buffer = []
+        return TrackedPass(
+            pass_=p,
+            kick_time=og.kick.time,
+            end_time=now,
+            kicker=og.kick.kicker,
+            outcome=outcome,
+            origin_zone=og.origin_zone,
+            target_zone=og.target_zone,
+            line_reached_on_time=og.line_reached,
+            fit_score=og.fit,
+            end_robot=contact,
+        )
+
+    def _judge_reception(self, world: WorldState, p: Pass, kick_time: float) -> PassOutcome:
+        """Spec §11 success test for a ball at the planned receiver."""
+        c = self.config
+        r = p.receiver
+        if float(np.hypot(*(world.our_pos[r] - np.array(p.target)))) >= c.success_target_distance:
+            return PassOutcome.MISSED_TARGET
+        late = world.time - (kick_time + p.duration)
+        if late >= c.success_time_tolerance:
+            return PassOutcome.TOO_LATE
+        if late <= -c.success_time_tolerance:
+            return PassOutcome.TOO_EARLY
+        return PassOutcome.SUCCESS
+
+
+def is_redirect(p: Pass) -> bool:
+    """Whether the pass is to be redirected by its receiver."""
+    return p.receive_mode is ReceiveMode.REDIRECT
+
+
+def summarise(tracked: Iterable[TrackedPass]) -> dict[str, int]:
+    """Counts of outcomes, for reports."""
+    counts: dict[str, int] = {}
+    for t in tracked:
+        counts[t.outcome.value] = counts.get(t.outcome.value, 0) + 1
+    return counts
+
+
+__all__ = [
+    "KickEvent",
+    "PassOutcome",
+    "PassStatistics",
+    "PassTracker",
+    "TrackedPass",
+    "TrackingConfig",
+    "summarise",
+]
