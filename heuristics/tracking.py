@@ -514,7 +514,7 @@ class PassTracker:
         err = np.linalg.norm(pred - obs[None, :, 1:], axis=-1)
         dist = np.linalg.norm(obs[:, 1:] - kick_pos, axis=1)
         tol = c.position_tolerance + c.position_tolerance_per_metre * dist
-        pos_fit = 1.0 - relative(np.mean(err / tol, axis=1), 0.0, 2.0)
+        pos_fit = 1.0 - relative(np.mean(err / tol, axis=1), 0.0, 1.0)
         fit: FloatArray = np.minimum(angle_fit, pos_fit)
         return fit
 
@@ -543,8 +543,13 @@ class PassTracker:
                 if f > 0.0  # within the maximum angle change
             ]
             avg = np.mean([p.target for p in aligned], axis=0) if aligned else np.zeros(2)
-            dists = [np.hypot(p.target[0] - avg[0], p.target[1] - avg[1]) for p in considered]
-            best = int(np.argmin(dists))
+            dists = np.array(
+                [np.hypot(p.target[0] - avg[0], p.target[1] - avg[1]) for p in considered]
+            )
+            # among the plans closest to the average target (e.g. a straight and a chip pass to
+            # the same point) the better fit wins, not the first one in the buffer
+            closest = dists <= dists.min() + 0.01
+            best = int(np.argmax(np.where(closest, fit, -np.inf)))
             early = c.min_kick_fit_age * 0.3
             accept = age < early or fit[best] > c.min_fit_score + 0.2 * float(
                 relative(age, early, c.min_kick_fit_age)
