@@ -262,6 +262,32 @@ def _solve_axes(
     return _generate_1d(s0_xy, s1_xy, v0_xy, v_max * share, a_max * share)
 
 
+def _merge_parts(mask: NDArray[np.bool_], new: _Parts, old: _Parts) -> _Parts:
+    """Rows of ``new`` where ``mask`` (shape B), else rows of ``old``."""
+    m3 = mask[..., None]
+    return _Parts(
+        np.where(m3, new.t_end, old.t_end),
+        np.where(m3, new.acc, old.acc),
+        np.where(m3, new.v0, old.v0),
+        np.where(m3, new.s0, old.s0),
+        np.where(mask, new.s_end, old.s_end),
+        np.where(mask, new.n_parts, old.n_parts),
+    )
+
+
+def _check_mask(
+    mask: ArrayLike, batch: tuple[int, ...], other: tuple[int, ...]
+) -> NDArray[np.bool_]:
+    arr = np.asarray(mask)
+    if arr.dtype != np.bool_ or arr.shape != batch:
+        raise ValueError(
+            f"mask must be a boolean array of shape {batch}, got {arr.dtype} {arr.shape}"
+        )
+    if other != batch:
+        raise ValueError(f"other must have batch shape {batch}, got {other}")
+    return arr
+
+
 def _take_axis(parts: _Parts, i: int) -> _Parts:
     return _Parts(*(np.array(field[i]) for field in parts))
 
@@ -387,6 +413,17 @@ class BangBang1DBatch:
     def batch_shape(self) -> tuple[int, ...]:
         """The batch shape ``B``."""
         return self._parts.s_end.shape
+
+    def merged(self, mask: ArrayLike, other: BangBang1DBatch) -> BangBang1DBatch:
+        """A batch taking ``other``'s trajectories where ``mask`` (bool, shape ``B``) is true.
+
+        Lets a controller re-plan only the robots whose command changed. Both batches must be
+        of the same kind (orientation or not).
+        """
+        m = _check_mask(mask, self.batch_shape, other.batch_shape)
+        if other._wrap != self._wrap:
+            raise ValueError("other must be of the same kind (orientation or position)")
+        return BangBang1DBatch._from_parts(_merge_parts(m, other._parts, self._parts), self._wrap)
 
     @property
     def total_time(self) -> FloatArray:
@@ -633,6 +670,20 @@ class BangBang2DBatch:
     def batch_shape(self) -> tuple[int, ...]:
         """The batch shape ``B``."""
         return self._x.s_end.shape
+
+    def merged(self, mask: ArrayLike, other: BangBang2DBatch) -> BangBang2DBatch:
+        """A batch taking ``other``'s trajectories where ``mask`` (bool, shape ``B``) is true.
+
+        Lets the simulator re-plan only the robots whose command changed (sync or async alike).
+        """
+        m = _check_mask(mask, self.batch_shape, other.batch_shape)
+        obj = BangBang2DBatch.__new__(BangBang2DBatch)
+        obj._x = _merge_parts(m, other._x, self._x)
+        obj._y = _merge_parts(m, other._y, self._y)
+        obj._cos = np.where(m, other._cos, self._cos)
+        obj._sin = np.where(m, other._sin, self._sin)
+        obj._origin = np.where(m[..., None], other._origin, self._origin)
+        return obj
 
     @property
     def total_time(self) -> FloatArray:

@@ -25,7 +25,8 @@ TOL = 1e-4  # spec decision 4
 # §13.1 1-D, v_max 2, a_max 3: (s0, s1, v0) -> parts (t_end, acc, v0, s0), total time
 # --------------------------------------------------------------------------------------------
 
-CASES_1D = {
+Case1D = tuple[tuple[float, float, float], list[tuple[float, float, float, float]], float]
+CASES_1D: dict[str, Case1D] = {
     "A": (
         (0, 0.5, 0.5),
         [(0.258252, 3, 0.5, 0), (0.683170, -3, 1.274755, 0.229167)],
@@ -422,6 +423,29 @@ def test_batch_per_robot_limits_match_scalar() -> None:
         assert batch.total_time[i] == one.total_time
         np.testing.assert_array_equal(pos[i], one.position(t[i]))
     np.testing.assert_array_equal(bang_bang_2d_time(s0, s1, v0, vm, am), batch.total_time)
+
+
+def test_merged_replans_selected_rows() -> None:
+    rng = np.random.default_rng(5)
+    s0, s1, v0 = _monte_carlo_problems(rng, 6, 2.0)
+    old = BangBang2DBatch(s0, s1, v0, 2.0, 3.0)
+    new_target = s1 + 1.0
+    new = BangBang2DBatch.asynchronous(s0, new_target, v0, 2.0, 3.0, np.array([1.0, 0.5]))
+    mask = np.array([True, False, True, False, False, True])
+    merged = old.merged(mask, new)
+    t = rng.uniform(0, 3, (6, 5))
+    np.testing.assert_array_equal(merged.position(t)[mask], new.position(t)[mask])
+    np.testing.assert_array_equal(merged.position(t)[~mask], old.position(t)[~mask])
+    np.testing.assert_array_equal(merged.total_time, np.where(mask, new.total_time, old.total_time))
+    with pytest.raises(ValueError, match="mask"):
+        old.merged(np.ones(5, bool), new)
+    one_d = BangBang1DBatch(s0[:, 0], s1[:, 0], v0[:, 0], 2.0, 3.0)
+    other = BangBang1DBatch(s0[:, 0], new_target[:, 0], v0[:, 0], 2.0, 3.0)
+    np.testing.assert_array_equal(
+        one_d.merged(mask, other).total_time, np.where(mask, other.total_time, one_d.total_time)
+    )
+    with pytest.raises(ValueError, match="same kind"):
+        one_d.merged(mask, BangBang1DBatch.orientation(s0[:, 0], s1[:, 0], 0.0, 2.0, 3.0))
 
 
 # --------------------------------------------------------------------------------------------
