@@ -626,7 +626,7 @@ class BangBang2DBatch:
             angle = np.arctan2(primary_direction[..., 1], primary_direction[..., 0])
             self._cos = np.broadcast_to(np.cos(angle), shape).copy()
             self._sin = np.broadcast_to(np.sin(angle), shape).copy()
-            self._origin = s0
+            self._origin = s0.copy()
             delta = self._to_local(s1 - s0)
             x, y = _sync_alpha(np.zeros_like(s0), delta, self._to_local(v0), v_max, a_max, True)
         self._x, self._y = x, y

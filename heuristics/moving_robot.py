@@ -48,7 +48,8 @@ LARGE_DISTANCE = 20.0
 
 def _finite(value: ArrayLike, name: str) -> FloatArray:
     try:
-        arr = np.asarray(value, dtype=np.float64)
+        # a copy: the robots are frozen even if the caller later changes its arrays
+        arr = np.array(value, dtype=np.float64)
     except (TypeError, ValueError) as exc:
         raise ValueError(f"{name} must be a real number or array, got {value!r}") from exc
     if not np.all(np.isfinite(arr)):

@@ -309,3 +309,15 @@ def test_bad_horizon_arguments() -> None:
         robot.horizon(math.nan)
     with pytest.raises(ValueError, match="additional_reaction_time"):
         robot.horizon(1.0, -0.1)
+
+
+def test_robots_do_not_alias_caller_arrays() -> None:
+    pos = np.zeros((2, 2))
+    vel = np.array([[1.0, 0.0], [0.0, 1.0]])
+    robots = stopping_robot(pos, vel, 1.0, 1.0, 2.5, 0.1, 0.0)
+    before = robots.horizon(1.0)
+    pos[:] = 5.0
+    vel[:] = 0.0
+    after = robots.horizon(1.0)
+    np.testing.assert_array_equal(before[0], after[0])
+    np.testing.assert_array_equal(before[1], after[1])
