@@ -36,11 +36,14 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections import deque
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
 import numpy as np
+import pymunk
+import pymunk.batch
 from numpy.typing import ArrayLike, NDArray
 
 from heuristics.ball import BallParams
@@ -85,7 +88,7 @@ class PhysicsConfig:
         blue_limits, yellow_limits: movement / kicker limits per team.
         ball_robot_restitution: coefficient of restitution ball ↔ robot body.
         ball_wall_restitution: ball ↔ field boundary walls and goal walls.
-        robot_restitution: robot ↔ robot / wall.
+        ball_goal_restitution: ball ↔ goal walls (the net absorbs most of the energy).
         robot_max_force_factor: joint force limit as a multiple of ``robot_mass * brk_max``
             (> 1 so a robot tracks its commanded velocity within a substep or two).
         max_kick_speed: kick speeds are clipped to this [m/s] before noise.
@@ -114,7 +117,7 @@ class PhysicsConfig:
     yellow_limits: RobotLimits = field(default_factory=RobotLimits.theirs)
     ball_robot_restitution: float = 0.5
     ball_wall_restitution: float = 0.6
-    robot_restitution: float = 0.1
+    ball_goal_restitution: float = 0.2
     robot_max_force_factor: float = 2.0
     max_kick_speed: float = 6.5
     chip_angle: float = math.pi / 4
@@ -162,7 +165,7 @@ class PhysicsConfig:
             value = getattr(self, key)
             if not np.isfinite(value) or value < 0:
                 raise ValueError(f"PhysicsConfig.{key} must be >= 0 and finite, got {value!r}")
-        for key in ("ball_robot_restitution", "ball_wall_restitution", "robot_restitution"):
+        for key in ("ball_robot_restitution", "ball_wall_restitution", "ball_goal_restitution"):
             value = getattr(self, key)
             if not 0.0 <= value <= 1.0:
                 raise ValueError(f"PhysicsConfig.{key} must be in [0, 1], got {value!r}")
@@ -297,6 +300,7 @@ class SimState:
         holder: ``(team, index)`` of the robot holding the ball, or ``None``.
         last_touch: ``(team, index)`` of the last robot that touched the ball, or ``None``.
         last_kick: ``(team, index)`` of the last kicker, or ``None``.
+        kick_live: the last kick has not been captured or touched by the other team yet.
     """
 
     time: float
@@ -316,6 +320,173 @@ class SimState:
     holder: tuple[TeamName, int] | None = None
     last_touch: tuple[TeamName, int] | None = None
     last_kick: tuple[TeamName, int] | None = None
+    kick_live: bool = False
+
+
+_CAT_WALL = 0b0001
+_CAT_GOAL = 0b0010
+_CAT_ROBOT = 0b0100
+_CAT_BALL = 0b1000
+_CT_BALL = 1
+_CT_ROBOT = 2
+_WALL_THICKNESS = 0.05
+_KICK_GAP = 0.002
+"""The kicked ball starts this far in front of the dribbler [m] (no immediate re-contact)."""
+_KICK_NO_CAPTURE = 0.1
+"""A kicker cannot capture the ball again for this long after its kick [s]."""
+_HOLD_GAP = 0.0005
+
+# ball height bands: 0 = touches robots, 1 = above robots (below the crossbar), 2 = above the goal
+_BALL_FILTERS = (
+    pymunk.ShapeFilter(categories=_CAT_BALL, mask=_CAT_WALL | _CAT_GOAL | _CAT_ROBOT),
+    pymunk.ShapeFilter(categories=_CAT_BALL, mask=_CAT_WALL | _CAT_GOAL),
+    pymunk.ShapeFilter(categories=_CAT_BALL, mask=_CAT_WALL),
+)
+_ROBOT_FILTER = pymunk.ShapeFilter(
+    categories=_CAT_ROBOT, mask=_CAT_WALL | _CAT_GOAL | _CAT_ROBOT | _CAT_BALL
+)
+_WALL_FILTER = pymunk.ShapeFilter(categories=_CAT_WALL)
+_GOAL_FILTER = pymunk.ShapeFilter(categories=_CAT_GOAL)
+
+_READ_FIELDS = (
+    pymunk.batch.BodyFields.POSITION
+    | pymunk.batch.BodyFields.VELOCITY
+    | pymunk.batch.BodyFields.ANGLE
+    | pymunk.batch.BodyFields.ANGULAR_VELOCITY
+)
+_WRITE_FIELDS = pymunk.batch.BodyFields.VELOCITY | pymunk.batch.BodyFields.ANGULAR_VELOCITY
+
+
+def _wrap(angle: FloatArray) -> FloatArray:
+    wrapped: FloatArray = np.mod(angle + np.pi, 2 * np.pi) - np.pi
+    return wrapped
+
+
+def _wrap_scalar(angle: float) -> float:
+    return (angle + math.pi) % (2 * math.pi) - math.pi
+
+
+def bang_bang_velocity_command(
+    pos: FloatArray,
+    vel: FloatArray,
+    target: FloatArray,
+    v_max: FloatArray,
+    acc_max: FloatArray,
+    brk_max: FloatArray,
+    dt: float,
+) -> FloatArray:
+    """Velocity [m/s] to command for the next ``dt`` [s] so each robot moves time-optimally
+    to its target: accelerate with ``acc_max``, cruise at ``v_max``, brake with ``acc_max``
+    to stop on the target (the bang-bang profile, re-planned every frame so disturbances and
+    target changes are absorbed); velocity changes that slow the robot down may use
+    ``brk_max``. All vectorised: ``pos``, ``vel``, ``target`` (n, 2); limits (n,).
+
+    The braking curve is the discrete one, ``v² / (2a) + v dt / 2 = d``, so robots stop on the
+    target without overshoot at the frame rate.
+    """
+    err = target - pos
+    dist = np.sqrt(err[:, 0] ** 2 + err[:, 1] ** 2)
+    half = 0.5 * acc_max * dt
+    speed = np.sqrt(half * half + 2.0 * acc_max * dist) - half
+    speed = np.minimum(np.minimum(speed, v_max), dist / dt)
+    scale = speed / np.maximum(dist, 1e-12)
+    desired = err * scale[:, None]
+    change = desired - vel
+    change_norm = np.sqrt(change[:, 0] ** 2 + change[:, 1] ** 2)
+    cur_speed = np.sqrt(vel[:, 0] ** 2 + vel[:, 1] ** 2)
+    limit = np.where(speed < cur_speed, brk_max, acc_max) * dt
+    factor = np.minimum(1.0, limit / np.maximum(change_norm, 1e-12))
+    result: FloatArray = vel + change * factor[:, None]
+    return result
+
+
+def bang_bang_angular_command(
+    angle: FloatArray,
+    angular_vel: FloatArray,
+    target: FloatArray,
+    w_max: FloatArray,
+    alpha_max: FloatArray,
+    dt: float,
+) -> FloatArray:
+    """Angular velocity [rad/s] to command for the next ``dt``: the 1-D bang-bang law of
+    :func:`bang_bang_velocity_command` on the wrapped angle error. Shapes (n,)."""
+    err = _wrap(target - angle)
+    mag = np.abs(err)
+    half = 0.5 * alpha_max * dt
+    speed = np.sqrt(half * half + 2.0 * alpha_max * mag) - half
+    speed = np.minimum(np.minimum(speed, w_max), mag / dt)
+    desired = np.sign(err) * speed
+    change = np.clip(desired - angular_vel, -alpha_max * dt, alpha_max * dt)
+    result: FloatArray = angular_vel + change
+    return result
+
+
+def ball_ground_motion(
+    vel: tuple[float, float],
+    spin: tuple[float, float],
+    h: float,
+    params: BallParams,
+) -> tuple[float, float, float, float, float, float]:
+    """Exact flat two-phase ball motion over ``h`` seconds (spec §2.2) from velocity ``vel`` and
+    rolling-equivalent spin ``spin`` = ω·r [m/s].
+
+    Sliding: the contact slip ``c = v - ω r`` decays, the ball decelerating with ``acc_slide``
+    against the slip; then rolling with ``acc_roll`` until rest. Returns
+    ``(dx, dy, vx, vy, wx, wy)``: displacement [m] and the end velocity and spin.
+    """
+    vx, vy = vel
+    wx, wy = spin
+    dx = dy = 0.0
+    rest = h
+    cx, cy = vx - wx, vy - wy
+    slip = math.hypot(cx, cy)
+    if slip > 1e-6:
+        a_s = params.acc_slide
+        t_slide = slip / (-a_s * (1.0 + 1.0 / params.inertia_distribution))
+        t = min(rest, t_slide)
+        ax, ay = cx / slip * a_s, cy / slip * a_s
+        dx += vx * t + 0.5 * ax * t * t
+        dy += vy * t + 0.5 * ay * t * t
+        vx += ax * t
+        vy += ay * t
+        if t < t_slide:
+            inv = t / params.inertia_distribution
+            return dx, dy, vx, vy, wx - ax * inv, wy - ay * inv
+        rest -= t
+    speed = math.hypot(vx, vy)
+    if speed > 0.0 and rest > 0.0:
+        a_r = params.acc_roll
+        t_stop = speed / -a_r
+        t = min(rest, t_stop)
+        ax, ay = vx / speed * a_r, vy / speed * a_r
+        dx += vx * t + 0.5 * ax * t * t
+        dy += vy * t + 0.5 * ay * t * t
+        if t >= t_stop:
+            vx = vy = 0.0
+        else:
+            vx += ax * t
+            vy += ay * t
+    return dx, dy, vx, vy, vx, vy
+
+
+def _robot_vertices(radius: float, front: float, n_arc: int = 15) -> list[tuple[float, float]]:
+    """Convex outline of a robot: a circle of ``radius`` cut flat at ``x = front``."""
+    phi0 = math.acos(front / radius)
+    return [
+        (radius * math.cos(phi), radius * math.sin(phi))
+        for phi in np.linspace(phi0, 2 * math.pi - phi0, n_arc)
+    ]
+
+
+def _as_array(value: ArrayLike, shape: tuple[int, ...], name: str) -> FloatArray:
+    arr = np.array(value, dtype=np.float64)
+    if arr.size == 0 and shape[0] == 0:
+        arr = arr.reshape(shape)
+    if arr.shape != shape:
+        raise ValueError(f"{name} must have shape {shape}, got {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"{name} contains NaN or infinite values")
+    return arr
 
 
 class Simulation:
@@ -324,9 +495,13 @@ class Simulation:
 
     Args:
         field: the field geometry (walls at ``field.rect_with_boundary``, goals of
-            ``goal_depth``).
+            ``goal_depth`` behind the goal lines).
         n_blue, n_yellow: robots per team (0 allowed).
         config: physics parameters (default :class:`PhysicsConfig`).
+
+    A new simulation starts with the ball at the centre, blue robots on a line in the −x half
+    and yellow in the +x half; call :meth:`reset` to place things.
+    Pickling keeps the state and the commands (the pymunk space is rebuilt on unpickling).
     """
 
     def __init__(
@@ -336,7 +511,43 @@ class Simulation:
         n_yellow: int,
         config: PhysicsConfig | None = None,
     ) -> None:
-        raise NotImplementedError
+        if not isinstance(field, Field):
+            raise ValueError(f"field must be a heuristics.geometry.Field, got {field!r}")
+        for name, n in (("n_blue", n_blue), ("n_yellow", n_yellow)):
+            if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 0:
+                raise ValueError(f"{name} must be an int >= 0, got {n!r}")
+        cfg = PhysicsConfig() if config is None else config
+        if not isinstance(cfg, PhysicsConfig):
+            raise ValueError(f"config must be a PhysicsConfig, got {type(cfg).__name__}")
+        self.field = field
+        self.config = cfg
+        self.n_blue = int(n_blue)
+        self.n_yellow = int(n_yellow)
+        n = self.n_blue + self.n_yellow
+        self._n = n
+        blue_names: list[TeamName] = ["blue"] * self.n_blue
+        yellow_names: list[TeamName] = ["yellow"] * self.n_yellow
+        self._teams: list[TeamName] = blue_names + yellow_names
+        self._local = list(range(self.n_blue)) + list(range(self.n_yellow))
+        lim = [cfg.blue_limits] * self.n_blue + [cfg.yellow_limits] * self.n_yellow
+        self._v_max = np.array([x.v_max for x in lim], dtype=np.float64)
+        self._acc = np.array([x.acc_max for x in lim], dtype=np.float64)
+        self._brk = np.array([x.brk_max for x in lim], dtype=np.float64)
+        self._w_max = np.array([x.vel_max_w for x in lim], dtype=np.float64)
+        self._alpha = np.array([x.acc_max_w for x in lim], dtype=np.float64)
+        self._front = np.array([x.center_to_dribbler for x in lim], dtype=np.float64)
+        for team_limits in (cfg.blue_limits, cfg.yellow_limits):
+            if not 0 < team_limits.center_to_dribbler < cfg.robot_radius:
+                raise ValueError("center_to_dribbler must be in (0, robot_radius)")
+        blue = np.stack(
+            [np.linspace(-0.5, -field.half_length + 1.0, self.n_blue), np.zeros(self.n_blue)],
+            axis=-1,
+        ).reshape(-1, 2)
+        yellow = np.stack(
+            [np.linspace(0.5, field.half_length - 1.0, self.n_yellow), np.zeros(self.n_yellow)],
+            axis=-1,
+        ).reshape(-1, 2)
+        self.reset(np.zeros(2), blue, yellow)
 
     # ------------------------------------------------------------------ setup
     def reset(
@@ -356,104 +567,780 @@ class Simulation:
 
         ``ball_pos`` (2,), ``ball_vel`` (2,) (default 0; a ground ball starts *rolling*),
         ``blue_pos`` (n_blue, 2), ``yellow_pos`` (n_yellow, 2), orientations (n,) [rad]
-        (default: blue faces +x, yellow -x). Raises ``ValueError`` on wrong shapes, NaN, or
+        (default: blue faces +x, yellow −x). Raises ``ValueError`` on wrong shapes, NaN, or
         positions outside the walls.
         """
-        raise NotImplementedError
+        bp = _as_array(ball_pos, (2,), "ball_pos")
+        bv = np.zeros(2) if ball_vel is None else _as_array(ball_vel, (2,), "ball_vel")
+        blue = _as_array(blue_pos, (self.n_blue, 2), "blue_pos")
+        yellow = _as_array(yellow_pos, (self.n_yellow, 2), "yellow_pos")
+        bo = (
+            np.zeros(self.n_blue)
+            if blue_orientation is None
+            else _as_array(blue_orientation, (self.n_blue,), "blue_orientation")
+        )
+        yo = (
+            np.full(self.n_yellow, math.pi)
+            if yellow_orientation is None
+            else _as_array(yellow_orientation, (self.n_yellow,), "yellow_orientation")
+        )
+        z, vz = float(ball_z), float(ball_vel_z)
+        if not (math.isfinite(z) and math.isfinite(vz)) or z < 0:
+            raise ValueError(f"ball_z must be finite and >= 0, ball_vel_z finite; got {z}, {vz}")
+        walls = self.field.rect_with_boundary
+        for name, pts, margin in (
+            ("ball_pos", bp[None], self.config.ball.radius),
+            ("blue_pos", blue, self.config.robot_radius),
+            ("yellow_pos", yellow, self.config.robot_radius),
+        ):
+            if pts.size and not np.all(walls.with_margin(-margin).contains(pts)):
+                raise ValueError(
+                    f"{name} has a position outside the field walls "
+                    f"(|x| <= {walls.x_max - margin:.3f}, |y| <= {walls.y_max - margin:.3f} m)"
+                )
+        state = SimState(
+            time=float(time),
+            frame=0,
+            ball_pos3=np.array([bp[0], bp[1], z]),
+            ball_vel3=np.array([bv[0], bv[1], vz]),
+            ball_spin=bv.copy(),
+            ball_first_hop=False,
+            blue_pos=blue,
+            blue_vel=np.zeros((self.n_blue, 2)),
+            blue_orientation=_wrap(bo),
+            blue_angular_vel=np.zeros(self.n_blue),
+            yellow_pos=yellow,
+            yellow_vel=np.zeros((self.n_yellow, 2)),
+            yellow_orientation=_wrap(yo),
+            yellow_angular_vel=np.zeros(self.n_yellow),
+        )
+        self.set_state(state)
+
+    def _build_space(self) -> None:
+        cfg = self.config
+        space = pymunk.Space()
+        space.iterations = 10
+        space.collision_slop = 0.0005
+        space.sleep_time_threshold = float("inf")
+        static = space.static_body
+        walls = self.field.rect_with_boundary
+        t = _WALL_THICKNESS
+        x0, x1, y0, y1 = walls.x_min - t, walls.x_max + t, walls.y_min - t, walls.y_max + t
+        shapes: list[pymunk.Shape] = []
+        for a, b in (
+            ((x0, y0), (x1, y0)),
+            ((x1, y0), (x1, y1)),
+            ((x1, y1), (x0, y1)),
+            ((x0, y1), (x0, y0)),
+        ):
+            seg = pymunk.Segment(static, a, b, t)
+            seg.elasticity = cfg.ball_wall_restitution
+            seg.friction = 0.0
+            seg.filter = _WALL_FILTER
+            shapes.append(seg)
+        gw, gd, hl, gt = (
+            self.field.goal_width / 2,
+            self.field.goal_depth,
+            self.field.half_length,
+            0.01,
+        )
+        for s in (1.0, -1.0):
+            xg0, xg1 = s * hl, s * (hl + gd + gt)
+            for a, b in (
+                ((xg0, gw + gt), (xg1, gw + gt)),
+                ((xg0, -gw - gt), (xg1, -gw - gt)),
+                ((xg1, gw + gt), (xg1, -gw - gt)),
+            ):
+                seg = pymunk.Segment(static, a, b, gt)
+                seg.elasticity = cfg.ball_goal_restitution
+                seg.friction = 0.0
+                seg.filter = _GOAL_FILTER
+                shapes.append(seg)
+        space.add(*shapes)
+
+        r = cfg.ball.radius
+        ball = pymunk.Body(cfg.ball_mass, float("inf"))
+        ball_shape = pymunk.Circle(ball, r)
+        ball_shape.elasticity = 1.0
+        ball_shape.friction = 0.0
+        ball_shape.collision_type = _CT_BALL
+        ball_shape.filter = _BALL_FILTERS[0]
+        space.add(ball, ball_shape)
+
+        moment = pymunk.moment_for_circle(cfg.robot_mass, 0.0, cfg.robot_radius)
+        force = cfg.robot_mass * float(np.max(self._brk, initial=1.0)) * cfg.robot_max_force_factor
+        torque = moment * float(np.max(self._alpha, initial=1.0)) * cfg.robot_max_force_factor
+        self._robots: list[pymunk.Body] = []
+        self._controls: list[pymunk.Body] = []
+        self._shape_robot: dict[pymunk.Shape, int] = {}
+        verts = {
+            front: _robot_vertices(cfg.robot_radius, front) for front in set(self._front.tolist())
+        }
+        for g in range(self._n):
+            body = pymunk.Body(cfg.robot_mass, moment)
+            shape = pymunk.Poly(body, verts[float(self._front[g])])
+            shape.elasticity = cfg.ball_robot_restitution
+            shape.friction = 0.2
+            shape.collision_type = _CT_ROBOT
+            shape.filter = _ROBOT_FILTER
+            control = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
+            pivot = pymunk.PivotJoint(control, body, (0.0, 0.0), (0.0, 0.0))
+            pivot.max_bias = 0.0
+            pivot.max_force = force
+            gear = pymunk.GearJoint(control, body, 0.0, 1.0)
+            gear.max_bias = 0.0
+            gear.max_force = torque
+            space.add(body, shape, control, pivot, gear)
+            self._robots.append(body)
+            self._controls.append(control)
+            self._shape_robot[shape] = g
+        space.on_collision(_CT_BALL, _CT_ROBOT, begin=self._on_begin, pre_solve=self._on_pre_solve)
+
+        buf = pymunk.batch.Buffer()
+        pymunk.batch.get_space_bodies(space, pymunk.batch.BodyFields.BODY_ID, buf)
+        ids = list(memoryview(buf.int_buf()).cast("P"))
+        row = {body_id: i for i, body_id in enumerate(ids)}
+        self._n_bodies = len(ids)
+        self._robot_rows = np.array([row[b.id] for b in self._robots], dtype=np.intp)
+        self._control_rows = np.array([row[b.id] for b in self._controls], dtype=np.intp)
+        self._ball_row = row[ball.id]
+        layout = pymunk.batch.get_body_layout(_READ_FIELDS)
+        self._read_stride = layout.float_stride
+        self._col_pos = layout[pymunk.batch.BodyFields.POSITION][0]
+        self._col_vel = layout[pymunk.batch.BodyFields.VELOCITY][0]
+        self._col_ang = layout[pymunk.batch.BodyFields.ANGLE][0]
+        self._col_w = layout[pymunk.batch.BodyFields.ANGULAR_VELOCITY][0]
+        wl = pymunk.batch.get_body_layout(_WRITE_FIELDS)
+        self._write = np.zeros((self._n_bodies, wl.float_stride))
+        self._w_col_vel = wl[pymunk.batch.BodyFields.VELOCITY][0]
+        self._w_col_w = wl[pymunk.batch.BodyFields.ANGULAR_VELOCITY][0]
+        self._write_buf = pymunk.batch.Buffer()
+        self._read_buf = pymunk.batch.Buffer()
+
+        self._space = space
+        self._ball = ball
+        self._ball_shape = ball_shape
 
     def get_state(self) -> SimState:
         """Snapshot of the complete state (copies)."""
-        raise NotImplementedError
+        rows = self._read()[self._robot_rows]
+        pos = rows[:, self._col_pos : self._col_pos + 2].copy()
+        vel = rows[:, self._col_vel : self._col_vel + 2].copy()
+        ang = _wrap(rows[:, self._col_ang].copy())
+        w = rows[:, self._col_w].copy()
+        nb = self.n_blue
+        bx, by = self._ball.position
+        return SimState(
+            time=self._time,
+            frame=self._frame,
+            ball_pos3=np.array([bx, by, self._z]),
+            ball_vel3=np.array([self._bv[0], self._bv[1], self._vz]),
+            ball_spin=np.array(self._spin),
+            ball_first_hop=self._first_hop,
+            blue_pos=pos[:nb],
+            blue_vel=vel[:nb],
+            blue_orientation=ang[:nb],
+            blue_angular_vel=w[:nb],
+            yellow_pos=pos[nb:],
+            yellow_vel=vel[nb:],
+            yellow_orientation=ang[nb:],
+            yellow_angular_vel=w[nb:],
+            holder=self._team_index(self._holder),
+            last_touch=self.last_touch,
+            last_kick=self.last_kick,
+            kick_live=self._kick_live,
+        )
 
-    def set_state(self, state: SimState) -> None:
+    def set_state(self, state: SimState, keep_commands: bool = False) -> None:
         """Restore a snapshot. The pymunk space is rebuilt, so two simulations set to the same
-        state and given the same commands and rng evolve bit-identically."""
-        raise NotImplementedError
+        state and given the same commands and rng evolve bit-identically. Commands are reset
+        to "hold position" unless ``keep_commands``."""
+        if not isinstance(state, SimState):
+            raise ValueError(f"state must be a SimState, got {type(state).__name__}")
+        n = self._n
+        pos = np.concatenate([state.blue_pos, state.yellow_pos]).reshape(n, 2)
+        vel = np.concatenate([state.blue_vel, state.yellow_vel]).reshape(n, 2)
+        ang = np.concatenate([state.blue_orientation, state.yellow_orientation]).reshape(n)
+        w = np.concatenate([state.blue_angular_vel, state.yellow_angular_vel]).reshape(n)
+        self._build_space()
+        for g in range(n):
+            body, control = self._robots[g], self._controls[g]
+            body.position = control.position = (float(pos[g, 0]), float(pos[g, 1]))
+            body.velocity = control.velocity = (float(vel[g, 0]), float(vel[g, 1]))
+            body.angle = control.angle = float(ang[g])
+            body.angular_velocity = control.angular_velocity = float(w[g])
+        b = state.ball_pos3
+        self._ball.position = (float(b[0]), float(b[1]))
+        self._z = float(b[2])
+        bv = state.ball_vel3
+        self._bv = (float(bv[0]), float(bv[1]))
+        self._vz = float(bv[2])
+        self._ball.velocity = self._bv
+        self._spin = (float(state.ball_spin[0]), float(state.ball_spin[1]))
+        self._first_hop = bool(state.ball_first_hop)
+        self._band = 0
+        self._ghost = False
+        self._update_band()
+        self._time = float(state.time)
+        self._frame = int(state.frame)
+        self._holder = self._global(state.holder)
+        self._last_touch = self._global(state.last_touch)
+        self._last_kick = self._global(state.last_kick)
+        self._kick_live = bool(state.kick_live)
+        self._no_capture_until = np.full(n, -np.inf)
+        self._pending: tuple[str, int] | None = None
+        self._events: list[Event] = []
+        self._substep_time = self._time
+        self._cache: FloatArray | None = None
+        self._history: deque[tuple[FloatArray, ...]] = deque(
+            maxlen=self.config.obs_latency_frames + 1
+        )
+        if not keep_commands or not hasattr(self, "_commands"):
+            self._commands = [RobotCommand.stop_at(pos[g], float(ang[g])) for g in range(n)]
+            self._target = pos.copy()
+            self._target_ori = ang.copy()
+            self._v_cap = self._v_max.copy()
+        self._remember()
 
     def place_ball(self, pos: ArrayLike, vel: ArrayLike | None = None) -> None:
-        """Put the ball at ``pos`` (2,) on the ground (released from any holder)."""
-        raise NotImplementedError
+        """Put the ball at ``pos`` (2,) on the ground (released from any holder), with
+        velocity ``vel`` (2,) rolling (default at rest). Robots and commands are untouched."""
+        p = _as_array(pos, (2,), "pos")
+        v = np.zeros(2) if vel is None else _as_array(vel, (2,), "vel")
+        walls = self.field.rect_with_boundary.with_margin(-self.config.ball.radius)
+        if not bool(walls.contains(p)):
+            raise ValueError(f"pos {p} is outside the field walls")
+        self._holder = None
+        self._ball.position = (float(p[0]), float(p[1]))
+        self._bv = (float(v[0]), float(v[1]))
+        self._ball.velocity = self._bv
+        self._spin = self._bv
+        self._z = self._vz = 0.0
+        self._first_hop = False
+        self._kick_live = False
+        self._update_band()
+        self._cache = None
+
+    # ------------------------------------------------------------------ indices
+    def _index(self, team: str, index: int) -> int:
+        t = check_team(team)
+        n = self.n_blue if t == "blue" else self.n_yellow
+        if isinstance(index, bool) or not isinstance(index, (int, np.integer)):
+            raise ValueError(f"robot index must be an int, got {index!r}")
+        if not 0 <= index < n:
+            raise ValueError(f"robot index {index} out of range for team {t} ({n} robots)")
+        return int(index) if t == "blue" else self.n_blue + int(index)
+
+    def _global(self, ti: tuple[TeamName, int] | None) -> int | None:
+        return None if ti is None else self._index(ti[0], ti[1])
+
+    def _team_index(self, g: int | None) -> tuple[TeamName, int] | None:
+        return None if g is None else (self._teams[g], self._local[g])
+
+    def _team_slice(self, team: str) -> slice:
+        return slice(0, self.n_blue) if check_team(team) == "blue" else slice(self.n_blue, None)
 
     # ------------------------------------------------------------------ control
     def set_command(self, team: str, index: int, command: RobotCommand) -> None:
         """Command robot ``index`` of ``team`` (field frame); kept until replaced."""
-        raise NotImplementedError
+        g = self._index(team, index)
+        if not isinstance(command, RobotCommand):
+            raise ValueError(f"command must be a RobotCommand, got {type(command).__name__}")
+        self._set(g, command)
+
+    def _set(self, g: int, command: RobotCommand) -> None:
+        self._commands[g] = command
+        self._target[g] = command.target_pos
+        self._target_ori[g] = command.target_orientation
+        cap = self._v_max[g]
+        self._v_cap[g] = cap if command.max_speed is None else min(cap, command.max_speed)
 
     def set_commands(
         self, team: str, commands: Sequence[RobotCommand], team_frame: bool = False
     ) -> None:
         """Command every robot of ``team``; ``team_frame=True`` means the commands are in the
         team's attacking frame (mirrored for yellow)."""
-        raise NotImplementedError
+        t = check_team(team)
+        n = self.n_blue if t == "blue" else self.n_yellow
+        if len(commands) != n:
+            raise ValueError(f"expected {n} commands for team {t}, got {len(commands)}")
+        mirror = team_frame and t == "yellow"
+        for i, cmd in enumerate(commands):
+            if not isinstance(cmd, RobotCommand):
+                raise ValueError(f"commands[{i}] must be a RobotCommand, got {cmd!r}")
+            self._set(self._index(t, i), cmd.mirrored() if mirror else cmd)
 
     def command(self, team: str, index: int) -> RobotCommand:
-        """The current command of a robot."""
-        raise NotImplementedError
+        """The current command of a robot (field frame)."""
+        return self._commands[self._index(team, index)]
 
+    # ------------------------------------------------------------------ stepping
     def step(self, rng: np.random.Generator) -> list[Event]:
-        """Advance one frame (``substeps`` pymunk steps); ``rng`` draws kick noise."""
-        raise NotImplementedError
+        """Advance one frame (``substeps`` pymunk steps); ``rng`` draws kick noise.
+
+        Returns the physics events of the frame in time order.
+        """
+        if not isinstance(rng, np.random.Generator):
+            raise ValueError(f"rng must be a numpy.random.Generator, got {type(rng).__name__}")
+        cfg = self.config
+        self._events = []
+        if self._n:
+            data = self._read()
+            rows = data[self._robot_rows]
+            pos = rows[:, self._col_pos : self._col_pos + 2]
+            vel = rows[:, self._col_vel : self._col_vel + 2]
+            v_cmd = bang_bang_velocity_command(
+                pos, vel, self._target, self._v_cap, self._acc, self._brk, cfg.frame_dt
+            )
+            w_cmd = bang_bang_angular_command(
+                rows[:, self._col_ang],
+                rows[:, self._col_w],
+                self._target_ori,
+                self._w_max,
+                self._alpha,
+                cfg.frame_dt,
+            )
+            out = self._write
+            cv, cw = self._w_col_vel, self._w_col_w
+            out[:, cv : cv + 2] = data[:, self._col_vel : self._col_vel + 2]
+            out[:, cw] = data[:, self._col_w]
+            out[self._control_rows, cv : cv + 2] = v_cmd
+            out[self._control_rows, cw] = w_cmd
+            self._write_buf.set_float_buf(out.reshape(-1))
+            pymunk.batch.set_space_bodies(self._space, _WRITE_FIELDS, self._write_buf)
+        h = cfg.substep_dt
+        for k in range(cfg.substeps):
+            self._substep_time = self._time + k * h
+            self._substep(h, rng)
+        self._frame += 1
+        self._time = self._time + cfg.frame_dt
+        self._cache = None
+        self._keep_ball_inside()
+        self._remember()
+        return self._events
+
+    def _substep(self, h: float, rng: np.random.Generator) -> None:
+        ball = self._ball
+        if self._holder is not None:
+            g = self._holder
+            cmd = self._commands[g]
+            if cmd.kick is not None and self._aligned(g):
+                self._kick(g, rng)
+            elif not cmd.dribble and cmd.kick is None:
+                self._release()
+            else:
+                if not self._hold(g):
+                    self._release()
+        if self._holder is not None:
+            self._space.step(h)
+            self._resolve_pending(rng)
+            return
+        if self._z > 0.0 or self._vz > 0.0:
+            dx, dy = self._air_motion(h)
+        else:
+            dx, dy, vx, vy, wx, wy = ball_ground_motion(self._bv, self._spin, h, self.config.ball)
+            self._bv = (vx, vy)
+            self._spin = (wx, wy)
+        ax, ay = dx / h, dy / h
+        ball.velocity = (ax, ay)
+        self._space.step(h)
+        if self._pending is not None:
+            self._resolve_pending(rng)
+            return
+        vx_after, vy_after = ball.velocity
+        if vx_after != ax or vy_after != ay:
+            self._bv = (self._bv[0] + vx_after - ax, self._bv[1] + vy_after - ay)
+        if self._band or self._ghost or self._z > 0.0:
+            self._update_band()
+
+    def _air_motion(self, h: float) -> tuple[float, float]:
+        """Advance a flying ball by ``h``: constant xy velocity, ballistic z, damped hops at
+        touchdown (spec §3.2); the remainder of a substep after the last hop rolls."""
+        p = self.config.ball
+        g = p.gravity
+        vx, vy = self._bv
+        z, vz = self._z, self._vz
+        dx = dy = 0.0
+        rest = h
+        while rest > 0.0:
+            if z <= 0.0 and vz <= 0.0:
+                ddx, ddy, vx, vy, wx, wy = ball_ground_motion((vx, vy), self._spin, rest, p)
+                self._spin = (wx, wy)
+                dx += ddx
+                dy += ddy
+                z = vz = 0.0
+                break
+            t_td = (vz + math.sqrt(vz * vz + 2.0 * g * max(z, 0.0))) / g
+            if t_td > rest:
+                dx += vx * rest
+                dy += vy * rest
+                z += vz * rest - 0.5 * g * rest * rest
+                vz -= g * rest
+                break
+            dx += vx * t_td
+            dy += vy * t_td
+            rest -= t_td
+            damp = p.chip_damping_xy_first_hop if self._first_hop else p.chip_damping_xy_other_hops
+            self._first_hop = False
+            vx *= damp
+            vy *= damp
+            vz = (g * t_td - vz) * p.chip_damping_z
+            z = 0.0
+            self._spin = (vx, vy)
+            if vz * vz / (2.0 * g) <= p.min_hop_height:
+                vz = 0.0
+        self._bv = (vx, vy)
+        self._z = max(z, 0.0)
+        self._vz = vz if self._z > 0.0 or vz > 0.0 else 0.0
+        return dx, dy
+
+    def _dribbler_point(self, g: int, gap: float) -> tuple[float, float, float, float]:
+        body = self._robots[g]
+        px, py = body.position
+        a = body.angle
+        c, s = math.cos(a), math.sin(a)
+        off = float(self._front[g]) + self.config.ball.radius + gap
+        return px + c * off, py + s * off, c, s
+
+    def _ball_xy(self) -> tuple[float, float]:
+        x, y = self._ball.position
+        return (float(x), float(y))
+
+    def _inside_walls(self, x: float, y: float) -> bool:
+        walls = self.field.rect_with_boundary
+        r = self.config.ball.radius
+        return walls.x_min + r <= x <= walls.x_max - r and walls.y_min + r <= y <= walls.y_max - r
+
+    def _hold(self, g: int) -> bool:
+        """Put the ball at robot ``g``'s dribbler, moving with it; False if that is in a wall."""
+        bx, by, c, s = self._dribbler_point(g, _HOLD_GAP)
+        if not self._inside_walls(bx, by):
+            return False
+        body = self._robots[g]
+        vx, vy = body.velocity
+        w = body.angular_velocity
+        off = float(self._front[g]) + self.config.ball.radius + _HOLD_GAP
+        v = (vx - w * off * s, vy + w * off * c)
+        self._ball.position = (bx, by)
+        self._ball.velocity = v
+        self._bv = v
+        self._spin = v
+        self._z = self._vz = 0.0
+        return True
+
+    def _release(self) -> None:
+        self._holder = None
+        self._spin = self._bv
+
+    def _aligned(self, g: int) -> bool:
+        err = _wrap_scalar(self._robots[g].angle - float(self._target_ori[g]))
+        return abs(err) < self.config.kick_orientation_tolerance
+
+    def _emit(self, kind: str, g: int | None, pos: tuple[float, float], **details: Any) -> None:
+        team, robot = (None, None) if g is None else (self._teams[g], self._local[g])
+        self._events.append(
+            Event(kind, team, robot, self._substep_time, (float(pos[0]), float(pos[1])), details)
+        )
+
+    def _kicker_details(self) -> dict[str, Any]:
+        ti = self._team_index(self._last_kick)
+        return {
+            "kicker_team": None if ti is None else ti[0],
+            "kicker": None if ti is None else ti[1],
+        }
+
+    def _kick(self, g: int, rng: np.random.Generator) -> None:
+        cfg = self.config
+        cmd = self._commands[g]
+        kick = cmd.kick
+        assert kick is not None
+        pos = self._ball_xy()
+        if (
+            self._kick_live
+            and self._last_kick is not None
+            and self._last_kick != g
+            and self._teams[self._last_kick] == self._teams[g]
+        ):
+            self._emit("pass_received", g, pos, redirect=True, **self._kicker_details())
+        speed = min(kick.speed, cfg.max_kick_speed)
+        if cfg.kick_speed_noise > 0:
+            speed *= max(0.0, 1.0 + float(rng.normal(0.0, cfg.kick_speed_noise)))
+        body = self._robots[g]
+        direction = body.angle
+        if cfg.kick_direction_noise > 0:
+            direction += float(rng.normal(0.0, cfg.kick_direction_noise))
+        bx, by, _, _ = self._dribbler_point(g, _KICK_GAP)
+        walls = self.field.rect_with_boundary.with_margin(-cfg.ball.radius)
+        bx = min(max(bx, walls.x_min), walls.x_max)
+        by = min(max(by, walls.y_min), walls.y_max)
+        c, s = math.cos(direction), math.sin(direction)
+        self._holder = None
+        self._z = 0.0
+        if kick.kick is KickType.CHIP:
+            horizontal = speed * math.cos(cfg.chip_angle)
+            vz = speed * math.sin(cfg.chip_angle)
+            self._bv = (horizontal * c, horizontal * s)
+            if vz * vz / (2 * cfg.ball.gravity) <= cfg.ball.min_hop_height:
+                self._vz = 0.0
+                self._spin = self._bv
+            else:
+                self._vz = vz
+                self._spin = (0.0, 0.0)
+                self._first_hop = True
+        else:
+            self._bv = (speed * c, speed * s)
+            self._vz = 0.0
+            self._spin = (0.0, 0.0)
+        self._ball.position = (bx, by)
+        self._ball.velocity = self._bv
+        self._last_kick = g
+        self._last_touch = g
+        self._kick_live = True
+        self._no_capture_until[g] = self._substep_time + _KICK_NO_CAPTURE
+        self._emit(
+            "kick",
+            g,
+            (bx, by),
+            kick=kick.kick,
+            speed=speed,
+            direction=_wrap_scalar(direction),
+            redirect=cmd.redirect,
+            vel3=(self._bv[0], self._bv[1], self._vz),
+        )
+        self._set(g, dataclasses.replace(cmd, kick=None, redirect=False))
+        self._update_band()
+
+    def _capture(self, g: int) -> None:
+        pos = self._ball_xy()
+        kind = "capture"
+        details: dict[str, Any] = {}
+        if self._kick_live and self._last_kick is not None:
+            details = self._kicker_details()
+            if self._teams[self._last_kick] == self._teams[g] and self._last_kick != g:
+                kind = "pass_received"
+                details["redirect"] = False
+        self._kick_live = False
+        self._holder = g
+        self._last_touch = g
+        self._emit(kind, g, pos, **details)
+        if not self._hold(g):
+            self._release()
+
+    def _resolve_pending(self, rng: np.random.Generator) -> None:
+        if self._pending is None:
+            return
+        kind, g = self._pending
+        self._pending = None
+        if kind == "kick":
+            self._kick(g, rng)
+        else:
+            self._capture(g)
+
+    # collision callbacks (ball ↔ robot); only Python state changes happen inside them
+    def _on_begin(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: Any) -> None:
+        g = self._shape_robot[arbiter.shapes[1]]
+        if self._holder is not None:
+            if g == self._holder:
+                arbiter.process_collision = False
+                return
+            self._release()  # another robot knocks the ball off the dribbler
+        pos = self._ball_xy()
+        self._last_touch = g
+        self._emit("touch", g, pos)
+        if (
+            self._kick_live
+            and self._last_kick is not None
+            and self._teams[self._last_kick] != self._teams[g]
+        ):
+            self._emit("interception", g, pos, **self._kicker_details())
+            self._kick_live = False
+
+    def _on_pre_solve(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: Any) -> None:
+        g = self._shape_robot[arbiter.shapes[1]]
+        if g == self._holder or (self._pending is not None and self._pending[1] == g):
+            arbiter.process_collision = False
+            return
+        if self._pending is not None or self._holder is not None:
+            return
+        cmd = self._commands[g]
+        if not (cmd.dribble or cmd.kick is not None):
+            return
+        if self._substep_time < self._no_capture_until[g]:
+            return
+        body = self._robots[g]
+        px, py = body.position
+        a = body.angle
+        c, s = math.cos(a), math.sin(a)
+        bx, by = self._ball.position
+        lx = (bx - px) * c + (by - py) * s
+        ly = -(bx - px) * s + (by - py) * c
+        front = float(self._front[g])
+        half_chord = math.sqrt(self.config.robot_radius**2 - front * front)
+        if lx < front or abs(ly) > half_chord + self.config.dribbler_width:
+            return
+        rvx, rvy = body.velocity
+        bvx, bvy = self._ball.velocity
+        closing = (rvx - bvx) * c + (rvy - bvy) * s
+        if cmd.kick is not None and (cmd.redirect or self._aligned(g)):
+            self._pending = ("kick", g)
+        elif closing < self.config.capture_speed:
+            self._pending = ("capture", g)
+        else:
+            return
+        arbiter.process_collision = False
+
+    def _update_band(self) -> None:
+        p = self.config.ball
+        z = self._z
+        band = 0 if z <= p.max_interceptable_height else (1 if z <= self.field.goal_height else 2)
+        if band == 0 and (self._band != 0 or self._ghost):
+            # a ball coming down onto a robot passes through it instead of being shot out
+            bx, by = self._ball.position
+            reach = self.config.robot_radius + p.radius
+            self._ghost = any(
+                (b.position[0] - bx) ** 2 + (b.position[1] - by) ** 2 < reach * reach
+                for b in self._robots
+            )
+            if self._ghost:
+                band = 1
+        if band != self._band:
+            self._band = band
+            self._ball_shape.filter = _BALL_FILTERS[band]
+
+    def _keep_ball_inside(self) -> None:
+        """Safety net: a ball outside the walls (never expected) is put back and reflected."""
+        bx, by = self._ball.position
+        if self._inside_walls(bx, by):
+            return
+        walls = self.field.rect_with_boundary.with_margin(-self.config.ball.radius)
+        vx, vy = self._bv
+        if not walls.x_min <= bx <= walls.x_max:
+            vx = -vx
+        if not walls.y_min <= by <= walls.y_max:
+            vy = -vy
+        self._ball.position = (
+            min(max(bx, walls.x_min), walls.x_max),
+            min(max(by, walls.y_min), walls.y_max),
+        )
+        self._bv = (vx, vy)
+        self._spin = self._bv
+        self._ball.velocity = self._bv
 
     # ------------------------------------------------------------------ read-outs
+    def _read(self) -> FloatArray:
+        if self._cache is None:
+            self._read_buf.clear()
+            pymunk.batch.get_space_bodies(self._space, _READ_FIELDS, self._read_buf)
+            raw = np.frombuffer(self._read_buf.float_buf(), dtype=np.float64)
+            self._cache = raw.reshape(self._n_bodies, self._read_stride).copy()
+        return self._cache
+
+    def _remember(self) -> None:
+        if self.config.obs_latency_frames > 0:
+            self._history.append(self._snapshot())
+
+    def _snapshot(self) -> tuple[FloatArray, ...]:
+        rows = self._read()[self._robot_rows]
+        return (
+            self.ball_pos3,
+            self.ball_vel3,
+            np.array(self._spin),
+            rows[:, self._col_pos : self._col_pos + 2].copy(),
+            rows[:, self._col_vel : self._col_vel + 2].copy(),
+            _wrap(rows[:, self._col_ang]),
+            rows[:, self._col_w].copy(),
+            np.array([self._time]),
+        )
+
     @property
     def time(self) -> float:
         """Simulation time [s]."""
-        raise NotImplementedError
+        return self._time
+
+    @property
+    def frame(self) -> int:
+        """Frames stepped since the last reset / set_state."""
+        return self._frame
 
     @property
     def ball_pos3(self) -> FloatArray:
         """(3,) ball position [m]."""
-        raise NotImplementedError
+        x, y = self._ball.position
+        return np.array([x, y, self._z])
 
     @property
     def ball_vel3(self) -> FloatArray:
         """(3,) ball velocity [m/s]."""
-        raise NotImplementedError
+        return np.array([self._bv[0], self._bv[1], self._vz])
 
     @property
     def ball_pos(self) -> FloatArray:
         """(2,) ball position on the ground plane [m]."""
-        raise NotImplementedError
+        x, y = self._ball.position
+        return np.array([x, y])
 
     @property
     def ball_vel(self) -> FloatArray:
         """(2,) horizontal ball velocity [m/s]."""
-        raise NotImplementedError
+        return np.array(self._bv)
+
+    @property
+    def ball_spin(self) -> FloatArray:
+        """(2,) rolling-equivalent spin ω·r [m/s] (equals ``ball_vel`` for a rolling ball)."""
+        return np.array(self._spin)
 
     def robot_pos(self, team: str) -> FloatArray:
         """(n, 2) robot centres [m]."""
-        raise NotImplementedError
+        rows = self._robot_rows[self._team_slice(team)]
+        return self._read()[rows, self._col_pos : self._col_pos + 2].copy()
 
     def robot_vel(self, team: str) -> FloatArray:
         """(n, 2) robot velocities [m/s]."""
-        raise NotImplementedError
+        rows = self._robot_rows[self._team_slice(team)]
+        return self._read()[rows, self._col_vel : self._col_vel + 2].copy()
 
     def robot_orientation(self, team: str) -> FloatArray:
-        """(n,) orientations in (-pi, pi] [rad]."""
-        raise NotImplementedError
+        """(n,) orientations in [-pi, pi) [rad]."""
+        rows = self._robot_rows[self._team_slice(team)]
+        return _wrap(self._read()[rows, self._col_ang])
 
     def robot_angular_vel(self, team: str) -> FloatArray:
         """(n,) angular velocities [rad/s]."""
-        raise NotImplementedError
+        rows = self._robot_rows[self._team_slice(team)]
+        result: FloatArray = self._read()[rows, self._col_w].copy()
+        return result
 
     def dribbler_pos(self, team: str) -> FloatArray:
         """(n, 2) centres of the robots' flat fronts [m]."""
-        raise NotImplementedError
+        ang = self.robot_orientation(team)
+        front = self._front[self._team_slice(team)]
+        offset = np.stack([np.cos(ang), np.sin(ang)], axis=-1) * front[:, None]
+        result: FloatArray = self.robot_pos(team) + offset
+        return result
+
+    def limits(self, team: str) -> RobotLimits:
+        """The movement limits of ``team``."""
+        return self.config.limits(team)
 
     @property
     def possession(self) -> tuple[TeamName, int] | None:
         """``(team, index)`` of the robot holding the ball at its dribbler, or ``None``."""
-        raise NotImplementedError
+        return self._team_index(self._holder)
 
     @property
     def last_touch(self) -> tuple[TeamName, int] | None:
         """``(team, index)`` of the last robot that touched the ball, or ``None``."""
-        raise NotImplementedError
+        return self._team_index(self._last_touch)
 
     @property
     def last_kick(self) -> tuple[TeamName, int] | None:
         """``(team, index)`` of the last robot that kicked, or ``None``."""
-        raise NotImplementedError
+        return self._team_index(self._last_kick)
+
+    @property
+    def kick_live(self) -> bool:
+        """True from a kick until the ball is captured or touched by the other team."""
+        return self._kick_live
 
     def world_state(
         self,
@@ -470,7 +1357,71 @@ class Simulation:
         required; with latency, the state of ``obs_latency_frames`` frames ago is used.
         ``ball_handler`` is set to the holding robot when ``team`` has the ball.
         """
-        raise NotImplementedError
+        t = check_team(team)
+        cfg = self.config
+        snap = self._history[0] if cfg.obs_latency_frames > 0 else self._snapshot()
+        ball3, vel3, spin, pos, vel, ang, w, when = snap
+        noisy = cfg.obs_pos_noise > 0 or cfg.obs_vel_noise > 0 or cfg.obs_orientation_noise > 0
+        if noisy:
+            if rng is None:
+                raise ValueError("world_state needs an rng when observation noise is configured")
+            ball3 = ball3.copy()
+            ball3[:2] += rng.normal(0.0, cfg.obs_pos_noise, 2)
+            vel3 = vel3.copy()
+            vel3[:2] += rng.normal(0.0, cfg.obs_vel_noise, 2)
+            pos = pos + rng.normal(0.0, cfg.obs_pos_noise, pos.shape)
+            vel = vel + rng.normal(0.0, cfg.obs_vel_noise, vel.shape)
+            ang = _wrap(ang + rng.normal(0.0, cfg.obs_orientation_noise, ang.shape))
+            walls = self.field.rect_with_boundary
+            lo, hi = np.array([walls.x_min, walls.y_min]), np.array([walls.x_max, walls.y_max])
+            pos = np.clip(pos, lo, hi)
+            ball3[:2] = np.clip(ball3[:2], lo, hi)
+        ours, theirs = self._team_slice(t), self._team_slice(other_team(t))
+        sign = 1.0 if t == "blue" else -1.0
+        turn = 0.0 if t == "blue" else math.pi
+        holder = self.possession
+        return WorldState(
+            field=self.field,
+            ball_pos=sign * ball3[:2],
+            ball_vel=sign * vel3[:2],
+            our_pos=sign * pos[ours],
+            our_vel=sign * vel[ours],
+            their_pos=sign * pos[theirs],
+            their_vel=sign * vel[theirs],
+            our_orientation=_wrap(ang[ours] + turn),
+            their_orientation=_wrap(ang[theirs] + turn),
+            our_keeper=our_keeper,
+            their_keeper=their_keeper,
+            game_state=game_state,
+            ball_z=float(ball3[2]),
+            ball_vel_z=float(vel3[2]),
+            time=float(when[0]),
+            our_angular_vel=w[ours],
+            their_angular_vel=w[theirs],
+            our_limits=cfg.limits(t),
+            their_limits=cfg.limits(other_team(t)),
+            ball_handler=holder[1] if holder is not None and holder[0] == t else None,
+            ball_spin=sign * spin / cfg.ball.radius,
+        )
+
+    # ------------------------------------------------------------------ pickling
+    def __getstate__(self) -> dict[str, Any]:
+        return {
+            "field": self.field,
+            "n_blue": self.n_blue,
+            "n_yellow": self.n_yellow,
+            "config": self.config,
+            "state": self.get_state(),
+            "commands": list(self._commands),
+            "no_capture_until": self._no_capture_until.copy(),
+        }
+
+    def __setstate__(self, data: dict[str, Any]) -> None:
+        self.__init__(data["field"], data["n_blue"], data["n_yellow"], data["config"])  # type: ignore[misc]
+        self.set_state(data["state"])
+        for g, cmd in enumerate(data["commands"]):
+            self._set(g, cmd)
+        self._no_capture_until = np.array(data["no_capture_until"], dtype=np.float64)
 
 
 __all__ = [
@@ -483,6 +1434,9 @@ __all__ = [
     "SimState",
     "Simulation",
     "TeamName",
+    "ball_ground_motion",
+    "bang_bang_angular_command",
+    "bang_bang_velocity_command",
     "check_team",
     "other_team",
 ]
