@@ -1,4 +1,14 @@
-"""Pass raters (spec §9). Every rater maps a batch of passes to scores in [0, 1]."""
+"""Pass raters (paper §2.3, spec §9). Every rater maps a batch of passes to scores in [0, 1].
+
+Usage, once per frame::
+
+    ctx = RatingContext.build(world, RatingConfig(), stats=None)
+    scores = rate_all(batch, ctx)                  # {PassRating: (n,) float64 in [0, 1]}
+    scores = apply_hysteresis(scores, batch, previous_selected, ctx.config.hysteresis)
+
+Each rater is an object with ``rate(batch, ctx) -> (n,)``; :data:`RATERS` maps every
+:class:`PassRating` to its rater. The scores are independent (never mixed, paper §2.3).
+"""
 
 from __future__ import annotations
 
@@ -16,4 +26,43 @@ class PassRating(enum.Enum):
     FINISHER = "finisher"
 
 
-__all__ = ["PassRating"]
+# The rest of the package imports PassRating from here, so it must be defined first.
+from heuristics.rating.angle_range import (  # noqa: E402
+    AngleRangeConfig,
+    FinisherConfig,
+    GoalKickConfig,
+    RedirectConfig,
+)
+from heuristics.rating.context import (  # noqa: E402
+    BallModel,
+    RatingConfig,
+    RatingContext,
+)
+from heuristics.rating.dynamic import DynamicInterceptionConfig, PassStatsView  # noqa: E402
+from heuristics.rating.hysteresis import HysteresisConfig, apply_hysteresis  # noqa: E402
+from heuristics.rating.interception import InterceptionConfig, RateCombination  # noqa: E402
+from heuristics.rating.passability import PassabilityConfig  # noqa: E402
+from heuristics.rating.pressure import PressureConfig  # noqa: E402
+from heuristics.rating.registry import RATERS, Rater, rate_all  # noqa: E402
+
+__all__ = [
+    "RATERS",
+    "AngleRangeConfig",
+    "BallModel",
+    "DynamicInterceptionConfig",
+    "FinisherConfig",
+    "GoalKickConfig",
+    "HysteresisConfig",
+    "InterceptionConfig",
+    "PassRating",
+    "PassStatsView",
+    "PassabilityConfig",
+    "PressureConfig",
+    "RateCombination",
+    "Rater",
+    "RatingConfig",
+    "RatingContext",
+    "RedirectConfig",
+    "apply_hysteresis",
+    "rate_all",
+]

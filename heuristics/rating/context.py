@@ -1,0 +1,200 @@
+"""Per-frame rating context and the configuration tree of all raters (spec §9).
+
+:meth:`RatingContext.build` is called once per frame. It selects the robots the raters look at
+(spec §9 ``PassRatingCalc``):
+
+* **considered bots** = every robot of both teams except our keeper (goal-kick obstacles);
+* **interception bots** = considered bots minus their keeper.
+
+and prepares everything that does not depend on the passes: the slow/fast moving-robot tables of
+the interception rater (batched over robots), the dynamic-interception adjustments from the pass
+statistics, the zone grid.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+from heuristics.ball import BallParams
+from heuristics.rating.angle_range import (
+    AngleRangeConfig,
+    FinisherConfig,
+    GoalKickConfig,
+    RedirectConfig,
+)
+from heuristics.rating.dynamic import DynamicInterceptionConfig, PassStatsView, stats_adjustments
+from heuristics.rating.hysteresis import HysteresisConfig
+from heuristics.rating.interception import InterceptionBots, InterceptionConfig
+from heuristics.rating.passability import PassabilityConfig
+from heuristics.rating.pressure import PressureConfig
+from heuristics.world import WorldState
+from heuristics.zones import ZoneGrid, ZoneGridConfig
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.int64]
+BoolArray = NDArray[np.bool_]
+
+BallModel = BallParams
+"""The ball parameters the raters use (an alias, so ``rating`` needs no ball types of its own)."""
+
+
+@dataclass(frozen=True)
+class RatingConfig:
+    """All rater parameters (spec §9 defaults); every part is a frozen dataclass."""
+
+    passability: PassabilityConfig = field(default_factory=PassabilityConfig)
+    pressure: PressureConfig = field(default_factory=PressureConfig)
+    interception: InterceptionConfig = field(default_factory=InterceptionConfig)
+    dynamic: DynamicInterceptionConfig = field(default_factory=DynamicInterceptionConfig)
+    angle_range: AngleRangeConfig = field(default_factory=AngleRangeConfig)
+    goal_kick: GoalKickConfig = field(default_factory=GoalKickConfig)
+    redirect: RedirectConfig = field(default_factory=RedirectConfig)
+    finisher: FinisherConfig = field(default_factory=FinisherConfig)
+    hysteresis: HysteresisConfig = field(default_factory=HysteresisConfig)
+    zones: ZoneGridConfig = field(default_factory=ZoneGridConfig)
+
+    def __post_init__(self) -> None:
+        for key, expected in _PART_TYPES.items():
+            value = getattr(self, key)
+            if not isinstance(value, expected):
+                raise ValueError(
+                    f"RatingConfig.{key} must be a {expected.__name__}, got {type(value).__name__}"
+                )
+
+
+_PART_TYPES: dict[str, type] = {
+    "passability": PassabilityConfig,
+    "pressure": PressureConfig,
+    "interception": InterceptionConfig,
+    "dynamic": DynamicInterceptionConfig,
+    "angle_range": AngleRangeConfig,
+    "goal_kick": GoalKickConfig,
+    "redirect": RedirectConfig,
+    "finisher": FinisherConfig,
+    "hysteresis": HysteresisConfig,
+    "zones": ZoneGridConfig,
+}
+
+
+@dataclass(frozen=True, eq=False)
+class ConsideredBots:
+    """Robots the raters consider (both teams, our keeper excluded), struct of arrays.
+
+    Shapes ``(k,)`` / ``(k, 2)``: ``pos``, ``vel`` [m, m/s]; ``is_ours`` (team); ``index`` (row in
+    ``our_pos`` or ``their_pos``); ``v_max``, ``acc_max`` [m/s, m/s²] movement limits;
+    ``is_their_keeper``; ``is_marker`` (opponent man-to-man marker, spec §9.3).
+    """
+
+    pos: FloatArray
+    vel: FloatArray
+    is_ours: BoolArray
+    index: IntArray
+    v_max: FloatArray
+    acc_max: FloatArray
+    is_their_keeper: BoolArray
+    is_marker: BoolArray
+
+    def __len__(self) -> int:
+        return int(self.pos.shape[0])
+
+    @classmethod
+    def from_world(cls, world: WorldState) -> ConsideredBots:
+        """Spec §9 ``consideredBots``: all robots except our keeper (order: ours, then theirs)."""
+        ours = np.arange(world.n_ours)
+        if world.our_keeper is not None:
+            ours = ours[ours != world.our_keeper]
+        theirs = np.arange(world.n_theirs)
+        n_o, n_t = len(ours), len(theirs)
+        assert world.their_markers is not None
+        return cls(
+            pos=np.concatenate([world.our_pos[ours], world.their_pos]).reshape(-1, 2),
+            vel=np.concatenate([world.our_vel[ours], world.their_vel]).reshape(-1, 2),
+            is_ours=np.concatenate([np.ones(n_o, bool), np.zeros(n_t, bool)]),
+            index=np.concatenate([ours, theirs]).astype(np.int64),
+            v_max=np.concatenate(
+                [np.full(n_o, world.our_limits.v_max), np.full(n_t, world.their_limits.v_max)]
+            ),
+            acc_max=np.concatenate(
+                [np.full(n_o, world.our_limits.acc_max), np.full(n_t, world.their_limits.acc_max)]
+            ),
+            is_their_keeper=np.concatenate(
+                [
+                    np.zeros(n_o, bool),
+                    theirs == (-1 if world.their_keeper is None else world.their_keeper),
+                ]
+            ),
+            is_marker=np.concatenate([np.zeros(n_o, bool), world.their_markers.astype(bool)]),
+        )
+
+
+@dataclass(frozen=True, eq=False)
+class RatingContext:
+    """Everything the raters need besides the passes, built once per frame.
+
+    Attributes:
+        world: the frame.
+        config: the rater parameters.
+        ball: ball-model parameters (must be the ones the passes were created with).
+        bots: the considered bots (goal-kick obstacles).
+        intercept: the interception rater's robot tables (considered bots minus their keeper).
+        scoring_factor_offset: dynamic-interception offset of the scoring factor (§9.4).
+        zone_bonus: (10, 10) dynamic zone bonus, or ``None`` (dynamic off or no statistics).
+        zones: the zone grid of the field.
+    """
+
+    world: WorldState
+    config: RatingConfig
+    ball: BallParams
+    bots: ConsideredBots
+    intercept: InterceptionBots
+    scoring_factor_offset: float
+    zone_bonus: FloatArray | None
+    zones: ZoneGrid
+
+    @classmethod
+    def build(
+        cls,
+        world: WorldState,
+        config: RatingConfig | None = None,
+        stats: PassStatsView | None = None,
+        ball: BallParams | None = None,
+    ) -> RatingContext:
+        """Prepare one frame. ``ball`` defaults to ``BallParams()`` (pass the pipeline's)."""
+        if not isinstance(world, WorldState):
+            raise ValueError(f"world must be a WorldState, got {type(world).__name__}")
+        config = RatingConfig() if config is None else config
+        if not isinstance(config, RatingConfig):
+            raise ValueError(f"config must be a RatingConfig, got {type(config).__name__}")
+        ball = BallParams() if ball is None else ball
+        if not isinstance(ball, BallParams):
+            raise ValueError(f"ball must be a BallParams, got {type(ball).__name__}")
+        if stats is not None and not isinstance(stats, PassStatsView):
+            raise ValueError(
+                "stats must provide n_passes, n_successful, zone_successful and zone_failed"
+            )
+        bots = ConsideredBots.from_world(world)
+        offset, bonus = stats_adjustments(stats, config.dynamic)
+        keep = ~bots.is_their_keeper
+        intercept = InterceptionBots.build(
+            pos=bots.pos[keep],
+            vel=bots.vel[keep],
+            is_ours=bots.is_ours[keep],
+            index=bots.index[keep],
+            v_max=bots.v_max[keep],
+            acc_max=bots.acc_max[keep],
+            is_marker=bots.is_marker[keep],
+            config=config.interception,
+        )
+        return cls(
+            world=world,
+            config=config,
+            ball=ball,
+            bots=bots,
+            intercept=intercept,
+            scoring_factor_offset=offset,
+            zone_bonus=bonus,
+            zones=ZoneGrid(world.field, config.zones),
+        )

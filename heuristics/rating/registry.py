@@ -1,0 +1,48 @@
+"""The rater registry: one rater object per :class:`PassRating`."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from types import MappingProxyType
+from typing import TYPE_CHECKING, Protocol
+
+import numpy as np
+from numpy.typing import NDArray
+
+from heuristics.passes import PassBatch
+from heuristics.rating import PassRating
+from heuristics.rating.angle_range import FinisherRater, GoalKickRater, RedirectGoalKickRater
+from heuristics.rating.interception import InterceptionRater
+from heuristics.rating.passability import PassabilityRater
+from heuristics.rating.pressure import PressureRater
+
+if TYPE_CHECKING:
+    from heuristics.rating.context import RatingContext
+
+FloatArray = NDArray[np.float64]
+
+
+class Rater(Protocol):
+    """A pass rater: ``rate(batch, ctx)`` returns ``(n,)`` float64 scores in [0, 1]."""
+
+    def rate(self, batch: PassBatch, ctx: RatingContext) -> FloatArray: ...
+
+
+RATERS: Mapping[PassRating, Rater] = MappingProxyType(
+    {
+        PassRating.PASSABILITY: PassabilityRater(),
+        PassRating.PRESSURE: PressureRater(),
+        PassRating.INTERCEPTION: InterceptionRater(),
+        PassRating.GOAL_KICK: GoalKickRater(),
+        PassRating.REDIRECT_GOAL_KICK: RedirectGoalKickRater(),
+        PassRating.FINISHER: FinisherRater(),
+    }
+)
+"""Every rating → its rater (spec §9: all six are always computed)."""
+
+
+def rate_all(batch: PassBatch, ctx: RatingContext) -> dict[PassRating, FloatArray]:
+    """All six scores of every pass, ``{rating: (n,) float64 in [0, 1]}`` in PassRating order."""
+    if not isinstance(batch, PassBatch):
+        raise ValueError(f"batch must be a PassBatch, got {type(batch).__name__}")
+    return {rating: RATERS[rating].rate(batch, ctx) for rating in PassRating}
