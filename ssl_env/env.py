@@ -1,0 +1,967 @@
+"""SSL pass selection: a PettingZoo environment of RoboCup SSL passing (``ssl_pass_v0``).
+
+Our team (blue, attacking +x) plays against scripted opponents (yellow) in a pymunk simulation.
+At every decision step each of our robots picks one of the candidates the TIGERs Mannheim pass
+pipeline (:mod:`heuristics.pipeline`) generated and rated: the ball carrier a pass, a shot or
+holding the ball, every other robot a reception spot or the heuristic positioning.
+
+==================  ===========================================================================
+Import              ``ssl_env.parallel_env(scenario="pass_3v2", render_mode=None, **overrides)``;
+                    ``ssl_env.env(...)`` (AEC); Gymnasium ``ssl_env/PassSelect-v0``
+Agents              ``blue_0 ... blue_{n-1}``: all our robots (``blue_0`` is the keeper when the
+                    scenario has one); the same spaces for all (parameter sharing)
+Action space        ``Discrete(K + 2)``, K = ``n_candidates`` (default 8)
+Observation space   ``Dict(observation=Box(float32, (d,)), action_mask=Box(int8, (K + 2,)))``
+Parallel API        yes
+Manual control      no
+==================  ===========================================================================
+
+Agents
+------
+Every robot of ours is an agent for the whole episode. Opponents are scripted profiles
+(:mod:`ssl_env.opponents`: interceptor, passive, man marker, zone defender, keeper), drawn per
+episode from the scenario's pools. Robots that are busy (kicking a pass, receiving one, fetching
+a loose ball, keeping goal) follow their task; their mask then allows only "hold".
+
+Observation
+-----------
+``observation`` is the agent's view in the attacking frame (+x = towards their goal), every
+value normalised and clipped into the Box bounds; ``action_mask`` marks the valid actions.
+Blocks in order (:class:`~ssl_env.observations.ObservationLayout`; n our robots, m theirs):
+
+=============  ===========  ============================================  =====================
+block          width        content                                       units → scale
+=============  ===========  ============================================  =====================
+self           9            x, y; vx, vy; cos θ, sin θ; has ball; is      m / half extent to
+                            keeper; receives the ongoing pass             the walls; m/s / 6.5
+ball           6            x, y; vx, vy; z; vz                           m; m/s / 6.5; z / 2 m
+teammates      6 (n - 1)    x, y, vx, vy, has ball, is keeper (by id)     as above
+opponents      5 m          x, y, vx, vy, is keeper (by id)               as above
+game           10           game state one-hot (6); possession ours /     flags; fraction
+                            theirs / loose; fraction of time left
+shoot          3            shoot available; direct goal score; aim y     [0, 1]; m / half width
+slots          15 K         valid; 6 scores (PassRating order: PASSABI-   [0, 2] scores; s / 5;
+                            LITY, PRESSURE, INTERCEPTION, GOAL_KICK,      m/s / 6.5; m / half
+                            REDIRECT_GOAL_KICK, FINISHER); chip; dura-    extent; id / (n - 1)
+                            tion; kick speed; receiving speed; target
+                            x, y; receiver; chosen by the phase selector
+=============  ===========  ============================================  =====================
+
+Action
+------
+See :mod:`ssl_env.actions`: slot i < K is the carrier's i-th pass candidate (for the others:
+move to their i-th reception spot), K shoots at the best goal target, K + 1 holds. Candidates
+are in the canonical order documented there (INTERCEPTION score descending; the selector's
+pass is always among the carrier's slots). Masked actions are executed as hold; malformed ones
+(out of range, NaN, bool, float, unknown agent) raise ``ValueError`` and leave the env as it was.
+
+Rewards
+-------
+One team reward for all agents: Σ weight · component over the named components ``goal``,
+``conceded``, ``pass_completed``, ``possession_lost``, ``ball_out`` (counts) and ``time_held``
+(seconds); weights per scenario (:class:`~ssl_env.scenarios.RewardWeights`, override with
+``reward={...}``). ``info[agent]["reward_components"]`` holds the weighted components.
+
+Starting state
+--------------
+Randomised from the ``reset`` seed (:func:`~ssl_env.scenarios.sample_start`): pass_3v2 /
+attack_4v3 with the ball at one of our robots in their half, keepaway_3v2 with our robots in three
+corners of the box, freekick_4v4 in ``FREE_KICK_US``, game_6v6 / game_11v11 with our kick-off.
+
+Episode end
+-----------
+*Terminated*: a goal (either side), the ball out of the field or the scenario's region, a foul,
+or the opponents gaining the ball, in every scenario but the games (there goals restart with a
+kick-off and out-balls with a free kick, and nothing terminates). *Truncated*: after
+``max_episode_time`` simulated seconds or ``max_decision_steps`` decisions.
+
+Timing
+------
+``decision="event"`` (default): a step lasts until one of our robots must choose again: it gains
+the ball, the carrier's hold (``hold_time``) or a kick attempt expired, or the episode ends
+(cap ``max_step_time``). ``decision="fixed"``: a step lasts ``control_period`` (default 0.1 s).
+The physics runs at 60 frames/s (×4 substeps); the pipeline runs once per decision step.
+
+Arguments
+---------
+``scenario``: a name in :data:`~ssl_env.scenarios.SCENARIOS` (``pass_3v2``, ``keepaway_3v2``,
+``attack_4v3``, ``freekick_4v4``, ``game_6v6``, ``game_11v11``) or a
+:class:`~ssl_env.scenarios.ScenarioConfig`; ``render_mode``: ``None``, ``"rgb_array"`` or
+``"human"``; ``**overrides``: any :class:`~ssl_env.scenarios.ScenarioConfig` field (e.g.
+``decision="fixed"``, ``max_episode_time=5.0``, ``n_candidates=6``,
+``reward={"time_held": 0.1}``). Unknown names raise ``ValueError`` listing the accepted ones.
+
+Info
+----
+Per agent: ``action_mask``, ``heuristic_action`` (what the TIGERs strategy would do,
+:func:`~ssl_env.behaviours.heuristic_action`), ``is_carrier``, ``carrier`` (agent id or None),
+``selected_phase``, ``shoot_score``, ``reward_components``, ``tally`` (raw components),
+``events`` (kinds seen this step), ``stats`` (episode counters: passes attempted / completed,
+shots, interceptions, goals, conceded, ball_out, possession_time [s]), ``time`` [s],
+``decision_steps``, ``end_reason``.
+
+Version history
+---------------
+* v0: initial release.
+"""
+
+from __future__ import annotations
+
+import copy
+import dataclasses
+import time as _time
+from collections.abc import Mapping
+from typing import Any, ClassVar
+
+import numpy as np
+from gymnasium import spaces
+from numpy.typing import NDArray
+from pettingzoo import ParallelEnv  # type: ignore[import-untyped]
+from pettingzoo.utils import parallel_to_aec  # type: ignore[import-untyped]
+from pettingzoo.utils.env import AECEnv  # type: ignore[import-untyped]
+
+from heuristics.geometry import BALL_RADIUS
+from heuristics.passes import KickType
+from heuristics.pipeline import PassPipeline, PipelineOutput
+from heuristics.world import GameState, WorldState
+from ssl_env import behaviours as bh
+from ssl_env.actions import (
+    Intent,
+    IntentKind,
+    SlotTable,
+    carrier_slots,
+    decode_action,
+    receiver_slots,
+    validate_action,
+)
+from ssl_env.behaviours import BehaviourConfig, Task, TaskKind
+from ssl_env.observations import ObservationLayout, PassFeatures, TeamView, build_observations
+from ssl_env.opponents import OpponentTeam
+from ssl_env.physics import Event, PhysicsConfig, Simulation
+from ssl_env.rewards import StepTally, reward_from_tally
+from ssl_env.rules import Referee, RulesConfig, Stage
+from ssl_env.scenarios import ScenarioConfig, make_config, sample_start
+
+RENDER_MODES = ("human", "rgb_array")
+FRAME_DT = 1.0 / 60.0
+STAGES = ("decide", "behaviour", "opponents", "physics", "pipeline", "observation")
+"""Profiled stages (``env.profile`` accumulates seconds per stage)."""
+
+_BUSY = (TaskKind.RECEIVE, TaskKind.INTERCEPT, TaskKind.KEEP_GOAL)
+_KICKING = (TaskKind.PASS, TaskKind.SHOOT)
+_STATS = (
+    "passes_attempted",
+    "passes_completed",
+    "shots",
+    "interceptions",
+    "goals",
+    "conceded",
+    "ball_out",
+    "possession_time",
+)
+
+
+class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
+    """The PettingZoo ``ParallelEnv`` (module docstring). Build with :func:`parallel_env`."""
+
+    metadata: ClassVar[dict[str, Any]] = {
+        "name": "ssl_pass_v0",
+        "render_modes": list(RENDER_MODES),
+        "render_fps": 30,
+        "is_parallelizable": True,
+    }
+
+    def __init__(
+        self,
+        scenario: str | ScenarioConfig = "pass_3v2",
+        render_mode: str | None = None,
+        **overrides: Any,
+    ) -> None:
+        if render_mode is not None and render_mode not in RENDER_MODES:
+            raise ValueError(
+                f"render_mode must be None or one of {RENDER_MODES}, got {render_mode!r}"
+            )
+        self.config = make_config(scenario, **overrides)
+        self.render_mode = render_mode
+        cfg = self.config
+        self.field = cfg.field_geometry
+        self.possible_agents = list(cfg.agents)
+        self.agents: list[str] = []
+        self.layout = ObservationLayout(cfg.n_blue, cfg.n_yellow, cfg.n_candidates, self.field)
+        self.observation_spaces = {a: self._make_observation_space() for a in self.possible_agents}
+        self.action_spaces = {a: spaces.Discrete(cfg.n_actions) for a in self.possible_agents}
+        self._behaviour = BehaviourConfig(shoot_threshold=cfg.shoot_threshold)
+        self._physics = PhysicsConfig(
+            kick_speed_noise=cfg.kick_noise,
+            kick_direction_noise=cfg.kick_noise,
+        ).replace(yellow_limits=_scaled_limits(PhysicsConfig().yellow_limits, cfg.opponent_speed))
+        self._blue_keeper = 0 if cfg.blue_keeper else None
+        self._yellow_keeper = 0 if (cfg.yellow_keeper and cfg.n_yellow) else None
+        self._pipeline = PassPipeline()
+        self._rng = np.random.default_rng()
+        self._sim: Simulation | None = None
+        self._referee: Referee | None = None
+        self._renderer: Any = None
+        self.profile = dict.fromkeys(STAGES, 0.0)
+        self.decision_count = 0
+
+    # ------------------------------------------------------------------ spaces
+    def _make_observation_space(self) -> spaces.Dict:
+        k = self.config.n_actions
+        return spaces.Dict(
+            {
+                "observation": self.layout.space(),
+                "action_mask": spaces.Box(0, 1, shape=(k,), dtype=np.int8),
+            }
+        )
+
+    def observation_space(self, agent: str) -> spaces.Space[Any]:
+        """The (shared) observation space; ``ValueError`` for an unknown agent."""
+        return self.observation_spaces[self._check_agent(agent)]
+
+    def action_space(self, agent: str) -> spaces.Space[Any]:
+        """``Discrete(K + 2)``; ``ValueError`` for an unknown agent."""
+        return self.action_spaces[self._check_agent(agent)]
+
+    def _check_agent(self, agent: Any) -> str:
+        if agent not in self.action_spaces:
+            raise ValueError(f"unknown agent {agent!r}; accepted: {self.possible_agents}")
+        return str(agent)
+
+    # ------------------------------------------------------------------ reset / step
+    def reset(
+        self, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[dict[str, dict[str, NDArray[Any]]], dict[str, dict[str, Any]]]:
+        """Start an episode (randomised from ``seed``); returns ``(observations, infos)``."""
+        if seed is not None:
+            self._rng = np.random.default_rng(seed)
+        cfg = self.config
+        start = sample_start(cfg, self._rng)
+        if self._sim is None:
+            self._sim = Simulation(self.field, cfg.n_blue, cfg.n_yellow, self._physics)
+        self._referee = Referee(
+            self.field,
+            RulesConfig(),
+            blue_keeper=self._blue_keeper,
+            yellow_keeper=self._yellow_keeper,
+        )
+        self._opponents = OpponentTeam(start.roles, keeper=self._yellow_keeper)
+        self._sim.reset(
+            start.ball_pos,
+            start.blue_pos,
+            start.yellow_pos,
+            blue_orientation=start.blue_orientation,
+            yellow_orientation=start.yellow_orientation,
+        )
+        if start.restart == "kickoff":
+            self._referee.start(Stage.KICKOFF, "blue")
+        elif start.restart == "free_kick":
+            self._referee.start(Stage.FREE_KICK, "blue")
+        else:
+            self._referee.start(Stage.RUNNING)
+        self.agents = list(self.possible_agents)
+        self._anchors = start.blue_pos.copy()
+        self._tasks = [self._default_task(i, 0.0) for i in range(cfg.n_blue)]
+        self._tasks[start.carrier] = Task(TaskKind.INTERCEPT)
+        self._positions = self._anchors.copy()
+        self._control: str | None = None
+        self._pass: dict[str, Any] | None = None
+        self._previous: PipelineOutput | None = None
+        self._start_time = self._sim.time
+        self._frames = 0
+        self._steps = 0
+        self._end_reason: str | None = None
+        self._terminal = False
+        self._stats = dict.fromkeys(_STATS, 0.0)
+        self._last_events: list[str] = []
+        self._last_tally = StepTally()
+        self._last_weighted = reward_from_tally(self._last_tally, cfg.reward)[1]
+        self._warm_up(start.carrier)
+        self._decision = self._decide()
+        observations = self._observations()
+        infos = self._infos()
+        if self.render_mode == "human":
+            self.render()
+        return observations, infos
+
+    def step(
+        self, actions: Mapping[str, Any]
+    ) -> tuple[
+        dict[str, dict[str, NDArray[Any]]],
+        dict[str, float],
+        dict[str, bool],
+        dict[str, bool],
+        dict[str, dict[str, Any]],
+    ]:
+        """Decode actions → tasks and skills → physics frames → events and rules → pipeline →
+        observations → rewards (module docstring)."""
+        intents = self._decode(actions)
+        self._assign(intents)
+        tally = StepTally()
+        self._run_frames(tally)
+        self._steps += 1
+        self._decision = self._decide()
+        reward, weighted = reward_from_tally(tally, self.config.reward)
+        self._last_tally, self._last_weighted = tally, weighted
+        terminated, truncated = self._episode_end()
+        observations, infos = self._observations(), self._infos()
+        agents = list(self.agents)
+        if terminated or truncated:
+            self.agents = []
+        if self.render_mode == "human":
+            self.render()
+        return (
+            observations,
+            dict.fromkeys(agents, reward),
+            dict.fromkeys(agents, terminated),
+            dict.fromkeys(agents, truncated),
+            infos,
+        )
+
+    # ------------------------------------------------------------------ actions
+    def _decode(self, actions: Mapping[str, Any]) -> dict[int, Intent]:
+        """Validate every action (before any state change) and decode it; missing agents hold."""
+        if not self.agents:
+            raise ValueError("the episode is over (or reset() was not called); call reset() first")
+        if not isinstance(actions, Mapping):
+            raise ValueError(
+                f"actions must be a mapping agent id → action, got {type(actions).__name__}"
+            )
+        n_actions = self.config.n_actions
+        chosen: dict[int, int] = {}
+        for agent, action in actions.items():
+            if agent not in self.action_spaces:
+                raise ValueError(f"unknown agent {agent!r}; accepted: {self.possible_agents}")
+            chosen[self.possible_agents.index(agent)] = validate_action(action, n_actions, agent)
+        slots = self._decision["slots"]
+        return {i: decode_action(a, slots[i]) for i, a in chosen.items()}
+
+    def _assign(self, intents: Mapping[int, Intent]) -> None:
+        """Turn intents into tasks; a pass also sends its receiver to the target (last, so it
+        overrides the receiver's own choice)."""
+        now = self._sim_time
+        output = self._decision["output"]
+        passes: list[Task] = []
+        for robot, intent in sorted(intents.items()):
+            task = self._tasks[robot]
+            if not self._decision["free"][robot]:
+                continue
+            carrier = self._decision["carrier"] == robot
+            if intent.kind is IntentKind.PASS and output is not None:
+                batch, p = output.batch, intent.pass_index
+                task = Task(
+                    TaskKind.PASS,
+                    target=(float(batch.target[p, 0]), float(batch.target[p, 1])),
+                    kick=KickType.CHIP if bool(batch.is_chip[p]) else KickType.STRAIGHT,
+                    speed=float(batch.kick_speed[p]),
+                    receiver=int(batch.receiver[p]),
+                    since=now,
+                )
+                passes.append(task)
+            elif intent.kind is IntentKind.SHOOT:
+                task = bh.shoot_task(self._decision["shoot_target"], self._behaviour, now)
+            elif intent.kind is IntentKind.MOVE:
+                target = self._decision["slots"][robot].target[intent.slot]
+                task = Task(TaskKind.MOVE, target=(float(target[0]), float(target[1])), since=now)
+            else:
+                task = Task(TaskKind.HOLD, since=now) if carrier else self._default_task(robot, now)
+            self._tasks[robot] = task
+        for task in passes:
+            if 0 <= task.receiver < len(self._tasks):
+                self._tasks[task.receiver] = Task(TaskKind.RECEIVE, target=task.target, since=now)
+
+    def _default_task(self, robot: int, now: float) -> Task:
+        if self._blue_keeper is not None and robot == self._blue_keeper:
+            return Task(TaskKind.KEEP_GOAL, since=now)
+        return Task(TaskKind.POSITION, since=now)
+
+    # ------------------------------------------------------------------ frames
+    def _run_frames(self, tally: StepTally) -> None:
+        """Advance physics frames until a decision is due (event mode) or one control period
+        passed (fixed mode), or the episode ends."""
+        cfg = self.config
+        cap = cfg.frames_per_period if cfg.decision == "fixed" else round(cfg.max_step_time * 60)
+        for frame in range(cap):
+            gained = self._frame(tally)
+            if self._terminal or self._time_up():
+                return
+            if cfg.decision == "event" and (gained or self._carrier_must_choose()):
+                return
+            if cfg.decision == "fixed" and frame + 1 >= cap:
+                return
+
+    def _frame(self, tally: StepTally | None) -> bool:
+        """One physics frame; returns whether one of our robots gained the ball."""
+        sim, referee = self._require()
+        t0 = _time.perf_counter()
+        blue_world, yellow_world = self._worlds()
+        self._update_tasks(blue_world)
+        commands = [
+            bh.task_command(task, blue_world, i, self._positions[i], self._behaviour)
+            for i, task in enumerate(self._tasks)
+        ]
+        sim.set_commands("blue", commands, team_frame=True)
+        t1 = _time.perf_counter()
+        sim.set_commands(
+            "yellow", self._opponents.commands(yellow_world, self._rng), team_frame=True
+        )
+        t2 = _time.perf_counter()
+        events = sim.step(self._rng)
+        events += referee.update(sim, events)
+        t3 = _time.perf_counter()
+        self._frames += 1
+        prof = self.profile
+        prof["behaviour"] += t1 - t0
+        prof["opponents"] += t2 - t1
+        prof["physics"] += t3 - t2
+        return self._account(events, tally)
+
+    def _warm_up(self, carrier: int) -> None:
+        """Let the starting carrier take the ball (at most 1 s) before the first decision."""
+        sim, _ = self._require()
+        for _ in range(60):
+            if sim.possession == ("blue", carrier):
+                break
+            self._frame(None)
+            if self._terminal:
+                break
+
+    def _worlds(self) -> tuple[WorldState, WorldState]:
+        sim, referee = self._require()
+        blue = sim.world_state(
+            "blue",
+            referee.game_state("blue"),
+            our_keeper=self._blue_keeper,
+            their_keeper=self._yellow_keeper,
+        )
+        yellow = sim.world_state(
+            "yellow",
+            referee.game_state("yellow"),
+            our_keeper=self._yellow_keeper,
+            their_keeper=self._blue_keeper,
+        )
+        return blue, yellow
+
+    def _update_tasks(self, world: WorldState) -> None:
+        """Per-frame bookkeeping: expire kicks and missed passes, pick the robot that fetches a
+        loose ball, refresh the positioning targets every 0.1 s."""
+        sim, _ = self._require()
+        now = self._sim_time
+        holder = sim.possession
+        for i, task in enumerate(self._tasks):
+            if task.kind in _KICKING and now - task.since > self._behaviour.kick_timeout:
+                self._tasks[i] = (
+                    Task(TaskKind.HOLD, since=now)
+                    if holder == ("blue", i)
+                    else (self._default_task(i, now))
+                )
+            elif task.kind is TaskKind.HOLD and holder != ("blue", i):
+                self._tasks[i] = self._default_task(i, now)
+        if self._pass is not None and (
+            now > self._pass["deadline"] or (world.ball_speed < 0.2 and now > self._pass["eta"])
+        ):
+            self._end_pass()
+        self._assign_ball_getter(world, holder)
+        if self._frames % 6 == 0:
+            self._refresh_positions(world)
+
+    def _assign_ball_getter(self, world: WorldState, holder: tuple[str, int] | None) -> None:
+        now = self._sim_time
+        stage_ok = world.game_state not in (
+            GameState.FREE_KICK_THEM,
+            GameState.KICKOFF_THEM,
+            GameState.STOP,
+        )
+        busy = any(t.kind in _KICKING for t in self._tasks)
+        need = (
+            stage_ok and self._pass is None and not busy and (holder is None or holder[0] != "blue")
+        )
+        current = [i for i, t in enumerate(self._tasks) if t.kind is TaskKind.INTERCEPT]
+        if not need:
+            for i in current:
+                self._tasks[i] = self._default_task(i, now)
+            return
+        candidates = np.arange(world.n_ours)
+        if self._blue_keeper is not None and world.n_ours > 1:
+            in_area = bool(self.field.in_our_penalty_area(world.ball_pos[None], margin=0.0)[0])
+            if in_area:
+                candidates = np.array([self._blue_keeper])
+            else:
+                candidates = candidates[candidates != self._blue_keeper]
+        dist = np.linalg.norm(world.our_pos[candidates] - world.ball_pos, axis=1)
+        best = int(candidates[int(np.argmin(dist))])
+        if current and current[0] in candidates:
+            here = float(np.linalg.norm(world.our_pos[current[0]] - world.ball_pos))
+            if here < float(dist.min()) + 0.2:  # hysteresis: switch only for a clearly closer one
+                best = current[0]
+        for i in current:
+            if i != best:
+                self._tasks[i] = self._default_task(i, now)
+        if self._tasks[best].kind is not TaskKind.INTERCEPT:
+            self._tasks[best] = Task(TaskKind.INTERCEPT, since=now)
+
+    def _refresh_positions(self, world: WorldState) -> None:
+        region = self.config.region or (
+            -self.field.half_length,
+            self.field.half_length,
+            -self.field.half_width,
+            self.field.half_width,
+        )
+        carrier = self._decision["carrier"] if hasattr(self, "_decision") else None
+        robots = np.arange(world.n_ours, dtype=np.int64)
+        anchors = self._anchors.copy()
+        if self.config.game:
+            anchors[:, 0] = np.clip(anchors[:, 0] + 0.5 * world.ball_pos[0], region[0], region[1])
+        self._positions = bh.positioning_targets(
+            world, robots, anchors, carrier, region, self._behaviour
+        )
+        if self._blue_keeper is not None:
+            self._positions[self._blue_keeper] = bh.keeper_target(
+                self.field, world.ball_pos, self._behaviour.keeper_distance
+            )
+
+    # ------------------------------------------------------------------ events
+    def _account(self, events: list[Event], tally: StepTally | None) -> bool:
+        """Update tasks, possession, counters and the episode end from one frame's events."""
+        sim, _ = self._require()
+        now = self._sim_time
+        gained = False
+        counting = tally is not None
+        t = tally if tally is not None else StepTally()
+        for ev in events:
+            if counting:
+                self._last_events.append(ev.kind)
+            if ev.kind == "kick" and ev.team == "blue" and ev.robot is not None:
+                task = self._tasks[ev.robot]
+                if task.kind is TaskKind.PASS:
+                    self._start_pass(ev.robot, task, now)
+                elif task.kind is TaskKind.SHOOT:
+                    self._stats["shots"] += counting
+                self._tasks[ev.robot] = self._default_task(ev.robot, now)
+            elif ev.kind in ("capture", "pass_received", "interception") and ev.robot is not None:
+                if ev.team == "blue":
+                    gained = True
+                    if self._pass is not None and ev.robot != self._pass["kicker"]:
+                        t.pass_completed += 1
+                        self._stats["passes_completed"] += counting
+                    self._end_pass()
+                    self._control = "blue"
+                    self._tasks[ev.robot] = Task(TaskKind.HOLD, since=now)
+                elif ev.team == "yellow" and self._control != "yellow":
+                    if self._control == "blue" or self._pass is not None:
+                        t.possession_lost += 1
+                        self._stats["interceptions"] += counting
+                        if not self.config.game:
+                            self._end("possession_lost")
+                    self._end_pass()
+                    self._control = "yellow"
+            elif ev.kind == "goal":
+                scorer = "blue" if ev.team == "blue" else "yellow"
+                if scorer == "blue":
+                    t.goal += 1
+                    self._stats["goals"] += counting
+                else:
+                    t.conceded += 1
+                    self._stats["conceded"] += counting
+                self._after_restart("goal" if scorer == "blue" else "conceded", kickoff_for=scorer)
+            elif ev.kind == "out":
+                if sim.last_touch is not None and sim.last_touch[0] == "blue":
+                    t.ball_out += 1
+                    self._stats["ball_out"] += counting
+                self._after_restart("ball_out")
+            elif ev.kind == "foul":
+                self._after_restart("foul")
+        if not self._terminal and self.config.region is not None and self._ball_left_region():
+            if sim.last_touch is not None and sim.last_touch[0] == "blue":
+                t.ball_out += 1
+                self._stats["ball_out"] += counting
+            self._end("left_region")
+        if self._control == "blue" and (sim.possession is None or sim.possession[0] == "blue"):
+            t.time_held += FRAME_DT
+            self._stats["possession_time"] += FRAME_DT * counting
+        return gained
+
+    def _start_pass(self, kicker: int, task: Task, now: float) -> None:
+        self._stats["passes_attempted"] += 1
+        output = self._decision["output"]
+        duration = 2.0
+        if output is not None and len(output.batch):
+            d = np.linalg.norm(output.batch.target - np.asarray(task.target), axis=1)
+            duration = float(output.batch.duration[int(np.argmin(d))])
+        self._pass = {
+            "kicker": kicker,
+            "receiver": task.receiver,
+            "target": task.target,
+            "eta": now + duration,
+            "deadline": now + duration + 1.5,
+        }
+
+    def _end_pass(self) -> None:
+        if self._pass is None:
+            return
+        receiver = self._pass["receiver"]
+        self._pass = None
+        if 0 <= receiver < len(self._tasks) and self._tasks[receiver].kind is TaskKind.RECEIVE:
+            self._tasks[receiver] = self._default_task(receiver, self._sim_time)
+
+    def _after_restart(self, reason: str, kickoff_for: str | None = None) -> None:
+        """Non-game scenarios end here; games restart (kick-off after a goal)."""
+        self._end_pass()
+        self._control = None
+        if not self.config.game:
+            self._end(reason)
+            return
+        now = self._sim_time
+        self._tasks = [self._default_task(i, now) for i in range(self.config.n_blue)]
+        if kickoff_for is not None:
+            self._kickoff("yellow" if kickoff_for == "blue" else "blue")
+
+    def _kickoff(self, team: str) -> None:
+        """Re-place everybody for a kick-off of ``team`` (games only)."""
+        sim, referee = self._require()
+        start = sample_start(self.config, self._rng)
+        blue, yellow = start.blue_pos, start.yellow_pos
+        if team == "yellow":  # mirror the formation: they kick off, we stand in our half
+            blue, yellow = _mirror_formation(yellow, blue, self.config.n_blue, self.config.n_yellow)
+        sim.reset(
+            np.zeros(2),
+            blue,
+            yellow,
+            blue_orientation=np.zeros(self.config.n_blue),
+            yellow_orientation=np.full(self.config.n_yellow, np.pi),
+            time=sim.time,
+        )
+        referee.start(Stage.KICKOFF, team)
+
+    def _end(self, reason: str) -> None:
+        if not self._terminal:
+            self._terminal = True
+            self._end_reason = reason
+
+    def _ball_left_region(self) -> bool:
+        sim, _ = self._require()
+        region = self.config.region
+        assert region is not None
+        x, y = sim.ball_pos
+        m = BALL_RADIUS
+        return bool(
+            x < region[0] - m or x > region[1] + m or y < region[2] - m or y > region[3] + m
+        )
+
+    def _carrier_must_choose(self) -> bool:
+        now = self._sim_time
+        for task in self._tasks:
+            if task.kind is TaskKind.HOLD and now - task.since >= self.config.hold_time:
+                return True
+        return False
+
+    def _time_up(self) -> bool:
+        return self._sim_time - self._start_time >= self.config.max_episode_time - 1e-9
+
+    def _episode_end(self) -> tuple[bool, bool]:
+        cfg = self.config
+        if self._terminal:
+            return True, False
+        if self._time_up() or (
+            cfg.max_decision_steps is not None and self._steps >= cfg.max_decision_steps
+        ):
+            self._end_reason = "time_limit"
+            return False, True
+        return False, False
+
+    # ------------------------------------------------------------------ decision
+    def _decide(self) -> dict[str, Any]:
+        """Run the pipeline once and build every agent's slots, observation, mask and the
+        heuristic action."""
+        sim, referee = self._require()
+        cfg = self.config
+        t0 = _time.perf_counter()
+        holder = sim.possession
+        carrier = holder[1] if holder is not None and holder[0] == "blue" else None
+        getter = next((i for i, t in enumerate(self._tasks) if t.kind is TaskKind.INTERCEPT), None)
+        handler = carrier if carrier is not None else getter
+        world = sim.world_state(
+            "blue",
+            referee.game_state("blue"),
+            our_keeper=self._blue_keeper,
+            their_keeper=self._yellow_keeper,
+        )
+        if handler is not None:
+            world = world.replace(ball_handler=handler)
+        output = self._pipeline.run(world, previous=self._previous, rng=self._rng)
+        self._previous = output
+        t1 = _time.perf_counter()
+        batch = output.batch
+        scores = np.asarray(output.score_array, dtype=np.float64).reshape(len(batch), -1)
+        selected = output.selected
+        shoot_score, shoot_target = 0.0, self.field.their_goal_center
+        if carrier is not None:
+            shoot_score, shoot_target = bh.direct_shot(world, carrier, self._behaviour.goal_samples)
+        free = [self._is_free(i, carrier) for i in range(cfg.n_blue)]
+        slots: list[SlotTable] = []
+        for i in range(cfg.n_blue):
+            if not free[i]:
+                slots.append(SlotTable.empty(cfg.n_candidates))
+            elif i == carrier:
+                slots.append(
+                    carrier_slots(
+                        scores,
+                        batch.target,
+                        batch.shooter,
+                        i,
+                        selected,
+                        cfg.n_candidates,
+                        shoot_valid=shoot_score > 0.0,
+                    )
+                )
+            else:
+                spots = output.receiver_targets.get(i, np.zeros((0, 2)))
+                slots.append(
+                    receiver_slots(
+                        np.asarray(spots, dtype=np.float64).reshape(-1, 2),
+                        scores,
+                        batch.target,
+                        batch.receiver,
+                        i,
+                        cfg.n_candidates,
+                    )
+                )
+        features = PassFeatures(
+            scores=scores,
+            is_chip=np.asarray(batch.is_chip),
+            duration=batch.duration,
+            kick_speed=batch.kick_speed,
+            receiving_speed=batch.receiving_speed,
+            target=batch.target,
+            receiver=batch.receiver,
+            selected=-1 if selected is None else int(selected),
+        )
+        view = self._team_view(world, carrier, shoot_score, shoot_target)
+        observations = build_observations(self.layout, view, slots, features)
+        masks = np.stack([s.mask() for s in slots])
+        heuristic = [
+            bh.heuristic_action(s, selected, shoot_score, cfg.shoot_threshold) for s in slots
+        ]
+        t2 = _time.perf_counter()
+        self.profile["pipeline"] += t1 - t0
+        self.profile["observation"] += t2 - t1
+        self.decision_count += 1
+        return {
+            "output": output,
+            "carrier": carrier,
+            "free": free,
+            "slots": slots,
+            "shoot_score": shoot_score,
+            "shoot_target": shoot_target,
+            "observations": observations,
+            "masks": masks,
+            "heuristic": heuristic,
+            "world": world,
+        }
+
+    def _is_free(self, robot: int, carrier: int | None) -> bool:
+        """Whether the robot's action is used this step (otherwise it follows its task)."""
+        task = self._tasks[robot]
+        if robot == carrier:
+            return task.kind not in _KICKING
+        return task.kind in (TaskKind.POSITION, TaskKind.MOVE, TaskKind.HOLD)
+
+    def _team_view(
+        self, world: WorldState, carrier: int | None, shoot_score: float, shoot_target: NDArray[Any]
+    ) -> TeamView:
+        sim, _ = self._require()
+        holder = sim.possession
+        has_ball = np.zeros(world.n_ours, dtype=bool)
+        if carrier is not None:
+            has_ball[carrier] = True
+        if holder is not None:
+            possession = 0 if holder[0] == "blue" else 1
+        else:
+            possession = {"blue": 0, "yellow": 1}.get(self._control or "", 2)
+        elapsed = self._sim_time - self._start_time
+        assert world.our_orientation is not None
+        return TeamView(
+            our_pos=world.our_pos,
+            our_vel=world.our_vel,
+            our_orientation=world.our_orientation,
+            our_has_ball=has_ball,
+            their_pos=world.their_pos,
+            their_vel=world.their_vel,
+            ball_pos=world.ball_pos,
+            ball_vel=world.ball_vel,
+            ball_z=world.ball_z,
+            ball_vel_z=world.ball_vel_z,
+            our_keeper=-1 if self._blue_keeper is None else self._blue_keeper,
+            their_keeper=-1 if self._yellow_keeper is None else self._yellow_keeper,
+            receiver=-1 if self._pass is None else int(self._pass["receiver"]),
+            game_state=world.game_state,
+            possession=possession,
+            time_left=float(np.clip(1.0 - elapsed / self.config.max_episode_time, 0.0, 1.0)),
+            shoot_score=shoot_score,
+            shoot_target_y=float(shoot_target[1]),
+        )
+
+    # ------------------------------------------------------------------ outputs
+    def _observations(self) -> dict[str, dict[str, NDArray[Any]]]:
+        obs = self._decision["observations"]
+        masks = self._decision["masks"]
+        return {
+            a: {"observation": obs[i].copy(), "action_mask": masks[i].copy()}
+            for i, a in enumerate(self.possible_agents)
+            if a in self.agents
+        }
+
+    def _infos(self) -> dict[str, dict[str, Any]]:
+        d = self._decision
+        carrier = d["carrier"]
+        common = {
+            "carrier": None if carrier is None else self.possible_agents[carrier],
+            "selected_phase": d["output"].selected_phase if d["output"] is not None else None,
+            "shoot_score": float(d["shoot_score"]),
+            "reward_components": dict(self._last_weighted),
+            "tally": self._last_tally.as_dict(),
+            "events": list(self._last_events),
+            "stats": dict(self._stats),
+            "time": self._sim_time - self._start_time,
+            "decision_steps": self._steps,
+            "end_reason": self._end_reason,
+        }
+        self._last_events = []
+        return {
+            a: {
+                **common,
+                "action_mask": d["masks"][i].copy(),
+                "heuristic_action": int(d["heuristic"][i]),
+                "is_carrier": carrier == i,
+            }
+            for i, a in enumerate(self.possible_agents)
+            if a in self.agents
+        }
+
+    # ------------------------------------------------------------------ render / misc
+    def render(self) -> NDArray[np.uint8] | None:
+        """``rgb_array``: an (H, W, 3) uint8 frame; ``human``: draw to a pygame window."""
+        if self.render_mode is None:
+            return None
+        if self._renderer is None:
+            from ssl_env.render import Renderer
+
+            self._renderer = Renderer(self.field, human=self.render_mode == "human")
+        frame = self._renderer.draw(self.snapshot())
+        return frame if self.render_mode == "rgb_array" else None
+
+    def snapshot(self) -> dict[str, Any]:
+        """What the renderer draws: positions, orientations, ball height, candidates, the pass."""
+        sim, _ = self._require()
+        d = getattr(self, "_decision", None)
+        carrier = d["carrier"] if d else None
+        candidates = np.zeros((0, 2))
+        cand_scores = np.zeros(0)
+        selected_target = None
+        if d and d["output"] is not None and len(d["output"].batch):
+            out = d["output"]
+            candidates = out.batch.target
+            cand_scores = np.asarray(out.score_array)[:, 2]
+            if out.selected is not None:
+                selected_target = out.batch.target[out.selected]
+        return {
+            "ball": sim.ball_pos3.copy(),
+            "blue_pos": sim.robot_pos("blue"),
+            "blue_orientation": sim.robot_orientation("blue"),
+            "yellow_pos": sim.robot_pos("yellow"),
+            "yellow_orientation": sim.robot_orientation("yellow"),
+            "carrier": carrier,
+            "candidates": candidates,
+            "candidate_scores": cand_scores,
+            "selected_target": selected_target,
+            "ongoing_pass": None if self._pass is None else self._pass["target"],
+            "time": self._sim_time - self._start_time if d else 0.0,
+            "scenario": self.config.name,
+        }
+
+    def close(self) -> None:
+        """Close the render window, if any."""
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None
+
+    def active_agent(self) -> str | None:
+        """The agent that has to decide in single-agent use: the ball carrier, else the robot
+        fetching the ball or receiving a pass, else the first field player; ``None`` after the
+        episode ended."""
+        if not self.agents:
+            return None
+        carrier = self._decision["carrier"]
+        if carrier is not None:
+            return self.possible_agents[carrier]
+        for kind in (TaskKind.INTERCEPT, TaskKind.RECEIVE):
+            for i, task in enumerate(self._tasks):
+                if task.kind is kind:
+                    return self.possible_agents[i]
+        first = 1 if (self._blue_keeper is not None and self.config.n_blue > 1) else 0
+        return self.possible_agents[first]
+
+    def state(self) -> NDArray[np.float64]:
+        """Global state: the blue robot 0 observation vector without masks (float64)."""
+        return np.asarray(self._decision["observations"][0], dtype=np.float64)
+
+    @property
+    def _sim_time(self) -> float:
+        sim, _ = self._require()
+        return float(sim.time)
+
+    def _require(self) -> tuple[Simulation, Referee]:
+        if self._sim is None or self._referee is None:
+            raise ValueError("call reset() before using the environment")
+        return self._sim, self._referee
+
+    def __getstate__(self) -> dict[str, Any]:
+        state = self.__dict__.copy()
+        state["_renderer"] = None
+        return state
+
+    def __deepcopy__(self, memo: dict[int, Any]) -> SslParallelEnv:
+        clone = copy.copy(self)
+        memo[id(self)] = clone
+        for key, value in self.__dict__.items():
+            setattr(clone, key, None if key == "_renderer" else copy.deepcopy(value, memo))
+        return clone
+
+
+def _scaled_limits(limits: Any, factor: float) -> Any:
+    return dataclasses.replace(
+        limits,
+        v_max=limits.v_max * factor,
+        acc_max=limits.acc_max * factor,
+        brk_max=limits.brk_max * factor,
+    )
+
+
+def _mirror_formation(
+    kick_team: NDArray[np.float64], other: NDArray[np.float64], n_blue: int, n_yellow: int
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Swap roles for a yellow kick-off: yellow takes the kicking formation mirrored to +x."""
+    blue = -other[:n_blue] if other.shape[0] >= n_blue else -np.resize(other, (n_blue, 2))
+    yellow = (
+        -kick_team[:n_yellow]
+        if kick_team.shape[0] >= n_yellow
+        else -np.resize(kick_team, (n_yellow, 2))
+    )
+    return blue, yellow
+
+
+def parallel_env(
+    scenario: str | ScenarioConfig = "pass_3v2", render_mode: str | None = None, **overrides: Any
+) -> SslParallelEnv:
+    """The PettingZoo ``ParallelEnv`` of ``scenario`` (module docstring, contract)."""
+    return SslParallelEnv(scenario, render_mode=render_mode, **overrides)
+
+
+def env(
+    scenario: str | ScenarioConfig = "pass_3v2", render_mode: str | None = None, **overrides: Any
+) -> AECEnv:
+    """The AEC version of :func:`parallel_env` (PettingZoo's ``parallel_to_aec``)."""
+    return parallel_to_aec(parallel_env(scenario, render_mode=render_mode, **overrides))
+
+
+__all__ = ["RENDER_MODES", "STAGES", "SslParallelEnv", "env", "parallel_env"]

@@ -1,0 +1,565 @@
+"""Named scenario presets (DESIGN.md contract: ``SCENARIOS``, a mapping name → config).
+
+A scenario is a frozen :class:`ScenarioConfig`. ``ssl_env.parallel_env(scenario=NAME, **overrides)``
+starts from ``SCENARIOS[NAME]`` and replaces the fields named in ``overrides``
+(:func:`make_config`); an unknown scenario name or override key raises ``ValueError`` naming it and
+listing what is accepted. Every start is randomised from the generator seeded in ``reset``
+(:mod:`ssl_env.env` draws the positions; the config only holds the ranges).
+
+Units are SI (m, s); regions are ``(x_min, x_max, y_min, y_max)`` in the field frame of the blue
+team (our team, attacking +x).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import types
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any, Literal
+
+import numpy as np
+from numpy.typing import NDArray
+
+from heuristics.geometry import BALL_RADIUS, CENTER_TO_DRIBBLER, ROBOT_RADIUS, Field
+
+Region = tuple[float, float, float, float]
+"""(x_min, x_max, y_min, y_max) [m] in the blue team's field frame."""
+
+DecisionMode = Literal["event", "fixed"]
+StartKind = Literal["attack", "keepaway", "free_kick", "kickoff"]
+
+OPPONENT_PROFILES = ("interceptor", "passive", "marker", "zone", "keeper")
+"""Scripted opponent profiles an opponent slot may draw from (see :mod:`ssl_env.opponents`)."""
+
+DECISION_MODES = ("event", "fixed")
+START_KINDS = ("attack", "keepaway", "free_kick", "kickoff")
+
+
+@dataclass(frozen=True)
+class RewardWeights:
+    """Weights of the named reward components; reward = Σ weight · component.
+
+    Components (raw values, all ≥ 0, reported per step in ``info[agent]["reward_components"]``
+    already multiplied by their weight):
+        goal: goals we scored in the step (count).
+        conceded: goals they scored (count).
+        pass_completed: passes of ours received by the intended or another teammate (count).
+        possession_lost: times the opponents gained control of the ball (count).
+        ball_out: times the ball left the field, or the scenario's region, last touched by us.
+        time_held: time our team had the ball at a dribbler or in a pass between us [s].
+    """
+
+    goal: float = 1.0
+    conceded: float = -1.0
+    pass_completed: float = 0.0
+    possession_lost: float = -1.0
+    ball_out: float = -1.0
+    time_held: float = 0.0
+
+    def __post_init__(self) -> None:
+        for key in self.__dataclass_fields__:
+            value = getattr(self, key)
+            if isinstance(value, bool) or not isinstance(value, (int, float)):
+                raise ValueError(f"RewardWeights.{key} must be a number, got {value!r}")
+            if value != value or abs(value) == float("inf"):
+                raise ValueError(f"RewardWeights.{key} must be finite, got {value!r}")
+
+    @classmethod
+    def names(cls) -> tuple[str, ...]:
+        """Component names in declaration order."""
+        return tuple(cls.__dataclass_fields__)
+
+    @classmethod
+    def coerce(cls, value: RewardWeights | Mapping[str, float]) -> RewardWeights:
+        """Accept an instance or a mapping of component → weight (missing keys keep defaults)."""
+        if isinstance(value, RewardWeights):
+            return value
+        if not isinstance(value, Mapping):
+            raise ValueError(
+                f"reward must be a RewardWeights or a mapping of component → weight, got {value!r}"
+            )
+        unknown = sorted(set(value) - set(cls.names()))
+        if unknown:
+            raise ValueError(
+                f"unknown reward component(s) {unknown}; accepted: {list(cls.names())}"
+            )
+        return cls(**{k: float(v) for k, v in value.items()})
+
+
+@dataclass(frozen=True)
+class ScenarioConfig:
+    """Everything that defines an episode. Override any field through ``parallel_env(**overrides)``.
+
+    Attributes:
+        name: preset name (informational).
+        field: ``"div_a"`` (12 × 9 m) or ``"div_b"`` (9 × 6 m).
+        n_blue: our robots (the agents ``blue_0 ...``); ``blue_0`` is the keeper if ``blue_keeper``.
+        n_yellow: opponents; ``yellow_0`` is the keeper if ``yellow_keeper``.
+        blue_keeper, yellow_keeper: whether robot 0 of that team is a goal keeper.
+        opponents: one tuple of profile names per opponent robot; each episode draws one profile
+            per robot from its tuple (names in :data:`OPPONENT_PROFILES`).
+        start: how robots and ball are placed in ``reset`` (``attack``, ``keepaway``,
+            ``free_kick``, ``kickoff``).
+        start_region: region for the random start positions of our robots and the ball.
+        region: play region; the ball leaving it ends the episode (``None``: the field).
+        game: full game: goals restart with a kick-off, the ball going out with a free kick for the
+            other team, possession loss does not end the episode.
+        decision: ``"event"`` (a step lasts until one of our robots must choose again) or
+            ``"fixed"`` (every ``control_period``).
+        control_period: length of a fixed-mode step [s], a multiple of the physics frame (1/60 s).
+        hold_time: in event mode, how long a "hold" of the ball carrier lasts before it must
+            choose again [s].
+        max_step_time: cap on the length of one event-mode step [s].
+        max_episode_time: episode length after which it is truncated [s].
+        max_decision_steps: decision steps after which it is truncated (``None``: no cap).
+        n_candidates: K, the number of candidate slots in observation and action.
+        shoot_threshold: direct-shot score at which the heuristic behaviour shoots.
+        reward: reward weights (a :class:`RewardWeights` or a mapping of overrides).
+        kick_noise: relative standard deviation of the kick speed and absolute one of the kick
+            direction [rad], passed to the physics.
+        opponent_speed: scale of the opponents' speed and acceleration limits (1 = defaults).
+    """
+
+    name: str = "custom"
+    field: str = "div_b"
+    n_blue: int = 3
+    n_yellow: int = 2
+    blue_keeper: bool = False
+    yellow_keeper: bool = True
+    opponents: tuple[tuple[str, ...], ...] = (("keeper",), ("interceptor", "marker", "zone"))
+    start: StartKind = "attack"
+    start_region: Region = (0.3, 3.5, -2.6, 2.6)
+    region: Region | None = None
+    game: bool = False
+    decision: DecisionMode = "event"
+    control_period: float = 0.1
+    hold_time: float = 0.3
+    max_step_time: float = 8.0
+    max_episode_time: float = 20.0
+    max_decision_steps: int | None = None
+    n_candidates: int = 8
+    shoot_threshold: float = 0.5
+    reward: RewardWeights = dataclasses.field(default_factory=RewardWeights)
+    kick_noise: float = 0.02
+    opponent_speed: float = 1.0
+
+    def __post_init__(self) -> None:
+        set_ = object.__setattr__
+        set_(self, "reward", RewardWeights.coerce(self.reward))
+        if self.field not in ("div_a", "div_b"):
+            raise ValueError(f"field must be 'div_a' or 'div_b', got {self.field!r}")
+        for key, low in (("n_blue", 1), ("n_yellow", 0), ("n_candidates", 1)):
+            value = getattr(self, key)
+            if isinstance(value, bool) or not isinstance(value, int) or value < low:
+                raise ValueError(f"{key} must be an integer >= {low}, got {value!r}")
+        if self.n_blue > 11 or self.n_yellow > 11:
+            raise ValueError(f"at most 11 robots per team, got {self.n_blue} / {self.n_yellow}")
+        if self.decision not in DECISION_MODES:
+            raise ValueError(f"decision must be one of {DECISION_MODES}, got {self.decision!r}")
+        if self.start not in START_KINDS:
+            raise ValueError(f"start must be one of {START_KINDS}, got {self.start!r}")
+        for key in (
+            "control_period",
+            "hold_time",
+            "max_step_time",
+            "max_episode_time",
+            "opponent_speed",
+        ):
+            value = getattr(self, key)
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not value > 0:
+                raise ValueError(f"{key} must be a positive number [s], got {value!r}")
+            if value == float("inf"):
+                raise ValueError(f"{key} must be finite, got {value!r}")
+        frames = self.control_period * 60.0
+        if abs(frames - round(frames)) > 1e-6:
+            raise ValueError(
+                f"control_period must be a multiple of the 1/60 s physics frame, "
+                f"got {self.control_period!r} (e.g. 0.05, 0.1, 0.2 are accepted)"
+            )
+        if self.max_decision_steps is not None and (
+            isinstance(self.max_decision_steps, bool)
+            or not isinstance(self.max_decision_steps, int)
+            or self.max_decision_steps < 1
+        ):
+            raise ValueError(
+                f"max_decision_steps must be a positive integer or None, "
+                f"got {self.max_decision_steps!r}"
+            )
+        if not 0.0 <= self.kick_noise <= 0.5:
+            raise ValueError(f"kick_noise must be in [0, 0.5], got {self.kick_noise!r}")
+        if not 0.0 <= self.shoot_threshold <= 1.0:
+            raise ValueError(f"shoot_threshold must be in [0, 1], got {self.shoot_threshold!r}")
+        opponents = tuple(tuple(pool) for pool in self.opponents)
+        set_(self, "opponents", opponents)
+        if len(opponents) != self.n_yellow:
+            raise ValueError(
+                f"opponents needs one profile tuple per opponent robot: n_yellow={self.n_yellow}, "
+                f"got {len(opponents)}"
+            )
+        for pool in opponents:
+            bad = [p for p in pool if p not in OPPONENT_PROFILES]
+            if not pool or bad:
+                raise ValueError(
+                    f"unknown opponent profile(s) {bad or 'none given'}; "
+                    f"accepted: {list(OPPONENT_PROFILES)}"
+                )
+        for key in ("start_region", "region"):
+            value = getattr(self, key)
+            if value is None and key == "region":
+                continue
+            region = tuple(float(v) for v in value)
+            if len(region) != 4 or not (region[0] < region[1] and region[2] < region[3]):
+                raise ValueError(
+                    f"{key} must be (x_min, x_max, y_min, y_max) with min < max, got {value!r}"
+                )
+            fld = self.field_geometry
+            if (
+                abs(region[0]) > fld.half_length
+                or abs(region[1]) > fld.half_length
+                or abs(region[2]) > fld.half_width
+                or abs(region[3]) > fld.half_width
+            ):
+                raise ValueError(
+                    f"{key} {region} must lie inside the field "
+                    f"(|x| <= {fld.half_length}, |y| <= {fld.half_width})"
+                )
+            set_(self, key, region)
+
+    # ------------------------------------------------------------------ derived
+    @property
+    def field_geometry(self) -> Field:
+        """The :class:`~heuristics.geometry.Field` named by ``field``."""
+        return Field.from_name(self.field)
+
+    @property
+    def n_actions(self) -> int:
+        """K + 2: K candidate slots, shoot, hold."""
+        return self.n_candidates + 2
+
+    @property
+    def frames_per_period(self) -> int:
+        """Physics frames (1/60 s) per fixed-mode step."""
+        return round(self.control_period * 60.0)
+
+    @property
+    def agents(self) -> tuple[str, ...]:
+        """Agent ids ``blue_0 ... blue_{n-1}``."""
+        return tuple(f"blue_{i}" for i in range(self.n_blue))
+
+    def replace(self, **overrides: Any) -> ScenarioConfig:
+        """A copy with ``overrides`` applied; unknown keys raise ``ValueError``."""
+        accepted = [f.name for f in dataclasses.fields(self)]
+        unknown = sorted(set(overrides) - set(accepted))
+        if unknown:
+            raise ValueError(
+                f"unknown override key(s) {unknown} for scenario {self.name!r}; "
+                f"accepted: {accepted}"
+            )
+        return dataclasses.replace(self, **overrides)
+
+
+def _keepaway_region() -> Region:
+    # The classic keepaway benchmark plays in a 20 m square with 3 keepers and 2 takers; scaled to
+    # SSL robots (0.18 m vs ~0.6 m for a simulated soccer player) a 3.6 m square keeps the ratio of
+    # region size to robot size and to pass length roughly the same.
+    return (-1.8, 1.8, -1.8, 1.8)
+
+
+_PRESETS: dict[str, ScenarioConfig] = {
+    "pass_3v2": ScenarioConfig(
+        name="pass_3v2",
+        field="div_b",
+        n_blue=3,
+        n_yellow=2,
+        blue_keeper=False,
+        yellow_keeper=True,
+        opponents=(("keeper",), ("interceptor", "marker", "zone")),
+        start="attack",
+        start_region=(0.3, 3.2, -2.6, 2.6),
+        region=(0.0, 4.5, -3.0, 3.0),
+        max_episode_time=20.0,
+        reward=RewardWeights(pass_completed=0.1),
+    ),
+    "keepaway_3v2": ScenarioConfig(
+        name="keepaway_3v2",
+        field="div_b",
+        n_blue=3,
+        n_yellow=2,
+        blue_keeper=False,
+        yellow_keeper=False,
+        opponents=(("interceptor",), ("interceptor", "marker", "zone")),
+        start="keepaway",
+        start_region=_keepaway_region(),
+        region=_keepaway_region(),
+        max_episode_time=60.0,
+        reward=RewardWeights(
+            goal=0.0, conceded=0.0, possession_lost=0.0, ball_out=0.0, time_held=1.0
+        ),
+    ),
+    "attack_4v3": ScenarioConfig(
+        name="attack_4v3",
+        field="div_a",
+        n_blue=4,
+        n_yellow=3,
+        blue_keeper=False,
+        yellow_keeper=True,
+        opponents=(("keeper",), ("interceptor", "marker"), ("zone", "marker", "passive")),
+        start="attack",
+        start_region=(0.3, 4.0, -4.0, 4.0),
+        region=(0.0, 6.0, -4.5, 4.5),
+        max_episode_time=25.0,
+        reward=RewardWeights(pass_completed=0.1),
+    ),
+    "freekick_4v4": ScenarioConfig(
+        name="freekick_4v4",
+        field="div_a",
+        n_blue=4,
+        n_yellow=4,
+        blue_keeper=False,
+        yellow_keeper=True,
+        opponents=(("keeper",), ("marker",), ("zone", "marker"), ("interceptor", "zone")),
+        start="free_kick",
+        start_region=(0.5, 4.0, -4.0, 4.0),
+        region=(0.0, 6.0, -4.5, 4.5),
+        max_episode_time=20.0,
+        reward=RewardWeights(pass_completed=0.1),
+    ),
+    "game_6v6": ScenarioConfig(
+        name="game_6v6",
+        field="div_b",
+        n_blue=6,
+        n_yellow=6,
+        blue_keeper=True,
+        yellow_keeper=True,
+        opponents=(
+            ("keeper",),
+            ("interceptor",),
+            ("marker", "zone"),
+            ("marker", "zone"),
+            ("zone", "passive", "interceptor"),
+            ("marker", "interceptor"),
+        ),
+        start="kickoff",
+        start_region=(-4.5, 4.5, -3.0, 3.0),
+        region=None,
+        game=True,
+        max_episode_time=120.0,
+        reward=RewardWeights(possession_lost=-0.1, ball_out=-0.1, pass_completed=0.02),
+    ),
+    "game_11v11": ScenarioConfig(
+        name="game_11v11",
+        field="div_a",
+        n_blue=11,
+        n_yellow=11,
+        blue_keeper=True,
+        yellow_keeper=True,
+        opponents=(
+            ("keeper",),
+            ("interceptor",),
+            ("interceptor", "marker"),
+            ("marker",),
+            ("marker", "zone"),
+            ("marker", "zone"),
+            ("zone",),
+            ("zone",),
+            ("zone", "passive"),
+            ("passive", "marker"),
+            ("interceptor", "zone"),
+        ),
+        start="kickoff",
+        start_region=(-6.0, 6.0, -4.5, 4.5),
+        region=None,
+        game=True,
+        max_episode_time=120.0,
+        reward=RewardWeights(possession_lost=-0.1, ball_out=-0.1, pass_completed=0.02),
+    ),
+}
+
+SCENARIOS: Mapping[str, ScenarioConfig] = types.MappingProxyType(_PRESETS)
+"""Scenario presets by name (contract). ``pass_3v2`` is the default."""
+
+DEFAULT_SCENARIO = "pass_3v2"
+
+
+def make_config(
+    scenario: str | ScenarioConfig = DEFAULT_SCENARIO, **overrides: Any
+) -> ScenarioConfig:
+    """The preset ``scenario`` (a name in :data:`SCENARIOS` or a config) with ``overrides``.
+
+    Raises:
+        ValueError: unknown scenario name or override key (the message lists the accepted ones),
+            or an override value the config rejects.
+    """
+    if isinstance(scenario, ScenarioConfig):
+        base = scenario
+    elif isinstance(scenario, str) and scenario in SCENARIOS:
+        base = SCENARIOS[scenario]
+    else:
+        raise ValueError(f"unknown scenario {scenario!r}; accepted: {sorted(SCENARIOS)}")
+    if not overrides:
+        return base
+    try:
+        return base.replace(**overrides)
+    except TypeError as exc:  # e.g. a wrongly typed nested value caught by dataclasses
+        raise ValueError(f"invalid override for scenario {base.name!r}: {exc}") from exc
+
+
+@dataclass(frozen=True, eq=False)
+class StartState:
+    """A sampled episode start (field frame, blue attacks +x).
+
+    Attributes:
+        ball_pos: (2,) [m]; blue_pos (n_blue, 2), yellow_pos (n_yellow, 2) [m];
+        blue_orientation (n_blue,), yellow_orientation (n_yellow,) [rad].
+        carrier: our robot placed at the ball (it gets the ball in the first frames), or -1.
+        restart: ``"running"``, ``"free_kick"`` or ``"kickoff"`` (the referee stage, blue executes).
+        roles: the opponent profile drawn for every yellow robot.
+    """
+
+    ball_pos: NDArray[np.float64]
+    blue_pos: NDArray[np.float64]
+    yellow_pos: NDArray[np.float64]
+    blue_orientation: NDArray[np.float64]
+    yellow_orientation: NDArray[np.float64]
+    carrier: int
+    restart: str
+    roles: tuple[str, ...]
+
+
+_SEPARATION = 2 * ROBOT_RADIUS + 0.15
+"""Minimum centre distance between robots at the start [m]."""
+
+
+def _sample_points(
+    rng: np.random.Generator,
+    count: int,
+    box: Region,
+    taken: list[NDArray[np.float64]],
+    fld: Field,
+    separation: float = _SEPARATION,
+) -> list[NDArray[np.float64]]:
+    """``count`` points in ``box`` outside both penalty areas, ``separation`` from ``taken``."""
+    points: list[NDArray[np.float64]] = []
+    for _ in range(count):
+        for attempt in range(400):
+            p = rng.uniform((box[0], box[2]), (box[1], box[3]))
+            if fld.in_any_penalty_area(p, margin=ROBOT_RADIUS + 0.05) and attempt < 399:
+                continue
+            others = taken + points
+            if all(float(np.hypot(*(p - q))) >= separation for q in others) or attempt == 399:
+                points.append(p)
+                break
+    return points
+
+
+def _clip_box(box: Region, fld: Field, margin: float = 0.25) -> Region:
+    return (
+        max(box[0], -fld.half_length + margin),
+        min(box[1], fld.half_length - margin),
+        max(box[2], -fld.half_width + margin),
+        min(box[3], fld.half_width - margin),
+    )
+
+
+def sample_start(config: ScenarioConfig, rng: np.random.Generator) -> StartState:
+    """Random start positions for ``config`` from ``rng`` (the only randomness used).
+
+    * ``attack`` / ``free_kick``: the ball somewhere in ``start_region`` with our first field
+      player right behind it facing +x, the other field players spread over ``start_region``;
+      their keeper in front of their goal, the other opponents between the ball and their goal,
+      at least 0.6 m (free kick: 0.7 m) from the ball.
+    * ``keepaway``: our robots near three corners of the region, the ball at one of them, the
+      opponents near the fourth corner (the classic takers' start).
+    * ``kickoff``: the ball on the centre spot, our kicker behind it, everybody else in its own
+      half outside the centre circle.
+    """
+    fld = config.field_geometry
+    roles = tuple(str(pool[int(rng.integers(len(pool)))]) for pool in config.opponents)
+    n, m = config.n_blue, config.n_yellow
+    box = _clip_box(config.start_region, fld)
+    blue: list[NDArray[np.float64]] = [np.zeros(2)] * n
+    yellow: list[NDArray[np.float64]] = [np.zeros(2)] * m
+    carrier = 1 if (config.blue_keeper and n > 1) else 0
+    first_yellow = 1 if config.yellow_keeper else 0
+    restart = {"free_kick": "free_kick", "kickoff": "kickoff"}.get(config.start, "running")
+    if config.blue_keeper:
+        blue[0] = np.array([-fld.half_length + 0.25, rng.uniform(-0.2, 0.2)])
+    if config.yellow_keeper and m:
+        yellow[0] = np.array([fld.half_length - 0.25, rng.uniform(-0.2, 0.2)])
+    behind = CENTER_TO_DRIBBLER + BALL_RADIUS + 0.01
+
+    if config.start == "keepaway":
+        corners = np.array([[box[0], box[2]], [box[1], box[2]], [box[1], box[3]], [box[0], box[3]]])
+        inset = 0.35 * np.sign(-corners)
+        takers = int(rng.integers(4))
+        keeper_corners = [c for c in range(4) if c != takers]
+        for i in range(n):
+            c = keeper_corners[i % 3]
+            jitter = rng.uniform(-0.15, 0.15, size=2)
+            blue[i] = corners[c] + inset[c] + jitter + (i // 3) * np.array([0.0, 0.3])
+        ball = blue[carrier] + np.array([behind, 0.0])
+        for j in range(first_yellow, m):
+            jitter = rng.uniform(-0.2, 0.2, size=2)
+            yellow[j] = corners[takers] + inset[takers] * (1 + 0.8 * j) + jitter
+    elif config.start == "kickoff":
+        ball = np.zeros(2)
+        blue[carrier] = np.array([-behind, 0.0])
+        own = _clip_box((-fld.half_length, -0.7, -fld.half_width, fld.half_width), fld, 0.4)
+        theirs = _clip_box((0.7, fld.half_length, -fld.half_width, fld.half_width), fld, 0.4)
+        rest = [i for i in range(n) if i != carrier and not (config.blue_keeper and i == 0)]
+        taken = [blue[carrier], ball, *([blue[0]] if config.blue_keeper else [])]
+        for i, p in zip(rest, _sample_points(rng, len(rest), own, taken, fld), strict=True):
+            blue[i] = p
+        opp = list(range(first_yellow, m))
+        taken_y = [ball, *([yellow[0]] if first_yellow else [])]
+        for j, p in zip(opp, _sample_points(rng, len(opp), theirs, taken_y, fld), strict=True):
+            yellow[j] = p
+    else:
+        margin = 0.6 if config.start == "attack" else 0.7
+        ball = rng.uniform((box[0] + behind, box[2]), (box[1], box[3]))
+        blue[carrier] = ball - np.array([behind, 0.0])
+        rest = [i for i in range(n) if i != carrier and not (config.blue_keeper and i == 0)]
+        taken = [blue[carrier], ball]
+        for i, p in zip(rest, _sample_points(rng, len(rest), box, taken, fld), strict=True):
+            blue[i] = p
+        x_front = fld.half_length - fld.penalty_area_depth - 0.3
+        opp_box = _clip_box((min(ball[0] + 0.3, x_front - 0.5), x_front, box[2], box[3]), fld)
+        opp = list(range(first_yellow, m))
+        ball_zone = [ball + margin * np.array([np.cos(a), np.sin(a)]) for a in np.linspace(0, 6, 8)]
+        taken_y = [*blue, ball, *ball_zone, *([yellow[0]] if first_yellow else [])]
+        for j, p in zip(opp, _sample_points(rng, len(opp), opp_box, taken_y, fld), strict=True):
+            yellow[j] = p
+    blue_arr = np.array(blue, dtype=np.float64).reshape(n, 2)
+    yellow_arr = np.array(yellow, dtype=np.float64).reshape(m, 2)
+    to_ball = ball - blue_arr
+    blue_ori = np.arctan2(to_ball[:, 1], to_ball[:, 0])
+    blue_ori[carrier] = (
+        0.0
+        if config.start != "keepaway"
+        else float(np.arctan2(ball[1] - blue_arr[carrier, 1], ball[0] - blue_arr[carrier, 0]))
+    )
+    to_ball_y = ball - yellow_arr
+    yellow_ori = np.arctan2(to_ball_y[:, 1], to_ball_y[:, 0]) if m else np.zeros(0)
+    return StartState(
+        ball_pos=np.asarray(ball, dtype=np.float64),
+        blue_pos=blue_arr,
+        yellow_pos=yellow_arr,
+        blue_orientation=blue_ori,
+        yellow_orientation=yellow_ori,
+        carrier=carrier,
+        restart=restart,
+        roles=roles,
+    )
+
+
+__all__ = [
+    "DEFAULT_SCENARIO",
+    "OPPONENT_PROFILES",
+    "SCENARIOS",
+    "RewardWeights",
+    "ScenarioConfig",
+    "StartState",
+    "make_config",
+    "sample_start",
+]

@@ -1,0 +1,150 @@
+"""Single-agent Gymnasium views of the parallel env.
+
+* :class:`PassSelectEnv` (``ssl_env/PassSelect-v0``): one agent, whichever of our robots must
+  decide (:meth:`SslParallelEnv.active_agent`: the ball carrier, else the robot fetching the
+  ball); every other robot plays ``info["heuristic_action"]``. Observation: the Dict
+  ``{"observation", "action_mask"}`` of that robot; reward: the team reward.
+* :class:`FlatMaskObservation` (``ssl_env/PassSelectFlat-v0``): the Dict flattened into one
+  float32 Box ``[observation, action_mask]`` for stable-baselines3; ``action_masks()`` serves
+  sb3-contrib's ``MaskablePPO``.
+"""
+
+from __future__ import annotations
+
+from typing import Any, SupportsFloat
+
+import gymnasium
+import numpy as np
+from gymnasium import spaces
+from numpy.typing import NDArray
+
+from ssl_env.env import SslParallelEnv
+from ssl_env.scenarios import ScenarioConfig
+
+ObsDict = dict[str, NDArray[Any]]
+
+
+class PassSelectEnv(gymnasium.Env[ObsDict, int]):
+    """One learning robot (the one that must decide), heuristic teammates (module docstring).
+
+    Args:
+        scenario: scenario name or config; ``render_mode``; ``**overrides`` as for
+            :func:`ssl_env.parallel_env`.
+    """
+
+    def __init__(
+        self,
+        scenario: str | ScenarioConfig = "pass_3v2",
+        render_mode: str | None = None,
+        **overrides: Any,
+    ) -> None:
+        self.parallel = SslParallelEnv(scenario, render_mode=render_mode, **overrides)
+        self.render_mode = render_mode
+        self.metadata = dict(self.parallel.metadata)
+        first = self.parallel.possible_agents[0]
+        self.observation_space = self.parallel.observation_space(first)
+        self.action_space = self.parallel.action_space(first)
+        self._agent: str | None = None
+        self._infos: dict[str, dict[str, Any]] = {}
+
+    @property
+    def config(self) -> ScenarioConfig:
+        """The scenario config."""
+        return self.parallel.config
+
+    @property
+    def layout(self) -> Any:
+        """The observation layout."""
+        return self.parallel.layout
+
+    @property
+    def agent(self) -> str | None:
+        """The agent that the next ``step`` action controls."""
+        return self._agent
+
+    def reset(
+        self, *, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[ObsDict, dict[str, Any]]:
+        """Reset; the observation is the deciding robot's."""
+        super().reset(seed=seed)
+        observations, infos = self.parallel.reset(seed=seed, options=options)
+        self._infos = infos
+        self._agent = self.parallel.active_agent()
+        assert self._agent is not None
+        return observations[self._agent], {**infos[self._agent], "agent": self._agent}
+
+    def step(self, action: Any) -> tuple[ObsDict, SupportsFloat, bool, bool, dict[str, Any]]:
+        """Our action for the deciding robot, the heuristic for the others."""
+        if self._agent is None:
+            raise ValueError("the episode is over (or reset() was not called); call reset() first")
+        actions: dict[str, Any] = {
+            a: self._infos[a]["heuristic_action"] for a in self.parallel.agents
+        }
+        actions[self._agent] = action
+        observations, rewards, terms, truncs, infos = self.parallel.step(actions)
+        agent = self._agent
+        next_agent = self.parallel.active_agent()
+        if next_agent is not None:
+            agent = next_agent
+        self._infos = infos
+        self._agent = next_agent
+        return (
+            observations[agent],
+            rewards[agent],
+            terms[agent],
+            truncs[agent],
+            {**infos[agent], "agent": agent},
+        )
+
+    def render(self) -> NDArray[np.uint8] | None:  # type: ignore[override]
+        """See :meth:`SslParallelEnv.render`."""
+        return self.parallel.render()
+
+    def close(self) -> None:
+        """Close the renderer."""
+        self.parallel.close()
+
+    def action_masks(self) -> NDArray[np.bool_]:
+        """The current action mask as bools (for sb3-contrib ``MaskablePPO``)."""
+        if self._agent is None:
+            return np.ones(int(self.action_space.n), dtype=bool)  # type: ignore[attr-defined]
+        mask: NDArray[np.bool_] = np.asarray(self._infos[self._agent]["action_mask"], dtype=bool)
+        return mask
+
+
+class FlatMaskObservation(gymnasium.ObservationWrapper[NDArray[np.float32], int, ObsDict]):
+    """Flatten ``{"observation", "action_mask"}`` into one float32 Box (mask last)."""
+
+    def __init__(self, env: gymnasium.Env[ObsDict, int]) -> None:
+        super().__init__(env)
+        space = env.observation_space
+        assert isinstance(space, spaces.Dict)
+        obs_space = space["observation"]
+        mask_space = space["action_mask"]
+        assert isinstance(obs_space, spaces.Box) and isinstance(mask_space, spaces.Box)
+        low = np.concatenate([obs_space.low, np.zeros(mask_space.shape, dtype=np.float32)])
+        high = np.concatenate([obs_space.high, np.ones(mask_space.shape, dtype=np.float32)])
+        self.observation_space = spaces.Box(low=low, high=high, dtype=np.float32)
+
+    def observation(self, observation: ObsDict) -> NDArray[np.float32]:
+        """``concat(observation, float(action_mask))``."""
+        out: NDArray[np.float32] = np.concatenate(
+            [observation["observation"], observation["action_mask"].astype(np.float32)]
+        ).astype(np.float32)
+        return out
+
+    def action_masks(self) -> NDArray[np.bool_]:
+        """Forwarded to :meth:`PassSelectEnv.action_masks`."""
+        inner = self.env.unwrapped
+        assert isinstance(inner, PassSelectEnv)
+        return inner.action_masks()
+
+
+def make_flat_pass_select(
+    scenario: str | ScenarioConfig = "pass_3v2", render_mode: str | None = None, **overrides: Any
+) -> FlatMaskObservation:
+    """``ssl_env/PassSelectFlat-v0``: :class:`PassSelectEnv` with a flat Box observation."""
+    return FlatMaskObservation(PassSelectEnv(scenario, render_mode=render_mode, **overrides))
+
+
+__all__ = ["FlatMaskObservation", "PassSelectEnv", "make_flat_pass_select"]
