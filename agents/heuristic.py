@@ -8,17 +8,19 @@ Decision rule, per robot and decision step:
      least ``shoot_threshold`` (the scenario's ``shoot_threshold``, default 0.5);
   2. else play the pass the phase selector chose (the slot flagged ``selected``);
   3. else *hold* (keep the ball; the selector found nothing worth playing).
-* **Every other robot**:
-  1. the receiver of the chosen pass moves to that pass's target (the slot whose reception spot
-     carries the selected pass; the env's move skill times the run to the pass);
-  2. the rest take their best-rated reception spot (slot 0: spots are sorted by the
-     INTERCEPTION score of the best pass rated to them);
-  3. with no spot at all, *hold* (the env's default positioning).
+* **Every other robot**, ``positioning="env"`` (default): *hold*, which in ``ssl_env`` means the
+  shared heuristic positioning of :mod:`ssl_env.behaviours` (the receiver of the chosen pass runs
+  to its target timed to the pass, the rest take support spots). This is exactly what the env's
+  scripted teammates do and what it reports as ``info["heuristic_action"]``.
+* **Every other robot**, ``positioning="spots"`` (the literal rule, through the action space):
+  the receiver of the chosen pass moves to that pass's target (the slot whose reception spot
+  carries the selected pass); the rest take their best-rated reception spot (slot 0: spots are
+  sorted by the INTERCEPTION score of the best pass rated to them); with no spot, *hold*.
 
-When the environment supplies ``info["heuristic_action"]`` (it computes the same behaviour from
-the full world state, with ``ssl_env``'s shared code) the agent returns that, so the agent and
-the env's scripted teammates can never disagree; the rule above, read from the observation, is
-the fallback for observations without that info (and is what the tests compare against it).
+With ``positioning="env"`` and ``info["heuristic_action"]`` present (the env computes the rule
+from the full world state with ``ssl_env``'s shared code) the agent returns that, so agent and
+env never disagree; reading the rule from the observation vector (``layout`` needed) is the
+fallback, and the tests check that both agree.
 """
 
 from __future__ import annotations
@@ -47,7 +49,9 @@ class HeuristicAgent:
         layout: the env's ``ObservationLayout``, needed only to decide from the observation
             vector when ``info`` has no ``"heuristic_action"``.
         shoot_threshold: minimum direct goal-kick score [0, 1] for the carrier to shoot.
-        prefer_info: use ``info["heuristic_action"]`` when present (default).
+        prefer_info: use ``info["heuristic_action"]`` when present (default; only with
+            ``positioning="env"``, since the env's action for non-carriers is *hold*).
+        positioning: ``"env"`` or ``"spots"`` for the robots without the ball (module docs).
     """
 
     def __init__(
@@ -55,9 +59,13 @@ class HeuristicAgent:
         layout: Any | None = None,
         shoot_threshold: float = 0.5,
         prefer_info: bool = True,
+        positioning: str = "env",
     ) -> None:
         if not 0.0 <= shoot_threshold <= 1.0:
             raise ValueError(f"shoot_threshold must be in [0, 1], got {shoot_threshold!r}")
+        if positioning not in ("env", "spots"):
+            raise ValueError(f"positioning must be 'env' or 'spots', got {positioning!r}")
+        self.positioning = positioning
         self.layout = layout
         self.shoot_threshold = float(shoot_threshold)
         self.prefer_info = prefer_info
@@ -74,7 +82,8 @@ class HeuristicAgent:
 
     def act(self, observation: Any, info: Mapping[str, Any] | None = None) -> int:
         """The heuristic action (``info["heuristic_action"]`` if given, else the rule)."""
-        if self.prefer_info and info is not None and "heuristic_action" in info:
+        use_info = self.prefer_info and self.positioning == "env"
+        if use_info and info is not None and "heuristic_action" in info:
             return int(info["heuristic_action"])
         return self.decide(observation, info)
 
@@ -107,6 +116,8 @@ class HeuristicAgent:
             if shoot_ok and shoot[_SHOOT_SCORE] >= self.shoot_threshold:
                 return shoot_idx
             return int(selected[0]) if selected.size else hold_idx
+        if self.positioning == "env":
+            return hold_idx
         if selected.size:
             return int(selected[0])
         return 0 if valid[0] else hold_idx

@@ -16,8 +16,8 @@ learned as a real ending (no bootstrap of the value). Here:
   is what SB3's rollout collection uses to bootstrap time-outs.
 * A copy is reset when all its agents are done. An agent that finishes before its teammates
   ("black death") sees zero observations and zero rewards until the copy resets, and its slot
-  reports a second, terminating ``done`` then, so the padding is an episode of its own and never
-  leaks into the next real one.
+  reports a second, terminating ``done`` then (info ``"padding": True``), so the padding is an
+  episode of its own and never leaks into the next real one.
 * Dict observations ``{"observation", "action_mask"}`` are split: SB3 sees the ``observation``
   Box; masks are served by :meth:`action_masks` (``env_method("action_masks")``, what
   ``sb3_contrib.MaskablePPO`` asks for). A padded slot allows every action.
@@ -35,7 +35,7 @@ import numpy as np
 from gymnasium import spaces
 from stable_baselines3.common.vec_env.base_vec_env import VecEnv, VecEnvIndices, VecEnvStepReturn
 
-__all__ = ["ParallelVecEnv"]
+__all__ = ["GymAsParallel", "ParallelVecEnv"]
 
 
 class ParallelVecEnv(VecEnv):
@@ -185,6 +185,7 @@ class ParallelVecEnv(VecEnv):
                         dones[j] = True
                         infos[j]["terminal_observation"] = np.zeros_like(obs[j])
                         infos[j]["TimeLimit.truncated"] = False
+                        infos[j]["padding"] = True
                 for k in range(self.n_agents):
                     infos[self._slot(copy, k)]["episode_end"] = True
                 self._reset_copy(copy, obs, None, None)
@@ -193,6 +194,11 @@ class ParallelVecEnv(VecEnv):
                     j = self._slot(copy, k)
                     self.last_infos[j] = infos[j]
         return obs, rewards, dones, infos
+
+    @property
+    def alive(self) -> np.ndarray:
+        """(num_envs,) bool: slots whose agent is currently playing (not padding)."""
+        return self._alive.copy()
 
     def action_masks(self) -> np.ndarray:
         """Current masks, shape ``(num_envs, n_actions)`` bool."""
@@ -243,3 +249,65 @@ class ParallelVecEnv(VecEnv):
         if isinstance(indices, int):
             return [indices]
         return indices
+
+
+class GymAsParallel:
+    """A single-agent Gymnasium env (``ssl_env/PassSelect-v0``) seen as a one-agent parallel env.
+
+    The agent id is ``agent_id`` (default ``"carrier"``). Observations, rewards and infos pass
+    through unchanged; a Dict observation keeps its ``action_mask``. If the env exposes
+    ``action_masks()`` and its observations are flat, the mask is put into the info as
+    ``"action_mask"`` (where :func:`agents.base.action_mask_of` finds it).
+    """
+
+    metadata: dict[str, Any] = {"name": "gym_as_parallel"}  # noqa: RUF012
+
+    def __init__(self, env: Any, agent_id: str = "carrier") -> None:
+        self.env = env
+        self.agent_id = agent_id
+        self.possible_agents = [agent_id]
+        self.agents: list[str] = []
+        self.render_mode = getattr(env, "render_mode", None)
+
+    @property
+    def unwrapped(self) -> Any:
+        return self.env.unwrapped
+
+    def observation_space(self, agent: str) -> Any:
+        return self.env.observation_space
+
+    def action_space(self, agent: str) -> Any:
+        return self.env.action_space
+
+    def _info(self, info: dict[str, Any]) -> dict[str, Any]:
+        info = dict(info)
+        masks = getattr(self.env, "action_masks", None)
+        if "action_mask" not in info and callable(masks):
+            info["action_mask"] = np.asarray(masks(), dtype=bool)
+        return info
+
+    def reset(
+        self, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[dict[str, Any], dict[str, dict[str, Any]]]:
+        obs, info = self.env.reset(seed=seed, options=options)
+        self.agents = [self.agent_id]
+        return {self.agent_id: obs}, {self.agent_id: self._info(info)}
+
+    def step(self, actions: dict[str, Any]) -> tuple[Any, Any, Any, Any, Any]:
+        a = self.agent_id
+        obs, reward, terminated, truncated, info = self.env.step(actions[a])
+        if terminated or truncated:
+            self.agents = []
+        return (
+            {a: obs},
+            {a: float(reward)},
+            {a: bool(terminated)},
+            {a: bool(truncated)},
+            {a: self._info(info)},
+        )
+
+    def render(self) -> Any:
+        return self.env.render()
+
+    def close(self) -> None:
+        self.env.close()

@@ -1,0 +1,610 @@
+"""PPO with parameter sharing for ssl-pass, on CPU (stable-baselines3 + sb3-contrib).
+
+Usage::
+
+    python -m train.ppo --scenario pass_3v2 --timesteps 20000 --out runs/pass_3v2 --seed 0 \
+        --n-envs 2 --init-from heuristic
+    python -m train.ppo --scenario pass_3v2 --timesteps 40000 --out runs/pass_3v2 --resume
+
+One policy acts for every robot of our team: :class:`train.vec_env.ParallelVecEnv` turns ``E``
+env copies with ``n`` robots into ``E · n`` SB3 slots, so ``--timesteps`` counts *robot
+decisions* (slot steps), not env steps. Actions are masked with ``sb3_contrib.MaskablePPO``
+(``--masking none`` trains plain PPO; the env then executes a masked action as *hold*).
+
+``--init-from heuristic`` first clones :class:`agents.HeuristicAgent` (behaviour cloning,
+:mod:`train.bc`) so PPO starts where the heuristic is; the first evaluation (step 0) shows it.
+
+Outputs in ``--out``:
+
+=============================  ==================================================================
+``config.json``                the arguments, env spaces and versions
+``policy.pt``                  the latest policy for :meth:`agents.LearnedAgent.load`
+``checkpoints/last.zip``       SB3 model + optimiser state for ``--resume``
+``checkpoints/last.json``      progress (timesteps, evaluation history), config and versions
+``tb/``                        TensorBoard: ``charts/`` (returns, lengths, speed), ``losses/``
+                               (PPO and BC losses), ``eval/`` (learned vs heuristic on fixed seeds)
+=============================  ==================================================================
+
+Every file is written atomically (temp file + rename): a kill leaves the previous checkpoint
+intact, and ``--resume`` continues from it (TensorBoard events after it are purged).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import sys
+import tempfile
+import time
+from collections.abc import Sequence
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Any, Literal
+
+import numpy as np
+
+from train.args import parse_args
+
+# ============================================================================================
+# Arguments
+# ============================================================================================
+
+
+@dataclass(frozen=True)
+class Args:
+    """Train a pass-selection policy with PPO (parameter sharing across our robots)."""
+
+    scenario: str = "pass_3v2"
+    """scenario preset name (ssl_env.scenarios.SCENARIOS)"""
+    timesteps: int = 20_000
+    """total training steps, counted in robot decisions (env steps x controlled robots)"""
+    out: Path = Path("runs/ppo")
+    """output directory (policy, checkpoints, TensorBoard logs)"""
+    seed: int = 0
+    """seed of the policy initialisation, the env copies (copy i gets seed+i) and the BC data"""
+    n_envs: int = 2
+    """number of env copies stepped in turn"""
+    resume: bool = False
+    """continue from OUT/checkpoints/last.zip (the other arguments must match, except
+    --timesteps, which may grow)"""
+    env: Literal["parallel", "pass_select"] = "parallel"
+    """'parallel': the policy acts for every robot of our team; 'pass_select': only the ball
+    carrier (ssl_env/PassSelect-v0), teammates heuristic"""
+    masking: Literal["maskable", "none"] = "maskable"
+    """'maskable': sb3-contrib MaskablePPO; 'none': plain PPO (masked actions act as hold)"""
+    init_from: Literal["none", "heuristic"] = "none"
+    """warm start: 'heuristic' clones the HeuristicAgent before PPO"""
+    bc_steps: int = 4096
+    """robot decisions of heuristic play collected for behaviour cloning"""
+    bc_epochs: int = 30
+    """passes over the behaviour-cloning data"""
+    bc_lr: float = 1e-3
+    """behaviour-cloning learning rate"""
+    learning_rate: float = 3e-4
+    """PPO learning rate (after a heuristic warm start a smaller one, e.g. 1e-4, keeps more)"""
+    n_steps: int = 128
+    """rollout length per slot between PPO updates"""
+    batch_size: int = 128
+    """PPO minibatch size (at most n_steps x slots)"""
+    n_epochs: int = 4
+    """PPO epochs per update"""
+    gamma: float = 0.99
+    """discount per decision step"""
+    gae_lambda: float = 0.95
+    """GAE lambda"""
+    clip_range: float = 0.2
+    """PPO clip range"""
+    ent_coef: float = 0.01
+    """entropy bonus"""
+    vf_coef: float = 0.5
+    """value-loss weight"""
+    hidden: tuple[int, ...] = (64, 64)
+    """hidden layer widths of the policy and value MLPs"""
+    activation: Literal["tanh", "relu"] = "tanh"
+    """hidden activation"""
+    eval_every: int = 5_000
+    """evaluate learned vs heuristic every this many timesteps (0: only at start and end)"""
+    eval_episodes: int = 8
+    """episodes per evaluation (fixed seeds EVAL_SEED, EVAL_SEED+1, ...)"""
+    eval_seed: int = 10_000
+    """first seed of the evaluation episodes (kept apart from the training seeds)"""
+    checkpoint_every: int = 5_000
+    """write checkpoints every this many timesteps"""
+    progress: bool = True
+    """show a progress bar"""
+    env_override: tuple[str, ...] = ()
+    """scenario overrides as KEY=VALUE (VALUE parsed as JSON)"""
+
+    def validate(self) -> None:
+        from ssl_env.scenarios import SCENARIOS, make_config
+        from train.evaluate import parse_overrides
+
+        if self.scenario not in SCENARIOS:
+            raise ValueError(
+                f"--scenario {self.scenario!r} is unknown; accepted: {sorted(SCENARIOS)}"
+            )
+        make_config(self.scenario, **parse_overrides(self.env_override))
+        positive = ("timesteps", "n_envs", "n_steps", "batch_size", "n_epochs", "eval_episodes")
+        for name in positive:
+            if getattr(self, name) < 1:
+                raise ValueError(
+                    f"--{name.replace('_', '-')} must be >= 1, got {getattr(self, name)}"
+                )
+        for name in ("bc_steps", "bc_epochs", "eval_every", "checkpoint_every"):
+            if getattr(self, name) < 0:
+                raise ValueError(
+                    f"--{name.replace('_', '-')} must be >= 0, got {getattr(self, name)}"
+                )
+        for name in ("learning_rate", "bc_lr", "clip_range"):
+            if not getattr(self, name) > 0:
+                raise ValueError(
+                    f"--{name.replace('_', '-')} must be > 0, got {getattr(self, name)}"
+                )
+        if not 0 < self.gamma <= 1 or not 0 < self.gae_lambda <= 1:
+            raise ValueError("--gamma and --gae-lambda must be in (0, 1]")
+        if self.ent_coef < 0 or self.vf_coef < 0:
+            raise ValueError("--ent-coef and --vf-coef must be >= 0")
+        if not self.hidden or any(h < 1 for h in self.hidden):
+            raise ValueError(f"--hidden must list positive widths, got {self.hidden}")
+        slots = self.n_envs * self.n_agents()
+        if self.batch_size > self.n_steps * slots:
+            raise ValueError(
+                f"--batch-size {self.batch_size} exceeds the rollout size n_steps x slots = "
+                f"{self.n_steps} x {slots} = {self.n_steps * slots}"
+            )
+        if self.init_from == "heuristic" and self.bc_steps < 1 and not self.resume:
+            raise ValueError("--init-from heuristic needs --bc-steps >= 1")
+        ckpt = self.out / "checkpoints" / "last.zip"
+        if self.resume:
+            if not ckpt.is_file():
+                raise ValueError(f"--resume: no checkpoint at {ckpt}")
+            state = json.loads((self.out / "checkpoints" / "last.json").read_text())
+            saved = state["config"]
+            for key in ("scenario", "env", "masking", "hidden", "activation", "env_override"):
+                have = (
+                    list(getattr(self, key))
+                    if key in ("hidden", "env_override")
+                    else getattr(self, key)
+                )
+                want = saved[key]
+                if have != want:
+                    raise ValueError(
+                        f"--resume: --{key.replace('_', '-')} {have!r} differs from the "
+                        f"checkpoint's {want!r}"
+                    )
+        elif ckpt.is_file():
+            raise ValueError(
+                f"{self.out} already holds a run (checkpoints/last.zip); pass --resume to "
+                f"continue it or choose another --out"
+            )
+
+    def n_agents(self) -> int:
+        """Robots the policy controls per env copy."""
+        if self.env == "pass_select":
+            return 1
+        from ssl_env.scenarios import make_config
+        from train.evaluate import parse_overrides
+
+        return int(make_config(self.scenario, **parse_overrides(self.env_override)).n_blue)
+
+
+# ============================================================================================
+# Environment, model and policy export
+# ============================================================================================
+
+
+def env_factory(args: Args) -> Any:
+    """A zero-argument constructor of one env copy."""
+    from train.evaluate import make_env, parse_overrides
+
+    overrides = parse_overrides(args.env_override)
+
+    def make() -> Any:
+        return make_env(args.scenario, args.env, **overrides)
+
+    return make
+
+
+def make_vec_env(args: Args) -> Any:
+    from train.vec_env import ParallelVecEnv
+
+    make = env_factory(args)
+    return ParallelVecEnv([make for _ in range(args.n_envs)])
+
+
+def make_model(args: Args, venv: Any, tb_dir: Path | None = None) -> Any:
+    import torch
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.logger import configure
+
+    policy_kwargs = {
+        "net_arch": {"pi": list(args.hidden), "vf": list(args.hidden)},
+        "activation_fn": torch.nn.Tanh if args.activation == "tanh" else torch.nn.ReLU,
+    }
+    common: dict[str, Any] = {
+        "learning_rate": args.learning_rate,
+        "n_steps": args.n_steps,
+        "batch_size": args.batch_size,
+        "n_epochs": args.n_epochs,
+        "gamma": args.gamma,
+        "gae_lambda": args.gae_lambda,
+        "clip_range": args.clip_range,
+        "ent_coef": args.ent_coef,
+        "vf_coef": args.vf_coef,
+        "policy_kwargs": policy_kwargs,
+        "seed": args.seed,
+        "device": "cpu",
+        "verbose": 0,
+    }
+    if args.masking == "maskable":
+        from sb3_contrib import MaskablePPO
+
+        model = MaskablePPO("MlpPolicy", venv, **common)
+    else:
+        model = PPO("MlpPolicy", venv, **common)
+    # SB3 keeps the values of the last update in its logger; no output formats, we write our own
+    # TensorBoard tags (charts/, losses/, eval/).
+    model.set_logger(configure(None, []))
+    return model
+
+
+def load_model(args: Args, venv: Any, path: Path) -> Any:
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.logger import configure
+
+    if args.masking == "maskable":
+        from sb3_contrib import MaskablePPO
+
+        model = MaskablePPO.load(path, env=venv, device="cpu")
+    else:
+        model = PPO.load(path, env=venv, device="cpu")
+    model.set_logger(configure(None, []))
+    return model
+
+
+def actor_state_dict(policy: Any, n_hidden: int) -> dict[str, Any]:
+    """The SB3 actor (``mlp_extractor.policy_net`` + ``action_net``) as :func:`build_actor` keys."""
+    sd = policy.state_dict()
+    out = {}
+    for i in range(n_hidden):
+        for p in ("weight", "bias"):
+            out[f"{2 * i}.{p}"] = sd[f"mlp_extractor.policy_net.{2 * i}.{p}"]
+    for p in ("weight", "bias"):
+        out[f"{2 * n_hidden}.{p}"] = sd[f"action_net.{p}"]
+    return out
+
+
+def policy_metadata(
+    args: Args, venv: Any, timesteps: int, extra: dict[str, Any] | None = None
+) -> dict[str, Any]:
+    from agents.learned import describe_space
+    from train.evaluate import parse_overrides, versions
+
+    config = {k: (str(v) if isinstance(v, Path) else v) for k, v in asdict(args).items()}
+    meta = {
+        "observation_space": describe_space(venv.observation_space),
+        "action_space": describe_space(venv.action_space),
+        "network": {"hidden": list(args.hidden), "activation": args.activation},
+        "scenario": args.scenario,
+        "env": args.env,
+        "env_overrides": parse_overrides(args.env_override),
+        "agents": list(venv.agent_ids),
+        "config": config,
+        "versions": versions(),
+        "timesteps": int(timesteps),
+        "algorithm": "MaskablePPO" if args.masking == "maskable" else "PPO",
+    }
+    meta.update(extra or {})
+    return meta
+
+
+def export_agent(model: Any, args: Args, venv: Any) -> Any:
+    """The current policy as an :class:`agents.LearnedAgent` (greedy), without a file."""
+    import copy
+
+    from agents.learned import LearnedAgent, build_actor
+
+    meta = policy_metadata(args, venv, model.num_timesteps)
+    actor = build_actor(
+        int(venv.observation_space.shape[0]),
+        int(venv.action_space.n),
+        list(args.hidden),
+        args.activation,
+    )
+    actor.load_state_dict(copy.deepcopy(actor_state_dict(model.policy, len(args.hidden))))
+    return LearnedAgent(actor, meta)
+
+
+def _atomic_write_text(path: Path, text: str) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w") as fh:
+            fh.write(text)
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def save_all(model: Any, args: Args, venv: Any, history: list[dict[str, Any]]) -> None:
+    """Write policy.pt, checkpoints/last.zip and checkpoints/last.json, each atomically."""
+    from agents.learned import save_checkpoint
+    from train.evaluate import versions
+
+    ckpt_dir = args.out / "checkpoints"
+    ckpt_dir.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix="last.", suffix=".zip", dir=ckpt_dir)
+    os.close(fd)
+    try:
+        model.save(tmp)
+        os.replace(tmp, ckpt_dir / "last.zip")
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    config = {k: (str(v) if isinstance(v, Path) else v) for k, v in asdict(args).items()}
+    state = {
+        "timesteps": int(model.num_timesteps),
+        "config": config,
+        "versions": versions(),
+        "eval_history": history,
+        "time": time.time(),
+    }
+    _atomic_write_text(ckpt_dir / "last.json", json.dumps(state, indent=2, default=str))
+    last_eval = history[-1] if history else None
+    meta = policy_metadata(args, venv, model.num_timesteps, {"last_eval": last_eval})
+    save_checkpoint(args.out / "policy.pt", actor_state_dict(model.policy, len(args.hidden)), meta)
+
+
+# ============================================================================================
+# Evaluation during training
+# ============================================================================================
+
+
+class Evaluator:
+    """Learned (greedy) vs heuristic on fixed seeds; the heuristic is evaluated once."""
+
+    def __init__(self, args: Args) -> None:
+        self.args = args
+        self.env = env_factory(args)()
+        self.seeds = [args.eval_seed + k for k in range(args.eval_episodes)]
+        self._heuristic: dict[str, Any] | None = None
+
+    def _metrics(self, agent: Any) -> tuple[dict[str, Any], list[dict[str, Any]]]:
+        from train.evaluate import aggregate, run_agent
+
+        records = run_agent(self.env, agent, self.seeds)
+        return {k: v.to_json() for k, v in aggregate(records).items()}, records
+
+    def heuristic(self) -> dict[str, Any]:
+        if self._heuristic is None:
+            from agents import HeuristicAgent
+
+            metrics, records = self._metrics(HeuristicAgent.for_env(self.env))
+            self._heuristic = {"metrics": metrics, "records": records}
+        return self._heuristic
+
+    def __call__(self, agent: Any, step: int) -> dict[str, Any]:
+        from train.stats import paired_difference
+
+        metrics, records = self._metrics(agent)
+        heur = self.heuristic()
+        diff = paired_difference(
+            [r["return"] for r in records],
+            [r["return"] for r in heur["records"]],
+            metric="return",
+            a="learned",
+            b="heuristic",
+        )
+        return {
+            "step": int(step),
+            "learned": metrics,
+            "heuristic": heur["metrics"],
+            "return_difference": diff.to_json(),
+        }
+
+
+def log_eval(writer: Any, entry: dict[str, Any]) -> None:
+    step = entry["step"]
+    for who in ("learned", "heuristic"):
+        for name, s in entry[who].items():
+            if s["mean"] is not None:
+                writer.add_scalar(f"eval/{who}_{name}", s["mean"], step)
+    d = entry["return_difference"]["difference"]
+    if d["mean"] is not None:
+        writer.add_scalar("eval/return_learned_minus_heuristic", d["mean"], step)
+
+
+# ============================================================================================
+# Callback: progress bar, charts/ and losses/ tags, periodic evaluation and checkpoints
+# ============================================================================================
+
+
+def make_callback(
+    args: Args, venv: Any, writer: Any, evaluator: Evaluator, history: list[dict[str, Any]]
+) -> Any:
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    class TrainingCallback(BaseCallback):  # type: ignore[misc]
+        def __init__(self) -> None:
+            super().__init__()
+            self.ep_return = np.zeros(venv.num_envs)
+            self.ep_length = np.zeros(venv.num_envs, dtype=np.int64)
+            self.bar: Any = None
+            self.t0 = time.time()
+            self.steps0 = 0
+            self.next_eval = 0
+            self.next_ckpt = 0
+
+        def _on_training_start(self) -> None:
+            n = self.model.num_timesteps
+            self.steps0 = n
+            self.t0 = time.time()
+            self.next_eval = n + args.eval_every if args.eval_every else args.timesteps + 1
+            self.next_ckpt = (
+                n + args.checkpoint_every if args.checkpoint_every else args.timesteps + 1
+            )
+            if args.progress:
+                from tqdm import tqdm
+
+                self.bar = tqdm(total=args.timesteps, initial=n, unit="step", file=sys.stderr)
+
+        def _on_step(self) -> bool:
+            rewards = self.locals["rewards"]
+            dones = self.locals["dones"]
+            infos = self.locals["infos"]
+            self.ep_return += rewards
+            self.ep_length += 1
+            step = self.model.num_timesteps
+            finished = np.flatnonzero(dones)
+            for j in finished:
+                if not infos[j].get("padding", False):
+                    writer.add_scalar("charts/episodic_return", float(self.ep_return[j]), step)
+                    writer.add_scalar("charts/episodic_length", int(self.ep_length[j]), step)
+                self.ep_return[j] = 0.0
+                self.ep_length[j] = 0
+            if self.bar is not None:
+                self.bar.update(venv.num_envs)
+            return True
+
+        def _on_rollout_start(self) -> None:
+            # Called after each PPO update: the policy is the one trained on num_timesteps.
+            step = self.model.num_timesteps
+            if step == self.steps0:
+                return
+            values = dict(self.model.logger.name_to_value)
+            for key, value in values.items():
+                if key.startswith("train/"):
+                    name = key.split("/", 1)[1]
+                    tag = "charts/learning_rate" if name == "learning_rate" else f"losses/{name}"
+                    writer.add_scalar(tag, float(value), step)
+            sps = (step - self.steps0) / max(time.time() - self.t0, 1e-9)
+            writer.add_scalar("charts/steps_per_second", sps, step)
+            if step >= self.next_eval:
+                self._evaluate(step)
+                self.next_eval = step + args.eval_every
+            if step >= self.next_ckpt:
+                save_all(self.model, args, venv, history)
+                self.next_ckpt = step + args.checkpoint_every
+
+        def _evaluate(self, step: int) -> None:
+            entry = evaluator(export_agent(self.model, args, venv), step)
+            history.append(entry)
+            log_eval(writer, entry)
+            writer.flush()
+            if self.bar is not None:
+                d = entry["return_difference"]["difference"]
+                self.bar.set_postfix_str(
+                    f"eval return {entry['learned']['return']['mean']:.3f} "
+                    f"(heuristic {entry['heuristic']['return']['mean']:.3f}, diff {d['mean']:+.3f})"
+                )
+
+        def _on_training_end(self) -> None:
+            if self.bar is not None:
+                self.bar.close()
+
+    return TrainingCallback()
+
+
+# ============================================================================================
+# Main
+# ============================================================================================
+
+
+def train(args: Args) -> dict[str, Any]:
+    """Run training as described by ``args``; returns the final state (also in last.json)."""
+    import torch
+    from torch.utils.tensorboard import SummaryWriter
+
+    from train.evaluate import versions
+
+    torch.set_num_threads(1)  # 2 shared cores: threads only add contention for a 64-wide MLP
+    args.out.mkdir(parents=True, exist_ok=True)
+    venv = make_vec_env(args)
+    history: list[dict[str, Any]] = []
+    ckpt = args.out / "checkpoints" / "last.zip"
+    if args.resume:
+        model = load_model(args, venv, ckpt)
+        state = json.loads((args.out / "checkpoints" / "last.json").read_text())
+        history = list(state.get("eval_history", []))
+        # Fresh episodes after a resume, not a replay of the first ones.
+        venv.seed(args.seed + int(model.num_timesteps))
+        writer = SummaryWriter(str(args.out / "tb"), purge_step=int(model.num_timesteps))
+    else:
+        model = make_model(args, venv)
+        writer = SummaryWriter(str(args.out / "tb"))
+        config = {
+            "args": {k: (str(v) if isinstance(v, Path) else v) for k, v in asdict(args).items()},
+            "observation_space": str(venv.observation_space),
+            "action_space": str(venv.action_space),
+            "agents": list(venv.agent_ids),
+            "slots": venv.num_envs,
+            "versions": versions(),
+        }
+        _atomic_write_text(args.out / "config.json", json.dumps(config, indent=2, default=str))
+    evaluator = Evaluator(args)
+    if not args.resume:
+        if args.init_from == "heuristic":
+            from train.bc import behaviour_clone
+
+            report = behaviour_clone(
+                model,
+                venv,
+                steps=args.bc_steps,
+                epochs=args.bc_epochs,
+                lr=args.bc_lr,
+                seed=args.seed,
+            )
+            for name, value in report.items():
+                tag = f"losses/bc_{name}" if "loss" in name else f"charts/bc_{name}"
+                writer.add_scalar(tag, float(value), 0)
+            print(
+                f"behaviour cloning: {report['samples']:.0f} samples, accuracy "
+                f"{report['accuracy']:.3f}, cross-entropy {report['cross_entropy_loss']:.3f}",
+                file=sys.stderr,
+            )
+            venv.seed(args.seed)  # PPO starts from the seeded starts, like without BC
+        entry = evaluator(export_agent(model, args, venv), 0)
+        history.append(entry)
+        log_eval(writer, entry)
+        save_all(model, args, venv, history)
+    remaining = args.timesteps - int(model.num_timesteps)
+    if remaining > 0:
+        callback = make_callback(args, venv, writer, evaluator, history)
+        model.learn(
+            total_timesteps=remaining,
+            callback=callback,
+            reset_num_timesteps=False,
+            progress_bar=False,
+        )
+        entry = evaluator(export_agent(model, args, venv), int(model.num_timesteps))
+        history.append(entry)
+        log_eval(writer, entry)
+        save_all(model, args, venv, history)
+    writer.close()
+    venv.close()
+    final = history[-1]
+    return {"timesteps": int(model.num_timesteps), "eval": final, "out": str(args.out)}
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    args = parse_args(Args, argv, prog="python -m train.ppo")
+    result = train(args)
+    ev = result["eval"]
+    d = ev["return_difference"]["difference"]
+    print(
+        f"trained {result['timesteps']} steps; eval return learned "
+        f"{ev['learned']['return']['mean']:.3f} vs heuristic "
+        f"{ev['heuristic']['return']['mean']:.3f} "
+        f"(diff {d['mean']:+.3f}); policy: {args.out / 'policy.pt'}"
+    )
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
+
+
+__all__ = ["Args", "actor_state_dict", "export_agent", "main", "train"]

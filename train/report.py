@@ -1,0 +1,293 @@
+"""Turn evaluation results and training logs into a markdown report with PNG plots.
+
+Usage::
+
+    python -m train.report --results out/eval.json --runs runs/demo --out out/report
+
+Writes ``OUT/report.md`` with
+
+* a table per result file: every agent's metrics as ``mean [95 % CI]``;
+* the paired comparisons on identical seeds, with the difference, its interval and the verdict
+  (a verdict only where the interval excludes zero);
+* ``metrics.png``: the metrics per agent with their 95 % intervals as error bars;
+* ``learning_curves.png`` per run directory: the periodic evaluation during training (learned
+  vs heuristic return on fixed seeds, with intervals, from ``checkpoints/last.json``), the
+  training episode returns and the losses (from the TensorBoard logs in ``tb/``).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from train.args import parse_args
+
+METRIC_LABELS = {
+    "return": "return",
+    "pass_success_rate": "pass success rate",
+    "pass_attempts_per_episode": "pass attempts / episode",
+    "goals_per_episode": "goals / episode",
+    "interceptions_per_episode": "interceptions / episode",
+    "ball_out_rate": "ball-out rate",
+    "possession_time": "possession time [s]",
+    "episode_length": "episode length [s]",
+}
+
+
+def _fmt(s: Mapping[str, Any] | None, digits: int = 3) -> str:
+    if not s or s.get("mean") is None:
+        return "n/a"
+    lo, hi = s.get("ci_low"), s.get("ci_high")
+    if lo is None or hi is None:
+        return f"{s['mean']:.{digits}f}"
+    return f"{s['mean']:.{digits}f} [{lo:.{digits}f}, {hi:.{digits}f}]"
+
+
+def metrics_table(result: Mapping[str, Any]) -> list[str]:
+    """Markdown rows: one per agent, one column per metric."""
+    names = [m for m in METRIC_LABELS if m in next(iter(result["agents"].values()))["metrics"]]
+    lines = [
+        "| agent | " + " | ".join(METRIC_LABELS[m] for m in names) + " |",
+        "|---|" + "---|" * len(names),
+    ]
+    for label, data in result["agents"].items():
+        lines.append(f"| {label} | " + " | ".join(_fmt(data["metrics"][m]) for m in names) + " |")
+    return lines
+
+
+def comparison_table(result: Mapping[str, Any]) -> list[str]:
+    """Markdown rows of the paired comparisons."""
+    comps = result.get("comparisons", [])
+    if not comps:
+        return []
+    lines = [
+        "| a − b | metric | difference [95 % CI] | verdict |",
+        "|---|---|---|---|",
+    ]
+    for c in comps:
+        verdict = c["verdict"] or "no significant difference"
+        lines.append(
+            f"| {c['a']} − {c['b']} | {METRIC_LABELS.get(c['metric'], c['metric'])} | "
+            f"{_fmt(c['difference'])} | {verdict} |"
+        )
+    return lines
+
+
+def plot_metrics(result: Mapping[str, Any], path: Path) -> Path:
+    """Bar charts of every metric per agent with 95 % error bars."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    agents = list(result["agents"])
+    names = [m for m in METRIC_LABELS if m in result["agents"][agents[0]]["metrics"]]
+    cols = 4
+    rows = math.ceil(len(names) / cols)
+    fig, axes = plt.subplots(rows, cols, figsize=(3.2 * cols, 2.8 * rows), squeeze=False)
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for ax, name in zip(axes.flat, names, strict=False):
+        means, lows, highs = [], [], []
+        for a in agents:
+            s = result["agents"][a]["metrics"][name]
+            m = s["mean"] if s["mean"] is not None else math.nan
+            lo = s["ci_low"] if s["ci_low"] is not None else m
+            hi = s["ci_high"] if s["ci_high"] is not None else m
+            means.append(m)
+            lows.append(max(m - lo, 0.0) if math.isfinite(m) else 0.0)
+            highs.append(max(hi - m, 0.0) if math.isfinite(m) else 0.0)
+        x = range(len(agents))
+        ax.bar(x, means, yerr=[lows, highs], capsize=4, color=colours[: len(agents)])
+        ax.set_xticks(list(x), agents, rotation=20)
+        ax.set_title(METRIC_LABELS[name], fontsize=10)
+        ax.grid(axis="y", alpha=0.3)
+    for ax in list(axes.flat)[len(names) :]:
+        ax.axis("off")
+    episodes = len(result.get("seeds", [])) or "?"
+    fig.suptitle(
+        f"{result.get('scenario', '')}: {episodes} episodes per agent, identical seeds; "
+        f"error bars 95 % CI"
+    )
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def read_scalars(tb_dir: Path) -> dict[str, list[tuple[int, float]]]:
+    """All scalar series in a TensorBoard log directory: tag → [(step, value), ...]."""
+    if not tb_dir.is_dir():
+        return {}
+    from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
+
+    acc = EventAccumulator(str(tb_dir), size_guidance={"scalars": 0})
+    acc.Reload()
+    return {
+        tag: [(int(e.step), float(e.value)) for e in acc.Scalars(tag)]
+        for tag in acc.Tags().get("scalars", [])
+    }
+
+
+def plot_learning_curves(run: Path, path: Path) -> Path | None:
+    """Evaluation during training, episode returns and losses of one run directory."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    state_file = run / "checkpoints" / "last.json"
+    history = (
+        json.loads(state_file.read_text()).get("eval_history", []) if state_file.is_file() else []
+    )
+    scalars = read_scalars(run / "tb")
+    if not history and not scalars:
+        return None
+    fig, axes = plt.subplots(1, 3, figsize=(15, 3.8))
+    ax = axes[0]
+    if history:
+        steps = np.array([h["step"] for h in history])
+        for who, style in (("learned", "-o"), ("heuristic", "--")):
+            s = [h[who]["return"] for h in history]
+            m = np.array([v["mean"] if v["mean"] is not None else np.nan for v in s])
+            lo = np.array([v["ci_low"] if v["ci_low"] is not None else np.nan for v in s])
+            hi = np.array([v["ci_high"] if v["ci_high"] is not None else np.nan for v in s])
+            ax.plot(steps, m, style, label=f"{who}", markersize=3)
+            ax.fill_between(steps, lo, hi, alpha=0.2)
+        ax.set_xlabel("timesteps (robot decisions)")
+        ax.set_ylabel("eval return (95 % CI)")
+        ax.set_title("evaluation on fixed seeds")
+        ax.legend()
+    ax = axes[1]
+    series = scalars.get("charts/episodic_return", [])
+    if series:
+        st, val = np.array(series).T
+        ax.plot(st, val, ".", alpha=0.25, markersize=2, label="episodes")
+        window = max(1, len(val) // 20)
+        if len(val) >= window:
+            smooth = np.convolve(val, np.ones(window) / window, mode="valid")
+            ax.plot(st[window - 1 :], smooth, "-", label=f"running mean ({window})")
+        ax.legend()
+    ax.set_xlabel("timesteps")
+    ax.set_title("training episode return")
+    ax = axes[2]
+    for tag in (
+        "losses/value_loss",
+        "losses/policy_gradient_loss",
+        "losses/entropy_loss",
+        "losses/approx_kl",
+    ):
+        if tag in scalars:
+            st, val = np.array(scalars[tag]).T
+            ax.plot(st, val, label=tag.split("/", 1)[1])
+    ax.set_xlabel("timesteps")
+    ax.set_title("PPO losses")
+    if ax.lines:
+        ax.legend(fontsize=8)
+    for a in axes:
+        a.grid(alpha=0.3)
+    fig.suptitle(f"run {run}")
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def eval_history_table(run: Path) -> list[str]:
+    state_file = run / "checkpoints" / "last.json"
+    if not state_file.is_file():
+        return []
+    history = json.loads(state_file.read_text()).get("eval_history", [])
+    if not history:
+        return []
+    lines = [
+        "| step | learned return | heuristic return | learned − heuristic | learned pass success |",
+        "|---|---|---|---|---|",
+    ]
+    for h in history:
+        lines.append(
+            f"| {h['step']} | {_fmt(h['learned']['return'])} | {_fmt(h['heuristic']['return'])} | "
+            f"{_fmt(h['return_difference']['difference'])} | "
+            f"{_fmt(h['learned']['pass_success_rate'])} |"
+        )
+    return lines
+
+
+@dataclass(frozen=True)
+class Args:
+    """Write a markdown report (tables and PNG plots) from evaluation JSON files and run logs."""
+
+    results: tuple[Path, ...] = ()
+    """evaluation JSON files written by python -m train.evaluate"""
+    runs: tuple[Path, ...] = ()
+    """training run directories written by python -m train.ppo (for learning curves)"""
+    out: Path = Path("out/report")
+    """output directory for report.md and the plots"""
+    title: str = "ssl-pass report"
+    """report title"""
+
+    def validate(self) -> None:
+        if not self.results and not self.runs:
+            raise ValueError("give at least one --results file or --runs directory")
+        for f in self.results:
+            if not f.is_file():
+                raise ValueError(f"--results file {str(f)!r} does not exist")
+        for r in self.runs:
+            if not r.is_dir():
+                raise ValueError(f"--runs directory {str(r)!r} does not exist")
+
+
+def write_report(args: Args) -> Path:
+    """Write ``args.out/report.md`` and its plots; returns the markdown path."""
+    args.out.mkdir(parents=True, exist_ok=True)
+    lines = [f"# {args.title}", ""]
+    for i, f in enumerate(args.results):
+        result = json.loads(f.read_text())
+        seeds = result.get("seeds", [])
+        lines += [
+            f"## Evaluation: {result.get('scenario', '?')} ({f})",
+            "",
+            f"{len(seeds)} episodes per agent on identical seeds "
+            f"{seeds[0] if seeds else '?'}..{seeds[-1] if seeds else '?'} (common random numbers); "
+            "intervals are 95 % (t for per-episode means, Wilson for rates).",
+            "",
+            *metrics_table(result),
+            "",
+        ]
+        comp = comparison_table(result)
+        if comp:
+            lines += ["### Paired comparisons (same seeds)", "", *comp, ""]
+        png = plot_metrics(result, args.out / f"metrics_{i}.png" if i else args.out / "metrics.png")
+        lines += [f"![metrics]({png.name})", ""]
+    for i, run in enumerate(args.runs):
+        name = "learning_curves.png" if i == 0 else f"learning_curves_{i}.png"
+        png = plot_learning_curves(run, args.out / name)
+        lines += [f"## Training run {run}", ""]
+        table = eval_history_table(run)
+        if table:
+            lines += ["Evaluation during training (fixed seeds, learned greedy):", "", *table, ""]
+        if png is not None:
+            lines += [f"![learning curves]({png.name})", ""]
+        else:
+            lines += ["(no logs found)", ""]
+    path = args.out / "report.md"
+    path.write_text("\n".join(lines))
+    return path
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    args = parse_args(Args, argv, prog="python -m train.report")
+    path = write_report(args)
+    print(f"report written to {path}", file=sys.stdout)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
