@@ -8,6 +8,7 @@ and ``PassBatch.from_passes()`` convert between the two.
 from __future__ import annotations
 
 import enum
+import functools
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
@@ -257,12 +258,25 @@ class PassCreationConfig:
     """Straight passes may be this much shorter than the minimum duration (chips: no slack)."""
     max_kick_speed: float = 6.2
     """Global kick speed cap (rule-derived internal cap, spec §1.2 ``maxKickSpeed``)."""
-    speed_tolerance: float = 1e-4
-    """Width of the final bisection bracket of the kick speed searches [m/s]."""
+    speed_tolerance: float = 5e-4
+    """Width of the final bracket of the kick speed searches [m/s] (3 rounds of 32 points)."""
+    kick_speed_search: str = "vectorised"
+    """``"vectorised"`` (default: straight speeds in closed form, chip speeds by vectorised
+    bisection; the minimum-duration search always ends on the side with ``duration >=
+    min_duration``) or ``"brent"`` (reference mode: the original's
+    Brent minimisation of ``|T - T_min|`` with rel 1e-4 / abs 1e-3, one pass at a time; it may
+    stop a hair below the minimum duration, which rejects such chips; spec §6.5 table)."""
 
     def __post_init__(self) -> None:
+        if self.kick_speed_search not in ("vectorised", "brent"):
+            raise ValueError(
+                "PassCreationConfig.kick_speed_search must be 'vectorised' or 'brent', "
+                f"got {self.kick_speed_search!r}"
+            )
         for key in self.__dataclass_fields__:
             value = getattr(self, key)
+            if key == "kick_speed_search":
+                continue
             if isinstance(value, bool) or not np.isfinite(value):
                 raise ValueError(f"PassCreationConfig.{key} must be a finite number, got {value!r}")
         if not isinstance(self.touchdowns_for_passes, int) or self.touchdowns_for_passes < 0:
@@ -387,8 +401,13 @@ def flat_travel(
     return time, speed
 
 
+@functools.lru_cache(maxsize=32)
 def _chip_tables(ball: BallParams, chip_angle: float) -> tuple[FloatArray, ...]:
-    """Per unit kick speed: hop thresholds, cumulative hop times/distances, hop xy speeds."""
+    """Per unit kick speed: hop thresholds, cumulative hop times/distances, hop xy speeds.
+
+    A chip's hop ``i`` has vertical speed ``v sin(a) dz^i``: its duration scales with ``v``,
+    its length with ``v²``; it is a real hop while ``v`` exceeds ``v_threshold[i]``.
+    """
     if not 0.0 <= ball.chip_damping_z < 1.0:
         raise ValueError(f"BallParams.chip_damping_z must be in [0, 1), got {ball.chip_damping_z}")
     i = np.arange(_MAX_HOPS + 1, dtype=np.float64)
@@ -401,9 +420,10 @@ def _chip_tables(ball: BallParams, chip_angle: float) -> tuple[FloatArray, ...]:
         v_threshold = np.sqrt(2.0 * g * ball.min_hop_height) / (sin_a * damp_z)
     hop_time = 2.0 * sin_a * damp_z / g
     hop_speed = cos_a * damp_xy
-    hop_dist = hop_speed * hop_time
-    cum_time = np.concatenate([[0.0], np.cumsum(hop_time)])
-    cum_dist = np.concatenate([[0.0], np.cumsum(hop_dist)])
+    cum_time = np.concatenate([[0.0], np.cumsum(hop_time)])[: _MAX_HOPS + 1]
+    cum_dist = np.concatenate([[0.0], np.cumsum(hop_speed * hop_time)])[: _MAX_HOPS + 1]
+    for arr in (v_threshold, cum_time, cum_dist, hop_speed):
+        arr.setflags(write=False)
     return v_threshold, cum_time, cum_dist, hop_speed
 
 
@@ -428,27 +448,22 @@ def chip_travel(
     """
     p = _ball_params(ball)
     d = np.asarray(distance, dtype=np.float64)
-    v = np.asarray(kick_speed, dtype=np.float64)
-    v_thr, cum_t, cum_d, hop_v = _chip_tables(p, chip_angle)
-    # number of hops higher than min_hop_height
-    n_hops = np.minimum(np.searchsorted(v_thr, v, side="left"), _MAX_HOPS)
-    safe_v = np.where(v > 0, v, 1.0)
-    u = d / (safe_v * safe_v)
-    hop = np.minimum(np.searchsorted(cum_d, u, side="right") - 1, n_hops)
-    in_air = hop < n_hops
-    t_hop = safe_v * cum_t[hop] + (d - safe_v * safe_v * cum_d[hop]) / (safe_v * hop_v[hop])
-    v_roll = safe_v * hop_v[n_hops]
-    t0 = safe_v * cum_t[n_hops]
-    rem = d - safe_v * safe_v * cum_d[n_hops]
+    v = np.maximum(np.asarray(kick_speed, dtype=np.float64), 1e-12)
+    v_thr, cum_t, cum_d, hop_v = _chip_tables(p, float(chip_angle))
+    # real hops (higher than min_hop_height), and the hop in which the ball passes d
+    n_hops = np.minimum(np.searchsorted(v_thr, v), _MAX_HOPS)
+    hop = np.minimum(np.searchsorted(cum_d, d / (v * v), side="right") - 1, n_hops)
+    speed = v * hop_v[hop]
+    rem = d - v * v * cum_d[hop]
+    t_start = v * cum_t[hop]
+    rolling = hop == n_hops
     a_r = p.acc_roll
-    reach = (rem <= v_roll * v_roll / (-2.0 * a_r)) & (v > 0)
-    q = np.sqrt(np.maximum(v_roll * v_roll + 2.0 * a_r * rem, 0.0))
-    with np.errstate(invalid="ignore", divide="ignore"):
-        t_roll = t0 + (q - v_roll) / a_r
-    time = np.where(in_air, t_hop, np.where(reach, t_roll, np.inf))
-    speed = np.where(in_air, safe_v * hop_v[np.minimum(hop, _MAX_HOPS)], np.where(reach, q, 0.0))
-    time = np.where(d <= 0, 0.0, time)
-    speed = np.where(d <= 0, v * np.cos(chip_angle), speed)
+    q2 = speed * speed + 2.0 * a_r * rem
+    reach = q2 >= 0.0
+    q = np.sqrt(np.where(reach, q2, 0.0))
+    t_roll = t_start + (q - speed) / a_r
+    time = np.where(rolling, np.where(reach, t_roll, np.inf), t_start + rem / speed)
+    speed = np.where(rolling, q, speed)
     return time, speed
 
 
@@ -506,25 +521,130 @@ def chip_speed_for_touchdown(
     return result
 
 
+_GRID_POINTS = 32
+
+
 def _bisect_speed(
     lo: FloatArray,
     hi: FloatArray,
     keep_lower: Callable[[FloatArray], BoolArray],
     tolerance: float,
 ) -> tuple[FloatArray, FloatArray]:
-    """Vectorised bisection on kick speed: ``keep_lower(v)`` is True on ``[lo, v*]``.
+    """Vectorised bracketing search on kick speed (a substitute for the spec's Brent, §6.2).
 
-    Returns the final bracket ``(lo, hi)`` with ``keep_lower(lo)`` True and ``hi - lo <=
-    tolerance`` (a substitute for the spec's Brent minimisation, §6.2).
+    ``keep_lower(v)`` is True at ``lo`` and False at ``hi``. Each round splits every bracket
+    into ``_GRID_POINTS`` parts, evaluates all interior points in one call and keeps the part
+    after the *last* True point (so the result is the largest speed found that satisfies the
+    predicate). Returns ``(lo, hi)`` with ``keep_lower(lo)`` True (or ``lo`` unchanged) and
+    ``hi - lo <= tolerance``.
     """
-    width = float(np.max(hi - lo)) if lo.size else 0.0
-    steps = int(np.ceil(np.log2(max(width, tolerance) / tolerance)))
-    for _ in range(steps):
-        mid = 0.5 * (lo + hi)
-        ok = keep_lower(mid)
-        lo = np.where(ok, mid, lo)
-        hi = np.where(ok, hi, mid)
+    n = lo.shape[0]
+    if n == 0:
+        return lo, hi
+    # The round count must not depend on the other rows of the batch, so that a pass gets the
+    # same speed whatever else is created with it: bracket widths up to 16 m/s share one count.
+    width = max(float(np.max(hi - lo)), 16.0)
+    rounds = int(np.ceil(np.log(width / tolerance) / np.log(_GRID_POINTS)))
+    frac = np.linspace(0.0, 1.0, _GRID_POINTS + 1)
+    index = np.arange(_GRID_POINTS + 1)
+    rows = np.arange(n)
+    for _ in range(rounds):
+        pts = lo[:, None] + (hi - lo)[:, None] * frac
+        ok = np.empty((n, _GRID_POINTS + 1), dtype=bool)
+        ok[:, 0] = True
+        ok[:, -1] = False
+        ok[:, 1:-1] = keep_lower(pts[:, 1:-1].reshape(-1)).reshape(n, _GRID_POINTS - 1)
+        last = np.max(np.where(ok, index, 0), axis=1)
+        lo, hi = pts[rows, last], pts[rows, last + 1]
     return lo, hi
+
+
+_GOLDEN = 0.5 * (3.0 - np.sqrt(5.0))
+
+
+def _brent_min(
+    f: Callable[[float], float], upper: float, rel: float = 1e-4, abs_: float = 1e-3
+) -> float:
+    """Brent minimisation of ``f`` on ``[0, upper]`` starting at ``upper`` (reference mode).
+
+    Golden-section and parabolic steps with tolerance ``rel·|x| + abs`` as in the reference's
+    optimiser (spec §6.2, §15); more than 100 evaluations give 0 (an invalid speed).
+    """
+    a, b = 0.0, upper
+    x = v = w = upper
+    d = e = 0.0
+    fx = fv = fw = f(x)
+    best_x, best_f = x, fx
+    evaluations = 1
+    while True:
+        m = 0.5 * (a + b)
+        tol1 = rel * abs(x) + abs_
+        tol2 = 2.0 * tol1
+        if abs(x - m) <= tol2 - 0.5 * (b - a):
+            return best_x
+        golden = True
+        if abs(e) > tol1:
+            r = (x - w) * (fx - fv)
+            q = (x - v) * (fx - fw)
+            p = (x - v) * q - (x - w) * r
+            q = 2.0 * (q - r)
+            if q > 0:
+                p = -p
+            else:
+                q = -q
+            r, e = e, d
+            if p > q * (a - x) and p < q * (b - x) and abs(p) < abs(0.5 * q * r):
+                golden = False
+                d = p / q
+                u = x + d
+                if u - a < tol2 or b - u < tol2:
+                    d = tol1 if x <= m else -tol1
+        if golden:
+            e = b - x if x < m else a - x
+            d = _GOLDEN * e
+        u = x + (d if abs(d) >= tol1 else (tol1 if d >= 0 else -tol1))
+        fu = f(u)
+        evaluations += 1
+        if evaluations > 100:
+            return 0.0
+        if fu < best_f:
+            best_x, best_f = u, fu
+        if fu <= fx:
+            if u < x:
+                b = x
+            else:
+                a = x
+            v, fv, w, fw, x, fx = w, fw, x, fx, u, fu
+        else:
+            if u < x:
+                a = u
+            else:
+                b = u
+            if fu <= fw or w == x:
+                v, fv, w, fw = w, fw, u, fu
+            elif fu <= fv or v in (x, w):
+                v, fv = u, fu
+
+
+def _brent_speeds(
+    distance: FloatArray,
+    desired: FloatArray,
+    goal: FloatArray,
+    travel: Callable[[FloatArray, FloatArray], tuple[FloatArray, FloatArray]],
+    use_speed: bool,
+) -> FloatArray:
+    """Reference mode: per pass, Brent-minimise ``|T(v) - goal|`` (or ``|v_end(v) - goal|``)."""
+    out = np.empty_like(desired)
+    for i in range(desired.shape[0]):
+        d_i = distance[i : i + 1]
+        target = float(goal[i])
+
+        def objective(v: float, d_i: FloatArray = d_i, target: float = target) -> float:
+            t, s = travel(d_i, np.array([v]))
+            return abs(float((s if use_speed else t)[0]) - target)
+
+        out[i] = _brent_min(objective, float(desired[i]))
+    return out
 
 
 def _min_travel(
@@ -533,6 +653,7 @@ def _min_travel(
     min_duration: FloatArray,
     travel: Callable[[FloatArray, FloatArray], tuple[FloatArray, FloatArray]],
     tolerance: float,
+    brent: bool = False,
 ) -> FloatArray:
     """Spec §6.2 ``minTravel``: ``desired`` if the ball needs >= ``min_duration`` with it, else
     the (largest) speed with travel time ``min_duration``.
@@ -546,10 +667,16 @@ def _min_travel(
     if not slow.any():
         return speed
     d, t_min = distance[slow], min_duration[slow]
+    if brent:
+        speed[slow] = _brent_speeds(d, desired[slow], t_min, travel, use_speed=False)
+        return speed
+
+    d_rep = np.repeat(d, _GRID_POINTS - 1)
+    t_rep = np.repeat(t_min, _GRID_POINTS - 1)
 
     def long_enough(v: FloatArray) -> BoolArray:
-        t, _ = travel(d, v)
-        result: BoolArray = t >= t_min
+        t, _ = travel(d_rep, v)
+        result: BoolArray = t >= t_rep
         return result
 
     lo, hi = _bisect_speed(np.zeros_like(d), desired[slow], long_enough, tolerance)
@@ -564,6 +691,7 @@ def _max_end(
     max_end_speed: float,
     travel: Callable[[FloatArray, FloatArray], tuple[FloatArray, FloatArray]],
     tolerance: float,
+    brent: bool = False,
 ) -> FloatArray:
     """Spec §6.2 ``maxEnd``: the largest speed <= ``desired`` arriving at <= ``max_end_speed``."""
     _, v_end = travel(distance, desired)
@@ -572,9 +700,15 @@ def _max_end(
     if not fast.any():
         return speed
     d = distance[fast]
+    if brent:
+        goal = np.full(d.shape, max_end_speed)
+        speed[fast] = _brent_speeds(d, desired[fast], goal, travel, use_speed=True)
+        return speed
+
+    d_rep = np.repeat(d, _GRID_POINTS - 1)
 
     def slow_enough(v: FloatArray) -> BoolArray:
-        _, s = travel(d, v)
+        _, s = travel(d_rep, v)
         result: BoolArray = s <= max_end_speed
         return result
 
@@ -603,8 +737,47 @@ def straight_kick_speed(
         return flat_travel(dd, v, ball)
 
     t_min = np.broadcast_to(np.asarray(min_duration, dtype=np.float64), d.shape)
-    v = _min_travel(d, desired, t_min, travel, cfg.speed_tolerance)
+    p = _ball_params(ball)
+    if cfg.kick_speed_search == "brent" or p.acc_roll <= p.acc_slide:
+        # (the closed form assumes rolling decelerates less than sliding, as real balls do)
+        brent = cfg.kick_speed_search == "brent"
+        v = _min_travel(d, desired, t_min, travel, cfg.speed_tolerance, brent=brent)
+    else:
+        v = _flat_min_travel(d, desired, t_min, p)
     result: FloatArray = np.minimum(v, max_kick_speed)
+    return result
+
+
+def _flat_min_travel(
+    distance: FloatArray, desired: FloatArray, min_duration: FloatArray, ball: BallParams
+) -> FloatArray:
+    """Closed-form ``minTravel`` for straight kicks (spec §6.2; no search needed).
+
+    Travel time falls strictly with kick speed, so ``T(v) = T_min`` has one solution: with the
+    ball still sliding at ``T_min`` (``d = v t + a_s t²/2``), or rolling (a quadratic in ``v``,
+    see below). Rows whose ``desired`` speed already takes long enough keep it; rows where no
+    speed takes ``T_min`` (slower kicks stop short first) keep ``desired`` and are rejected.
+    """
+    d, t = distance, min_duration
+    a_s, a_r, inertia = ball.acc_slide, ball.acc_roll, ball.inertia_distribution
+    k_s = 1.0 / (1.0 + inertia)
+    c = inertia / ((1.0 + inertia) * -a_s)  # t_switch = c v
+    safe_t = np.where(t > 0, t, 1.0)
+    v_slide = (d - 0.5 * a_s * t * t) / safe_t
+    slide_ok = t <= c * v_slide
+    # rolling at t: d = (1 + k_s) c v²/2 + k_s v tau + a_r tau²/2 with tau = t - c v
+    qa = 0.5 * c * (1.0 - k_s) + 0.5 * a_r * c * c
+    qb = t * (k_s - a_r * c)
+    qc = 0.5 * a_r * t * t - d
+    disc = qb * qb - 4.0 * qa * qc
+    v_roll = (-qb + np.sqrt(np.maximum(disc, 0.0))) / (2.0 * qa)
+    tau = t - c * v_roll
+    roll_ok = (disc >= 0) & (tau >= 0) & (tau <= k_s * v_roll / -a_r + 1e-12)
+    solved = np.where(slide_ok, v_slide, np.where(roll_ok, v_roll, np.inf))
+    t_desired, _ = flat_travel(d, desired, ball)
+    need = (t_desired < t) & np.isfinite(solved)
+    # the solution has T == T_min up to rounding; nudge it to the slow (long enough) side
+    result: FloatArray = np.where(need, np.minimum(solved * (1.0 - 1e-12), desired), desired)
     return result
 
 
@@ -627,9 +800,10 @@ def chip_kick_speed(
     def travel(dd: FloatArray, vv: FloatArray) -> tuple[FloatArray, FloatArray]:
         return chip_travel(dd, vv, ball, cfg.chip_angle)
 
-    v = _max_end(d, v, cfg.receiving_speed_chip, travel, cfg.speed_tolerance)
+    brent = cfg.kick_speed_search == "brent"
+    v = _max_end(d, v, cfg.receiving_speed_chip, travel, cfg.speed_tolerance, brent)
     t_min = np.broadcast_to(np.asarray(min_duration, dtype=np.float64), d.shape)
-    v = _min_travel(d, v, t_min, travel, cfg.speed_tolerance)
+    v = _min_travel(d, v, t_min, travel, cfg.speed_tolerance, brent)
     result: FloatArray = np.minimum(v, max_kick_speed)
     return result
 
