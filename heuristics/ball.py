@@ -395,9 +395,13 @@ class FlatBallTrajectory:
         return cls(pos, v, v / prm.radius, prm)
 
     def with_adjusted_initial_pos(self, pos_now: ArrayLike, t: ArrayLike) -> FlatBallTrajectory:
-        """The same motion shifted so that the ball is at ``pos_now`` ``(*B, 2)`` at time ``t``."""
+        """The same motion shifted so that the ball is at ``pos_now`` ``(*B, 2)`` at the finite
+        time ``t`` (broadcasting against ``B``); spec §2.3 ``withAdjustedInitialPos``."""
         p_now = _as_vectors(pos_now, 2, "pos_now")
-        shift = p_now - self.pos_at(_as_vectors(np.asarray(t)[..., None], 1, "t")[..., 0])
+        tt = _as_times(t)
+        if not np.all(np.isfinite(tt)):
+            raise ValueError("t must be finite")
+        shift = p_now - self.pos_at(tt)
         return FlatBallTrajectory(self._p0 + shift, self._v0, self._w0, self.params)
 
     def __getitem__(self, index: Any) -> FlatBallTrajectory:
@@ -487,6 +491,26 @@ class FlatBallTrajectory:
         """A flat ball is always reachable: the :attr:`travel_segments` (``height`` is ignored)."""
         del height
         return self.travel_segments
+
+    @property
+    def rolling_segment(self) -> TrajectorySegments:
+        """``p_switch → p_rest`` with times ``[t_switch, t_rest]`` (k = 1)."""
+        times = np.stack([self._t_switch, self._t_rest], axis=-1)[..., None, :]
+        points = np.stack([self._p_switch, self._p_rest], axis=-2)[..., None, :, :]
+        return TrajectorySegments(
+            times=times, points=points, count=np.ones(self._shape, dtype=np.intp)
+        )
+
+    def is_interceptable_at(self, t: ArrayLike) -> BoolArray:
+        """Always True for a flat ball, ``broadcast(t, B)``."""
+        tt, _, _ = self._phase_times(t)
+        return np.ones(tt.shape, dtype=bool)
+
+    def is_rolling_at(self, t: ArrayLike) -> BoolArray:
+        """Whether the ball rolls (``t >= t_switch``; also at rest), ``broadcast(t, B)``."""
+        tt, _, _ = self._phase_times(t)
+        out: BoolArray = tt >= self._t_switch
+        return out
 
     # ---- state at time t ----------------------------------------------------------------------
 
@@ -1124,6 +1148,51 @@ class ChipBallTrajectory:
     def pos_by_vel(self, v: ArrayLike) -> FloatArray:
         """Position where the horizontal speed has dropped to ``v``, ``broadcast(v, B) + (3,)``."""
         return self.pos_at(self.time_by_vel(v))
+
+
+# ---------------------------------------------------------------------------------------------
+# Factories (spec §3.5), one ball
+# ---------------------------------------------------------------------------------------------
+
+_IN_AIR_TOL = 1e-3
+"""|z| [m], |vz| [m/s] from which a ball state counts as airborne (spec §3.5: 1e-3)."""
+
+
+def trajectory_from_kick(
+    pos: ArrayLike, vel3: ArrayLike, params: BallParams | None = None
+) -> FlatBallTrajectory | ChipBallTrajectory:
+    """One ball kicked without spin at ``pos`` (2,) with ``vel3`` (3,) [m/s]: a chip if
+    ``vz > 0``, else flat (spec §3.5 ``createTrajectoryFromKickedBallWithoutSpin``)."""
+    p = _as_vectors(pos, 2, "pos")
+    v = _as_vectors(vel3, 3, "vel3")
+    if p.shape != (2,) or v.shape != (3,):
+        raise ValueError(f"pos must be (2,) and vel3 (3,), got {p.shape} and {v.shape}")
+    if v[2] > 0:
+        return ChipBallTrajectory.from_kick(p, v, params)
+    return FlatBallTrajectory.from_kick(p, v[:2], params)
+
+
+def trajectory_from_state(
+    pos3: ArrayLike,
+    vel3: ArrayLike,
+    params: BallParams | None = None,
+    spin: ArrayLike | None = None,
+) -> FlatBallTrajectory | ChipBallTrajectory:
+    """One observed ball at ``pos3`` (3,) with ``vel3`` (3,): a chip trajectory if it is in
+    the air (``z >= 1e-3 m`` or ``|vz| >= 1e-3 m/s``), else flat (spec §3.5
+    ``createTrajectoryFromState``). ``spin`` (2,) [rad/s], ``None`` = no spin; pass
+    ``vel / r`` (or use :meth:`FlatBallTrajectory.from_rolling`) for a ball seen rolling."""
+    p = _as_vectors(pos3, 3, "pos3")
+    v = _as_vectors(vel3, 3, "vel3")
+    if p.shape != (3,) or v.shape != (3,):
+        raise ValueError(f"pos3 and vel3 must be (3,), got {p.shape} and {v.shape}")
+    if p[2] <= -_IN_AIR_TOL:
+        raise ValueError(f"pos3 must have z >= 0, got {p[2]}")
+    if p[2] >= _IN_AIR_TOL or abs(v[2]) >= _IN_AIR_TOL:
+        return ChipBallTrajectory.from_state(
+            np.maximum(p, [-np.inf, -np.inf, 0.0]), v, params, spin
+        )
+    return FlatBallTrajectory(p[:2], v[:2], spin, params)
 
 
 # ---------------------------------------------------------------------------------------------

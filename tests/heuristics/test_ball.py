@@ -35,6 +35,8 @@ from heuristics.ball import (
     flat_time_for_kick,
     flat_vel_for_kick,
     flat_vel_for_kick_by_time,
+    trajectory_from_kick,
+    trajectory_from_state,
 )
 
 MM = 1e-3
@@ -349,6 +351,35 @@ def test_flat_state_before_kick_and_segments(fast_flat: FlatBallTrajectory) -> N
     assert traj.interceptable_segments().to_list()[1][1] == pytest.approx(13.26432022, rel=1e-9)
 
 
+def test_flat_rolling_segment_and_phase_predicates(fast_flat: FlatBallTrajectory) -> None:
+    ((t0, t1, start, end),) = fast_flat.rolling_segment.to_list()
+    assert t0 == float(fast_flat.t_switch)
+    assert t1 == float(fast_flat.time_at_rest)
+    np.testing.assert_array_equal(start, fast_flat.pos_switch)
+    np.testing.assert_array_equal(end, fast_flat.final_pos)
+    t = np.array([0.0, 0.5, 0.9, 20.0])
+    np.testing.assert_array_equal(fast_flat.is_rolling_at(t), [False, False, True, True])
+    assert np.all(fast_flat.is_interceptable_at(t))
+
+
+def test_factories_pick_the_model() -> None:
+    chip = trajectory_from_kick([0.0, 0.0], [2.0, 0.0, 2.0])
+    flat = trajectory_from_kick([0.0, 0.0], [2.0, 0.0, 0.0])
+    assert isinstance(chip, ChipBallTrajectory)
+    assert isinstance(flat, FlatBallTrajectory)
+    assert float(flat.t_switch) > 0  # kicked without spin: slides first
+    airborne = trajectory_from_state(chip.pos_at(0.2), chip.vel_at(0.2))
+    assert isinstance(airborne, ChipBallTrajectory)
+    np.testing.assert_allclose(airborne.final_pos, chip.final_pos, atol=1e-9)
+    ground = trajectory_from_state([1.0, 0.0, 0.0], [1.0, 0.0, 0.0], spin=[1.0 / 0.0215, 0.0])
+    assert isinstance(ground, FlatBallTrajectory)
+    assert float(ground.t_switch) == 0.0
+    with pytest.raises(ValueError, match="pos3"):
+        trajectory_from_state([0.0, 0.0, -0.5], [1.0, 0.0, 1.0])
+    with pytest.raises(ValueError, match="vel3"):
+        trajectory_from_kick(np.zeros(2), np.zeros((2, 3)))
+
+
 def test_flat_with_adjusted_initial_pos() -> None:
     traj = FlatBallTrajectory.from_kick([0.0, 0.0], [3.0, 1.0])
     moved = traj.with_adjusted_initial_pos([1.0, 2.0], 0.5)
@@ -489,6 +520,34 @@ def test_chip_13_6_from_state(chip: ChipBallTrajectory) -> None:
     np.testing.assert_allclose(later.pos_at(-1.0), chip.pos_at(0.3), atol=0)
     t = np.linspace(0.0, 6.0, 61)
     np.testing.assert_allclose(later.pos_at(t), chip.pos_at(t + 0.3), atol=1e-9)
+
+
+@pytest.mark.parametrize("t0", [0.02, 0.3, 0.58, 0.7, 0.9, 1.2, 2.0])
+def test_chip_from_state_agrees_with_the_original(chip: ChipBallTrajectory, t0: float) -> None:
+    later = ChipBallTrajectory.from_state(
+        chip.pos_at(t0), chip.vel_at(t0), CHIP_TEST_PARAMS, chip.spin_at(t0)
+    )
+    # distances: measured from the new initial position
+    d = np.linspace(0.0, 8.0, 41)
+    d0 = float(chip.dist_at(t0))
+    np.testing.assert_allclose(later.time_by_dist(d), chip.time_by_dist(d + d0) - t0, atol=1e-9)
+    # speeds already passed give "now" (0), like the flat ball
+    expected_t = np.maximum(chip.time_by_vel([2.2, 1.0]) - t0, 0.0)
+    np.testing.assert_allclose(later.time_by_vel([2.2, 1.0]), expected_t, atol=1e-9)
+    # interceptable segments: the original ones from t0 on
+    expected = []
+    for a, b, start, end in chip.interceptable_segments().to_list():
+        if b > t0:
+            if a < t0:
+                a, start = t0, chip.pos_at(t0)[:2]
+            expected.append((a - t0, b - t0, start, end))
+    got = later.interceptable_segments().to_list()
+    assert len(got) == len(expected)
+    for (a, b, start, end), (ea, eb, estart, eend) in zip(got, expected, strict=True):
+        assert a == pytest.approx(ea, abs=1e-9)
+        assert b == pytest.approx(eb, abs=1e-9)
+        np.testing.assert_allclose(start, estart, atol=1e-9)
+        np.testing.assert_allclose(end, eend, atol=1e-9)
 
 
 def test_chip_13_6_repeated_state_reconstruction_keeps_rest_point(chip: ChipBallTrajectory) -> None:
@@ -786,6 +845,9 @@ def test_flat_properties(speed: float, angle: float, x: float, y: float) -> None
     assert np.all(np.diff(dist) >= -1e-12)
     assert np.all(np.diff(speed_t) <= 1e-12)
     assert float(dist[-1]) == pytest.approx(float(traj.dist_at_rest), rel=1e-9, abs=1e-12)
+    np.testing.assert_array_equal(traj.vel_at(t_rest + np.array([0.0, 1.0, 1e6])), 0.0)
+    assert traj.time_by_dist(float(traj.dist_at_rest) + 1e-6) == math.inf
+    assert traj.time_by_dist(float(traj.dist_at_rest)) == pytest.approx(t_rest, abs=1e-6)
     # the inverse recovers the time before rest
     before = t[t < 0.98 * t_rest]
     np.testing.assert_allclose(traj.time_by_dist(traj.dist_at(before)), before, atol=1e-7)
