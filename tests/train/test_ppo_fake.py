@@ -1,0 +1,103 @@
+"""The PPO script's machinery in-process on the fake env: BC warm start, eval, checkpoints, resume.
+
+The subprocess smoke runs on the real simulator are in ``test_scripts.py``.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from agents import LearnedAgent
+from tests.train.fake_env import FakeParallelEnv
+from train import ppo
+from train.bc import discounted_returns
+
+
+@pytest.fixture
+def fake_env(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr(ppo, "env_factory", lambda args: lambda: FakeParallelEnv(max_steps=5))
+
+
+def _args(out: Path, **kw: object) -> ppo.Args:
+    base = {
+        "scenario": "pass_3v2",
+        "timesteps": 256,
+        "out": out,
+        "n_envs": 2,
+        "n_steps": 16,
+        "batch_size": 32,
+        "eval_every": 128,
+        "checkpoint_every": 128,
+        "eval_episodes": 4,
+        "progress": False,
+        "bc_steps": 1000,
+        "bc_epochs": 20,
+    }
+    base.update(kw)
+    return ppo.Args(**base)  # type: ignore[arg-type]
+
+
+def test_bc_warm_start_starts_at_the_heuristic(tmp_path: Path, fake_env: None) -> None:
+    result = ppo.train(_args(tmp_path / "run", init_from="heuristic"))
+    assert result["timesteps"] >= 256
+    state = json.loads((tmp_path / "run" / "checkpoints" / "last.json").read_text())
+    first = state["eval_history"][0]
+    assert first["step"] == 0
+    # The fake env's heuristic action is the optimal one (return 5 per episode); after cloning
+    # the greedy policy plays it almost always.
+    assert first["heuristic"]["return"]["mean"] == 5.0
+    assert first["learned"]["return"]["mean"] >= 4.5
+    agent = LearnedAgent.load(tmp_path / "run" / "policy.pt")
+    assert agent.metadata["scenario"] == "pass_3v2"
+    assert agent.metadata["config"]["init_from"] == "heuristic"
+    assert "torch" in agent.metadata["versions"]
+    tags = {p.name for p in (tmp_path / "run" / "tb").iterdir()}
+    assert tags  # an events file exists
+
+
+def test_random_init_is_far_from_the_heuristic(tmp_path: Path, fake_env: None) -> None:
+    result = ppo.train(_args(tmp_path / "run", timesteps=64, eval_every=0))
+    state = json.loads((tmp_path / "run" / "checkpoints" / "last.json").read_text())
+    assert state["eval_history"][0]["learned"]["return"]["mean"] < 4.0
+    assert result["timesteps"] >= 64
+
+
+def test_resume_continues_from_the_checkpoint(tmp_path: Path, fake_env: None) -> None:
+    out = tmp_path / "run"
+    ppo.train(_args(out, timesteps=128))
+    first = json.loads((out / "checkpoints" / "last.json").read_text())
+    assert first["timesteps"] == 128
+    with pytest.raises(ValueError, match="--resume"):
+        _args(out, timesteps=256).validate()
+    with pytest.raises(ValueError, match="differs"):
+        _args(out, timesteps=256, resume=True, hidden=(32,)).validate()
+    resumed = _args(out, timesteps=256, resume=True)
+    resumed.validate()
+    ppo.train(resumed)
+    state = json.loads((out / "checkpoints" / "last.json").read_text())
+    assert state["timesteps"] == 256
+    steps = [h["step"] for h in state["eval_history"]]
+    assert steps[0] == 0 and steps == sorted(steps) and steps[-1] == 256
+    assert not list((out / "checkpoints").glob("*.tmp"))
+
+
+def test_invalid_args_fail_before_work(tmp_path: Path) -> None:
+    with pytest.raises(ValueError, match="unknown"):
+        _args(tmp_path, scenario="nope").validate()
+    with pytest.raises(ValueError, match="batch-size"):
+        _args(tmp_path, batch_size=10_000).validate()
+    with pytest.raises(ValueError, match="no checkpoint"):
+        _args(tmp_path / "empty", resume=True).validate()
+    with pytest.raises(ValueError, match="timesteps"):
+        _args(tmp_path, timesteps=0).validate()
+    assert not (tmp_path / "empty").exists()
+
+
+def test_discounted_returns() -> None:
+    r = np.array([[1.0], [1.0], [1.0]])
+    d = np.array([[0.0], [1.0], [0.0]])
+    np.testing.assert_allclose(discounted_returns(r, d, 0.5), [[1.5], [1.0], [1.0]])
