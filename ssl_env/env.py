@@ -202,6 +202,8 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
         self._sim: Simulation | None = None
         self._referee: Referee | None = None
         self._renderer: Any = None
+        self._recording: list[NDArray[np.uint8]] | None = None
+        self._record_every = 2
         self.profile = dict.fromkeys(STAGES, 0.0)
         self.decision_count = 0
 
@@ -410,6 +412,8 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
         events += referee.update(sim, events)
         t3 = _time.perf_counter()
         self._frames += 1
+        if self._recording is not None and self._frames % self._record_every == 0:
+            self._recording.append(self._draw())
         prof = self.profile
         prof["behaviour"] += t1 - t0
         prof["opponents"] += t2 - t1
@@ -843,12 +847,29 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
         """``rgb_array``: an (H, W, 3) uint8 frame; ``human``: draw to a pygame window."""
         if self.render_mode is None:
             return None
+        frame = self._draw()
+        return frame if self.render_mode == "rgb_array" else None
+
+    def _draw(self) -> NDArray[np.uint8]:
         if self._renderer is None:
             from ssl_env.render import Renderer
 
             self._renderer = Renderer(self.field, human=self.render_mode == "human")
-        frame = self._renderer.draw(self.snapshot())
-        return frame if self.render_mode == "rgb_array" else None
+        frame: NDArray[np.uint8] = self._renderer.draw(self.snapshot())
+        return frame
+
+    def start_recording(self, every: int = 2) -> None:
+        """Collect a rendered frame every ``every`` physics frames (2: 30 fps) from now on."""
+        if self.render_mode != "rgb_array":
+            raise ValueError("recording needs render_mode='rgb_array'")
+        if not isinstance(every, int) or every < 1:
+            raise ValueError(f"every must be a positive int (physics frames), got {every!r}")
+        self._recording, self._record_every = [], every
+
+    def stop_recording(self) -> list[NDArray[np.uint8]]:
+        """Stop recording; returns the frames collected since :meth:`start_recording`."""
+        frames, self._recording = self._recording or [], None
+        return frames
 
     def snapshot(self) -> dict[str, Any]:
         """What the renderer draws: positions, orientations, ball height, candidates, the pass."""
