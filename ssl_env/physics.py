@@ -7,7 +7,8 @@ attacks -x. Every array read-out of :class:`Simulation` is in the field frame;
 Model
 -----
 * One frame is ``PhysicsConfig.frame_dt`` (1/60 s) split into ``substeps`` pymunk steps
-  (>= 4, i.e. >= 240 Hz).
+  (default 8, i.e. 480 Hz; at least 4 = 240 Hz). Eight keep the overlap of two robots meeting
+  head-on at full speed below 1 cm; the per-frame Python work dominates the cost anyway.
 * Robots are dynamic bodies (a circle of radius 0.09 m cut flat at the dribbler,
   ``RobotLimits.center_to_dribbler`` from the centre). Each is pulled by a kinematic *control
   body* through a force-limited ``PivotJoint`` (velocity) and ``GearJoint`` (rotation), so
@@ -80,7 +81,7 @@ class PhysicsConfig:
 
     Attributes:
         frame_dt: one simulation frame [s] (the env's decision rate is a multiple of it).
-        substeps: pymunk steps per frame (>= 4 so the physics runs at >= 240 Hz).
+        substeps: pymunk steps per frame (>= 4 so the physics runs at >= 240 Hz; default 8).
         ball: ball model parameters the simulator uses.
         ball_mass: [kg].
         robot_mass: [kg].
@@ -107,7 +108,7 @@ class PhysicsConfig:
     """
 
     frame_dt: float = 1.0 / 60.0
-    substeps: int = 4
+    substeps: int = 8
     ball: BallParams = field(default_factory=BallParams)
     ball_mass: float = 0.046
     robot_mass: float = 2.5
@@ -123,7 +124,7 @@ class PhysicsConfig:
     chip_angle: float = math.pi / 4
     kick_speed_noise: float = 0.0
     kick_direction_noise: float = 0.0
-    kick_orientation_tolerance: float = 0.05
+    kick_orientation_tolerance: float = 0.02
     capture_speed: float = 1.5
     dribbler_width: float = 0.01
     obs_pos_noise: float = 0.0
@@ -335,6 +336,8 @@ _KICK_GAP = 0.002
 _KICK_NO_CAPTURE = 0.1
 """A kicker cannot capture the ball again for this long after its kick [s]."""
 _HOLD_GAP = 0.0005
+_DROP_NO_CAPTURE = 0.25
+"""A robot that lost the ball against a wall cannot capture it again for this long [s]."""
 
 # ball height bands: 0 = touches robots, 1 = above robots (below the crossbar), 2 = above the goal
 _BALL_FILTERS = (
@@ -619,8 +622,10 @@ class Simulation:
     def _build_space(self) -> None:
         cfg = self.config
         space = pymunk.Space()
-        space.iterations = 10
+        space.iterations = 20
         space.collision_slop = 0.0005
+        # pymunk's default pushes overlaps apart by ~10 % per 1/60 s; resolve 30 % per step
+        space.collision_bias = 0.7 ** (1.0 / cfg.substep_dt)
         space.sleep_time_threshold = float("inf")
         static = space.static_body
         walls = self.field.rect_with_boundary
@@ -930,7 +935,7 @@ class Simulation:
                 self._release()
             else:
                 if not self._hold(g):
-                    self._release()
+                    self._drop(g)
         if self._holder is not None:
             self._space.step(h)
             self._resolve_pending(rng)
@@ -1124,7 +1129,13 @@ class Simulation:
         self._last_touch = g
         self._emit(kind, g, pos, **details)
         if not self._hold(g):
-            self._release()
+            self._drop(g)
+
+    def _drop(self, g: int) -> None:
+        """The ball is blocked (pinned against a wall, or another robot presses on it): let go,
+        and let pymunk separate the bodies for a while instead of capturing again at once."""
+        self._release()
+        self._no_capture_until[g] = self._substep_time + _DROP_NO_CAPTURE
 
     def _resolve_pending(self, rng: np.random.Generator) -> None:
         if self._pending is None:
@@ -1143,7 +1154,7 @@ class Simulation:
             if g == self._holder:
                 arbiter.process_collision = False
                 return
-            self._release()  # another robot knocks the ball off the dribbler
+            self._drop(self._holder)  # another robot knocks the ball off the dribbler
         pos = self._ball_xy()
         self._last_touch = g
         self._emit("touch", g, pos)
@@ -1160,7 +1171,11 @@ class Simulation:
         if g == self._holder or (self._pending is not None and self._pending[1] == g):
             arbiter.process_collision = False
             return
-        if self._pending is not None or self._holder is not None:
+        if self._holder is not None:
+            # pressed against another robot's body: the ball comes loose
+            self._drop(self._holder)
+            return
+        if self._pending is not None:
             return
         cmd = self._commands[g]
         if not (cmd.dribble or cmd.kick is not None):
@@ -1181,6 +1196,9 @@ class Simulation:
         rvx, rvy = body.velocity
         bvx, bvy = self._ball.velocity
         closing = (rvx - bvx) * c + (rvy - bvy) * s
+        hx, hy, _, _ = self._dribbler_point(g, _KICK_GAP)
+        if not self._inside_walls(hx, hy):
+            return  # pinned against a wall: no room at the dribbler, plain contact
         if cmd.kick is not None and (cmd.redirect or self._aligned(g)):
             self._pending = ("kick", g)
         elif closing < self.config.capture_speed:
@@ -1317,6 +1335,22 @@ class Simulation:
         offset = np.stack([np.cos(ang), np.sin(ang)], axis=-1) * front[:, None]
         result: FloatArray = self.robot_pos(team) + offset
         return result
+
+    def max_penetration(self) -> float:
+        """Deepest overlap [m] between any robot and another robot, the ball (when it is low
+        enough to touch robots) or a wall, from pymunk's exact shape queries (0 if none). For
+        robustness checks; not needed for stepping."""
+        deepest = 0.0
+        shapes = list(self._shape_robot)
+        if self._band == 0:
+            shapes.append(self._ball_shape)
+        for shape in shapes:
+            for info in self._space.shape_query(shape):
+                if info.shape is self._ball_shape and self._band != 0:
+                    continue
+                for point in info.contact_point_set.points:
+                    deepest = max(deepest, -point.distance)
+        return deepest
 
     def limits(self, team: str) -> RobotLimits:
         """The movement limits of ``team``."""
