@@ -890,6 +890,54 @@ def test_chip_properties(speed: float, angle: float, lift: float) -> None:
         assert np.all(z <= traj.params.max_interceptable_height + 1e-9)
 
 
+@settings(max_examples=60, deadline=None)
+@given(
+    vx=st.floats(-6, 6),
+    vy=st.floats(-6, 6),
+    wx=st.floats(-300, 300),
+    wy=st.floats(-300, 300),
+)
+def test_flat_with_spin_properties(vx: float, vy: float, wx: float, wy: float) -> None:
+    params = DIV_A
+    traj = FlatBallTrajectory(np.zeros(2), [vx, vy], [wx, wy], params)
+    ts, t_rest = float(traj.t_switch), float(traj.time_at_rest)
+    assert 0 <= ts <= t_rest < math.inf
+    # the contact point sticks at the switch; from then on spin = v / r
+    slip = traj.vel_switch - traj.spin_at(ts - 1e-12 if ts > 0 else ts) * params.radius
+    np.testing.assert_allclose(slip, 0.0, atol=1e-6)
+    t = np.sort(np.concatenate([np.linspace(0, 1.1 * t_rest, 101), [ts]]))
+    np.testing.assert_allclose(
+        traj.spin_at(t[t >= ts]) * params.radius, traj.vel_at(t[t >= ts]), atol=1e-12
+    )
+    # position is the integral of velocity (trapezoid on a fine grid) and continuous
+    fine = np.linspace(0, 1.05 * t_rest, 4001)
+    vel = traj.vel_at(fine)
+    integral = np.concatenate(
+        [np.zeros((1, 2)), np.cumsum(0.5 * (vel[1:] + vel[:-1]) * np.diff(fine)[:, None], axis=0)]
+    )
+    step = fine[1] - fine[0]
+    np.testing.assert_allclose(traj.pos_at(fine), integral, atol=20 * step * step * 3.0 + 1e-9)
+    # the rolling phase decelerates with acc_roll
+    speed = traj.abs_vel_at(t[(t > ts) & (t < t_rest)])
+    assert np.all(np.diff(speed) <= 1e-12)
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    speed=st.floats(0.5, 7.0),
+    chip_angle=st.floats(0.2, 1.3),
+    frac=st.floats(0.0, 1.0),
+)
+def test_chip_from_state_property(speed: float, chip_angle: float, frac: float) -> None:
+    traj = ChipBallTrajectory.from_kick([0.0, 0.0], chip_kick_vel([0.6, -0.8], speed, chip_angle))
+    t0 = frac * float(traj.time_at_rest)
+    later = ChipBallTrajectory.from_state(traj.pos_at(t0), traj.vel_at(t0), spin=traj.spin_at(t0))
+    q = np.linspace(0.0, float(later.time_at_rest) + 0.5, 57)
+    np.testing.assert_allclose(later.pos_at(q), traj.pos_at(q + t0), atol=1e-8)
+    np.testing.assert_allclose(later.vel_at(q), traj.vel_at(q + t0), atol=1e-8)
+    assert float(later.time_at_rest) == pytest.approx(float(traj.time_at_rest) - t0, abs=1e-9)
+
+
 @settings(max_examples=40, deadline=None)
 @given(distance=st.floats(0.1, 8.0), end_vel=st.floats(0.0, 4.0))
 def test_flat_kick_speed_for_dist_contract(distance: float, end_vel: float) -> None:
