@@ -149,18 +149,18 @@ def plot_learning_curves(run: Path, path: Path) -> Path | None:
     scalars = read_scalars(run / "tb")
     if not history and not scalars:
         return None
-    fig, axes = plt.subplots(1, 3, figsize=(15, 3.8))
+    fig, axes = plt.subplots(1, 4, figsize=(19, 3.8))
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     ax = axes[0]
     if history:
         steps = np.array([h["step"] for h in history])
-        for who, style in (("learned", "-o"), ("heuristic", "--")):
+        for i, (who, style) in enumerate((("learned", "-o"), ("heuristic", "--"))):
             s = [h[who]["return"] for h in history]
             m = np.array([v["mean"] if v["mean"] is not None else np.nan for v in s])
             lo = np.array([v["ci_low"] if v["ci_low"] is not None else np.nan for v in s])
             hi = np.array([v["ci_high"] if v["ci_high"] is not None else np.nan for v in s])
-            ax.plot(steps, m, style, label=f"{who}", markersize=3)
-            ax.fill_between(steps, lo, hi, alpha=0.2)
-        ax.set_xlabel("timesteps (robot decisions)")
+            ax.plot(steps, m, style, label=who, markersize=3, color=colours[i])
+            ax.fill_between(steps, lo, hi, alpha=0.2, color=colours[i])
         ax.set_ylabel("eval return (95 % CI)")
         ax.set_title("evaluation on fixed seeds")
         ax.legend()
@@ -168,28 +168,31 @@ def plot_learning_curves(run: Path, path: Path) -> Path | None:
     series = scalars.get("charts/episodic_return", [])
     if series:
         st, val = np.array(series).T
-        ax.plot(st, val, ".", alpha=0.25, markersize=2, label="episodes")
-        window = max(1, len(val) // 20)
-        if len(val) >= window:
+        ax.plot(st, val, ".", alpha=0.3, markersize=3, label="episodes", color=colours[0])
+        window = max(1, min(len(val) // 10, 200))
+        if window > 1:
             smooth = np.convolve(val, np.ones(window) / window, mode="valid")
-            ax.plot(st[window - 1 :], smooth, "-", label=f"running mean ({window})")
+            ax.plot(
+                st[window - 1 :], smooth, "-", label=f"running mean ({window})", color=colours[1]
+            )
         ax.legend()
-    ax.set_xlabel("timesteps")
-    ax.set_title("training episode return")
+    ax.set_title("training episode return (per robot)")
     ax = axes[2]
-    for tag in (
-        "losses/value_loss",
-        "losses/policy_gradient_loss",
-        "losses/entropy_loss",
-        "losses/approx_kl",
-    ):
+    if "losses/value_loss" in scalars:
+        st, val = np.array(scalars["losses/value_loss"]).T
+        ax.plot(st, val, "-o", markersize=2, label="value_loss")
+        ax.legend(fontsize=8)
+    ax.set_title("value loss")
+    ax = axes[3]
+    for tag in ("losses/policy_gradient_loss", "losses/entropy_loss", "losses/approx_kl"):
         if tag in scalars:
             st, val = np.array(scalars[tag]).T
-            ax.plot(st, val, label=tag.split("/", 1)[1])
-    ax.set_xlabel("timesteps")
-    ax.set_title("PPO losses")
+            ax.plot(st, val, "-o", markersize=2, label=tag.split("/", 1)[1])
+    ax.set_title("policy losses")
     if ax.lines:
         ax.legend(fontsize=8)
+    for a in axes:
+        a.set_xlabel("timesteps (robot decisions)")
     for a in axes:
         a.grid(alpha=0.3)
     fig.suptitle(f"run {run}")
