@@ -256,7 +256,11 @@ def make_env(scenario: str, kind: EnvKind = "parallel", **overrides: Any) -> Any
 
         from train.vec_env import GymAsParallel
 
-        return GymAsParallel(gym.make("ssl_env/PassSelect-v0", scenario=scenario, **overrides))
+        # The env's own tests run Gymnasium's checker; here it would only re-check every step.
+        inner = gym.make(
+            "ssl_env/PassSelect-v0", scenario=scenario, disable_env_checker=True, **overrides
+        )
+        return GymAsParallel(inner)
     raise ValueError(f"env kind must be 'parallel' or 'pass_select', got {kind!r}")
 
 
@@ -473,12 +477,19 @@ class Args:
                 )
         if len(set(self.agent)) != len(self.agent):
             raise ValueError(f"--agent lists an agent twice: {list(self.agent)}")
-        env_overrides(
+        from ssl_env.scenarios import make_config
+
+        # Unknown keys (also dynamic_scoring / persist_statistics while the env lacks them) fail
+        # here, naming the key, before any episode runs.
+        make_config(
             self.scenario,
-            self.opponent_profile,
-            self.dynamic_scoring,
-            self.persist_statistics,
-            parse_overrides(self.env_override),
+            **env_overrides(
+                self.scenario,
+                self.opponent_profile,
+                self.dynamic_scoring,
+                self.persist_statistics,
+                parse_overrides(self.env_override),
+            ),
         )
 
 
