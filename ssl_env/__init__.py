@@ -27,7 +27,7 @@ def _register() -> None:
     if GYM_IDS[0] not in registry:
         gymnasium.register(id=GYM_IDS[0], entry_point="ssl_env.wrappers:PassSelectEnv")
     if GYM_IDS[1] not in registry:
-        gymnasium.register(id=GYM_IDS[1], entry_point="ssl_env.wrappers:make_flat_pass_select")
+        gymnasium.register(id=GYM_IDS[1], entry_point="ssl_env.wrappers:PassSelectFlatEnv")
 
 
 _register()

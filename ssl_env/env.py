@@ -111,7 +111,7 @@ import copy
 import dataclasses
 import time as _time
 from collections.abc import Mapping
-from typing import Any, ClassVar
+from typing import TYPE_CHECKING, Any, ClassVar
 
 import numpy as np
 from gymnasium import spaces
@@ -122,7 +122,6 @@ from pettingzoo.utils.env import AECEnv  # type: ignore[import-untyped]
 
 from heuristics.geometry import BALL_RADIUS
 from heuristics.passes import KickType
-from heuristics.pipeline import PassPipeline, PipelineOutput
 from heuristics.world import GameState, WorldState
 from ssl_env import behaviours as bh
 from ssl_env.actions import (
@@ -141,6 +140,9 @@ from ssl_env.physics import Event, PhysicsConfig, Simulation
 from ssl_env.rewards import StepTally, reward_from_tally
 from ssl_env.rules import Referee, RulesConfig, Stage
 from ssl_env.scenarios import ScenarioConfig, make_config, sample_start
+
+if TYPE_CHECKING:
+    from heuristics.pipeline import PipelineOutput
 
 RENDER_MODES = ("human", "rgb_array")
 FRAME_DT = 1.0 / 60.0
@@ -197,6 +199,10 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
         ).replace(yellow_limits=_scaled_limits(PhysicsConfig().yellow_limits, cfg.opponent_speed))
         self._blue_keeper = 0 if cfg.blue_keeper else None
         self._yellow_keeper = 0 if (cfg.yellow_keeper and cfg.n_yellow) else None
+        # Imported here so that importing ssl_env (e.g. only for ssl_env.physics) does not need
+        # the whole pass pipeline.
+        from heuristics.pipeline import PassPipeline
+
         self._pipeline = PassPipeline()
         self._rng = np.random.default_rng()
         self._sim: Simulation | None = None
@@ -412,6 +418,7 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
         events += referee.update(sim, events)
         t3 = _time.perf_counter()
         self._frames += 1
+        self._frames_total = self.physics_frames + 1
         if self._recording is not None and self._frames % self._record_every == 0:
             self._recording.append(self._draw())
         prof = self.profile
@@ -905,6 +912,11 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
         if self._renderer is not None:
             self._renderer.close()
             self._renderer = None
+
+    @property
+    def physics_frames(self) -> int:
+        """Physics frames (1/60 s) simulated by this env since it was made."""
+        return int(getattr(self, "_frames_total", 0))
 
     def active_agent(self) -> str | None:
         """The agent that has to decide in single-agent use: the ball carrier, else the robot

@@ -4,9 +4,9 @@
   decide (:meth:`SslParallelEnv.active_agent`: the ball carrier, else the robot fetching the
   ball); every other robot plays ``info["heuristic_action"]``. Observation: the Dict
   ``{"observation", "action_mask"}`` of that robot; reward: the team reward.
-* :class:`FlatMaskObservation` (``ssl_env/PassSelectFlat-v0``): the Dict flattened into one
+* :class:`PassSelectFlatEnv` (``ssl_env/PassSelectFlat-v0``): the Dict flattened into one
   float32 Box ``[observation, action_mask]`` for stable-baselines3; ``action_masks()`` serves
-  sb3-contrib's ``MaskablePPO``.
+  sb3-contrib's ``MaskablePPO``. :class:`FlatMaskObservation` does the same as a wrapper.
 """
 
 from __future__ import annotations
@@ -128,10 +128,7 @@ class FlatMaskObservation(gymnasium.ObservationWrapper[NDArray[np.float32], int,
 
     def observation(self, observation: ObsDict) -> NDArray[np.float32]:
         """``concat(observation, float(action_mask))``."""
-        out: NDArray[np.float32] = np.concatenate(
-            [observation["observation"], observation["action_mask"].astype(np.float32)]
-        ).astype(np.float32)
-        return out
+        return flatten_observation(observation)
 
     def action_masks(self) -> NDArray[np.bool_]:
         """Forwarded to :meth:`PassSelectEnv.action_masks`."""
@@ -140,11 +137,62 @@ class FlatMaskObservation(gymnasium.ObservationWrapper[NDArray[np.float32], int,
         return inner.action_masks()
 
 
-def make_flat_pass_select(
-    scenario: str | ScenarioConfig = "pass_3v2", render_mode: str | None = None, **overrides: Any
-) -> FlatMaskObservation:
-    """``ssl_env/PassSelectFlat-v0``: :class:`PassSelectEnv` with a flat Box observation."""
-    return FlatMaskObservation(PassSelectEnv(scenario, render_mode=render_mode, **overrides))
+def flatten_observation(observation: ObsDict) -> NDArray[np.float32]:
+    """``concat(observation, float(action_mask))`` as float32."""
+    out: NDArray[np.float32] = np.concatenate(
+        [observation["observation"], observation["action_mask"].astype(np.float32)]
+    ).astype(np.float32)
+    return out
 
 
-__all__ = ["FlatMaskObservation", "PassSelectEnv", "make_flat_pass_select"]
+class PassSelectFlatEnv(gymnasium.Env[NDArray[np.float32], int]):
+    """``ssl_env/PassSelectFlat-v0``: :class:`PassSelectEnv` with one flat float32 Box
+    observation ``[observation, action_mask]`` (a plain env, not a wrapper, so the checkers and
+    SB3 see it unwrapped)."""
+
+    def __init__(
+        self,
+        scenario: str | ScenarioConfig = "pass_3v2",
+        render_mode: str | None = None,
+        **overrides: Any,
+    ) -> None:
+        self.inner = PassSelectEnv(scenario, render_mode=render_mode, **overrides)
+        self.render_mode = render_mode
+        self.metadata = self.inner.metadata
+        self.action_space = self.inner.action_space
+        self.observation_space = FlatMaskObservation(self.inner).observation_space
+
+    @property
+    def parallel(self) -> SslParallelEnv:
+        """The underlying parallel env."""
+        return self.inner.parallel
+
+    def reset(
+        self, *, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[NDArray[np.float32], dict[str, Any]]:
+        """See :meth:`PassSelectEnv.reset`."""
+        super().reset(seed=seed)
+        obs, info = self.inner.reset(seed=seed, options=options)
+        return flatten_observation(obs), info
+
+    def step(
+        self, action: Any
+    ) -> tuple[NDArray[np.float32], SupportsFloat, bool, bool, dict[str, Any]]:
+        """See :meth:`PassSelectEnv.step`."""
+        obs, reward, terminated, truncated, info = self.inner.step(action)
+        return flatten_observation(obs), reward, terminated, truncated, info
+
+    def render(self) -> NDArray[np.uint8] | None:  # type: ignore[override]
+        """See :meth:`SslParallelEnv.render`."""
+        return self.inner.render()
+
+    def close(self) -> None:
+        """Close the renderer."""
+        self.inner.close()
+
+    def action_masks(self) -> NDArray[np.bool_]:
+        """The current action mask as bools (sb3-contrib ``MaskablePPO``)."""
+        return self.inner.action_masks()
+
+
+__all__ = ["FlatMaskObservation", "PassSelectEnv", "PassSelectFlatEnv", "flatten_observation"]
