@@ -99,7 +99,8 @@ class PhysicsConfig:
         kick_orientation_tolerance: a kick fires only with |orientation - target orientation|
             below this [rad].
         capture_speed: balls arriving at a dribbling robot's dribbler with a relative normal
-            speed below this are captured [m/s]; faster ones bounce.
+            speed below this are captured [m/s]; faster ones bounce. Above the pipeline's
+            3.2 m/s target receiving speed, so planned passes can be received.
         dribbler_width: tolerance around the flat front's chord for "at the dribbler" [m].
         obs_pos_noise: std of observation noise on positions [m] (``world_state`` only).
         obs_vel_noise: std of observation noise on velocities [m/s].
@@ -118,14 +119,14 @@ class PhysicsConfig:
     yellow_limits: RobotLimits = field(default_factory=RobotLimits.theirs)
     ball_robot_restitution: float = 0.5
     ball_wall_restitution: float = 0.6
-    ball_goal_restitution: float = 0.2
+    ball_goal_restitution: float = 0.0
     robot_max_force_factor: float = 2.0
     max_kick_speed: float = 6.5
     chip_angle: float = math.pi / 4
     kick_speed_noise: float = 0.0
     kick_direction_noise: float = 0.0
     kick_orientation_tolerance: float = 0.02
-    capture_speed: float = 1.5
+    capture_speed: float = 4.0
     dribbler_width: float = 0.01
     obs_pos_noise: float = 0.0
     obs_vel_noise: float = 0.0
@@ -337,6 +338,8 @@ _KICK_NO_CAPTURE = 0.1
 """A kicker cannot capture the ball again for this long after its kick [s]."""
 _HOLD_GAP = 0.0005
 _DROP_NO_CAPTURE = 0.25
+_AWAY_SPEED = 0.1
+"""A ball leaving the dribbler faster than this [m/s] (e.g. after a bounce) is not captured."""
 """A robot that lost the ball against a wall cannot capture it again for this long [s]."""
 
 # ball height bands: 0 = touches robots, 1 = above robots (below the crossbar), 2 = above the goal
@@ -539,6 +542,7 @@ class Simulation:
         self._w_max = np.array([x.vel_max_w for x in lim], dtype=np.float64)
         self._alpha = np.array([x.acc_max_w for x in lim], dtype=np.float64)
         self._front = np.array([x.center_to_dribbler for x in lim], dtype=np.float64)
+        self._half_chord = np.sqrt(np.maximum(cfg.robot_radius**2 - self._front**2, 0.0))
         for team_limits in (cfg.blue_limits, cfg.yellow_limits):
             if not 0 < team_limits.center_to_dribbler < cfg.robot_radius:
                 raise ValueError("center_to_dribbler must be in (0, robot_radius)")
@@ -564,11 +568,15 @@ class Simulation:
         yellow_orientation: ArrayLike | None = None,
         ball_z: float = 0.0,
         ball_vel_z: float = 0.0,
+        ball_spin: ArrayLike | None = None,
         time: float = 0.0,
     ) -> None:
         """Place everything (field frame), robots at rest holding their positions.
 
-        ``ball_pos`` (2,), ``ball_vel`` (2,) (default 0; a ground ball starts *rolling*),
+        ``ball_pos`` (2,), ``ball_vel`` (2,) (default 0), ``ball_spin`` (2,) rolling-equivalent
+        spin ω·r [m/s] (default ``ball_vel``: the ball *rolls*; ``(0, 0)``: it slides first, as
+        after a kick), ``ball_z`` / ``ball_vel_z`` for a ball in the air (a chip's next
+        touchdown uses the later-hop damping unless the spin is zero),
         ``blue_pos`` (n_blue, 2), ``yellow_pos`` (n_yellow, 2), orientations (n,) [rad]
         (default: blue faces +x, yellow −x). Raises ``ValueError`` on wrong shapes, NaN, or
         positions outside the walls.
@@ -606,8 +614,8 @@ class Simulation:
             frame=0,
             ball_pos3=np.array([bp[0], bp[1], z]),
             ball_vel3=np.array([bv[0], bv[1], vz]),
-            ball_spin=bv.copy(),
-            ball_first_hop=False,
+            ball_spin=bv.copy() if ball_spin is None else _as_array(ball_spin, (2,), "ball_spin"),
+            ball_first_hop=ball_spin is not None and not np.any(ball_spin),
             blue_pos=blue,
             blue_vel=np.zeros((self.n_blue, 2)),
             blue_orientation=_wrap(bo),
@@ -622,7 +630,7 @@ class Simulation:
     def _build_space(self) -> None:
         cfg = self.config
         space = pymunk.Space()
-        space.iterations = 20
+        space.iterations = 30
         space.collision_slop = 0.0005
         # pymunk's default pushes overlaps apart by ~10 % per 1/60 s; resolve 30 % per step
         space.collision_bias = 0.7 ** (1.0 / cfg.substep_dt)
@@ -805,6 +813,7 @@ class Simulation:
             self._target = pos.copy()
             self._target_ori = ang.copy()
             self._v_cap = self._v_max.copy()
+            self._wants_ball = np.zeros(n, dtype=bool)
         self._remember()
 
     def place_ball(self, pos: ArrayLike, vel: ArrayLike | None = None) -> None:
@@ -855,6 +864,7 @@ class Simulation:
 
     def _set(self, g: int, command: RobotCommand) -> None:
         self._commands[g] = command
+        self._wants_ball[g] = command.dribble or command.kick is not None
         self._target[g] = command.target_pos
         self._target_ori[g] = command.target_orientation
         cap = self._v_max[g]
@@ -913,6 +923,7 @@ class Simulation:
             out[self._control_rows, cw] = w_cmd
             self._write_buf.set_float_buf(out.reshape(-1))
             pymunk.batch.set_space_bodies(self._space, _WRITE_FIELDS, self._write_buf)
+            self._check_dribblers(pos, rows[:, self._col_ang], rng)
         h = cfg.substep_dt
         for k in range(cfg.substeps):
             self._substep_time = self._time + k * h
@@ -954,7 +965,12 @@ class Simulation:
             return
         vx_after, vy_after = ball.velocity
         if vx_after != ax or vy_after != ay:
-            self._bv = (self._bv[0] + vx_after - ax, self._bv[1] + vy_after - ay)
+            # a contact: the impulse changes velocity and (through contact friction) the spin
+            # alike, so a ball that rolled keeps rolling after a bounce
+            dvx, dvy = vx_after - ax, vy_after - ay
+            self._bv = (self._bv[0] + dvx, self._bv[1] + dvy)
+            if self._z == 0.0:
+                self._spin = (self._spin[0] + dvx, self._spin[1] + dvy)
         if self._band or self._ghost or self._z > 0.0:
             self._update_band()
 
@@ -1011,6 +1027,17 @@ class Simulation:
         x, y = self._ball.position
         return (float(x), float(y))
 
+    def _room_for_ball(self, x: float, y: float) -> bool:
+        """Whether a ball centred at (x, y) overlaps neither the boundary nor a goal wall."""
+        if not self._inside_walls(x, y):
+            return False
+        if abs(x) < self.field.half_length - 0.05:
+            return True
+        hit = self._space.point_query_nearest(
+            (x, y), self.config.ball.radius, pymunk.ShapeFilter(mask=_CAT_GOAL)
+        )
+        return hit is None
+
     def _inside_walls(self, x: float, y: float) -> bool:
         walls = self.field.rect_with_boundary
         r = self.config.ball.radius
@@ -1019,7 +1046,7 @@ class Simulation:
     def _hold(self, g: int) -> bool:
         """Put the ball at robot ``g``'s dribbler, moving with it; False if that is in a wall."""
         bx, by, c, s = self._dribbler_point(g, _HOLD_GAP)
-        if not self._inside_walls(bx, by):
+        if not self._room_for_ball(bx, by):
             return False
         body = self._robots[g]
         vx, vy = body.velocity
@@ -1177,11 +1204,21 @@ class Simulation:
             return
         if self._pending is not None:
             return
+        decision = self._dribbler_decision(g)
+        if decision is not None:
+            self._pending = (decision, g)
+            arbiter.process_collision = False
+
+    def _dribbler_decision(self, g: int) -> str | None:
+        """What robot ``g`` does with a ball at (within ``dribbler_width`` of) its dribbler:
+        ``"kick"`` (armed and facing its target, or redirecting), ``"capture"`` (dribbling or
+        armed, the ball not faster than ``capture_speed`` towards the dribbler and not moving
+        away from it), or ``None`` (ordinary contact: the ball bounces)."""
         cmd = self._commands[g]
         if not (cmd.dribble or cmd.kick is not None):
-            return
+            return None
         if self._substep_time < self._no_capture_until[g]:
-            return
+            return None
         body = self._robots[g]
         px, py = body.position
         a = body.angle
@@ -1190,22 +1227,45 @@ class Simulation:
         lx = (bx - px) * c + (by - py) * s
         ly = -(bx - px) * s + (by - py) * c
         front = float(self._front[g])
+        tol = self.config.dribbler_width
         half_chord = math.sqrt(self.config.robot_radius**2 - front * front)
-        if lx < front or abs(ly) > half_chord + self.config.dribbler_width:
-            return
+        if not front <= lx <= front + self.config.ball.radius + tol or abs(ly) > half_chord + tol:
+            return None
+        hx, hy, _, _ = self._dribbler_point(g, _KICK_GAP)
+        if not self._room_for_ball(hx, hy):
+            return None  # pinned against a wall: no room at the dribbler, plain contact
+        if cmd.kick is not None and (cmd.redirect or self._aligned(g)):
+            return "kick"
         rvx, rvy = body.velocity
         bvx, bvy = self._ball.velocity
         closing = (rvx - bvx) * c + (rvy - bvy) * s
-        hx, hy, _, _ = self._dribbler_point(g, _KICK_GAP)
-        if not self._inside_walls(hx, hy):
-            return  # pinned against a wall: no room at the dribbler, plain contact
-        if cmd.kick is not None and (cmd.redirect or self._aligned(g)):
-            self._pending = ("kick", g)
-        elif closing < self.config.capture_speed:
-            self._pending = ("capture", g)
-        else:
+        if -_AWAY_SPEED < closing < self.config.capture_speed:
+            return "capture"
+        return None
+
+    def _check_dribblers(self, pos: FloatArray, ang: FloatArray, rng: np.random.Generator) -> None:
+        """Capture / kick a ball that rests at a dribbler without a pymunk contact (the contact
+        callbacks only see balls that touch), vectorised over the robots that want the ball."""
+        if self._holder is not None or self._band != 0 or self._z > 0.0:
             return
-        arbiter.process_collision = False
+        wants = self._wants_ball & (self._no_capture_until <= self._time)
+        if not wants.any():
+            return
+        bx, by = self._ball.position
+        dx, dy = bx - pos[:, 0], by - pos[:, 1]
+        c, s = np.cos(ang), np.sin(ang)
+        lx = dx * c + dy * s
+        ly = np.abs(dy * c - dx * s)
+        reach = self._front + self.config.ball.radius + self.config.dribbler_width
+        near = wants & (lx >= self._front) & (lx <= reach) & (ly <= self._half_chord)
+        if not near.any():
+            return
+        g = int(np.argmin(np.where(near, lx - self._front, np.inf)))
+        self._substep_time = self._time
+        decision = self._dribbler_decision(g)
+        if decision is not None:
+            self._pending = (decision, g)
+            self._resolve_pending(rng)
 
     def _update_band(self) -> None:
         p = self.config.ball
