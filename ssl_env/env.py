@@ -187,7 +187,7 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
         self.render_mode = render_mode
         cfg = self.config
         self.field = cfg.field_geometry
-        self.possible_agents = list(cfg.agents)
+        self.possible_agents: list[str] = list(cfg.agents)
         self.agents: list[str] = []
         self.layout = ObservationLayout(cfg.n_blue, cfg.n_yellow, cfg.n_candidates, self.field)
         self.observation_spaces = {a: self._make_observation_space() for a in self.possible_agents}
@@ -926,7 +926,7 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
             return None
         carrier = self._decision["carrier"]
         if carrier is not None:
-            return self.possible_agents[carrier]
+            return str(self.possible_agents[carrier])
         for kind in (TaskKind.INTERCEPT, TaskKind.RECEIVE):
             for i, task in enumerate(self._tasks):
                 if task.kind is kind:

@@ -11,7 +11,7 @@
 
 from __future__ import annotations
 
-from typing import Any, SupportsFloat
+from typing import Any, SupportsFloat, cast
 
 import gymnasium
 import numpy as np
@@ -96,7 +96,7 @@ class PassSelectEnv(gymnasium.Env[ObsDict, int]):
             {**infos[agent], "agent": agent},
         )
 
-    def render(self) -> NDArray[np.uint8] | None:  # type: ignore[override]
+    def render(self) -> NDArray[np.uint8] | None:
         """See :meth:`SslParallelEnv.render`."""
         return self.parallel.render()
 
@@ -107,7 +107,7 @@ class PassSelectEnv(gymnasium.Env[ObsDict, int]):
     def action_masks(self) -> NDArray[np.bool_]:
         """The current action mask as bools (for sb3-contrib ``MaskablePPO``)."""
         if self._agent is None:
-            return np.ones(int(self.action_space.n), dtype=bool)  # type: ignore[attr-defined]
+            return np.ones(self.config.n_actions, dtype=np.bool_)
         mask: NDArray[np.bool_] = np.asarray(self._infos[self._agent]["action_mask"], dtype=bool)
         return mask
 
@@ -117,14 +117,7 @@ class FlatMaskObservation(gymnasium.ObservationWrapper[NDArray[np.float32], int,
 
     def __init__(self, env: gymnasium.Env[ObsDict, int]) -> None:
         super().__init__(env)
-        space = env.observation_space
-        assert isinstance(space, spaces.Dict)
-        obs_space = space["observation"]
-        mask_space = space["action_mask"]
-        assert isinstance(obs_space, spaces.Box) and isinstance(mask_space, spaces.Box)
-        low = np.concatenate([obs_space.low, np.zeros(mask_space.shape, dtype=np.float32)])
-        high = np.concatenate([obs_space.high, np.ones(mask_space.shape, dtype=np.float32)])
-        self.observation_space = spaces.Box(low=low, high=high, dtype=np.float32)
+        self.observation_space = flat_space(env.observation_space)
 
     def observation(self, observation: ObsDict) -> NDArray[np.float32]:
         """``concat(observation, float(action_mask))``."""
@@ -135,6 +128,20 @@ class FlatMaskObservation(gymnasium.ObservationWrapper[NDArray[np.float32], int,
         inner = self.env.unwrapped
         assert isinstance(inner, PassSelectEnv)
         return inner.action_masks()
+
+
+def flat_space(space: spaces.Space[Any]) -> spaces.Space[NDArray[np.float32]]:
+    """The Box of :func:`flatten_observation` for the Dict ``space``."""
+    assert isinstance(space, spaces.Dict)
+    obs_space = space["observation"]
+    mask_space = space["action_mask"]
+    assert isinstance(obs_space, spaces.Box) and isinstance(mask_space, spaces.Box)
+    low = np.concatenate([obs_space.low, np.zeros(mask_space.shape, dtype=np.float32)])
+    high = np.concatenate([obs_space.high, np.ones(mask_space.shape, dtype=np.float32)])
+    box: spaces.Space[NDArray[np.float32]] = cast(
+        "spaces.Space[NDArray[np.float32]]", spaces.Box(low=low, high=high, dtype=np.float32)
+    )
+    return box
 
 
 def flatten_observation(observation: ObsDict) -> NDArray[np.float32]:
@@ -160,7 +167,7 @@ class PassSelectFlatEnv(gymnasium.Env[NDArray[np.float32], int]):
         self.render_mode = render_mode
         self.metadata = self.inner.metadata
         self.action_space = self.inner.action_space
-        self.observation_space = FlatMaskObservation(self.inner).observation_space
+        self.observation_space = flat_space(self.inner.observation_space)
 
     @property
     def parallel(self) -> SslParallelEnv:
@@ -182,7 +189,7 @@ class PassSelectFlatEnv(gymnasium.Env[NDArray[np.float32], int]):
         obs, reward, terminated, truncated, info = self.inner.step(action)
         return flatten_observation(obs), reward, terminated, truncated, info
 
-    def render(self) -> NDArray[np.uint8] | None:  # type: ignore[override]
+    def render(self) -> NDArray[np.uint8] | None:
         """See :meth:`SslParallelEnv.render`."""
         return self.inner.render()
 
