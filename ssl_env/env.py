@@ -438,6 +438,7 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
                 break
 
     def _worlds(self) -> tuple[WorldState, WorldState]:
+        """The frame's snapshots for blue and yellow (each in its attacking frame)."""
         sim, referee = self._require()
         blue = sim.world_state(
             "blue",
@@ -445,11 +446,11 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
             our_keeper=self._blue_keeper,
             their_keeper=self._yellow_keeper,
         )
-        yellow = sim.world_state(
-            "yellow",
+        holder = sim.possession
+        yellow = mirrored_world(
+            blue,
             referee.game_state("yellow"),
-            our_keeper=self._yellow_keeper,
-            their_keeper=self._blue_keeper,
+            ball_handler=holder[1] if holder is not None and holder[0] == "yellow" else None,
         )
         return blue, yellow
 
@@ -959,6 +960,56 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
         for key, value in self.__dict__.items():
             setattr(clone, key, None if key == "_renderer" else copy.deepcopy(value, memo))
         return clone
+
+
+def mirrored_world(
+    world: WorldState, game_state: GameState, ball_handler: int | None
+) -> WorldState:
+    """``world`` seen by the other team (``WorldState.mirrored``), built without re-validation.
+
+    Building and validating a ``WorldState`` costs about 0.1 ms; the env needs both teams'
+    snapshots every physics frame, so the opponents' one is mirrored from the validated blue
+    snapshot directly (point reflection, orientation + π). ``tests/ssl_env/test_env_parts.py``
+    checks it equals ``Simulation.world_state("yellow", ...)``.
+    """
+
+    def frozen(a: NDArray[np.float64]) -> NDArray[np.float64]:
+        a.setflags(write=False)
+        return a
+
+    def turned(a: NDArray[np.float64] | None) -> NDArray[np.float64]:
+        assert a is not None
+        return frozen(np.mod(a + 2 * np.pi, 2 * np.pi) - np.pi)
+
+    values = {
+        "field": world.field,
+        "ball_pos": frozen(-world.ball_pos),
+        "ball_vel": frozen(-world.ball_vel),
+        "our_pos": frozen(-world.their_pos),
+        "our_vel": frozen(-world.their_vel),
+        "their_pos": frozen(-world.our_pos),
+        "their_vel": frozen(-world.our_vel),
+        "our_orientation": turned(world.their_orientation),
+        "their_orientation": turned(world.our_orientation),
+        "our_keeper": world.their_keeper,
+        "their_keeper": world.our_keeper,
+        "game_state": game_state,
+        "ball_z": world.ball_z,
+        "ball_vel_z": world.ball_vel_z,
+        "time": world.time,
+        "our_angular_vel": world.their_angular_vel,
+        "their_angular_vel": world.our_angular_vel,
+        "our_limits": world.their_limits,
+        "their_limits": world.our_limits,
+        "ball_handler": ball_handler,
+        "their_markers": frozen(np.zeros(world.n_ours, dtype=bool)),
+        "ball_spin": None if world.ball_spin is None else frozen(-world.ball_spin),
+    }
+    assert set(values) == set(WorldState.__dataclass_fields__)
+    mirrored = object.__new__(WorldState)
+    for key, value in values.items():
+        object.__setattr__(mirrored, key, value)
+    return mirrored
 
 
 def _scaled_limits(limits: Any, factor: float) -> Any:

@@ -279,3 +279,34 @@ def test_reward_weights_reject_non_numbers() -> None:
         RewardWeights(goal=float("nan"))
     with pytest.raises(ValueError, match="must be a RewardWeights or a mapping"):
         ScenarioConfig(reward=3)  # type: ignore[arg-type]
+
+
+# ----------------------------------------------------------------------------- fast mirror
+
+
+def test_fast_mirrored_world_equals_the_simulators_yellow_snapshot() -> None:
+    import sys
+
+    from ssl_env.physics import Simulation
+
+    mirrored_world = sys.modules["ssl_env.env"].mirrored_world
+    sim = Simulation(Field.div_b(), 3, 2)
+    sim.reset(
+        [0.5, 0.2],
+        [[0.0, 0.0], [1.0, 1.0], [-1.0, 2.0]],
+        [[2.0, 0.0], [3.0, -1.0]],
+        ball_vel=[1.0, 0.5],
+        blue_orientation=[0.3, 3.1, -3.1],
+    )
+    rng = np.random.default_rng(0)
+    for _ in range(5):
+        sim.step(rng)
+    blue = sim.world_state("blue", GameState.FREE_KICK_US, our_keeper=None, their_keeper=0)
+    slow = sim.world_state("yellow", GameState.FREE_KICK_THEM, our_keeper=0, their_keeper=None)
+    fast = mirrored_world(blue, GameState.FREE_KICK_THEM, None)
+    for key in WorldState.__dataclass_fields__:
+        a, b = getattr(slow, key), getattr(fast, key)
+        if isinstance(a, np.ndarray):
+            assert np.array_equal(a, b) and not b.flags.writeable, key
+        else:
+            assert a == b, key
