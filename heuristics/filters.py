@@ -26,14 +26,30 @@ Quirk fixes (spec [QUIRK] markers), each covered by a test:
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, fields
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from heuristics.ball import BallParams
-from heuristics.passes import CREATION_REJECTION_NAMES, KickOrigin, Pass, PassBatch
-from heuristics.world import WorldState
+from heuristics.ball import BallParams, ChipBallTrajectory, FlatBallTrajectory
+from heuristics.bang_bang import BangBang2DBatch, rotation_time
+from heuristics.geometry import (
+    BALL_RADIUS,
+    ROBOT_RADIUS,
+    normalize_angle,
+    relative,
+    segment_intersections,
+)
+from heuristics.passes import (
+    CREATION_REJECTION_NAMES,
+    KickOrigin,
+    Pass,
+    PassBatch,
+    chip_travel,
+    flat_travel,
+)
+from heuristics.world import GameState, WorldState
 
 FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
@@ -134,6 +150,53 @@ class FilterConfig:
     rotation_time_safety_margin: float = 0.15
     """CanTargetOrientationBeReachedInTime: rotation + this must fit before impact [s]."""
 
+    def __post_init__(self) -> None:
+        for f in fields(self):
+            value = getattr(self, f.name)
+            if f.type == "bool":
+                if not isinstance(value, bool):
+                    raise ValueError(f"FilterConfig.{f.name} must be a bool, got {value!r}")
+                continue
+            if isinstance(value, bool) or not np.isfinite(value):
+                raise ValueError(f"FilterConfig.{f.name} must be a finite number, got {value!r}")
+            if f.name not in ("field_margin", "reachable_border_margin") and value < 0:
+                raise ValueError(f"FilterConfig.{f.name} must be >= 0, got {value!r}")
+        if self.reachable_time_step <= 0:
+            raise ValueError(
+                f"FilterConfig.reachable_time_step must be > 0, got {self.reachable_time_step!r}"
+            )
+        if self.free_kick_tolerance_far <= self.free_kick_tolerance_near:
+            raise ValueError(
+                "FilterConfig.free_kick_tolerance_far must exceed free_kick_tolerance_near"
+            )
+
+
+def _as_passes(previous: Pass | Sequence[Pass] | None) -> list[Pass]:
+    if previous is None:
+        return []
+    if isinstance(previous, Pass):
+        return [previous]
+    result = list(previous)
+    for p in result:
+        if not isinstance(p, Pass):
+            raise ValueError(f"previous_selected must hold Pass objects, got {type(p).__name__}")
+    return result
+
+
+def ball_trajectory(
+    world: WorldState, ball: BallParams | None = None
+) -> FlatBallTrajectory | ChipBallTrajectory:
+    """The ball's predicted trajectory from the world state (spec §3.5 ``fromState``).
+
+    A ball above the ground or with vertical speed is a chip; on the ground a flat ball with
+    ``world.ball_spin`` (``None``: kicked without spin).
+    """
+    if world.ball_z > 1e-3 or abs(world.ball_vel_z) > 1e-3:
+        pos3 = np.array([world.ball_pos[0], world.ball_pos[1], world.ball_z])
+        vel3 = np.array([world.ball_vel[0], world.ball_vel[1], world.ball_vel_z])
+        return ChipBallTrajectory.from_state(pos3, vel3, ball)
+    return FlatBallTrajectory(world.ball_pos, world.ball_vel, world.ball_spin, ball)
+
 
 @dataclass(frozen=True, eq=False)
 class FilterContext:
@@ -147,6 +210,7 @@ class FilterContext:
             origin (matched within ``free_kick_origin_match_distance``), or ``None``.
         inaccessible: (r, 2) inaccessible approach-angle ranges ``[right, left]`` [rad] of the
             shooter (spec §8.1 ball accessibility).
+        ball: ball model parameters (ball obstacle of ``IsReachable``).
     """
 
     world: WorldState
@@ -154,6 +218,7 @@ class FilterContext:
     config: FilterConfig
     previous_direction: float | None
     inaccessible: FloatArray
+    ball: BallParams | None = None
 
     @classmethod
     def build(
@@ -161,10 +226,51 @@ class FilterContext:
         world: WorldState,
         origin: KickOrigin,
         config: FilterConfig | None = None,
-        previous_selected: Pass | list[Pass] | tuple[Pass, ...] | None = None,
+        previous_selected: Pass | Sequence[Pass] | None = None,
+        *,
+        ball: BallParams | None = None,
     ) -> FilterContext:
         """Prepare the checks for one kick origin (``previous_selected``: last frame's pass(es))."""
-        raise NotImplementedError
+        if not isinstance(world, WorldState):
+            raise ValueError(f"world must be a WorldState, got {type(world).__name__}")
+        if not isinstance(origin, KickOrigin):
+            raise ValueError(f"origin must be a KickOrigin, got {type(origin).__name__}")
+        if not 0 <= origin.shooter < world.n_ours:
+            raise ValueError(f"origin.shooter={origin.shooter} is not a row of our_pos")
+        cfg = config or FilterConfig()
+        o = origin.pos_array
+        direction: float | None = None
+        best = cfg.free_kick_origin_match_distance
+        for p in _as_passes(previous_selected):
+            dist = float(np.hypot(p.source[0] - o[0], p.source[1] - o[1]))
+            if dist < best:
+                best = dist
+                direction = float(np.arctan2(p.kick_vel[1], p.kick_vel[0]))
+        ranges = inaccessible_ball_angles(world, origin.shooter, cfg)
+        return cls(world, origin, cfg, direction, ranges, ball)
+
+
+def _tangent_ranges(center: FloatArray, radius: FloatArray, viewer: FloatArray) -> FloatArray:
+    """[right, left] angles of the tangents from ``viewer`` to circles (k, 2), (k,) -> (k, 2)."""
+    rel = center - viewer
+    dist = np.hypot(rel[:, 0], rel[:, 1])
+    theta = np.arctan2(rel[:, 1], rel[:, 0])
+    half = np.arcsin(np.clip(radius / np.maximum(dist, 1e-12), 0.0, 1.0))
+    return np.stack([theta - half, theta + half], axis=-1)
+
+
+def _segment_ranges(a: FloatArray, b: FloatArray, viewer: FloatArray) -> FloatArray:
+    """[right, left] angle ranges under which segments a->b (k, 2) are seen from ``viewer``."""
+    ang_a = np.arctan2(a[:, 1] - viewer[1], a[:, 0] - viewer[0])
+    ang_b = np.arctan2(b[:, 1] - viewer[1], b[:, 0] - viewer[0])
+    width = normalize_angle(ang_b - ang_a)
+    right = np.where(width >= 0, ang_a, ang_b)
+    return np.stack([right, right + np.abs(width)], axis=-1)
+
+
+def _rect_edges(x_min: float, x_max: float, y_min: float, y_max: float) -> FloatArray:
+    c = np.array([[x_min, y_min], [x_max, y_min], [x_max, y_max], [x_min, y_max]])
+    return np.stack([c, np.roll(c, -1, axis=0)], axis=1)  # (4, 2 ends, 2)
 
 
 def inaccessible_ball_angles(
@@ -172,19 +278,317 @@ def inaccessible_ball_angles(
 ) -> FloatArray:
     """Approach-angle ranges from the ball that the shooter cannot use (spec §8.1).
 
-    Returns (r, 2) ``[right, left]`` with ``right <= left`` [rad] (``right`` may be below -π).
-    Empty when the ball is faster than ``ball_rolling_threshold``.
+    Blocking: other own robots closer than ``accessibility_robot_distance`` to the ball; the
+    same for opponents while the shooter's kicker is farther than a robot radius from the ball;
+    both penalty areas (ours grown by a robot radius) when the ball is within a robot radius of
+    them, one range per rectangle edge. Returns (r, 2) ``[right, left]`` with ``right <= left``
+    [rad] (angles of the direction from the ball; ``left`` may exceed π). Empty when the ball is
+    faster than ``ball_rolling_threshold``.
     """
-    raise NotImplementedError
+    cfg = config or FilterConfig()
+    if world.ball_speed > cfg.ball_rolling_threshold:
+        return np.zeros((0, 2))
+    b = world.ball_pos
+    parts: list[FloatArray] = []
+
+    def robots(pos: FloatArray) -> None:
+        dist = np.hypot(pos[:, 0] - b[0], pos[:, 1] - b[1])
+        near = dist < cfg.accessibility_robot_distance
+        if near.any():
+            r = np.minimum(
+                cfg.accessibility_circle_radius, dist[near] - cfg.accessibility_circle_gap
+            )
+            keep = r > 0
+            parts.append(_tangent_ranges(pos[near][keep], r[keep], b))
+
+    others = np.ones(world.n_ours, dtype=bool)
+    if 0 <= shooter < world.n_ours:
+        others[shooter] = False
+    robots(world.our_pos[others])
+    kicker = world.kicker_pos(ours=True)[shooter] if 0 <= shooter < world.n_ours else b
+    if np.hypot(kicker[0] - b[0], kicker[1] - b[1]) > ROBOT_RADIUS:
+        robots(world.their_pos)
+    fld = world.field
+    for area in (fld.their_penalty_area, fld.our_penalty_area.with_margin(ROBOT_RADIUS)):
+        rect = area.rect
+        near_pt = rect.nearest_point(b)
+        if np.hypot(near_pt[0] - b[0], near_pt[1] - b[1]) <= cfg.accessibility_area_distance:
+            edges = _rect_edges(rect.x_min, rect.x_max, rect.y_min, rect.y_max)
+            parts.append(_segment_ranges(edges[:, 0], edges[:, 1], b))
+    if not parts:
+        return np.zeros((0, 2))
+    return np.concatenate(parts, axis=0)
 
 
 def angles_accessible(angles: ArrayLike, ranges: ArrayLike, wrap: bool = True) -> BoolArray:
     """Whether each angle [rad] lies outside every ``[right, left]`` range, (k,) -> (k,).
 
-    ``wrap=True`` (quirk fix) tests ``(a - right) mod 2π <= left - right``; ``wrap=False`` the
-    reference's raw ``min <= a <= max``.
+    ``wrap=True`` (quirk fix) tests ``(a - right) mod 2π <= left - right``, so ranges that cross
+    ±π work; ``wrap=False`` is the reference's raw ``min(right, left) <= a <= max(...)``.
     """
-    raise NotImplementedError
+    a = np.asarray(angles, dtype=np.float64)
+    r = np.asarray(ranges, dtype=np.float64).reshape(-1, 2)
+    if r.shape[0] == 0:
+        return np.ones(a.shape, dtype=bool)
+    right, left = r[:, 0], r[:, 1]
+    if wrap:
+        inside = np.mod(a[..., None] - right, 2 * np.pi) <= np.abs(left - right)
+    else:
+        lo, hi = np.minimum(right, left), np.maximum(right, left)
+        inside = (a[..., None] >= lo) & (a[..., None] <= hi)
+    result: BoolArray = ~np.any(inside, axis=-1)
+    return result
+
+
+# ------------------------------------------------------------------------------ point checks
+# Each check maps (ctx, targets (k, 2), receivers (k,)) to (k,) bool: True = the target passes.
+PointCheck = Callable[[FilterContext, FloatArray, NDArray[np.int64]], BoolArray]
+
+
+def in_field(ctx: FilterContext, targets: FloatArray, receivers: NDArray[np.int64]) -> BoolArray:
+    """inField: inside the field lines (inclusive)."""
+    return ctx.world.field.is_inside(targets)
+
+
+def not_in_our_penalty_area(
+    ctx: FilterContext, targets: FloatArray, receivers: NDArray[np.int64]
+) -> BoolArray:
+    """NotInPenArea: outside our penalty area grown by ``safety_distance_to_penalty_area``."""
+    result: BoolArray = ~ctx.world.field.in_our_penalty_area(
+        targets, ctx.config.safety_distance_to_penalty_area
+    )
+    return result
+
+
+def outside_their_penalty_area(
+    ctx: FilterContext, targets: FloatArray, receivers: NDArray[np.int64]
+) -> BoolArray:
+    """outsideTheirPenArea: outside their area grown by the ball radius (larger margin in
+    standard situations)."""
+    cfg = ctx.config
+    standard = ctx.world.game_state.is_standard_situation
+    margin = cfg.their_penalty_area_margin_standard if standard else cfg.their_penalty_area_margin
+    result: BoolArray = ~ctx.world.field.in_their_penalty_area(targets, margin)
+    return result
+
+
+def kick_off_rules(
+    ctx: FilterContext, targets: FloatArray, receivers: NDArray[np.int64]
+) -> BoolArray:
+    """KickOffRules: during a kick-off only our half (shrunk by a robot radius) outside the
+    centre circle (grown by it)."""
+    fld = ctx.world.field
+    if not ctx.world.game_state.is_kickoff:
+        return np.ones(targets.shape[0], dtype=bool)
+    m = ctx.config.kickoff_margin
+    half = fld.our_half.with_margin(-m).contains(targets)
+    result: BoolArray = half & ~fld.in_center_circle(targets, m)
+    return result
+
+
+def in_field_with_margin(
+    ctx: FilterContext, targets: FloatArray, receivers: NDArray[np.int64]
+) -> BoolArray:
+    """InFieldWithMargin: inside the field grown by ``field_margin`` (-0.15: 15 cm inside)."""
+    return ctx.world.field.is_inside(targets, ctx.config.field_margin)
+
+
+def keep_direction_during_free_kick(
+    ctx: FilterContext, targets: FloatArray, receivers: NDArray[np.int64]
+) -> BoolArray:
+    """KeepDirectionDuringFreekick: during our free kick / kick-off, the pass direction may
+    differ from the previously selected one by less than a tolerance that shrinks from π to
+    ``min_angle_tolerance`` as the shooter's kicker approaches the ball (spec §8.1 row 6)."""
+    w, cfg = ctx.world, ctx.config
+    if not w.game_state.is_our_restart or ctx.previous_direction is None:
+        return np.ones(targets.shape[0], dtype=bool)
+    o = ctx.origin.pos_array
+    kicker = w.kicker_pos(ours=True)[ctx.origin.shooter]
+    dist = float(np.hypot(kicker[0] - o[0], kicker[1] - o[1])) - BALL_RADIUS
+    weight = float(relative(dist, cfg.free_kick_tolerance_near, cfg.free_kick_tolerance_far))
+    tolerance = cfg.min_angle_tolerance + weight * (np.pi - cfg.min_angle_tolerance)
+    direction = np.arctan2(targets[:, 1] - o[1], targets[:, 0] - o[0])
+    result: BoolArray = np.abs(normalize_angle(direction - ctx.previous_direction)) < tolerance
+    return result
+
+
+def keep_min_distance_to_ball(
+    ctx: FilterContext, targets: FloatArray, receivers: NDArray[np.int64]
+) -> BoolArray:
+    """KeepMinDistToBall: farther than ``min_distance_to_ball`` from the kick origin."""
+    o = ctx.origin.pos_array
+    result: BoolArray = (
+        np.hypot(targets[:, 0] - o[0], targets[:, 1] - o[1]) > ctx.config.min_distance_to_ball
+    )
+    return result
+
+
+def can_be_received_outside_penalty_area(
+    ctx: FilterContext, targets: FloatArray, receivers: NDArray[np.int64]
+) -> BoolArray:
+    """CanBeReceivedOutsidePenArea: the receiver's body behind the target (``receive_margin``
+    further from the origin) stays outside their penalty area grown by ``receive_margin``."""
+    o = ctx.origin.pos_array
+    m = ctx.config.receive_margin
+    away = targets - o
+    norm = np.hypot(away[:, 0], away[:, 1])
+    q = targets + away / np.where(norm > 1e-9, norm, 1.0)[:, None] * m
+    result: BoolArray = ~ctx.world.field.in_their_penalty_area(q, m)
+    return result
+
+
+def is_target_approach_angle_accessible(
+    ctx: FilterContext, targets: FloatArray, receivers: NDArray[np.int64]
+) -> BoolArray:
+    """IsTargetApproachAngleAccessible: the shooter must approach the ball from the side
+    opposite the target; that direction (target -> origin) must not be blocked (paper Fig. 2).
+    Quirk fix: angles are compared with wrapping (``wrap_accessibility_angles``)."""
+    o = ctx.origin.pos_array
+    approach = np.arctan2(o[1] - targets[:, 1], o[0] - targets[:, 0])
+    return angles_accessible(approach, ctx.inaccessible, ctx.config.wrap_accessibility_angles)
+
+
+def is_not_near_goal_line(
+    ctx: FilterContext, targets: FloatArray, receivers: NDArray[np.int64]
+) -> BoolArray:
+    """IsNotNearGoalLine: ``x < L/2 - safety_distance_to_goal_line``."""
+    limit = ctx.world.field.half_length - ctx.config.safety_distance_to_goal_line
+    result: BoolArray = targets[:, 0] < limit
+    return result
+
+
+def reception_spots(world: WorldState, origin: ArrayLike, targets: ArrayLike) -> FloatArray:
+    """Where the receiver's centre must be so its dribbler meets the ball at each target:
+    ``center_to_dribbler + BALL_RADIUS`` behind the target seen from ``origin``, (k, 2)."""
+    o = np.asarray(origin, dtype=np.float64)
+    tgt = np.asarray(targets, dtype=np.float64).reshape(-1, 2)
+    away = tgt - o
+    norm = np.hypot(away[:, 0], away[:, 1])
+    unit = away / np.where(norm > 1e-9, norm, 1.0)[:, None]
+    result: FloatArray = tgt + unit * (world.our_limits.center_to_dribbler + BALL_RADIUS)
+    return result
+
+
+def is_reachable(
+    ctx: FilterContext, targets: FloatArray, receivers: NDArray[np.int64]
+) -> tuple[BoolArray, FloatArray]:
+    """IsReachable (spec §8.1.1, approximated as the spec allows): the receiver's direct
+    bang-bang path to its reception spot, sampled every ``reachable_time_step`` from
+    ``reachable_start_time``, must stay inside the field (plus boundary, minus a robot radius),
+    outside both penalty areas (with margins) and clear of the other robots (constant velocity;
+    opponents up to ``reachable_opponent_horizon``) and of the predicted ball.
+
+    Deviation: the path is planned to the reception spot behind the target (the one the
+    receiver really drives, and the one the pass creator times) rather than to the target.
+
+    Returns ``(reachable (k,), time to the spot (k,) [s])``.
+    """
+    w, cfg = ctx.world, ctx.config
+    k = targets.shape[0]
+    if k == 0:
+        return np.zeros(0, dtype=bool), np.zeros(0)
+    spots = reception_spots(w, ctx.origin.pos_array, targets)
+    lim = w.our_limits
+    traj = BangBang2DBatch(
+        w.our_pos[receivers], spots, w.our_vel[receivers], lim.v_max, lim.acc_max
+    )
+    total = traj.total_time
+    n_samples = max(
+        1,
+        int(np.ceil((float(total.max()) - cfg.reachable_start_time) / cfg.reachable_time_step)) + 1,
+    )
+    times = cfg.reachable_start_time + cfg.reachable_time_step * np.arange(n_samples)
+    t = np.minimum(times[None, :], total[:, None])  # (k, m): the end is sampled at rest
+    pos = traj.position(t)  # (k, m, 2)
+    fld = w.field
+    ok = fld.rect_with_boundary.with_margin(cfg.reachable_border_margin).contains(pos)
+    ok &= ~fld.in_our_penalty_area(pos, cfg.reachable_our_area_margin)
+    standard = w.game_state.is_standard_situation or w.game_state is GameState.STOP
+    their_margin = (
+        cfg.reachable_their_area_margin_standard if standard else cfg.reachable_their_area_margin
+    )
+    ok &= ~fld.in_their_penalty_area(pos, their_margin)
+    clear2 = cfg.reachable_robot_clearance**2
+    if w.n_ours > 1:
+        own = w.our_pos + w.our_vel * t[..., None, None]  # (k, m, n, 2)
+        d2 = np.sum((pos[:, :, None, :] - own) ** 2, axis=-1)
+        itself = np.arange(w.n_ours)[None, :] == receivers[:, None]  # (k, n)
+        d2 = np.where(itself[:, None, :], np.inf, d2)
+        ok &= ~np.any(d2 < clear2, axis=-1)
+    if w.n_theirs:
+        early = t <= cfg.reachable_opponent_horizon
+        opp = w.their_pos + w.their_vel * t[..., None, None]
+        d2 = np.sum((pos[:, :, None, :] - opp) ** 2, axis=-1)
+        ok &= ~(np.any(d2 < clear2, axis=-1) & early)
+    ball_xy = ball_trajectory(w, ctx.ball).pos_at(t)[..., :2]
+    ok &= np.sum((pos - ball_xy) ** 2, axis=-1) >= cfg.reachable_ball_clearance**2
+    result: BoolArray = np.all(ok, axis=-1)
+    return result, total
+
+
+POINT_CHECKS: tuple[tuple[str, PointCheck], ...] = (
+    ("inField", in_field),
+    ("NotInPenArea", not_in_our_penalty_area),
+    ("outsideTheirPenArea", outside_their_penalty_area),
+    ("KickOffRules", kick_off_rules),
+    ("InFieldWithMargin", in_field_with_margin),
+    ("KeepDirectionDuringFreekick", keep_direction_during_free_kick),
+    ("KeepMinDistToBall", keep_min_distance_to_ball),
+    ("CanBeReceivedOutsidePenArea", can_be_received_outside_penalty_area),
+    ("IsTargetApproachAngleAccessible", is_target_approach_angle_accessible),
+    ("IsNotNearGoalLine", is_not_near_goal_line),
+)
+"""The cheap point checks in order (``IsReachable`` runs last, only on survivors)."""
+
+_REACHABLE_CODE = POINT_CHECK_NAMES.index("IsReachable")
+
+
+@dataclass(frozen=True, eq=False)
+class PointCheckResult:
+    """``codes`` (k,) int8 (``PASSED`` or an index into :data:`FILTER_NAMES`) and
+    ``receiver_times`` (k,) [s]: the receiver's bang-bang time to its reception spot, NaN
+    where ``IsReachable`` did not run."""
+
+    codes: CodeArray
+    receiver_times: FloatArray
+
+
+def _targets_and_receivers(
+    world: WorldState, targets: ArrayLike, receivers: ArrayLike
+) -> tuple[FloatArray, NDArray[np.int64]]:
+    tgt = np.asarray(targets, dtype=np.float64)
+    if tgt.ndim != 2 or tgt.shape[1] != 2 or not np.all(np.isfinite(tgt)):
+        raise ValueError(f"targets must be finite points of shape (k, 2), got {tgt.shape}")
+    k = tgt.shape[0]
+    recv = np.asarray(receivers)
+    if recv.ndim == 0:
+        recv = np.full(k, recv)
+    if recv.shape != (k,) or (k and not np.issubdtype(recv.dtype, np.integer)):
+        raise ValueError(f"receivers must be ({k},) robot rows of our_pos, got {recv.shape}")
+    if k and (recv.min() < 0 or recv.max() >= world.n_ours):
+        raise ValueError(f"receivers must be rows of our_pos (0..{world.n_ours - 1}), got {recv}")
+    return tgt, recv.astype(np.int64)
+
+
+def run_point_checks(
+    ctx: FilterContext, targets: ArrayLike, receivers: ArrayLike
+) -> PointCheckResult:
+    """All point checks (spec §8.1) with the receivers' times to their reception spots."""
+    tgt, recv = _targets_and_receivers(ctx.world, targets, receivers)
+    k = tgt.shape[0]
+    codes = np.full(k, PASSED, dtype=np.int8)
+    alive = np.ones(k, dtype=bool)
+    for i, (_, check) in enumerate(POINT_CHECKS):
+        ok = check(ctx, tgt, recv)
+        codes[alive & ~ok] = i
+        alive &= ok
+    times = np.full(k, np.nan)
+    idx = np.flatnonzero(alive)
+    if idx.size:
+        reachable, t = is_reachable(ctx, tgt[idx], recv[idx])
+        codes[idx[~reachable]] = _REACHABLE_CODE
+        times[idx] = t
+    return PointCheckResult(codes, times)
 
 
 def check_targets(ctx: FilterContext, targets: ArrayLike, receivers: ArrayLike) -> CodeArray:
@@ -193,24 +597,30 @@ def check_targets(ctx: FilterContext, targets: ArrayLike, receivers: ArrayLike) 
     Returns (k,) int8: ``PASSED`` (-1) or the index into :data:`FILTER_NAMES` of the first
     failed check. ``IsReachable`` only runs for targets that passed all other checks.
     """
-    raise NotImplementedError
+    return run_point_checks(ctx, targets, receivers).codes
 
 
 def check_target(ctx: FilterContext, target: ArrayLike, receiver: int) -> str | None:
     """Name of the first failed point check for one target, or ``None``."""
-    raise NotImplementedError
+    code = int(
+        check_targets(ctx, np.asarray(target, dtype=np.float64).reshape(1, 2), [receiver])[0]
+    )
+    return None if code == PASSED else FILTER_NAMES[code]
 
 
 def code_names(codes: ArrayLike) -> list[str | None]:
     """Names for codes returned by :func:`check_targets` (``None`` for ``PASSED``)."""
-    raise NotImplementedError
+    return [None if int(c) == PASSED else FILTER_NAMES[int(c)] for c in np.asarray(codes).ravel()]
 
 
 def count_rejections(codes: ArrayLike) -> dict[str, int]:
     """Counts of each failed check name among ``codes`` (only names that occur)."""
-    raise NotImplementedError
+    c = np.asarray(codes).ravel()
+    values, counts = np.unique(c[c != PASSED], return_counts=True)
+    return {FILTER_NAMES[int(v)]: int(n) for v, n in zip(values, counts, strict=True)}
 
 
+# ------------------------------------------------------------------------------ pass checks
 def not_reaching_our_penalty_area_soon(
     world: WorldState,
     batch: PassBatch,
@@ -219,8 +629,37 @@ def not_reaching_our_penalty_area_soon(
     ball: BallParams | None = None,
     chip_angle: float = float(np.pi / 4),
 ) -> BoolArray:
-    """Spec §8.3: keep a pass unless the ball reaches our penalty area in under 1.5 s (n,)."""
-    raise NotImplementedError
+    """Spec §8.3: keep a pass unless the ball reaches our penalty area in under
+    ``min_pass_duration_until_reaching_penalty_area``, (n,) bool.
+
+    The half-line from the current ball position through the target is intersected with the
+    three field-side edges of our penalty area; the kick's travel time to each crossing decides.
+    Quirk fix: chip passes are timed with the chip model (``chip_model_for_pen_area_timing``).
+    """
+    cfg = config or FilterConfig()
+    n = len(batch)
+    if n == 0:
+        return np.zeros(0, dtype=bool)
+    fld = world.field
+    b = world.ball_pos
+    direction = batch.target - b
+    norm = np.hypot(direction[:, 0], direction[:, 1])
+    reach = 2.0 * float(np.hypot(fld.length, fld.width)) + 1.0
+    far = b + direction / np.where(norm > 1e-9, norm, 1.0)[:, None] * reach
+    segs = fld.our_penalty_area.perimeter_segments  # (3, 2, 2)
+    s, _, hit = segment_intersections(b, far[:, None, :], segs[None, :, 0], segs[None, :, 1])
+    hit &= (norm > 1e-9)[:, None]
+    crossing = b + s[..., None] * (far - b)[:, None, :]  # (n, 3, 2)
+    dist = np.hypot(*(crossing - batch.source[:, None, :]).transpose(2, 0, 1))
+    speed = np.broadcast_to(batch.kick_speed[:, None], dist.shape)
+    t, _ = flat_travel(dist.ravel(), speed.ravel(), ball)
+    if cfg.chip_model_for_pen_area_timing and batch.is_chip.any():
+        t_chip, _ = chip_travel(dist.ravel(), speed.ravel(), ball, chip_angle)
+        chip = np.broadcast_to(batch.is_chip[:, None], dist.shape).ravel()
+        t = np.where(chip, t_chip, t)
+    too_soon = hit & (t.reshape(dist.shape) < cfg.min_pass_duration_until_reaching_penalty_area)
+    result: BoolArray = ~np.any(too_soon, axis=1)
+    return result
 
 
 def can_target_orientation_be_reached_in_time(
@@ -229,5 +668,33 @@ def can_target_orientation_be_reached_in_time(
     origin: KickOrigin,
     config: FilterConfig | None = None,
 ) -> BoolArray:
-    """Spec §8.2 (rolling ball only): keep a pass if the shooter can turn in time, (n,)."""
-    raise NotImplementedError
+    """Spec §8.2 (paper §2.2): with the ball still rolling to the shooter, keep a pass only if
+    the shooter can turn to the needed orientation in time, (n,) bool.
+
+    Needed orientation: facing the incoming ball (RECEIVE) or the pass direction (REDIRECT,
+    the simulator's simple redirect model). Keep if the rotation takes less than
+    ``always_allow_small_rotation_time`` or ``rotation + rotation_time_safety_margin <=
+    impact_time``. A ball at rest keeps everything.
+    """
+    cfg = config or FilterConfig()
+    n = len(batch)
+    if origin.at_rest or n == 0:
+        return np.ones(n, dtype=bool)
+    b = world.ball_pos
+    to_ball = np.arctan2(b[1] - batch.source[:, 1], b[0] - batch.source[:, 0])
+    delta = batch.target - batch.source
+    to_target = np.arctan2(delta[:, 1], delta[:, 0])
+    angle = np.where(batch.redirect, to_target, to_ball)
+    assert world.our_orientation is not None and world.our_angular_vel is not None
+    lim = world.our_limits
+    t_rot = rotation_time(
+        world.our_angular_vel[batch.shooter],
+        world.our_orientation[batch.shooter],
+        angle,
+        lim.vel_max_w,
+        lim.acc_max_w,
+    )
+    result: BoolArray = (t_rot < cfg.always_allow_small_rotation_time) | (
+        t_rot + cfg.rotation_time_safety_margin <= origin.impact_time
+    )
+    return result

@@ -23,8 +23,28 @@ import numpy as np
 from numpy.typing import NDArray
 
 from heuristics.ball import BallParams
-from heuristics.filters import FilterConfig
-from heuristics.passes import KickOrigin, Pass, PassBatch, PassCreationConfig
+from heuristics.bang_bang import bang_bang_2d_time
+from heuristics.filters import (
+    PASSED,
+    FilterConfig,
+    FilterContext,
+    ball_trajectory,
+    count_rejections,
+    not_reaching_our_penalty_area_soon,
+    run_point_checks,
+)
+from heuristics.geometry import BALL_RADIUS, ROBOT_RADIUS
+from heuristics.moving_robot import stopping_robot
+from heuristics.passes import (
+    CREATION_REJECTION_NAMES,
+    KickOrigin,
+    Pass,
+    PassBatch,
+    PassCreationConfig,
+    create_passes_to_targets,
+    flat_travel,
+    straight_kick_speed,
+)
 from heuristics.world import WorldState
 
 FloatArray = NDArray[np.float64]
@@ -61,18 +81,43 @@ class GenerationConfig:
     """Random targets keep this distance to every target of the receiver's list [m]."""
     ball_moving_threshold: float = 0.2
     """Ball faster than this [m/s]: the kick origin is the shooter's interception point."""
-    interception_time_step: float = 0.05
-    """Sampling step of the ball trajectory when looking for the interception [s]."""
-    max_interception_time: float = 6.0
-    """Interceptions later than this are not searched [s] (then: the resting ball)."""
-    interception_refinement_steps: int = 8
-    """Bisection steps refining the first feasible interception sample."""
+    interception_time_step: float = 0.1
+    """Sampling step of the ball trajectory when looking for the interception [s] (the first
+    feasible time is refined by interpolating the time slack between samples)."""
+    max_interception_time: float = 5.0
+    """Interceptions later than this are not searched [s] (then: the last sample)."""
     kickable_our_area_margin: float = 0.18
     """The ball cannot be kicked in/behind our penalty area grown by this (2 robot radii)."""
     kickable_their_area_margin: float = 0.0215
     """... nor in/behind their penalty area grown by this (ball radius)."""
     same_target_tolerance: float = 1e-6
-    """Previous good targets closer than this to an already taken one are skipped [m]."""
+    """Previous good targets closer than this to an already taken one are skipped [m] (the
+    previous list holds a straight and a chip pass per target)."""
+
+    def __post_init__(self) -> None:
+        for key in ("max_new_targets_per_bot", "max_old_targets", "max_random_draws"):
+            value = getattr(self, key)
+            if isinstance(value, bool) or not isinstance(value, int) or value < 0:
+                raise ValueError(f"GenerationConfig.{key} must be an int >= 0, got {value!r}")
+        for key in (
+            "max_bot_horizon",
+            "relative_bot_horizon",
+            "min_slack_time",
+            "min_distance_between_targets",
+            "ball_moving_threshold",
+            "max_interception_time",
+            "kickable_our_area_margin",
+            "kickable_their_area_margin",
+            "same_target_tolerance",
+        ):
+            value = getattr(self, key)
+            if isinstance(value, bool) or not np.isfinite(value) or value < 0:
+                raise ValueError(f"GenerationConfig.{key} must be finite and >= 0, got {value!r}")
+        if not self.interception_time_step > 0:
+            raise ValueError(
+                "GenerationConfig.interception_time_step must be > 0, "
+                f"got {self.interception_time_step!r}"
+            )
 
 
 @dataclass(frozen=True, eq=False)
@@ -122,8 +167,95 @@ class GenerationResult:
 
     @property
     def receiver_targets(self) -> dict[int, FloatArray]:
-        """Candidate targets per receiver, {robot row: (m, 2)}."""
-        raise NotImplementedError
+        """Candidate targets per receiver, {robot row: (m, 2)} (every receiver, maybe empty)."""
+        c = self.candidates
+        return {int(r): c.targets[c.receivers == r] for r in self.circles.receivers}
+
+
+def _field_players(world: WorldState) -> IntArray:
+    rows = np.arange(world.n_ours)
+    if world.our_keeper is not None and world.n_ours > 1:
+        rows = rows[rows != world.our_keeper]
+    return rows
+
+
+def _ball_can_be_kicked(world: WorldState, config: GenerationConfig) -> bool:
+    """Spec §7.1: inside the field, not in/behind our area (+2 robot radii) or theirs (+ball)."""
+    fld, b = world.field, world.ball_pos
+    return bool(
+        fld.is_inside(b)
+        and not fld.in_our_penalty_area(b, config.kickable_our_area_margin, or_behind=True)
+        and not fld.in_their_penalty_area(b, config.kickable_their_area_margin, or_behind=True)
+    )
+
+
+def interception(
+    world: WorldState,
+    robots: IntArray,
+    config: GenerationConfig | None = None,
+    *,
+    ball: BallParams | None = None,
+) -> tuple[int, float, FloatArray]:
+    """Earliest interception of the moving ball by one of ``robots`` (design of this project;
+    the reference takes interceptions from elsewhere, spec §7.1 / §14).
+
+    The ball trajectory is sampled every ``interception_time_step`` up to
+    ``max_interception_time`` (and its rest time) where it is low enough to intercept. A robot
+    can intercept at sample ``t`` when its bang-bang time to the spot in front of the ball
+    (its dribbler touching the ball, on the robot's side) is at most ``t``; the first such time
+    is refined by linear interpolation of the slack ``t - t_robot`` to the previous sample.
+    All robots and samples are solved in one batch. Without any feasible sample the robot that
+    gets to the last sample first is chosen, with that arrival time.
+
+    Returns ``(robot row, impact time [s], interception point (2,) [m])``.
+    """
+    cfg = config or GenerationConfig()
+    traj = ball_trajectory(world, ball)
+    t_rest = float(np.asarray(traj.time_at_rest))
+    horizon = min(cfg.max_interception_time, t_rest)
+    times = np.arange(0.0, horizon, cfg.interception_time_step)
+    times = np.append(times, horizon)
+    pos = np.asarray(traj.pos_at(times))[:, :2]  # (m, 2)
+    low = np.asarray(traj.is_interceptable_at(times))
+    lim = world.our_limits
+    r_pos = world.our_pos[robots]  # (c, 2)
+    side = r_pos[:, None, :] - pos[None, :, :]  # (c, m, 2)
+    norm = np.hypot(side[..., 0], side[..., 1])
+    reach = lim.center_to_dribbler + BALL_RADIUS
+    spot = pos[None] + side / np.where(norm > 1e-9, norm, 1.0)[..., None] * reach
+    c, m = side.shape[:2]
+    t_robot = bang_bang_2d_time(
+        np.repeat(r_pos, m, axis=0),
+        spot.reshape(-1, 2),
+        np.repeat(world.our_vel[robots], m, axis=0),
+        lim.v_max,
+        lim.acc_max,
+    ).reshape(c, m)
+    # already touching the ball counts as reached
+    t_robot = np.where(norm <= reach, 0.0, t_robot)
+    slack = times[None, :] - t_robot  # >= 0: the robot is there in time
+    feasible = (slack >= 0) & low[None, :]
+    if not feasible.any():
+        last = int(np.argmin(t_robot[:, -1]))
+        return int(robots[last]), float(max(t_robot[last, -1], times[-1])), pos[-1].copy()
+    first = np.where(feasible.any(axis=1), np.argmax(feasible, axis=1), m)
+    t_hit = np.full(c, np.inf)
+    for_robot = np.flatnonzero(first < m)
+    j = first[for_robot]
+    t_hit[for_robot] = times[j]
+    prev = for_robot[j > 0]
+    jp = first[prev]
+    s0, s1 = slack[prev, jp - 1], slack[prev, jp]
+    # interpolate the zero crossing of the slack (s0 < 0 <= s1) between the two samples
+    frac = np.where(s1 - s0 > 0, -s0 / np.where(s1 - s0 > 0, s1 - s0, 1.0), 1.0)
+    ok_prev = low[jp - 1]
+    t_hit[prev] = np.where(
+        ok_prev, times[jp - 1] + np.clip(frac, 0.0, 1.0) * (times[jp] - times[jp - 1]), times[jp]
+    )
+    best = int(np.argmin(t_hit))
+    t_best = float(t_hit[best])
+    point = np.asarray(traj.pos_at(t_best))[:2].astype(np.float64)
+    return int(robots[best]), t_best, point
 
 
 def kick_origins(
@@ -135,17 +267,48 @@ def kick_origins(
     """Where the next kick happens (spec §7.1): usually one origin, empty if none.
 
     Ball slower than ``ball_moving_threshold``: the ball position (impact time 0, ``at_rest``),
-    if it can be kicked there. Rolling ball: the earliest point on its trajectory where the
-    shooter can intercept it (``world.ball_handler``, else the field player with the earliest
-    interception; a pass in progress towards a teammate therefore makes that teammate the
-    shooter who redirects), with the remaining ball time as impact time.
+    if it can be kicked there, by ``world.shooter``. Rolling ball: the earliest point on its
+    trajectory where the shooter can intercept it (``world.ball_handler``, else the field player
+    with the earliest interception; a pass in progress towards a teammate therefore makes that
+    teammate the shooter who redirects), with the remaining ball time as impact time (see
+    :func:`interception`).
     """
-    raise NotImplementedError
+    cfg = config or GenerationConfig()
+    if world.n_ours == 0:
+        return []
+    if world.ball_speed <= cfg.ball_moving_threshold and world.ball_z <= 1e-3:
+        shooter = world.shooter
+        if shooter is None or not _ball_can_be_kicked(world, cfg):
+            return []
+        return [
+            KickOrigin(pos=(float(world.ball_pos[0]), float(world.ball_pos[1])), shooter=shooter)
+        ]
+    robots = (
+        np.array([world.ball_handler]) if world.ball_handler is not None else _field_players(world)
+    )
+    shooter, t_impact, point = interception(world, robots, cfg, ball=ball)
+    return [
+        KickOrigin(
+            pos=(float(point[0]), float(point[1])),
+            shooter=shooter,
+            impact_time=t_impact,
+            at_rest=False,
+        )
+    ]
 
 
 def considered_receivers(world: WorldState, shooter: int | None) -> IntArray:
     """Our robots that may receive (spec §7.2): all except the keeper and the shooter."""
-    raise NotImplementedError
+    rows = np.arange(world.n_ours, dtype=np.int64)
+    keep = np.ones(world.n_ours, dtype=bool)
+    if world.our_keeper is not None:
+        keep[world.our_keeper] = False
+    if shooter is not None:
+        if not 0 <= shooter < world.n_ours:
+            raise ValueError(f"shooter={shooter} is not a row of our_pos (0..{world.n_ours - 1})")
+        keep[shooter] = False
+    result: IntArray = rows[keep]
+    return result
 
 
 def generation_circles(
@@ -158,8 +321,80 @@ def generation_circles(
     ball: BallParams | None = None,
 ) -> GenerationCircles:
     """Spec §7.3: each receiver's reachable circle of a stopping robot within the horizon
-    ``t = max(0, min(max_bot_horizon, T_approx + impact_time - min_slack_time) · 0.9)``."""
-    raise NotImplementedError
+    ``t = max(0, min(max_bot_horizon, T_approx + impact_time - min_slack_time) · 0.9)``.
+
+    ``T_approx`` is the duration of a straight pass (no minimum duration) from the origin to the
+    receiver's centre (+inf if it would be rejected). The circle starts at the receiver's kicker
+    (``center_to_dribbler + ball radius`` ahead) with its velocity and own limits (braking at
+    ``acc_max``), radius including the robot radius. Quirk fix (spec §7.3): ``t`` is clamped at
+    0, so receivers right next to the origin get a circle of robot radius at their kicker
+    instead of one shifted backwards.
+    """
+    cfg = config or GenerationConfig()
+    ccfg = creation or PassCreationConfig()
+    recv = np.asarray(receivers, dtype=np.int64).reshape(-1)
+    if recv.size and (recv.min() < 0 or recv.max() >= world.n_ours):
+        raise ValueError(f"receivers must be rows of our_pos (0..{world.n_ours - 1}), got {recv}")
+    k = recv.shape[0]
+    if k == 0:
+        z = np.zeros(0)
+        return GenerationCircles(recv, np.zeros((0, 2)), z, z)
+    o = origin.pos_array
+    pos = world.our_pos[recv]
+    d = np.hypot(pos[:, 0] - o[0], pos[:, 1] - o[1])
+    cap = min(ccfg.max_kick_speed, world.our_limits.max_straight_kick)
+    v = straight_kick_speed(d, np.zeros(k), cap, ccfg, ball)
+    t_pass, v_recv = flat_travel(d, v, ball)
+    rejected = (v_recv < ccfg.min_receiving_speed) | (d < 1e-6)
+    t_pass = np.where(rejected, np.inf, t_pass)
+    horizon = np.minimum(cfg.max_bot_horizon, t_pass + origin.impact_time - cfg.min_slack_time)
+    horizon = np.maximum(horizon * cfg.relative_bot_horizon, 0.0)  # quirk fix: clamp at 0
+    lim = world.our_limits
+    kicker = world.kicker_pos(ours=True, margin=BALL_RADIUS)[recv]
+    robot = stopping_robot(
+        kicker, world.our_vel[recv], lim.v_max, lim.acc_max, lim.acc_max, ROBOT_RADIUS, 0.0
+    )
+    center, radius = robot.horizon(horizon)
+    return GenerationCircles(
+        recv, np.asarray(center, dtype=np.float64), np.asarray(radius, dtype=np.float64), horizon
+    )
+
+
+def _previous_good_targets(
+    circles: GenerationCircles,
+    config: GenerationConfig,
+    previous_rated: PassBatch | None,
+    previous_interception: FloatArray | None,
+) -> list[FloatArray]:
+    """Per receiver (in circle order) up to ``max_old_targets`` previous targets, (j, 2) each."""
+    k = circles.receivers.shape[0]
+    empty = [np.zeros((0, 2)) for _ in range(k)]
+    if previous_rated is None or len(previous_rated) == 0 or config.max_old_targets == 0:
+        return empty
+    m = len(previous_rated)
+    if previous_interception is None:
+        raise ValueError("previous_interception is required with previous_rated")
+    score = np.asarray(previous_interception, dtype=np.float64).reshape(-1)
+    if score.shape != (m,):
+        raise ValueError(f"previous_interception must have shape ({m},), got {score.shape}")
+    order = np.argsort(-score, kind="stable")
+    recv, tgt = previous_rated.receiver[order], previous_rated.target[order]
+    result = []
+    for i in range(k):
+        rows = np.flatnonzero(recv == circles.receivers[i])
+        if rows.size == 0:
+            result.append(empty[i])
+            continue
+        cand = tgt[rows]
+        inside = np.hypot(*(cand - circles.centers[i]).T) <= circles.radii[i]
+        taken: list[FloatArray] = []
+        for p in cand[inside]:
+            if len(taken) >= config.max_old_targets:
+                break
+            if all(np.hypot(*(p - q)) > config.same_target_tolerance for q in taken):
+                taken.append(p)
+        result.append(np.array(taken).reshape(-1, 2))
+    return result
 
 
 def candidate_targets(
@@ -174,8 +409,89 @@ def candidate_targets(
     """Spec §7.4 candidate targets, in order: previously selected targets inside their
     receiver's current circle; then per receiver up to ``max_old_targets`` previous good targets
     (``previous_rated`` sorted by ``previous_interception`` descending), the circle centre and
-    random points (up to ``max_random_draws`` draws until ``max_new_targets_per_bot``)."""
-    raise NotImplementedError
+    random points (up to ``max_random_draws`` draws until ``max_new_targets_per_bot``).
+
+    Random points: angle uniform in [0, 2π), radius uniform in [0, 1) times the circle radius
+    (denser near the centre, as in the reference); a draw is kept if it is at least
+    ``min_distance_between_targets`` from every target already in the receiver's list. Every
+    receiver consumes exactly ``2 · max_random_draws`` numbers from ``rng`` (angles, then radii,
+    for all receivers at once), so the stream does not depend on acceptance.
+    """
+    cfg = config or GenerationConfig()
+    if not isinstance(rng, np.random.Generator):
+        raise ValueError(f"rng must be a numpy.random.Generator, got {type(rng).__name__}")
+    recv_all, centers, radii = circles.receivers, circles.centers, circles.radii
+    k = recv_all.shape[0]
+    targets: list[FloatArray] = []
+    receivers: list[IntArray] = []
+    kinds: list[CodeArray] = []
+
+    def add(points: FloatArray, receiver: int | IntArray, kind: int) -> None:
+        n = points.shape[0]
+        if n:
+            targets.append(points)
+            receivers.append(np.broadcast_to(np.asarray(receiver, dtype=np.int64), (n,)))
+            kinds.append(np.full(n, kind, dtype=np.int8))
+
+    previous = (
+        []
+        if previous_selected is None
+        else (
+            [previous_selected] if isinstance(previous_selected, Pass) else list(previous_selected)
+        )
+    )
+    for p in previous:
+        if not isinstance(p, Pass):
+            raise ValueError(f"previous_selected must hold Pass objects, got {type(p).__name__}")
+        hit = np.flatnonzero(recv_all == p.receiver)
+        if hit.size:
+            i = int(hit[0])
+            t = np.array(p.target, dtype=np.float64)
+            if np.hypot(*(t - centers[i])) <= radii[i]:
+                add(t[None], p.receiver, TARGET_PREVIOUS_SELECTED)
+
+    old = _previous_good_targets(circles, cfg, previous_rated, previous_interception)
+    n_draw = cfg.max_random_draws
+    angle = rng.uniform(0.0, 2.0 * np.pi, (k, n_draw))
+    scale = rng.random((k, n_draw))
+    draws = centers[:, None, :] + (scale * radii[:, None])[..., None] * np.stack(
+        [np.cos(angle), np.sin(angle)], axis=-1
+    )  # (k, n_draw, 2)
+    # fixed part of each list: old targets then the centre (padded to a common length)
+    fixed_len = np.array([o.shape[0] + 1 for o in old], dtype=np.int64)
+    width = int(fixed_len.max()) if k else 1
+    fixed = np.full((k, width, 2), np.nan)
+    for i in range(k):
+        fixed[i, : fixed_len[i] - 1] = old[i]
+        fixed[i, fixed_len[i] - 1] = centers[i]
+    min_d2 = cfg.min_distance_between_targets**2
+    d_fixed = np.sum((draws[:, :, None, :] - fixed[:, None, :, :]) ** 2, axis=-1)
+    far_fixed = np.all(~(d_fixed < min_d2), axis=-1)  # NaN padding counts as far
+    d_draws = np.sum((draws[:, :, None, :] - draws[:, None, :, :]) ** 2, axis=-1)
+    close = d_draws < min_d2  # (k, n_draw, n_draw)
+    capacity = np.maximum(cfg.max_new_targets_per_bot - fixed_len, 0)
+    accepted = np.zeros((k, n_draw), dtype=bool)
+    count = np.zeros(k, dtype=np.int64)
+    for j in range(n_draw):  # sequential by nature: each draw sees the ones kept before it
+        ok = far_fixed[:, j] & (count < capacity) & ~np.any(accepted[:, :j] & close[:, j, :j], 1)
+        accepted[:, j] = ok
+        count += ok
+    for i in range(k):
+        r = int(recv_all[i])
+        n_old = fixed_len[i] - 1
+        if cfg.max_new_targets_per_bot == 0:
+            continue
+        add(old[i][: cfg.max_new_targets_per_bot], r, TARGET_PREVIOUS_GOOD)
+        if n_old < cfg.max_new_targets_per_bot:
+            add(centers[i][None], r, TARGET_CENTER)
+        add(draws[i][accepted[i]], r, TARGET_RANDOM)
+    if not targets:
+        return TargetCandidates(
+            np.zeros((0, 2)), np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int8)
+        )
+    return TargetCandidates(
+        np.concatenate(targets), np.concatenate(receivers), np.concatenate(kinds)
+    )
 
 
 def generate_passes(
@@ -191,5 +507,57 @@ def generate_passes(
     filters: FilterConfig | None = None,
     ball: BallParams | None = None,
 ) -> GenerationResult:
-    """All candidate passes from one kick origin (spec §7.4 steps 1–4)."""
-    raise NotImplementedError
+    """All candidate passes from one kick origin (spec §7.4 steps 1–4).
+
+    Receivers (:func:`considered_receivers`) → circles (:func:`generation_circles`) → targets
+    (:func:`candidate_targets`) → point checks (:func:`heuristics.filters.run_point_checks`) →
+    a straight and a chip pass per surviving target
+    (:func:`heuristics.passes.create_passes_to_targets`, reusing the receivers' trajectory
+    times of ``IsReachable``) → drop passes reaching our penalty area too soon.
+
+    Args:
+        world: the snapshot.
+        origin: the kick origin (see :func:`kick_origins`).
+        rng: the only source of randomness.
+        previous_selected: the pass(es) selected in the previous frame.
+        previous_rated: the previous frame's rated passes and their interception scores
+            ``previous_interception`` (n,) (for target reuse).
+        config, creation, filters, ball: stage parameters.
+    """
+    ccfg = creation or PassCreationConfig()
+    fcfg = filters or FilterConfig()
+    if not isinstance(origin, KickOrigin):
+        raise ValueError(f"origin must be a KickOrigin, got {type(origin).__name__}")
+    receivers = considered_receivers(world, origin.shooter)
+    circles = generation_circles(world, origin, receivers, config, ccfg, ball=ball)
+    candidates = candidate_targets(
+        circles,
+        rng,
+        config,
+        previous_selected=previous_selected,
+        previous_rated=previous_rated,
+        previous_interception=previous_interception,
+    )
+    ctx = FilterContext.build(world, origin, fcfg, previous_selected, ball=ball)
+    checked = run_point_checks(ctx, candidates.targets, candidates.receivers)
+    rejections = count_rejections(checked.codes)
+    keep = checked.codes == PASSED
+    batch, reasons = create_passes_to_targets(
+        world,
+        origin,
+        candidates.targets[keep],
+        candidates.receivers[keep],
+        ccfg,
+        ball=ball,
+        receiver_times=checked.receiver_times[keep],
+    )
+    for code, n in zip(*np.unique(reasons[reasons > 0], return_counts=True), strict=True):
+        name = CREATION_REJECTION_NAMES[int(code) - 1]
+        rejections[name] = rejections.get(name, 0) + int(n)
+    soon = not_reaching_our_penalty_area_soon(
+        world, batch, fcfg, ball=ball, chip_angle=ccfg.chip_angle
+    )
+    if not soon.all():
+        rejections["NotReachingOurPenAreaSoon"] = int(np.sum(~soon))
+        batch = batch.take(soon)
+    return GenerationResult(origin, batch, circles, candidates, checked.codes, rejections)

@@ -1056,6 +1056,7 @@ def create_passes_to_targets(
     config: PassCreationConfig | None = None,
     *,
     ball: BallParams | None = None,
+    receiver_times: ArrayLike | None = None,
 ) -> tuple[PassBatch, NDArray[np.int8]]:
     """The pass creator of spec §6.4: a straight and a chip pass from ``origin`` per target.
 
@@ -1068,6 +1069,8 @@ def create_passes_to_targets(
         world: the snapshot.
         origin: kick point, shooter and impact time.
         targets: (k, 2) reception points [m]; receivers: (k,) rows of ``our_pos``.
+        receiver_times: (k,) precomputed :func:`receiver_arrival_times` (e.g. from the
+            ``IsReachable`` filter, which plans the same trajectories), or ``None``.
 
     Returns:
         ``(batch, reasons)`` as :func:`create_passes`, for the ``2k`` requests ordered
@@ -1082,7 +1085,10 @@ def create_passes_to_targets(
     if k == 0:
         return PassBatch.empty(), np.zeros(0, dtype=np.int8)
     o = origin.pos_array
-    t_recv = receiver_arrival_times(world, o, tgt, recv)
+    if receiver_times is None:
+        t_recv = receiver_arrival_times(world, o, tgt, recv)
+    else:
+        t_recv = _float_array(receiver_times, k, "receiver_times")
     min_dur = np.maximum(
         t_recv - origin.impact_time + cfg.receiver_preparation_time, cfg.min_pass_duration
     )

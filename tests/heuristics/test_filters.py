@@ -1,0 +1,381 @@
+"""Pass filters (spec §8): one crafted world per filter, its name, and the near miss."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from heuristics.filters import (
+    FILTER_NAMES,
+    PASSED,
+    POINT_CHECK_NAMES,
+    FilterConfig,
+    FilterContext,
+    angles_accessible,
+    can_target_orientation_be_reached_in_time,
+    check_target,
+    check_targets,
+    code_names,
+    count_rejections,
+    inaccessible_ball_angles,
+    is_reachable,
+    not_reaching_our_penalty_area_soon,
+)
+from heuristics.geometry import Field
+from heuristics.passes import (
+    CREATION_REJECTION_NAMES,
+    KickOrigin,
+    KickType,
+    PassBatch,
+    ReceiveMode,
+    chip_travel,
+    create_pass,
+    flat_travel,
+)
+from heuristics.world import GameState, WorldState
+
+RECEIVER = 2
+
+
+def world(**kw: object) -> WorldState:
+    """Div A, ball at rest at the centre, shooter 1 behind it facing +x, receiver 2 at (2, 2)."""
+    base: dict[str, object] = dict(
+        field=Field.div_a(),
+        ball_pos=[0.0, 0.0],
+        ball_vel=[0.0, 0.0],
+        our_pos=[[-5.8, 0.0], [-0.2, 0.0], [2.0, 2.0], [-3.0, -3.0]],
+        our_vel=None,
+        their_pos=[[5.0, 4.0], [-5.0, -4.0]],
+        their_vel=None,
+    )
+    base.update(kw)
+    return WorldState(**base)  # type: ignore[arg-type]
+
+
+def ctx_for(w: WorldState, **kw: object) -> FilterContext:
+    origin = KickOrigin(pos=(float(w.ball_pos[0]), float(w.ball_pos[1])), shooter=1)
+    return FilterContext.build(w, origin, **kw)  # type: ignore[arg-type]
+
+
+def first_failure(w: WorldState, target: tuple[float, float], **kw: object) -> str | None:
+    return check_target(ctx_for(w, **kw), target, RECEIVER)
+
+
+def assert_pair(
+    w: WorldState, name: str, fail: tuple[float, float], near: tuple[float, float], **kw: object
+) -> None:
+    """``fail`` is rejected by ``name``; ``near`` passes that check (and every check before)."""
+    assert first_failure(w, fail, **kw) == name
+    got = first_failure(w, near, **kw)
+    order = POINT_CHECK_NAMES.index(name)
+    assert got is None or POINT_CHECK_NAMES.index(got) > order, got
+
+
+def test_names_table() -> None:
+    assert FILTER_NAMES[: len(POINT_CHECK_NAMES)] == POINT_CHECK_NAMES
+    assert FILTER_NAMES[-len(CREATION_REJECTION_NAMES) :] == CREATION_REJECTION_NAMES
+    assert len(set(FILTER_NAMES)) == len(FILTER_NAMES)
+    for name in (
+        "NotInPenArea",
+        "KickOffRules",
+        "InFieldWithMargin",
+        "KeepMinDistToBall",
+        "IsNotNearGoalLine",
+        "IsReachable",
+        "CanBeReceivedOutsidePenArea",
+        "CanTargetOrientationBeReachedInTime",
+        "KeepDirectionDuringFreekick",
+        "IsTargetApproachAngleAccessible",
+        "inField",
+        "outsideTheirPenArea",
+    ):
+        assert name in FILTER_NAMES
+
+
+def test_a_good_target_passes_everything() -> None:
+    assert first_failure(world(), (2.5, 1.0)) is None
+
+
+def test_in_field() -> None:
+    assert_pair(world(), "inField", (3.0, 4.55), (3.0, 4.45))
+
+
+def test_not_in_our_penalty_area() -> None:
+    # our area grown by 1.5 m: x <= -2.7 and |y| <= 3.3 are forbidden (spec §8.1 row 2)
+    assert_pair(world(), "NotInPenArea", (-2.75, 0.0), (-2.65, 0.0))
+    assert_pair(world(), "NotInPenArea", (-3.5, 3.25), (-3.5, 3.35))
+
+
+def test_outside_their_penalty_area_and_standard_margin() -> None:
+    assert_pair(world(), "outsideTheirPenArea", (4.19, 0.0), (4.17, 0.0))
+    kick = world(game_state=GameState.FREE_KICK_US)
+    assert first_failure(kick, (3.9, 0.0)) == "outsideTheirPenArea"  # margin 0.3215 there
+    assert first_failure(kick, (3.85, 0.0)) != "outsideTheirPenArea"
+    assert first_failure(world(), (3.9, 0.0)) is None
+
+
+def test_kick_off_rules() -> None:
+    w = world(game_state=GameState.KICKOFF_US)
+    assert_pair(w, "KickOffRules", (1.5, 1.0), (-1.5, 1.0))
+    assert first_failure(w, (-0.55, 0.2)) == "KickOffRules"  # centre circle + robot radius
+    assert first_failure(w, (-0.3, 4.45)) == "KickOffRules"  # our half shrunk by the robot
+    assert first_failure(world(), (1.5, 1.0)) is None
+
+
+def test_in_field_with_margin() -> None:
+    assert_pair(world(), "InFieldWithMargin", (3.0, 4.4), (3.0, 4.3))
+
+
+def _free_kick_world(shooter_x: float) -> WorldState:
+    return world(
+        game_state=GameState.FREE_KICK_US, our_pos=[[-5.8, 0.0], [shooter_x, 0.0], [2, 2], [-3, -3]]
+    )
+
+
+def test_keep_direction_during_free_kick() -> None:
+    w = world()
+    previous = create_pass(w, (0, 0), (3.0, 0.0), 1, RECEIVER, KickType.STRAIGHT, 1.0, 0.0)
+    assert previous is not None
+    # kicker 0.0885 m from the ball centre: distance - ball radius < 0.08 -> tolerance 0.08 rad
+    close = _free_kick_world(-0.16)
+    at = (3.0 * math.cos(0.1), 3.0 * math.sin(0.1))
+    near = (3.0 * math.cos(0.05), 3.0 * math.sin(0.05))
+    assert_pair(close, "KeepDirectionDuringFreekick", at, near, previous_selected=previous)
+    # without a previous pass, in normal play, or with the shooter still far away: no limit
+    assert first_failure(close, at) is None
+    assert first_failure(world(), at, previous_selected=previous) is None
+    far = _free_kick_world(-0.3)
+    assert first_failure(far, (-2.0, 2.5), previous_selected=[previous]) is None
+    # halfway between 0.08 and 0.10 m the tolerance is about pi/2
+    mid = _free_kick_world(-(0.0715 + 0.0215 + 0.09))
+    assert first_failure(mid, (0.5, 2.9), previous_selected=previous) is None
+    assert first_failure(mid, (-1.5, 2.0), previous_selected=previous) == (
+        "KeepDirectionDuringFreekick"
+    )
+    # a previous pass from another origin (> 0.1 m away) does not constrain
+    other = create_pass(w, (0.5, 0.0), (3.0, 0.0), 1, RECEIVER, KickType.STRAIGHT, 1.0, 0.0)
+    assert first_failure(close, at, previous_selected=other) is None
+
+
+def test_keep_min_distance_to_ball() -> None:
+    assert_pair(world(), "KeepMinDistToBall", (1.4, 0.3), (1.6, 0.0))
+
+
+def test_can_be_received_outside_their_penalty_area() -> None:
+    # the receiver's body 9 cm behind the target must stay out of their area grown by 9 cm
+    assert_pair(world(), "CanBeReceivedOutsidePenArea", (4.03, 0.0), (4.0, 0.0))
+
+
+def test_target_approach_angle_accessible() -> None:
+    blocked = world(their_pos=[[0.12, 0.0], [-5.0, -4.0]])
+    # a pass towards -x needs the shooter on the +x side of the ball, where the opponent is
+    assert_pair(blocked, "IsTargetApproachAngleAccessible", (-2.0, 0.5), (2.5, 1.0))
+    # an opponent farther than two robot radii does not block
+    free = world(their_pos=[[0.2, 0.0], [-5.0, -4.0]])
+    assert first_failure(free, (-2.0, 0.5)) is None
+    # a teammate next to the ball blocks the same way
+    mate = world(our_pos=[[-5.8, 0.0], [-0.2, 0.0], [2.0, 2.0], [0.0, 0.13]])
+    assert first_failure(mate, (0.2, -2.5)) == "IsTargetApproachAngleAccessible"
+
+
+def test_approach_angle_quirk_fix_wraps_angles() -> None:
+    # an opponent on the -x side blocks the range pi +- 1.28 rad, which crosses +-pi
+    w = world(their_pos=[[-0.12, 0.0], [-5.0, -4.0]], our_pos=[[-5.8, 0], [0.2, 0], [2, 2], [3, 3]])
+    w = w.replace(our_orientation=[0.0, math.pi, 0.0, 0.0])
+    ranges = inaccessible_ball_angles(w, 1)
+    assert ranges.shape == (1, 2) and ranges[0, 1] > math.pi
+    lower, upper = (2.0, -0.3), (2.0, 0.3)  # approach angles pi - 0.149 and -pi + 0.149
+    assert first_failure(w, lower) == "IsTargetApproachAngleAccessible"
+    assert first_failure(w, upper) == "IsTargetApproachAngleAccessible"
+    raw = FilterConfig(wrap_accessibility_angles=False)
+    assert first_failure(w, lower, config=raw) == "IsTargetApproachAngleAccessible"
+    assert first_failure(w, upper, config=raw) is None  # the reference's raw comparison misses it
+
+
+def test_ball_accessibility_math() -> None:
+    # spec §13.7 PassGeneratorTest.testBallAccessibilityMath
+    r1 = [[0.0, 0.2]]
+    assert list(angles_accessible([0.1, 0.3], r1)) == [False, True]
+    r2 = [[0.0, 0.2], [0.25, 0.4]]
+    assert not angles_accessible([0.3], r2)[0]
+    assert np.all(angles_accessible([-0.1, -0.4, -0.7, -0.5, math.pi / 2], r2))
+    r3 = [[-0.1, 0.1]]
+    assert list(angles_accessible([0.0, 0.3], r3)) == [False, True]
+    r4 = [[-math.pi / 2, math.pi / 2]]
+    assert list(angles_accessible([0.0, math.pi / 2 + 0.1, -math.pi / 2 - 0.1], r4)) == [
+        False,
+        True,
+        True,
+    ]
+    for wrap in (True, False):
+        assert np.all(angles_accessible([0.0, 3.0], np.zeros((0, 2)), wrap=wrap))
+
+
+def test_inaccessible_ranges_from_penalty_area_and_rolling_ball() -> None:
+    # ball right in front of their penalty area: the area's edges block approach angles
+    w = world(ball_pos=[4.15, 0.0], our_pos=[[-5.8, 0], [4.0, 0.0], [2, 2], [-3, -3]])
+    ranges = inaccessible_ball_angles(w, 1)
+    assert ranges.shape[0] == 4
+    # approaching from +x (inside the area) is blocked, from -x it is not
+    assert list(angles_accessible([0.0, math.pi], ranges)) == [False, True]
+    # a rolling ball has no ranges
+    rolling = w.replace(ball_vel=[1.0, 0.0])
+    assert inaccessible_ball_angles(rolling, 1).shape == (0, 2)
+
+
+def test_is_not_near_goal_line() -> None:
+    assert_pair(world(), "IsNotNearGoalLine", (5.82, 3.0), (5.78, 3.0))
+
+
+def test_is_reachable_opponent_teammate_ball_and_near_miss() -> None:
+    target = (2.0, -2.0)
+    # receiver (2, 2) drives straight down; an opponent on the way (reached before 1 s) blocks
+    blocked = world(their_pos=[[2.0, 0.8], [-5.0, -4.0]])
+    near = world(their_pos=[[2.3, 0.8], [-5.0, -4.0]])
+    assert first_failure(blocked, target) == "IsReachable"
+    assert first_failure(near, target) is None
+    # opponents are only considered for the first second of the path
+    late = world(their_pos=[[2.0, -1.2], [-5.0, -4.0]])
+    assert first_failure(late, target) is None
+    # teammates count for the whole path
+    mate = world(our_pos=[[-5.8, 0.0], [-0.2, 0.0], [2.0, 2.0], [2.0, -1.2]])
+    assert first_failure(mate, target) == "IsReachable"
+
+    # the ball lying on the way blocks (ball at rest at the kick origin, shooter beside it)
+    def ball_on(x: float) -> WorldState:
+        return world(
+            ball_pos=[x, 0.5],
+            our_pos=[[-5.8, 0.0], [x + 0.2, 0.5], [2.0, 2.0], [-3.0, -3.0]],
+            our_orientation=[0.0, math.pi, 0.0, 0.0],
+        )
+
+    assert first_failure(ball_on(2.0), target) == "IsReachable"
+    assert first_failure(ball_on(2.25), target) is None
+    # crossing our penalty area is not allowed
+    defender = world(our_pos=[[-5.8, 0.0], [-0.2, 0.0], [-4.5, 2.6], [-3.6, 2.6]])
+    ctx = ctx_for(defender)
+    ok, times = is_reachable(ctx, np.array([[-4.5, -2.6], [-3.6, -2.6]]), np.array([2, 3]))
+    assert list(ok) == [False, True] and np.all(times > 0)
+
+
+def test_check_targets_codes_and_counts() -> None:
+    w = world()
+    ctx = ctx_for(w)
+    targets = np.array([[3.0, 4.55], [-2.75, 0.0], [1.4, 0.3], [2.5, 1.0], [5.82, 3.0]])
+    codes = check_targets(ctx, targets, np.full(5, RECEIVER))
+    names = code_names(codes)
+    assert names == ["inField", "NotInPenArea", "KeepMinDistToBall", None, "IsNotNearGoalLine"]
+    assert codes[3] == PASSED
+    assert count_rejections(codes) == {
+        "inField": 1,
+        "NotInPenArea": 1,
+        "KeepMinDistToBall": 1,
+        "IsNotNearGoalLine": 1,
+    }
+    assert check_targets(ctx, np.zeros((0, 2)), np.zeros(0, dtype=np.int64)).shape == (0,)
+
+
+def test_orientation_reached_in_time() -> None:
+    # ball rolling in from -x to the shooter at the origin
+    facing = math.atan2(2.0, -2.5)
+    w = world(
+        ball_pos=[-2.0, 0.0],
+        ball_vel=[2.0, 0.0],
+        our_pos=[[-5.8, 0], [0.1, 0], [2, 2], [-3, -3]],
+        our_orientation=[0.0, facing, 0.0, 0.0],
+    )
+    # RECEIVE: the outgoing pass makes pi/2 with the way back to the ball; REDIRECT: 0.675 rad
+    receive = create_pass(w, (0, 0), (0.0, 2.5), 1, RECEIVER, KickType.STRAIGHT, 1.0, 0.0)
+    redirect = create_pass(w, (0, 0), (-2.5, 2.0), 1, RECEIVER, KickType.STRAIGHT, 1.0, 0.0)
+    assert receive is not None and redirect is not None
+    assert receive.receive_mode is ReceiveMode.RECEIVE
+    assert redirect.receive_mode is ReceiveMode.REDIRECT
+    batch = PassBatch.from_passes([receive, redirect])
+    # RECEIVE: turn to face the ball (angle pi); the redirect already faces its target
+    t_turn = math.sqrt(2 * (math.pi - facing) / 50)
+    tight = KickOrigin(pos=(0.0, 0.0), shooter=1, impact_time=t_turn + 0.14, at_rest=False)
+    loose = KickOrigin(pos=(0.0, 0.0), shooter=1, impact_time=t_turn + 0.16, at_rest=False)
+    assert list(can_target_orientation_be_reached_in_time(w, batch, tight)) == [False, True]
+    assert list(can_target_orientation_be_reached_in_time(w, batch, loose)) == [True, True]
+    rest = KickOrigin(pos=(0.0, 0.0), shooter=1)
+    assert list(can_target_orientation_be_reached_in_time(w, batch, rest)) == [True, True]
+    # a tiny turn (< 0.08 s) is always allowed
+    small = w.replace(our_orientation=[0.0, math.pi - 0.1, 0.0, 0.0])
+    late = KickOrigin(pos=(0.0, 0.0), shooter=1, impact_time=0.01, at_rest=False)
+    assert can_target_orientation_be_reached_in_time(small, batch.take([0]), late)[0]
+
+
+def _pen_area_batch(kick_speed: float, chip: bool) -> PassBatch:
+    source = np.array([[-3.0, 0.0]])
+    target = np.array([[-3.5, 0.3]])
+    unit = (target - source) / np.linalg.norm(target - source)
+    c = math.cos(math.pi / 4) if chip else 1.0
+    vel = np.concatenate(
+        [unit[0] * kick_speed * c, [kick_speed * math.sin(math.pi / 4) if chip else 0.0]]
+    )
+    return PassBatch(
+        source=source,
+        target=target,
+        kick_vel=vel[None],
+        kick_speed=np.array([kick_speed]),
+        duration=np.array([1.0]),
+        receiving_speed=np.array([1.0]),
+        shooter=np.array([1]),
+        receiver=np.array([RECEIVER]),
+        redirect=np.array([False]),
+        preparation_time=np.array([0.0]),
+        impact_time=np.array([0.0]),
+    )
+
+
+def test_not_reaching_our_penalty_area_soon_and_chip_quirk_fix() -> None:
+    w = world(ball_pos=[-3.0, 0.0], our_pos=[[-5.8, 0.0], [-2.8, 0.0], [2.0, 2.0], [-3.0, -3.0]])
+    # the line ball -> target crosses the front edge x = -4.2 at 1.2 / cos(angle) from the ball
+    dist = 1.2 * math.hypot(0.5, 0.3) / 0.5
+    assert not not_reaching_our_penalty_area_soon(w, _pen_area_batch(4.0, False))[0]
+    t_slow, _ = flat_travel(np.array([dist]), np.array([1.5]))
+    assert t_slow[0] > 1.5
+    assert not_reaching_our_penalty_area_soon(w, _pen_area_batch(1.5, False))[0]
+    # a chip speed where the straight model says "< 1.5 s" but the chip model says ">= 1.5 s"
+    speeds = np.linspace(1.0, 6.0, 501)
+    t_flat, _ = flat_travel(np.full(501, dist), speeds)
+    t_chip, _ = chip_travel(np.full(501, dist), speeds)
+    pick = np.flatnonzero((t_flat < 1.5) & (t_chip >= 1.5))
+    assert pick.size
+    v = float(speeds[pick[0]])
+    chip = _pen_area_batch(v, True)
+    assert chip.is_chip[0]
+    assert not_reaching_our_penalty_area_soon(w, chip)[0]
+    quirk = FilterConfig(chip_model_for_pen_area_timing=False)
+    assert not not_reaching_our_penalty_area_soon(w, chip, quirk)[0]
+    # a pass away from our area is never affected
+    away = world(ball_pos=[-3.0, 0.0])
+    b = PassBatch.from_passes(
+        [create_pass(away, (-3, 0), (-1.0, 0.5), 1, RECEIVER, KickType.STRAIGHT, 0.0, 0.0)]  # type: ignore[list-item]
+    )
+    assert not_reaching_our_penalty_area_soon(away, b)[0]
+
+
+def test_bad_input() -> None:
+    w = world()
+    ctx = ctx_for(w)
+    with pytest.raises(ValueError, match="targets"):
+        check_targets(ctx, np.zeros((3, 3)), [2, 2, 2])
+    with pytest.raises(ValueError, match="receivers"):
+        check_targets(ctx, np.zeros((2, 2)), [2, 9])
+    with pytest.raises(ValueError, match="receivers"):
+        check_targets(ctx, np.zeros((2, 2)), [2.0, 1.0])
+    with pytest.raises(ValueError, match="shooter"):
+        FilterContext.build(w, KickOrigin(pos=(0.0, 0.0), shooter=7))
+    with pytest.raises(ValueError, match="origin"):
+        FilterContext.build(w, (0.0, 0.0))  # type: ignore[arg-type]
+    with pytest.raises(ValueError, match="min_distance_to_ball"):
+        FilterConfig(min_distance_to_ball=-1.0)
+    with pytest.raises(ValueError, match="wrap_accessibility_angles"):
+        FilterConfig(wrap_accessibility_angles=1)  # type: ignore[arg-type]
+    with pytest.raises(ValueError, match="reachable_time_step"):
+        FilterConfig(reachable_time_step=0.0)
+    with pytest.raises(TypeError):
+        FilterConfig(not_a_key=1.0)  # type: ignore[call-arg]
