@@ -1,0 +1,319 @@
+"""Pass generation (spec §7): kick origins, receivers, circles, candidate targets, passes."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from heuristics.filters import FILTER_NAMES, PASSED
+from heuristics.generation import (
+    TARGET_CENTER,
+    TARGET_PREVIOUS_GOOD,
+    TARGET_PREVIOUS_SELECTED,
+    TARGET_RANDOM,
+    GenerationCircles,
+    GenerationConfig,
+    candidate_targets,
+    considered_receivers,
+    generate_passes,
+    generation_circles,
+    kick_origins,
+)
+from heuristics.geometry import Field
+from heuristics.passes import KickOrigin, KickType, PassBatch, create_pass
+from heuristics.world import WorldState
+
+
+def world(**kw: object) -> WorldState:
+    base: dict[str, object] = dict(
+        field=Field.div_a(),
+        ball_pos=[0.0, 0.0],
+        ball_vel=[0.0, 0.0],
+        our_pos=[[-5.8, 0.0], [-0.2, 0.0], [2.0, 2.0], [1.0, -2.5], [-2.0, 3.0], [3.5, -0.5]],
+        our_vel=None,
+        their_pos=[[5.0, 4.0], [-5.0, -4.0], [2.5, 0.5]],
+        their_vel=None,
+    )
+    base.update(kw)
+    return WorldState(**base)  # type: ignore[arg-type]
+
+
+ORIGIN = KickOrigin(pos=(0.0, 0.0), shooter=1)
+
+
+# ---------------------------------------------------------------- kick origins (spec §7.1)
+def test_ball_at_rest_is_the_origin() -> None:
+    (o,) = kick_origins(world())
+    assert o.pos == (0.0, 0.0) and o.shooter == 1 and o.at_rest and o.impact_time == 0.0
+    w = world(ball_handler=4)
+    assert kick_origins(w)[0].shooter == 4
+
+
+def test_no_origin_where_the_ball_cannot_be_kicked() -> None:
+    # inside our penalty area grown by two robot radii, or outside the field
+    assert kick_origins(world(ball_pos=[-4.1, 0.0])) == []
+    assert kick_origins(world(ball_pos=[3.0, 4.6])) == []
+    assert kick_origins(world(ball_pos=[4.19, 0.0])) == []
+    assert len(kick_origins(world(ball_pos=[-3.9, 0.0]))) == 1
+    empty = world(our_pos=np.zeros((0, 2)), our_keeper=None)
+    assert kick_origins(empty) == []
+
+
+def test_rolling_ball_towards_a_teammate_makes_it_the_shooter() -> None:
+    # a pass in progress from (-2, 0) to robot 3 waiting at (2, -0.1): it redirects
+    w = world(
+        ball_pos=[-2.0, 0.0],
+        ball_vel=[3.0, 0.0],
+        our_pos=[[-5.8, 0.0], [-2.3, 1.5], [1.0, 3.0], [2.0, -0.1], [-2.0, 3.0], [4.0, -3.0]],
+    )
+    (o,) = kick_origins(w)
+    assert o.shooter == 3 and not o.at_rest
+    # the interception point lies on the ball path between the ball and the robot (it drives
+    # towards the ball to meet it as early as possible)
+    assert abs(o.pos[1]) < 1e-9
+    assert -2.0 < o.pos[0] <= 2.0
+    # and the impact time is the ball's travel time to it
+    from heuristics.passes import flat_travel
+
+    t, _ = flat_travel(np.array([o.pos[0] + 2.0]), np.array([3.0]))
+    assert o.impact_time == pytest.approx(float(t[0]), abs=0.02)
+    # the keeper is never chosen while field players exist
+    assert o.shooter != w.our_keeper
+
+
+def test_rolling_ball_interception_is_reachable_in_time() -> None:
+    w = world(ball_pos=[0.0, 0.0], ball_vel=[1.5, 1.0])
+    (o,) = kick_origins(w)
+    from heuristics.bang_bang import bang_bang_2d_time
+
+    t = bang_bang_2d_time(
+        w.our_pos[o.shooter][None], np.array([o.pos]), w.our_vel[o.shooter][None], 3.0, 3.0
+    )
+    # the robot must get its dribbler (not its centre) to the ball: allow the dribbler offset
+    assert float(t[0]) <= o.impact_time + 0.2
+    assert o.impact_time > 0
+
+
+# ---------------------------------------------------------------- receivers (spec §7.2)
+def test_receivers_exclude_keeper_and_shooter() -> None:
+    w = world()
+    assert list(considered_receivers(w, 1)) == [2, 3, 4, 5]
+    assert list(considered_receivers(w.replace(our_keeper=None), 1)) == [0, 2, 3, 4, 5]
+    assert list(considered_receivers(w, None)) == [1, 2, 3, 4, 5]
+    with pytest.raises(ValueError, match="shooter"):
+        considered_receivers(w, 9)
+
+
+# ---------------------------------------------------------------- circles (spec §7.3)
+@pytest.mark.parametrize(
+    ("distance", "radius_mm"),
+    [(1.0, 99.7), (2.0, 166.7), (3.0, 335.6), (4.0, 605.5), (6.0, 1410.7), (8.0, 2520.0)],
+)
+def test_generation_circle_radius(distance: float, radius_mm: float) -> None:
+    w = world(our_pos=[[-5.8, 0.0], [-4.5, 0.3], [-4.0 + distance, 0.0]], their_pos=[[5, 4]])
+    origin = KickOrigin(pos=(-4.0, 0.0), shooter=1)
+    circles = generation_circles(w, origin, np.array([2]))
+    assert circles.radii[0] * 1000 == pytest.approx(radius_mm, abs=0.15)
+    # a resting receiver's circle is centred on its kicker (ball radius ahead of the dribbler)
+    kicker = w.kicker_pos(ours=True, margin=0.0215)[2]
+    np.testing.assert_allclose(circles.centers[0], kicker, atol=1e-12)
+
+
+def test_generation_circle_uses_impact_time() -> None:
+    w = world()
+    base = generation_circles(w, ORIGIN, np.array([2, 3]))
+    later = generation_circles(
+        w, KickOrigin(pos=(0.0, 0.0), shooter=1, impact_time=0.5, at_rest=False), np.array([2, 3])
+    )
+    assert np.all(later.horizons > base.horizons)
+    assert np.all(later.radii > base.radii)
+    assert np.all(base.horizons <= 0.9 * 2.0 + 1e-12)
+
+
+def test_generation_circle_horizon_clamped_at_zero() -> None:
+    # quirk fix (spec §7.3): a receiver 5 cm from the origin gets t = 0, not a negative horizon
+    w = world(
+        our_pos=[[-5.8, 0.0], [-0.5, 0.0], [0.05, 0.0]],
+        our_vel=[[0.0, 0.0], [0.0, 0.0], [1.0, 0.5]],
+        their_pos=[[5, 4]],
+    )
+    circles = generation_circles(w, ORIGIN, np.array([2]))
+    assert circles.horizons[0] == 0.0
+    assert circles.radii[0] == pytest.approx(0.09)
+    kicker = w.kicker_pos(ours=True, margin=0.0215)[2]
+    np.testing.assert_allclose(circles.centers[0], kicker, atol=1e-12)  # not shifted backwards
+
+
+# ---------------------------------------------------------------- targets (spec §7.4)
+def _circles() -> GenerationCircles:
+    return generation_circles(world(), ORIGIN, np.array([2, 3, 4, 5]))
+
+
+def test_targets_deterministic_and_rng_driven() -> None:
+    c = _circles()
+    a = candidate_targets(c, np.random.default_rng(7))
+    b = candidate_targets(c, np.random.default_rng(7))
+    d = candidate_targets(c, np.random.default_rng(8))
+    np.testing.assert_array_equal(a.targets, b.targets)
+    np.testing.assert_array_equal(a.receivers, b.receivers)
+    assert a.targets.shape != d.targets.shape or not np.array_equal(a.targets, d.targets)
+
+
+def test_target_limits_spacing_and_circle() -> None:
+    c = _circles()
+    cfg = GenerationConfig()
+    t = candidate_targets(c, np.random.default_rng(0), cfg)
+    for i, r in enumerate(c.receivers):
+        mine = t.receivers == r
+        assert 1 <= mine.sum() <= cfg.max_new_targets_per_bot
+        kinds = t.kinds[mine]
+        assert kinds[0] == TARGET_CENTER and np.all(kinds[1:] == TARGET_RANDOM)
+        pts = t.targets[mine]
+        np.testing.assert_allclose(pts[0], c.centers[i])
+        assert np.all(np.hypot(*(pts - c.centers[i]).T) <= c.radii[i] + 1e-12)
+        gaps = np.hypot(*(pts[:, None] - pts[None]).transpose(2, 0, 1))
+        assert np.all(gaps[~np.eye(len(pts), dtype=bool)] >= cfg.min_distance_between_targets)
+    # a large circle is filled up to the limit
+    big = int(np.argmax(c.radii))
+    assert np.sum(t.receivers == c.receivers[big]) == cfg.max_new_targets_per_bot
+
+
+def test_tiny_circle_limits_random_targets_by_spacing() -> None:
+    circles = GenerationCircles(
+        receivers=np.array([2]),
+        centers=np.array([[1.0, 1.0]]),
+        radii=np.array([0.06]),
+        horizons=np.array([0.1]),
+    )
+    t = candidate_targets(circles, np.random.default_rng(3))
+    pts = t.targets
+    assert len(t) < 6
+    gaps = np.hypot(*(pts[:, None] - pts[None]).transpose(2, 0, 1))
+    assert np.all(gaps[~np.eye(len(pts), dtype=bool)] >= 0.05)
+    none = candidate_targets(
+        circles, np.random.default_rng(3), GenerationConfig(max_random_draws=0)
+    )
+    assert len(none) == 1 and none.kinds[0] == TARGET_CENTER
+
+
+def test_previous_selected_and_previous_good_targets() -> None:
+    w = world()
+    c = _circles()
+    i2 = int(np.flatnonzero(c.receivers == 2)[0])
+    inside = c.centers[i2] + np.array([0.3 * c.radii[i2], 0.0])
+    outside = c.centers[i2] + np.array([1.5 * c.radii[i2], 0.0])
+    sel_in = create_pass(w, (0, 0), inside, 1, 2, KickType.STRAIGHT, 1.0, 0.0)
+    sel_out = create_pass(w, (0, 0), outside, 1, 2, KickType.STRAIGHT, 1.0, 0.0)
+    assert sel_in is not None and sel_out is not None
+    # previous rated passes to receiver 2: four targets inside (straight + chip each), one out
+    ring = [
+        c.centers[i2] + 0.5 * c.radii[i2] * np.array([np.cos(a), np.sin(a)]) for a in (0, 1, 2, 3)
+    ]
+    prev = []
+    for p in [*ring, outside]:
+        for kick in (KickType.STRAIGHT, KickType.CHIP):
+            made = create_pass(w, (0, 0), p, 1, 2, kick, 1.0, 0.0)
+            assert made is not None
+            prev.append(made)
+    batch = PassBatch.from_passes(prev)
+    # interception scores: the outside target is best, then ring 3, 2, 1, 0
+    score = np.array([0.1, 0.1, 0.2, 0.2, 0.3, 0.3, 0.4, 0.4, 0.9, 0.9])
+    t = candidate_targets(
+        c,
+        np.random.default_rng(0),
+        previous_selected=[sel_in, sel_out],
+        previous_rated=batch,
+        previous_interception=score,
+    )
+    assert t.kinds[0] == TARGET_PREVIOUS_SELECTED and t.receivers[0] == 2
+    np.testing.assert_allclose(t.targets[0], inside)
+    assert np.sum(t.kinds == TARGET_PREVIOUS_SELECTED) == 1  # the one outside is not taken
+    mine = (t.receivers == 2) & (t.kinds != TARGET_PREVIOUS_SELECTED)
+    kinds = t.kinds[mine]
+    assert list(kinds[:4]) == [TARGET_PREVIOUS_GOOD] * 3 + [TARGET_CENTER]
+    np.testing.assert_allclose(t.targets[mine][:3], [ring[3], ring[2], ring[1]])
+    assert mine.sum() <= 6
+    # other receivers have no previous targets
+    assert np.all(t.kinds[t.receivers == 3] != TARGET_PREVIOUS_GOOD)
+
+
+def test_bad_target_input() -> None:
+    c = _circles()
+    with pytest.raises(ValueError, match="rng"):
+        candidate_targets(c, 42)  # type: ignore[arg-type]
+    batch = PassBatch.from_passes(
+        [create_pass(world(), (0, 0), (2, 2), 1, 2, KickType.CHIP, 1.0, 0.0)]  # type: ignore[list-item]
+    )
+    with pytest.raises(ValueError, match="previous_interception"):
+        candidate_targets(c, np.random.default_rng(0), previous_rated=batch)
+    with pytest.raises(ValueError, match="previous_interception"):
+        candidate_targets(
+            c, np.random.default_rng(0), previous_rated=batch, previous_interception=np.ones(3)
+        )
+    with pytest.raises(ValueError, match="max_new_targets_per_bot"):
+        GenerationConfig(max_new_targets_per_bot=-1)
+    with pytest.raises(ValueError, match="interception_time_step"):
+        GenerationConfig(interception_time_step=0.0)
+    with pytest.raises(TypeError):
+        GenerationConfig(bogus=1)  # type: ignore[call-arg]
+
+
+# ---------------------------------------------------------------- the whole stage
+def test_generate_passes_straight_and_chip_per_surviving_target() -> None:
+    w = world()
+    r = generate_passes(w, ORIGIN, np.random.default_rng(0))
+    passed = r.candidates.targets[r.target_codes == PASSED]
+    assert len(passed) > 0 and len(r.batch) > 0
+    assert len(r.batch) <= 2 * len(passed)
+    # every pass starts at the origin, goes to a surviving target of its receiver
+    np.testing.assert_allclose(r.batch.source, np.zeros((len(r.batch), 2)))
+    for tgt, recv in zip(r.batch.target, r.batch.receiver, strict=True):
+        hit = np.all(r.candidates.targets == tgt, axis=1) & (r.candidates.receivers == recv)
+        assert np.any(hit & (r.target_codes == PASSED))
+    assert set(r.batch.receiver) <= {2, 3, 4, 5}
+    assert np.all(r.batch.shooter == 1)
+    assert set(r.rejections) <= set(FILTER_NAMES)
+    total_rejected = sum(v for k, v in r.rejections.items() if k in FILTER_NAMES[:11])
+    assert total_rejected == int(np.sum(r.target_codes != PASSED))
+    # both kick devices appear, straight before chip for the same target
+    assert r.batch.is_chip.any() and (~r.batch.is_chip).any()
+    targets = r.receiver_targets
+    assert set(targets) == {2, 3, 4, 5}
+    assert sum(len(v) for v in targets.values()) == len(r.candidates)
+
+
+def test_generate_passes_is_deterministic() -> None:
+    w = world()
+    a = generate_passes(w, ORIGIN, np.random.default_rng(11))
+    b = generate_passes(w, ORIGIN, np.random.default_rng(11))
+    np.testing.assert_array_equal(a.batch.target, b.batch.target)
+    np.testing.assert_array_equal(a.batch.kick_speed, b.batch.kick_speed)
+    assert a.rejections == b.rejections
+
+
+def test_generate_passes_counts_rejections_by_name() -> None:
+    # receivers right next to our penalty area: their targets fail NotInPenArea
+    w = world(our_pos=[[-5.8, 0.0], [-0.2, 0.0], [-3.5, 1.0], [-3.5, -1.0]])
+    r = generate_passes(w, ORIGIN, np.random.default_rng(0))
+    assert r.rejections.get("NotInPenArea", 0) > 0
+    assert r.rejections["NotInPenArea"] == int(
+        np.sum(r.target_codes == FILTER_NAMES.index("NotInPenArea"))
+    )
+
+
+def test_generate_with_previous_frame_reuses_its_selected_target() -> None:
+    w = world()
+    first = generate_passes(w, ORIGIN, np.random.default_rng(0))
+    chosen = first.batch.get(0)
+    scores = np.linspace(1.0, 0.0, len(first.batch))
+    second = generate_passes(
+        w,
+        ORIGIN,
+        np.random.default_rng(1),
+        previous_selected=chosen,
+        previous_rated=first.batch,
+        previous_interception=scores,
+    )
+    assert second.candidates.kinds[0] == TARGET_PREVIOUS_SELECTED
+    np.testing.assert_allclose(second.candidates.targets[0], chosen.target)
+    assert np.any(np.all(np.isclose(second.batch.target, chosen.target), axis=1))
