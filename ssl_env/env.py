@@ -121,8 +121,10 @@ from pettingzoo.utils import parallel_to_aec  # type: ignore[import-untyped]
 from pettingzoo.utils.env import AECEnv  # type: ignore[import-untyped]
 
 from heuristics.geometry import BALL_RADIUS
-from heuristics.passes import KickType
+from heuristics.passes import KickType, Pass
+from heuristics.tracking import PassOutcome, PassStatistics, TrackedPass
 from heuristics.world import GameState, WorldState
+from heuristics.zones import ZoneGrid
 from ssl_env import behaviours as bh
 from ssl_env.actions import (
     Intent,
@@ -212,6 +214,10 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
         self._record_every = 2
         self.profile = dict.fromkeys(STAGES, 0.0)
         self.decision_count = 0
+        self.pass_statistics = PassStatistics()
+        """Pass success statistics (spec §12) fed to the dynamic interception rating; reset
+        every episode unless ``persist_statistics``."""
+        self._zones = ZoneGrid(self.field)
 
     # ------------------------------------------------------------------ spaces
     def _make_observation_space(self) -> spaces.Dict:
@@ -274,6 +280,9 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
         self._positions = self._anchors.copy()
         self._control: str | None = None
         self._pass: dict[str, Any] | None = None
+        self._planned: dict[int, Pass] = {}
+        if not cfg.persist_statistics:
+            self.pass_statistics.reset()
         self._previous: PipelineOutput | None = None
         self._start_time = self._sim.time
         self._frames = 0
@@ -366,6 +375,7 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
                     since=now,
                 )
                 passes.append(task)
+                self._planned[robot] = batch.get(p)
             elif intent.kind is IntentKind.SHOOT:
                 task = bh.shoot_task(self._decision["shoot_target"], self._behaviour, now)
             elif intent.kind is IntentKind.MOVE:
@@ -546,6 +556,7 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
             if ev.kind == "kick" and ev.team == "blue" and ev.robot is not None:
                 task = self._tasks[ev.robot]
                 if task.kind is TaskKind.PASS:
+                    self._stats["passes_attempted"] += counting
                     self._start_pass(ev.robot, task, now)
                 elif task.kind is TaskKind.SHOOT:
                     self._stats["shots"] += counting
@@ -553,10 +564,16 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
             elif ev.kind in ("capture", "pass_received", "interception") and ev.robot is not None:
                 if ev.team == "blue":
                     gained = True
+                    outcome = PassOutcome.MISSED_TARGET
                     if self._pass is not None and ev.robot != self._pass["kicker"]:
                         t.pass_completed += 1
                         self._stats["passes_completed"] += counting
-                    self._end_pass()
+                        outcome = (
+                            PassOutcome.SUCCESS
+                            if ev.robot == self._pass["receiver"]
+                            else PassOutcome.WRONG_RECEIVER
+                        )
+                    self._end_pass(outcome, ("ours", ev.robot))
                     self._control = "blue"
                     self._tasks[ev.robot] = Task(TaskKind.HOLD, since=now)
                 elif ev.team == "yellow" and self._control != "yellow":
@@ -565,7 +582,7 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
                         self._stats["interceptions"] += counting
                         if not self.config.game:
                             self._end("possession_lost")
-                    self._end_pass()
+                    self._end_pass(PassOutcome.INTERCEPTED, ("theirs", ev.robot))
                     self._control = "yellow"
             elif ev.kind == "goal":
                 scorer = "blue" if ev.team == "blue" else "yellow"
@@ -594,31 +611,50 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
         return gained
 
     def _start_pass(self, kicker: int, task: Task, now: float) -> None:
-        self._stats["passes_attempted"] += 1
-        output = self._decision["output"]
-        duration = 2.0
-        if output is not None and len(output.batch):
-            d = np.linalg.norm(output.batch.target - np.asarray(task.target), axis=1)
-            duration = float(output.batch.duration[int(np.argmin(d))])
+        planned = self._planned.pop(kicker, None)
+        duration = 2.0 if planned is None else planned.duration
         self._pass = {
             "kicker": kicker,
             "receiver": task.receiver,
             "target": task.target,
+            "plan": planned,
+            "kick_time": now,
             "eta": now + duration,
             "deadline": now + duration + 1.5,
         }
 
-    def _end_pass(self) -> None:
+    def _end_pass(
+        self, outcome: PassOutcome = PassOutcome.TIMEOUT, end_robot: tuple[str, int] | None = None
+    ) -> None:
+        """Close the ongoing pass, count it in the pass statistics (spec §12) and free the
+        receiver."""
         if self._pass is None:
             return
-        receiver = self._pass["receiver"]
-        self._pass = None
+        ongoing, self._pass = self._pass, None
+        plan = ongoing["plan"]
+        if plan is not None:
+            zones = self._zones.zone_of(np.array([plan.source, plan.target]))
+            self.pass_statistics.record(
+                TrackedPass(
+                    pass_=plan,
+                    kick_time=ongoing["kick_time"],
+                    end_time=self._sim_time,
+                    kicker=ongoing["kicker"],
+                    outcome=outcome,
+                    origin_zone=int(zones[0]),
+                    target_zone=int(zones[1]),
+                    line_reached_on_time=outcome is PassOutcome.SUCCESS,
+                    fit_score=1.0,
+                    end_robot=end_robot,
+                )
+            )
+        receiver = ongoing["receiver"]
         if 0 <= receiver < len(self._tasks) and self._tasks[receiver].kind is TaskKind.RECEIVE:
             self._tasks[receiver] = self._default_task(receiver, self._sim_time)
 
     def _after_restart(self, reason: str, kickoff_for: str | None = None) -> None:
         """Non-game scenarios end here; games restart (kick-off after a goal)."""
-        self._end_pass()
+        self._end_pass(PassOutcome.OUT)
         self._control = None
         if not self.config.game:
             self._end(reason)
@@ -700,7 +736,8 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
         )
         if handler is not None:
             world = world.replace(ball_handler=handler)
-        output = self._pipeline.run(world, previous=self._previous, rng=self._rng)
+        stats = self.pass_statistics if cfg.dynamic_scoring else None
+        output = self._pipeline.run(world, previous=self._previous, rng=self._rng, stats=stats)
         self._previous = output
         t1 = _time.perf_counter()
         batch = output.batch

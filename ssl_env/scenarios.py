@@ -119,6 +119,10 @@ class ScenarioConfig:
         kick_noise: relative standard deviation of the kick speed and absolute one of the kick
             direction [rad], passed to the physics.
         opponent_speed: scale of the opponents' speed and acceleration limits (1 = defaults).
+        dynamic_scoring: feed our pass statistics to the pipeline's dynamic interception
+            rating (spec §9.4); off: the plain interception rating.
+        persist_statistics: keep the pass statistics across episodes (TIGERs keep them for a
+            whole game); off: they start empty every episode.
     """
 
     name: str = "custom"
@@ -143,6 +147,8 @@ class ScenarioConfig:
     reward: RewardWeights = dataclasses.field(default_factory=RewardWeights)
     kick_noise: float = 0.02
     opponent_speed: float = 1.0
+    dynamic_scoring: bool = True
+    persist_statistics: bool = False
 
     def __post_init__(self) -> None:
         set_ = object.__setattr__
@@ -186,6 +192,15 @@ class ScenarioConfig:
                 f"max_decision_steps must be a positive integer or None, "
                 f"got {self.max_decision_steps!r}"
             )
+        for key in (
+            "blue_keeper",
+            "yellow_keeper",
+            "game",
+            "dynamic_scoring",
+            "persist_statistics",
+        ):
+            if not isinstance(getattr(self, key), bool):
+                raise ValueError(f"{key} must be True or False, got {getattr(self, key)!r}")
         if not 0.0 <= self.kick_noise <= 0.5:
             raise ValueError(f"kick_noise must be in [0, 0.5], got {self.kick_noise!r}")
         if not 0.0 <= self.shoot_threshold <= 1.0:
