@@ -1,0 +1,132 @@
+"""Benchmark: one pass-pipeline decision (issue 3, "Speed").
+
+Median wall time of :meth:`PassPipeline.run` over random mid-game worlds (seeded,
+:func:`heuristics.scenes.random_world`) on one core, for three set-ups:
+
+* 6v6 on a Division B field, default config (target <= 2 ms),
+* 11v11 on a Division A field, default config (target <= 5 ms),
+* 11v11 Division A with a dense config rating >= 1,000 passes (target <= 25 ms).
+
+Each line prints the median (and 90th percentile) time, the median number of rated passes, and
+the median time per stage (generation, filters, creation, rating, selection) as measured inside
+the pipeline. Run: ``python bench/pipeline.py [--worlds 200] [--seed 0] [--profile NAME]``;
+``--profile`` prints the top functions of a cProfile run of that set-up instead.
+"""
+
+from __future__ import annotations
+
+import os
+
+os.environ.setdefault("OMP_NUM_THREADS", "1")
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+import argparse
+import cProfile
+import dataclasses
+import pstats
+import time
+from collections.abc import Callable
+
+import numpy as np
+
+from heuristics.geometry import Field
+from heuristics.pipeline import STAGES, PassPipeline, PipelineConfig
+from heuristics.scenes import random_world
+from heuristics.world import WorldState
+
+
+def dense_config() -> PipelineConfig:
+    """Many more candidate targets per receiver (>= 1,000 rated passes in 11v11)."""
+    base = PipelineConfig()
+    generation = dataclasses.replace(
+        base.generation,
+        max_new_targets_per_bot=120,
+        max_random_draws=400,
+        min_distance_between_targets=0.02,
+    )
+    return dataclasses.replace(base, generation=generation)
+
+
+SETUPS: dict[str, tuple[Callable[[], Field], int, int, Callable[[], PipelineConfig], float]] = {
+    "6v6 div B default": (Field.div_b, 6, 6, PipelineConfig, 2e-3),
+    "11v11 div A default": (Field.div_a, 11, 11, PipelineConfig, 5e-3),
+    "11v11 div A dense": (Field.div_a, 11, 11, dense_config, 25e-3),
+}
+"""name -> (field, n_ours, n_theirs, config, target median time [s])."""
+
+
+def worlds(name: str, n: int, seed: int) -> list[WorldState]:
+    """``n`` random worlds of a set-up (seeded)."""
+    field, n_ours, n_theirs, _, _ = SETUPS[name]
+    rng = np.random.default_rng(seed)
+    return [random_world(rng, field(), n_ours, n_theirs) for _ in range(n)]
+
+
+def run_setup(name: str, n: int, seed: int) -> dict[str, float]:
+    """Time one set-up; returns medians (seconds, pass counts)."""
+    _, _, _, config, target = SETUPS[name]
+    pipeline = PassPipeline(config())
+    scenes = worlds(name, n, seed)
+    for world in scenes[:5]:  # warm-up (imports, caches)
+        pipeline.run(world, rng=np.random.default_rng(0))
+    totals, counts = [], []
+    stages: dict[str, list[float]] = {s: [] for s in STAGES}
+    for i, world in enumerate(scenes):
+        rng = np.random.default_rng(seed + i)
+        t0 = time.perf_counter()
+        out = pipeline.run(world, rng=rng)
+        totals.append(time.perf_counter() - t0)
+        counts.append(len(out.batch))
+        for s in STAGES:
+            stages[s].append(out.timings.get(s, 0.0))
+    result = {
+        "median": float(np.median(totals)),
+        "p90": float(np.percentile(totals, 90)),
+        "passes": float(np.median(counts)),
+        "target": target,
+    }
+    result.update({s: float(np.median(v)) for s, v in stages.items()})
+    return result
+
+
+def profile(name: str, n: int, seed: int, top: int = 25) -> None:
+    """Print the ``top`` functions by cumulative time for one set-up."""
+    _, _, _, config, _ = SETUPS[name]
+    pipeline = PassPipeline(config())
+    scenes = worlds(name, n, seed)
+    pipeline.run(scenes[0], rng=np.random.default_rng(0))
+    prof = cProfile.Profile()
+    prof.enable()
+    for i, world in enumerate(scenes):
+        pipeline.run(world, rng=np.random.default_rng(seed + i))
+    prof.disable()
+    pstats.Stats(prof).sort_stats("cumulative").print_stats(top)
+    pstats.Stats(prof).sort_stats("tottime").print_stats(top)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description="pass pipeline benchmark")
+    parser.add_argument("--worlds", type=int, default=200, help="random worlds per set-up")
+    parser.add_argument("--seed", type=int, default=0, help="seed of the worlds")
+    parser.add_argument("--profile", choices=list(SETUPS), help="cProfile one set-up instead")
+    args = parser.parse_args()
+    if hasattr(os, "sched_setaffinity"):
+        os.sched_setaffinity(0, {min(os.sched_getaffinity(0))})  # one core
+    if args.profile:
+        profile(args.profile, args.worlds, args.seed)
+        return
+    header = " | ".join(f"{s} [ms]" for s in STAGES)
+    print(f"| set-up | median [ms] | p90 [ms] | target [ms] | rated passes | {header} |")
+    print("|---" * (5 + len(STAGES)) + "|")
+    for name in SETUPS:
+        r = run_setup(name, args.worlds, args.seed)
+        stages = " | ".join(f"{1e3 * r[s]:.2f}" for s in STAGES)
+        print(
+            f"| {name} | {1e3 * r['median']:.2f} | {1e3 * r['p90']:.2f} | "
+            f"{1e3 * r['target']:.0f} | {r['passes']:.0f} | {stages} |",
+            flush=True,
+        )
+
+
+if __name__ == "__main__":
+    main()
