@@ -66,6 +66,7 @@ from numpy.typing import NDArray
 from heuristics.ball import BallParams
 from heuristics.geometry import BALL_RADIUS, ROBOT_RADIUS, Field
 from heuristics.passes import PassBatch
+from heuristics.rating.dynamic import apply_zone_bonus
 
 if TYPE_CHECKING:
     from heuristics.rating.context import RatingContext
@@ -114,8 +115,10 @@ class InterceptionConfig:
             the minimum at t 0.981 of the range ending at 0.9999). Interception (the ball
             entering the slow circle) is still detected over the whole range. 0 gives the
             exact minimum.
-        grid_points: grid times per range (>= 3).
-        refine_points / refine_levels: zoom steps of the minimiser.
+        grid_points: grid times per piece of a range (>= 3).
+        refine_steps: refinement steps of the minimiser (parabolic / closest approach).
+        refine_margin: with SMALLEST, a job is refined only if its grid minimum is within this
+            of its pass's best grid minimum (or its penetration bound reaches 0).
     """
 
     slow_reaction_time: float = 0.08
@@ -135,9 +138,9 @@ class InterceptionConfig:
     min_range_duration: float = 0.01
     time_tolerance: float = 0.01
     relative_time_tolerance: float = 1e-3
-    grid_points: int = 13
-    refine_points: int = 4
-    refine_levels: int = 3
+    grid_points: int = 9
+    refine_steps: int = 4
+    refine_margin: float = 0.25
 
     def __post_init__(self) -> None:
         for key in (
@@ -166,9 +169,9 @@ class InterceptionConfig:
                 "InterceptionConfig.rate_combination must be a RateCombination "
                 f"({', '.join(c.name for c in RateCombination)}), got {self.rate_combination!r}"
             )
-        if self.grid_points < 3 or self.refine_points < 1 or self.refine_levels < 0:
+        if self.grid_points < 3 or self.refine_steps < 0 or not self.refine_margin >= 0:
             raise ValueError(
-                "InterceptionConfig needs grid_points >= 3, refine_points >= 1, refine_levels >= 0"
+                "InterceptionConfig needs grid_points >= 3, refine_steps >= 0, refine_margin >= 0"
             )
 
     @property
@@ -181,18 +184,41 @@ class InterceptionConfig:
 # Moving robots (spec §5), batched over robots and evaluated per job
 # ---------------------------------------------------------------------------------------------
 
-# Column layout of the per-robot parameter table (one row per robot).
-_PX, _PY, _DX, _DY, _SPEED, _R_FAST, _R_SLOW = range(7)
-_FWD = 7  # 10 columns each: v0, v1, a1, a3, t1, t2, t3, t12, s1, T
-_BWD = 17
-_N_BOT_COLS = 27
+# Columns of the per-robot table. Fast robot: forward/backward bang-bang towards ±20 m as
+# "accelerate (or brake) to ±v_max, cruise" plus the final braking phase (only evaluated when a
+# horizon gets that long). Slow robot: the stopping model's per-robot constants.
+(
+    _PX,
+    _PY,
+    _DX,
+    _DY,
+    _SPEED,
+    _R_FAST,
+    _R_SLOW,
+    _V0,
+    _VMAX,
+    _T1F,
+    _H1F,
+    _T12F,
+    _H3F,
+    _T3F,
+    _T1B,
+    _H1B,
+    _T12B,
+    _H3B,
+    _T3B,
+    _TB,
+    _STOP,
+    _TACC2,
+) = range(22)
+_N_BOT_COLS = 22
 
 
-def _trapz_params(v0: FloatArray, v1: FloatArray, s3: float, a: FloatArray) -> FloatArray:
-    """TRAPZ bang-bang profile (spec §4.1) from 0 at ``v0`` to ``s3`` cruising at ``v1``.
+def _trapz(v0: FloatArray, v1: FloatArray, s3: float, a: FloatArray) -> tuple[FloatArray, ...]:
+    """TRAPZ bang-bang (spec §4.1) from 0 at ``v0`` to ``s3`` cruising at ``v1``.
 
-    Valid when the target is far enough for a cruise phase (true for ±20 m and the limits of
-    SSL robots). Returns (..., 10): v0, v1, a1, a3, t1, t2, t3, t1+t2, s1, total time.
+    Valid when the target is far enough for a cruise phase (true for ±20 m and SSL limits).
+    Returns (t1, a1/2, t1 + t2, a3/2, t3).
     """
     a1 = np.where(v0 > v1, -a, a)
     a3 = np.where(v1 > 0, -a, a)
@@ -201,28 +227,16 @@ def _trapz_params(v0: FloatArray, v1: FloatArray, s3: float, a: FloatArray) -> F
     s1 = 0.5 * (v0 + v1) * t1
     s2 = s3 - 0.5 * v1 * t3
     t2 = np.maximum((s2 - s1) / v1, 0.0)
-    return np.stack([v0, v1, a1, a3, t1, t2, t3, t1 + t2, s1, t1 + t2 + t3], axis=-1)
-
-
-def _trapz_pos(t: FloatArray, p: FloatArray, c: int) -> FloatArray:
-    """Position of the TRAPZ profile in columns ``c..c+9`` of ``p`` at times ``t`` >= 0."""
-    v0, v1, a1, a3 = p[:, c : c + 1], p[:, c + 1 : c + 2], p[:, c + 2 : c + 3], p[:, c + 3 : c + 4]
-    t1, t2, t3 = p[:, c + 4 : c + 5], p[:, c + 5 : c + 6], p[:, c + 6 : c + 7]
-    t12 = p[:, c + 7 : c + 8]
-    tau1 = np.minimum(t, t1)
-    tau2 = np.clip(t - t1, 0.0, t2)
-    tau3 = np.clip(t - t12, 0.0, t3)
-    result: FloatArray = tau1 * (v0 + 0.5 * a1 * tau1) + v1 * (tau2 + tau3) + 0.5 * a3 * tau3 * tau3
-    return result
+    return t1, 0.5 * a1, t1 + t2, 0.5 * a3, t3
 
 
 @dataclass(frozen=True, eq=False)
 class InterceptionBots:
     """The interception rater's robots (spec §9: considered bots minus their keeper).
 
-    ``table`` (k, 27): position, unit direction, speed, fast/slow reaction time (``inf`` for own
-    robots, which makes both circles their constant-velocity prediction with the bare radius,
-    i.e. the binary own-robot rule), and the fast robot's forward/backward bang-bang profiles.
+    ``table`` (k, 22): position, unit direction, speed, fast/slow reaction time (``inf`` for own
+    robots, which turns both circles into their constant-velocity prediction with the bare
+    radius, i.e. the binary own-robot rule), and the fast/slow model constants.
     ``is_ours``, ``index`` (row in ``our_pos`` / ``their_pos``), ``is_marker``: (k,).
     """
 
@@ -250,70 +264,98 @@ class InterceptionBots:
         pos = np.asarray(pos, dtype=np.float64).reshape(-1, 2)
         vel = np.asarray(vel, dtype=np.float64).reshape(-1, 2)
         k = pos.shape[0]
+        v_max = np.broadcast_to(np.asarray(v_max, dtype=np.float64), (k,))
+        acc = np.broadcast_to(np.asarray(acc_max, dtype=np.float64), (k,))
         speed = np.hypot(vel[:, 0], vel[:, 1])
         moving = speed > 1e-9
         direction = np.where(moving[:, None], vel / np.where(moving, speed, 1.0)[:, None], 0.0)
         # adaptVel (spec §4.1): slightly too fast counts as v_max
         v0 = np.where((speed > v_max) & (speed < v_max + _ADAPT_VEL_MARGIN), v_max, speed)
-        table = np.empty((k, _N_BOT_COLS))
-        table[:, _PX : _PY + 1] = pos
-        table[:, _DX : _DY + 1] = direction
-        table[:, _SPEED] = speed
         ours = np.asarray(is_ours, dtype=bool)
-        table[:, _R_FAST] = np.where(ours, np.inf, config.fast_reaction_time)
-        table[:, _R_SLOW] = np.where(ours, np.inf, config.slow_reaction_time)
-        table[:, _FWD : _FWD + 10] = _trapz_params(v0, v_max, LARGE_DISTANCE, acc_max)
-        table[:, _BWD : _BWD + 10] = _trapz_params(v0, -v_max, -LARGE_DISTANCE, acc_max)
-        table.setflags(write=False)
+        t = np.empty((k, _N_BOT_COLS))
+        t[:, _PX : _PY + 1] = pos
+        t[:, _DX : _DY + 1] = direction
+        t[:, _SPEED] = speed
+        t[:, _R_FAST] = np.where(ours, np.inf, config.fast_reaction_time)
+        t[:, _R_SLOW] = np.where(ours, np.inf, config.slow_reaction_time)
+        t[:, _V0] = v0
+        t[:, _VMAX] = v_max
+        t1, h1, t12, h3, t3 = _trapz(v0, v_max, LARGE_DISTANCE, acc)
+        t[:, _T1F], t[:, _H1F], t[:, _T12F], t[:, _H3F], t[:, _T3F] = t1, h1, t12, h3, t3
+        t1, h1, t12, h3, t3 = _trapz(v0, -v_max, -LARGE_DISTANCE, acc)
+        t[:, _T1B], t[:, _H1B], t[:, _T12B], t[:, _H3B], t[:, _T3B] = t1, h1, t12, h3, t3
+        t[:, _TB] = speed / config.slow_brk
+        t[:, _STOP] = 0.5 * speed * t[:, _TB]
+        t[:, _TACC2] = 2.0 * np.maximum(config.slow_vel - speed, 0.0) / config.slow_acc
+        t.setflags(write=False)
         return cls(
-            table=table,
+            table=t,
             is_ours=ours,
             index=np.asarray(index, dtype=np.int64),
             is_marker=np.asarray(is_marker, dtype=bool) & ~ours,
         )
 
+    @property
+    def min_cruise_end(self) -> float:
+        """Earliest time [s] at which a fast robot's final braking phase starts."""
+        if len(self) == 0:
+            return np.inf
+        return float(min(self.table[:, _T12F].min(), self.table[:, _T12B].min()))
 
-def _fast_horizon(
-    p: FloatArray, t_h: FloatArray, t_add: FloatArray
+
+def _col(p: FloatArray, c: int) -> FloatArray:
+    return p[:, c : c + 1]
+
+
+def _fast(
+    p: FloatArray, t_h: FloatArray, r_react: FloatArray, phase3: bool
 ) -> tuple[FloatArray, FloatArray]:
-    """Fast (accelerating) robot: (centre offset along dir, radius without robot radius)."""
-    t_react = np.minimum(p[:, _R_FAST : _R_FAST + 1] + t_add, t_h)
-    t_model = np.maximum(t_h - t_react, 0.0)
-    d_react = p[:, _SPEED : _SPEED + 1] * t_react
-    fwd = _trapz_pos(t_model, p, _FWD)
-    bwd = _trapz_pos(t_model, p, _BWD)
-    r_dyn = 0.5 * np.abs(fwd - bwd)
-    return d_react + bwd + r_dyn, r_dyn
+    """Fast robot at horizons ``t_h`` with reaction ``r_react``: (centre offset, dyn. radius)."""
+    tm = np.maximum(t_h - r_react, 0.0)
+    d_react = _col(p, _SPEED) * (t_h - tm)
+    v0, vmax = _col(p, _V0), _col(p, _VMAX)
+    t1f, t1b = _col(p, _T1F), _col(p, _T1B)
+    tau = np.minimum(tm, t1f)
+    f = tau * (v0 + _col(p, _H1F) * tau) + vmax * np.maximum(tm - t1f, 0.0)
+    tau = np.minimum(tm, t1b)
+    b = tau * (v0 + _col(p, _H1B) * tau) - vmax * np.maximum(tm - t1b, 0.0)
+    if phase3:
+        # the final braking towards ±20 m (and standing there) for very long horizons
+        for sign, t12, h3, t3 in ((1.0, _T12F, _H3F, _T3F), (-1.0, _T12B, _H3B, _T3B)):
+            over = np.maximum(tm - _col(p, t12), 0.0)
+            tau3 = np.minimum(over, _col(p, t3))
+            corr = _col(p, h3) * tau3 * tau3 - sign * vmax * (over - tau3)
+            if sign > 0:
+                f = f + corr
+            else:
+                b = b + corr
+    return d_react + 0.5 * (f + b), 0.5 * (f - b)
 
 
-def _slow_horizon(
-    p: FloatArray, t_h: FloatArray, t_add: FloatArray, cfg: InterceptionConfig
+def _slow(
+    p: FloatArray, t_h: FloatArray, r_react: FloatArray, cfg: InterceptionConfig
 ) -> tuple[FloatArray, FloatArray]:
-    """Slow (stopping) robot (spec §5.3): (centre offset along dir, radius without robot)."""
-    v = p[:, _SPEED : _SPEED + 1]
-    t_react = np.minimum(p[:, _R_SLOW : _R_SLOW + 1] + t_add, t_h)
-    t = np.maximum(t_h - t_react, 0.0)
-    d_react = v * t_react
-    brk, vl, al = cfg.slow_brk, cfg.slow_vel, cfg.slow_acc
-    t_brake = v / brk
-    braking = t * (v - 0.5 * brk * t)
-    t_rem = np.maximum(t - t_brake, 0.0)
-    stop_dist = 0.5 * v * t_brake
-    # forward: speed up to the limit and back, cruise, brake to rest at t
-    t_ab = np.minimum(t_rem, 2.0 * np.maximum(vl - v, 0.0) / al)
-    v_peak = v + 0.5 * al * t_ab
-    fwd = stop_dist + t_ab * (v + 0.25 * al * t_ab) + v_peak * (t_rem - t_ab)
+    """Slow (stopping) robot (spec §5.3): (centre offset along dir, dynamic radius)."""
+    tm = np.maximum(t_h - r_react, 0.0)
+    v = _col(p, _SPEED)
+    d_react = v * (t_h - tm)
+    t_brake = _col(p, _TB)
+    al = cfg.slow_acc
+    t_rem = np.maximum(tm - t_brake, 0.0)
+    # forward: speed up towards the limit and back, cruise, brake to rest at the horizon
+    t_ab = np.minimum(t_rem, _col(p, _TACC2))
+    hump = t_ab * (v + 0.25 * al * t_ab) + (v + 0.5 * al * t_ab) * (t_rem - t_ab)
     # backward: brake to rest, then the same from rest in the other direction
-    t_ab0 = np.minimum(t_rem, 2.0 * vl / al)
-    v_peak0 = 0.5 * al * t_ab0
-    bwd = stop_dist - (0.5 * v_peak0 * t_ab0 + v_peak0 * (t_rem - t_ab0))
-    cannot_stop = t_brake > t
-    fwd = np.where(cannot_stop, braking, fwd)
-    bwd = np.where(cannot_stop, braking, bwd)
-    r_dyn = 0.5 * np.abs(fwd - bwd)
-    return d_react + bwd + r_dyn, r_dyn
+    t_ab0 = np.minimum(t_rem, 2.0 * cfg.slow_vel / al)
+    back = 0.5 * al * t_ab0 * (t_rem - 0.5 * t_ab0)
+    cannot_stop = t_brake > tm
+    braking = tm * (v - 0.5 * cfg.slow_brk * tm)
+    centre = d_react + np.where(cannot_stop, braking, _col(p, _STOP) + 0.5 * (hump - back))
+    radius = np.where(cannot_stop, 0.0, 0.5 * (hump + back))
+    return centre, radius
 
 
+# ---------------------------------------------------------------------------------------------
 # ---------------------------------------------------------------------------------------------
 # Ball distance profile along the travel line
 # ---------------------------------------------------------------------------------------------
@@ -487,6 +529,12 @@ class BallProfiles:
         """Distance [m] along the line at times ``t`` (len(rows), X) for passes ``rows``."""
         return _profile_dist(self.t0, self.s0, self.v0, self.a, self.t_rest, t, rows)
 
+    def position(self, source: FloatArray, t: FloatArray) -> FloatArray:
+        """xy ball positions (n, X, 2) [m] at times ``t`` (n, X) for sources (n, 2)."""
+        d = self.dist_at(t)
+        result: FloatArray = source[:, None, :] + d[..., None] * self.direction[:, None, :]
+        return result
+
     def time_by_dist(self, d: FloatArray) -> FloatArray:
         """Time [s] at which each pass's ball has travelled ``d`` (n, X) [m]; inf beyond rest."""
         n = self.t0.shape[0]
@@ -607,97 +655,194 @@ def time_ranges(
 # The rater
 # ---------------------------------------------------------------------------------------------
 
-# per-job parameter columns appended after the robot table
-_J_SX, _J_SY, _J_UX, _J_UY, _J_SHIFT, _J_ADD = range(_N_BOT_COLS, _N_BOT_COLS + 6)
+# per-job columns appended after the robot table: robot minus source, pass direction,
+# horizon shift / reaction offsets, the ball segment (start time, distance, speed, acc/2)
+_WX, _WY, _UX, _UY, _SHIFT, _RFA, _RSA, _TK, _SK, _VK, _HK = range(_N_BOT_COLS, _N_BOT_COLS + 11)
 
 
 @dataclass(frozen=True, eq=False)
 class _Jobs:
-    """(pass, robot, range) triples to minimise; ``params`` (J, 33) gathered robot/pass data."""
+    """Sub-ranges to minimise: one (pass, robot, time range, ball segment) each.
+
+    ``params`` (J, 33); ``lo``/``hi`` the sub-range, ``lo_s``/``hi_s`` where the score counts
+    (shrunk by the time tolerance at true range ends); ``group`` the (pass, robot, range) id.
+    """
 
     pass_index: IntArray
-    bot_index: IntArray
+    group: IntArray
     lo: FloatArray
     hi: FloatArray
+    lo_s: FloatArray
+    hi_s: FloatArray
     params: FloatArray
-    rows: IntArray
+
+    def take(self, idx: IntArray) -> _Jobs:
+        return _Jobs(
+            self.pass_index[idx],
+            self.group[idx],
+            self.lo[idx],
+            self.hi[idx],
+            self.lo_s[idx],
+            self.hi_s[idx],
+            self.params[idx],
+        )
+
+
+@dataclass(frozen=True)
+class _Eval:
+    score: FloatArray
+    pen: FloatArray
+    dx: FloatArray
+    dy: FloatArray
+    r_slow: FloatArray
 
 
 def _evaluate(
-    jobs: _Jobs, t: FloatArray, profiles: BallProfiles, factor: float, cfg: InterceptionConfig
-) -> tuple[FloatArray, FloatArray]:
-    """(score, penetration) of every job at ball times ``t`` (J, X)."""
-    p = jobs.params
-    t_h = t + p[:, _J_SHIFT : _J_SHIFT + 1]
-    t_add = p[:, _J_ADD : _J_ADD + 1]
-    c_fast, r_fast = _fast_horizon(p, t_h, t_add)
-    c_slow, r_slow = _slow_horizon(p, t_h, t_add, cfg)
+    p: FloatArray, t: FloatArray, factor: float, cfg: InterceptionConfig, phase3: bool
+) -> _Eval:
+    """Score, penetration, ball-minus-centre vector and slow radius at times ``t`` (J, X)."""
+    t_h = t + _col(p, _SHIFT)
+    c_fast, r_fast = _fast(p, t_h, _col(p, _RFA), phase3)
+    c_slow, r_slow = _slow(p, t_h, _col(p, _RSA), cfg)
     c = 0.5 * (c_fast + c_slow)
-    s = profiles.dist_at(t, jobs.rows)
-    dx = p[:, _PX : _PX + 1] - p[:, _J_SX : _J_SX + 1] + p[:, _DX : _DX + 1] * c
-    dy = p[:, _PY : _PY + 1] - p[:, _J_SY : _J_SY + 1] + p[:, _DY : _DY + 1] * c
-    dist = np.hypot(dx - p[:, _J_UX : _J_UX + 1] * s, dy - p[:, _J_UY : _J_UY + 1] * s)
+    tau = t - _col(p, _TK)
+    s = _col(p, _SK) + tau * (_col(p, _VK) + _col(p, _HK) * tau)
+    dx = _col(p, _WX) + _col(p, _DX) * c - _col(p, _UX) * s
+    dy = _col(p, _WY) + _col(p, _DY) * c - _col(p, _UY) * s
+    dist = np.sqrt(dx * dx + dy * dy)
     radius = cfg.dist_to_robot
     pen = dist - r_slow - radius
     span = r_fast - r_slow
     wide = span > 1e-12
-    score = np.where(
-        wide, pen / np.where(wide, span, 1.0) * factor, np.where(dist > radius, 1.0, 0.0)
-    )
-    return score, pen
+    score = np.where(wide, pen * (factor / np.where(wide, span, 1.0)), (dist > radius) * 1.0)
+    return _Eval(score, pen, dx, dy, r_slow)
+
+
+def _closest(
+    ax: FloatArray, ay: FloatArray, bx: FloatArray, by: FloatArray
+) -> tuple[FloatArray, FloatArray]:
+    """Closest point of segments a→b to the origin: (parameter in [0, 1], distance)."""
+    ex, ey = bx - ax, by - ay
+    e2 = ex * ex + ey * ey
+    lam = np.clip(-(ax * ex + ay * ey) / np.where(e2 > 0, e2, 1.0), 0.0, 1.0)
+    qx, qy = ax + lam * ex, ay + lam * ey
+    return lam, np.sqrt(qx * qx + qy * qy)
+
+
+_GOLD = 0.381966011250105
 
 
 def _minimise(
-    jobs: _Jobs, profiles: BallProfiles, factor: float, cfg: InterceptionConfig
+    jobs: _Jobs,
+    factor: float,
+    cfg: InterceptionConfig,
+    phase3: bool,
+    n_passes: int,
+    accel_bound: float,
 ) -> FloatArray:
-    """Approximate minimum of the score over each job's time range, (J,).
+    """Approximate minimum of the score over each job's sub-range, (J,).
 
-    The score is minimised over the range shrunk by the time tolerance; the penetration over
-    the whole range (grid on the shrunk range plus both true ends).
+    Grid, then (for the jobs that can matter) safeguarded parabolic steps on the score and
+    closest-approach steps on the penetration (see the module docstring). A returned value
+    <= 0 means the ball enters the slow circle.
     """
     n_jobs = jobs.lo.shape[0]
-    lo, hi = jobs.lo[:, None], jobs.hi[:, None]
-    mid = 0.5 * (lo + hi)
-    lo_s = np.minimum(lo + cfg.time_tolerance + cfg.relative_time_tolerance * np.abs(lo), mid)
-    hi_s = np.maximum(hi - cfg.time_tolerance - cfg.relative_time_tolerance * np.abs(hi), mid)
     g = cfg.grid_points
+    lo, hi = jobs.lo[:, None], jobs.hi[:, None]
+    lo_s, hi_s = jobs.lo_s[:, None], jobs.hi_s[:, None]
     t = np.concatenate([lo, lo_s + (hi_s - lo_s) * np.linspace(0.0, 1.0, g), hi], axis=1)
-    score, pen = _evaluate(jobs, t, profiles, factor, cfg)
+    ev = _evaluate(jobs.params, t, factor, cfg, phase3)
+    score = ev.score
     score[:, 0] = np.inf
     score[:, -1] = np.inf
     r = np.arange(n_jobs)
     i_s = np.argmin(score, axis=1)
-    i_p = np.argmin(pen, axis=1)
-    best = score[r, i_s]
-    centre = np.stack([t[r, i_s], t[r, i_p]], axis=1)  # (J, 2): score bracket, penetration bracket
-    value = np.stack([best, pen[r, i_p]], axis=1)
-    step_s = (hi_s - lo_s) / (g - 1)  # (J, 1)
-    step = np.concatenate([step_s, np.maximum(step_s, lo_s - lo, hi - hi_s)], axis=1)
-    bounds_lo = np.concatenate([lo_s, lo], axis=1)[:, :, None]
-    bounds_hi = np.concatenate([hi_s, hi], axis=1)[:, :, None]
-    k = cfg.refine_points
-    offsets = np.linspace(-1.0, 1.0, k + 2)[1:-1]
-    for _ in range(cfg.refine_levels):
-        tt = np.clip(centre[:, :, None] + step[:, :, None] * offsets, bounds_lo, bounds_hi)
-        s2, p2 = _evaluate(jobs, tt.reshape(n_jobs, 2 * k), profiles, factor, cfg)
-        s2 = s2.reshape(n_jobs, 2, k)
-        p2 = p2.reshape(n_jobs, 2, k)
-        # score only counts inside the shrunk range (the penetration bracket may leave it)
-        inside = (tt >= lo_s[:, :, None]) & (tt <= hi_s[:, :, None])
-        s2 = np.where(inside, s2, np.inf)
-        best = np.minimum(best, s2.min(axis=(1, 2)))
-        # move each bracket to its best new point if that improves its own objective
-        obj = np.stack([s2[:, 0], p2[:, 1]], axis=1)  # (J, 2, k)
-        j = np.argmin(obj, axis=2)
-        new_val = np.take_along_axis(obj, j[..., None], axis=2)[..., 0]
-        new_t = np.take_along_axis(tt, j[..., None], axis=2)[..., 0]
-        better = new_val < value
-        centre = np.where(better, new_t, centre)
-        value = np.where(better, new_val, value)
-        step = step * (2.0 / (k + 1))
-    # a penetration <= 0 anywhere means the ball passes through the slow circle
-    result: FloatArray = np.where(value[:, 1] <= 0, np.minimum(best, 0.0), best)
-    return result
+    best: FloatArray = score[r, i_s]
+    pen_min = ev.pen.min(axis=1)
+    best = np.where(pen_min <= 0, np.minimum(best, 0.0), best)
+
+    # penetration lower bound per grid interval (linearised relative motion, curvature term)
+    lam, dmin = _closest(ev.dx[:, :-1], ev.dy[:, :-1], ev.dx[:, 1:], ev.dy[:, 1:])
+    h = t[:, 1:] - t[:, :-1]
+    bound = dmin - ev.r_slow[:, 1:] - cfg.dist_to_robot - 0.125 * accel_bound * h * h
+    i_b = np.argmin(bound, axis=1)
+
+    # which jobs to refine
+    intercepted = np.zeros(n_passes, dtype=bool)
+    intercepted[jobs.pass_index[best <= 0]] = True
+    open_job = ~intercepted[jobs.pass_index]
+    need_pen = open_job & (bound[r, i_b] <= 0)
+    if cfg.rate_combination is RateCombination.SMALLEST:
+        pass_best = np.full(n_passes, np.inf)
+        np.minimum.at(pass_best, jobs.pass_index, best)
+        need_score = open_job & (best <= pass_best[jobs.pass_index] + cfg.refine_margin)
+    else:
+        need_score = open_job & np.isfinite(best)
+    sel = np.flatnonzero(need_pen | need_score)
+    if sel.size == 0 or cfg.refine_steps == 0:
+        return best
+    sub = jobs.take(sel)
+    m = sel.size
+    rr = np.arange(m)
+    # score bracket (x1 <= x2 <= x3) around the grid minimum, inside the scored part
+    a = i_s[sel]
+    i1, i3 = np.maximum(a - 1, 1), np.minimum(a + 1, g)
+    ts = t[sel]
+    sc = score[sel]
+    x1, x2, x3 = ts[rr, i1], ts[rr, a], ts[rr, i3]
+    f1, f2, f3 = sc[rr, i1], sc[rr, a], sc[rr, i3]
+    # penetration bracket: the interval with the smallest bound
+    ib = i_b[sel]
+    pa, pb = ts[rr, ib], ts[rr, ib + 1]
+    dxs, dys = ev.dx[sel], ev.dy[sel]
+    pax, pay, pbx, pby = dxs[rr, ib], dys[rr, ib], dxs[rr, ib + 1], dys[rr, ib + 1]
+    lam_p = lam[sel, ib]
+    sub_best = best[sel]
+    for _ in range(cfg.refine_steps):
+        # parabola vertex through the bracket, golden section where it is not usable
+        d21, d23 = x2 - x1, x2 - x3
+        fa, fb = f2 - f3, f2 - f1
+        fa = np.where(np.isfinite(fa), fa, -1.0)
+        fb = np.where(np.isfinite(fb), fb, -1.0)
+        num = d21 * d21 * fa - d23 * d23 * fb
+        den = d21 * fa - d23 * fb
+        ok = den < 0
+        xv = x2 - 0.5 * num / np.where(ok, den, 1.0)
+        gold = np.where(x3 - x2 > x2 - x1, x2 + _GOLD * (x3 - x2), x2 - _GOLD * (x2 - x1))
+        ok &= (xv > x1) & (xv < x3) & (np.abs(xv - x2) > 1e-6)
+        xs = np.where(ok, xv, gold)
+        xp = pa + lam_p * (pb - pa)
+        ev2 = _evaluate(sub.params, np.stack([xs, xp], axis=1), factor, cfg, phase3)
+        s_new = ev2.score
+        scored = (np.stack([xs, xp], axis=1) >= sub.lo_s[:, None]) & (
+            np.stack([xs, xp], axis=1) <= sub.hi_s[:, None]
+        )
+        s_new = np.where(scored, s_new, np.inf)
+        sub_best = np.minimum(sub_best, s_new.min(axis=1))
+        sub_best = np.where(ev2.pen.min(axis=1) <= 0, np.minimum(sub_best, 0.0), sub_best)
+        # update the score bracket
+        fs = s_new[:, 0]
+        left = xs < x2
+        better = fs < f2
+        nx1 = np.where(better, np.where(left, x1, x2), np.where(left, xs, x1))
+        nf1 = np.where(better, np.where(left, f1, f2), np.where(left, fs, f1))
+        nx3 = np.where(better, np.where(left, x2, x3), np.where(left, x3, xs))
+        nf3 = np.where(better, np.where(left, f2, f3), np.where(left, f3, fs))
+        x2 = np.where(better, xs, x2)
+        f2 = np.where(better, fs, f2)
+        x1, f1, x3, f3 = nx1, nf1, nx3, nf3
+        # shrink the penetration bracket to the half nearer to the closest approach
+        cx, cy = ev2.dx[:, 1], ev2.dy[:, 1]
+        l1, d1 = _closest(pax, pay, cx, cy)
+        l2, d2 = _closest(cx, cy, pbx, pby)
+        first = d1 <= d2
+        pb = np.where(first, xp, pb)
+        pbx, pby = np.where(first, cx, pbx), np.where(first, cy, pby)
+        pa = np.where(first, pa, xp)
+        pax, pay = np.where(first, pax, cx), np.where(first, pay, cy)
+        lam_p = np.where(first, l1, l2)
+    best[sel] = sub_best
+    return best
 
 
 def _candidates(batch: PassBatch, ctx: RatingContext, prep: FloatArray) -> BoolArray:
@@ -705,83 +850,202 @@ def _candidates(batch: PassBatch, ctx: RatingContext, prep: FloatArray) -> BoolA
     bots = ctx.intercept
     cfg = ctx.config.interception
     p = bots.table
+    k, n = len(bots), len(batch)
     src, tgt = batch.source, batch.target
-    pos = p[:, _PX : _PY + 1]
     own = bots.is_ours
     # shooter and receiver are never obstacles of their own pass
     involved = own[None, :] & (
         (bots.index[None, :] == batch.shooter[:, None])
         | (bots.index[None, :] == batch.receiver[:, None])
     )
-    d_src = np.hypot(pos[None, :, 0] - src[:, 0, None], pos[None, :, 1] - src[:, 1, None])
+    px, py = p[None, :, _PX], p[None, :, _PY]
+    d_src = np.hypot(px - src[:, 0, None], py - src[:, 1, None])
     own_ok = own[None, :] & (d_src < cfg.max_dist_own_bots)
-    # opponents: fast circle at the end of the pass touches the pass line
-    horizon = (batch.duration + prep)[None, :]  # (1, n) evaluated per robot row
-    c_off, r_dyn = _fast_horizon(
-        p, np.broadcast_to(horizon, (len(bots), len(batch))), np.zeros((1, 1))
+    # opponents: fast circle at the end of the pass (no extra reaction) touches the pass line
+    horizon = np.broadcast_to((batch.duration + prep)[None, :], (k, n))
+    c_off, r_dyn = _fast(
+        p, horizon, _col(p, _R_FAST), horizon.max(initial=0.0) > bots.min_cruise_end
     )
-    centre = pos[:, None, :] + p[:, None, _DX : _DY + 1] * c_off[..., None]  # (k, n, 2)
-    ab = tgt - src
-    ab2 = np.maximum(np.sum(ab * ab, axis=1), 1e-18)
-    w = centre - src[None]
-    lam = np.clip(np.sum(w * ab[None], axis=2) / ab2, 0.0, 1.0)
-    dist = np.hypot(w[..., 0] - lam * ab[None, :, 0], w[..., 1] - lam * ab[None, :, 1])
-    opp_ok = (~own)[:, None] & (dist < r_dyn + cfg.dist_to_robot + cfg.min_dist_to_robot)
-    result: BoolArray = (own_ok | opp_ok.T) & ~involved
+    cx = (p[:, _PX, None] + p[:, _DX, None] * c_off).T  # (n, k)
+    cy = (p[:, _PY, None] + p[:, _DY, None] * c_off).T
+    abx, aby = (tgt - src)[:, 0, None], (tgt - src)[:, 1, None]
+    ab2 = np.maximum(abx * abx + aby * aby, 1e-18)
+    wx, wy = cx - src[:, 0, None], cy - src[:, 1, None]
+    lam = np.clip((wx * abx + wy * aby) / ab2, 0.0, 1.0)
+    dist = np.hypot(wx - lam * abx, wy - lam * aby)
+    opp_ok = ~own[None, :] & (dist < r_dyn.T + cfg.dist_to_robot + cfg.min_dist_to_robot)
+    result: BoolArray = (own_ok | opp_ok) & ~involved
     return result
 
 
-def _collect_jobs(batch: PassBatch, ctx: RatingContext, profiles: BallProfiles) -> _Jobs:
+def _sub_ranges(
+    ranges: FloatArray, valid: BoolArray, profiles: BallProfiles
+) -> tuple[FloatArray, FloatArray, IntArray, IntArray, BoolArray]:
+    """Split every range at the ball-profile segment boundaries (so that the ball follows one
+    quadratic on each piece), compacted per pass. Returns (lo, hi, range index, segment index,
+    valid), each (n, S); invalid entries hold zeros.
+    """
+    n, n_r = valid.shape
+    t0 = profiles.t0
+    m = t0.shape[1]
+    seg_end = np.concatenate([t0[:, 1:], np.full((n, 1), np.inf)], axis=1)
+    seg_end = np.where(np.isfinite(seg_end), seg_end, profiles.t_rest[:, None])
+    lo = np.maximum(ranges[:, :, None, 0], t0[:, None, :]).reshape(n, n_r * m)
+    hi = np.minimum(ranges[:, :, None, 1], seg_end[:, None, :]).reshape(n, n_r * m)
+    ok = np.repeat(valid, m, axis=1) & (hi > lo + 1e-12)
+    n_sub = max(int(ok.sum(axis=1).max(initial=0)), 1)
+    order = np.argsort(~ok, axis=1, kind="stable")[:, :n_sub]
+    take = np.take_along_axis
+    ok = take(ok, order, 1)
+    return (
+        np.where(ok, take(lo, order, 1), 0.0),
+        np.where(ok, take(hi, order, 1), 0.0),
+        (order // m).astype(np.int64),
+        (order % m).astype(np.int64),
+        ok,
+    )
+
+
+def _collect_jobs(
+    batch: PassBatch, ctx: RatingContext, profiles: BallProfiles, factor: float
+) -> tuple[_Jobs, BoolArray, FloatArray]:
+    """All sub-range jobs to evaluate.
+
+    Also returns (n,) whether any (robot, range) was collected per pass (spec step 4), and (n,)
+    the least score of the jobs that were skipped because their bound shows they cannot lower
+    the pass's result (1 where such a skipped job has a binary part, else inf).
+    """
     cfg = ctx.config.interception
-    prep = batch.preparation_time if cfg.consider_preparation_time else np.zeros(len(batch))
+    n = len(batch)
+    prep = batch.preparation_time if cfg.consider_preparation_time else np.zeros(n)
     ranges, valid = time_ranges(batch, profiles, ctx.world.field, cfg)
     cand = _candidates(batch, ctx, prep)
-    mask = cand[:, :, None] & valid[:, None, :]
-    i_pass, i_bot, i_range = np.nonzero(mask)
-    marker = ctx.intercept.is_marker[i_bot]
-    pp = prep[i_pass]
-    extra = np.stack(
-        [
-            batch.source[i_pass, 0],
-            batch.source[i_pass, 1],
-            profiles.direction[i_pass, 0],
-            profiles.direction[i_pass, 1],
-            np.where(marker, pp, 0.0),
-            np.where(marker, 0.0, pp),
-        ],
-        axis=1,
-    )
-    params = np.concatenate([ctx.intercept.table[i_bot], extra], axis=1)
-    return _Jobs(
+    collected: BoolArray = np.logical_and(cand.any(axis=1), valid.any(axis=1))
+    s_lo, s_hi, i_rng, i_seg, s_ok = _sub_ranges(ranges, valid, profiles)
+    bots = ctx.intercept
+    pair_pass, pair_bot = np.nonzero(cand)
+    p = bots.table[pair_bot]  # (P, cols)
+    marker = bots.is_marker[pair_bot]
+    pp = prep[pair_pass]
+    shift = np.where(marker, pp, 0.0)  # (P,)
+    add = pp - shift
+    lo, hi, ok = s_lo[pair_pass], s_hi[pair_pass], s_ok[pair_pass]  # (P, S)
+    skipped: FloatArray = np.full(n, np.inf)
+    if cfg.rate_combination is RateCombination.SMALLEST and factor > 0 and _prunable(cfg, ctx):
+        # skip (pass, robot, sub-range) whose score provably stays >= the pass's cut-off U
+        # (1, or 1 + chip penalty): ball sub-segment farther than κ·r_fast(end) from the
+        # bounding circle of the centre path (centre offset in [0, v·t])
+        cut = 1.0 + cfg.chip_kick_penalty * batch.is_chip[pair_pass]
+        kappa = np.maximum(1.0, cut / factor)[:, None]
+        pos_lo = profiles.position(batch.source, s_lo)  # (n, S, 2)
+        pos_hi = profiles.position(batch.source, s_hi)
+        ax, ay = pos_lo[pair_pass, :, 0], pos_lo[pair_pass, :, 1]
+        ex, ey = pos_hi[pair_pass, :, 0] - ax, pos_hi[pair_pass, :, 1] - ay
+        th = hi + shift[:, None]
+        half = 0.5 * _col(p, _SPEED) * th
+        mx = _col(p, _PX) + _col(p, _DX) * half
+        my = _col(p, _PY) + _col(p, _DY) * half
+        # fast circle without the extra reaction time: it contains every circle used below
+        _, r_dyn = _fast(p, th, _col(p, _R_FAST), bool(th.max(initial=0.0) > bots.min_cruise_end))
+        r_dyn = np.where(bots.is_ours[pair_bot][:, None], 0.0, r_dyn)
+        e2 = ex * ex + ey * ey
+        lam = np.clip(((mx - ax) * ex + (my - ay) * ey) / np.where(e2 > 0, e2, 1.0), 0.0, 1.0)
+        gap = np.hypot(mx - ax - lam * ex, my - ay - lam * ey) - half
+        far = ok & (gap >= kappa * (cfg.dist_to_robot + r_dyn))
+        # a skipped part where both circles coincide (own robots; normal opponents during our
+        # preparation) still scores exactly 1
+        r_lo = np.take_along_axis(ranges[..., 0], i_rng, 1)[pair_pass]
+        binary = bots.is_ours[pair_bot][:, None] | (
+            ~marker[:, None] & (r_lo + cfg.time_tolerance < pp[:, None])
+        )
+        has_one = (far & binary).any(axis=1)
+        skipped[pair_pass[has_one]] = 1.0
+        ok = ok & ~far
+    i_pair, i_sub = np.nonzero(ok)
+    i_pass = pair_pass[i_pair]
+    lo, hi = lo[i_pair, i_sub], hi[i_pair, i_sub]
+    rng_idx = i_rng[i_pass, i_sub]
+    rl, rh = ranges[i_pass, rng_idx, 0], ranges[i_pass, rng_idx, 1]
+    tl = cfg.time_tolerance + cfg.relative_time_tolerance * np.abs(rl)
+    tr = cfg.time_tolerance + cfg.relative_time_tolerance * np.abs(rh)
+    sc_lo = np.maximum(lo, rl + tl)
+    sc_hi = np.minimum(hi, rh - tr)
+    # a range shorter than both tolerances is scored at its middle only
+    short = rh - rl <= tl + tr
+    mid = np.clip(0.5 * (rl + rh), lo, hi)
+    sc_lo = np.where(short, mid, sc_lo)
+    sc_hi = np.where(short, mid, sc_hi)
+    empty = sc_hi < sc_lo  # sub-range entirely inside a tolerance band: penetration only
+    sc_lo = np.where(empty, lo, sc_lo)
+    sc_hi = np.where(empty, lo - 1.0, sc_hi)
+    seg = i_seg[i_pass, i_sub]
+    table = p[i_pair]
+    params = np.empty((i_pass.size, _N_BOT_COLS + 11))
+    params[:, :_N_BOT_COLS] = table
+    params[:, _WX] = table[:, _PX] - batch.source[i_pass, 0]
+    params[:, _WY] = table[:, _PY] - batch.source[i_pass, 1]
+    params[:, _UX : _UY + 1] = profiles.direction[i_pass]
+    params[:, _SHIFT] = shift[i_pair]
+    a = add[i_pair]
+    params[:, _RFA] = table[:, _R_FAST] + a
+    params[:, _RSA] = table[:, _R_SLOW] + a
+    params[:, _TK] = profiles.t0[i_pass, seg]
+    params[:, _SK] = profiles.s0[i_pass, seg]
+    params[:, _VK] = profiles.v0[i_pass, seg]
+    params[:, _HK] = 0.5 * profiles.a[i_pass, seg]
+    n_r = ranges.shape[1]
+    jobs = _Jobs(
         pass_index=i_pass.astype(np.int64),
-        bot_index=i_bot.astype(np.int64),
-        lo=ranges[i_pass, i_range, 0],
-        hi=ranges[i_pass, i_range, 1],
+        group=((i_pass * len(bots) + pair_bot[i_pair]) * n_r + rng_idx).astype(np.int64),
+        lo=lo,
+        hi=hi,
+        lo_s=sc_lo,
+        hi_s=sc_hi,
         params=params,
-        rows=i_pass.astype(np.int64),
+    )
+    return jobs, collected, skipped
+
+
+def _prunable(cfg: InterceptionConfig, ctx: RatingContext) -> bool:
+    """The pruning bound assumes the slow robot is no faster than the fast one."""
+    lim = ctx.world.their_limits
+    return (
+        cfg.slow_vel <= lim.v_max
+        and cfg.slow_acc <= lim.acc_max
+        and (cfg.slow_reaction_time >= cfg.fast_reaction_time)
     )
 
 
-def _combine(
-    minima: FloatArray, pass_index: IntArray, n: int, combination: RateCombination
-) -> tuple[FloatArray, BoolArray]:
-    """Per-pass combination of the job minima; returns (raw score, collected-any)."""
-    collected = np.bincount(pass_index, minlength=n) > 0
-    intercepted = np.zeros(n, dtype=bool)
-    np.logical_or.at(intercepted, pass_index, minima <= 0)
+def _combine(minima: FloatArray, jobs: _Jobs, n: int, combination: RateCombination) -> FloatArray:
+    """Per-pass combination of the job minima (inf where a pass has no job)."""
     if combination is RateCombination.SMALLEST:
         out = np.full(n, np.inf)
-        np.minimum.at(out, pass_index, minima)
-    elif combination is RateCombination.RECIPROCAL_SUM:
+        np.minimum.at(out, jobs.pass_index, minima)
+        return out
+    # first the minimum per (robot, range), then the combination over those
+    groups, inverse = np.unique(jobs.group, return_inverse=True)
+    per_group = np.full(groups.size, np.inf)
+    np.minimum.at(per_group, inverse, minima)
+    owner = np.zeros(groups.size, dtype=np.int64)
+    owner[inverse] = jobs.pass_index
+    intercepted = np.zeros(n, dtype=bool)
+    intercepted[owner[per_group <= 0]] = True
+    if combination is RateCombination.RECIPROCAL_SUM:
         inv = np.zeros(n)
-        np.add.at(inv, pass_index, 1.0 / np.where(minima > 0, minima, 1.0))
-        out = 1.0 / np.where(inv > 0, inv, 1.0)
+        np.add.at(inv, owner, 1.0 / np.where(per_group > 0, per_group, 1.0))
+        out = np.where(inv > 0, 1.0 / np.where(inv > 0, inv, 1.0), np.inf)
     else:
         prod = np.ones(n)
-        np.multiply.at(prod, pass_index, 1.0 - minima)
+        np.multiply.at(prod, owner, 1.0 - per_group)
         out = 1.0 - prod
-    out = np.where(intercepted, 0.0, out)
-    return out, collected
+    result: FloatArray = np.where(intercepted, 0.0, out)
+    return result
+
+
+def _accel_bound(ctx: RatingContext) -> float:
+    """Bound on the relative acceleration of ball and circle centre [m/s²] (penetration bound)."""
+    lim = ctx.world.their_limits
+    return abs(ctx.ball.acc_slide) + max(lim.acc_max, ctx.world.our_limits.acc_max) + 1.0
 
 
 def interception_scores(batch: PassBatch, ctx: RatingContext) -> FloatArray:
@@ -791,12 +1055,14 @@ def interception_scores(batch: PassBatch, ctx: RatingContext) -> FloatArray:
         return np.zeros(0)
     cfg = ctx.config.interception
     profiles = BallProfiles.build(batch, ctx.ball)
-    jobs = _collect_jobs(batch, ctx, profiles)
     factor = max(0.0, cfg.scoring_factor + ctx.scoring_factor_offset)
-    if jobs.lo.shape[0] == 0:
-        return np.ones(n)
-    minima = _minimise(jobs, profiles, factor, cfg)
-    raw, collected = _combine(minima, jobs.pass_index, n, cfg.rate_combination)
+    jobs, collected, skipped = _collect_jobs(batch, ctx, profiles, factor)
+    raw = skipped
+    if jobs.lo.size:
+        max_h = float(np.max(jobs.hi + jobs.params[:, _SHIFT]))
+        phase3 = max_h > ctx.intercept.min_cruise_end
+        minima = _minimise(jobs, factor, cfg, phase3, n, _accel_bound(ctx))
+        raw = np.minimum(raw, _combine(minima, jobs, n, cfg.rate_combination))
     raw = raw - cfg.chip_kick_penalty * batch.is_chip
     result: FloatArray = np.clip(np.where(collected, raw, 1.0), 0.0, 1.0)
     return result
@@ -807,8 +1073,6 @@ class InterceptionRater:
 
     def rate(self, batch: PassBatch, ctx: RatingContext) -> FloatArray:
         """(n,) scores in [0, 1]."""
-        from heuristics.rating.dynamic import apply_zone_bonus
-
         raw = interception_scores(batch, ctx)
         if ctx.zone_bonus is None or len(batch) == 0:
             return raw
@@ -824,34 +1088,44 @@ def score_function(
 
     For tests and plots: ``bot_index`` is a row of ``ctx.intercept``; no range restriction.
     """
+    s, _ = _pair_eval(batch, ctx, pass_index, bot_index, times)
+    return s
+
+
+def penetration_function(
+    batch: PassBatch, ctx: RatingContext, pass_index: int, bot_index: int, times: FloatArray
+) -> FloatArray:
+    """``|C − P_t| − r_slow`` [m] of one (pass, robot) pair at ball ``times`` (X,)."""
+    _, pen = _pair_eval(batch, ctx, pass_index, bot_index, times)
+    return pen
+
+
+def _pair_eval(
+    batch: PassBatch, ctx: RatingContext, pass_index: int, bot_index: int, times: FloatArray
+) -> tuple[FloatArray, FloatArray]:
     cfg = ctx.config.interception
     sub = batch.take([pass_index])
-    profiles = BallProfiles.build(sub, ctx.ball)
-    prep = sub.preparation_time if cfg.consider_preparation_time else np.zeros(1)
+    prof = BallProfiles.build(sub, ctx.ball)
+    prep = float(sub.preparation_time[0]) if cfg.consider_preparation_time else 0.0
     marker = bool(ctx.intercept.is_marker[bot_index])
-    extra = np.array(
-        [
-            [
-                sub.source[0, 0],
-                sub.source[0, 1],
-                profiles.direction[0, 0],
-                profiles.direction[0, 1],
-                prep[0] if marker else 0.0,
-                0.0 if marker else prep[0],
-            ]
-        ]
-    )
-    params = np.concatenate([ctx.intercept.table[[bot_index]], extra], axis=1)
-    t = np.asarray(times, dtype=np.float64).reshape(1, -1)
-    jobs = _Jobs(
-        pass_index=np.zeros(1, np.int64),
-        bot_index=np.array([bot_index]),
-        lo=t[:, 0],
-        hi=t[:, -1],
-        params=params,
-        rows=np.zeros(1, np.int64),
-    )
+    t = np.asarray(times, dtype=np.float64).reshape(-1)
+    # one job per time so that each gets its own ball segment
+    seg = np.clip((t[:, None] >= prof.t0[0, 1:][None, :]).sum(axis=1), 0, prof.t0.shape[1] - 1)
+    row = ctx.intercept.table[bot_index]
+    extra = np.empty((t.size, 11))
+    extra[:, 0] = row[_PX] - sub.source[0, 0]
+    extra[:, 1] = row[_PY] - sub.source[0, 1]
+    extra[:, 2:4] = prof.direction[0]
+    extra[:, 4] = prep if marker else 0.0
+    add = 0.0 if marker else prep
+    extra[:, 5] = row[_R_FAST] + add
+    extra[:, 6] = row[_R_SLOW] + add
+    extra[:, 7] = prof.t0[0, seg]
+    extra[:, 8] = prof.s0[0, seg]
+    extra[:, 9] = prof.v0[0, seg]
+    extra[:, 10] = 0.5 * prof.a[0, seg]
+    params = np.concatenate([np.repeat(row[None], t.size, axis=0), extra], axis=1)
+    tc = np.minimum(t, prof.t_rest[0])[:, None]
     factor = max(0.0, cfg.scoring_factor + ctx.scoring_factor_offset)
-    score, _ = _evaluate(jobs, t, profiles, factor, cfg)
-    result: FloatArray = score[0]
-    return result
+    ev = _evaluate(params, tc, factor, cfg, True)
+    return ev.score[:, 0], ev.pen[:, 0]
