@@ -127,6 +127,7 @@ from heuristics.world import GameState, WorldState
 from heuristics.zones import ZoneGrid
 from ssl_env import behaviours as bh
 from ssl_env.actions import (
+    INTERCEPTION_COLUMN,
     Intent,
     IntentKind,
     SlotTable,
@@ -927,7 +928,7 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
         if d and d["output"] is not None and len(d["output"].batch):
             out = d["output"]
             candidates = out.batch.target
-            cand_scores = np.asarray(out.score_array)[:, 2]
+            cand_scores = np.asarray(out.score_array)[:, INTERCEPTION_COLUMN]
             if out.selected is not None:
                 selected_target = out.batch.target[out.selected]
         return {
