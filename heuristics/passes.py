@@ -800,12 +800,126 @@ def chip_kick_speed(
     def travel(dd: FloatArray, vv: FloatArray) -> tuple[FloatArray, FloatArray]:
         return chip_travel(dd, vv, ball, cfg.chip_angle)
 
-    brent = cfg.kick_speed_search == "brent"
-    v = _max_end(d, v, cfg.receiving_speed_chip, travel, cfg.speed_tolerance, brent)
     t_min = np.broadcast_to(np.asarray(min_duration, dtype=np.float64), d.shape)
-    v = _min_travel(d, v, t_min, travel, cfg.speed_tolerance, brent)
+    if cfg.kick_speed_search == "brent":
+        v = _max_end(d, v, cfg.receiving_speed_chip, travel, cfg.speed_tolerance, brent=True)
+        v = _min_travel(d, v, t_min, travel, cfg.speed_tolerance, brent=True)
+    else:
+        p = _ball_params(ball)
+        v = _chip_search(d, v, np.full(d.shape, cfg.receiving_speed_chip), p, cfg, "speed")
+        v = _chip_search(d, v, t_min, p, cfg, "time")
     result: FloatArray = np.minimum(v, max_kick_speed)
     return result
+
+
+def _chip_search(
+    distance: FloatArray,
+    desired: FloatArray,
+    goal: FloatArray,
+    ball: BallParams,
+    cfg: PassCreationConfig,
+    quantity: str,
+) -> FloatArray:
+    """Chip ``maxEnd`` (``quantity="speed"``: largest speed <= ``desired`` arriving at most at
+    ``goal`` m/s) or ``minTravel`` (``"time"``: largest speed <= ``desired`` needing at least
+    ``goal`` s), solved in closed form where possible.
+
+    With the hop structure fixed, a chip's horizontal speed in hop ``j`` is ``v h_j``, the hop
+    starts at time ``v T_j`` and distance ``v² D_j``; the rolling phase after ``N`` hops follows
+    the roll deceleration. ``T(v) = goal`` is then linear/quadratic in ``v`` per phase, and
+    ``v_end(v) = goal`` has one root per phase. The answer is the largest candidate that is a
+    true solution (checked by evaluating the model) or a point where the quantity jumps (hop
+    count changes at the hop-height thresholds; the target leaving a hop at ``v = sqrt(d/D_j)``).
+    Rows whose best candidate fails the final check fall back to the bracketing search; rows
+    without any candidate keep ``desired`` (no speed reaches the goal).
+    """
+    d = distance
+    if quantity == "time":
+        t, _ = chip_travel(d, desired, ball, cfg.chip_angle)
+        need = t < goal
+    else:
+        _, s = chip_travel(d, desired, ball, cfg.chip_angle)
+        need = s > goal
+    if not need.any():
+        return desired
+    idx = np.flatnonzero(need)
+    dd, vd, g = d[idx], desired[idx], goal[idx]
+    v_thr, cum_t, cum_d, hop_v = _chip_tables(ball, float(cfg.chip_angle))
+    j_max = min(int(np.searchsorted(v_thr, float(vd.max()))) + 1, _MAX_HOPS)
+    j = np.arange(j_max + 1)
+    h, ct, cd = hop_v[j], cum_t[j], cum_d[j]
+    a_r = ball.acc_roll
+    dc, gc = dd[:, None], g[:, None]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        if quantity == "time":
+            # in air, hop j: (T_j h_j - D_j) v² - t h_j v + d = 0
+            qa = ct * h - cd
+            qb = -gc * h
+            air = _quadratic_roots(np.broadcast_to(qa, qb.shape), qb, np.broadcast_to(dc, qb.shape))
+            # rolling after N hops: tau = t - T_N v, d - D_N v² = h_N v tau + a_r tau²/2
+            ra = cd - h * ct + 0.5 * a_r * ct * ct
+            rb = gc * (h - a_r * ct)
+            rc = 0.5 * a_r * gc * gc - dc
+            roll = _quadratic_roots(
+                np.broadcast_to(ra, rb.shape), rb, np.broadcast_to(rc, rb.shape)
+            )
+            exact = np.concatenate([air, roll], axis=1)
+        else:
+            air = gc / h
+            roll = np.sqrt((gc * gc - 2.0 * a_r * dc) / (h * h - 2.0 * a_r * cd))
+            exact = np.concatenate([air, roll], axis=1)
+        leave = np.sqrt(dc / cd[1:])
+    jumps = np.concatenate([np.broadcast_to(v_thr[j], dc.shape[:1] + j.shape), leave], axis=1)
+    jumps = jumps * (1.0 - 1e-10)
+    cand = np.concatenate([exact, jumps], axis=1)
+    n_exact = exact.shape[1]
+    rows, cols = cand.shape
+    flat_v = np.where(np.isfinite(cand) & (cand > 0), cand, 1.0).ravel()
+    t_c, s_c = chip_travel(np.repeat(dd, cols), flat_v, ball, cfg.chip_angle)
+    value = (t_c if quantity == "time" else s_c).reshape(rows, cols)
+    tol = 1e-9 * np.maximum(1.0, gc)
+    is_exact = np.arange(cols) < n_exact
+    if quantity == "time":
+        ok = np.where(is_exact, np.abs(value - gc) <= tol, value >= gc) & np.isfinite(value)
+    else:
+        ok = np.where(is_exact, np.abs(value - gc) <= tol, value <= gc)
+    ok &= np.isfinite(cand) & (cand > 0) & (cand <= vd[:, None] * (1.0 + 1e-12))
+    best = np.max(np.where(ok, cand, -np.inf), axis=1)
+    found = np.isfinite(best)
+    # nudge onto the safe side (a hair slower: longer and slower arrival) and verify
+    best = np.where(found, best * (1.0 - 1e-10), vd)
+    t_b, s_b = chip_travel(dd, best, ball, cfg.chip_angle)
+    verified = found & ((t_b >= g) if quantity == "time" else (s_b <= g))
+    out = desired.copy()
+    out[idx[verified]] = best[verified]
+    # no candidate at all: no speed gives the goal (a too-short chip, rejected later); a
+    # candidate that fails verification (rounding at a phase boundary): bracketing search
+    rest = idx[found & ~verified]
+    if rest.size:
+
+        def travel(d_: FloatArray, v_: FloatArray) -> tuple[FloatArray, FloatArray]:
+            return chip_travel(d_, v_, ball, cfg.chip_angle)
+
+        if quantity == "time":
+            out[rest] = _min_travel(d[rest], desired[rest], goal[rest], travel, cfg.speed_tolerance)
+        else:
+            out[rest] = _max_end(
+                d[rest], desired[rest], float(goal[0]), travel, cfg.speed_tolerance
+            )
+    return out
+
+
+def _quadratic_roots(a: FloatArray, b: FloatArray, c: FloatArray) -> FloatArray:
+    """Both real roots of ``a x² + b x + c = 0`` (NaN where none; the linear root if a = 0),
+    shape ``a.shape[:-1] + (2 a.shape[-1],)``."""
+    disc = b * b - 4.0 * a * c
+    sq = np.sqrt(np.where(disc >= 0, disc, np.nan))
+    # numerically stable form: q = -(b + sign(b) sqrt(disc)) / 2, roots q / a and c / q
+    q = -0.5 * (b + np.where(b >= 0, 1.0, -1.0) * sq)
+    linear = np.abs(a) < 1e-14
+    r1 = np.where(linear, -c / np.where(b != 0, b, np.nan), q / np.where(linear, 1.0, a))
+    r2 = np.where(q != 0, c / q, np.nan)
+    return np.concatenate([r1, np.where(linear, np.nan, r2)], axis=-1)
 
 
 def redirect_angle(

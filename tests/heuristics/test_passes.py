@@ -360,3 +360,35 @@ def test_closed_form_straight_search_equals_bisection() -> None:
     t_bis, _ = flat_travel(d, bisected)
     assert np.all(~np.isfinite(t_bis[~feasible]) | (t_bis[~feasible] < t_min[~feasible]))
     assert feasible.mean() > 0.5
+
+
+def test_chip_closed_form_search_matches_bracketing() -> None:
+    from heuristics.passes import _chip_search, _max_end, _min_travel
+
+    rng = np.random.default_rng(9)
+    n = 2000
+    d = rng.uniform(0.3, 11.0, n)
+    t_min = rng.uniform(0.0, 3.0, n)
+    params, cfg = BallParams(), PassCreationConfig()
+
+    def travel(dd: np.ndarray, vv: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        return chip_travel(dd, vv, params)
+
+    v6 = chip_speed_for_touchdown(d, 6)
+    closed = _chip_search(d, v6, np.full(n, 2.5), params, cfg, "speed")
+    np.testing.assert_allclose(closed, _max_end(d, v6, 2.5, travel, 1e-8), atol=1e-6)
+    _, s = chip_travel(d, closed)
+    assert np.all(s <= 2.5 + 1e-12)
+    fast = _chip_search(d, closed, t_min, params, cfg, "time")
+    grid = _min_travel(d, closed, t_min, travel, 1e-8)
+    t_fast, _ = chip_travel(d, fast)
+    t_grid, _ = chip_travel(d, grid)
+    ok_fast = np.isfinite(t_fast) & (t_fast >= t_min)
+    ok_grid = np.isfinite(t_grid) & (t_grid >= t_min)
+    # wherever the bracketing search finds a long-enough chip, the closed form does too, and
+    # it is never slower than needed (it is the largest such speed)
+    assert np.all(ok_fast[ok_grid])
+    assert np.all(fast[ok_grid] >= grid[ok_grid] - 1e-6)
+    # and where a solution exists it takes the minimum duration (up to rounding)
+    need = ok_fast & (t_min > 0) & (fast < closed)
+    np.testing.assert_allclose(t_fast[need], t_min[need], atol=1e-7)
