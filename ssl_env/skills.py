@@ -9,13 +9,14 @@ may not enter (every robot out of the opponent's, everybody but the keeper out o
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from heuristics.ball import BallParams
-from heuristics.geometry import Field
+from heuristics.ball import BallParams, FlatBallTrajectory
+from heuristics.geometry import BALL_RADIUS, ROBOT_RADIUS, Field
 from heuristics.passes import KickType
 from heuristics.world import WorldState
 from ssl_env.physics import KickCommand, RobotCommand
@@ -35,6 +36,9 @@ class SkillConfig:
         intercept_horizon: latest ball time considered for an interception [s].
         intercept_dt: time step of the interception search [s].
         reaction_time: delay assumed before a robot reacts when estimating reach times [s].
+        ball_approach_speed: speed cap for the final push onto the ball [m/s] (slow enough to
+            capture it instead of bouncing it away).
+        moving_ball_speed: a ball faster than this [m/s] is intercepted before it is kicked.
     """
 
     approach_distance: float = 0.2
@@ -43,22 +47,107 @@ class SkillConfig:
     intercept_horizon: float = 4.0
     intercept_dt: float = 0.05
     reaction_time: float = 0.0
+    ball_approach_speed: float = 1.0
+    moving_ball_speed: float = 0.5
+
+    def __post_init__(self) -> None:
+        for key in self.__dataclass_fields__:
+            value = getattr(self, key)
+            if not np.isfinite(value) or value < 0:
+                raise ValueError(f"SkillConfig.{key} must be >= 0 and finite, got {value!r}")
+        if self.intercept_dt <= 0 or self.ball_approach_speed <= 0:
+            raise ValueError("SkillConfig.intercept_dt and ball_approach_speed must be positive")
+
+
+_DEFAULT = SkillConfig()
+_DRIBBLER_REACH = BALL_RADIUS
+"""Centre of a ball touching the dribbler is this far in front of the flat face [m]."""
+
+
+def _cfg(config: SkillConfig | None) -> SkillConfig:
+    return _DEFAULT if config is None else config
+
+
+def _point(value: ArrayLike, name: str) -> FloatArray:
+    arr = np.asarray(value, dtype=np.float64).reshape(-1)
+    if arr.shape != (2,) or not np.all(np.isfinite(arr)):
+        raise ValueError(f"{name} must be a finite (x, y) point [m], got {value!r}")
+    return arr
+
+
+def _robot(world: WorldState, robot: int) -> int:
+    if isinstance(robot, bool) or not isinstance(robot, (int, np.integer)):
+        raise ValueError(f"robot must be an int index, got {robot!r}")
+    if not 0 <= robot < world.n_ours:
+        raise ValueError(f"robot {robot} out of range (team has {world.n_ours} robots)")
+    return int(robot)
+
+
+def _angle(vec: FloatArray) -> float:
+    return math.atan2(float(vec[1]), float(vec[0]))
+
+
+def _unit(vec: FloatArray) -> FloatArray:
+    n = float(np.hypot(vec[0], vec[1]))
+    return vec / n if n > 1e-9 else np.array([1.0, 0.0])
 
 
 def keep_out_of_penalty_areas(
     field: Field, points: ArrayLike, is_keeper: ArrayLike, margin: float
 ) -> FloatArray:
-    """Move target points (k, 2) out of the penalty areas their robots may not enter.
+    """Move target points (k, 2) out of the penalty areas their robots may not enter and inside
+    the field walls.
 
     ``is_keeper`` (k,) bool: keepers may be in their own (−x) area, never in the opponent's.
-    Points are pushed to the nearest edge of the area grown by robot radius + ``margin``.
+    A point inside a forbidden area grown by robot radius + ``margin`` is pushed to the nearest
+    field-side edge of that grown area. Returns a new (k, 2) array.
     """
-    raise NotImplementedError
+    pts = np.array(points, dtype=np.float64).reshape(-1, 2)
+    keeper = np.broadcast_to(np.asarray(is_keeper, dtype=bool), (len(pts),))
+    grow = ROBOT_RADIUS + margin
+    for area, applies in (
+        (field.their_penalty_area, np.ones(len(pts), dtype=bool)),
+        (field.our_penalty_area, ~keeper),
+    ):
+        grown = area.with_margin(grow)
+        inside = applies & grown.contains_or_behind(pts)
+        if not inside.any():
+            continue
+        p = pts[inside]
+        to_front = np.abs(p[:, 0] - grown.front_x)
+        to_side = grown.width / 2 - np.abs(p[:, 1])
+        front = to_front <= to_side
+        p[front, 0] = grown.front_x
+        side = ~front
+        p[side, 1] = np.where(p[side, 1] >= 0, 1.0, -1.0) * grown.width / 2
+        pts[inside] = p
+    walls = field.rect_with_boundary.with_margin(-ROBOT_RADIUS)
+    pts[:, 0] = np.clip(pts[:, 0], walls.x_min, walls.x_max)
+    pts[:, 1] = np.clip(pts[:, 1], walls.y_min, walls.y_max)
+    return pts
+
+
+def _legal(world: WorldState, robot: int, target: FloatArray, config: SkillConfig) -> FloatArray:
+    keeper = world.our_keeper is not None and robot == world.our_keeper
+    legal: FloatArray = keep_out_of_penalty_areas(
+        world.field, target[None], [keeper], config.area_margin
+    )[0]
+    return legal
+
+
+def _front(world: WorldState) -> float:
+    return world.our_limits.center_to_dribbler
 
 
 def ball_at_dribbler(world: WorldState, robot: int, tolerance: float = 0.03) -> bool:
-    """Whether the ball touches (within ``tolerance`` [m]) robot ``robot``'s dribbler."""
-    raise NotImplementedError
+    """Whether robot ``robot`` holds the ball (``world.ball_handler``) or the ball centre lies
+    within ``tolerance`` [m] of where a ball touching its dribbler would be."""
+    r = _robot(world, robot)
+    if world.ball_handler == r and world.ball_z == 0.0:
+        touching = world.kicker_pos(True, _DRIBBLER_REACH)[r]
+        return bool(np.hypot(*(world.ball_pos - touching)) < max(tolerance, 0.05))
+    touching = world.kicker_pos(True, _DRIBBLER_REACH)[r]
+    return bool(np.hypot(*(world.ball_pos - touching)) < tolerance) and world.ball_z < 0.05
 
 
 def move_to(
@@ -68,10 +157,22 @@ def move_to(
     orientation: float | None = None,
     *,
     dribble: bool = False,
+    max_speed: float | None = None,
     config: SkillConfig | None = None,
 ) -> RobotCommand:
-    """Drive to ``target`` (2,) facing ``orientation`` (default: face the ball)."""
-    raise NotImplementedError
+    """Drive to ``target`` (2,) facing ``orientation`` [rad] (default: face the ball), kept
+    out of forbidden penalty areas and inside the walls."""
+    cfg = _cfg(config)
+    r = _robot(world, robot)
+    goal = _legal(world, r, _point(target, "target"), cfg)
+    if orientation is None:
+        orientation = _angle(world.ball_pos - world.our_pos[r])
+    return RobotCommand(
+        (float(goal[0]), float(goal[1])),
+        float(orientation),
+        dribble=dribble,
+        max_speed=max_speed,
+    )
 
 
 def kick_to(
@@ -84,19 +185,77 @@ def kick_to(
 ) -> RobotCommand:
     """Get the ball and kick it towards ``target`` (2,) at ``speed`` [m/s].
 
-    Without the ball: approach it from behind (on the target line), then push onto it with the
-    kicker armed. With the ball at the dribbler: turn towards the target while dribbling; the
-    kicker fires once aligned.
+    A rolling ball is intercepted first. Without the ball: drive to a point behind it on the
+    target line (going around it if needed), then push onto it slowly with the kicker armed and
+    the dribbler on. With the ball at the dribbler: turn towards the target; the kicker fires
+    once aligned (physics: ``kick_orientation_tolerance``).
     """
-    raise NotImplementedError
+    cfg = _cfg(config)
+    r = _robot(world, robot)
+    goal = _point(target, "target")
+    if not isinstance(kick, KickType):
+        raise ValueError(f"kick must be a KickType, got {kick!r}")
+    armed = KickCommand(kick, float(speed))
+    ball, pos = world.ball_pos, world.our_pos[r]
+    if ball_at_dribbler(world, r):
+        facing = _angle(goal - pos)
+        return RobotCommand((float(pos[0]), float(pos[1])), facing, dribble=True, kick=armed)
+    if world.ball_speed > cfg.moving_ball_speed:
+        cmd = intercept_ball(world, r, config=cfg)
+        return RobotCommand(cmd.target_pos, cmd.target_orientation, dribble=True)
+    direction = _unit(goal - ball)
+    facing = _angle(direction)
+    front = _front(world) + _DRIBBLER_REACH
+    rel = pos - ball
+    along = float(rel @ direction)
+    lateral = float(abs(rel[0] * direction[1] - rel[1] * direction[0]))
+    behind = ball - direction * (front + cfg.approach_distance)
+    angle_error = abs(
+        math.remainder(float(world.our_orientation[r]) - facing, 2 * math.pi)  # type: ignore[index]
+    )
+    if (
+        along < -front + 0.02
+        and lateral < cfg.align_tolerance
+        and angle_error < cfg.align_tolerance
+    ):
+        onto = ball - direction * (front - 0.02)
+        return RobotCommand(
+            (float(onto[0]), float(onto[1])),
+            facing,
+            dribble=True,
+            kick=armed,
+            max_speed=cfg.ball_approach_speed,
+        )
+    if along > -front and lateral < ROBOT_RADIUS + BALL_RADIUS + 0.05:
+        # on the wrong side of the ball: go around it, not through it
+        side = np.array([-direction[1], direction[0]])
+        if float(rel @ side) < 0:
+            side = -side
+        around = ball + side * (ROBOT_RADIUS + cfg.approach_distance)
+        return move_to(world, r, around, facing, config=cfg)
+    return move_to(world, r, behind, facing, config=cfg)
 
 
 def receive_at(
     world: WorldState, robot: int, target: ArrayLike, config: SkillConfig | None = None
 ) -> RobotCommand:
-    """Wait at ``target`` (2,) (moved onto the rolling ball's path when it comes this way),
-    facing the ball with the dribbler on, to capture it."""
-    raise NotImplementedError
+    """Wait at ``target`` (2,) facing the ball with the dribbler on, to capture it; when the
+    ball rolls this way, stand on its path (the target projected onto the ball's line) so the
+    dribbler meets it."""
+    cfg = _cfg(config)
+    r = _robot(world, robot)
+    spot = _point(target, "target")
+    ball = world.ball_pos
+    facing = _angle(ball - spot)
+    if world.ball_speed > cfg.moving_ball_speed:
+        heading = _unit(world.ball_vel)
+        along = float((spot - ball) @ heading)
+        if along > 0:
+            on_path = ball + heading * along
+            if float(np.hypot(*(on_path - spot))) < 1.0:
+                facing = _angle(-heading)
+                spot = on_path + heading * (_front(world) + _DRIBBLER_REACH)
+    return move_to(world, r, spot, facing, dribble=True, config=cfg)
 
 
 def redirect_at(
@@ -108,8 +267,52 @@ def redirect_at(
     kick: KickType = KickType.STRAIGHT,
     config: SkillConfig | None = None,
 ) -> RobotCommand:
-    """Stand at ``target`` facing ``next_target`` with a one-touch kick at ``speed`` armed."""
-    raise NotImplementedError
+    """Stand so the dribbler is at ``target`` (2,) facing ``next_target`` (2,), with a
+    one-touch kick at ``speed`` [m/s] armed (physics kicks on contact)."""
+    cfg = _cfg(config)
+    r = _robot(world, robot)
+    spot = _point(target, "target")
+    out = _unit(_point(next_target, "next_target") - spot)
+    if world.ball_speed > cfg.moving_ball_speed:
+        heading = _unit(world.ball_vel)
+        along = float((spot - world.ball_pos) @ heading)
+        if along > 0:
+            on_path = world.ball_pos + heading * along
+            if float(np.hypot(*(on_path - spot))) < 0.5:
+                spot = on_path
+    centre = spot - out * (_front(world) + _DRIBBLER_REACH)
+    goal = _legal(world, r, centre, cfg)
+    return RobotCommand(
+        (float(goal[0]), float(goal[1])),
+        _angle(out),
+        kick=KickCommand(kick, float(speed)),
+        redirect=True,
+    )
+
+
+def reach_times(
+    robot_pos: FloatArray,
+    robot_vel: FloatArray,
+    points: FloatArray,
+    v_max: float,
+    acc_max: float,
+) -> FloatArray:
+    """Optimistic time [s] for robots to *reach* points (no stop): full acceleration along the
+    straight line from their current velocity component, capped at ``v_max``.
+
+    ``robot_pos``, ``robot_vel`` (k, 2); ``points`` (k, m, 2) or (m, 2) -> (k, m).
+    """
+    delta = points - robot_pos[:, None, :]
+    dist = np.hypot(delta[..., 0], delta[..., 1])
+    safe = np.maximum(dist, 1e-9)
+    v0 = (delta[..., 0] * robot_vel[:, None, 0] + delta[..., 1] * robot_vel[:, None, 1]) / safe
+    v0 = np.minimum(v0, v_max)
+    t_acc = (v_max - v0) / acc_max
+    d_acc = (v0 + v_max) / 2 * t_acc
+    short = (np.sqrt(np.maximum(v0 * v0 + 2 * acc_max * dist, 0.0)) - v0) / acc_max
+    long = t_acc + (dist - d_acc) / v_max
+    result: FloatArray = np.where(dist <= d_acc, short, long)
+    return result
 
 
 def intercept_points(
@@ -123,16 +326,36 @@ def intercept_points(
     horizon: float = 4.0,
     dt: float = 0.05,
     reaction_time: float = 0.0,
+    field: Field | None = None,
 ) -> tuple[FloatArray, FloatArray]:
     """Earliest reachable points on the rolling ball's predicted path, vectorised over robots.
 
     The ball follows the flat model from ``ball_pos`` (2,), ``ball_vel`` (2,) (rolling);
     ``robot_pos``, ``robot_vel`` (k, 2). For each robot, the first sampled ball time ``t``
-    (step ``dt`` up to ``horizon``) at which the robot can be there (bang-bang time with
-    ``v_max``, ``acc_max`` plus ``reaction_time``) wins; if none is reachable, the ball's rest
-    point (or its position at the horizon). Returns ``(points (k, 2), times (k,))``.
+    (step ``dt`` up to ``horizon``) at which the robot can be there (:func:`reach_times` with
+    ``v_max``, ``acc_max`` plus ``reaction_time``) wins; if none is reachable, the ball's
+    position at the end of the horizon (its rest point if it stops before). With ``field``,
+    points beyond the field walls are not considered. Returns ``(points (k, 2), times (k,))``
+    (``times``: when the ball gets there).
     """
-    raise NotImplementedError
+    bp, bv = _point(ball_pos, "ball_pos"), _point(ball_vel, "ball_vel")
+    rp = np.asarray(robot_pos, dtype=np.float64).reshape(-1, 2)
+    rv = np.asarray(robot_vel, dtype=np.float64).reshape(-1, 2)
+    if rv.shape != rp.shape:
+        raise ValueError(f"robot_vel must have shape {rp.shape}, got {rv.shape}")
+    traj = FlatBallTrajectory.from_rolling(bp, bv, params)
+    t_rest = float(traj.time_at_rest)
+    times = np.arange(0.0, min(horizon, t_rest) + dt, dt)
+    times = np.minimum(times, min(horizon, t_rest))
+    path = traj.pos_at(times)
+    if field is not None:
+        inside = field.is_inside_walls(path, margin=-BALL_RADIUS)
+        last = int(np.argmin(inside)) if not inside.all() else len(times)
+        times, path = times[: max(last, 1)], path[: max(last, 1)]
+    robot_t = reach_times(rp, rv, path, v_max, acc_max) + reaction_time
+    ok = robot_t <= times[None, :]
+    first = np.where(ok.any(axis=1), np.argmax(ok, axis=1), len(times) - 1)
+    return path[first], times[first]
 
 
 def intercept_ball(
@@ -141,8 +364,44 @@ def intercept_ball(
     params: BallParams | None = None,
     config: SkillConfig | None = None,
 ) -> RobotCommand:
-    """Go to the earliest reachable point on the ball's path, face the ball, dribble."""
-    raise NotImplementedError
+    """Go for the ball with the dribbler on: a ball at rest (or slow) is approached directly
+    (slowly for the last half metre); a rolling ball at the earliest reachable point of its
+    path (:func:`intercept_points`), facing the ball so it meets the dribbler."""
+    cfg = _cfg(config)
+    r = _robot(world, robot)
+    pos, ball = world.our_pos[r], world.ball_pos
+    front = _front(world) + _DRIBBLER_REACH
+    if world.ball_speed <= cfg.moving_ball_speed:
+        direction = _unit(ball - pos)
+        dist = float(np.hypot(*(ball - pos)))
+        onto = ball - direction * (front - 0.02)
+        near = dist < front + 0.5
+        return move_to(
+            world,
+            r,
+            onto,
+            _angle(direction),
+            dribble=True,
+            max_speed=cfg.ball_approach_speed if near else None,
+            config=cfg,
+        )
+    limits = world.our_limits
+    point, _ = intercept_points(
+        ball,
+        world.ball_vel,
+        pos[None],
+        world.our_vel[r][None],
+        limits.v_max,
+        limits.acc_max,
+        BallParams() if params is None else params,
+        cfg.intercept_horizon,
+        cfg.intercept_dt,
+        cfg.reaction_time,
+        world.field,
+    )
+    heading = _unit(world.ball_vel)
+    centre = point[0] + heading * front
+    return move_to(world, r, centre, _angle(-heading), dribble=True, config=cfg)
 
 
 __all__ = [
@@ -154,6 +413,7 @@ __all__ = [
     "keep_out_of_penalty_areas",
     "kick_to",
     "move_to",
+    "reach_times",
     "receive_at",
     "redirect_at",
 ]

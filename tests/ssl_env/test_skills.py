@@ -1,0 +1,164 @@
+"""Skills driven through the simulation: kick, receive, redirect, intercept, penalty areas."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from heuristics.ball import BallParams, FlatBallTrajectory
+from heuristics.bang_bang import BangBang2D
+from heuristics.geometry import ROBOT_RADIUS, Field
+from heuristics.passes import KickType
+from ssl_env import skills
+from ssl_env.physics import Event, KickCommand, RobotCommand, Simulation
+
+FIELD = Field.div_a()
+NONE = np.zeros((0, 2))
+FRONT_GAP = 0.0715 + 0.0215 + 0.001
+
+
+def step(sim: Simulation, gen: np.random.Generator) -> list[Event]:
+    return sim.step(gen)
+
+
+def test_keep_out_of_penalty_areas() -> None:
+    pts = np.array([[5.5, 0.3], [-5.5, 0.3], [-5.5, 0.3], [0.0, 0.0], [5.9, 1.7]])
+    keeper = np.array([False, False, True, False, False])
+    out = skills.keep_out_of_penalty_areas(FIELD, pts, keeper, 0.05)
+    assert not FIELD.in_their_penalty_area(out, margin=ROBOT_RADIUS + 0.049).any()
+    assert not FIELD.in_our_penalty_area(out[:2], margin=ROBOT_RADIUS + 0.049).any()
+    np.testing.assert_allclose(out[2], pts[2])  # the keeper may stay in its own area
+    np.testing.assert_allclose(out[3], pts[3])
+    # pushed to the nearest edge: the point near the side leaves sideways
+    assert out[4, 0] == pytest.approx(5.9) and out[4, 1] > FIELD.penalty_area_width / 2
+    inside = skills.keep_out_of_penalty_areas(FIELD, [[20.0, -20.0]], [False], 0.0)
+    assert FIELD.is_inside_walls(inside, margin=-ROBOT_RADIUS + 1e-9).all()
+
+
+def test_move_to_faces_the_ball_and_respects_the_areas() -> None:
+    sim = Simulation(FIELD, 2, 0)
+    sim.reset([1.0, 1.0], [[0.0, 0.0], [-3.0, 0.0]], NONE)
+    world = sim.world_state("blue", our_keeper=0)
+    cmd = skills.move_to(world, 1, (-5.8, 0.0))
+    assert cmd.target_orientation == pytest.approx(math.atan2(1.0, 4.0))
+    assert not FIELD.in_our_penalty_area(np.array(cmd.target_pos), margin=ROBOT_RADIUS).any()
+    keeper_cmd = skills.move_to(world, 0, (-5.8, 0.0), 0.0)
+    assert keeper_cmd.target_pos == (-5.8, 0.0)
+
+
+@pytest.mark.parametrize(
+    ("start", "orientation"),
+    [((-1.5, 0.5), 0.0), ((1.0, 0.0), math.pi), ((0.3, 0.05), 3.0)],
+)
+def test_kick_to_then_receive_at(start: tuple[float, float], orientation: float) -> None:
+    """From behind, in front of and next to the ball: the pass is kicked at the target."""
+    target = np.array([3.0, 2.0])
+    sim = Simulation(FIELD, 2, 0)
+    sim.reset([0.0, 0.0], [start, tuple(target)], NONE, blue_orientation=[orientation, math.pi])
+    gen = np.random.default_rng(0)
+    kicks: list[Event] = []
+    received: list[Event] = []
+    for _ in range(600):
+        world = sim.world_state("blue")
+        passer = (
+            skills.kick_to(world, 0, target, KickType.STRAIGHT, 3.5)
+            if not kicks
+            else skills.move_to(world, 0, start)
+        )
+        sim.set_commands("blue", [passer, skills.receive_at(world, 1, target)], team_frame=True)
+        events = step(sim, gen)
+        kicks += [e for e in events if e.kind == "kick"]
+        received += [e for e in events if e.kind == "pass_received"]
+        if received:
+            break
+    assert len(kicks) == 1
+    assert kicks[0].details["direction"] == pytest.approx(math.atan2(2.0, 3.0), abs=0.03)
+    assert received and received[0].robot == 1
+    assert sim.possession == ("blue", 1)
+
+
+def test_kick_to_in_the_yellow_frame() -> None:
+    sim = Simulation(FIELD, 0, 1)
+    sim.reset([1.0, 0.0], NONE, [[2.0, 0.0]])
+    gen = np.random.default_rng(0)
+    kicks: list[Event] = []
+    for _ in range(300):
+        world = sim.world_state("yellow")  # yellow attacks +x in its own frame
+        cmd = skills.kick_to(world, 0, (-3.0, 0.0), KickType.CHIP, 3.0)  # = (3, 0) on the field
+        sim.set_commands("yellow", [cmd], team_frame=True)
+        kicks += [e for e in step(sim, gen) if e.kind == "kick"]
+        if kicks:
+            break
+    assert kicks and kicks[0].details["kick"] is KickType.CHIP
+    assert abs(kicks[0].details["direction"]) < 0.03  # towards +x on the field
+    assert sim.ball_vel[0] > 0
+
+
+def test_redirect_at_kicks_on_contact() -> None:
+    sim = Simulation(FIELD, 2, 0)
+    sim.reset([-2.0 + FRONT_GAP, 0.0], [[-2.0, 0.0], [1.5, -1.0]], NONE)
+    sim.set_command(
+        "blue", 0, RobotCommand((-1.95, 0.0), 0.0, kick=KickCommand(KickType.STRAIGHT, 3.5))
+    )
+    gen = np.random.default_rng(0)
+    kicks: list[Event] = []
+    for _ in range(300):
+        world = sim.world_state("blue")
+        sim.set_command("blue", 1, skills.redirect_at(world, 1, (1.0, 0.0), (-1.0, 3.0), 4.0))
+        kicks += [e for e in step(sim, gen) if e.kind == "kick"]
+    assert [k.robot for k in kicks] == [0, 1]
+    assert kicks[1].details["redirect"]
+    assert kicks[1].details["direction"] == pytest.approx(math.atan2(3.0, -2.0), abs=0.03)
+
+
+def test_intercept_points_earliest_reachable() -> None:
+    ball, vel = np.array([-3.0, 0.0]), np.array([3.0, 0.0])
+    robots = np.array([[0.0, 0.5], [0.0, 3.0], [5.0, 4.0]])
+    params = BallParams()
+    points, times = skills.intercept_points(
+        ball, vel, robots, np.zeros((3, 2)), 3.0, 3.0, params, horizon=6.0, dt=0.02
+    )
+    traj = FlatBallTrajectory.from_rolling(ball, vel, params)
+    np.testing.assert_allclose(points, traj.pos_at(times), atol=1e-9)  # on the path
+    assert times[0] < times[1]  # the closer robot gets there first
+    reach = skills.reach_times(robots, np.zeros((3, 2)), points[:, None], 3.0, 3.0)[:, 0]
+    assert np.all(reach <= times + 1e-9)
+    # reach times are optimistic compared with a trajectory that stops on the point
+    bb = BangBang2D(robots[0], points[0], np.zeros(2), 3.0, 3.0).total_time
+    assert reach[0] <= bb + 1e-9
+    # a ball too fast to catch: the robot aims at its end (rest point within the horizon)
+    far, t_far = skills.intercept_points(
+        ball, vel, [[-5.0, 4.0]], [[0.0, 0.0]], 0.5, 0.5, params, horizon=20.0
+    )
+    np.testing.assert_allclose(far[0], traj.final_pos, atol=1e-6)
+    assert t_far[0] == pytest.approx(float(traj.time_at_rest))
+
+
+def test_intercept_ball_gets_a_rolling_and_a_resting_ball() -> None:
+    gen = np.random.default_rng(0)
+    sim = Simulation(FIELD, 0, 1)
+    sim.reset([-3.0, -2.0], NONE, [[0.0, 1.5]], ball_vel=[2.5, 1.0])
+    for _ in range(300):
+        sim.set_commands("yellow", [skills.intercept_ball(sim.world_state("yellow"), 0)], True)
+        step(sim, gen)
+    assert sim.possession == ("yellow", 0)
+    sim.reset([2.0, 2.0], NONE, [[-1.0, -1.0]], yellow_orientation=[2.0])
+    for _ in range(300):
+        sim.set_commands("yellow", [skills.intercept_ball(sim.world_state("yellow"), 0)], True)
+        step(sim, gen)
+    assert sim.possession == ("yellow", 0)
+
+
+def test_bad_input() -> None:
+    sim = Simulation(FIELD, 1, 0)
+    world = sim.world_state("blue")
+    with pytest.raises(ValueError, match="robot"):
+        skills.move_to(world, 3, (0.0, 0.0))
+    with pytest.raises(ValueError, match="target"):
+        skills.move_to(world, 0, (math.nan, 0.0))
+    with pytest.raises(ValueError, match="kick"):
+        skills.kick_to(world, 0, (1.0, 0.0), "chip", 2.0)  # type: ignore[arg-type]
+    with pytest.raises(ValueError, match="SkillConfig"):
+        skills.SkillConfig(approach_distance=-1.0)
