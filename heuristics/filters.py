@@ -171,6 +171,9 @@ class FilterConfig:
             )
 
 
+_DEFAULT_FILTERS = FilterConfig()
+
+
 def _as_passes(previous: Pass | Sequence[Pass] | None) -> list[Pass]:
     if previous is None:
         return []
@@ -237,7 +240,7 @@ class FilterContext:
             raise ValueError(f"origin must be a KickOrigin, got {type(origin).__name__}")
         if not 0 <= origin.shooter < world.n_ours:
             raise ValueError(f"origin.shooter={origin.shooter} is not a row of our_pos")
-        cfg = config or FilterConfig()
+        cfg = config or _DEFAULT_FILTERS
         o = origin.pos_array
         direction: float | None = None
         best = cfg.free_kick_origin_match_distance
@@ -285,7 +288,7 @@ def inaccessible_ball_angles(
     [rad] (angles of the direction from the ball; ``left`` may exceed π). Empty when the ball is
     faster than ``ball_rolling_threshold``.
     """
-    cfg = config or FilterConfig()
+    cfg = config or _DEFAULT_FILTERS
     if world.ball_speed > cfg.ball_rolling_threshold:
         return np.zeros((0, 2))
     b = world.ball_pos
@@ -508,20 +511,26 @@ def is_reachable(
         cfg.reachable_their_area_margin_standard if standard else cfg.reachable_their_area_margin
     )
     ok &= ~fld.in_their_penalty_area(pos, their_margin)
-    clear2 = cfg.reachable_robot_clearance**2
-    if w.n_ours > 1:
-        own = w.our_pos + w.our_vel * t[..., None, None]  # (k, m, n, 2)
-        d2 = np.sum((pos[:, :, None, :] - own) ** 2, axis=-1)
-        itself = np.arange(w.n_ours)[None, :] == receivers[:, None]  # (k, n)
-        d2 = np.where(itself[:, None, :], np.inf, d2)
-        ok &= ~np.any(d2 < clear2, axis=-1)
-    if w.n_theirs:
-        early = t <= cfg.reachable_opponent_horizon
-        opp = w.their_pos + w.their_vel * t[..., None, None]
-        d2 = np.sum((pos[:, :, None, :] - opp) ** 2, axis=-1)
-        ok &= ~(np.any(d2 < clear2, axis=-1) & early)
-    ball_xy = ball_trajectory(w, ctx.ball).pos_at(t)[..., :2]
-    ok &= np.sum((pos - ball_xy) ** 2, axis=-1) >= cfg.reachable_ball_clearance**2
+    # all other robots at once, predicted with constant velocity; opponents only count for
+    # the first ``reachable_opponent_horizon`` seconds
+    robots = np.concatenate([w.our_pos, w.their_pos])
+    vels = np.concatenate([w.our_vel, w.their_vel])
+    if robots.shape[0]:
+        rx = robots[:, 0] + vels[:, 0] * t[..., None]  # (k, m, n)
+        ry = robots[:, 1] + vels[:, 1] * t[..., None]
+        d2 = (pos[..., 0, None] - rx) ** 2 + (pos[..., 1, None] - ry) ** 2
+        hit = d2 < cfg.reachable_robot_clearance**2
+        opponent = np.arange(robots.shape[0]) >= w.n_ours
+        hit &= ~(opponent & (t[..., None] > cfg.reachable_opponent_horizon))
+        itself = np.arange(robots.shape[0]) == receivers[:, None]  # (k, n)
+        hit &= ~itself[:, None, :]
+        ok &= ~np.any(hit, axis=-1)
+    if w.ball_speed > 1e-6 or w.ball_z > 1e-3 or abs(w.ball_vel_z) > 1e-3:
+        ball_xy = ball_trajectory(w, ctx.ball).pos_at(t)[..., :2]
+    else:
+        ball_xy = w.ball_pos
+    dx, dy = pos[..., 0] - ball_xy[..., 0], pos[..., 1] - ball_xy[..., 1]
+    ok &= dx * dx + dy * dy >= cfg.reachable_ball_clearance**2
     result: BoolArray = np.all(ok, axis=-1)
     return result, total
 
@@ -636,7 +645,7 @@ def not_reaching_our_penalty_area_soon(
     three field-side edges of our penalty area; the kick's travel time to each crossing decides.
     Quirk fix: chip passes are timed with the chip model (``chip_model_for_pen_area_timing``).
     """
-    cfg = config or FilterConfig()
+    cfg = config or _DEFAULT_FILTERS
     n = len(batch)
     if n == 0:
         return np.zeros(0, dtype=bool)
@@ -676,7 +685,7 @@ def can_target_orientation_be_reached_in_time(
     ``always_allow_small_rotation_time`` or ``rotation + rotation_time_safety_margin <=
     impact_time``. A ball at rest keeps everything.
     """
-    cfg = config or FilterConfig()
+    cfg = config or _DEFAULT_FILTERS
     n = len(batch)
     if origin.at_rest or n == 0:
         return np.ones(n, dtype=bool)

@@ -25,6 +25,7 @@ from numpy.typing import NDArray
 from heuristics.ball import BallParams
 from heuristics.bang_bang import bang_bang_2d_time
 from heuristics.filters import (
+    _DEFAULT_FILTERS,
     PASSED,
     FilterConfig,
     FilterContext,
@@ -36,6 +37,7 @@ from heuristics.filters import (
 from heuristics.geometry import BALL_RADIUS, ROBOT_RADIUS
 from heuristics.moving_robot import stopping_robot
 from heuristics.passes import (
+    _DEFAULT_CREATION,
     CREATION_REJECTION_NAMES,
     KickOrigin,
     Pass,
@@ -118,6 +120,9 @@ class GenerationConfig:
                 "GenerationConfig.interception_time_step must be > 0, "
                 f"got {self.interception_time_step!r}"
             )
+
+
+_DEFAULT_GENERATION = GenerationConfig()
 
 
 @dataclass(frozen=True, eq=False)
@@ -209,7 +214,7 @@ def interception(
 
     Returns ``(robot row, impact time [s], interception point (2,) [m])``.
     """
-    cfg = config or GenerationConfig()
+    cfg = config or _DEFAULT_GENERATION
     traj = ball_trajectory(world, ball)
     t_rest = float(np.asarray(traj.time_at_rest))
     horizon = min(cfg.max_interception_time, t_rest)
@@ -273,7 +278,7 @@ def kick_origins(
     teammate the shooter who redirects), with the remaining ball time as impact time (see
     :func:`interception`).
     """
-    cfg = config or GenerationConfig()
+    cfg = config or _DEFAULT_GENERATION
     if world.n_ours == 0:
         return []
     if world.ball_speed <= cfg.ball_moving_threshold and world.ball_z <= 1e-3:
@@ -330,8 +335,8 @@ def generation_circles(
     0, so receivers right next to the origin get a circle of robot radius at their kicker
     instead of one shifted backwards.
     """
-    cfg = config or GenerationConfig()
-    ccfg = creation or PassCreationConfig()
+    cfg = config or _DEFAULT_GENERATION
+    ccfg = creation or _DEFAULT_CREATION
     recv = np.asarray(receivers, dtype=np.int64).reshape(-1)
     if recv.size and (recv.min() < 0 or recv.max() >= world.n_ours):
         raise ValueError(f"receivers must be rows of our_pos (0..{world.n_ours - 1}), got {recv}")
@@ -417,7 +422,7 @@ def candidate_targets(
     receiver consumes exactly ``2 · max_random_draws`` numbers from ``rng`` (angles, then radii,
     for all receivers at once), so the stream does not depend on acceptance.
     """
-    cfg = config or GenerationConfig()
+    cfg = config or _DEFAULT_GENERATION
     if not isinstance(rng, np.random.Generator):
         raise ValueError(f"rng must be a numpy.random.Generator, got {type(rng).__name__}")
     recv_all, centers, radii = circles.receivers, circles.centers, circles.radii
@@ -524,8 +529,8 @@ def generate_passes(
             ``previous_interception`` (n,) (for target reuse).
         config, creation, filters, ball: stage parameters.
     """
-    ccfg = creation or PassCreationConfig()
-    fcfg = filters or FilterConfig()
+    ccfg = creation or _DEFAULT_CREATION
+    fcfg = filters or _DEFAULT_FILTERS
     if not isinstance(origin, KickOrigin):
         raise ValueError(f"origin must be a KickOrigin, got {type(origin).__name__}")
     receivers = considered_receivers(world, origin.shooter)

@@ -311,6 +311,9 @@ class PassCreationConfig:
                 )
 
 
+_DEFAULT_CREATION = PassCreationConfig()
+
+
 @dataclass(frozen=True)
 class KickOrigin:
     """Where and by whom the next kick happens (spec §6.1, §7.1).
@@ -729,7 +732,7 @@ def straight_kick_speed(
     The speed that arrives at ``receiving_speed_straight`` after ``distance``, reduced until the
     ball needs at least ``min_duration``, capped at ``max_kick_speed``. All arrays (n,).
     """
-    cfg = config or PassCreationConfig()
+    cfg = config or _DEFAULT_CREATION
     d = np.asarray(distance, dtype=np.float64)
     desired = flat_speed_for_distance(d, np.full_like(d, cfg.receiving_speed_straight), ball)
 
@@ -793,7 +796,7 @@ def chip_kick_speed(
     Touchdown ``touchdowns_for_passes`` at the target, slowed to arrive at most at
     ``receiving_speed_chip``, then slowed until the ball needs ``min_duration``; capped.
     """
-    cfg = config or PassCreationConfig()
+    cfg = config or _DEFAULT_CREATION
     d = np.asarray(distance, dtype=np.float64)
     v = chip_speed_for_touchdown(d, cfg.touchdowns_for_passes, ball, cfg.chip_angle)
 
@@ -1004,7 +1007,7 @@ def create_passes(
         min_duration``; both when the receiving speed is below ``min_receiving_speed`` (which
         includes targets the ball never reaches).
     """
-    cfg = config or PassCreationConfig()
+    cfg = config or _DEFAULT_CREATION
     src = np.asarray(sources, dtype=np.float64)
     tgt = np.asarray(targets, dtype=np.float64)
     if src.ndim != 2 or src.shape[1] != 2 or not np.all(np.isfinite(src)):
@@ -1190,7 +1193,7 @@ def create_passes_to_targets(
         ``(batch, reasons)`` as :func:`create_passes`, for the ``2k`` requests ordered
         ``[target 0 straight, target 0 chip, target 1 straight, ...]``.
     """
-    cfg = config or PassCreationConfig()
+    cfg = config or _DEFAULT_CREATION
     tgt = np.asarray(targets, dtype=np.float64).reshape(-1, 2)
     k = tgt.shape[0]
     recv = _index_array(receivers, k, world.n_ours, "receivers")
