@@ -152,7 +152,7 @@ FRAME_DT = 1.0 / 60.0
 STAGES = ("decide", "behaviour", "opponents", "physics", "pipeline", "observation")
 """Profiled stages (``env.profile`` accumulates seconds per stage)."""
 
-_BUSY = (TaskKind.RECEIVE, TaskKind.INTERCEPT, TaskKind.KEEP_GOAL)
+_BALL_WORK = (TaskKind.PASS, TaskKind.SHOOT, TaskKind.RECEIVE, TaskKind.INTERCEPT, TaskKind.HOLD)
 _KICKING = (TaskKind.PASS, TaskKind.SHOOT)
 _STATS = (
     "passes_attempted",
@@ -279,6 +279,7 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
         self._tasks = [self._default_task(i, 0.0) for i in range(cfg.n_blue)]
         self._tasks[start.carrier] = Task(TaskKind.INTERCEPT)
         self._positions = self._anchors.copy()
+        self._commanded: list[Task | None] = [None] * cfg.n_blue
         self._control: str | None = None
         self._pass: dict[str, Any] | None = None
         self._planned: dict[int, Pass] = {}
@@ -415,11 +416,15 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
         t0 = _time.perf_counter()
         blue_world, yellow_world = self._worlds()
         self._update_tasks(blue_world)
-        commands = [
-            bh.task_command(task, blue_world, i, self._positions[i], self._behaviour)
-            for i, task in enumerate(self._tasks)
-        ]
-        sim.set_commands("blue", commands, team_frame=True)
+        # Ball work (kick, receive, intercept, hold) is commanded every frame; positioning and
+        # moves at 20 Hz or when the task changes (commands persist in the simulator), which
+        # saves two thirds of the skill calls without changing what a robot is doing.
+        replan = self._frames % 3 == 0
+        for i, task in enumerate(self._tasks):
+            if replan or task.kind in _BALL_WORK or self._commanded[i] is not task:
+                command = bh.task_command(task, blue_world, i, self._positions[i], self._behaviour)
+                sim.set_command("blue", i, command)
+                self._commanded[i] = task
         t1 = _time.perf_counter()
         sim.set_commands(
             "yellow", self._opponents.commands(yellow_world, self._rng), team_frame=True
