@@ -18,15 +18,22 @@ commands each frame; ``profile_override`` replaces every non-keeper role.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Protocol
 
 import numpy as np
+from numpy.typing import NDArray
 
-from heuristics.world import WorldState
+from heuristics.geometry import BALL_RADIUS, ROBOT_RADIUS
+from heuristics.passes import KickType
+from heuristics.world import GameState, WorldState
+from ssl_env import skills
 from ssl_env.physics import RobotCommand
 from ssl_env.skills import SkillConfig
+
+FloatArray = NDArray[np.float64]
 
 PROFILES: tuple[str, ...] = ("interceptor", "passive", "marker", "zone", "keeper")
 """Names of the scripted profiles."""
@@ -41,8 +48,12 @@ class OpponentConfig:
         passive_challenge_radius: a passive robot goes for the ball only this close [m].
         marking_distance: marker's distance from its man towards the ball [m].
         zone_distances: distances from the own goal centre of the zone defenders [m].
+        zone_lane_radius: a zone defender intercepts a rolling ball passing this close [m].
         keeper_radius: keeper's arc radius around the goal centre [m].
         press_distance: how close pressers stand off a ball carrier [m].
+        restart_distance: distance kept from the ball during the other team's restarts [m].
+        shot_speed: kick speed of a shot at the goal by a ball-carrying opponent [m/s].
+        clear_speed: chip speed of a clearance (keeper, or far from the goal) [m/s].
         skills: skill parameters.
     """
 
@@ -50,17 +61,31 @@ class OpponentConfig:
     passive_challenge_radius: float = 0.4
     marking_distance: float = 0.4
     zone_distances: tuple[float, ...] = (2.5, 3.5, 4.5)
+    zone_lane_radius: float = 0.6
     keeper_radius: float = 0.5
     press_distance: float = 0.25
-    skills: SkillConfig = SkillConfig()
+    restart_distance: float = 0.6
+    shot_speed: float = 6.0
+    clear_speed: float = 4.5
+    skills: SkillConfig = field(default_factory=SkillConfig)
 
-
-class Profile(Protocol):
-    """One robot's behaviour: ``(world, robot, context) -> command`` (team frame)."""
-
-    def __call__(
-        self, world: WorldState, robot: int, context: TeamContext, rng: np.random.Generator
-    ) -> RobotCommand: ...
+    def __post_init__(self) -> None:
+        for key in (
+            "rolling_speed",
+            "passive_challenge_radius",
+            "marking_distance",
+            "zone_lane_radius",
+            "keeper_radius",
+            "press_distance",
+            "restart_distance",
+            "shot_speed",
+            "clear_speed",
+        ):
+            value = getattr(self, key)
+            if not np.isfinite(value) or value < 0:
+                raise ValueError(f"OpponentConfig.{key} must be >= 0 and finite, got {value!r}")
+        if not self.zone_distances or min(self.zone_distances) <= 0:
+            raise ValueError("OpponentConfig.zone_distances must be positive distances [m]")
 
 
 @dataclass(frozen=True)
@@ -71,11 +96,183 @@ class TeamContext:
         config: opponent parameters.
         marks: robot → index of the other team's robot it marks (markers only).
         zone_index: robot → its index among the zone defenders.
+        home: (n, 2) home positions (where the robots stood on the first frame) [m].
+        carrier: index of the other team's robot that has the ball at its dribbler, or None.
     """
 
     config: OpponentConfig
     marks: Mapping[int, int]
     zone_index: Mapping[int, int]
+    home: FloatArray
+    carrier: int | None
+
+
+class Profile(Protocol):
+    """One robot's behaviour: ``(world, robot, ctx, rng) -> command`` (team frame)."""
+
+    def __call__(
+        self, world: WorldState, robot: int, ctx: TeamContext, rng: np.random.Generator
+    ) -> RobotCommand: ...
+
+
+# ------------------------------------------------------------------------------ helpers
+def _angle(v: FloatArray) -> float:
+    return math.atan2(float(v[1]), float(v[0]))
+
+
+def _unit(v: FloatArray) -> FloatArray:
+    n = float(np.hypot(v[0], v[1]))
+    return v / n if n > 1e-9 else np.array([1.0, 0.0])
+
+
+def _rolling(world: WorldState, ctx: TeamContext) -> bool:
+    return world.ball_speed > ctx.config.rolling_speed and world.ball_z < 0.15
+
+
+def _ball_passes_near(world: WorldState, point: FloatArray, radius: float) -> bool:
+    """The rolling ball is heading towards ``point`` and passes within ``radius`` of it."""
+    heading = _unit(world.ball_vel)
+    rel = point - world.ball_pos
+    along = float(rel @ heading)
+    if along <= 0:
+        return False
+    lateral = abs(float(rel[0] * heading[1] - rel[1] * heading[0]))
+    return lateral < radius
+
+
+def other_carrier(world: WorldState, tolerance: float = 0.05) -> int | None:
+    """Index of the other team's robot whose dribbler touches the ball (``None`` if none)."""
+    if world.n_theirs == 0 or world.ball_z > 0.05:
+        return None
+    touching = world.kicker_pos(False, BALL_RADIUS)
+    d = np.hypot(*(touching - world.ball_pos).T)
+    i = int(np.argmin(d))
+    return i if d[i] < tolerance else None
+
+
+def _with_ball(world: WorldState, robot: int, ctx: TeamContext, keeper: bool) -> RobotCommand:
+    """A ball carrier shoots at the goal when close enough, else chips it forward."""
+    cfg = ctx.config
+    goal = world.field.their_goal_center
+    pos = world.our_pos[robot]
+    if keeper or float(np.hypot(*(goal - pos))) > 5.0:
+        side = 1.0 if pos[1] >= 0 else -1.0
+        target = np.array([0.0, side * world.field.half_width / 2]) if keeper else goal
+        return skills.kick_to(world, robot, target, KickType.CHIP, cfg.clear_speed, cfg.skills)
+    return skills.kick_to(world, robot, goal, KickType.STRAIGHT, cfg.shot_speed, cfg.skills)
+
+
+# ------------------------------------------------------------------------------ profiles
+def interceptor(
+    world: WorldState, robot: int, ctx: TeamContext, rng: np.random.Generator
+) -> RobotCommand:
+    """Goes for a rolling ball at its earliest reachable interception point; presses a carrier
+    (goal side, ``press_distance`` off the ball); fetches a loose ball at rest."""
+    if ctx.carrier is not None and not _rolling(world, ctx):
+        ball = world.ball_pos
+        own_goal = world.field.our_goal_center
+        spot = ball + _unit(own_goal - ball) * (
+            ROBOT_RADIUS + BALL_RADIUS + ctx.config.press_distance
+        )
+        return skills.move_to(world, robot, spot, _angle(ball - spot), config=ctx.config.skills)
+    return skills.intercept_ball(world, robot, config=ctx.config.skills)
+
+
+def passive(
+    world: WorldState, robot: int, ctx: TeamContext, rng: np.random.Generator
+) -> RobotCommand:
+    """Holds its home position facing the ball; goes for the ball only when it is within
+    ``passive_challenge_radius`` (so it rarely challenges a rolling ball)."""
+    pos = world.our_pos[robot]
+    close = float(np.hypot(*(world.ball_pos - pos))) < ctx.config.passive_challenge_radius
+    if close and ctx.carrier is None:
+        return skills.intercept_ball(world, robot, config=ctx.config.skills)
+    return skills.move_to(world, robot, ctx.home[robot], config=ctx.config.skills)
+
+
+def marker(
+    world: WorldState, robot: int, ctx: TeamContext, rng: np.random.Generator
+) -> RobotCommand:
+    """Man-to-man: stands ``marking_distance`` from its man towards the ball (in the passing
+    lane); intercepts a ball rolling towards its man. Without a man it plays zone."""
+    man = ctx.marks.get(robot)
+    if man is None:
+        return zone(world, robot, ctx, rng)
+    man_pos = world.their_pos[man]
+    if _rolling(world, ctx) and _ball_passes_near(world, man_pos, 1.0):
+        return skills.intercept_ball(world, robot, config=ctx.config.skills)
+    spot = man_pos + _unit(world.ball_pos - man_pos) * ctx.config.marking_distance
+    return skills.move_to(
+        world, robot, spot, _angle(world.ball_pos - spot), config=ctx.config.skills
+    )
+
+
+def zone(world: WorldState, robot: int, ctx: TeamContext, rng: np.random.Generator) -> RobotCommand:
+    """Stands on the line from its own goal centre to the ball, at its zone's distance from the
+    goal (never beyond the ball); intercepts a rolling ball passing close by."""
+    cfg = ctx.config
+    own_goal = world.field.our_goal_center
+    ball = world.ball_pos
+    k = ctx.zone_index.get(robot, 0)
+    distances = cfg.zone_distances
+    dist = distances[k % len(distances)]
+    to_ball = ball - own_goal
+    span = float(np.hypot(*to_ball))
+    dist = min(dist, max(span - 0.5, 0.0))
+    spot = own_goal + _unit(to_ball) * dist
+    lap = k // len(distances)
+    if lap:
+        side = np.array([-to_ball[1], to_ball[0]]) / max(span, 1e-9)
+        spot = spot + side * 0.4 * (lap if lap % 2 else -lap)
+    if _rolling(world, ctx) and _ball_passes_near(
+        world, world.our_pos[robot], cfg.zone_lane_radius
+    ):
+        return skills.intercept_ball(world, robot, config=cfg.skills)
+    return skills.move_to(world, robot, spot, _angle(ball - spot), config=cfg.skills)
+
+
+def keeper(
+    world: WorldState, robot: int, ctx: TeamContext, rng: np.random.Generator
+) -> RobotCommand:
+    """Guards the goal: on an arc of ``keeper_radius`` around the goal centre towards the ball;
+    on a ball rolling at the goal, on the ball's path near the goal line; clears a slow ball
+    inside its own penalty area."""
+    cfg = ctx.config
+    f = world.field
+    goal = f.our_goal_center
+    ball = world.ball_pos
+    x_line = goal[0] + ROBOT_RADIUS + 0.05
+    if _rolling(world, ctx) and world.ball_vel[0] < 0:
+        t = (x_line - ball[0]) / world.ball_vel[0]
+        y = ball[1] + world.ball_vel[1] * t
+        if t > 0 and abs(y) < f.goal_width / 2 + 0.3:
+            heading = _unit(world.ball_vel)
+            spot = np.array([x_line, float(np.clip(y, -f.goal_width / 2, f.goal_width / 2))])
+            return skills.move_to(
+                world, robot, spot, _angle(-heading), dribble=True, config=cfg.skills
+            )
+    if not _rolling(world, ctx) and ctx.carrier is None and f.in_our_penalty_area(ball).item():
+        return skills.intercept_ball(world, robot, config=cfg.skills)
+    direction = _unit(ball - goal)
+    spot = goal + direction * cfg.keeper_radius
+    spot[0] = max(spot[0], x_line)
+    return skills.move_to(world, robot, spot, _angle(ball - spot), config=cfg.skills)
+
+
+PROFILE_FUNCTIONS: Mapping[str, Profile] = {
+    "interceptor": interceptor,
+    "passive": passive,
+    "marker": marker,
+    "zone": zone,
+    "keeper": keeper,
+}
+"""Profile name → behaviour."""
+
+
+def _check_profile(name: str, what: str) -> str:
+    if name not in PROFILE_FUNCTIONS:
+        raise ValueError(f"unknown {what} {name!r}; accepted: {list(PROFILES)}")
+    return name
 
 
 class OpponentTeam:
@@ -86,6 +283,9 @@ class OpponentTeam:
         profile_override: if given, every robot that is not the keeper plays this profile.
         config: parameters.
         keeper: index of the keeper (``None``: none); forced to the ``keeper`` profile.
+
+    Marks are kept from frame to frame (a marker changes its man only when the man gets the
+    ball or leaves); home positions are the robots' positions on the first frame.
     """
 
     def __init__(
@@ -95,13 +295,119 @@ class OpponentTeam:
         config: OpponentConfig | None = None,
         keeper: int | None = 0,
     ) -> None:
-        raise NotImplementedError
+        names = [_check_profile(str(r), "profile") for r in roles]
+        if profile_override is not None:
+            _check_profile(profile_override, "profile_override")
+            names = [profile_override for _ in names]
+        if keeper is not None:
+            if not 0 <= keeper < len(names):
+                raise ValueError(f"keeper {keeper} out of range for {len(names)} robots")
+            names[keeper] = "keeper"
+        self._roles = tuple(names)
+        self.config = OpponentConfig() if config is None else config
+        self.keeper = keeper
+        self._home: FloatArray | None = None
+        self._marks: dict[int, int] = {}
 
     @property
     def roles(self) -> tuple[str, ...]:
         """The effective profile per robot."""
-        raise NotImplementedError
+        return self._roles
+
+    def reset(self) -> None:
+        """Forget home positions and marks (a new episode)."""
+        self._home = None
+        self._marks = {}
+
+    def _assign_marks(self, world: WorldState, carrier: int | None) -> dict[int, int]:
+        markers = [i for i, r in enumerate(self._roles) if r == "marker"]
+        if not markers:
+            return {}
+        excluded = set() if carrier is None else {carrier}
+        if world.their_keeper is not None:
+            excluded.add(world.their_keeper)
+        if carrier is None and world.n_theirs:
+            # the robot nearest the ball is the passer, not a receiver
+            excluded.add(int(np.argmin(np.hypot(*(world.their_pos - world.ball_pos).T))))
+        men = [j for j in range(world.n_theirs) if j not in excluded]
+        marks = {m: j for m, j in self._marks.items() if m in markers and j in men}
+        free_men = [j for j in men if j not in marks.values()]
+        for m in markers:
+            if m in marks or not free_men:
+                continue
+            d = [float(np.hypot(*(world.their_pos[j] - world.our_pos[m]))) for j in free_men]
+            marks[m] = free_men.pop(int(np.argmin(d)))
+        return marks
 
     def commands(self, world: WorldState, rng: np.random.Generator) -> list[RobotCommand]:
         """One command per robot, in the team's own attacking frame (``world`` is that frame)."""
-        raise NotImplementedError
+        if world.n_ours != len(self._roles):
+            raise ValueError(
+                f"world has {world.n_ours} robots but the team has {len(self._roles)} roles"
+            )
+        if self._home is None:
+            self._home = world.our_pos.copy()
+        carrier = other_carrier(world)
+        self._marks = self._assign_marks(world, carrier)
+        zones = [i for i, r in enumerate(self._roles) if r in ("zone", "marker")]
+        ctx = TeamContext(
+            config=self.config,
+            marks=dict(self._marks),
+            zone_index={r: k for k, r in enumerate(i for i in zones if i not in self._marks)},
+            home=self._home,
+            carrier=carrier,
+        )
+        restart = world.game_state
+        kicker = self._restart_kicker(world) if restart.is_our_restart else None
+        out: list[RobotCommand] = []
+        for i, role in enumerate(self._roles):
+            if world.ball_handler == i or i == kicker:
+                cmd = _with_ball(world, i, ctx, keeper=role == "keeper")
+            else:
+                cmd = PROFILE_FUNCTIONS[role](world, i, ctx, rng)
+            if restart in (GameState.FREE_KICK_THEM, GameState.KICKOFF_THEM, GameState.STOP):
+                cmd = self._keep_away(world, i, cmd)
+            out.append(cmd)
+        return out
+
+    def _restart_kicker(self, world: WorldState) -> int | None:
+        field_players = [i for i in range(world.n_ours) if i != self.keeper]
+        if not field_players:
+            return None
+        d = [float(np.hypot(*(world.our_pos[i] - world.ball_pos))) for i in field_players]
+        return field_players[int(np.argmin(d))]
+
+    def _keep_away(self, world: WorldState, robot: int, cmd: RobotCommand) -> RobotCommand:
+        """During the other team's restart: stay ``restart_distance`` from the ball, no ball
+        handling (and in the own half at their kick-off)."""
+        target = np.array(cmd.target_pos)
+        ball = world.ball_pos
+        need = self.config.restart_distance + ROBOT_RADIUS
+        away = target - ball
+        dist = float(np.hypot(*away))
+        if dist < need:
+            target = ball + _unit(away if dist > 1e-6 else world.our_pos[robot] - ball) * need
+        if world.game_state is GameState.KICKOFF_THEM:
+            target[0] = min(target[0], -ROBOT_RADIUS)
+        target = skills.keep_out_of_penalty_areas(
+            world.field, target[None], [robot == self.keeper], self.config.skills.area_margin
+        )[0]
+        return RobotCommand(
+            (float(target[0]), float(target[1])), cmd.target_orientation, max_speed=cmd.max_speed
+        )
+
+
+__all__ = [
+    "PROFILES",
+    "PROFILE_FUNCTIONS",
+    "OpponentConfig",
+    "OpponentTeam",
+    "Profile",
+    "TeamContext",
+    "interceptor",
+    "keeper",
+    "marker",
+    "other_carrier",
+    "passive",
+    "zone",
+]
