@@ -796,58 +796,75 @@ def chip_kick_speed(
     Touchdown ``touchdowns_for_passes`` at the target, slowed to arrive at most at
     ``receiving_speed_chip``, then slowed until the ball needs ``min_duration``; capped.
     """
+    return _chip_kick(distance, min_duration, max_kick_speed, config, ball)[0]
+
+
+def _chip_kick(
+    distance: FloatArray,
+    min_duration: FloatArray,
+    max_kick_speed: FloatArray | float,
+    config: PassCreationConfig | None,
+    ball: BallParams | None,
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """:func:`chip_kick_speed` plus the travel time and arrival speed of the result."""
     cfg = config or _DEFAULT_CREATION
+    p = _ball_params(ball)
     d = np.asarray(distance, dtype=np.float64)
-    v = chip_speed_for_touchdown(d, cfg.touchdowns_for_passes, ball, cfg.chip_angle)
-
-    def travel(dd: FloatArray, vv: FloatArray) -> tuple[FloatArray, FloatArray]:
-        return chip_travel(dd, vv, ball, cfg.chip_angle)
-
+    v = chip_speed_for_touchdown(d, cfg.touchdowns_for_passes, p, cfg.chip_angle)
     t_min = np.broadcast_to(np.asarray(min_duration, dtype=np.float64), d.shape)
     if cfg.kick_speed_search == "brent":
+
+        def travel(dd: FloatArray, vv: FloatArray) -> tuple[FloatArray, FloatArray]:
+            return chip_travel(dd, vv, p, cfg.chip_angle)
+
         v = _max_end(d, v, cfg.receiving_speed_chip, travel, cfg.speed_tolerance, brent=True)
         v = _min_travel(d, v, t_min, travel, cfg.speed_tolerance, brent=True)
-    else:
-        p = _ball_params(ball)
-        v = _chip_search(d, v, np.full(d.shape, cfg.receiving_speed_chip), p, cfg, "speed")
-        v = _chip_search(d, v, t_min, p, cfg, "time")
-    result: FloatArray = np.minimum(v, max_kick_speed)
-    return result
+        v = np.minimum(v, max_kick_speed)
+        t, s = travel(d, v)
+        return v, t, s
+    t, s = chip_travel(d, v, p, cfg.chip_angle)
+    goal_speed = np.full(d.shape, cfg.receiving_speed_chip)
+    v, t, s = _chip_search(d, v, t, s, goal_speed, p, cfg.chip_angle, "speed")
+    v, t, s = _chip_search(d, v, t, s, t_min, p, cfg.chip_angle, "time")
+    capped = v > max_kick_speed
+    if np.any(capped):
+        v = np.minimum(v, max_kick_speed)
+        t_c, s_c = chip_travel(d[capped], v[capped], p, cfg.chip_angle)
+        t, s = t.copy(), s.copy()
+        t[capped], s[capped] = t_c, s_c
+    return v, t, s
 
 
 def _chip_search(
     distance: FloatArray,
     desired: FloatArray,
+    t_desired: FloatArray,
+    s_desired: FloatArray,
     goal: FloatArray,
     ball: BallParams,
-    cfg: PassCreationConfig,
+    chip_angle: float,
     quantity: str,
-) -> FloatArray:
+) -> tuple[FloatArray, FloatArray, FloatArray]:
     """Chip ``maxEnd`` (``quantity="speed"``: largest speed <= ``desired`` arriving at most at
     ``goal`` m/s) or ``minTravel`` (``"time"``: largest speed <= ``desired`` needing at least
-    ``goal`` s), solved in closed form where possible.
+    ``goal`` s), in closed form. ``t_desired``, ``s_desired``: travel time and arrival speed at
+    ``desired``. Returns the speeds and their travel times and arrival speeds, all (n,).
 
     With the hop structure fixed, a chip's horizontal speed in hop ``j`` is ``v h_j``, the hop
     starts at time ``v T_j`` and distance ``v² D_j``; the rolling phase after ``N`` hops follows
     the roll deceleration. ``T(v) = goal`` is then linear/quadratic in ``v`` per phase, and
     ``v_end(v) = goal`` has one root per phase. The answer is the largest candidate that is a
-    true solution (checked by evaluating the model) or a point where the quantity jumps (hop
-    count changes at the hop-height thresholds; the target leaving a hop at ``v = sqrt(d/D_j)``).
-    Rows whose best candidate fails the final check fall back to the bracketing search; rows
-    without any candidate keep ``desired`` (no speed reaches the goal).
+    true solution or a point where the quantity jumps (hop count changes at the hop-height
+    thresholds; the target leaving a hop at ``v = sqrt(d / D_j)``), each checked by evaluating
+    the model at the candidate moved a hair (1e-10 relative) to the slow side. Rows without a
+    candidate keep ``desired`` (no speed reaches the goal; such chips are rejected later).
     """
-    d = distance
-    if quantity == "time":
-        t, _ = chip_travel(d, desired, ball, cfg.chip_angle)
-        need = t < goal
-    else:
-        _, s = chip_travel(d, desired, ball, cfg.chip_angle)
-        need = s > goal
+    need = t_desired < goal if quantity == "time" else s_desired > goal
     if not need.any():
-        return desired
+        return desired, t_desired, s_desired
     idx = np.flatnonzero(need)
-    dd, vd, g = d[idx], desired[idx], goal[idx]
-    v_thr, cum_t, cum_d, hop_v = _chip_tables(ball, float(cfg.chip_angle))
+    dd, vd, g = distance[idx], desired[idx], goal[idx]
+    v_thr, cum_t, cum_d, hop_v = _chip_tables(ball, float(chip_angle))
     j_max = min(int(np.searchsorted(v_thr, float(vd.max()))) + 1, _MAX_HOPS)
     j = np.arange(j_max + 1)
     h, ct, cd = hop_v[j], cum_t[j], cum_d[j]
@@ -856,60 +873,40 @@ def _chip_search(
     with np.errstate(divide="ignore", invalid="ignore"):
         if quantity == "time":
             # in air, hop j: (T_j h_j - D_j) v² - t h_j v + d = 0
-            qa = ct * h - cd
             qb = -gc * h
-            air = _quadratic_roots(np.broadcast_to(qa, qb.shape), qb, np.broadcast_to(dc, qb.shape))
+            air = _quadratic_roots(np.broadcast_to(ct * h - cd, qb.shape), qb, dc + 0.0 * qb)
             # rolling after N hops: tau = t - T_N v, d - D_N v² = h_N v tau + a_r tau²/2
-            ra = cd - h * ct + 0.5 * a_r * ct * ct
             rb = gc * (h - a_r * ct)
-            rc = 0.5 * a_r * gc * gc - dc
-            roll = _quadratic_roots(
-                np.broadcast_to(ra, rb.shape), rb, np.broadcast_to(rc, rb.shape)
-            )
-            exact = np.concatenate([air, roll], axis=1)
+            ra = np.broadcast_to(cd - h * ct + 0.5 * a_r * ct * ct, rb.shape)
+            roll = _quadratic_roots(ra, rb, 0.5 * a_r * gc * gc - dc + 0.0 * rb)
         else:
             air = gc / h
             roll = np.sqrt((gc * gc - 2.0 * a_r * dc) / (h * h - 2.0 * a_r * cd))
-            exact = np.concatenate([air, roll], axis=1)
         leave = np.sqrt(dc / cd[1:])
-    jumps = np.concatenate([np.broadcast_to(v_thr[j], dc.shape[:1] + j.shape), leave], axis=1)
-    jumps = jumps * (1.0 - 1e-10)
-    cand = np.concatenate([exact, jumps], axis=1)
-    n_exact = exact.shape[1]
+    exact = np.concatenate([air, roll], axis=1)
+    jumps = np.concatenate([np.broadcast_to(v_thr[j], (dd.shape[0], j.shape[0])), leave], axis=1)
+    cand = np.concatenate([exact, jumps], axis=1) * (1.0 - 1e-10)
     rows, cols = cand.shape
-    flat_v = np.where(np.isfinite(cand) & (cand > 0), cand, 1.0).ravel()
-    t_c, s_c = chip_travel(np.repeat(dd, cols), flat_v, ball, cfg.chip_angle)
-    value = (t_c if quantity == "time" else s_c).reshape(rows, cols)
-    tol = 1e-9 * np.maximum(1.0, gc)
-    is_exact = np.arange(cols) < n_exact
+    usable = np.isfinite(cand) & (cand > 0) & (cand <= vd[:, None])
+    flat_v = np.where(usable, cand, 1.0).ravel()
+    t_c, s_c = chip_travel(np.repeat(dd, cols), flat_v, ball, chip_angle)
+    t_c, s_c = t_c.reshape(rows, cols), s_c.reshape(rows, cols)
+    is_exact = np.arange(cols) < exact.shape[1]
+    # (the 1e-10 nudge moves T by up to ~1e-8 near the reach limit; wrong-phase roots are far)
+    tol = 1e-6 * np.maximum(1.0, gc)
     if quantity == "time":
-        ok = np.where(is_exact, np.abs(value - gc) <= tol, value >= gc) & np.isfinite(value)
+        ok = np.isfinite(t_c) & (t_c >= gc) & (~is_exact | (t_c - gc <= tol))
     else:
-        ok = np.where(is_exact, np.abs(value - gc) <= tol, value <= gc)
-    ok &= np.isfinite(cand) & (cand > 0) & (cand <= vd[:, None] * (1.0 + 1e-12))
-    best = np.max(np.where(ok, cand, -np.inf), axis=1)
-    found = np.isfinite(best)
-    # nudge onto the safe side (a hair slower: longer and slower arrival) and verify
-    best = np.where(found, best * (1.0 - 1e-10), vd)
-    t_b, s_b = chip_travel(dd, best, ball, cfg.chip_angle)
-    verified = found & ((t_b >= g) if quantity == "time" else (s_b <= g))
-    out = desired.copy()
-    out[idx[verified]] = best[verified]
-    # no candidate at all: no speed gives the goal (a too-short chip, rejected later); a
-    # candidate that fails verification (rounding at a phase boundary): bracketing search
-    rest = idx[found & ~verified]
-    if rest.size:
-
-        def travel(d_: FloatArray, v_: FloatArray) -> tuple[FloatArray, FloatArray]:
-            return chip_travel(d_, v_, ball, cfg.chip_angle)
-
-        if quantity == "time":
-            out[rest] = _min_travel(d[rest], desired[rest], goal[rest], travel, cfg.speed_tolerance)
-        else:
-            out[rest] = _max_end(
-                d[rest], desired[rest], float(goal[0]), travel, cfg.speed_tolerance
-            )
-    return out
+        ok = (s_c <= gc) & (~is_exact | (gc - s_c <= tol))
+    ok &= usable
+    pick = np.argmax(np.where(ok, cand, -np.inf), axis=1)
+    found = ok[np.arange(rows), pick]
+    v_out, t_out, s_out = desired.copy(), t_desired.copy(), s_desired.copy()
+    sel, col = idx[found], pick[found]
+    v_out[sel] = cand[found, col]
+    t_out[sel] = t_c[found, col]
+    s_out[sel] = s_c[found, col]
+    return v_out, t_out, s_out
 
 
 def _quadratic_roots(a: FloatArray, b: FloatArray, c: FloatArray) -> FloatArray:
@@ -1033,16 +1030,17 @@ def create_passes(
     dist = np.hypot(delta[:, 0], delta[:, 1])
     cap_straight = min(cfg.max_kick_speed, world.our_limits.max_straight_kick)
     cap_chip = min(cfg.max_kick_speed, world.our_limits.max_chip_kick)
-    speed = np.zeros(n)
+    speed, duration, recv_speed = np.zeros(n), np.zeros(n), np.zeros(n)
     straight_idx = np.flatnonzero(~chip)
     chip_idx = np.flatnonzero(chip)
     if straight_idx.size:
-        speed[straight_idx] = straight_kick_speed(
-            dist[straight_idx], min_dur[straight_idx], cap_straight, cfg, ball
-        )
+        d_s = dist[straight_idx]
+        v_s = straight_kick_speed(d_s, min_dur[straight_idx], cap_straight, cfg, ball)
+        speed[straight_idx] = v_s
+        duration[straight_idx], recv_speed[straight_idx] = flat_travel(d_s, v_s, ball)
     if chip_idx.size:
-        speed[chip_idx] = chip_kick_speed(dist[chip_idx], min_dur[chip_idx], cap_chip, cfg, ball)
-    duration, recv_speed = kick_travel(dist, speed, chip, ball, cfg.chip_angle)
+        v_c, t_c, s_c = _chip_kick(dist[chip_idx], min_dur[chip_idx], cap_chip, cfg, ball)
+        speed[chip_idx], duration[chip_idx], recv_speed[chip_idx] = v_c, t_c, s_c
 
     slack = np.where(chip, 0.0, cfg.straight_duration_slack)
     reasons = np.zeros(n, dtype=np.int8)
