@@ -1,6 +1,43 @@
-"""Goal-kick raters (spec §9.5–9.7): angle ranges of their goal not covered by moving obstacles.
+"""Goal-kick raters (paper §2.3, spec §9.5–9.7): the parts of their goal no robot can block.
 
-(implementation in progress)
+**Angle ranges** (spec §9.5 ``AngleRangeGenerator``). Seen from an origin, the goal (post to
+post) spans an angle measured relative to the direction towards the bisector point of the
+angle (post₁, origin, post₂) on the goal line. Every obstacle circle covers the angle between
+its two tangents (a tangent point behind the goal line is replaced by the nearest intersection
+of the circle with the goal segment); a circle containing the origin covers everything. The
+*uncovered* ranges are the full range minus all covered ranges. Each uncovered range scores
+``min(width / probably_a_goal_angle, 1)`` (0.3 rad) and points at the goal where the ray through
+its middle meets the goal line.
+
+**Obstacles** (spec §9.5 ``MovingObstacleGen``): every considered robot (both teams, not our
+keeper) becomes an accelerating moving robot (own limits, radius robot + ball = 0.1115 m,
+reaction 0.1 s) placed where it will be ``t_r = time_before_kick + 0.12 s`` from now (constant
+velocity). ``time_before_kick = time_to_kick · relative(|v|, 0, 1.5)`` (0 outside the field grown
+by 0.36 m): robots only get the pass's time to react if they are already moving.
+``time_to_kick = preparation_time + 0.5·duration``. Opponents get the horizon
+``min(2, T_ball(|p_r − origin|, 6.5 m/s) + 0.1·t_r − 0.12)`` (the time a 6.5 m/s shot needs to
+pass them); our robots the horizon 0 (just their body: they do not try to block).
+
+**[QUIRK fixed]** (Decision 2) The release also uses the pass's own shooter and receiver as
+obstacles: the receiver standing at the target covers the target (GOAL_KICK 0 for a target
+within 0.1115 m of its predicted position, e.g. the generation-circle centre) and the shooter
+covers the source. Here both are excluded from their own pass's obstacles
+(``GoalKickConfig.exclude_shooter_and_receiver``, default ``True``; ``False`` reproduces the
+release).
+
+Raters, with ``rate(o)`` the best uncovered-range score from ``o`` (0 if none):
+
+* GOAL_KICK (§9.5): ``min(relative(rate(target) − rate(source), 0, 0.5), rate(target))`` – the
+  improvement of the shot by passing, full marks at +0.5.
+* REDIRECT_GOAL_KICK (§9.6): over the uncovered ranges (score ``s_r``, goal point ``G``) from
+  the target, the best ``min(relative(s_r − rate(source), 0, 0.5), s_r) · (1 − relative(angle,
+  0.9, 1.2))`` with ``angle`` the redirect angle ∠(source − target, G − target). The paper says
+  "1 below 50°, 0 above 70°"; the defaults are the release's 0.9 rad (51.6°) and 1.2 rad
+  (68.8°), options of :class:`RedirectConfig`.
+* FINISHER (§9.7): see :class:`FinisherRater` (an approximation of the release's dribbling
+  shape).
+
+Everything is vectorised over passes (origins × robots).
 """
 
 from __future__ import annotations
@@ -11,17 +48,33 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import NDArray
 
+from heuristics.ball import BallParams
+from heuristics.geometry import BALL_RADIUS, ROBOT_RADIUS, Field, relative
 from heuristics.passes import PassBatch
+from heuristics.rating.interception import _DX, _DY, _R_FAST, _T12B, _T12F, _col, _fast
 
 if TYPE_CHECKING:
     from heuristics.rating.context import RatingContext
 
 FloatArray = NDArray[np.float64]
+BoolArray = NDArray[np.bool_]
+
+
+def _check(obj: object, positive: tuple[str, ...], non_negative: tuple[str, ...]) -> None:
+    name = type(obj).__name__
+    for key in positive:
+        value = getattr(obj, key)
+        if not np.isfinite(value) or value <= 0:
+            raise ValueError(f"{name}.{key} must be > 0 and finite, got {value!r}")
+    for key in non_negative:
+        value = getattr(obj, key)
+        if not np.isfinite(value) or value < 0:
+            raise ValueError(f"{name}.{key} must be >= 0 and finite, got {value!r}")
 
 
 @dataclass(frozen=True)
 class AngleRangeConfig:
-    """AngleRangeRater parameters (spec §9.5)."""
+    """AngleRangeRater and MovingObstacleGen parameters (spec §9.5), SI units."""
 
     max_horizon: float = 2.0
     time_for_bot_to_react: float = 0.12
@@ -31,56 +84,516 @@ class AngleRangeConfig:
     none_optimal_drive_factor: float = 1.0
     kick_speed: float = 6.5
     obstacle_reaction_time: float = 0.1
-    reaction_field_margin: float = 0.36
+    obstacle_radius: float = ROBOT_RADIUS + BALL_RADIUS
+    reaction_field_margin: float = 4 * ROBOT_RADIUS
+
+    def __post_init__(self) -> None:
+        _check(
+            self,
+            ("probably_a_goal_angle", "max_opponent_reaction_vel", "kick_speed"),
+            (
+                "max_horizon",
+                "time_for_bot_to_react",
+                "time_before_reaction_usage_factor",
+                "none_optimal_drive_factor",
+                "obstacle_reaction_time",
+                "obstacle_radius",
+                "reaction_field_margin",
+            ),
+        )
 
 
 @dataclass(frozen=True)
 class GoalKickConfig:
-    """GoalRater parameters (spec §9.5)."""
+    """GoalRater parameters (spec §9.5); see the module docstring for the quirk fix."""
 
     best_improvement: float = 0.5
     time_to_kick_factor: float = 0.5
     exclude_shooter_and_receiver: bool = True
 
+    def __post_init__(self) -> None:
+        _check(self, ("best_improvement",), ("time_to_kick_factor",))
+
 
 @dataclass(frozen=True)
 class RedirectConfig:
-    """ReflectorRater parameters (spec §9.6)."""
+    """ReflectorRater parameters (spec §9.6): angles [rad], improvement for full marks."""
 
     min_critical_angle: float = 0.9
     max_critical_angle: float = 1.2
     best_improvement: float = 0.5
 
+    def __post_init__(self) -> None:
+        _check(self, ("best_improvement", "max_critical_angle"), ("min_critical_angle",))
+        if self.min_critical_angle >= self.max_critical_angle:
+            raise ValueError(
+                "RedirectConfig.min_critical_angle must be below max_critical_angle, got "
+                f"{self.min_critical_angle} >= {self.max_critical_angle}"
+            )
+
 
 @dataclass(frozen=True)
 class FinisherConfig:
-    """FinisherRater parameters (spec §9.7)."""
+    """FinisherRater parameters (spec §9.7) and the shape approximation [m]."""
 
     best_improvement: float = 0.5
     penalty_factor: float = 0.8
     sampling_step: float = 0.2
     max_dribbling_length: float = 0.87
+    corner_radius: float = 0.6
+    side_margin: float = 2 * ROBOT_RADIUS
+    side_band: float = 1.0
+    front_margin: float = 3 * ROBOT_RADIUS - BALL_RADIUS
+    front_band: float = 1.9
+    on_shape_tolerance: float = ROBOT_RADIUS
+
+    def __post_init__(self) -> None:
+        _check(
+            self,
+            ("best_improvement", "sampling_step", "corner_radius"),
+            (
+                "penalty_factor",
+                "max_dribbling_length",
+                "side_margin",
+                "side_band",
+                "front_margin",
+                "front_band",
+                "on_shape_tolerance",
+            ),
+        )
+
+
+# ---------------------------------------------------------------------------------------------
+# Angle ranges
+# ---------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True, eq=False)
+class UncoveredRanges:
+    """Uncovered angle ranges of ``N`` origins, padded to ``m`` per origin.
+
+    ``offset`` / ``width`` (N, m) [rad] relative to ``reference`` (N,) [rad, field frame];
+    ``valid`` (N, m); ``score`` (N, m) = min(width / probably-a-goal angle, 1) (0 if invalid);
+    ``target`` (N, m, 2) the goal points [m]; ``full_width`` (N,) the goal's angular width.
+    """
+
+    offset: FloatArray
+    width: FloatArray
+    valid: BoolArray
+    score: FloatArray
+    target: FloatArray
+    reference: FloatArray
+    full_width: FloatArray
+
+    @property
+    def best(self) -> FloatArray:
+        """(N,) best range score (0 where nothing is uncovered)."""
+        result: FloatArray = self.score.max(axis=1, initial=0.0)
+        return result
+
+
+def _wrap(a: FloatArray) -> FloatArray:
+    result: FloatArray = (a + np.pi) % (2 * np.pi) - np.pi
+    return result
+
+
+def uncovered_ranges(
+    origins: FloatArray,
+    post_a: FloatArray,
+    post_b: FloatArray,
+    centres: FloatArray,
+    radii: FloatArray,
+    active: BoolArray,
+    goal_angle: float = 0.3,
+) -> UncoveredRanges:
+    """Uncovered ranges of the segment ``post_a``–``post_b`` (2,) from ``origins`` (N, 2).
+
+    Obstacles: circles ``centres`` (N, k, 2), ``radii`` (N, k) [m], used where ``active``
+    (N, k). See the module docstring (spec §9.5 AngleRangeGenerator).
+    """
+    o = np.asarray(origins, dtype=np.float64).reshape(-1, 2)
+    n = o.shape[0]
+    pa, pb = np.asarray(post_a, dtype=np.float64), np.asarray(post_b, dtype=np.float64)
+    va, vb = pa - o, pb - o
+    la, lb = np.hypot(va[:, 0], va[:, 1]), np.hypot(vb[:, 0], vb[:, 1])
+    ratio = la / np.maximum(la + lb, 1e-12)
+    bis = pa + (pb - pa) * ratio[:, None]
+    ref = np.arctan2(bis[:, 1] - o[:, 1], bis[:, 0] - o[:, 0])
+    ang_a = _wrap(np.arctan2(va[:, 1], va[:, 0]) - ref)
+    ang_b = _wrap(np.arctan2(vb[:, 1], vb[:, 0]) - ref)
+    full_lo, full_hi = np.minimum(ang_a, ang_b), np.maximum(ang_a, ang_b)
+
+    c = np.asarray(centres, dtype=np.float64).reshape(n, -1, 2)
+    r = np.asarray(radii, dtype=np.float64).reshape(n, -1)
+    act = np.asarray(active, dtype=bool).reshape(n, -1)
+    wx, wy = c[..., 0] - o[:, 0, None], c[..., 1] - o[:, 1, None]
+    d = np.hypot(wx, wy)
+    blocked_all: BoolArray = np.any(act & (d <= r), axis=1)
+    use = act & (d > r) & (d <= np.maximum(la, lb)[:, None] + r)
+    safe_d = np.where(use, d, 1.0)
+    half = np.arcsin(np.clip(np.where(use, r, 0.0) / safe_d, 0.0, 1.0))
+    theta = np.arctan2(wy, wx)
+    t_len = np.sqrt(np.maximum(safe_d * safe_d - np.where(use, r, 0.0) ** 2, 0.0))
+    edges = []
+    # goal segment direction and circle/segment intersections (for tangent points behind it)
+    gx, gy = pb - pa
+    g2 = gx * gx + gy * gy
+    fx, fy = c[..., 0] - pa[0], c[..., 1] - pa[1]
+    proj = (fx * gx + fy * gy) / g2
+    perp2 = np.maximum(fx * fx + fy * fy - proj * proj * g2, 0.0)
+    chord = np.sqrt(np.maximum(r * r - perp2, 0.0) / g2)
+    hits_goal = (r * r >= perp2) & (proj + chord >= 0) & (proj - chord <= 1)
+    s1 = np.clip(proj - chord, 0.0, 1.0)
+    s2 = np.clip(proj + chord, 0.0, 1.0)
+    rows, cols = np.nonzero(use & hits_goal)
+    for sign in (-1.0, 1.0):
+        a = theta + sign * half
+        if rows.size:
+            # a tangent point behind the goal line (origin → tangent point crosses the goal
+            # segment) is replaced by the circle ∩ goal point nearest to it
+            ar = a[rows, cols]
+            ox, oy = o[rows, 0], o[rows, 1]
+            tl = t_len[rows, cols]
+            tx, ty = ox + tl * np.cos(ar), oy + tl * np.sin(ar)
+            ex, ey = tx - ox, ty - oy
+            den = ex * gy - ey * gx
+            okd = np.abs(den) > 1e-12
+            qx, qy = pa[0] - ox, pa[1] - oy
+            u = np.where(okd, (qx * gy - qy * gx) / np.where(okd, den, 1.0), -1.0)
+            v = np.where(okd, (qx * ey - qy * ex) / np.where(okd, den, 1.0), -1.0)
+            behind = okd & (u > 0) & (u < 1) & (v >= 0) & (v <= 1)
+            sa, sb = s1[rows, cols], s2[rows, cols]
+            i1x, i1y = pa[0] + sa * gx, pa[1] + sa * gy
+            i2x, i2y = pa[0] + sb * gx, pa[1] + sb * gy
+            first = np.hypot(i1x - tx, i1y - ty) <= np.hypot(i2x - tx, i2y - ty)
+            nx, ny = np.where(first, i1x, i2x), np.where(first, i1y, i2y)
+            a = a.copy()
+            a[rows, cols] = np.where(behind, np.arctan2(ny - oy, nx - ox), ar)
+        edges.append(_wrap(a - ref[:, None]))
+    e1, e2 = edges
+    mid = 0.5 * (e1 + e2)
+    width = np.abs(e2 - e1)
+    keep = use & (width > 0) & (width < np.pi)
+    lo = np.where(keep, mid - 0.5 * width, np.inf)
+    hi = np.where(keep, mid + 0.5 * width, np.inf)
+    order = np.argsort(lo, axis=1)
+    lo = np.take_along_axis(lo, order, 1)
+    hi = np.take_along_axis(hi, order, 1)
+    reach = np.maximum.accumulate(np.where(np.isfinite(hi), hi, -np.inf), axis=1)
+    # gaps: before the first range, between ranges, after the last
+    starts = np.concatenate([full_lo[:, None], reach], axis=1)
+    ends = np.concatenate([lo, full_hi[:, None]], axis=1)
+    g_lo = np.maximum(starts, full_lo[:, None])
+    g_hi = np.minimum(ends, full_hi[:, None])
+    valid = (g_hi > g_lo + 1e-12) & ~blocked_all[:, None]
+    g_lo = np.where(valid, g_lo, 0.0)
+    g_hi = np.where(valid, g_hi, 0.0)
+    offset = 0.5 * (g_lo + g_hi)
+    w = g_hi - g_lo
+    score = np.where(valid, np.minimum(w / goal_angle, 1.0), 0.0)
+    # goal point: the ray at reference + offset meets the goal line
+    ray = ref[:, None] + offset
+    rx, ry = np.cos(ray), np.sin(ray)
+    den = rx * gy - ry * gx
+    okd = np.abs(den) > 1e-12
+    qx, qy = pa[0] - o[:, 0, None], pa[1] - o[:, 1, None]
+    u = np.where(okd, (qx * gy - qy * gx) / np.where(okd, den, 1.0), 0.0)
+    target = np.stack([o[:, 0, None] + u * rx, o[:, 1, None] + u * ry], axis=-1)
+    full_width = np.where(blocked_all, 0.0, full_hi - full_lo)
+    return UncoveredRanges(offset, w, valid, score, target, ref, full_width)
+
+
+# ---------------------------------------------------------------------------------------------
+# Obstacles and the per-batch cache
+# ---------------------------------------------------------------------------------------------
+
+
+def _flat_time_for_kick(d: FloatArray, v0: float, ball: BallParams) -> FloatArray:
+    """Travel time [s] of a flat kick at ``v0`` [m/s] over distances ``d`` [m] (inf if short)."""
+    a_s, a_r, inertia = ball.acc_slide, ball.acc_roll, ball.inertia_distribution
+    t_sw = v0 * inertia / ((1 + inertia) * -a_s)
+    v_sw = v0 / (1 + inertia)
+    d_sw = 0.5 * (v0 + v_sw) * t_sw
+    slide = 2 * d / (v0 + np.sqrt(np.maximum(v0 * v0 + 2 * a_s * d, 0.0)))
+    p = d - d_sw
+    disc = v_sw * v_sw + 2 * a_r * p
+    roll = t_sw + 2 * p / (v_sw + np.sqrt(np.maximum(disc, 0.0)))
+    result: FloatArray = np.where(d < d_sw, slide, np.where(disc >= 0, roll, np.inf))
+    return result
+
+
+def _min_cruise_end(table: FloatArray) -> float:
+    if table.shape[0] == 0:
+        return np.inf
+    return float(min(table[:, _T12F].min(), table[:, _T12B].min()))
+
+
+def obstacle_circles(
+    origins: FloatArray,
+    time_to_kick: FloatArray,
+    ctx: RatingContext,
+    exclude: BoolArray | None = None,
+) -> tuple[FloatArray, FloatArray, BoolArray]:
+    """Moving-obstacle circles of the considered robots for ``N`` origins (spec §9.5).
+
+    ``origins`` (N, 2) [m], ``time_to_kick`` (N,) [s]; ``exclude`` (N, k) robots to leave out.
+    Returns centres (N, k, 2), radii (N, k) and the active mask (N, k).
+    """
+    cfg = ctx.config.angle_range
+    bots = ctx.bots
+    n, k = origins.shape[0], len(bots)
+    if k == 0:
+        return np.zeros((n, 0, 2)), np.zeros((n, 0)), np.zeros((n, 0), dtype=bool)
+    speed = np.hypot(bots.vel[:, 0], bots.vel[:, 1])
+    inside = ctx.world.field.is_inside(bots.pos, margin=cfg.reaction_field_margin)
+    react = np.where(inside, relative(speed, 0.0, cfg.max_opponent_reaction_vel), 0.0)
+    t_r = time_to_kick[:, None] * react[None, :] + cfg.time_for_bot_to_react  # (N, k)
+    pos_r = bots.pos[None] + bots.vel[None] * t_r[..., None]
+    dist = np.hypot(pos_r[..., 0] - origins[:, 0, None], pos_r[..., 1] - origins[:, 1, None])
+    shot = _flat_time_for_kick(dist, cfg.kick_speed, ctx.ball)
+    h = np.maximum(
+        0.0,
+        cfg.none_optimal_drive_factor * shot
+        + cfg.time_before_reaction_usage_factor * t_r
+        - cfg.time_for_bot_to_react,
+    )
+    horizon = np.where(bots.is_ours[None, :], 0.0, np.minimum(cfg.max_horizon, h))
+    # accelerating moving robots at pos_r with the current velocity (the bang-bang constants
+    # depend on the robot only, so one table row per robot serves every origin)
+    table = ctx.obstacle_table
+    long = bool(horizon.max(initial=0.0) > _min_cruise_end(table))
+    c_off, r_dyn = _fast(table, horizon.T, _col(table, _R_FAST), long)  # (k, N)
+    centre = pos_r + table[None, :, _DX : _DY + 1] * c_off.T[..., None]
+    radius = r_dyn.T + cfg.obstacle_radius
+    active = np.ones((n, k), dtype=bool) if exclude is None else ~exclude
+    return centre, radius, active
+
+
+def _involved(batch: PassBatch, ctx: RatingContext) -> BoolArray | None:
+    """(n, k) the pass's own shooter and receiver among the considered bots (quirk fix)."""
+    if not ctx.config.goal_kick.exclude_shooter_and_receiver:
+        return None
+    b = ctx.bots
+    result: BoolArray = b.is_ours[None, :] & (
+        (b.index[None, :] == batch.shooter[:, None]) | (b.index[None, :] == batch.receiver[:, None])
+    )
+    return result
+
+
+def _rate_points(
+    points: FloatArray, owner: np.ndarray, batch: PassBatch, ctx: RatingContext
+) -> UncoveredRanges:
+    """Uncovered ranges from ``points`` (N, 2), each belonging to pass ``owner[i]``."""
+    gk = ctx.config.goal_kick
+    ttk = (batch.preparation_time + gk.time_to_kick_factor * batch.duration)[owner]
+    involved = _involved(batch, ctx)
+    exclude = None if involved is None else involved[owner]
+    centre, radius, active = obstacle_circles(points, ttk, ctx, exclude)
+    posts = ctx.world.field.their_goal_posts
+    return uncovered_ranges(
+        points,
+        posts[0],
+        posts[1],
+        centre,
+        radius,
+        active,
+        ctx.config.angle_range.probably_a_goal_angle,
+    )
+
+
+def _source_target_ranges(
+    batch: PassBatch, ctx: RatingContext
+) -> tuple[UncoveredRanges, UncoveredRanges]:
+    """Uncovered ranges from every source and every target (computed once per batch)."""
+    cache = ctx.cache
+    hit = cache.get("goal_ranges")
+    if hit is not None and hit[0] is batch:
+        return hit[1], hit[2]
+    n = len(batch)
+    owner = np.concatenate([np.arange(n), np.arange(n)])
+    both = _rate_points(np.concatenate([batch.source, batch.target]), owner, batch, ctx)
+    src = _take_rows(both, slice(0, n))
+    tgt = _take_rows(both, slice(n, 2 * n))
+    cache["goal_ranges"] = (batch, src, tgt)
+    return src, tgt
+
+
+def _take_rows(u: UncoveredRanges, rows: slice) -> UncoveredRanges:
+    return UncoveredRanges(
+        u.offset[rows],
+        u.width[rows],
+        u.valid[rows],
+        u.score[rows],
+        u.target[rows],
+        u.reference[rows],
+        u.full_width[rows],
+    )
+
+
+# ---------------------------------------------------------------------------------------------
+# Raters
+# ---------------------------------------------------------------------------------------------
 
 
 class GoalKickRater:
-    """GOAL_KICK (spec §9.5)."""
+    """GOAL_KICK (spec §9.5): improvement of the shot chance from source to target."""
 
     def rate(self, batch: PassBatch, ctx: RatingContext) -> FloatArray:
         """(n,) scores in [0, 1]."""
-        raise NotImplementedError
+        if len(batch) == 0:
+            return np.zeros(0)
+        src, tgt = _source_target_ranges(batch, ctx)
+        s_src, s_tgt = src.best, tgt.best
+        gain = relative(s_tgt - s_src, 0.0, ctx.config.goal_kick.best_improvement)
+        result: FloatArray = np.minimum(gain, s_tgt)
+        return result
+
+
+def redirect_angle(source: FloatArray, target: FloatArray, goal: FloatArray) -> FloatArray:
+    """|∠(source − target, goal − target)| [rad], π where a vector is zero; (..., 2) → (...)."""
+    a = source - target
+    b = goal - target
+    na = np.hypot(a[..., 0], a[..., 1])
+    nb = np.hypot(b[..., 0], b[..., 1])
+    cross = a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
+    dot = a[..., 0] * b[..., 0] + a[..., 1] * b[..., 1]
+    result: FloatArray = np.where((na > 1e-9) & (nb > 1e-9), np.abs(np.arctan2(cross, dot)), np.pi)
+    return result
 
 
 class RedirectGoalKickRater:
-    """REDIRECT_GOAL_KICK (spec §9.6)."""
+    """REDIRECT_GOAL_KICK (spec §9.6): a one-touch redirect from the target into their goal."""
 
     def rate(self, batch: PassBatch, ctx: RatingContext) -> FloatArray:
         """(n,) scores in [0, 1]."""
-        raise NotImplementedError
+        if len(batch) == 0:
+            return np.zeros(0)
+        cfg = ctx.config.redirect
+        src, tgt = _source_target_ranges(batch, ctx)
+        s_src = src.best[:, None]
+        gain = np.minimum(relative(tgt.score - s_src, 0.0, cfg.best_improvement), tgt.score)
+        angle = redirect_angle(batch.source[:, None, :], batch.target[:, None, :], tgt.target)
+        reflect = 1.0 - relative(angle, cfg.min_critical_angle, cfg.max_critical_angle)
+        value = np.where(tgt.valid, reflect * gain, 0.0)
+        result: FloatArray = value.max(axis=1, initial=0.0)
+        return result
+
+
+@dataclass(frozen=True, eq=False)
+class FinisherShape:
+    """A "U" around their penalty area, open towards their goal line (spec §9.7, approximated).
+
+    Two lines parallel to x at ``y = ±w`` from the goal line down to ``x1``, joined by the line
+    ``x = x1`` with quarter-circle corners of radius ``corner`` (per pass, shapes (n,)).
+    """
+
+    half_length: float
+    x1: FloatArray
+    w: FloatArray
+    corner: FloatArray
+
+    @classmethod
+    def for_targets(cls, targets: FloatArray, field: Field, cfg: FinisherConfig) -> FinisherShape:
+        """The shape through (or next to) each target: w and x1 clipped from the target.
+
+        Approximation of the release's FinisherMoveShape: ``w = clip(|y|, y_min, y_min +
+        side_band)`` with ``y_min = PA width/2 + side_margin`` and ``x1 = clip(x, x_max −
+        front_band, x_max)`` with ``x_max = L/2 − PA depth − front_margin``; the release's
+        extra adjustments of up to 0.5 m near the penalty-area corners are left out.
+        """
+        half_l = field.half_length
+        y_min = field.penalty_area_width / 2 + cfg.side_margin
+        x_max = half_l - field.penalty_area_depth - cfg.front_margin
+        w = np.clip(np.abs(targets[:, 1]), y_min, y_min + cfg.side_band)
+        x1 = np.clip(targets[:, 0], x_max - cfg.front_band, x_max)
+        corner = np.minimum(cfg.corner_radius, np.minimum(w, half_l - x1))
+        return cls(half_l, x1, w, corner)
+
+    @property
+    def length(self) -> FloatArray:
+        """(n,) total length [m]."""
+        side = self.half_length - self.x1 - self.corner
+        result: FloatArray = 2 * side + 2 * (self.w - self.corner) + np.pi * self.corner
+        return result
+
+    def point_at(self, s: FloatArray) -> FloatArray:
+        """Points (n, X, 2) at arc lengths ``s`` (n, X) [m] from (L/2, −w) around to (L/2, w)."""
+        x1, w, rc = self.x1[:, None], self.w[:, None], self.corner[:, None]
+        side = self.half_length - x1 - rc
+        arc = 0.5 * np.pi * rc
+        front = 2 * (w - rc)
+        b1, b2, b3, b4 = side, side + arc, side + arc + front, side + 2 * arc + front
+        # bottom side, lower corner, front, upper corner, top side
+        phi1 = -0.5 * np.pi - (s - b1) / np.maximum(rc, 1e-9)
+        phi2 = np.pi - (s - b3) / np.maximum(rc, 1e-9)
+        x = np.select(
+            [s < b1, s < b2, s < b3, s < b4],
+            [self.half_length - s, x1 + rc + rc * np.cos(phi1), x1, x1 + rc + rc * np.cos(phi2)],
+            x1 + rc + (s - b4),
+        )
+        y = np.select(
+            [s < b1, s < b2, s < b3, s < b4],
+            [
+                -w + 0 * s,
+                -w + rc + rc * np.sin(phi1),
+                -w + rc + (s - b2),
+                w - rc + rc * np.sin(phi2),
+            ],
+            w + 0 * s,
+        )
+        return np.stack([x, y], axis=-1)
+
+    def distance(self, points: FloatArray) -> FloatArray:
+        """(n,) distance [m] from one point per pass (n, 2) to its shape."""
+        px, py = points[:, 0], points[:, 1]
+        x1, w, rc, hl = self.x1, self.w, self.corner, self.half_length
+        ay = np.abs(py)  # the shape is symmetric in y
+        d_side = np.hypot(px - np.clip(px, x1 + rc, hl), ay - w)
+        d_front = np.hypot(px - x1, ay - np.clip(ay, 0.0, w - rc))
+        cx, cy = x1 + rc, w - rc
+        in_quarter = (px <= cx) & (ay >= cy)
+        d_arc = np.where(in_quarter, np.abs(np.hypot(px - cx, ay - cy) - rc), np.inf)
+        result: FloatArray = np.minimum(np.minimum(d_side, d_front), d_arc)
+        return result
 
 
 class FinisherRater:
-    """FINISHER (spec §9.7)."""
+    """FINISHER (spec §9.7): receive, dribble along the shape around their penalty area, shoot.
+
+    ``0`` if the target is farther than ``on_shape_tolerance`` from :class:`FinisherShape`;
+    otherwise, with samples every ``sampling_step`` along the shape within
+    ``max_dribbling_length`` of the target, ``min(relative(best − rate(source), 0, 0.5),
+    best) · penalty_factor`` where ``best`` is the best sample's goal-kick range score.
+    """
 
     def rate(self, batch: PassBatch, ctx: RatingContext) -> FloatArray:
         """(n,) scores in [0, 1]."""
-        raise NotImplementedError
+        n = len(batch)
+        if n == 0:
+            return np.zeros(0)
+        cfg = ctx.config.finisher
+        shape = FinisherShape.for_targets(batch.target, ctx.world.field, cfg)
+        on_shape = shape.distance(batch.target) <= cfg.on_shape_tolerance
+        result = np.zeros(n)
+        rows = np.flatnonzero(on_shape)
+        if rows.size == 0:
+            return result
+        src, _ = _source_target_ranges(batch, ctx)
+        sub = FinisherShape(shape.half_length, shape.x1[rows], shape.w[rows], shape.corner[rows])
+        n_samples = int(np.ceil(float(sub.length.max()) / cfg.sampling_step)) + 1
+        s = np.arange(n_samples)[None, :] * cfg.sampling_step
+        pts = sub.point_at(np.broadcast_to(s, (rows.size, n_samples)))
+        near = (s <= sub.length[:, None]) & (
+            np.hypot(
+                pts[..., 0] - batch.target[rows, 0, None], pts[..., 1] - batch.target[rows, 1, None]
+            )
+            <= cfg.max_dribbling_length
+        )
+        i_row, i_sample = np.nonzero(near)
+        best = np.zeros(rows.size)
+        if i_row.size:
+            ranges = _rate_points(pts[i_row, i_sample], rows[i_row], batch, ctx)
+            np.maximum.at(best, i_row, ranges.best)
+        gain = relative(best - src.best[rows], 0.0, cfg.best_improvement)
+        result[rows] = np.minimum(gain, best) * cfg.penalty_factor
+        return result

@@ -13,7 +13,8 @@ statistics, the zone grid.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -143,6 +144,10 @@ class RatingContext:
         scoring_factor_offset: dynamic-interception offset of the scoring factor (§9.4).
         zone_bonus: (10, 10) dynamic zone bonus, or ``None`` (dynamic off or no statistics).
         zones: the zone grid of the field.
+        obstacle_table: fast-robot table of the considered bots with the goal-kick obstacle
+            reaction time (spec §9.5 MovingObstacleGen), one row per considered bot.
+        cache: per-batch intermediate results shared between raters (e.g. the goal-kick
+            angle ranges of sources and targets), keyed by name and checked by batch identity.
     """
 
     world: WorldState
@@ -153,6 +158,8 @@ class RatingContext:
     scoring_factor_offset: float
     zone_bonus: FloatArray | None
     zones: ZoneGrid
+    obstacle_table: FloatArray
+    cache: dict[str, Any] = field(default_factory=dict, repr=False)
 
     @classmethod
     def build(
@@ -188,6 +195,18 @@ class RatingContext:
             is_marker=bots.is_marker[keep],
             config=config.interception,
         )
+        obstacles = InterceptionBots.build(
+            pos=bots.pos,
+            vel=bots.vel,
+            is_ours=np.zeros(len(bots), dtype=bool),
+            index=bots.index,
+            v_max=bots.v_max,
+            acc_max=bots.acc_max,
+            is_marker=np.zeros(len(bots), dtype=bool),
+            config=replace(
+                config.interception, fast_reaction_time=config.angle_range.obstacle_reaction_time
+            ),
+        )
         return cls(
             world=world,
             config=config,
@@ -197,4 +216,5 @@ class RatingContext:
             scoring_factor_offset=offset,
             zone_bonus=bonus,
             zones=ZoneGrid(world.field, config.zones),
+            obstacle_table=obstacles.table,
         )
