@@ -428,15 +428,16 @@ def candidate_targets(
     recv_all, centers, radii = circles.receivers, circles.centers, circles.radii
     k = recv_all.shape[0]
     targets: list[FloatArray] = []
-    receivers: list[IntArray] = []
-    kinds: list[CodeArray] = []
+    owners: list[int] = []
+    kinds: list[int] = []
+    counts: list[int] = []
 
-    def add(points: FloatArray, receiver: int | IntArray, kind: int) -> None:
-        n = points.shape[0]
-        if n:
+    def add(points: FloatArray, receiver: int, kind: int) -> None:
+        if points.shape[0]:
             targets.append(points)
-            receivers.append(np.broadcast_to(np.asarray(receiver, dtype=np.int64), (n,)))
-            kinds.append(np.full(n, kind, dtype=np.int8))
+            owners.append(receiver)
+            kinds.append(kind)
+            counts.append(points.shape[0])
 
     previous = (
         []
@@ -445,57 +446,66 @@ def candidate_targets(
             [previous_selected] if isinstance(previous_selected, Pass) else list(previous_selected)
         )
     )
+    receiver_rows = {int(r): i for i, r in enumerate(recv_all)}
     for p in previous:
         if not isinstance(p, Pass):
             raise ValueError(f"previous_selected must hold Pass objects, got {type(p).__name__}")
-        hit = np.flatnonzero(recv_all == p.receiver)
-        if hit.size:
-            i = int(hit[0])
+        i_or_none = receiver_rows.get(p.receiver)
+        if i_or_none is not None:
             t = np.array(p.target, dtype=np.float64)
-            if np.hypot(*(t - centers[i])) <= radii[i]:
+            c = centers[i_or_none]
+            if np.hypot(t[0] - c[0], t[1] - c[1]) <= radii[i_or_none]:
                 add(t[None], p.receiver, TARGET_PREVIOUS_SELECTED)
 
     old = _previous_good_targets(circles, cfg, previous_rated, previous_interception)
     n_draw = cfg.max_random_draws
     angle = rng.uniform(0.0, 2.0 * np.pi, (k, n_draw))
     scale = rng.random((k, n_draw))
-    draws = centers[:, None, :] + (scale * radii[:, None])[..., None] * np.stack(
-        [np.cos(angle), np.sin(angle)], axis=-1
-    )  # (k, n_draw, 2)
-    # fixed part of each list: old targets then the centre (padded to a common length)
-    fixed_len = np.array([o.shape[0] + 1 for o in old], dtype=np.int64)
-    width = int(fixed_len.max()) if k else 1
+    rad = scale * radii[:, None]
+    dx = centers[:, 0, None] + rad * np.cos(angle)  # (k, n_draw)
+    dy = centers[:, 1, None] + rad * np.sin(angle)
+    # fixed part of each list: old targets then the centre (padded with NaN to one length)
+    fixed_len = [o.shape[0] + 1 for o in old]
+    width = max(fixed_len, default=1)
     fixed = np.full((k, width, 2), np.nan)
     for i in range(k):
         fixed[i, : fixed_len[i] - 1] = old[i]
         fixed[i, fixed_len[i] - 1] = centers[i]
     min_d2 = cfg.min_distance_between_targets**2
-    d_fixed = np.sum((draws[:, :, None, :] - fixed[:, None, :, :]) ** 2, axis=-1)
-    far_fixed = np.all(~(d_fixed < min_d2), axis=-1)  # NaN padding counts as far
-    d_draws = np.sum((draws[:, :, None, :] - draws[:, None, :, :]) ** 2, axis=-1)
-    close = d_draws < min_d2  # (k, n_draw, n_draw)
-    capacity = np.maximum(cfg.max_new_targets_per_bot - fixed_len, 0)
-    accepted = np.zeros((k, n_draw), dtype=bool)
-    count = np.zeros(k, dtype=np.int64)
-    for j in range(n_draw):  # sequential by nature: each draw sees the ones kept before it
-        ok = far_fixed[:, j] & (count < capacity) & ~np.any(accepted[:, :j] & close[:, j, :j], 1)
-        accepted[:, j] = ok
-        count += ok
+    d_fixed = (dx[..., None] - fixed[:, None, :, 0]) ** 2 + (
+        dy[..., None] - fixed[:, None, :, 1]
+    ) ** 2
+    far_fixed = np.all(~(d_fixed < min_d2), axis=-1).tolist()  # NaN padding counts as far
+    d_draws = (dx[:, :, None] - dx[:, None, :]) ** 2 + (dy[:, :, None] - dy[:, None, :]) ** 2
+    close = (d_draws < min_d2).tolist()  # (k, n_draw, n_draw)
+    limit = cfg.max_new_targets_per_bot
     for i in range(k):
+        if limit == 0:
+            continue
         r = int(recv_all[i])
         n_old = fixed_len[i] - 1
-        if cfg.max_new_targets_per_bot == 0:
-            continue
-        add(old[i][: cfg.max_new_targets_per_bot], r, TARGET_PREVIOUS_GOOD)
-        if n_old < cfg.max_new_targets_per_bot:
+        add(old[i][:limit], r, TARGET_PREVIOUS_GOOD)
+        if n_old < limit:
             add(centers[i][None], r, TARGET_CENTER)
-        add(draws[i][accepted[i]], r, TARGET_RANDOM)
+        # sequential by nature: each draw must keep its distance to the draws kept before it
+        kept: list[int] = []
+        room = limit - n_old - 1
+        far_i, close_i = far_fixed[i], close[i]
+        for j in range(n_draw):
+            if len(kept) >= room:
+                break
+            if far_i[j] and not any(close_i[j][q] for q in kept):
+                kept.append(j)
+        if kept:
+            add(np.stack([dx[i, kept], dy[i, kept]], axis=-1), r, TARGET_RANDOM)
     if not targets:
         return TargetCandidates(
             np.zeros((0, 2)), np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int8)
         )
     return TargetCandidates(
-        np.concatenate(targets), np.concatenate(receivers), np.concatenate(kinds)
+        np.concatenate(targets),
+        np.repeat(np.array(owners, dtype=np.int64), counts),
+        np.repeat(np.array(kinds, dtype=np.int8), counts),
     )
 
 

@@ -745,8 +745,10 @@ def straight_kick_speed(
         # (the closed form assumes rolling decelerates less than sliding, as real balls do)
         brent = cfg.kick_speed_search == "brent"
         v = _min_travel(d, desired, t_min, travel, cfg.speed_tolerance, brent=brent)
-    else:
+    elif np.any(t_min > 0):
         v = _flat_min_travel(d, desired, t_min, p)
+    else:
+        v = desired
     result: FloatArray = np.minimum(v, max_kick_speed)
     return result
 
