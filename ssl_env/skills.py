@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from heuristics.ball import BallParams, FlatBallTrajectory
+from heuristics.ball import BallParams, ChipBallTrajectory, FlatBallTrajectory
 from heuristics.geometry import BALL_RADIUS, ROBOT_RADIUS, Field
 from heuristics.passes import KickType
 from heuristics.world import WorldState
@@ -327,6 +327,9 @@ def intercept_points(
     dt: float = 0.05,
     reaction_time: float = 0.0,
     field: Field | None = None,
+    ball_z: float = 0.0,
+    ball_vel_z: float = 0.0,
+    ball_spin: ArrayLike | None = None,
 ) -> tuple[FloatArray, FloatArray]:
     """Earliest reachable points on the rolling ball's predicted path, vectorised over robots.
 
@@ -335,25 +338,41 @@ def intercept_points(
     (step ``dt`` up to ``horizon``) at which the robot can be there (:func:`reach_times` with
     ``v_max``, ``acc_max`` plus ``reaction_time``) wins; if none is reachable, the ball's
     position at the end of the horizon (its rest point if it stops before). With ``field``,
-    points beyond the field walls are not considered. Returns ``(points (k, 2), times (k,))``
-    (``times``: when the ball gets there).
+    points beyond the field walls are not considered. A ball in the air (``ball_z`` > 0 or
+    ``ball_vel_z`` > 0) follows the chip model instead (``ball_spin`` (2,) [rad/s] as from
+    ``WorldState.ball_spin``), and only points below ``max_interceptable_height`` count.
+    Returns ``(points (k, 2), times (k,))`` (``times``: when the ball gets there).
     """
     bp, bv = _point(ball_pos, "ball_pos"), _point(ball_vel, "ball_vel")
     rp = np.asarray(robot_pos, dtype=np.float64).reshape(-1, 2)
     rv = np.asarray(robot_vel, dtype=np.float64).reshape(-1, 2)
     if rv.shape != rp.shape:
         raise ValueError(f"robot_vel must have shape {rp.shape}, got {rv.shape}")
-    traj = FlatBallTrajectory.from_rolling(bp, bv, params)
+    flying = ball_z > 0.0 or ball_vel_z > 0.0
+    traj: FlatBallTrajectory | ChipBallTrajectory
+    if flying:
+        spin = None if ball_spin is None else np.asarray(ball_spin, dtype=np.float64)
+        traj = ChipBallTrajectory.from_state(
+            np.array([bp[0], bp[1], max(ball_z, 0.0)]),
+            np.array([bv[0], bv[1], ball_vel_z]),
+            params,
+            spin=spin if spin is not None and np.any(spin) else None,
+        )
+    else:
+        traj = FlatBallTrajectory.from_rolling(bp, bv, params)
     t_rest = float(traj.time_at_rest)
     times = np.arange(0.0, min(horizon, t_rest) + dt, dt)
     times = np.minimum(times, min(horizon, t_rest))
-    path = traj.pos_at(times)
+    path3 = traj.pos_at(times)
+    path = path3[:, :2]
     if field is not None:
         inside = field.is_inside_walls(path, margin=-BALL_RADIUS)
         last = int(np.argmin(inside)) if not inside.all() else len(times)
         times, path = times[: max(last, 1)], path[: max(last, 1)]
     robot_t = reach_times(rp, rv, path, v_max, acc_max) + reaction_time
     ok = robot_t <= times[None, :]
+    if flying:
+        ok &= (path3[: len(times), 2] < params.max_interceptable_height)[None, :]
     first = np.where(ok.any(axis=1), np.argmax(ok, axis=1), len(times) - 1)
     return path[first], times[first]
 
@@ -398,6 +417,9 @@ def intercept_ball(
         cfg.intercept_dt,
         cfg.reaction_time,
         world.field,
+        world.ball_z,
+        world.ball_vel_z,
+        world.ball_spin,
     )
     heading = _unit(world.ball_vel)
     centre = point[0] + heading * front

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from heuristics.ball import BallParams, FlatBallTrajectory
+from heuristics.ball import BallParams, ChipBallTrajectory, FlatBallTrajectory
 from heuristics.bang_bang import BangBang2D
 from heuristics.geometry import ROBOT_RADIUS, Field
 from heuristics.passes import KickType
@@ -162,3 +162,16 @@ def test_bad_input() -> None:
         skills.kick_to(world, 0, (1.0, 0.0), "chip", 2.0)  # type: ignore[arg-type]
     with pytest.raises(ValueError, match="SkillConfig"):
         skills.SkillConfig(approach_distance=-1.0)
+
+
+def test_intercept_points_of_a_chip_skip_the_high_part_of_the_flight() -> None:
+    params = BallParams()
+    pos3, vel3 = np.array([-3.0, 0.0, 0.0]), np.array([3.0, 0.0, 3.0])
+    robot = np.array([[-2.0, 0.2]])  # right under the first hop
+    points, times = skills.intercept_points(
+        pos3[:2], vel3[:2], robot, np.zeros((1, 2)), 3.0, 3.0, params, ball_vel_z=vel3[2]
+    )
+    traj = ChipBallTrajectory.from_kick(pos3[:2], vel3, params)
+    assert traj.pos_at(times[0])[2] < params.max_interceptable_height
+    assert times[0] > 0.3  # not while the ball flies over its head
+    np.testing.assert_allclose(points[0], traj.pos_at(times[0])[:2], atol=1e-9)
