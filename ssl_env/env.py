@@ -120,7 +120,7 @@ from pettingzoo import ParallelEnv  # type: ignore[import-untyped]
 from pettingzoo.utils import parallel_to_aec  # type: ignore[import-untyped]
 from pettingzoo.utils.env import AECEnv  # type: ignore[import-untyped]
 
-from heuristics.geometry import BALL_RADIUS
+from heuristics.geometry import BALL_RADIUS, ROBOT_RADIUS
 from heuristics.passes import KickType, Pass
 from heuristics.tracking import PassOutcome, PassStatistics, TrackedPass
 from heuristics.world import GameState, WorldState
@@ -669,6 +669,41 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
         self._tasks = [self._default_task(i, now) for i in range(self.config.n_blue)]
         if kickoff_for is not None:
             self._kickoff("yellow" if kickoff_for == "blue" else "blue")
+        else:
+            self._clear_restart_spot()
+
+    def _clear_restart_spot(self, distance: float = 0.5) -> None:
+        """Move robots off the spot where the referee just placed the ball (games only).
+
+        The referee puts the ball on the restart position regardless of robots standing there;
+        a real team would make room, so robots within reach of the ball are moved straight away
+        from it to ``distance`` [m] (the stop distance) before play goes on.
+        """
+        sim, _ = self._require()
+        state = sim.get_state()
+        ball = state.ball_pos3[:2]
+        limit = self.field.rect_with_boundary.with_margin(-2 * ROBOT_RADIUS)
+        moved = False
+        positions = []
+        for pos in (state.blue_pos, state.yellow_pos):
+            pos = pos.copy()
+            away = pos - ball
+            dist = np.linalg.norm(away, axis=1)
+            near = dist < ROBOT_RADIUS + BALL_RADIUS + 0.05
+            if np.any(near):
+                moved = True
+                unit = np.where(
+                    dist[:, None] > 1e-6, away / np.maximum(dist, 1e-6)[:, None], [-1, 0]
+                )
+                pos[near] = ball + distance * unit[near]
+                pos[:, 0] = np.clip(pos[:, 0], limit.x_min, limit.x_max)
+                pos[:, 1] = np.clip(pos[:, 1], limit.y_min, limit.y_max)
+            positions.append(pos)
+        if moved:
+            sim.set_state(
+                dataclasses.replace(state, blue_pos=positions[0], yellow_pos=positions[1]),
+                keep_commands=True,
+            )
 
     def _kickoff(self, team: str) -> None:
         """Re-place everybody for a kick-off of ``team`` (games only)."""

@@ -2,7 +2,8 @@
 
 Every step: no exception, no NaN, every observation inside its space, no robot overlapping
 another robot or the ball by more than 1 cm (the robot shape is the circle cut flat at the
-dribbler), the ball never outside the boundary walls.
+dribbler: pymunk's exact shape queries, plus an independent exact robot–ball distance), the ball
+never outside the boundary walls.
 """
 
 from __future__ import annotations
@@ -75,8 +76,13 @@ def _check_world(env: ssl_env.SslParallelEnv, where: str) -> None:
     robots = np.concatenate([sim.robot_pos("blue"), sim.robot_pos("yellow")])
     oris = np.concatenate([sim.robot_orientation("blue"), sim.robot_orientation("yellow")])
     assert np.all(np.isfinite(robots)) and np.all(np.isfinite(oris)), where
+    # Robots are circles cut flat at the dribbler, so two robots face to face may be closer than
+    # 2 R: the exact overlap comes from pymunk's shape queries, the centre distance only bounds it.
+    depth = sim.max_penetration()
+    assert depth <= TOLERANCE, f"shapes overlap by {depth:.4f} m: {where}"
     gap = np.linalg.norm(robots[:, None] - robots[None], axis=2) + np.eye(len(robots))
-    assert gap.min() >= 2 * ROBOT_RADIUS - TOLERANCE, f"robots overlap by {2 * 0.09 - gap.min()}"
+    closest = 2 * min(sim.config.blue_limits.center_to_dribbler, 0.074)
+    assert gap.min() >= closest - TOLERANCE, f"robot centres {gap.min():.4f} m apart: {where}"
     if ball3[2] < 0.15:  # a chipped ball above the robots cannot touch them
         n_blue = env.config.n_blue
         d = np.where(
