@@ -40,8 +40,8 @@ def dense_config() -> PipelineConfig:
     base = PipelineConfig()
     generation = dataclasses.replace(
         base.generation,
-        max_new_targets_per_bot=120,
-        max_random_draws=400,
+        max_new_targets_per_bot=110,
+        max_random_draws=130,
         min_distance_between_targets=0.02,
     )
     return dataclasses.replace(base, generation=generation)

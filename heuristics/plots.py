@@ -504,6 +504,8 @@ def pipeline_output_figure(out: PipelineOutput) -> Figure:
         )
     if image is not None:
         fig.colorbar(image, ax=ax, label="INTERCEPTION (large: chip, small: straight)", shrink=0.8)
+    if out.kick_origin is not None:
+        ax.plot(*out.kick_origin.pos, "s", mfc="none", mec="magenta", ms=9, zorder=9)
     if rejected:
         ax.legend(fontsize=7, loc="upper left", title="rejected by", title_fontsize=7)
     if sel is None:
@@ -511,7 +513,11 @@ def pipeline_output_figure(out: PipelineOutput) -> Figure:
     else:
         kind = "chip" if sel.is_chip else "straight"
         choice = f"selected: {kind} pass to robot {sel.receiver} in phase '{out.selected_phase}'"
-    ax.set_title(f"Pipeline view: {len(out.batch)} rated passes; {choice}", fontsize=10)
+    ax.set_title(
+        f"Pipeline view: {len(out.batch)} rated passes; {choice}\n"
+        "ours yellow, theirs blue; dotted: generation circles; square: kick origin",
+        fontsize=9,
+    )
     return fig
 
 
