@@ -78,7 +78,8 @@ def spec_world(
 ) -> WorldState:
     """Our keeper far away, shooter behind (0, 0), receiver at (3.1, 0); opponent vMax 3,
     aMax 3 (spec §9.3 table); their keeper (row 0) far away in their goal."""
-    opp = np.array([[5.7, 0.0], *opponents], dtype=float)
+    field = field or Field.div_a()
+    opp = np.array([[field.half_length - 0.3, 0.0], *opponents], dtype=float)
     vel = np.zeros_like(opp)
     if velocities is not None:
         vel[1:] = velocities
@@ -86,7 +87,7 @@ def spec_world(
     if markers is not None:
         mk[1:] = markers
     return WorldState(
-        field=field or Field.div_a(),
+        field=field,
         ball_pos=np.zeros(2),
         ball_vel=np.zeros(2),
         our_pos=np.asarray(ours, dtype=float),

@@ -1,0 +1,342 @@
+"""INTERCEPTION (spec §9.3): reference table, model agreement, dense-grid safety, behaviour."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from heuristics.ball import ChipBallTrajectory, FlatBallTrajectory
+from heuristics.geometry import Field
+from heuristics.moving_robot import accelerating_robot, stopping_robot
+from heuristics.passes import PassBatch
+from heuristics.rating import InterceptionConfig, RateCombination, RatingConfig, RatingContext
+from heuristics.rating.interception import (
+    BallProfiles,
+    _candidates,
+    interception_scores,
+    penetration_function,
+    score_function,
+    time_ranges,
+)
+from tests.heuristics.test_rating_support import random_passes, spec_pass, spec_world
+
+
+def _score(world: object, batch: PassBatch, **cfg: object) -> float:
+    config = RatingConfig(interception=InterceptionConfig(**cfg))  # type: ignore[arg-type]
+    return float(interception_scores(batch, RatingContext.build(world, config))[0])  # type: ignore[arg-type]
+
+
+# ------------------------------------------------------------------ spec §9.3 reference table
+
+
+def test_time_ranges_of_the_reference_passes() -> None:
+    ctx = RatingContext.build(spec_world([(1.5, 0.6)]))
+    for chip, expected in (
+        (False, [[0, 0.454777], [0.454777, 0.999904]]),
+        (True, [[0, 0.056385], [0.542359, 1.184323]]),
+    ):
+        b = spec_pass(chip)
+        ranges, valid = time_ranges(
+            b, BallProfiles.build(b, ctx.ball), ctx.world.field, ctx.config.interception
+        )
+        np.testing.assert_allclose(ranges[valid], expected, atol=2e-6)
+
+
+@pytest.mark.parametrize(
+    ("opp", "chip", "expected"),
+    [
+        ((1.5, 0.6), False, 0.987990),
+        ((1.5, 0.6), True, 0.573508),
+        ((1.5, 1.5), False, 1.0),
+        ((1.5, 1.5), True, 0.872653),
+        ((1.5, 0.05), False, 0.0),
+        ((1.5, 0.05), True, 0.0),
+    ],
+)
+def test_reference_table(opp: tuple, chip: bool, expected: float) -> None:
+    assert _score(spec_world([opp]), spec_pass(chip)) == pytest.approx(expected, abs=0.01)
+
+
+def test_reference_table_prepared_moving_opponent_and_marker() -> None:
+    b = spec_pass(prep=0.3)
+    normal = spec_world([(1.5, 1.5)], velocities=[(0.0, -1.0)])
+    marker = spec_world([(1.5, 1.5)], velocities=[(0.0, -1.0)], markers=[True])
+    assert _score(normal, b) == pytest.approx(1.0, abs=0.01)
+    assert _score(marker, b) == pytest.approx(0.554206, abs=0.01)
+    # normal opponent: both circles coincide during our preparation → binary branch = 1
+    ctx = RatingContext.build(normal)
+    s = score_function(b, ctx, 0, len(ctx.intercept) - 1, np.array([0.1, 0.2, 0.2696]))
+    np.testing.assert_array_equal(s, [1.0, 1.0, 1.0])
+    # without preparation-time handling the marker is no special case
+    assert _score(marker, b, consider_preparation_time=False) == pytest.approx(
+        _score(normal, b, consider_preparation_time=False)
+    )
+
+
+@pytest.mark.parametrize(("offset", "expected"), [(0.3, 1.0), (-0.3, 0.976456)])
+def test_reference_table_scoring_offset(offset: float, expected: float) -> None:
+    ctx = dataclasses.replace(
+        RatingContext.build(spec_world([(1.5, 1.5)])), scoring_factor_offset=offset
+    )
+    assert interception_scores(spec_pass(), ctx)[0] == pytest.approx(expected, abs=0.01)
+
+
+def test_score_function_matches_the_release_at_its_brent_points() -> None:
+    # spec table: minima 1.682195 at t 0.436215 and 0.987990 at t 0.981129
+    ctx = RatingContext.build(spec_world([(1.5, 0.6)]))
+    s = score_function(spec_pass(), ctx, 0, len(ctx.intercept) - 1, np.array([0.436215, 0.981129]))
+    np.testing.assert_allclose(s, [1.682195, 0.987990], atol=1e-5)
+
+
+def test_exact_minimum_without_time_tolerance() -> None:
+    # the score falls until the end of the range; with no tolerance the minimum is at the end
+    ctx = RatingContext.build(spec_world([(1.5, 0.6)]))
+    end = score_function(spec_pass(), ctx, 0, len(ctx.intercept) - 1, np.array([0.999904]))[0]
+    got = _score(
+        spec_world([(1.5, 0.6)]), spec_pass(), time_tolerance=0.0, relative_time_tolerance=0.0
+    )
+    assert got == pytest.approx(end, abs=1e-6)
+    assert got < 0.987990
+
+
+# ------------------------------------------------------------------ models agree with the modules
+
+
+def test_ball_profiles_agree_with_the_ball_model() -> None:
+    rng = np.random.default_rng(3)
+    n = 40
+    src = rng.uniform(-3, 3, (n, 2))
+    ang = rng.uniform(-np.pi, np.pi, n)
+    speed = rng.uniform(0.5, 6.2, n)
+    chip = rng.random(n) < 0.5
+    horiz = np.where(chip, speed / np.sqrt(2), speed)
+    kv = np.column_stack(
+        [horiz * np.cos(ang), horiz * np.sin(ang), np.where(chip, speed / np.sqrt(2), 0.0)]
+    )
+    b = PassBatch(
+        source=src,
+        target=src + np.column_stack([np.cos(ang), np.sin(ang)]),
+        kick_vel=kv,
+        kick_speed=speed,
+        duration=np.ones(n),
+        receiving_speed=np.ones(n),
+        shooter=np.zeros(n, np.int64),
+        receiver=np.ones(n, np.int64),
+        redirect=np.zeros(n, bool),
+        preparation_time=np.zeros(n),
+        impact_time=np.zeros(n),
+    )
+    ctx = RatingContext.build(spec_world([]))
+    prof = BallProfiles.build(b, ctx.ball)
+    t = np.linspace(0.0, 4.0, 41)
+    pos = prof.position(src, np.broadcast_to(t, (n, t.size)))
+    for i in range(n):
+        if chip[i]:
+            ref = ChipBallTrajectory.from_kick(src[i], kv[i], ctx.ball).pos_at(t)[:, :2]
+        else:
+            ref = FlatBallTrajectory.from_kick(src[i], kv[i, :2], ctx.ball).pos_at(t)
+        np.testing.assert_allclose(pos[i], ref, atol=1e-9)
+
+
+@pytest.mark.parametrize("speed", [0.0, 0.8, 2.0, 3.1, 4.5])
+def test_circles_agree_with_moving_robot(speed: float) -> None:
+    vel = (speed * 0.6, -speed * 0.8)
+    world = spec_world([(1.0, 2.0)], velocities=[vel])
+    ctx = RatingContext.build(world)
+    cfg = ctx.config.interception
+    b = spec_pass()
+    # a pass along +x far from the robot: the score function exposes the circles via
+    # penetration = |C − P| − r_slow − radius; compare the circle pair directly instead
+    from heuristics.rating import interception as itc
+
+    p = ctx.intercept.table[[-1]]
+    t = np.linspace(0.0, 2.5, 26)[None, :]
+    cf, rf = itc._fast(p, t, itc._col(p, itc._R_FAST), True)
+    cs, rs = itc._slow(p, t, itc._col(p, itc._R_SLOW), cfg)
+    lim = world.their_limits
+    fast = accelerating_robot(
+        world.their_pos[1],
+        world.their_vel[1],
+        lim.v_max,
+        lim.acc_max,
+        cfg.dist_to_robot,
+        cfg.fast_reaction_time,
+    )
+    slow = stopping_robot(
+        world.their_pos[1],
+        world.their_vel[1],
+        cfg.slow_vel,
+        cfg.slow_acc,
+        cfg.slow_brk,
+        cfg.dist_to_robot,
+        cfg.slow_reaction_time,
+    )
+    for mine_c, mine_r, robot in ((cf, rf, fast), (cs, rs, slow)):
+        centre, radius = robot.horizon(t[0])
+        d = p[0, itc._DX : itc._DY + 1]
+        np.testing.assert_allclose(world.their_pos[1] + mine_c[0][:, None] * d, centre, atol=1e-9)
+        np.testing.assert_allclose(mine_r[0] + cfg.dist_to_robot, radius, atol=1e-9)
+    assert b.is_chip.sum() == 0
+
+
+def test_interception_robot_reference_circles() -> None:
+    # spec §13.5 (H): opponent vMax 3 / aMax 3 at the origin, velocity (v, 0)
+    from heuristics.rating import interception as itc
+
+    cases = [
+        (0.5, 0.0, 0.0, 0.0, 0.5165, 0.0, 0.1856),
+        (1.0, 0.0, 0.0, 0.0, 1.6415, 0.0, 0.3531),
+        (1.0, 1.0, 0.0, 0.916667, 1.558167, 0.5062, 0.4353),
+        (1.0, 2.0, 0.0, 1.666667, 1.308167, 1.0782, 0.2633),
+        (1.0, 0.0, 0.3, 0.0, 0.8765, 0.0, 0.2376),
+        (2.0, 1.5, 0.0, 1.5, 4.2665, 1.3422, 1.3493),
+    ]
+    cfg = InterceptionConfig()
+    for t_h, v, t_add, fc, fr, sc, sr in cases:
+        bots = itc.InterceptionBots.build(
+            np.zeros((1, 2)),
+            np.array([[v, 0.0]]),
+            np.zeros(1, bool),
+            np.zeros(1, np.int64),
+            np.array([3.0]),
+            np.array([3.0]),
+            np.zeros(1, bool),
+            cfg,
+        )
+        p = bots.table
+        t = np.array([[t_h]])
+        c1, r1 = itc._fast(p, t, itc._col(p, itc._R_FAST) + t_add, False)
+        c2, r2 = itc._slow(p, t, itc._col(p, itc._R_SLOW) + t_add, cfg)
+        np.testing.assert_allclose([c1[0, 0], r1[0, 0] + 0.1415], [fc, fr], atol=2e-4)
+        np.testing.assert_allclose([c2[0, 0], r2[0, 0] + 0.1415], [sc, sr], atol=2e-4)
+
+
+# ------------------------------------------------------------------ never miss an interception
+
+
+def _dense(ctx: RatingContext, b: PassBatch, i: int) -> tuple[float, float]:
+    """(minimum penetration, minimum score on the scored part) on a 1 ms grid."""
+    cfg = ctx.config.interception
+    prof = BallProfiles.build(b, ctx.ball)
+    ranges, valid = time_ranges(b, prof, ctx.world.field, cfg)
+    cand = _candidates(b, ctx, b.preparation_time)
+    pen_min, score_min = np.inf, np.inf
+    for j in np.flatnonzero(cand[i]):
+        for r in np.flatnonzero(valid[i]):
+            lo, hi = ranges[i, r]
+            ts = np.append(np.arange(lo, hi, 0.001), hi)
+            pen_min = min(pen_min, float(penetration_function(b, ctx, i, j, ts).min()))
+            tl = cfg.time_tolerance + cfg.relative_time_tolerance * abs(lo)
+            th = cfg.time_tolerance + cfg.relative_time_tolerance * abs(hi)
+            inner = ts[(ts >= lo + tl) & (ts <= hi - th)] if hi - lo > tl + th else ts[:0]
+            if inner.size:
+                score_min = min(score_min, float(score_function(b, ctx, i, j, inner).min()))
+    return pen_min, score_min
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_never_misses_an_interception_of_a_dense_grid(seed: int) -> None:
+    rng = np.random.default_rng(seed)
+    world, b = random_passes(rng, 12, n_ours=6, n_theirs=int(rng.integers(2, 8)))
+    ctx = RatingContext.build(world)
+    mine = interception_scores(b, ctx)
+    for i in range(len(b)):
+        pen_min, score_min = _dense(ctx, b, i)
+        if pen_min <= 0:
+            assert mine[i] == 0.0, (seed, i, pen_min)
+        elif np.isfinite(score_min):
+            dense = np.clip(score_min - 0.1 * b.is_chip[i], 0.0, 1.0)
+            assert mine[i] <= dense + 0.03, (seed, i)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("seed", range(6, 60))
+def test_never_misses_an_interception_of_a_dense_grid_many(seed: int) -> None:
+    test_never_misses_an_interception_of_a_dense_grid(seed)
+
+
+# ------------------------------------------------------------------ behaviour
+
+
+def test_falls_as_an_opponent_steps_onto_the_line() -> None:
+    b = spec_pass()
+    ys = [2.5, 1.5, 1.0, 0.8, 0.6, 0.4, 0.25, 0.1]
+    scores = [_score(spec_world([(1.5, y)]), b) for y in ys]
+    assert np.all(np.diff(scores) <= 1e-9), scores
+    assert scores[0] == 1.0 and scores[-1] == 0.0
+
+
+def test_chip_penalty_and_nothing_collected() -> None:
+    # no robot near the line: nothing collected → 1, no chip penalty
+    far = spec_world([(-4.0, 4.0)])
+    assert _score(far, spec_pass(chip=True)) == 1.0
+    # an opponent far enough to score > 1.1 → 1 after the penalty
+    assert _score(spec_world([(1.5, 1.5)]), spec_pass(chip=True)) < 1.0
+    assert _score(spec_world([(1.5, 0.6)]), spec_pass(chip=True), chip_kick_penalty=0.0) == (
+        pytest.approx(0.673508, abs=0.01)
+    )
+
+
+def test_keepers_shooter_and_receiver_are_ignored() -> None:
+    b = spec_pass()
+    # their keeper (row 0) on the line does not count
+    w = spec_world([(-4.0, 4.0)])
+    w = w.replace(their_pos=np.array([[1.5, 0.0], [-4.0, 4.0]]))
+    assert _score(w, b) == 1.0
+    # our robots: keeper (row 0), shooter (1) and receiver (2) on the line do not count,
+    # another own robot on the line blocks the pass (binary)
+    ours = ((1.0, 0.0), (1.5, 0.0), (2.0, 0.0), (-3.0, 3.0))
+    w = spec_world([(-4.0, 4.0)], ours=ours)
+    assert _score(w, b) == 1.0
+    w = spec_world([(-4.0, 4.0)], ours=(*ours[:3], (1.5, 0.05)))
+    assert _score(w, b) == 0.0
+    # ... but only within 3 m of the source
+    w = spec_world([(-4.0, 4.0)], ours=(*ours[:3], (4.0, 0.02)))
+    b5 = dataclasses.replace(spec_pass(), target=np.array([[3.0, 0.0]]))
+    assert _score(w, b5) == 1.0
+
+
+def test_own_robot_near_the_source_makes_a_chip_at_most_0_9() -> None:
+    # an own robot counts as a collected score of 1 (spec step 4), so the chip penalty applies
+    w = spec_world([(-4.0, 4.0)], ours=((-5.5, 0.0), (-0.1, 0.0), (3.1, 0.0), (0.5, 2.0)))
+    assert _score(w, spec_pass(chip=True)) == pytest.approx(0.9)
+    assert _score(w, spec_pass()) == 1.0
+
+
+def test_ball_inside_their_penalty_area_is_not_interceptable() -> None:
+    # a pass into their penalty area region: an opponent standing inside it is ignored there
+    field = Field.div_b()
+    w = spec_world([(4.0, 0.05)], field=field, ours=((-4.0, 0.0), (1.9, 0.0), (4.4, 0.0)))
+    b = dataclasses.replace(
+        spec_pass(), source=np.array([[2.0, 0.0]]), target=np.array([[4.3, 0.0]])
+    )
+    ctx = RatingContext.build(w)
+    prof = BallProfiles.build(b, ctx.ball)
+    ranges, valid = time_ranges(b, prof, field, ctx.config.interception)
+    d_end = prof.dist_at(ranges[valid][:, 1][None, :])[0]
+    assert np.all(d_end <= 1.5 + 1e-6)  # ranges stop at their area's front line (x = 3.5)
+    assert _score(w, b) == 1.0
+
+
+def test_rate_combinations() -> None:
+    w = spec_world([(1.5, 0.6), (1.0, -0.7)])
+    b = spec_pass()
+    small = _score(w, b)
+    recip = _score(w, b, rate_combination=RateCombination.RECIPROCAL_SUM)
+    counter = _score(w, b, rate_combination=RateCombination.COUNTER_PROBABILITY)
+    assert 0.0 <= recip < small <= 1.0
+    assert 0.0 <= counter <= 1.0
+    blocked = spec_world([(1.5, 0.05), (1.0, -0.7)])
+    for comb in RateCombination:
+        assert _score(blocked, b, rate_combination=comb) == 0.0
+
+
+def test_batch_equals_single_pass_ratings() -> None:
+    rng = np.random.default_rng(11)
+    world, b = random_passes(rng, 20, 6, 6)
+    ctx = RatingContext.build(world)
+    together = interception_scores(b, ctx)
+    alone = np.array([interception_scores(b.take([i]), ctx)[0] for i in range(len(b))])
+    np.testing.assert_allclose(together, alone, atol=1e-12)
