@@ -9,8 +9,10 @@ Median wall time of :meth:`PassPipeline.run` over random mid-game worlds (seeded
 
 Each line prints the median (and 90th percentile) time, the median number of rated passes, and
 the median time per stage (generation, filters, creation, rating, selection) as measured inside
-the pipeline. Run: ``python bench/pipeline.py [--worlds 200] [--seed 0] [--profile NAME]``;
-``--profile`` prints the top functions of a cProfile run of that set-up instead.
+the pipeline, then the median time of each rater on the rated passes. Run:
+``python bench/pipeline.py [--worlds 200] [--seed 0] [--check] [--profile NAME]``; ``--check``
+exits with status 1 when a median misses its target; ``--profile`` prints the top functions of a
+cProfile run of that set-up instead.
 """
 
 from __future__ import annotations
@@ -31,6 +33,7 @@ import numpy as np
 
 from heuristics.geometry import Field
 from heuristics.pipeline import STAGES, PassPipeline, PipelineConfig
+from heuristics.rating import RATERS, PassRating, RatingContext
 from heuristics.scenes import random_world
 from heuristics.world import WorldState
 
@@ -89,6 +92,24 @@ def run_setup(name: str, n: int, seed: int) -> dict[str, float]:
     return result
 
 
+def rater_split(name: str, n: int, seed: int) -> dict[str, float]:
+    """Median time [s] of building the rating context and of each rater, on the rated passes."""
+    _, _, _, config, _ = SETUPS[name]
+    cfg = config()
+    pipeline = PassPipeline(cfg)
+    times: dict[str, list[float]] = {"context": [], **{r.value: [] for r in PassRating}}
+    for i, world in enumerate(worlds(name, n, seed)):
+        out = pipeline.run(world, rng=np.random.default_rng(seed + i))
+        t0 = time.perf_counter()
+        ctx = RatingContext.build(world, cfg.rating, None, ball=cfg.ball)
+        times["context"].append(time.perf_counter() - t0)
+        for rating in PassRating:
+            t0 = time.perf_counter()
+            RATERS[rating].rate(out.batch, ctx)
+            times[rating.value].append(time.perf_counter() - t0)
+    return {k: float(np.median(v)) for k, v in times.items()}
+
+
 def profile(name: str, n: int, seed: int, top: int = 25) -> None:
     """Print the ``top`` functions by cumulative time for one set-up."""
     _, _, _, config, _ = SETUPS[name]
@@ -109,6 +130,7 @@ def main() -> None:
     parser.add_argument("--worlds", type=int, default=200, help="random worlds per set-up")
     parser.add_argument("--seed", type=int, default=0, help="seed of the worlds")
     parser.add_argument("--profile", choices=list(SETUPS), help="cProfile one set-up instead")
+    parser.add_argument("--check", action="store_true", help="exit 1 if a target is missed")
     args = parser.parse_args()
     if hasattr(os, "sched_setaffinity"):
         os.sched_setaffinity(0, {min(os.sched_getaffinity(0))})  # one core
@@ -118,6 +140,7 @@ def main() -> None:
     header = " | ".join(f"{s} [ms]" for s in STAGES)
     print(f"| set-up | median [ms] | p90 [ms] | target [ms] | rated passes | {header} |")
     print("|---" * (5 + len(STAGES)) + "|")
+    missed = []
     for name in SETUPS:
         r = run_setup(name, args.worlds, args.seed)
         stages = " | ".join(f"{1e3 * r[s]:.2f}" for s in STAGES)
@@ -126,6 +149,17 @@ def main() -> None:
             f"{1e3 * r['target']:.0f} | {r['passes']:.0f} | {stages} |",
             flush=True,
         )
+        if r["median"] > r["target"]:
+            missed.append(name)
+    names = ["context", *(r.value for r in PassRating)]
+    print(f"\n| set-up (rating split) | {' | '.join(f'{n} [ms]' for n in names)} |")
+    print("|---" * (1 + len(names)) + "|")
+    for name in SETUPS:
+        split = rater_split(name, min(args.worlds, 60), args.seed)
+        print(f"| {name} | {' | '.join(f'{1e3 * split[n]:.2f}' for n in names)} |", flush=True)
+    if args.check and missed:
+        print(f"targets missed: {missed}")
+        raise SystemExit(1)
 
 
 if __name__ == "__main__":
