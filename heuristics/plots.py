@@ -31,6 +31,7 @@ from numpy.typing import NDArray
 
 from heuristics.ball import BallParams, ChipBallTrajectory, FlatBallTrajectory
 from heuristics.bang_bang import BangBang2D
+from heuristics.generation import generation_circles, kick_origins
 from heuristics.geometry import BALL_RADIUS, ROBOT_RADIUS, Field
 from heuristics.moving_robot import accelerating_robot, stopping_robot
 from heuristics.passes import PassBatch, create_passes
@@ -419,12 +420,19 @@ def interception_figure(coarse: bool = False) -> Figure:
         ax.annotate(
             f"{label} (t = {tb:.2f} s)", tuple(p + 0.12), color=color, fontsize=8, zorder=10
         )
-    # Where our receiver 1 could receive a pass (its stopping-robot circle within ~1.5 s).
-    recv = stopping_robot(
-        world.our_pos[receiver], world.our_vel[receiver], 3.0, 3.0, 3.0, ROBOT_RADIUS, 0.0
+    # Where our receiver 1 could receive a pass: its generation circle (spec §7.3).
+    origin = kick_origins(world)[0]
+    circle = generation_circles(world, origin, np.array([receiver]))
+    cr, rr = circle.centers[0], float(circle.radii[0])
+    ax.add_patch(Circle(tuple(cr), rr, fill=False, color="0.85", lw=1.5, ls=":", zorder=9))
+    ax.annotate(
+        f"robot {receiver} can receive here",
+        (cr[0], cr[1] + rr + 0.08),
+        ha="center",
+        color="0.95",
+        fontsize=8,
+        zorder=10,
     )
-    cr, rr = recv.horizon(1.5)
-    ax.add_patch(Circle(tuple(cr), float(rr), fill=False, color="0.85", lw=1.5, ls=":", zorder=9))
     fig.colorbar(image, ax=ax, label="INTERCEPTION score", shrink=0.8)
     ax.set_title(
         "Interception score of a straight pass from the ball to each target; circles of "
