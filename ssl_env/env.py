@@ -137,7 +137,13 @@ from ssl_env.actions import (
     validate_action,
 )
 from ssl_env.behaviours import BehaviourConfig, Task, TaskKind
-from ssl_env.observations import ObservationLayout, PassFeatures, TeamView, build_observations
+from ssl_env.observations import (
+    N_RATINGS,
+    ObservationLayout,
+    PassFeatures,
+    TeamView,
+    build_observations,
+)
 from ssl_env.opponents import OpponentTeam
 from ssl_env.physics import Event, PhysicsConfig, Simulation
 from ssl_env.rewards import StepTally, reward_from_tally
@@ -456,12 +462,7 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
     def _worlds(self) -> tuple[WorldState, WorldState]:
         """The frame's snapshots for blue and yellow (each in its attacking frame)."""
         sim, referee = self._require()
-        blue = sim.world_state(
-            "blue",
-            referee.game_state("blue"),
-            our_keeper=self._blue_keeper,
-            their_keeper=self._yellow_keeper,
-        )
+        blue = blue_world(sim, referee.game_state("blue"), self._blue_keeper, self._yellow_keeper)
         holder = sim.possession
         yellow = mirrored_world(
             blue,
@@ -782,7 +783,7 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
         self._previous = output
         t1 = _time.perf_counter()
         batch = output.batch
-        scores = np.asarray(output.score_array, dtype=np.float64).reshape(len(batch), -1)
+        scores = np.asarray(output.score_array, dtype=np.float64).reshape(len(batch), N_RATINGS)
         selected = output.selected
         shoot_score, shoot_target = 0.0, self.field.their_goal_center
         if carrier is not None:
@@ -1040,54 +1041,102 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
         return clone
 
 
+def _trusted_world(values: dict[str, Any]) -> WorldState:
+    """A ``WorldState`` from values that are already valid (skips ``__post_init__``).
+
+    Building and validating a ``WorldState`` costs about 0.07 ms; the env needs both teams'
+    snapshots every physics frame, straight from the simulator, so it skips the checks there.
+    ``tests/ssl_env/test_env_parts.py`` checks both fast paths equal ``Simulation.world_state``.
+    """
+    assert set(values) == set(WorldState.__dataclass_fields__)
+    world = object.__new__(WorldState)
+    for key, value in values.items():
+        if isinstance(value, np.ndarray):
+            value.setflags(write=False)
+        object.__setattr__(world, key, value)
+    return world
+
+
+def blue_world(
+    sim: Simulation, game_state: GameState, our_keeper: int | None, their_keeper: int | None
+) -> WorldState:
+    """``sim.world_state("blue", ...)`` without re-validation (no observation noise/latency)."""
+    cfg = sim.config
+    if (
+        cfg.obs_pos_noise
+        or cfg.obs_vel_noise
+        or cfg.obs_orientation_noise
+        or (cfg.obs_latency_frames)
+    ):
+        return sim.world_state("blue", game_state, our_keeper=our_keeper, their_keeper=their_keeper)
+    ball3, vel3 = sim.ball_pos3, sim.ball_vel3
+    holder = sim.possession
+    n_blue, n_yellow = sim.robot_pos("blue").shape[0], sim.robot_pos("yellow").shape[0]
+    return _trusted_world(
+        {
+            "field": sim.field,
+            "ball_pos": ball3[:2].copy(),
+            "ball_vel": vel3[:2].copy(),
+            "our_pos": sim.robot_pos("blue"),
+            "our_vel": sim.robot_vel("blue"),
+            "their_pos": sim.robot_pos("yellow"),
+            "their_vel": sim.robot_vel("yellow"),
+            "our_orientation": sim.robot_orientation("blue"),
+            "their_orientation": sim.robot_orientation("yellow"),
+            "our_keeper": our_keeper if n_blue else None,
+            "their_keeper": their_keeper if n_yellow else None,
+            "game_state": game_state,
+            "ball_z": float(ball3[2]),
+            "ball_vel_z": float(vel3[2]),
+            "time": float(sim.time),
+            "our_angular_vel": sim.robot_angular_vel("blue"),
+            "their_angular_vel": sim.robot_angular_vel("yellow"),
+            "our_limits": cfg.limits("blue"),
+            "their_limits": cfg.limits("yellow"),
+            "ball_handler": holder[1] if holder is not None and holder[0] == "blue" else None,
+            "their_markers": np.zeros(n_yellow, dtype=bool),
+            "ball_spin": sim.ball_spin / cfg.ball.radius,
+        }
+    )
+
+
 def mirrored_world(
     world: WorldState, game_state: GameState, ball_handler: int | None
 ) -> WorldState:
-    """``world`` seen by the other team (``WorldState.mirrored``), built without re-validation.
-
-    Building and validating a ``WorldState`` costs about 0.1 ms; the env needs both teams'
-    snapshots every physics frame, so the opponents' one is mirrored from the validated blue
-    snapshot directly (point reflection, orientation + π). ``tests/ssl_env/test_env_parts.py``
-    checks it equals ``Simulation.world_state("yellow", ...)``.
-    """
-
-    def frozen(a: NDArray[np.float64]) -> NDArray[np.float64]:
-        a.setflags(write=False)
-        return a
+    """``world`` seen by the other team (``WorldState.mirrored``) without re-validation: point
+    reflection, orientation + π."""
 
     def turned(a: NDArray[np.float64] | None) -> NDArray[np.float64]:
         assert a is not None
-        return frozen(np.mod(a + 2 * np.pi, 2 * np.pi) - np.pi)
+        out: NDArray[np.float64] = np.mod(a + 2 * np.pi, 2 * np.pi) - np.pi
+        return out
 
-    values = {
-        "field": world.field,
-        "ball_pos": frozen(-world.ball_pos),
-        "ball_vel": frozen(-world.ball_vel),
-        "our_pos": frozen(-world.their_pos),
-        "our_vel": frozen(-world.their_vel),
-        "their_pos": frozen(-world.our_pos),
-        "their_vel": frozen(-world.our_vel),
-        "our_orientation": turned(world.their_orientation),
-        "their_orientation": turned(world.our_orientation),
-        "our_keeper": world.their_keeper,
-        "their_keeper": world.our_keeper,
-        "game_state": game_state,
-        "ball_z": world.ball_z,
-        "ball_vel_z": world.ball_vel_z,
-        "time": world.time,
-        "our_angular_vel": world.their_angular_vel,
-        "their_angular_vel": world.our_angular_vel,
-        "our_limits": world.their_limits,
-        "their_limits": world.our_limits,
-        "ball_handler": ball_handler,
-        "their_markers": frozen(np.zeros(world.n_ours, dtype=bool)),
-        "ball_spin": None if world.ball_spin is None else frozen(-world.ball_spin),
-    }
-    assert set(values) == set(WorldState.__dataclass_fields__)
-    mirrored = object.__new__(WorldState)
-    for key, value in values.items():
-        object.__setattr__(mirrored, key, value)
-    return mirrored
+    return _trusted_world(
+        {
+            "field": world.field,
+            "ball_pos": -world.ball_pos,
+            "ball_vel": -world.ball_vel,
+            "our_pos": -world.their_pos,
+            "our_vel": -world.their_vel,
+            "their_pos": -world.our_pos,
+            "their_vel": -world.our_vel,
+            "our_orientation": turned(world.their_orientation),
+            "their_orientation": turned(world.our_orientation),
+            "our_keeper": world.their_keeper,
+            "their_keeper": world.our_keeper,
+            "game_state": game_state,
+            "ball_z": world.ball_z,
+            "ball_vel_z": world.ball_vel_z,
+            "time": world.time,
+            "our_angular_vel": world.their_angular_vel,
+            "their_angular_vel": world.our_angular_vel,
+            "our_limits": world.their_limits,
+            "their_limits": world.our_limits,
+            "ball_handler": ball_handler,
+            "their_markers": np.zeros(world.n_ours, dtype=bool),
+            "ball_spin": None if world.ball_spin is None else -world.ball_spin,
+        }
+    )
 
 
 def _scaled_limits(limits: Any, factor: float) -> Any:

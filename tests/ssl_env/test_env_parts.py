@@ -284,12 +284,12 @@ def test_reward_weights_reject_non_numbers() -> None:
 # ----------------------------------------------------------------------------- fast mirror
 
 
-def test_fast_mirrored_world_equals_the_simulators_yellow_snapshot() -> None:
+def test_fast_world_snapshots_equal_the_simulators() -> None:
     import sys
 
     from ssl_env.physics import Simulation
 
-    mirrored_world = sys.modules["ssl_env.env"].mirrored_world
+    module = sys.modules["ssl_env.env"]
     sim = Simulation(Field.div_b(), 3, 2)
     sim.reset(
         [0.5, 0.2],
@@ -303,10 +303,12 @@ def test_fast_mirrored_world_equals_the_simulators_yellow_snapshot() -> None:
         sim.step(rng)
     blue = sim.world_state("blue", GameState.FREE_KICK_US, our_keeper=None, their_keeper=0)
     slow = sim.world_state("yellow", GameState.FREE_KICK_THEM, our_keeper=0, their_keeper=None)
-    fast = mirrored_world(blue, GameState.FREE_KICK_THEM, None)
-    for key in WorldState.__dataclass_fields__:
-        a, b = getattr(slow, key), getattr(fast, key)
-        if isinstance(a, np.ndarray):
-            assert np.array_equal(a, b) and not b.flags.writeable, key
-        else:
-            assert a == b, key
+    fast_blue = module.blue_world(sim, GameState.FREE_KICK_US, None, 0)
+    fast = module.mirrored_world(fast_blue, GameState.FREE_KICK_THEM, None)
+    for reference, candidate in ((blue, fast_blue), (slow, fast)):
+        for key in WorldState.__dataclass_fields__:
+            a, b = getattr(reference, key), getattr(candidate, key)
+            if isinstance(a, np.ndarray):
+                assert np.array_equal(a, b) and not b.flags.writeable, key
+            else:
+                assert a == b, key
