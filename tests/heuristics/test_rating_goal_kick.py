@@ -1,0 +1,252 @@
+"""Goal-kick raters (spec §9.5–9.7): angle ranges, quirk fix, redirect, finisher."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from heuristics.geometry import Field
+from heuristics.rating import (
+    RATERS,
+    GoalKickConfig,
+    PassRating,
+    RatingConfig,
+    RatingContext,
+    RedirectConfig,
+)
+from heuristics.rating.angle_range import (
+    FinisherConfig,
+    FinisherShape,
+    _source_target_ranges,
+    redirect_angle,
+    uncovered_ranges,
+)
+from heuristics.world import WorldState
+from tests.heuristics.test_rating_support import random_passes, straight_batch
+
+POST_A, POST_B = np.array([2.0, -0.5]), np.array([2.0, 0.5])
+
+
+def _ranges(circles: list[tuple[float, float, float]]) -> np.ndarray:
+    c = np.array([[[x, y] for x, y, _ in circles]])
+    r = np.array([[rad for *_, rad in circles]])
+    u = uncovered_ranges(np.zeros((1, 2)), POST_A, POST_B, c, r, np.ones(r.shape, bool))
+    v = u.valid[0]
+    return np.stack([u.offset[0][v] - u.width[0][v] / 2, u.offset[0][v] + u.width[0][v] / 2], 1)
+
+
+def test_angle_range_generator_reference_values() -> None:
+    # spec §9.5 (HP) / §13.7
+    np.testing.assert_allclose(
+        _ranges([(1.0, 0.0, 0.15)]), [[-0.244979, -0.150568], [0.150568, 0.244979]], atol=1e-6
+    )
+    np.testing.assert_allclose(
+        _ranges([(1.0, 0.0, 0.15), (1.5, 0.3, 0.2)]), [[-0.244979, -0.150568]], atol=1e-6
+    )
+    assert _ranges([(1.0, 0.0, 0.8)]).shape == (0, 2)
+    u = uncovered_ranges(
+        np.zeros((1, 2)),
+        POST_A,
+        POST_B,
+        np.zeros((1, 0, 2)),
+        np.zeros((1, 0)),
+        np.zeros((1, 0), bool),
+    )
+    assert u.full_width[0] == pytest.approx(0.489957, abs=1e-6)
+    assert u.best[0] == 1.0  # 0.49 rad uncovered ≥ 0.3 rad
+    np.testing.assert_allclose(u.target[0][u.valid[0]], [[2.0, 0.0]], atol=1e-12)
+
+
+def test_circle_containing_the_origin_covers_everything() -> None:
+    assert _ranges([(0.05, 0.0, 0.1), (-3.0, 3.0, 0.1)]).shape == (0, 2)
+
+
+def test_tangent_point_behind_the_goal_line_is_replaced() -> None:
+    # circle straddling the goal line: its tangent points lie behind it, the covered range is
+    # limited by the circle ∩ goal segment at y = ±0.1732
+    got = _ranges([(2.1, 0.0, 0.2)])
+    edge = np.arctan2(np.sqrt(0.2**2 - 0.1**2), 2.0)
+    np.testing.assert_allclose(got, [[-0.244979, -edge], [edge, 0.244979]], atol=1e-6)
+
+
+def test_score_is_width_over_probably_a_goal_angle() -> None:
+    got = _ranges([(1.0, 0.1, 0.1)])
+    u = uncovered_ranges(
+        np.zeros((1, 2)),
+        POST_A,
+        POST_B,
+        np.array([[[1.0, 0.1]]]),
+        np.array([[0.1]]),
+        np.ones((1, 1), bool),
+    )
+    widths = got[:, 1] - got[:, 0]
+    np.testing.assert_allclose(
+        np.sort(u.score[0][u.valid[0]]), np.sort(np.minimum(widths / 0.3, 1))
+    )
+
+
+# ------------------------------------------------------------------ GOAL_KICK and the quirk
+
+
+def _world(
+    ours: list[tuple[float, float]],
+    theirs: list[tuple[float, float]],
+    ball: tuple[float, float] = (0.0, 0.0),
+) -> WorldState:
+    return WorldState(
+        field=Field.div_a(),
+        ball_pos=np.array(ball),
+        ball_vel=np.zeros(2),
+        our_pos=np.array(ours),
+        our_vel=np.zeros((len(ours), 2)),
+        their_pos=np.array(theirs),
+        their_vel=np.zeros((len(theirs), 2)),
+        their_keeper=None,
+    )
+
+
+def _rate(rating: PassRating, world: WorldState, batch: object, **goal: object) -> float:
+    cfg = RatingConfig(goal_kick=GoalKickConfig(**goal))  # type: ignore[arg-type]
+    return float(RATERS[rating].rate(batch, RatingContext.build(world, cfg))[0])  # type: ignore[arg-type]
+
+
+FAR = [(-3.0, 4.0), (-4.0, -4.0)]
+
+
+def test_goal_rater_reference_values_of_the_release() -> None:
+    # spec §9.5 (HP), release behaviour (shooter and receiver are obstacles)
+    w = _world([(-5.5, 0.0), (0.9, 1.0), (2.0, 3.0)], FAR, ball=(1.0, 1.0))
+    b = straight_batch([(1.0, 1.0)], [(4.0, -1.5)])
+    assert _rate(PassRating.GOAL_KICK, w, b, exclude_shooter_and_receiver=False) == 1.0
+    w = _world([(-5.5, 0.0), (-0.1, 0.0), (3.093, 0.0)], FAR)
+    b = straight_batch([(0.0, 0.0)], [(3.0, 0.0)])
+    assert _rate(PassRating.GOAL_KICK, w, b, exclude_shooter_and_receiver=False) == 0.0
+
+
+def test_quirk_fix_shooter_and_receiver_are_no_obstacles() -> None:
+    # [QUIRK fixed] the receiver resting 93 mm behind the target no longer covers the target,
+    # and the shooter at the ball no longer covers the source
+    w = _world([(-5.5, 0.0), (-0.1, 0.0), (3.093, 0.0)], FAR)
+    b = straight_batch([(0.0, 0.0)], [(3.0, 0.0)])
+    for exclude, covered in ((False, True), (True, False)):
+        cfg = RatingConfig(goal_kick=GoalKickConfig(exclude_shooter_and_receiver=exclude))
+        src, tgt = _source_target_ranges(b, RatingContext.build(w, cfg))
+        assert bool(tgt.best[0] == 0.0) is covered
+        assert bool(src.best[0] == 0.0) is covered
+    # an open goal from both ends: no improvement, so GOAL_KICK is (almost) 0 after the fix
+    assert _rate(PassRating.GOAL_KICK, w, b) == pytest.approx(0.0148, abs=2e-3)
+    # other own robots still are obstacles: one in front of the target covers it
+    w2 = _world([(-5.5, 0.0), (-0.1, 0.0), (3.093, 0.0), (3.3, 0.0)], FAR)
+    src, tgt = _source_target_ranges(b, RatingContext.build(w2))
+    assert tgt.best[0] == 0.0
+
+
+def test_goal_kick_rewards_an_improvement() -> None:
+    # source view blocked by an opponent next to it, target with an open goal
+    w = _world([(-5.5, 0.0), (-0.1, 0.0), (3.1, 0.0)], [(0.3, 0.0), *FAR])
+    b = straight_batch([(0.0, 0.0)], [(3.0, 1.0)])
+    assert _rate(PassRating.GOAL_KICK, w, b) == 1.0
+    # an opponent standing in front of the target's goal view takes it away
+    w = _world([(-5.5, 0.0), (-0.1, 0.0), (3.1, 1.0)], [(0.3, 0.0), (3.285, 0.905), *FAR])
+    assert _rate(PassRating.GOAL_KICK, w, b) == 0.0
+
+
+def test_moving_opponents_react_with_the_time_to_kick() -> None:
+    # a moving opponent beside the target's shot line covers more the longer the pass takes
+    theirs = [(0.3, 0.0), (4.5, -1.0), *FAR]
+    w = WorldState(
+        field=Field.div_a(),
+        ball_pos=np.zeros(2),
+        ball_vel=np.zeros(2),
+        our_pos=np.array([(-5.5, 0.0), (-0.1, 0.0), (3.1, 1.0)]),
+        our_vel=np.zeros((3, 2)),
+        their_pos=np.array(theirs),
+        their_vel=np.array([(0.0, 0.0), (0.0, 1.5), (0.0, 0.0), (0.0, 0.0)]),
+        their_keeper=None,
+    )
+    widths = []
+    for duration in (0.2, 1.0, 3.0):
+        b = straight_batch([(0.0, 0.0)], [(3.0, 1.0)], duration=duration)
+        _, tgt = _source_target_ranges(b, RatingContext.build(w))
+        widths.append(float(tgt.width[0][tgt.valid[0]].sum()))
+    assert widths[0] > widths[1] > widths[2]
+
+
+# ------------------------------------------------------------------ REDIRECT_GOAL_KICK
+
+
+def test_redirect_angle() -> None:
+    np.testing.assert_allclose(
+        redirect_angle(
+            np.array([[0.0, 1.0], [1.0, 0.0], [0.0, 0.0]]),
+            np.zeros((3, 2)),
+            np.array([[1.0, 0.0], [1.0, 0.0], [1.0, 1.0]]),
+        ),
+        [np.pi / 2, 0.0, np.pi],
+    )
+
+
+def test_redirect_falls_past_the_angle_thresholds() -> None:
+    target = np.array([2.0, 0.0])
+    phis = np.array([0.6, 0.8, 0.85, 0.95, 1.05, 1.15, 1.25, 1.4])
+    scores, angles = [], []
+    for phi in phis:
+        d = np.array([np.cos(phi), np.sin(phi)])
+        src = target + 3.0 * d
+        # an opponent right behind the source covers its own view of the goal (sSrc = 0)
+        w = _world(
+            [(-5.5, 0.0), (-3.0, -3.0), (-2.0, -3.0)],
+            [tuple(src + 0.05 * d), *FAR],
+            ball=(0.0, 0.0),
+        )
+        b = straight_batch([src], [target])
+        ctx = RatingContext.build(w)
+        scores.append(RATERS[PassRating.REDIRECT_GOAL_KICK].rate(b, ctx)[0])
+        _, tgt = _source_target_ranges(b, ctx)
+        angles.append(redirect_angle(src, target, tgt.target[0][tgt.valid[0]]).min())
+    scores, angles = np.array(scores), np.array(angles)
+    assert np.all(np.diff(scores) <= 1e-12), scores
+    assert np.all(scores[angles <= 0.9] == 1.0)
+    assert np.all(scores[angles >= 1.2] == 0.0)
+    inside = (angles > 0.9) & (angles < 1.2)
+    assert inside.any() and np.all((scores[inside] > 0) & (scores[inside] < 1))
+    # the paper's 50° / 70° instead of the release's 0.9 / 1.2 rad
+    cfg = RatingConfig(redirect=RedirectConfig(np.radians(50), np.radians(70)))
+    assert cfg.redirect.min_critical_angle == pytest.approx(0.8727, abs=1e-4)
+
+
+# ------------------------------------------------------------------ FINISHER
+
+
+def test_finisher_shape_and_rating() -> None:
+    f = Field.div_a()
+    cfg = FinisherConfig()
+    shape = FinisherShape.for_targets(np.array([[3.0, 0.0], [0.0, 0.0], [4.8, 2.3]]), f, cfg)
+    dist = shape.distance(np.array([[3.0, 0.0], [0.0, 0.0], [4.8, 2.3]]))
+    assert dist[0] < 1e-9 and dist[1] > 1.0 and dist[2] < 1e-9
+    s = np.linspace(0.0, float(shape.length[0]), 200)[None, :]
+    pts = shape.point_at(np.broadcast_to(s, (3, 200)))[0]
+    steps = np.linalg.norm(np.diff(pts, axis=0), axis=1)
+    assert np.allclose(steps, steps[0], rtol=1e-3)  # continuous, unit-speed parametrisation
+    np.testing.assert_allclose(pts[0], [6.0, -shape.w[0]])
+    np.testing.assert_allclose(pts[-1], [6.0, shape.w[0]], atol=1e-9)
+    # covered source, open goal around the target on the shape → 0.8; off the shape → 0
+    w = _world([(-5.5, 0.0), (-0.1, 0.0), (3.1, 0.0)], [(0.3, 0.0), *FAR])
+    b = straight_batch([(0.0, 0.0), (0.0, 0.0)], [(3.0, 0.0), (0.5, 2.0)])
+    got = RATERS[PassRating.FINISHER].rate(b, RatingContext.build(w))
+    np.testing.assert_allclose(got, [0.8, 0.0])
+
+
+# ------------------------------------------------------------------ vectorisation
+
+
+def test_batch_equals_single_pass_ratings() -> None:
+    rng = np.random.default_rng(5)
+    world, b = random_passes(rng, 16, 6, 6, Field.div_a())
+    ctx = RatingContext.build(world)
+    for rating in (PassRating.GOAL_KICK, PassRating.REDIRECT_GOAL_KICK, PassRating.FINISHER):
+        together = RATERS[rating].rate(b, ctx)
+        alone = [
+            RATERS[rating].rate(b.take([i]), RatingContext.build(world))[0] for i in range(len(b))
+        ]
+        np.testing.assert_allclose(together, alone, atol=1e-12)
