@@ -10,8 +10,8 @@ origin::
     codes      = check_targets(...)                        # spec §8.1 point checks, by name
     batch      = create_passes_to_targets(passed targets)  # spec §6.4 straight + chip
     batch      = batch[not_reaching_our_penalty_area_soon] # spec §8.3
-    scores     = apply_hysteresis(rate_all(batch, ctx))    # spec §9, §9.8
     batch      = batch[can_target_orientation_be_reached]  # spec §8.2 (rolling ball)
+    scores     = apply_hysteresis(rate_all(batch, ctx))    # spec §9, §9.8
     selected   = select(batch, scores, ...)                # spec §10 phase table
 
 The previous frame's :class:`PipelineOutput` (``previous=``) is the only memory: its selected
@@ -447,6 +447,16 @@ class PassPipeline:
         t4 = clock()
         timings["filters"] += t4 - t3
 
+        # ---- pass check: the shooter can turn in time (spec §8.2, rolling ball only). The
+        # release runs it on rated passes; no score enters it and every pass is rated on its
+        # own, so filtering first gives the same result without rating passes that are dropped.
+        keep = can_target_orientation_be_reached_in_time(world, batch, origin, cfg.filters)
+        _add(rejections, ORIENTATION, int(np.count_nonzero(~keep)))
+        if not keep.all():
+            batch = batch.take(keep)
+        t5 = clock()
+        timings["filters"] += t5 - t4
+
         # ---- rating + rating hysteresis (spec §9)
         rating_ctx = RatingContext.build(world, cfg.rating, stats, ball=cfg.ball)
         scores = rate_all(batch, rating_ctx)
@@ -454,17 +464,8 @@ class PassPipeline:
         score_array = np.column_stack([scores[r] for r in RATING_ORDER]).reshape(
             len(batch), len(RATING_ORDER)
         )
-        t5 = clock()
-        timings["rating"] = t5 - t4
-
-        # ---- pass check on rated passes: shooter can turn in time (spec §8.2)
-        keep = can_target_orientation_be_reached_in_time(world, batch, origin, cfg.filters)
-        _add(rejections, ORIENTATION, int(np.count_nonzero(~keep)))
-        if not keep.all():
-            batch = batch.take(keep)
-            score_array = score_array[keep]
         t6 = clock()
-        timings["filters"] += t6 - t5
+        timings["rating"] = t6 - t5
 
         # ---- selection (spec §10)
         selected, phase = select(

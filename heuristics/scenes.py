@@ -1,7 +1,8 @@
 """Reproducible random worlds for tests, benchmarks and pictures.
 
 :func:`random_world` draws a plausible mid-game situation: the ball at rest (or slowly rolling)
-somewhere kickable, our ball handler just behind it facing the ball, both keepers in their
+somewhere kickable, our ball handler just behind it facing the ball (or, for a rolling ball,
+waiting on its path), both keepers in their
 penalty areas, every other robot anywhere in the field outside the penalty areas, no two robots
 overlapping, moderate random velocities. Everything comes from the ``Generator`` passed in.
 """
@@ -16,6 +17,8 @@ from heuristics.world import GameState, WorldState
 
 FloatArray = NDArray[np.float64]
 
+_ROLLING = 0.2
+"""Ball speed [m/s] above which the ball counts as rolling (the handler waits on its path)."""
 _MIN_SEPARATION = 2 * ROBOT_RADIUS + 0.02
 """Centre distance kept between robots (and between a robot and the ball) [m]."""
 
@@ -82,16 +85,37 @@ def random_world(
     taken: list[FloatArray] = []
     our_pos = np.zeros((n_ours, 2))
     our_ori = rng.uniform(-np.pi, np.pi, n_ours)
-    # Row 0 is the keeper when there are at least two robots; the ball handler stands behind the
-    # ball facing it (row 1, or row 0 when it is our only robot).
+    # Ball velocity first: a rolling ball runs towards the ball handler.
+    ball_speed = rng.uniform(0.0, max_ball_speed)
+    ball_angle = rng.uniform(-np.pi, np.pi)
+    ball_dir = np.array([np.cos(ball_angle), np.sin(ball_angle)])
+    ball_vel = ball_speed * ball_dir
+    # Row 0 is the keeper when there are at least two robots. The ball handler (row 1, or row 0
+    # when it is our only robot) stands at the ball facing it; with a rolling ball it waits on
+    # the ball's path 0.8-2 m ahead (the ball direction is turned until that spot is free).
     handler: int | None = None if n_ours == 0 else (1 if n_ours >= 2 else 0)
     if n_ours >= 2:
         our_pos[0] = _keeper_point(rng, field, -1.0)
         taken.append(our_pos[0])
     if handler is not None:
-        facing = rng.uniform(-np.pi, np.pi)
-        offset = CENTER_TO_DRIBBLER + BALL_RADIUS
-        our_pos[handler] = ball - offset * np.array([np.cos(facing), np.sin(facing)])
+        if ball_speed > _ROLLING:
+            ahead = rng.uniform(0.8, 2.0)
+            for turn in np.linspace(0.0, 2 * np.pi, 24, endpoint=False):
+                c, s_ = np.cos(turn), np.sin(turn)
+                direction = np.array(
+                    [c * ball_dir[0] - s_ * ball_dir[1], s_ * ball_dir[0] + c * ball_dir[1]]
+                )
+                spot = ball + ahead * direction
+                inside = bool(field.is_inside(spot, margin=-0.3))
+                if inside and not field.in_any_penalty_area(spot, margin=ROBOT_RADIUS):
+                    break
+            ball_vel = ball_speed * direction
+            facing = float(np.arctan2(-direction[1], -direction[0]))
+            our_pos[handler] = spot
+        else:
+            facing = rng.uniform(-np.pi, np.pi)
+            offset = CENTER_TO_DRIBBLER + BALL_RADIUS
+            our_pos[handler] = ball - offset * np.array([np.cos(facing), np.sin(facing)])
         our_ori[handler] = facing
         taken.append(our_pos[handler])
     for i in range(2, n_ours):
@@ -115,8 +139,6 @@ def random_world(
     our_vel[: min(n_ours, 2)] = 0.0
     if n_theirs >= 1:
         their_vel[0] = 0.0
-    ball_angle = rng.uniform(-np.pi, np.pi)
-    ball_vel = rng.uniform(0.0, max_ball_speed) * np.array([np.cos(ball_angle), np.sin(ball_angle)])
     return WorldState(
         field=field,
         ball_pos=ball,

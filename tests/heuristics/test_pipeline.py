@@ -305,3 +305,30 @@ def test_worlds_are_valid_and_reproducible() -> None:
         if n_ours >= 1:
             assert a.shooter == (1 if n_ours >= 2 else 0)
             assert np.linalg.norm(a.our_pos[a.shooter] - a.ball_pos) < 0.1
+
+
+def test_rolling_ball_uses_the_interception_point(pipeline: PassPipeline) -> None:
+    rated = 0
+    for seed in range(6):
+        world = random_world(np.random.default_rng(seed), Field.div_b(), 6, 6, max_ball_speed=3.0)
+        out = pipeline.run(world)
+        if world.ball_speed <= 0.2:
+            continue
+        assert out.kick_origin is not None and not out.kick_origin.at_rest
+        assert out.kick_origin.impact_time > 0
+        np.testing.assert_allclose(out.batch.impact_time, out.kick_origin.impact_time)
+        rated += len(out.batch)
+    assert rated > 0
+
+
+def test_scores_do_not_depend_on_the_other_passes(outputs: list[PipelineOutput]) -> None:
+    """Why the orientation filter may run before rating: every pass is rated on its own."""
+    from heuristics.rating import RatingContext, rate_all
+
+    out = max(outputs, key=lambda o: len(o.batch))
+    ctx = RatingContext.build(out.world, PipelineConfig().rating)
+    full = rate_all(out.batch, ctx)
+    half = np.arange(len(out.batch))[::2]
+    part = rate_all(out.batch.take(half), RatingContext.build(out.world, PipelineConfig().rating))
+    for rating in PassRating:
+        np.testing.assert_allclose(part[rating], full[rating][half], rtol=1e-12, atol=1e-12)
