@@ -389,12 +389,14 @@ class OpponentTeam:
             target = ball + _unit(away if dist > 1e-6 else world.our_pos[robot] - ball) * need
         if world.game_state is GameState.KICKOFF_THEM:
             target[0] = min(target[0], -ROBOT_RADIUS)
-        target = skills.keep_out_of_penalty_areas(
-            world.field, target[None], [robot == self.keeper], self.config.skills.area_margin
-        )[0]
-        return RobotCommand(
-            (float(target[0]), float(target[1])), cmd.target_orientation, max_speed=cmd.max_speed
+        legal = skills.legal_target(
+            world.field,
+            float(target[0]),
+            float(target[1]),
+            robot == self.keeper,
+            self.config.skills.area_margin,
         )
+        return RobotCommand(legal, cmd.target_orientation, max_speed=cmd.max_speed)
 
 
 __all__ = [

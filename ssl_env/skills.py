@@ -9,13 +9,15 @@ may not enter (every robot out of the opponent's, everybody but the keeper out o
 
 from __future__ import annotations
 
+import functools
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from heuristics.ball import BallParams, ChipBallTrajectory, FlatBallTrajectory
+from heuristics.ball import BallParams, ChipBallTrajectory
 from heuristics.geometry import BALL_RADIUS, ROBOT_RADIUS, Field
 from heuristics.passes import KickType
 from heuristics.world import WorldState
@@ -60,6 +62,7 @@ class SkillConfig:
 
 
 _DEFAULT = SkillConfig()
+_BALL = BallParams()
 _DRIBBLER_REACH = BALL_RADIUS
 """Centre of a ball touching the dribbler is this far in front of the flat face [m]."""
 
@@ -127,12 +130,37 @@ def keep_out_of_penalty_areas(
     return pts
 
 
+@functools.lru_cache(maxsize=32)
+def _area_bounds(field: Field, margin: float) -> tuple[float, float, float, float]:
+    """(x of the grown +x area's front edge, its half width, wall x / y limits for centres)."""
+    grown = field.their_penalty_area.with_margin(ROBOT_RADIUS + margin)
+    walls = field.rect_with_boundary.with_margin(-ROBOT_RADIUS)
+    return grown.front_x, grown.width / 2, walls.x_max, walls.y_max
+
+
+def legal_target(
+    field: Field, x: float, y: float, is_keeper: bool, margin: float
+) -> tuple[float, float]:
+    """Scalar fast path of :func:`keep_out_of_penalty_areas` for one point (same result)."""
+    front, half_w, x_max, y_max = _area_bounds(field, margin)
+    if abs(y) <= half_w:
+        if x >= front:  # the opponent's area (or behind it)
+            if x - front <= half_w - abs(y):
+                x = front
+            else:
+                y = half_w if y >= 0 else -half_w
+        elif x <= -front and not is_keeper:  # the own area, keepers excepted
+            if -front - x <= half_w - abs(y):
+                x = -front
+            else:
+                y = half_w if y >= 0 else -half_w
+    return min(max(x, -x_max), x_max), min(max(y, -y_max), y_max)
+
+
 def _legal(world: WorldState, robot: int, target: FloatArray, config: SkillConfig) -> FloatArray:
     keeper = world.our_keeper is not None and robot == world.our_keeper
-    legal: FloatArray = keep_out_of_penalty_areas(
-        world.field, target[None], [keeper], config.area_margin
-    )[0]
-    return legal
+    x, y = legal_target(world.field, float(target[0]), float(target[1]), keeper, config.area_margin)
+    return np.array([x, y])
 
 
 def _front(world: WorldState) -> float:
@@ -290,6 +318,38 @@ def redirect_at(
     )
 
 
+def _flat_path(
+    pos: FloatArray, vel: FloatArray, spin_r: FloatArray, params: BallParams
+) -> tuple[Callable[[FloatArray], FloatArray], float]:
+    """The flat two-phase model (spec §2.2) of a ball at ``pos`` with ``vel`` and spin ``spin_r``
+    (ω·r, [m/s]), as a cheap function of times (m,) -> (m, 2), and its time at rest [s].
+
+    Same equations as :class:`heuristics.ball.FlatBallTrajectory` without its batch machinery
+    (skills call this every frame for one ball)."""
+    slip = vel - spin_r
+    slip_n = float(np.hypot(slip[0], slip[1]))
+    if slip_n > 1e-5:
+        t_s = slip_n / (-params.acc_slide * (1.0 + 1.0 / params.inertia_distribution))
+        acc = slip / slip_n * params.acc_slide
+    else:
+        t_s, acc = 0.0, np.zeros(2)
+    v_s = vel + acc * t_s
+    p_s = pos + vel * t_s + 0.5 * acc * t_s * t_s
+    speed = float(np.hypot(v_s[0], v_s[1]))
+    heading = v_s / speed if speed > 0 else np.zeros(2)
+    t_rest = t_s + speed / -params.acc_roll
+
+    def path(t: FloatArray) -> FloatArray:
+        ts = np.minimum(t, t_s)[:, None]
+        tau = (np.clip(t, t_s, t_rest) - t_s)[:, None]
+        sliding = pos + vel * ts + 0.5 * acc * ts * ts
+        rolling = p_s + heading * (speed * tau + 0.5 * params.acc_roll * tau * tau)
+        result: FloatArray = np.where((t < t_s)[:, None], sliding, rolling)
+        return result
+
+    return path, t_rest
+
+
 def reach_times(
     robot_pos: FloatArray,
     robot_vel: FloatArray,
@@ -333,7 +393,8 @@ def intercept_points(
 ) -> tuple[FloatArray, FloatArray]:
     """Earliest reachable points on the rolling ball's predicted path, vectorised over robots.
 
-    The ball follows the flat model from ``ball_pos`` (2,), ``ball_vel`` (2,) (rolling);
+    The ball follows the flat model from ``ball_pos`` (2,), ``ball_vel`` (2,) (rolling, or
+    sliding first with ``ball_spin`` (2,) [rad/s] below ``ball_vel / radius``);
     ``robot_pos``, ``robot_vel`` (k, 2). For each robot, the first sampled ball time ``t``
     (step ``dt`` up to ``horizon``) at which the robot can be there (:func:`reach_times` with
     ``v_max``, ``acc_max`` plus ``reaction_time``) wins; if none is reachable, the ball's
@@ -349,7 +410,6 @@ def intercept_points(
     if rv.shape != rp.shape:
         raise ValueError(f"robot_vel must have shape {rp.shape}, got {rv.shape}")
     flying = ball_z > 0.0 or ball_vel_z > 0.0
-    traj: FlatBallTrajectory | ChipBallTrajectory
     if flying:
         spin = None if ball_spin is None else np.asarray(ball_spin, dtype=np.float64)
         traj = ChipBallTrajectory.from_state(
@@ -358,15 +418,22 @@ def intercept_points(
             params,
             spin=spin if spin is not None and np.any(spin) else None,
         )
+        t_rest = float(traj.time_at_rest)
+        times = np.minimum(np.arange(0.0, min(horizon, t_rest) + dt, dt), min(horizon, t_rest))
+        path3 = traj.pos_at(times)
+        path = path3[:, :2]
     else:
-        traj = FlatBallTrajectory.from_rolling(bp, bv, params)
-    t_rest = float(traj.time_at_rest)
-    times = np.arange(0.0, min(horizon, t_rest) + dt, dt)
-    times = np.minimum(times, min(horizon, t_rest))
-    path3 = traj.pos_at(times)
-    path = path3[:, :2]
+        spin_r = (
+            bv if ball_spin is None else np.asarray(ball_spin, dtype=np.float64) * params.radius
+        )
+        path_fn, t_rest = _flat_path(bp, bv, spin_r, params)
+        times = np.minimum(np.arange(0.0, min(horizon, t_rest) + dt, dt), min(horizon, t_rest))
+        path = path_fn(times)
     if field is not None:
-        inside = field.is_inside_walls(path, margin=-BALL_RADIUS)
+        walls = field.rect_with_boundary
+        inside = (np.abs(path[:, 0]) <= walls.x_max - BALL_RADIUS) & (
+            np.abs(path[:, 1]) <= walls.y_max - BALL_RADIUS
+        )
         last = int(np.argmin(inside)) if not inside.all() else len(times)
         times, path = times[: max(last, 1)], path[: max(last, 1)]
     robot_t = reach_times(rp, rv, path, v_max, acc_max) + reaction_time
@@ -412,7 +479,7 @@ def intercept_ball(
         world.our_vel[r][None],
         limits.v_max,
         limits.acc_max,
-        BallParams() if params is None else params,
+        _BALL if params is None else params,
         cfg.intercept_horizon,
         cfg.intercept_dt,
         cfg.reaction_time,
@@ -434,6 +501,7 @@ __all__ = [
     "intercept_points",
     "keep_out_of_penalty_areas",
     "kick_to",
+    "legal_target",
     "move_to",
     "reach_times",
     "receive_at",

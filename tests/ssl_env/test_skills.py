@@ -175,3 +175,17 @@ def test_intercept_points_of_a_chip_skip_the_high_part_of_the_flight() -> None:
     assert traj.pos_at(times[0])[2] < params.max_interceptable_height
     assert times[0] > 0.3  # not while the ball flies over its head
     np.testing.assert_allclose(points[0], traj.pos_at(times[0])[:2], atol=1e-9)
+
+
+def test_scalar_legal_target_matches_the_vectorised_clamp() -> None:
+    gen = np.random.default_rng(3)
+    for field in (Field.div_a(), Field.div_b()):
+        walls = field.rect_with_boundary
+        pts = gen.uniform(-1.1, 1.1, (400, 2)) * (walls.x_max, walls.y_max)
+        keeper = gen.random(400) < 0.5
+        batch = skills.keep_out_of_penalty_areas(field, pts, keeper, 0.05)
+        single = [
+            skills.legal_target(field, x, y, bool(k), 0.05)
+            for (x, y), k in zip(pts, keeper, strict=True)
+        ]
+        np.testing.assert_allclose(np.array(single), batch, atol=1e-12)
