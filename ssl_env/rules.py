@@ -333,30 +333,35 @@ class Referee:
         return True
 
     def _areas(self, sim: Simulation) -> bool:
-        margin = self.config.robot_radius - self.config.area_tolerance
+        f = self.field
+        grow = self.config.robot_radius - self.config.area_tolerance
+        front = f.half_length - f.penalty_area_depth - grow
+        half_w = f.penalty_area_width / 2 + grow
         inside_now: set[tuple[TeamName, int]] = set()
         fouls: list[tuple[TeamName, int, Foul, FloatArray]] = []
-        for team in ("blue", "yellow"):
-            t = check_team(team)
-            pos = sim.robot_pos(t)
-            if not len(pos):
+        for t in ("blue", "yellow"):
+            team = check_team(t)
+            pos = sim.robot_pos(team)
+            x, y = pos[:, 0], pos[:, 1]
+            lateral = np.abs(y) <= half_w
+            at_plus = lateral & (x >= front) & (x <= f.half_length)
+            at_minus = lateral & (x <= -front) & (x >= -f.half_length)
+            if not (at_plus.any() or at_minus.any()):
                 continue
-            own_pa = self.field.our_penalty_area if t == "blue" else self.field.their_penalty_area
-            their_pa = self.field.their_penalty_area if t == "blue" else self.field.our_penalty_area
-            in_own = own_pa.contains(pos, margin)
-            in_theirs = their_pa.contains(pos, margin)
-            keeper = self.keepers[t]
+            # blue defends the -x area, yellow the +x one
+            in_own, in_theirs = (at_minus, at_plus) if team == "blue" else (at_plus, at_minus)
+            keeper = self.keepers[team]
             for i in np.flatnonzero(in_own | in_theirs):
                 robot = int(i)
-                if in_own[i] and robot == keeper and not in_theirs[i]:
+                if robot == keeper and not in_theirs[i]:
                     continue
-                inside_now.add((t, robot))
-                if (t, robot) in self._in_area:
+                inside_now.add((team, robot))
+                if (team, robot) in self._in_area:
                     continue  # reported when it entered
                 kind = (
                     Foul.ATTACKER_IN_DEFENSE_AREA if in_theirs[i] else Foul.DEFENDER_IN_DEFENSE_AREA
                 )
-                fouls.append((t, robot, kind, pos[i]))
+                fouls.append((team, robot, kind, pos[i]))
         self._in_area = inside_now
         if not fouls:
             return False
