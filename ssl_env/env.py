@@ -1028,16 +1028,31 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
             raise ValueError("call reset() before using the environment")
         return self._sim, self._referee
 
+    # Pickling (subprocess vector envs): the renderer is dropped, and the pass pipeline travels
+    # as its config's plain data because the selection phase table holds mapping proxies, which
+    # do not pickle; the pipeline keeps no state of its own, so rebuilding it loses nothing.
     def __getstate__(self) -> dict[str, Any]:
         state = self.__dict__.copy()
         state["_renderer"] = None
+        state["_pipeline"] = self._pipeline.config.to_dict()
         return state
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        from heuristics.pipeline import PassPipeline, PipelineConfig
+
+        state = dict(state)
+        state["_pipeline"] = PassPipeline(PipelineConfig.from_dict(state["_pipeline"]))
+        self.__dict__.update(state)
 
     def __deepcopy__(self, memo: dict[int, Any]) -> SslParallelEnv:
         clone = copy.copy(self)
         memo[id(self)] = clone
         for key, value in self.__dict__.items():
-            setattr(clone, key, None if key == "_renderer" else copy.deepcopy(value, memo))
+            if key == "_renderer":
+                value = None
+            elif key != "_pipeline":  # stateless and immutable: shared
+                value = copy.deepcopy(value, memo)
+            setattr(clone, key, value)
         return clone
 
 
