@@ -511,20 +511,35 @@ def is_reachable(
         cfg.reachable_their_area_margin_standard if standard else cfg.reachable_their_area_margin
     )
     ok &= ~fld.in_their_penalty_area(pos, their_margin)
-    # all other robots at once, predicted with constant velocity; opponents only count for
-    # the first ``reachable_opponent_horizon`` seconds
-    robots = np.concatenate([w.our_pos, w.their_pos])
-    vels = np.concatenate([w.our_vel, w.their_vel])
-    if robots.shape[0]:
-        rx = robots[:, 0] + vels[:, 0] * t[..., None]  # (k, m, n)
-        ry = robots[:, 1] + vels[:, 1] * t[..., None]
-        d2 = (pos[..., 0, None] - rx) ** 2 + (pos[..., 1, None] - ry) ** 2
-        hit = d2 < cfg.reachable_robot_clearance**2
-        opponent = np.arange(robots.shape[0]) >= w.n_ours
-        hit &= ~(opponent & (t[..., None] > cfg.reachable_opponent_horizon))
-        itself = np.arange(robots.shape[0]) == receivers[:, None]  # (k, n)
-        hit &= ~itself[:, None, :]
-        ok &= ~np.any(hit, axis=-1)
+    # other robots, predicted with constant velocity; opponents only count for the first
+    # ``reachable_opponent_horizon`` seconds. Only (target, robot) pairs whose bounding boxes
+    # (sampled path / the robot's swept positions, grown by the clearance) overlap are
+    # sampled; the others cannot collide.
+    n_rob = w.n_ours + w.n_theirs
+    if n_rob:
+        robots = np.concatenate([w.our_pos, w.their_pos])
+        vels = np.concatenate([w.our_vel, w.their_vel])
+        clear = cfg.reachable_robot_clearance
+        opponent = np.arange(n_rob) >= w.n_ours
+        t_end = float(t.max())
+        sweep = np.where(opponent, min(t_end, cfg.reachable_opponent_horizon), t_end)
+        far_end = robots + vels * sweep[:, None]
+        r_lo, r_hi = np.minimum(robots, far_end) - clear, np.maximum(robots, far_end) + clear
+        p_lo, p_hi = pos.min(axis=1), pos.max(axis=1)  # (k, 2)
+        near = np.all((p_lo[:, None] <= r_hi[None]) & (p_hi[:, None] >= r_lo[None]), axis=-1)
+        near &= np.arange(n_rob) != receivers[:, None]  # (k, n)
+        ti, ri = np.nonzero(near)
+        if ti.size:
+            tt = t[ti]  # (P, m)
+            rx = robots[ri, 0, None] + vels[ri, 0, None] * tt
+            ry = robots[ri, 1, None] + vels[ri, 1, None] * tt
+            d2 = (pos[ti, :, 0] - rx) ** 2 + (pos[ti, :, 1] - ry) ** 2
+            hit = d2 < clear * clear
+            # (the horizon is inclusive; 1e-9 absorbs the rounding of 0.1 + 0.05 j)
+            hit &= ~(opponent[ri, None] & (tt > cfg.reachable_opponent_horizon + 1e-9))
+            collided = np.zeros(k, dtype=bool)
+            collided[ti[np.any(hit, axis=1)]] = True
+            ok &= ~collided[:, None]
     if w.ball_speed > 1e-6 or w.ball_z > 1e-3 or abs(w.ball_vel_z) > 1e-3:
         ball_xy = ball_trajectory(w, ctx.ball).pos_at(t)[..., :2]
     else:

@@ -379,3 +379,39 @@ def test_bad_input() -> None:
         FilterConfig(reachable_time_step=0.0)
     with pytest.raises(TypeError):
         FilterConfig(not_a_key=1.0)  # type: ignore[call-arg]
+
+
+def test_is_reachable_matches_brute_force_on_random_worlds() -> None:
+    from heuristics.bang_bang import BangBang2DBatch
+    from heuristics.filters import reception_spots
+    from heuristics.scenes import random_world
+
+    rng = np.random.default_rng(4)
+    cfg = FilterConfig()
+    for _ in range(20):
+        w = random_world(rng, Field.div_b(), 6, 6, max_robot_speed=2.0)
+        ctx = FilterContext.build(w, KickOrigin(pos=tuple(w.ball_pos), shooter=1))
+        targets = rng.uniform([-4.0, -2.5], [4.0, 2.5], (30, 2))
+        receivers = rng.integers(2, 6, 30)
+        got, times = is_reachable(ctx, targets, receivers)
+        spots = reception_spots(w, w.ball_pos, targets)
+        traj = BangBang2DBatch(w.our_pos[receivers], spots, w.our_vel[receivers], 3.0, 3.0)
+        np.testing.assert_allclose(times, traj.total_time)
+        for i in range(30):
+            ts = np.minimum(np.arange(0.1, max(times[i], 0.1) + 0.05, 0.05), times[i])
+            p = BangBang2DBatch(
+                w.our_pos[receivers[i]], spots[i], w.our_vel[receivers[i]], 3.0, 3.0
+            ).position(ts)
+            ok = w.field.rect_with_boundary.with_margin(-0.09).contains(p).all()
+            ok &= not w.field.in_our_penalty_area(p, 0.09).any()
+            ok &= not w.field.in_their_penalty_area(p, 0.045).any()
+            for j in range(w.n_ours):
+                if j != receivers[i]:
+                    q = w.our_pos[j] + w.our_vel[j] * ts[:, None]
+                    ok &= bool(np.all(np.hypot(*(p - q).T) >= cfg.reachable_robot_clearance))
+            for j in range(w.n_theirs):
+                q = w.their_pos[j] + w.their_vel[j] * ts[:, None]
+                early = ts <= 1.0 + 1e-9
+                ok &= bool(np.all(np.hypot(*(p - q).T)[early] >= cfg.reachable_robot_clearance))
+            ok &= bool(np.all(np.hypot(*(p - w.ball_pos).T) >= cfg.reachable_ball_clearance))
+            assert got[i] == ok, i
