@@ -1,7 +1,8 @@
 """Benchmark: one pass-pipeline decision (issue 3, "Speed").
 
 Median wall time of :meth:`PassPipeline.run` over random mid-game worlds (seeded,
-:func:`heuristics.scenes.random_world`) on one core, for three set-ups:
+:func:`heuristics.scenes.random_world`, ball speed uniform in [0, 2] m/s) on one core, for three
+set-ups:
 
 * 6v6 on a Division B field, default config (target <= 2 ms),
 * 11v11 on a Division A field, default config (target <= 5 ms),
@@ -58,11 +59,18 @@ SETUPS: dict[str, tuple[Callable[[], Field], int, int, Callable[[], PipelineConf
 """name -> (field, n_ours, n_theirs, config, target median time [s])."""
 
 
+MAX_BALL_SPEED = 2.0
+"""Ball speeds are drawn from [0, 2] m/s: mostly a rolling ball running to the ball handler."""
+
+
 def worlds(name: str, n: int, seed: int) -> list[WorldState]:
     """``n`` random worlds of a set-up (seeded)."""
     field, n_ours, n_theirs, _, _ = SETUPS[name]
     rng = np.random.default_rng(seed)
-    return [random_world(rng, field(), n_ours, n_theirs) for _ in range(n)]
+    return [
+        random_world(rng, field(), n_ours, n_theirs, max_ball_speed=MAX_BALL_SPEED)
+        for _ in range(n)
+    ]
 
 
 def run_setup(name: str, n: int, seed: int) -> dict[str, float]:
