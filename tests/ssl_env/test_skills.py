@@ -189,3 +189,13 @@ def test_scalar_legal_target_matches_the_vectorised_clamp() -> None:
             for (x, y), k in zip(pts, keeper, strict=True)
         ]
         np.testing.assert_allclose(np.array(single), batch, atol=1e-12)
+
+
+def test_intercept_points_follow_a_sliding_ball_like_the_flat_model() -> None:
+    params = BallParams()
+    ball, vel = np.array([-4.0, -1.0]), np.array([4.0, 1.0])
+    points, times = skills.intercept_points(
+        ball, vel, [[2.0, 3.0]], [[0.0, 0.0]], 3.0, 3.0, params, ball_spin=(0.0, 0.0)
+    )
+    kicked = FlatBallTrajectory.from_kick(ball, vel, params)
+    np.testing.assert_allclose(points[0], kicked.pos_at(times[0]), atol=1e-9)
