@@ -15,18 +15,26 @@ Model
   contacts are solved by pymunk and robots cannot tunnel through walls, robots or the ball.
   The control body's velocity comes from a bang-bang law under the team's limits
   (:class:`heuristics.world.RobotLimits`): accelerate with ``acc_max`` (``brk_max`` when slowing
-  down), cruise at ``v_max``, brake so as to stop on the target; orientation likewise with
-  ``vel_max_w`` / ``acc_max_w``.
+  down), cruise at ``v_max``, brake with ``acc_max`` so as to stop on the target; orientation
+  likewise with ``vel_max_w`` / ``acc_max_w``. It is the closed-loop form of the time-optimal
+  trajectory (re-planned every frame along the line to the target, vectorised over all robots),
+  so collisions and new targets need no separate re-planning; the arrival time matches
+  :class:`heuristics.bang_bang.BangBang2D` within a few per cent (a test checks 5 %).
 * The ball on the ground follows the flat two-phase model (sliding, then rolling; parameters
-  :class:`heuristics.ball.BallParams`) integrated exactly per substep; pymunk handles its
-  contacts with robots and walls (restitution from :class:`PhysicsConfig`). Chip kicks fly
-  ballistically in z with the chip model's damped hops; while above
-  ``max_interceptable_height`` the ball passes over robots, while above the goal height over the
-  goal walls too.
-* Kicks fire only with the ball at the dribbler and the robot facing its target orientation;
-  a ball arriving at the dribbler of a robot that dribbles slower than
-  ``capture_speed`` (relative normal speed) is captured and then held at the dribbler; faster
-  balls bounce. ``RobotCommand.redirect`` kicks on contact (one touch) instead of capturing.
+  :class:`heuristics.ball.BallParams`) integrated exactly per substep (the simulated free roll
+  equals ``FlatBallTrajectory`` to rounding); pymunk handles its contacts with robots and walls
+  (restitution from :class:`PhysicsConfig`). A contact changes the spin along with the velocity,
+  so a rolling ball keeps rolling after a bounce. Chip kicks fly ballistically in z with the
+  chip model's damped hops; while above ``max_interceptable_height`` the ball passes over
+  robots, while above the goal height over the goal walls too. A ball coming down onto a robot
+  passes through it instead of being shot out sideways.
+* Kicks fire only with the ball at (within ``dribbler_width`` of) the dribbler and the robot
+  facing its target orientation (``kick_orientation_tolerance``); the ball leaves along the
+  robot's actual heading plus noise. A ball arriving at the dribbler of a robot that dribbles
+  (or has its kicker armed) slower than ``capture_speed`` (relative normal speed) is captured
+  and then held at the dribbler; faster balls bounce. ``RobotCommand.redirect`` kicks on
+  contact (one touch) instead of capturing. Another robot pressing on a held ball, or a wall
+  in the way, knocks it loose. A fired kick disarms the robot's command.
 
 Events (:class:`Event`) of kind ``"kick"``, ``"capture"``, ``"pass_received"``,
 ``"interception"``, ``"touch"`` come from here; ``"out"``, ``"goal"``, ``"foul"`` from
