@@ -139,7 +139,7 @@ class InterceptionConfig:
     time_tolerance: float = 0.01
     relative_time_tolerance: float = 1e-3
     grid_points: int = 9
-    refine_steps: int = 4
+    refine_steps: int = 3
     refine_margin: float = 0.25
 
     def __post_init__(self) -> None:

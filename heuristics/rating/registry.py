@@ -41,8 +41,28 @@ RATERS: Mapping[PassRating, Rater] = MappingProxyType(
 """Every rating → its rater (spec §9: all six are always computed)."""
 
 
-def rate_all(batch: PassBatch, ctx: RatingContext) -> dict[PassRating, FloatArray]:
-    """All six scores of every pass, ``{rating: (n,) float64 in [0, 1]}`` in PassRating order."""
+def validate_batch(batch: PassBatch, ctx: RatingContext) -> None:
+    """Raise ``ValueError`` naming the field if ``batch`` cannot be rated in ``ctx``'s world."""
     if not isinstance(batch, PassBatch):
         raise ValueError(f"batch must be a PassBatch, got {type(batch).__name__}")
+    for key in ("source", "target", "kick_vel", "kick_speed", "duration", "receiving_speed"):
+        if not np.all(np.isfinite(getattr(batch, key))):
+            raise ValueError(f"batch.{key} must be finite")
+    for key in ("duration", "receiving_speed", "preparation_time", "kick_speed"):
+        values = getattr(batch, key)
+        if np.any(~(values >= 0)):
+            raise ValueError(f"batch.{key} must be >= 0 and not NaN")
+    n_ours = ctx.world.n_ours
+    for key in ("shooter", "receiver"):
+        idx = getattr(batch, key)
+        if np.any((idx < 0) | (idx >= n_ours)):
+            raise ValueError(f"batch.{key} must be rows of our_pos (0 <= index < {n_ours})")
+
+
+def rate_all(batch: PassBatch, ctx: RatingContext) -> dict[PassRating, FloatArray]:
+    """All six scores of every pass, ``{rating: (n,) float64 in [0, 1]}`` in PassRating order.
+
+    Raises ``ValueError`` for batches that do not fit the context (see :func:`validate_batch`).
+    """
+    validate_batch(batch, ctx)
     return {rating: RATERS[rating].rate(batch, ctx) for rating in PassRating}

@@ -235,3 +235,16 @@ def test_every_score_is_in_unit_interval_and_deterministic(
         assert np.all(np.isfinite(values)), rating
         assert np.all((values >= 0.0) & (values <= 1.0)), rating
         np.testing.assert_array_equal(values, again[rating])
+
+
+def test_bad_batches_are_rejected_by_name() -> None:
+    ctx = RatingContext.build(spec_world([]))
+    b = spec_pass()
+    with pytest.raises(ValueError, match=r"batch\.duration"):
+        rate_all(_with(b, duration=np.array([np.nan])), ctx)
+    with pytest.raises(ValueError, match=r"batch\.source"):
+        rate_all(_with(b, source=np.array([[np.inf, 0.0]])), ctx)
+    with pytest.raises(ValueError, match=r"batch\.preparation_time"):
+        rate_all(_with(b, preparation_time=np.array([-0.1])), ctx)
+    with pytest.raises(ValueError, match=r"batch\.receiver"):
+        rate_all(_with(b, receiver=np.array([7])), ctx)
