@@ -3,6 +3,25 @@
 ``Pass`` is the user-facing value object. ``PassBatch`` holds many passes as arrays so the
 raters can work on all of them at once (vectorised across passes); ``PassBatch.to_passes()``
 and ``PassBatch.from_passes()`` convert between the two.
+
+Building passes (below the marker line):
+
+* :func:`create_pass` (one pass, DESIGN.md contract) and :func:`create_passes` (many at once,
+  no Python loop per pass) implement the PassFactory of spec §6.2–6.3: straight passes get the
+  speed that arrives at 3.2 m/s, reduced until the ball needs the minimum duration; chips the
+  speed of touchdown 6 at the target, reduced to arrive at <= 2.5 m/s, then until the minimum
+  duration. Rejections: ``duration + 0.01 < min_duration`` (straight), ``duration <
+  min_duration`` (chip), receiving speed < 0.1 m/s (includes targets the ball never reaches).
+* :func:`create_passes_to_targets` is the PassCreator of spec §6.4 (minimum duration from the
+  receiver's bang-bang time, preparation time from the shooter's rotation, receive mode from
+  the redirect angle), a straight and a chip pass per target.
+* :class:`KickOrigin` is where and by whom the next kick happens (spec §6.1, §7.1).
+
+The kick-speed searches are closed-form (straight: one quadratic; chip: per hop phase) instead
+of the reference's Brent minimisation; results agree with the spec §6.5 table to ~1e-3 and
+never undercut the minimum duration. Brent stops a hair below it in two cells of that table,
+which rejects those chips (no slack); ``PassCreationConfig(kick_speed_search="brent")``
+reproduces the table exactly, including those rejections.
 """
 
 from __future__ import annotations
@@ -259,13 +278,14 @@ class PassCreationConfig:
     max_kick_speed: float = 6.2
     """Global kick speed cap (rule-derived internal cap, spec §1.2 ``maxKickSpeed``)."""
     speed_tolerance: float = 5e-4
-    """Width of the final bracket of the kick speed searches [m/s] (3 rounds of 32 points)."""
+    """Final bracket width [m/s] of the bracketing search, used only where the closed form
+    does not apply (a ball model whose roll deceleration is not below its slide deceleration)."""
     kick_speed_search: str = "vectorised"
-    """``"vectorised"`` (default: straight speeds in closed form, chip speeds by vectorised
-    bisection; the minimum-duration search always ends on the side with ``duration >=
-    min_duration``) or ``"brent"`` (reference mode: the original's
-    Brent minimisation of ``|T - T_min|`` with rel 1e-4 / abs 1e-3, one pass at a time; it may
-    stop a hair below the minimum duration, which rejects such chips; spec §6.5 table)."""
+    """``"vectorised"`` (default: closed-form speeds, vectorised over passes; the minimum
+    duration search always ends on the side with ``duration >= min_duration``) or ``"brent"``
+    (reference mode: the original's Brent minimisation of ``|T - T_min|`` with rel 1e-4 /
+    abs 1e-3, one pass at a time; it may stop a hair below the minimum duration, which rejects
+    such chips; spec §6.5 table)."""
 
     def __post_init__(self) -> None:
         if self.kick_speed_search not in ("vectorised", "brent"):

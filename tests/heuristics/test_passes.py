@@ -398,3 +398,18 @@ def test_chip_closed_form_search_matches_bracketing() -> None:
     # and where a solution exists it takes the minimum duration (up to rounding)
     need = ok_fast & (t_min > 0) & (fast < closed)
     np.testing.assert_allclose(t_fast[need], t_min[need], atol=3e-6)
+
+
+def test_straight_search_without_closed_form() -> None:
+    # rolling decelerates at least as much as sliding: the bracketing search is used instead
+    from heuristics.passes import straight_kick_speed
+
+    params = BallParams(acc_slide=-1.0, acc_roll=-1.5)
+    d = np.array([1.0, 2.0, 3.0])
+    t_min = np.array([1.0, 1.5, 0.0])
+    v = straight_kick_speed(d, t_min, 6.2, ball=params)
+    t, _ = flat_travel(d, v, params)
+    assert np.all(t >= t_min)
+    np.testing.assert_allclose(t[:2], t_min[:2], atol=2e-3)
+    v_desired = flat_speed_for_distance(d[2:], np.array([3.2]), params)
+    np.testing.assert_allclose(v[2], min(v_desired[0], 6.2))
