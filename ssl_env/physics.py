@@ -18,8 +18,12 @@ Model
   down), cruise at ``v_max``, brake with ``acc_max`` so as to stop on the target; orientation
   likewise with ``vel_max_w`` / ``acc_max_w``. It is the closed-loop form of the time-optimal
   trajectory (re-planned every frame along the line to the target, vectorised over all robots),
-  so collisions and new targets need no separate re-planning; the arrival time matches
-  :class:`heuristics.bang_bang.BangBang2D` within a few per cent (a test checks 5 %).
+  so collisions and new targets need no separate re-planning. The arrival time matches
+  :class:`heuristics.bang_bang.BangBang2D` within a few per cent (from rest within 5 %; with an
+  initial velocity 0–5 % earlier, as shedding velocity may use ``brk_max``); the path of a
+  moving robot can differ mid-way from the synchronised 2-D solution. (Planning
+  ``BangBang2DBatch`` per command would cost ~2 ms per frame for 22 robots, and skills change
+  their targets nearly every frame.)
 * The ball on the ground follows the flat two-phase model (sliding, then rolling; parameters
   :class:`heuristics.ball.BallParams`) integrated exactly per substep (the simulated free roll
   equals ``FlatBallTrajectory`` to rounding); pymunk handles its contacts with robots and walls

@@ -156,6 +156,28 @@ def test_robot_reaches_target_in_about_the_bang_bang_time_under_its_limits(team:
     assert sim.robot_orientation(team)[0] == pytest.approx(1.0, abs=0.01)
 
 
+def test_arrival_time_with_initial_velocity_close_to_bang_bang() -> None:
+    """Moving robots given a new target arrive within a few per cent of BangBang2D's time
+    (slightly earlier: shedding velocity may use the brake limit)."""
+    gen = np.random.default_rng(5)
+    for _ in range(5):
+        sim = Simulation(FIELD, 1, 0)
+        sim.reset([0.0, 4.3], [gen.uniform(-3, 3, 2)], NONE)
+        sim.set_command("blue", 0, RobotCommand(tuple(gen.uniform(-3, 3, 2))))
+        run(sim, 30)
+        p0, v0 = sim.robot_pos("blue")[0], sim.robot_vel("blue")[0]
+        target = gen.uniform(-3, 3, 2)
+        sim.set_command("blue", 0, RobotCommand(tuple(target)))
+        expected = BangBang2D(p0, target, v0, 3.0, 3.0).total_time
+        start = sim.time
+        for _ in range(400):
+            sim.step(rng())
+            pos, vel = sim.robot_pos("blue")[0], sim.robot_vel("blue")[0]
+            if np.linalg.norm(pos - target) < 0.01 and np.linalg.norm(vel) < 0.05:
+                break
+        assert 0.93 * expected <= sim.time - start <= 1.05 * expected
+
+
 def test_opponents_accelerate_faster_by_default() -> None:
     sim = Simulation(FIELD, 1, 1)
     sim.reset([0.0, 4.0], [[-3.0, 0.0]], [[3.0, 0.0]])
