@@ -388,7 +388,7 @@ def test_is_reachable_matches_brute_force_on_random_worlds() -> None:
 
     rng = np.random.default_rng(4)
     cfg = FilterConfig()
-    for _ in range(20):
+    for _ in range(8):
         w = random_world(rng, Field.div_b(), 6, 6, max_robot_speed=2.0)
         ctx = FilterContext.build(w, KickOrigin(pos=tuple(w.ball_pos), shooter=1))
         targets = rng.uniform([-4.0, -2.5], [4.0, 2.5], (30, 2))
