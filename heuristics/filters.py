@@ -133,6 +133,9 @@ class FilterConfig:
     """IsReachable: opponents are considered up to this time [s]."""
     reachable_ball_clearance: float = 0.1615
     """IsReachable: minimum centre distance to the ball (ball + robot radius + 0.05)."""
+    reachable_stop_clearance: float = 0.59
+    """IsReachable: minimum centre distance to the ball during stop and the opponents' kick-off
+    or free kick (the 0.5 m stop radius + robot radius; spec §8.1.1 game-state obstacles)."""
     reachable_their_area_margin: float = 0.045
     """IsReachable: their penalty area grown by this (half a robot radius) in normal play."""
     reachable_their_area_margin_standard: float = 0.33
@@ -479,7 +482,8 @@ def is_reachable(
     bang-bang path to its reception spot, sampled every ``reachable_time_step`` from
     ``reachable_start_time``, must stay inside the field (plus boundary, minus a robot radius),
     outside both penalty areas (with margins) and clear of the other robots (constant velocity;
-    opponents up to ``reachable_opponent_horizon``) and of the predicted ball.
+    opponents up to ``reachable_opponent_horizon``) and of the predicted ball (by the stop
+    radius during stop and the opponents' restarts).
 
     Deviation: the path is planned to the reception spot behind the target (the one the
     receiver really drives, and the one the pass creator times) rather than to the target.
@@ -545,7 +549,9 @@ def is_reachable(
     else:
         ball_xy = w.ball_pos
     dx, dy = pos[..., 0] - ball_xy[..., 0], pos[..., 1] - ball_xy[..., 1]
-    ok &= dx * dx + dy * dy >= cfg.reachable_ball_clearance**2
+    keep_away = w.game_state in (GameState.STOP, GameState.FREE_KICK_THEM, GameState.KICKOFF_THEM)
+    clearance = cfg.reachable_stop_clearance if keep_away else cfg.reachable_ball_clearance
+    ok &= dx * dx + dy * dy >= clearance**2
     result: BoolArray = np.all(ok, axis=-1)
     return result, total
 

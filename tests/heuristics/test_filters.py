@@ -253,6 +253,10 @@ def test_is_reachable_opponent_teammate_ball_and_near_miss() -> None:
 
     assert first_failure(ball_on(2.0), target) == "IsReachable"
     assert first_failure(ball_on(2.25), target) is None
+    # during stop (and the opponents' restarts) the path keeps the stop radius to the ball
+    stopped = ball_on(2.25).replace(game_state=GameState.STOP)
+    assert first_failure(stopped, target) == "IsReachable"
+    assert first_failure(ball_on(2.65).replace(game_state=GameState.STOP), target) is None
     # crossing our penalty area is not allowed
     defender = world(our_pos=[[-5.8, 0.0], [-0.2, 0.0], [-4.5, 2.6], [-3.6, 2.6]])
     ctx = ctx_for(defender)
