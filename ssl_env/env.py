@@ -212,7 +212,7 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
         # the whole pass pipeline.
         from heuristics.pipeline import PassPipeline
 
-        self._pipeline = PassPipeline()
+        self._pipeline = PassPipeline(cfg.pipeline_config)
         self._rng = np.random.default_rng()
         self._sim: Simulation | None = None
         self._referee: Referee | None = None

@@ -123,6 +123,10 @@ class ScenarioConfig:
             rating (spec §9.4); off: the plain interception rating.
         persist_statistics: keep the pass statistics across episodes (TIGERs keep them for a
             whole game); off: they start empty every episode.
+        pipeline: the pass pipeline's config: ``"paper"`` (default: the paper's four selection
+            phases), ``"release"`` (the release's phase table), a
+            ``heuristics.pipeline.PipelineConfig`` or a mapping of overrides for
+            ``PipelineConfig.from_dict``.
     """
 
     name: str = "custom"
@@ -149,6 +153,7 @@ class ScenarioConfig:
     opponent_speed: float = 1.0
     dynamic_scoring: bool = True
     persist_statistics: bool = False
+    pipeline: Any = "paper"
 
     def __post_init__(self) -> None:
         set_ = object.__setattr__
@@ -205,6 +210,11 @@ class ScenarioConfig:
             raise ValueError(f"kick_noise must be in [0, 0.5], got {self.kick_noise!r}")
         if not 0.0 <= self.shoot_threshold <= 1.0:
             raise ValueError(f"shoot_threshold must be in [0, 1], got {self.shoot_threshold!r}")
+        if isinstance(self.pipeline, str):
+            if self.pipeline not in ("paper", "release"):
+                _pipeline_config(self.pipeline)  # raises, naming what is accepted
+        else:  # validated now, so a bad mapping fails at make time, not at reset
+            set_(self, "pipeline", _pipeline_config(self.pipeline))
         opponents = tuple(tuple(pool) for pool in self.opponents)
         set_(self, "opponents", opponents)
         if len(opponents) != self.n_yellow:
@@ -248,6 +258,11 @@ class ScenarioConfig:
         return Field.from_name(self.field)
 
     @property
+    def pipeline_config(self) -> Any:
+        """``pipeline`` as a ``heuristics.pipeline.PipelineConfig`` (imports the pipeline)."""
+        return _pipeline_config(self.pipeline)
+
+    @property
     def n_actions(self) -> int:
         """K + 2: K candidate slots, shoot, hold."""
         return self.n_candidates + 2
@@ -272,6 +287,24 @@ class ScenarioConfig:
                 f"accepted: {accepted}"
             )
         return dataclasses.replace(self, **overrides)
+
+
+def _pipeline_config(value: Any) -> Any:
+    """``ScenarioConfig.pipeline`` as a ``PipelineConfig`` (imported only here, when needed)."""
+    from heuristics.pipeline import PipelineConfig
+
+    if isinstance(value, PipelineConfig):
+        return value
+    if value == "paper":
+        return PipelineConfig.paper()
+    if value == "release":
+        return PipelineConfig.release()
+    if isinstance(value, Mapping):
+        return PipelineConfig.from_dict(value)
+    raise ValueError(
+        f"pipeline must be 'paper', 'release', a PipelineConfig or a mapping for "
+        f"PipelineConfig.from_dict, got {value!r}"
+    )
 
 
 def _keepaway_region() -> Region:

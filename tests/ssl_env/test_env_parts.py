@@ -65,11 +65,23 @@ def test_unknown_override_key_lists_accepted_keys() -> None:
         ("opponents", (("keeper",), ("ninja",)), "unknown opponent profile"),
         ("reward", {"golas": 1.0}, r"unknown reward component\(s\) \['golas'\]"),
         ("region", (1.0, 0.0, -1.0, 1.0), "min < max"),
+        ("pipeline", "fastest", "pipeline must be 'paper', 'release'"),
+        ("pipeline", {"selection": {"bogus": 1}}, "bogus"),
+        ("dynamic_scoring", "yes", "dynamic_scoring must be True or False"),
     ],
 )
 def test_bad_override_values(key: str, value: object, pattern: str) -> None:
     with pytest.raises(ValueError, match=pattern):
         make_config("pass_3v2", **{key: value})
+
+
+def test_pipeline_presets() -> None:
+    from heuristics.pipeline import PipelineConfig
+
+    assert make_config("pass_3v2").pipeline_config == PipelineConfig.paper()
+    assert make_config("pass_3v2", pipeline="release").pipeline_config == PipelineConfig.release()
+    custom = PipelineConfig.release()
+    assert make_config("pass_3v2", pipeline=custom).pipeline_config is custom
 
 
 def test_overrides_apply_and_reward_mapping_merges_with_defaults() -> None:
