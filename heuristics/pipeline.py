@@ -6,11 +6,12 @@ origin::
     origin     = kick_origins(world)[0]                    # spec §7.1 (none: "NoKickOrigin")
     receivers  = considered_receivers(world, shooter)      # spec §7.2 (none: "NoReceivers")
     circles    = generation_circles(...)                   # spec §7.3
-    candidates = candidate_targets(circles, rng, previous) # spec §7.4 (previous targets reused)
-    codes      = check_targets(...)                        # spec §8.1 point checks, by name
-    batch      = create_passes_to_targets(passed targets)  # spec §6.4 straight + chip
-    batch      = batch[not_reaching_our_penalty_area_soon] # spec §8.3
-    batch      = batch[can_target_orientation_be_reached]  # spec §8.2 (rolling ball)
+    repeat (at most 1 + retry.max_retries times, until retry.min_viable_passes survive):
+        candidates = candidate_targets(circles, rng, previous)  # spec §7.4 (reuse previous)
+        codes      = check_targets(...)                         # spec §8.1 checks, by name
+        passes     = create_passes_to_targets(passed targets)   # spec §6.4 straight + chip
+        passes     = passes[not_reaching_our_pen_area_soon]     # spec §8.3
+        passes     = passes[can_target_orientation_be_reached]  # spec §8.2 (rolling ball)
     scores     = apply_hysteresis(rate_all(batch, ctx))    # spec §9, §9.8
     selected   = select(batch, scores, ...)                # spec §10 phase table
 
@@ -55,6 +56,7 @@ from heuristics.filters import (
     not_reaching_our_penalty_area_soon,
 )
 from heuristics.generation import (
+    TARGET_RANDOM,
     GenerationCircles,
     GenerationConfig,
     candidate_targets,
@@ -101,6 +103,28 @@ STAGES: tuple[str, ...] = ("generation", "filters", "creation", "rating", "selec
 
 
 @dataclass(frozen=True)
+class RetryConfig:
+    """Generation retries (paper §2: "If too many passes are eliminated, new candidates are
+    generated until a predefined number of viable options is reached, with a maximum limit on
+    retries"). The release draws once per frame (spec §7.4); ``min_viable_passes=0`` gives that.
+
+    Attributes:
+        min_viable_passes: draw again while fewer passes survived every filter.
+        max_retries: at most this many extra draws per frame (random targets only; the
+            previous targets and the circle centres are taken in the first draw).
+    """
+
+    min_viable_passes: int = 8
+    max_retries: int = 2
+
+    def __post_init__(self) -> None:
+        for key in ("min_viable_passes", "max_retries"):
+            value = getattr(self, key)
+            if isinstance(value, bool) or not isinstance(value, int) or value < 0:
+                raise ValueError(f"RetryConfig.{key} must be an int >= 0, got {value!r}")
+
+
+@dataclass(frozen=True)
 class PipelineConfig:
     """Every parameter of spec §6–§10, as a tree of the stage configurations (spec defaults).
 
@@ -111,6 +135,7 @@ class PipelineConfig:
         filters: point checks and pass checks.
         rating: every rater, dynamic interception and rating hysteresis.
         selection: the phase table and selection hysteresis.
+        retry: generation retries when too few passes survive (paper §2).
 
     :meth:`to_dict` / :meth:`from_dict` convert to and from plain data (JSON/YAML friendly);
     ``from_dict`` takes partial trees (missing values keep their defaults) and raises
@@ -123,6 +148,7 @@ class PipelineConfig:
     filters: FilterConfig = field(default_factory=FilterConfig)
     rating: RatingConfig = field(default_factory=RatingConfig)
     selection: SelectionConfig = field(default_factory=SelectionConfig)
+    retry: RetryConfig = field(default_factory=RetryConfig)
 
     def __post_init__(self) -> None:
         for f in dataclasses.fields(self):
@@ -141,8 +167,10 @@ class PipelineConfig:
 
     @classmethod
     def release(cls, **overrides: Any) -> PipelineConfig:
-        """The defaults with the release's selection table (finisher, free-kick chip phase)."""
+        """The release's variant: its selection table (finisher, free-kick chip phase) and a
+        single target draw per frame (no retries)."""
         overrides.setdefault("selection", SelectionConfig.release())
+        overrides.setdefault("retry", RetryConfig(min_viable_passes=0, max_retries=0))
         return cls(**overrides)
 
     def to_dict(self) -> dict[str, Any]:
@@ -389,12 +417,12 @@ class PassPipeline:
         t0 = clock()
         origins = kick_origins(world, cfg.generation, ball=cfg.ball)
         if not origins:
-            timings["generation"] = clock() - t0
+            timings["generation"] += clock() - t0
             return empty(None, NO_KICK_ORIGIN)
         origin = origins[0]
         receivers = considered_receivers(world, origin.shooter)
         if len(receivers) == 0:
-            timings["generation"] = clock() - t0
+            timings["generation"] += clock() - t0
             return empty(origin, NO_RECEIVERS)
         circles = generation_circles(
             world, origin, receivers, cfg.generation, cfg.creation, ball=cfg.ball
@@ -402,60 +430,80 @@ class PassPipeline:
         previous_interception = (
             None if previous is None else previous.score(PassRating.INTERCEPTION)
         )
-        candidates = candidate_targets(
-            circles,
-            rng,
-            cfg.generation,
-            previous_selected=prev_selected,
-            previous_rated=None if previous is None else previous.batch,
-            previous_interception=previous_interception,
-        )
-        t1 = clock()
-        timings["generation"] = t1 - t0
-
-        # ---- point checks (spec §8.1)
         filter_ctx = FilterContext.build(world, origin, cfg.filters, prev_selected)
-        codes = check_targets(filter_ctx, candidates.targets, candidates.receivers)
-        failed = codes != PASSED
-        for code, count in zip(*np.unique(codes[failed], return_counts=True), strict=True):
-            _add(rejections, FILTER_NAMES[int(code)], int(count))
-        t2 = clock()
-        timings["filters"] += t2 - t1
+        timings["generation"] += clock() - t0
 
-        # ---- creation: straight + chip per surviving target (spec §6.4)
-        passed = ~failed
-        batch, reasons = create_passes_to_targets(
-            world,
-            origin,
-            candidates.targets[passed],
-            candidates.receivers[passed],
-            cfg.creation,
-            ball=cfg.ball,
-        )
-        for code, count in zip(*np.unique(reasons[reasons > 0], return_counts=True), strict=True):
-            _add(rejections, CREATION_REJECTION_NAMES[int(code) - 1], int(count))
-        t3 = clock()
-        timings["creation"] = t3 - t2
+        batches: list[PassBatch] = []
+        all_targets: list[FloatArray] = []
+        all_receivers: list[NDArray[np.int64]] = []
+        all_codes: list[NDArray[np.int8]] = []
+        n_viable = 0
+        for attempt in range(1 + cfg.retry.max_retries):
+            # ---- candidate targets (spec §7.4); retries add random targets only
+            t1 = clock()
+            first = attempt == 0
+            candidates = candidate_targets(
+                circles,
+                rng,
+                cfg.generation,
+                previous_selected=prev_selected if first else None,
+                previous_rated=None if previous is None or not first else previous.batch,
+                previous_interception=previous_interception if first else None,
+            )
+            targets_k, receivers_k = candidates.targets, candidates.receivers
+            if not first:
+                fresh = candidates.kinds == TARGET_RANDOM
+                targets_k, receivers_k = targets_k[fresh], receivers_k[fresh]
+            t2 = clock()
+            timings["generation"] += t2 - t1
 
-        # ---- pass check: our penalty area reached too soon (spec §8.3)
-        keep = not_reaching_our_penalty_area_soon(
-            world, batch, cfg.filters, ball=cfg.ball, chip_angle=cfg.creation.chip_angle
-        )
-        _add(rejections, PEN_AREA_SOON, int(np.count_nonzero(~keep)))
-        if not keep.all():
-            batch = batch.take(keep)
-        t4 = clock()
-        timings["filters"] += t4 - t3
+            # ---- point checks (spec §8.1)
+            codes = check_targets(filter_ctx, targets_k, receivers_k)
+            failed = codes != PASSED
+            for code, count in zip(*np.unique(codes[failed], return_counts=True), strict=True):
+                _add(rejections, FILTER_NAMES[int(code)], int(count))
+            t3 = clock()
+            timings["filters"] += t3 - t2
 
-        # ---- pass check: the shooter can turn in time (spec §8.2, rolling ball only). The
-        # release runs it on rated passes; no score enters it and every pass is rated on its
-        # own, so filtering first gives the same result without rating passes that are dropped.
-        keep = can_target_orientation_be_reached_in_time(world, batch, origin, cfg.filters)
-        _add(rejections, ORIENTATION, int(np.count_nonzero(~keep)))
-        if not keep.all():
-            batch = batch.take(keep)
+            # ---- creation: straight + chip per surviving target (spec §6.4)
+            passed = ~failed
+            batch, reasons = create_passes_to_targets(
+                world, origin, targets_k[passed], receivers_k[passed], cfg.creation, ball=cfg.ball
+            )
+            rejected = reasons[reasons > 0]
+            for code, count in zip(*np.unique(rejected, return_counts=True), strict=True):
+                _add(rejections, CREATION_REJECTION_NAMES[int(code) - 1], int(count))
+            t4 = clock()
+            timings["creation"] += t4 - t3
+
+            # ---- pass checks: our penalty area reached too soon (spec §8.3); the shooter can
+            # turn in time (spec §8.2, rolling ball only). The release runs the latter on rated
+            # passes; no score enters it and every pass is rated on its own, so filtering first
+            # gives the same result without rating passes that are dropped anyway.
+            keep = not_reaching_our_penalty_area_soon(
+                world, batch, cfg.filters, ball=cfg.ball, chip_angle=cfg.creation.chip_angle
+            )
+            _add(rejections, PEN_AREA_SOON, int(np.count_nonzero(~keep)))
+            turn = can_target_orientation_be_reached_in_time(world, batch, origin, cfg.filters)
+            _add(rejections, ORIENTATION, int(np.count_nonzero(keep & ~turn)))
+            keep &= turn
+            if not keep.all():
+                batch = batch.take(keep)
+            timings["filters"] += clock() - t4
+
+            batches.append(batch)
+            all_targets.append(targets_k)
+            all_receivers.append(receivers_k)
+            all_codes.append(codes)
+            n_viable += len(batch)
+            if n_viable >= cfg.retry.min_viable_passes:
+                break
+
+        batch = batches[0] if len(batches) == 1 else PassBatch.concat(batches)
+        cand_targets = np.concatenate(all_targets)
+        cand_receivers = np.concatenate(all_receivers)
+        codes = np.concatenate(all_codes)
         t5 = clock()
-        timings["filters"] += t5 - t4
 
         # ---- rating + rating hysteresis (spec §9)
         rating_ctx = RatingContext.build(world, cfg.rating, stats, ball=cfg.ball)
@@ -479,9 +527,9 @@ class PassPipeline:
 
         targets: dict[int, FloatArray] = {}
         target_filters: dict[int, tuple[str | None, ...]] = {}
-        for robot in np.unique(candidates.receivers):
-            mine = candidates.receivers == robot
-            targets[int(robot)] = candidates.targets[mine]
+        for robot in np.unique(cand_receivers):
+            mine = cand_receivers == robot
+            targets[int(robot)] = cand_targets[mine]
             target_filters[int(robot)] = tuple(
                 None if c == PASSED else FILTER_NAMES[int(c)] for c in codes[mine]
             )
@@ -509,5 +557,6 @@ __all__ = [
     "PipelineConfig",
     "PipelineOutput",
     "RatedPass",
+    "RetryConfig",
     "default_rng",
 ]

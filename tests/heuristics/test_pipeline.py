@@ -20,6 +20,7 @@ from heuristics.pipeline import (
     PipelineConfig,
     PipelineOutput,
     RatedPass,
+    RetryConfig,
     default_rng,
 )
 from heuristics.rating import PassRating, RateCombination
@@ -118,8 +119,10 @@ def test_same_world_and_seed_give_identical_output(pipeline: PassPipeline) -> No
     assert not np.array_equal(a, default_rng(later).random(3))
 
 
-def test_matches_generate_passes_for_a_ball_at_rest(pipeline: PassPipeline) -> None:
-    """The pipeline's explicit wiring of the generation stages equals ``generate_passes``."""
+def test_matches_generate_passes_for_a_ball_at_rest() -> None:
+    """Without retries the pipeline's explicit wiring of the generation stages equals
+    ``generate_passes``."""
+    pipeline = PassPipeline(PipelineConfig(retry=RetryConfig(min_viable_passes=0)))
     world = world_of(2)
     out = pipeline.run(world, rng=np.random.default_rng(3))
     cfg = pipeline.config
@@ -165,6 +168,28 @@ def test_previous_output_is_reused(pipeline: PassPipeline) -> None:
         )
     assert checked >= 3
     assert kept >= 0.6 * checked
+
+
+def test_too_few_viable_passes_trigger_new_random_targets() -> None:
+    once = PassPipeline(PipelineConfig(retry=RetryConfig(min_viable_passes=0)))
+    retry = PassPipeline(PipelineConfig(retry=RetryConfig(min_viable_passes=1000, max_retries=2)))
+    world = world_of(3)
+    a = once.run(world, rng=np.random.default_rng(0))
+    b = retry.run(world, rng=np.random.default_rng(0))
+    n_a = sum(len(t) for t in a.receiver_targets.values())
+    n_b = sum(len(t) for t in b.receiver_targets.values())
+    # the first draw is the same; each of the two retries adds up to 5 random targets per
+    # receiver (no centre, no previous targets)
+    assert n_a < n_b <= n_a + 2 * 5 * len(a.receiver_targets)
+    np.testing.assert_array_equal(b.batch.target[: len(a.batch)], a.batch.target)
+    assert len(b.batch) >= len(a.batch)
+    # enough viable passes in the first draw: no retry at all
+    enough = PassPipeline(PipelineConfig(retry=RetryConfig(min_viable_passes=1, max_retries=2)))
+    c = enough.run(world, rng=np.random.default_rng(0))
+    if len(a.batch) >= 1:
+        same_output(a, c)
+    with pytest.raises(ValueError, match="max_retries"):
+        RetryConfig(max_retries=-1)
 
 
 def test_no_receivers(pipeline: PassPipeline) -> None:
@@ -247,6 +272,7 @@ def test_config_round_trip_through_json() -> None:
         "filters",
         "rating",
         "selection",
+        "retry",
     }
 
 
