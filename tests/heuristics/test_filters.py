@@ -419,3 +419,25 @@ def test_is_reachable_matches_brute_force_on_random_worlds() -> None:
                 ok &= bool(np.all(np.hypot(*(p - q).T)[early] >= cfg.reachable_robot_clearance))
             ok &= bool(np.all(np.hypot(*(p - w.ball_pos).T) >= cfg.reachable_ball_clearance))
             assert got[i] == ok, i
+
+
+def test_accessibility_is_invariant_to_full_turns() -> None:
+    from hypothesis import given, settings
+    from hypothesis import strategies as st
+
+    angle = st.floats(-10.0, 10.0, allow_nan=False)
+
+    @settings(max_examples=200, deadline=None)
+    @given(a=angle, right=angle, width=st.floats(0.0, 3.0), turns=st.integers(-3, 3))
+    def check(a: float, right: float, width: float, turns: int) -> None:
+        ranges = np.array([[right, right + width]])
+        # inside iff the angular distance to the range centre is at most half its width
+        gap = abs(math.remainder(a - (right + width / 2), 2 * math.pi))
+        if abs(gap - width / 2) < 1e-9:
+            return  # on an edge: rounding decides
+        base = angles_accessible([a], ranges)[0]
+        assert base == (gap > width / 2)
+        assert angles_accessible([a + 2 * np.pi * turns], ranges)[0] == base
+        assert angles_accessible([a], ranges + 2 * np.pi * turns)[0] == base
+
+    check()
