@@ -194,7 +194,7 @@ def _to_plain(obj: Any) -> Any:
         return obj.value
     if isinstance(obj, (tuple, list)):
         return [_to_plain(v) for v in obj]
-    if isinstance(obj, (Mapping, types.MappingProxyType)):
+    if isinstance(obj, Mapping):
         return {(k.value if isinstance(k, enum.Enum) else k): _to_plain(v) for k, v in obj.items()}
     if isinstance(obj, np.generic):
         return obj.item()
@@ -311,9 +311,7 @@ class PipelineOutput:
         return [
             RatedPass(
                 self.batch.get(i),
-                types.MappingProxyType(
-                    {r: float(self.score_array[i, j]) for j, r in enumerate(RATING_ORDER)}
-                ),
+                {r: float(self.score_array[i, j]) for j, r in enumerate(RATING_ORDER)},
             )
             for i in range(len(self.batch))
         ]

@@ -35,7 +35,7 @@ from __future__ import annotations
 
 import math
 import types
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -70,7 +70,39 @@ def _rating(key: Any, where: str) -> PassRating:
     raise ValueError(f"{where}: unknown rating {key!r} (accepted: {accepted})")
 
 
-def _thresholds(values: Mapping[Any, Any], where: str) -> Mapping[PassRating, float]:
+class RatingThresholds(Mapping[PassRating, float]):
+    """A read-only, hashable, picklable mapping rating -> threshold (insertion order kept)."""
+
+    __slots__ = ("_items",)
+
+    def __init__(self, items: Iterable[tuple[PassRating, float]] = ()) -> None:
+        self._items: tuple[tuple[PassRating, float], ...] = tuple(dict(items).items())
+
+    def __getitem__(self, key: PassRating) -> float:
+        for rating, value in self._items:
+            if rating is key:
+                return value
+        raise KeyError(key)
+
+    def __iter__(self) -> Iterator[PassRating]:
+        return (rating for rating, _ in self._items)
+
+    def __len__(self) -> int:
+        return len(self._items)
+
+    def __hash__(self) -> int:
+        return hash(frozenset(self._items))
+
+    def __repr__(self) -> str:
+        return "{" + ", ".join(f"{r.name}: {v}" for r, v in self._items) + "}"
+
+    def __reduce__(
+        self,
+    ) -> tuple[type[RatingThresholds], tuple[tuple[tuple[PassRating, float], ...]]]:
+        return (RatingThresholds, (self._items,))
+
+
+def _thresholds(values: Mapping[Any, Any], where: str) -> RatingThresholds:
     if not isinstance(values, Mapping):
         raise ValueError(f"{where} must be a mapping rating -> threshold, got {values!r}")
     out: dict[PassRating, float] = {}
@@ -80,7 +112,7 @@ def _thresholds(values: Mapping[Any, Any], where: str) -> Mapping[PassRating, fl
         if not math.isfinite(number):
             raise ValueError(f"{where}[{rating.value}] must be finite, got {value!r}")
         out[rating] = number
-    return types.MappingProxyType(out)
+    return RatingThresholds(out.items())
 
 
 @dataclass(frozen=True)
@@ -109,9 +141,7 @@ class SelectionPhase:
     phase_score: PassRating | None
     min_scores: Mapping[PassRating, float]
     relaxed_scores: Mapping[PassRating, float] | None = None
-    any_min_scores: Mapping[PassRating, float] = field(
-        default_factory=lambda: types.MappingProxyType({})
-    )
+    any_min_scores: Mapping[PassRating, float] = field(default_factory=RatingThresholds)
     grouping: bool = True
     chip_only: bool = False
     game_states: frozenset[GameState] | None = None
@@ -149,21 +179,6 @@ class SelectionPhase:
         set_(self, "pick_order", order)
         set_(self, "grouping", bool(self.grouping))
         set_(self, "chip_only", bool(self.chip_only))
-
-    def __hash__(self) -> int:
-        return hash(
-            (
-                self.name,
-                self.phase_score,
-                tuple(self.min_scores.items()),
-                None if self.relaxed_scores is None else tuple(self.relaxed_scores.items()),
-                tuple(self.any_min_scores.items()),
-                self.grouping,
-                self.chip_only,
-                self.game_states,
-                self.pick_order,
-            )
-        )
 
     # ------------------------------------------------------------------ derived
     @property
@@ -537,6 +552,7 @@ __all__ = [
     "PRESSURE_PHASE",
     "REDIRECT_PHASE",
     "RELEASE_PHASES",
+    "RatingThresholds",
     "SelectionConfig",
     "SelectionPhase",
     "hysteresis_mask",

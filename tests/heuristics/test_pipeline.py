@@ -358,3 +358,20 @@ def test_scores_do_not_depend_on_the_other_passes(outputs: list[PipelineOutput])
     part = rate_all(out.batch.take(half), RatingContext.build(out.world, PipelineConfig().rating))
     for rating in PassRating:
         np.testing.assert_allclose(part[rating], full[rating][half], rtol=1e-12, atol=1e-12)
+
+
+def test_pipeline_config_and_output_pickle(outputs: list[PipelineOutput]) -> None:
+    """Vectorised envs copy and pickle environments that hold these objects."""
+    import copy
+    import pickle
+
+    for config in (PipelineConfig(), PipelineConfig.release()):
+        assert pickle.loads(pickle.dumps(config)) == config
+        assert copy.deepcopy(config) == config
+    pipe = pickle.loads(pickle.dumps(PassPipeline(PipelineConfig.release())))
+    assert pipe.config == PipelineConfig.release()
+    out = max(outputs, key=lambda o: len(o.batch))
+    assert out.passes  # cached objects travel along
+    back = pickle.loads(pickle.dumps(out))
+    same_output(out, back)
+    assert back.passes == out.passes

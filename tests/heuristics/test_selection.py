@@ -279,3 +279,17 @@ def test_custom_table_round_trip_and_unknown_keys() -> None:
         SelectionConfig.from_dict({"phases": [{**PAPER_PHASES[0].to_dict(), "weight": 1}]})
     with pytest.raises(ValueError, match="unknown preset 'tigers'"):
         SelectionConfig.from_dict({"phases": "tigers"})
+
+
+def test_phases_and_configs_pickle_and_hash() -> None:
+    import copy
+    import pickle
+
+    for config in (SelectionConfig.paper(), SelectionConfig.release()):
+        back = pickle.loads(pickle.dumps(config))
+        assert back == config and hash(back) == hash(config)
+        assert copy.deepcopy(config) == config
+    a = SelectionPhase("x", G, {IC: 0.5, PA: 0.7})
+    b = SelectionPhase("x", G, {PA: 0.7, IC: 0.5})  # order does not matter
+    assert a == b and hash(a) == hash(b)
+    assert a != SelectionPhase("x", G, {IC: 0.5, PA: 0.71})
