@@ -537,6 +537,31 @@ def select(
     return None, None
 
 
+def admissible_counts(
+    batch: PassBatch,
+    scores: Mapping[PassRating, ArrayLike],
+    game_state: GameState,
+    previous_selected: Pass | None = None,
+    config: SelectionConfig | None = None,
+) -> dict[str, int]:
+    """How many passes each phase active in ``game_state`` admits (its filter only), in table
+    order; explains a choice ("why no redirect?") without changing it."""
+    config = SelectionConfig() if config is None else config
+    n = len(batch)
+    phases = [p for p in config.phases if p.runs_in(game_state)]
+    if n == 0:
+        return {p.name: 0 for p in phases}
+    needed: set[PassRating] = set()
+    for phase in phases:
+        needed |= phase.ratings
+    arrays = _score_arrays(scores, sorted(needed, key=lambda r: r.value), n)
+    continues = hysteresis_mask(batch, previous_selected, config)
+    return {
+        p.name: int(np.count_nonzero(p.admissible(arrays, continues, batch.is_chip)))
+        for p in phases
+    }
+
+
 def phase_names(phases: Sequence[SelectionPhase]) -> list[str]:
     """The names of a phase table, in order."""
     return [p.name for p in phases]
@@ -555,6 +580,7 @@ __all__ = [
     "RatingThresholds",
     "SelectionConfig",
     "SelectionPhase",
+    "admissible_counts",
     "hysteresis_mask",
     "phase_names",
     "select",

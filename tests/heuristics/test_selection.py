@@ -293,3 +293,22 @@ def test_phases_and_configs_pickle_and_hash() -> None:
     b = SelectionPhase("x", G, {PA: 0.7, IC: 0.5})  # order does not matter
     assert a == b and hash(a) == hash(b)
     assert a != SelectionPhase("x", G, {IC: 0.5, PA: 0.71})
+
+
+def test_admissible_counts_explain_the_choice() -> None:
+    from heuristics.selection import admissible_counts
+
+    rows = [NOTHING, LAST_RESORT, PRESSURE, PRESSURE]
+    counts = admissible_counts(make_batch(4), scores_of(rows), RUNNING)
+    assert counts == {"redirect": 0, "goal_kick": 0, "pressure": 2, "last_resort": 3}
+    release = SelectionConfig.release()
+    assert "free_kick_chip" not in admissible_counts(
+        make_batch(4), scores_of(rows), RUNNING, config=release
+    )
+    counts = admissible_counts(
+        make_batch(4), scores_of(rows), GameState.FREE_KICK_US, None, release
+    )
+    assert counts["free_kick_chip"] == 0  # no chips in the batch
+    assert admissible_counts(PassBatch.empty(), {}, RUNNING) == dict.fromkeys(
+        phase_names(PAPER_PHASES), 0
+    )
