@@ -38,6 +38,7 @@ from heuristics.passes import PassBatch, create_passes
 from heuristics.pipeline import PassPipeline, PipelineOutput
 from heuristics.rating import RATERS, PassRating, RatingConfig, RatingContext
 from heuristics.scenes import random_world
+from heuristics.selection import SelectionConfig, admissible_counts
 from heuristics.world import WorldState
 
 FloatArray = NDArray[np.float64]
@@ -449,10 +450,11 @@ def pipeline_view_figure(coarse: bool = False, seed: int = 3) -> Figure:
     return pipeline_output_figure(out)
 
 
-def pipeline_output_figure(out: PipelineOutput) -> Figure:
+def pipeline_output_figure(out: PipelineOutput, selection: SelectionConfig | None = None) -> Figure:
     """Draw a :class:`PipelineOutput`: generation circles, candidate targets (rejected ones by
     the name of the failed filter, passed ones by their best INTERCEPTION score), the selected
-    pass and its phase."""
+    pass and its phase, and how many passes each phase of ``selection`` (default: the paper's
+    table) admits, ignoring selection hysteresis."""
     world = out.world
     fig = Figure(figsize=(11, 7.8), layout="constrained")
     ax = fig.subplots()
@@ -521,8 +523,11 @@ def pipeline_output_figure(out: PipelineOutput) -> Figure:
     else:
         kind = "chip" if sel.is_chip else "straight"
         choice = f"selected: {kind} pass to robot {sel.receiver} in phase '{out.selected_phase}'"
+    counts = admissible_counts(out.batch, out.scores, world.game_state, None, selection)
+    admitted = ", ".join(f"{name} {n}" for name, n in counts.items())
     ax.set_title(
         f"Pipeline view: {len(out.batch)} rated passes; {choice}\n"
+        f"passes admitted per phase: {admitted}\n"
         "ours yellow, theirs blue; dotted: generation circles; square: kick origin",
         fontsize=9,
     )
