@@ -37,14 +37,25 @@ Dynamic interception (spec §9.4, :mod:`heuristics.rating.dynamic`): the context
 ``scoring_factor_offset`` enters the factor above, and the zone bonus is added to the clipped
 result (clipped again).
 
-**Minimisation.** Instead of the release's per-(pass, robot, range) Brent search, all
-(pass, robot, range) *jobs* are minimised together: a uniform grid of ``grid_points`` times over
-each range, then ``refine_levels`` zoom steps with ``refine_points`` new times in a bracket of
-one grid step around (a) the best score and (b) the smallest *penetration* ``|C − P_t| − r_slow``
-(so a narrow dip into the slow circle next to a grid point is not missed when the score's
-minimum lies elsewhere). Each step is one broadcast evaluation over all jobs. The minimum found
-is a global-ish one (Brent finds a local one from its start point), so scores can be slightly
-lower than the release's where the score has several basins.
+**Minimisation.** Instead of the release's per-(pass, robot, range) Brent search, all jobs are
+minimised together, one broadcast evaluation per step. A *job* is a (pass, robot, range piece),
+the pieces being the parts of a range on which the ball follows one quadratic (flat: slide,
+roll; chip: each hop, the roll). Steps:
+
+1. *Skip* jobs that provably cannot lower the pass's result (SMALLEST only): if the ball's
+   piece stays farther than ``κ·r_fast(end)`` from the bounding circle of the robot's centre
+   path, the score stays >= the cut-off (1, or 1 + chip penalty).
+2. *Grid*: ``grid_points`` times over the scored part of each piece plus both true ends.
+3. *Refine* the jobs that can matter (within ``refine_margin`` of their pass's best grid value,
+   or whose *penetration* ``|C − P_t| − r_slow`` may reach 0 between two grid points, judged by
+   the closest approach of the linearised relative motion minus a curvature bound): a zoom grid
+   of ``refine_points`` times around the best score, and one around the penetration minimum
+   (starting from that closest approach), ``refine_steps`` times.
+
+A penetration <= 0 anywhere means the ball enters the slow circle: score 0. The minimum found is
+a global one over the piece (Brent finds a local one), and is never above a 1 ms grid's by more
+than ~1e-3 in the random worlds of the tests, which also check that every interception such a
+grid finds is found.
 
 The ball model is evaluated here through a per-pass piecewise-quadratic *distance profile* along
 the (straight, in xy) travel line, built from the same :class:`~heuristics.ball.BallParams`
@@ -116,7 +127,9 @@ class InterceptionConfig:
             entering the slow circle) is still detected over the whole range. 0 gives the
             exact minimum.
         grid_points: grid times per piece of a range (>= 3).
-        refine_steps: refinement steps of the minimiser (parabolic / closest approach).
+        refine_steps / refine_points: refinement steps of the minimiser and the times each
+            step evaluates per bracket (a zoom grid; the first penetration step starts from the
+            closest approach of the linearised motion).
         refine_margin: with SMALLEST, a job is refined only if its grid minimum is within this
             of its pass's best grid minimum (or its penetration bound reaches 0).
     """
@@ -139,7 +152,8 @@ class InterceptionConfig:
     time_tolerance: float = 0.01
     relative_time_tolerance: float = 1e-3
     grid_points: int = 9
-    refine_steps: int = 3
+    refine_steps: int = 2
+    refine_points: int = 8
     refine_margin: float = 0.25
 
     def __post_init__(self) -> None:
@@ -169,9 +183,15 @@ class InterceptionConfig:
                 "InterceptionConfig.rate_combination must be a RateCombination "
                 f"({', '.join(c.name for c in RateCombination)}), got {self.rate_combination!r}"
             )
-        if self.grid_points < 3 or self.refine_steps < 0 or not self.refine_margin >= 0:
+        if (
+            self.grid_points < 3
+            or self.refine_steps < 0
+            or self.refine_points < 2
+            or not self.refine_margin >= 0
+        ):
             raise ValueError(
-                "InterceptionConfig needs grid_points >= 3, refine_steps >= 0, refine_margin >= 0"
+                "InterceptionConfig needs grid_points >= 3, refine_steps >= 0, "
+                "refine_points >= 2, refine_margin >= 0"
             )
 
     @property
@@ -729,9 +749,6 @@ def _closest(
     return lam, np.sqrt(qx * qx + qy * qy)
 
 
-_GOLD = 0.381966011250105
-
-
 def _minimise(
     jobs: _Jobs,
     factor: float,
@@ -784,63 +801,49 @@ def _minimise(
     sub = jobs.take(sel)
     m = sel.size
     rr = np.arange(m)
-    # score bracket (x1 <= x2 <= x3) around the grid minimum, inside the scored part
-    a = i_s[sel]
-    i1, i3 = np.maximum(a - 1, 1), np.minimum(a + 1, g)
     ts = t[sel]
-    sc = score[sel]
-    x1, x2, x3 = ts[rr, i1], ts[rr, a], ts[rr, i3]
-    f1, f2, f3 = sc[rr, i1], sc[rr, a], sc[rr, i3]
-    # penetration bracket: the interval with the smallest bound
+    lo_s, hi_s = sub.lo_s[:, None], sub.hi_s[:, None]
+    lo_a, hi_a = sub.lo[:, None], sub.hi[:, None]
+    k = cfg.refine_points
+    offsets = np.linspace(-1.0, 1.0, k)
+    # score bracket: centred on the grid minimum, half-width one grid step
+    c_s = ts[rr, i_s[sel]][:, None]
+    v_s = best[sel][:, None]
+    h_s = ((sub.hi_s - sub.lo_s) / (g - 1))[:, None]
+    # penetration: the closest approach of the linearised motion in the interval with the
+    # smallest bound, plus a uniform spread over that interval
     ib = i_b[sel]
-    pa, pb = ts[rr, ib], ts[rr, ib + 1]
-    dxs, dys = ev.dx[sel], ev.dy[sel]
-    pax, pay, pbx, pby = dxs[rr, ib], dys[rr, ib], dxs[rr, ib + 1], dys[rr, ib + 1]
-    lam_p = lam[sel, ib]
+    pa, pb = ts[rr, ib][:, None], ts[rr, ib + 1][:, None]
+    c_p = pa + lam[sel, ib][:, None] * (pb - pa)
+    h_p = pb - pa
+    v_p = np.full((m, 1), np.inf)
     sub_best = best[sel]
-    for _ in range(cfg.refine_steps):
-        # parabola vertex through the bracket, golden section where it is not usable
-        d21, d23 = x2 - x1, x2 - x3
-        fa, fb = f2 - f3, f2 - f1
-        fa = np.where(np.isfinite(fa), fa, -1.0)
-        fb = np.where(np.isfinite(fb), fb, -1.0)
-        num = d21 * d21 * fa - d23 * d23 * fb
-        den = d21 * fa - d23 * fb
-        ok = den < 0
-        xv = x2 - 0.5 * num / np.where(ok, den, 1.0)
-        gold = np.where(x3 - x2 > x2 - x1, x2 + _GOLD * (x3 - x2), x2 - _GOLD * (x2 - x1))
-        ok &= (xv > x1) & (xv < x3) & (np.abs(xv - x2) > 1e-6)
-        xs = np.where(ok, xv, gold)
-        xp = pa + lam_p * (pb - pa)
-        ev2 = _evaluate(sub.params, np.stack([xs, xp], axis=1), factor, cfg, phase3)
-        s_new = ev2.score
-        scored = (np.stack([xs, xp], axis=1) >= sub.lo_s[:, None]) & (
-            np.stack([xs, xp], axis=1) <= sub.hi_s[:, None]
-        )
-        s_new = np.where(scored, s_new, np.inf)
-        sub_best = np.minimum(sub_best, s_new.min(axis=1))
-        sub_best = np.where(ev2.pen.min(axis=1) <= 0, np.minimum(sub_best, 0.0), sub_best)
-        # update the score bracket
-        fs = s_new[:, 0]
-        left = xs < x2
-        better = fs < f2
-        nx1 = np.where(better, np.where(left, x1, x2), np.where(left, xs, x1))
-        nf1 = np.where(better, np.where(left, f1, f2), np.where(left, fs, f1))
-        nx3 = np.where(better, np.where(left, x2, x3), np.where(left, x3, xs))
-        nf3 = np.where(better, np.where(left, f2, f3), np.where(left, f3, fs))
-        x2 = np.where(better, xs, x2)
-        f2 = np.where(better, fs, f2)
-        x1, f1, x3, f3 = nx1, nf1, nx3, nf3
-        # shrink the penetration bracket to the half nearer to the closest approach
-        cx, cy = ev2.dx[:, 1], ev2.dy[:, 1]
-        l1, d1 = _closest(pax, pay, cx, cy)
-        l2, d2 = _closest(cx, cy, pbx, pby)
-        first = d1 <= d2
-        pb = np.where(first, xp, pb)
-        pbx, pby = np.where(first, cx, pbx), np.where(first, cy, pby)
-        pa = np.where(first, pa, xp)
-        pax, pay = np.where(first, pax, cx), np.where(first, pay, cy)
-        lam_p = np.where(first, l1, l2)
+    shrink = 2.0 / (k - 1) if k > 2 else 0.5
+    for step in range(cfg.refine_steps):
+        tt_s = np.clip(c_s + h_s * offsets, lo_s, hi_s)
+        if step == 0:
+            tt_p = np.concatenate([c_p, pa + h_p * np.linspace(0.0, 1.0, k + 1)[1:-1]], axis=1)
+        else:
+            tt_p = np.clip(c_p + h_p * offsets[1:], lo_a, hi_a)
+        tt = np.concatenate([tt_s, tt_p], axis=1)
+        ev2 = _evaluate(sub.params, tt, factor, cfg, phase3)
+        sc = np.where((tt >= lo_s) & (tt <= hi_s), ev2.score, np.inf)
+        sub_best = np.minimum(sub_best, sc.min(axis=1))
+        pen = ev2.pen
+        # move each bracket to its best point and shrink it
+        j = np.argmin(sc[:, :k], axis=1)[:, None]
+        new = np.take_along_axis(sc, j, 1)
+        better = new < v_s
+        c_s = np.where(better, np.take_along_axis(tt, j, 1), c_s)
+        v_s = np.where(better, new, v_s)
+        j = (np.argmin(pen[:, k:], axis=1) + k)[:, None]
+        new = np.take_along_axis(pen, j, 1)
+        better = new < v_p
+        c_p = np.where(better, np.take_along_axis(tt, j, 1), c_p)
+        v_p = np.where(better, new, v_p)
+        h_s = h_s * shrink
+        h_p = h_p * (0.5 if step == 0 else shrink)
+    sub_best = np.where(v_p[:, 0] <= 0, np.minimum(sub_best, 0.0), sub_best)
     best[sel] = sub_best
     return best
 
