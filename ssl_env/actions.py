@@ -8,7 +8,8 @@ action    meaning
 i < K     slot i of the agent's candidate table (:func:`candidate_slots`): for the ball carrier
           the i-th pass candidate of the pass pipeline, for every other robot "move to your
           i-th candidate reception spot"
-K         shoot at the best goal target (ball carrier only)
+K         shoot at the best goal target (ball carrier only; with no free target at the goal
+          centre, which also serves as clearing the ball)
 K + 1     hold: the carrier keeps the ball (dribbles / waits); the others take the heuristic
           positioning of :mod:`ssl_env.behaviours`
 ========  ==================================================================================
@@ -20,10 +21,10 @@ then sorted again by the same key. Others: the robot's candidate reception spots
 (``PipelineOutput.receiver_targets[robot]``), sorted by the INTERCEPTION score of the best pass
 rated to that spot (within 5 mm), spots without a rated pass last in pipeline order; first K kept.
 
-A slot is valid when it holds a candidate; ``shoot`` is valid for the carrier when a free goal
-target exists; ``hold`` is always valid. The mask travels in the observation. An in-range but
-masked action is executed as ``hold`` (documented, not an error); an out-of-range, NaN, boolean or
-non-integer action raises ``ValueError``.
+A slot is valid when it holds a candidate; ``shoot`` is valid for the ball carrier (the
+observation's ``shoot`` block tells how open the goal is); ``hold`` is always valid. The mask
+travels in the observation. An in-range but masked action is executed as ``hold`` (documented,
+not an error); an out-of-range, NaN, boolean or non-integer action raises ``ValueError``.
 """
 
 from __future__ import annotations

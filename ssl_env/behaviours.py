@@ -5,7 +5,9 @@ Two layers:
 * **Decisions** (:func:`heuristic_action`): what the TIGERs strategy would choose in the env's
   action space. The ball carrier shoots when the direct goal-shot score at the ball
   (:func:`direct_shot`) reaches ``shoot_threshold``; otherwise it plays the pass the phase
-  selector chose (the slot holding ``PipelineOutput.selected``); with no selected pass it holds.
+  selector chose (the slot holding ``PipelineOutput.selected``); with no selected pass it holds,
+  unless it must play (our kick-off / free kick, our keeper, or ``max_hold_time`` with the
+  ball): then it plays its best candidate (slot 0), or shoots (clears) when it has none.
   Every other robot holds, i.e. takes the heuristic positioning, except the receiver of the
   selected pass, which moves to that pass's target (the slot whose spot carries the pass). The
   env puts this action in ``info[agent]["heuristic_action"]`` so the heuristic agent simply
@@ -52,6 +54,8 @@ class BehaviourConfig:
         keeper_distance: our keeper's distance in front of our goal line [m].
         restart_distance: distance kept from the ball during the opponents' restarts [m].
         positioning_step: how far a positioning target is moved from the anchor at most [m].
+        max_hold_time: after holding the ball this long the carrier plays its best option even
+            without a selected pass [s] (the rules limit dribbling and restarts in time, too).
     """
 
     shoot_threshold: float = 0.5
@@ -63,6 +67,7 @@ class BehaviourConfig:
     keeper_distance: float = 0.25
     restart_distance: float = 0.7
     positioning_step: float = 1.0
+    max_hold_time: float = 3.0
 
 
 class TaskKind(enum.Enum):
@@ -146,7 +151,11 @@ def direct_shot(
 
 
 def heuristic_action(
-    slots: SlotTable, selected: int | None, shoot_score: float, threshold: float
+    slots: SlotTable,
+    selected: int | None,
+    shoot_score: float,
+    threshold: float,
+    must_play: bool = False,
 ) -> int:
     """The action the TIGERs strategy takes (module docstring), in ``Discrete(K + 2)``.
 
@@ -155,6 +164,10 @@ def heuristic_action(
         selected: index of the phase selector's pass in the pipeline batch, or ``None``.
         shoot_score: :func:`direct_shot` score at the ball.
         threshold: shoot at or above this score.
+        must_play: the carrier may not keep the ball (our kick-off or free kick has to be
+            taken, it is our keeper, or it has held the ball for
+            ``BehaviourConfig.max_hold_time``): with no shot and no selected pass it plays its
+            best candidate (slot 0), else shoots (towards their goal: a clearance).
     """
     k = int(slots.valid.shape[0])
     if not slots.is_carrier:
@@ -169,6 +182,11 @@ def heuristic_action(
         hits = np.flatnonzero(slots.valid & (slots.pass_index == selected))
         if hits.size:
             return int(hits[0])
+    if must_play:
+        if slots.valid[0]:
+            return 0
+        if slots.shoot_valid:
+            return k
     return k + 1
 
 

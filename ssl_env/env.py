@@ -289,6 +289,7 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
         self._control: str | None = None
         self._pass: dict[str, Any] | None = None
         self._planned: dict[int, Pass] = {}
+        self._held_since = self._sim.time
         if not cfg.persist_statistics:
             self.pass_statistics.reset()
         self._previous: PipelineOutput | None = None
@@ -540,7 +541,7 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
         robots = np.arange(world.n_ours, dtype=np.int64)
         anchors = self._anchors.copy()
         if self.config.game:
-            anchors[:, 0] = np.clip(anchors[:, 0] + 0.5 * world.ball_pos[0], region[0], region[1])
+            anchors[:, 0] = np.clip(anchors[:, 0] + world.ball_pos[0], region[0], region[1])
         self._positions = bh.positioning_targets(
             world, robots, anchors, carrier, region, self._behaviour
         )
@@ -583,6 +584,7 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
                     self._end_pass(outcome, ("ours", ev.robot))
                     self._control = "blue"
                     self._tasks[ev.robot] = Task(TaskKind.HOLD, since=now)
+                    self._held_since = now
                 elif ev.team == "yellow" and self._control != "yellow":
                     if self._control == "blue" or self._pass is not None:
                         t.possession_lost += 1
@@ -802,7 +804,7 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
                         i,
                         selected,
                         cfg.n_candidates,
-                        shoot_valid=shoot_score > 0.0,
+                        shoot_valid=True,
                     )
                 )
             else:
@@ -830,8 +832,14 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
         view = self._team_view(world, carrier, shoot_score, shoot_target)
         observations = build_observations(self.layout, view, slots, features)
         masks = np.stack([s.mask() for s in slots])
+        must_play = carrier is not None and (
+            world.game_state.is_our_restart
+            or carrier == self._blue_keeper
+            or self._sim_time - self._held_since >= self._behaviour.max_hold_time
+        )
         heuristic = [
-            bh.heuristic_action(s, selected, shoot_score, cfg.shoot_threshold) for s in slots
+            bh.heuristic_action(s, selected, shoot_score, cfg.shoot_threshold, must_play)
+            for s in slots
         ]
         t2 = _time.perf_counter()
         self.profile["pipeline"] += t1 - t0

@@ -206,6 +206,7 @@ def test_heuristic_action_shoot_then_selected_then_hold() -> None:
     assert heuristic_action(table, selected=2, shoot_score=0.8, threshold=0.5) == 4
     assert heuristic_action(table, selected=2, shoot_score=0.2, threshold=0.5) == 1
     assert heuristic_action(table, selected=None, shoot_score=0.2, threshold=0.5) == 5
+    assert heuristic_action(table, None, 0.2, 0.5, must_play=True) == 0
     other = SlotTable.empty(4)
     other.valid[:1] = True
     other.pass_index[:1] = [2]
