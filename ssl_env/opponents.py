@@ -285,7 +285,8 @@ class OpponentTeam:
         keeper: index of the keeper (``None``: none); forced to the ``keeper`` profile.
 
     Marks are kept from frame to frame (a marker changes its man only when the man gets the
-    ball or leaves); home positions are the robots' positions on the first frame.
+    ball or leaves); home positions are the robots' positions on the first frame. A robot that
+    has just kicked does not chase its own kick (which would be a double touch).
     """
 
     def __init__(
@@ -308,6 +309,8 @@ class OpponentTeam:
         self.keeper = keeper
         self._home: FloatArray | None = None
         self._marks: dict[int, int] = {}
+        self._last_handler: int | None = None
+        self._recent: tuple[int, FloatArray, float] | None = None
 
     @property
     def roles(self) -> tuple[str, ...]:
@@ -318,6 +321,8 @@ class OpponentTeam:
         """Forget home positions and marks (a new episode)."""
         self._home = None
         self._marks = {}
+        self._last_handler = None
+        self._recent = None
 
     def _assign_marks(self, world: WorldState, carrier: int | None) -> dict[int, int]:
         markers = [i for i, r in enumerate(self._roles) if r == "marker"]
@@ -359,16 +364,45 @@ class OpponentTeam:
         )
         restart = world.game_state
         kicker = self._restart_kicker(world) if restart.is_our_restart else None
+        recent = self._track_own_kick(world, kicker)
         out: list[RobotCommand] = []
         for i, role in enumerate(self._roles):
             if world.ball_handler == i or i == kicker:
                 cmd = _with_ball(world, i, ctx, keeper=role == "keeper")
+            elif i == recent:
+                # just kicked: do not run after the own kick (double touch)
+                cmd = skills.move_to(world, i, world.our_pos[i], config=self.config.skills)
             else:
                 cmd = PROFILE_FUNCTIONS[role](world, i, ctx, rng)
             if restart in (GameState.FREE_KICK_THEM, GameState.KICKOFF_THEM, GameState.STOP):
                 cmd = self._keep_away(world, i, cmd)
             out.append(cmd)
         return out
+
+    def _track_own_kick(self, world: WorldState, kicker: int | None) -> int | None:
+        """The robot of this team that has just kicked the ball (``None`` once the ball was
+        stopped, deflected or taken, or after 3 s). Seen from the world alone: last frame one of
+        ours had the ball (or was taking the restart), now the ball runs away from it."""
+        previous = self._last_handler
+        speed = world.ball_speed
+        if world.ball_handler is not None:
+            self._recent = None
+        elif previous is not None and speed > 1.0 and self._recent is None:
+            away = world.ball_pos - world.our_pos[previous]
+            if float(away @ world.ball_vel) > 0:
+                self._recent = (previous, _unit(world.ball_vel), world.time)
+        if self._recent is not None:
+            _, heading, since = self._recent
+            turned = float(_unit(world.ball_vel) @ heading) < math.cos(0.3)
+            if speed < self.config.rolling_speed or turned or world.time - since > 3.0:
+                self._recent = None
+        near = (
+            kicker is not None and float(np.hypot(*(world.our_pos[kicker] - world.ball_pos))) < 0.3
+        )
+        self._last_handler = (
+            world.ball_handler if world.ball_handler is not None else (kicker if near else None)
+        )
+        return None if self._recent is None else self._recent[0]
 
     def _restart_kicker(self, world: WorldState) -> int | None:
         field_players = [i for i in range(world.n_ours) if i != self.keeper]

@@ -10,6 +10,7 @@ may not enter (every robot out of the opponent's, everybody but the keeper out o
 from __future__ import annotations
 
 import functools
+import itertools
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -157,10 +158,72 @@ def legal_target(
     return min(max(x, -x_max), x_max), min(max(y, -y_max), y_max)
 
 
+def _segment_hits_box(
+    p: tuple[float, float], q: tuple[float, float], box: tuple[float, float, float, float]
+) -> bool:
+    """Whether the segment p→q meets the box (x_min, x_max, y_min, y_max) (Liang–Barsky)."""
+    t0, t1 = 0.0, 1.0
+    dx, dy = q[0] - p[0], q[1] - p[1]
+    for step, low, high, start in ((dx, box[0], box[1], p[0]), (dy, box[2], box[3], p[1])):
+        if abs(step) < 1e-12:
+            if not low <= start <= high:
+                return False
+            continue
+        a, b = (low - start) / step, (high - start) / step
+        t0, t1 = max(t0, min(a, b)), min(t1, max(a, b))
+        if t0 > t1:
+            return False
+    return True
+
+
+def route_around_penalty_areas(
+    field: Field,
+    pos: tuple[float, float],
+    target: tuple[float, float],
+    is_keeper: bool,
+    margin: float,
+) -> tuple[float, float]:
+    """The next point to drive to from ``pos`` towards the (legal) ``target``: ``target``
+    itself, or, when the straight way crosses a forbidden penalty area (grown by robot radius
+    + ``margin``), the nearer front corner of that area (so robots go around, not through)."""
+    front, half_w, _, _ = _area_bounds(field, margin)
+    far = field.half_length + field.boundary_width + 1.0
+    boxes = [(1.0, (front, far, -half_w, half_w))]
+    if not is_keeper:
+        boxes.append((-1.0, (-far, -front, -half_w, half_w)))
+    for sign, box in boxes:
+        inside = box[0] < pos[0] < box[1] and box[2] < pos[1] < box[3]
+        core = (box[0] + 0.01, box[1] - 0.01, box[2] + 0.01, box[3] - 0.01)  # edges are legal
+        if inside or not _segment_hits_box(pos, target, core):
+            continue
+        corner_x = sign * (front - 0.05)
+        corners = [(corner_x, side * (half_w + 0.05)) for side in (1.0, -1.0)]
+        routes = [[c] for c in corners] + [corners, corners[::-1]]
+        best: tuple[float, tuple[float, float]] | None = None
+        for route in routes:
+            points = [pos, *route, target]
+            legs = list(itertools.pairwise(points))
+            if any(_segment_hits_box(a, b, core) for a, b in legs):
+                continue
+            length = sum(math.hypot(b[0] - a[0], b[1] - a[1]) for a, b in legs)
+            first = route[0]
+            if math.hypot(first[0] - pos[0], first[1] - pos[1]) < 0.05 and len(route) > 1:
+                first = route[1]  # already at the corner: on to the next one
+            if best is None or length < best[0]:
+                best = (length, first)
+        if best is not None:
+            return best[1]
+    return target
+
+
 def _legal(world: WorldState, robot: int, target: FloatArray, config: SkillConfig) -> FloatArray:
     keeper = world.our_keeper is not None and robot == world.our_keeper
     x, y = legal_target(world.field, float(target[0]), float(target[1]), keeper, config.area_margin)
-    return np.array([x, y])
+    pos = world.our_pos[robot]
+    wx, wy = route_around_penalty_areas(
+        world.field, (float(pos[0]), float(pos[1])), (x, y), keeper, config.area_margin
+    )
+    return np.array([wx, wy])
 
 
 def _front(world: WorldState) -> float:
@@ -506,4 +569,5 @@ __all__ = [
     "reach_times",
     "receive_at",
     "redirect_at",
+    "route_around_penalty_areas",
 ]

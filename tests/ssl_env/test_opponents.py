@@ -14,7 +14,7 @@ from heuristics.world import GameState
 from ssl_env import skills
 from ssl_env.opponents import OpponentConfig, OpponentTeam, other_carrier
 from ssl_env.physics import Event, KickCommand, RobotCommand, Simulation
-from ssl_env.rules import Referee
+from ssl_env.rules import Referee, Stage
 
 FIELD = Field.div_a()
 FRONT_GAP = 0.0715 + 0.0215 + 0.001
@@ -170,3 +170,21 @@ def test_roles_override_and_bad_input() -> None:
             sim.world_state("yellow"), np.random.default_rng(0)
         )
     assert other_carrier(sim.world_state("yellow")) is None
+
+
+def test_free_kick_taker_does_not_run_after_its_own_kick() -> None:
+    sim = Simulation(FIELD, 1, 2)
+    sim.reset([-1.0, 1.0], [[-3.0, -3.0]], [[1.0, 1.5], [3.0, -2.0]])
+    team = OpponentTeam(["interceptor", "interceptor"], keeper=None)
+    referee = Referee(FIELD, blue_keeper=None, yellow_keeper=None)
+    referee.start(Stage.FREE_KICK, "yellow")
+    gen = np.random.default_rng(0)
+    events: list[Event] = []
+    for _ in range(300):
+        world = sim.world_state("yellow", referee.game_state("yellow"), our_keeper=None)
+        sim.set_commands("yellow", team.commands(world, gen), team_frame=True)
+        new = sim.step(gen)
+        events += new + referee.update(sim, new)
+    kicks = [e for e in events if e.kind == "kick"]
+    assert kicks and kicks[0].team == "yellow"
+    assert not [e for e in events if e.kind == "foul"]

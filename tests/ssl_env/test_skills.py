@@ -13,6 +13,7 @@ from heuristics.geometry import ROBOT_RADIUS, Field
 from heuristics.passes import KickType
 from ssl_env import skills
 from ssl_env.physics import Event, KickCommand, RobotCommand, Simulation
+from ssl_env.rules import Referee
 
 FIELD = Field.div_a()
 NONE = np.zeros((0, 2))
@@ -199,3 +200,20 @@ def test_intercept_points_follow_a_sliding_ball_like_the_flat_model() -> None:
     )
     kicked = FlatBallTrajectory.from_kick(ball, vel, params)
     np.testing.assert_allclose(points[0], kicked.pos_at(times[0]), atol=1e-9)
+
+
+def test_robots_drive_around_a_forbidden_penalty_area() -> None:
+    sim = Simulation(FIELD, 1, 0)
+    sim.reset([0.0, 4.0], [[5.5, 2.6]], NONE)
+    referee = Referee(FIELD, blue_keeper=None)
+    gen = np.random.default_rng(0)
+    fouls: list[Event] = []
+    for _ in range(400):
+        sim.set_command("blue", 0, skills.move_to(sim.world_state("blue"), 0, (5.5, -2.6)))
+        events = sim.step(gen)
+        fouls += [e for e in referee.update(sim, events) if e.kind == "foul"]
+    assert not fouls
+    np.testing.assert_allclose(sim.robot_pos("blue")[0], [5.5, -2.6], atol=0.02)
+    # straight towards the area's front edge: no detour
+    direct = skills.route_around_penalty_areas(FIELD, (3.0, 0.0), (4.06, 0.0), False, 0.05)
+    assert direct == (4.06, 0.0)
