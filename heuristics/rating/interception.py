@@ -127,6 +127,7 @@ class InterceptionConfig:
             entering the slow circle) is still detected over the whole range. 0 gives the
             exact minimum.
         grid_points: grid times per piece of a range (>= 3).
+        skip_by_bound: skip jobs whose bound shows they cannot lower the score (SMALLEST).
         refine_steps / refine_points: refinement steps of the minimiser and the times each
             step evaluates per bracket (a zoom grid; the first penetration step starts from the
             closest approach of the linearised motion).
@@ -152,6 +153,7 @@ class InterceptionConfig:
     time_tolerance: float = 0.01
     relative_time_tolerance: float = 1e-3
     grid_points: int = 9
+    skip_by_bound: bool = True
     refine_steps: int = 2
     refine_points: int = 8
     refine_margin: float = 0.25
@@ -934,7 +936,12 @@ def _collect_jobs(
     add = pp - shift
     lo, hi, ok = s_lo[pair_pass], s_hi[pair_pass], s_ok[pair_pass]  # (P, S)
     skipped: FloatArray = np.full(n, np.inf)
-    if cfg.rate_combination is RateCombination.SMALLEST and factor > 0 and _prunable(cfg, ctx):
+    if (
+        cfg.skip_by_bound
+        and cfg.rate_combination is RateCombination.SMALLEST
+        and factor > 0
+        and _prunable(cfg, ctx)
+    ):
         # skip (pass, robot, sub-range) whose score provably stays >= the pass's cut-off U
         # (1, or 1 + chip penalty): ball sub-segment farther than κ·r_fast(end) from the
         # bounding circle of the centre path (centre offset in [0, v·t])
@@ -959,7 +966,7 @@ def _collect_jobs(
         # preparation) still scores exactly 1
         r_lo = np.take_along_axis(ranges[..., 0], i_rng, 1)[pair_pass]
         binary = bots.is_ours[pair_bot][:, None] | (
-            ~marker[:, None] & (r_lo + cfg.time_tolerance < pp[:, None])
+            ~marker[:, None] & (np.maximum(lo, r_lo + cfg.time_tolerance) < pp[:, None])
         )
         has_one = (far & binary).any(axis=1)
         skipped[pair_pass[has_one]] = 1.0

@@ -340,3 +340,14 @@ def test_batch_equals_single_pass_ratings() -> None:
     together = interception_scores(b, ctx)
     alone = np.array([interception_scores(b.take([i]), ctx)[0] for i in range(len(b))])
     np.testing.assert_allclose(together, alone, atol=1e-12)
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_skipping_by_bound_does_not_change_the_scores(seed: int) -> None:
+    rng = np.random.default_rng(100 + seed)
+    world, b = random_passes(rng, 30, 6, 8, Field.div_a())
+    fast = interception_scores(b, RatingContext.build(world))
+    full_cfg = RatingConfig(interception=InterceptionConfig(skip_by_bound=False))
+    full = interception_scores(b, RatingContext.build(world, full_cfg))
+    np.testing.assert_allclose(fast, full, atol=2e-3)
+    assert np.array_equal(fast == 0, full == 0)
