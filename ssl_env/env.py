@@ -714,7 +714,7 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
         start = sample_start(self.config, self._rng)
         blue, yellow = start.blue_pos, start.yellow_pos
         if team == "yellow":  # mirror the formation: they kick off, we stand in our half
-            blue, yellow = _mirror_formation(yellow, blue, self.config.n_blue, self.config.n_yellow)
+            blue, yellow = _mirror_formation(blue, yellow, self.config.n_blue, self.config.n_yellow)
         sim.reset(
             np.zeros(2),
             blue,
@@ -1172,15 +1172,15 @@ def _scaled_limits(limits: Any, factor: float) -> Any:
 
 
 def _mirror_formation(
-    kick_team: NDArray[np.float64], other: NDArray[np.float64], n_blue: int, n_yellow: int
+    blue_kicking: NDArray[np.float64],
+    yellow_waiting: NDArray[np.float64],
+    n_blue: int,
+    n_yellow: int,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """Swap roles for a yellow kick-off: yellow takes the kicking formation mirrored to +x."""
-    blue = -other[:n_blue] if other.shape[0] >= n_blue else -np.resize(other, (n_blue, 2))
-    yellow = (
-        -kick_team[:n_yellow]
-        if kick_team.shape[0] >= n_yellow
-        else -np.resize(kick_team, (n_yellow, 2))
-    )
+    """Swap roles for a yellow kick-off: blue takes the waiting formation and yellow the kicking
+    one, each point-mirrored (robot 0, the keeper, stays robot 0). Returns (blue, yellow)."""
+    blue = -np.resize(yellow_waiting, (n_blue, 2))
+    yellow = -np.resize(blue_kicking, (n_yellow, 2))
     return blue, yellow
 
 

@@ -315,3 +315,44 @@ def test_observations_stay_inside_their_space_under_random_actions() -> None:
                 assert np.all(np.isfinite(obs["observation"]))
             actions = {a: int(rng.integers(env.config.n_actions)) for a in env.agents}
             observations, *_ = env.step(actions)
+
+
+# ----------------------------------------------------------------------------- goals and restarts
+
+
+def _score_a_goal(env: ssl_env.SslParallelEnv) -> tuple[dict, dict, dict]:
+    """Roll the ball into their goal and step (holding) until the goal is seen."""
+    env.reset(seed=0)
+    sim = env._sim
+    assert sim is not None
+    half = env.field.half_length
+    sim.place_ball([half - 0.4, 0.0], [3.0, 0.0])
+    hold = env.config.n_candidates + 1
+    for _ in range(20):
+        _, rewards, terms, _, infos = env.step({a: hold for a in env.agents})
+        if "goal" in infos["blue_0"]["events"]:
+            return rewards, terms, infos
+    raise AssertionError("no goal event")
+
+
+def test_goal_terminates_a_scenario_with_the_goal_reward() -> None:
+    env = make("pass_3v2", decision="fixed")
+    rewards, terms, infos = _score_a_goal(env)
+    assert terms["blue_0"] and infos["blue_0"]["end_reason"] == "goal"
+    assert infos["blue_0"]["tally"]["goal"] == 1
+    assert rewards["blue_0"] >= env.config.reward.goal - 1e-9
+    assert infos["blue_0"]["stats"]["goals"] == 1
+
+
+def test_goal_in_a_game_restarts_with_their_kickoff() -> None:
+    env = make("game_6v6", decision="fixed", max_episode_time=10.0)
+    _, terms, infos = _score_a_goal(env)
+    assert not terms["blue_0"] and env.agents
+    assert infos["blue_0"]["reward_components"]["goal"] == env.config.reward.goal
+    sim = env._sim
+    assert sim is not None
+    # the ball went back to the centre spot (they may already have kicked off in this step)
+    assert np.linalg.norm(sim.ball_pos) < 0.6
+    assert np.all(sim.robot_pos("blue")[:, 0] < 0.1)  # we waited in our half
+    assert np.all(sim.robot_pos("yellow")[1:, 0] > -0.1)
+    assert infos["blue_0"]["end_reason"] is None
