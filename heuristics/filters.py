@@ -573,6 +573,16 @@ POINT_CHECKS: tuple[tuple[str, PointCheck], ...] = (
 _REACHABLE_CODE = POINT_CHECK_NAMES.index("IsReachable")
 
 
+def passes_cheap_checks(ctx: FilterContext, targets: ArrayLike, receivers: ArrayLike) -> BoolArray:
+    """(k,) True where a target passes every point check except ``IsReachable`` (the cheap
+    ones; used to refill rejected random targets, paper §2)."""
+    tgt, recv = _targets_and_receivers(ctx.world, targets, receivers)
+    ok = np.ones(tgt.shape[0], dtype=bool)
+    for _, check in POINT_CHECKS:
+        ok &= check(ctx, tgt, recv)
+    return ok
+
+
 @dataclass(frozen=True, eq=False)
 class PointCheckResult:
     """``codes`` (k,) int8 (``PASSED`` or an index into :data:`FILTER_NAMES`) and

@@ -32,6 +32,7 @@ from heuristics.filters import (
     ball_trajectory,
     count_rejections,
     not_reaching_our_penalty_area_soon,
+    passes_cheap_checks,
     run_point_checks,
 )
 from heuristics.geometry import BALL_RADIUS, ROBOT_RADIUS
@@ -92,11 +93,23 @@ class GenerationConfig:
     """The ball cannot be kicked in/behind our penalty area grown by this (2 robot radii)."""
     kickable_their_area_margin: float = 0.0215
     """... nor in/behind their penalty area grown by this (ball radius)."""
+    refill_rejected_targets: bool = True
+    """Paper §2 ("if too many passes are eliminated, new candidates are generated until a
+    predefined number of viable options is reached, with a maximum limit on retries"): random
+    draws that fail the cheap point checks do not take a slot, so drawing goes on (within
+    ``max_random_draws``) until the receiver has ``max_new_targets_per_bot`` viable targets.
+    ``False`` is the release's behaviour (spec §7.4: failed candidates keep their slot).
+    ``IsReachable`` (expensive) runs afterwards; its failures keep their slot in both modes."""
     same_target_tolerance: float = 1e-6
     """Previous good targets closer than this to an already taken one are skipped [m] (the
     previous list holds a straight and a chip pass per target)."""
 
     def __post_init__(self) -> None:
+        if not isinstance(self.refill_rejected_targets, bool):
+            raise ValueError(
+                "GenerationConfig.refill_rejected_targets must be a bool, "
+                f"got {self.refill_rejected_targets!r}"
+            )
         for key in ("max_new_targets_per_bot", "max_old_targets", "max_random_draws"):
             value = getattr(self, key)
             if isinstance(value, bool) or not isinstance(value, int) or value < 0:
@@ -402,6 +415,20 @@ def _previous_good_targets(
     return result
 
 
+def _cheap_viability(
+    ctx: FilterContext, receivers: IntArray, fixed: FloatArray, dx: FloatArray, dy: FloatArray
+) -> tuple[NDArray[np.bool_], NDArray[np.bool_]]:
+    """Cheap point checks of the fixed targets (k, w, 2; NaN = padding) and draws (k, d)."""
+    k, w = fixed.shape[:2]
+    n_draw = dx.shape[1]
+    pts = np.concatenate([fixed.reshape(-1, 2), np.stack([dx, dy], axis=-1).reshape(-1, 2)])
+    owner = np.concatenate([np.repeat(receivers, w), np.repeat(receivers, n_draw)])
+    pad = np.isnan(pts[:, 0])
+    ok = np.zeros(pts.shape[0], dtype=bool)
+    ok[~pad] = passes_cheap_checks(ctx, pts[~pad], owner[~pad])
+    return ok[: k * w].reshape(k, w), ok[k * w :].reshape(k, n_draw)
+
+
 def candidate_targets(
     circles: GenerationCircles,
     rng: np.random.Generator,
@@ -410,6 +437,7 @@ def candidate_targets(
     previous_selected: Pass | Sequence[Pass] | None = None,
     previous_rated: PassBatch | None = None,
     previous_interception: FloatArray | None = None,
+    filter_context: FilterContext | None = None,
 ) -> TargetCandidates:
     """Spec §7.4 candidate targets, in order: previously selected targets inside their
     receiver's current circle; then per receiver up to ``max_old_targets`` previous good targets
@@ -421,6 +449,12 @@ def candidate_targets(
     ``min_distance_between_targets`` from every target already in the receiver's list. Every
     receiver consumes exactly ``2 · max_random_draws`` numbers from ``rng`` (angles, then radii,
     for all receivers at once), so the stream does not depend on acceptance.
+
+    With ``filter_context`` and ``refill_rejected_targets`` (the default; paper §2), old
+    targets, centres and draws are first run through the cheap point checks
+    (:func:`heuristics.filters.passes_cheap_checks`): rejected ones stay in the output (so their
+    rejections are counted and can be shown) but take no slot and impose no spacing, and a
+    rejected draw does not stop the filling. Without a context: the release's behaviour.
     """
     cfg = config or _DEFAULT_GENERATION
     if not isinstance(rng, np.random.Generator):
@@ -471,6 +505,13 @@ def candidate_targets(
     for i in range(k):
         fixed[i, : fixed_len[i] - 1] = old[i]
         fixed[i, fixed_len[i] - 1] = centers[i]
+    limit = cfg.max_new_targets_per_bot
+    if filter_context is not None and cfg.refill_rejected_targets and k and limit:
+        fixed_ok, draw_ok = _cheap_viability(filter_context, recv_all, fixed, dx, dy)
+        fixed = np.where(fixed_ok[..., None], fixed, np.nan)  # rejected ones impose no spacing
+    else:
+        fixed_ok = ~np.isnan(fixed[..., 0])
+        draw_ok = np.ones(dx.shape, dtype=bool)
     min_d2 = cfg.min_distance_between_targets**2
     d_fixed = (dx[..., None] - fixed[:, None, :, 0]) ** 2 + (
         dy[..., None] - fixed[:, None, :, 1]
@@ -478,7 +519,7 @@ def candidate_targets(
     far_fixed = np.all(~(d_fixed < min_d2), axis=-1).tolist()  # NaN padding counts as far
     d_draws = (dx[:, :, None] - dx[:, None, :]) ** 2 + (dy[:, :, None] - dy[:, None, :]) ** 2
     close = (d_draws < min_d2).tolist()  # (k, n_draw, n_draw)
-    limit = cfg.max_new_targets_per_bot
+    viable_draw = draw_ok.tolist()
     for i in range(k):
         if limit == 0:
             continue
@@ -488,16 +529,20 @@ def candidate_targets(
         if n_old < limit:
             add(centers[i][None], r, TARGET_CENTER)
         # sequential by nature: each draw must keep its distance to the draws kept before it
-        kept: list[int] = []
-        room = limit - n_old - 1
-        far_i, close_i = far_fixed[i], close[i]
+        kept: list[int] = []  # draws that take a slot
+        shown: list[int] = []  # draws in the output (kept, and those rejected by a check)
+        room = limit - int(np.sum(fixed_ok[i, : min(fixed_len[i], limit)]))
+        far_i, close_i, ok_i = far_fixed[i], close[i], viable_draw[i]
         for j in range(n_draw):
             if len(kept) >= room:
                 break
-            if far_i[j] and not any(close_i[j][q] for q in kept):
+            if not ok_i[j]:
+                shown.append(j)
+            elif far_i[j] and not any(close_i[j][q] for q in kept):
                 kept.append(j)
-        if kept:
-            add(np.stack([dx[i, kept], dy[i, kept]], axis=-1), r, TARGET_RANDOM)
+                shown.append(j)
+        if shown:
+            add(np.stack([dx[i, shown], dy[i, shown]], axis=-1), r, TARGET_RANDOM)
     if not targets:
         return TargetCandidates(
             np.zeros((0, 2)), np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int8)
@@ -545,6 +590,7 @@ def generate_passes(
         raise ValueError(f"origin must be a KickOrigin, got {type(origin).__name__}")
     receivers = considered_receivers(world, origin.shooter)
     circles = generation_circles(world, origin, receivers, config, ccfg, ball=ball)
+    ctx = FilterContext.build(world, origin, fcfg, previous_selected, ball=ball)
     candidates = candidate_targets(
         circles,
         rng,
@@ -552,8 +598,8 @@ def generate_passes(
         previous_selected=previous_selected,
         previous_rated=previous_rated,
         previous_interception=previous_interception,
+        filter_context=ctx,
     )
-    ctx = FilterContext.build(world, origin, fcfg, previous_selected, ball=ball)
     checked = run_point_checks(ctx, candidates.targets, candidates.receivers)
     rejections = count_rejections(checked.codes)
     keep = checked.codes == PASSED

@@ -254,6 +254,8 @@ def test_bad_target_input() -> None:
         GenerationConfig(max_new_targets_per_bot=-1)
     with pytest.raises(ValueError, match="interception_time_step"):
         GenerationConfig(interception_time_step=0.0)
+    with pytest.raises(ValueError, match="refill_rejected_targets"):
+        GenerationConfig(refill_rejected_targets=1)  # type: ignore[arg-type]
     with pytest.raises(TypeError):
         GenerationConfig(bogus=1)  # type: ignore[call-arg]
 
@@ -317,3 +319,31 @@ def test_generate_with_previous_frame_reuses_its_selected_target() -> None:
     assert second.candidates.kinds[0] == TARGET_PREVIOUS_SELECTED
     np.testing.assert_allclose(second.candidates.targets[0], chosen.target)
     assert np.any(np.all(np.isclose(second.batch.target, chosen.target), axis=1))
+
+
+def test_refill_rejected_targets_paper_mode() -> None:
+    # receiver 2 stands at the edge of the NotInPenArea zone (x <= -2.7): part of its circle is
+    # forbidden. Paper mode keeps drawing until 6 viable targets; release mode wastes slots.
+    from heuristics.filters import FilterContext, passes_cheap_checks
+
+    w = world(our_pos=[[-5.8, 0.0], [-0.2, 0.0], [-2.75, 0.0], [2.0, 2.0]])
+    c = generation_circles(w, ORIGIN, considered_receivers(w, 1))
+    ctx = FilterContext.build(w, ORIGIN)
+    release_cfg = GenerationConfig(refill_rejected_targets=False)
+    paper_viable, release_viable = [], []
+    for seed in range(6):
+        paper = candidate_targets(c, np.random.default_rng(seed), filter_context=ctx)
+        release = candidate_targets(c, np.random.default_rng(seed), release_cfg, filter_context=ctx)
+        plain = candidate_targets(c, np.random.default_rng(seed))
+        np.testing.assert_array_equal(release.targets, plain.targets)  # no context: release
+        for got, out in ((paper, paper_viable), (release, release_viable)):
+            mine = got.receivers == 2
+            ok = passes_cheap_checks(ctx, got.targets[mine], got.receivers[mine])
+            out.append(int(ok.sum()))
+            assert ok.sum() <= 6
+        assert np.sum(release.receivers == 2) <= 6
+        # rejected draws stay in the output (their rejections are counted)
+        assert np.sum(paper.receivers == 2) >= paper_viable[-1]
+    assert all(p >= r for p, r in zip(paper_viable, release_viable, strict=True))
+    assert sum(paper_viable) > sum(release_viable)
+    assert max(paper_viable) == 6
