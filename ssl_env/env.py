@@ -80,7 +80,9 @@ Timing
 ``decision="event"`` (default): a step lasts until one of our robots must choose again: it gains
 the ball, the carrier's hold (``hold_time``) or a kick attempt expired, or the episode ends
 (cap ``max_step_time``). ``decision="fixed"``: a step lasts ``control_period`` (default 0.1 s).
-The physics runs at 60 frames/s (×4 substeps); the pipeline runs once per decision step.
+The physics runs at 60 frames/s (with ``PhysicsConfig.substeps`` pymunk steps each); the
+pipeline runs once per decision step. Our robots' ball work (kick, receive, intercept, hold) is
+commanded every frame, their positioning at 20 Hz.
 
 Arguments
 ---------
@@ -89,7 +91,8 @@ Arguments
 :class:`~ssl_env.scenarios.ScenarioConfig`; ``render_mode``: ``None``, ``"rgb_array"`` or
 ``"human"``; ``**overrides``: any :class:`~ssl_env.scenarios.ScenarioConfig` field (e.g.
 ``decision="fixed"``, ``max_episode_time=5.0``, ``n_candidates=6``,
-``reward={"time_held": 0.1}``). Unknown names raise ``ValueError`` listing the accepted ones.
+``reward={"time_held": 0.1}``, ``pipeline="release"``, ``dynamic_scoring=False``,
+``persist_statistics=True``). Unknown names raise ``ValueError`` listing the accepted ones.
 
 Info
 ----
@@ -98,7 +101,18 @@ Per agent: ``action_mask``, ``heuristic_action`` (what the TIGERs strategy would
 ``selected_phase``, ``shoot_score``, ``reward_components``, ``tally`` (raw components),
 ``events`` (kinds seen this step), ``stats`` (episode counters: passes attempted / completed,
 shots, interceptions, goals, conceded, ball_out, possession_time [s]), ``time`` [s],
-``decision_steps``, ``end_reason``.
+``decision_steps``, ``end_reason`` (``goal``, ``conceded``, ``ball_out``, ``left_region``,
+``foul``, ``possession_lost``, ``time_limit`` or ``None``). ``env.pass_statistics`` holds the
+pass success statistics fed to the dynamic interception rating; ``env.profile`` the wall time
+per stage (``physics``, ``opponents``, ``behaviour``, ``pipeline``, ``observation``).
+
+The heuristic (TIGERs) team
+---------------------------
+``info[agent]["heuristic_action"]``: the carrier shoots when the direct goal-shot score reaches
+``shoot_threshold``, else plays the phase selector's pass, else holds; at our restarts, as keeper,
+or after 3 s with the ball it plays its best slot (or clears). The receiver of the selected pass
+moves to its target; everybody else holds (heuristic positioning). Playing these actions for
+all agents is the baseline team.
 
 Version history
 ---------------
