@@ -8,14 +8,14 @@ Decision rule, per robot and decision step:
      least ``shoot_threshold`` (the scenario's ``shoot_threshold``, default 0.5);
   2. else play the pass the phase selector chose (the slot flagged ``selected``);
   3. else *hold* (keep the ball; the selector found nothing worth playing).
-* **Every other robot**, ``positioning="env"`` (default): *hold*, which in ``ssl_env`` means the
-  shared heuristic positioning of :mod:`ssl_env.behaviours` (the receiver of the chosen pass runs
-  to its target timed to the pass, the rest take support spots). This is exactly what the env's
-  scripted teammates do and what it reports as ``info["heuristic_action"]``.
-* **Every other robot**, ``positioning="spots"`` (the literal rule, through the action space):
-  the receiver of the chosen pass moves to that pass's target (the slot whose reception spot
-  carries the selected pass); the rest take their best-rated reception spot (slot 0: spots are
-  sorted by the INTERCEPTION score of the best pass rated to them); with no spot, *hold*.
+* **Every other robot**: the receiver of the chosen pass moves to that pass's target (the slot
+  whose reception spot carries the selected pass; the env's move skill times the run to the
+  pass). The rest:
+  - ``positioning="env"`` (default): *hold*, which in ``ssl_env`` means the shared heuristic
+    support positioning of :mod:`ssl_env.behaviours`, exactly what the env's scripted teammates
+    do and what it reports as ``info["heuristic_action"]``;
+  - ``positioning="spots"``: their best-rated reception spot (slot 0: spots are sorted by the
+    INTERCEPTION score of the best pass rated to them); with no spot, *hold*.
 
 With ``positioning="env"`` and ``info["heuristic_action"]`` present (the env computes the rule
 from the full world state with ``ssl_env``'s shared code) the agent returns that, so agent and
@@ -50,7 +50,7 @@ class HeuristicAgent:
             vector when ``info`` has no ``"heuristic_action"``.
         shoot_threshold: minimum direct goal-kick score [0, 1] for the carrier to shoot.
         prefer_info: use ``info["heuristic_action"]`` when present (default; only with
-            ``positioning="env"``, since the env's action for non-carriers is *hold*).
+            ``positioning="env"``, the env's own variant).
         positioning: ``"env"`` or ``"spots"`` for the robots without the ball (module docs).
     """
 
@@ -116,8 +116,8 @@ class HeuristicAgent:
             if shoot_ok and shoot[_SHOOT_SCORE] >= self.shoot_threshold:
                 return shoot_idx
             return int(selected[0]) if selected.size else hold_idx
-        if self.positioning == "env":
-            return hold_idx
         if selected.size:
             return int(selected[0])
+        if self.positioning == "env":
+            return hold_idx
         return 0 if valid[0] else hold_idx

@@ -94,7 +94,8 @@ def test_heuristic_rule_for_the_carrier() -> None:
 def test_heuristic_rule_for_the_others() -> None:
     lay = _layout()
     env_mode = HeuristicAgent(layout=lay)
-    assert env_mode.act(_vector(lay, False, selected=1)) == K + 1  # the env's positioning
+    assert env_mode.act(_vector(lay, False, selected=1)) == 1  # receiver: run to the target
+    assert env_mode.act(_vector(lay, False)) == K + 1  # the env's support positioning
     spots = HeuristicAgent(layout=lay, positioning="spots")
     assert spots.act(_vector(lay, False, selected=2)) == 2  # receiver: run to the pass target
     assert spots.act(_vector(lay, False)) == 0  # best-rated reception spot
