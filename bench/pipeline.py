@@ -8,10 +8,12 @@ set-ups:
 * 11v11 on a Division A field, default config (target <= 5 ms),
 * 11v11 Division A with a dense config rating >= 1,000 passes (target <= 25 ms).
 
-Each line prints the median (and 90th percentile) time, the median number of rated passes, and
-the median time per stage (generation, filters, creation, rating, selection) as measured inside
-the pipeline, then the median time of each rater on the rated passes. Run:
-``python bench/pipeline.py [--worlds 200] [--seed 0] [--check] [--profile NAME]``; ``--check``
+Each world is run ``--repeats`` times (default 3, same seed) and its fastest run counts (the
+machine is shared). Each line prints the median (and 90th percentile) over worlds, the median
+number of rated passes, and the median time per stage (generation, filters, creation, rating,
+selection) as measured inside the pipeline, then the median time of each rater on the rated
+passes. Run: ``python bench/pipeline.py [--worlds 200] [--seed 0] [--repeats 3] [--check]
+[--profile NAME]``; ``--check``
 exits with status 1 when a median misses its target; ``--profile`` prints the top functions of a
 cProfile run of that set-up instead.
 """
@@ -73,8 +75,8 @@ def worlds(name: str, n: int, seed: int) -> list[WorldState]:
     ]
 
 
-def run_setup(name: str, n: int, seed: int) -> dict[str, float]:
-    """Time one set-up; returns medians (seconds, pass counts)."""
+def run_setup(name: str, n: int, seed: int, repeats: int = 3) -> dict[str, float]:
+    """Time one set-up; returns medians over worlds of the best of ``repeats`` runs."""
     _, _, _, config, target = SETUPS[name]
     pipeline = PassPipeline(config())
     scenes = worlds(name, n, seed)
@@ -83,13 +85,21 @@ def run_setup(name: str, n: int, seed: int) -> dict[str, float]:
     totals, counts = [], []
     stages: dict[str, list[float]] = {s: [] for s in STAGES}
     for i, world in enumerate(scenes):
-        rng = np.random.default_rng(seed + i)
-        t0 = time.perf_counter()
-        out = pipeline.run(world, rng=rng)
-        totals.append(time.perf_counter() - t0)
-        counts.append(len(out.batch))
+        # Best of ``repeats`` identical runs per world: the machine is shared, and the minimum
+        # filters out time stolen by other processes (same seed, so the same work each time).
+        best, best_out = np.inf, None
+        for _ in range(repeats):
+            rng = np.random.default_rng(seed + i)
+            t0 = time.perf_counter()
+            out = pipeline.run(world, rng=rng)
+            elapsed = time.perf_counter() - t0
+            if elapsed < best:
+                best, best_out = elapsed, out
+        assert best_out is not None
+        totals.append(best)
+        counts.append(len(best_out.batch))
         for s in STAGES:
-            stages[s].append(out.timings.get(s, 0.0))
+            stages[s].append(best_out.timings.get(s, 0.0))
     result = {
         "median": float(np.median(totals)),
         "p90": float(np.percentile(totals, 90)),
@@ -139,6 +149,7 @@ def main() -> None:
     parser.add_argument("--seed", type=int, default=0, help="seed of the worlds")
     parser.add_argument("--profile", choices=list(SETUPS), help="cProfile one set-up instead")
     parser.add_argument("--check", action="store_true", help="exit 1 if a target is missed")
+    parser.add_argument("--repeats", type=int, default=3, help="runs per world (best counts)")
     args = parser.parse_args()
     if hasattr(os, "sched_setaffinity"):
         os.sched_setaffinity(0, {min(os.sched_getaffinity(0))})  # one core
@@ -150,7 +161,7 @@ def main() -> None:
     print("|---" * (5 + len(STAGES)) + "|")
     missed = []
     for name in SETUPS:
-        r = run_setup(name, args.worlds, args.seed)
+        r = run_setup(name, args.worlds, args.seed, args.repeats)
         stages = " | ".join(f"{1e3 * r[s]:.2f}" for s in STAGES)
         print(
             f"| {name} | {1e3 * r['median']:.2f} | {1e3 * r['p90']:.2f} | "
