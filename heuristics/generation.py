@@ -10,6 +10,18 @@ penalty area too soon. All randomness comes from the ``rng`` argument; the previ
 results are plain arguments (``previous_selected``, ``previous_rated`` +
 ``previous_interception``), never globals.
 
+The stages are also callable one by one (:func:`kick_origins`, :func:`considered_receivers`,
+:func:`generation_circles`, :func:`candidate_targets`), as the pipeline does.
+
+Kick origin of a rolling ball (the reference takes ball interceptions from elsewhere): the
+earliest point of the ball's trajectory that the shooter reaches in time with a bang-bang move
+(:func:`interception`); with no ``ball_handler`` the field player who gets there first is the
+shooter, so a pass in progress makes its receiver the shooter who redirects.
+
+Paper over release (Decision 1): random targets that fail the cheap point checks are
+replaced by further draws (paper §2, ``GenerationConfig.refill_rejected_targets``); the
+release keeps them in their slot.
+
 Quirk fix (spec §7.3 [QUIRK]): the generation-circle horizon ``t`` is clamped at 0 (the
 reference lets it go negative for receivers very close to the kick origin).
 """
@@ -25,7 +37,6 @@ from numpy.typing import NDArray
 from heuristics.ball import BallParams
 from heuristics.bang_bang import bang_bang_2d_time
 from heuristics.filters import (
-    _DEFAULT_FILTERS,
     PASSED,
     FilterConfig,
     FilterContext,
@@ -38,7 +49,6 @@ from heuristics.filters import (
 from heuristics.geometry import BALL_RADIUS, ROBOT_RADIUS
 from heuristics.moving_robot import stopping_robot
 from heuristics.passes import (
-    _DEFAULT_CREATION,
     CREATION_REJECTION_NAMES,
     KickOrigin,
     Pass,
@@ -136,6 +146,8 @@ class GenerationConfig:
 
 
 _DEFAULT_GENERATION = GenerationConfig()
+_DEFAULT_CREATION = PassCreationConfig()
+_DEFAULT_FILTERS = FilterConfig()
 
 
 @dataclass(frozen=True, eq=False)
