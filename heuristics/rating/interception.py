@@ -433,108 +433,87 @@ class BallProfiles:
         v_sw = np.where(rolling, vxy, vxy / (1.0 + inertia))
         d_sw = 0.5 * (vxy + v_sw) * t_sw
 
-        # chip: hops with constant xy speed, then rolling (no sliding phase for chips)
+        # chip: hops with constant xy speed, then rolling (no sliding phase for chips).
+        # Closed form per hop j: vz_j = vz·dz^j, xy speed damped at every touchdown (the first
+        # touchdown of a kick without spin with the first-hop factor).
         vz = np.where(chip, kv[:, 2], 0.0)
-        h_int = params.max_interceptable_height
-        hop_t0: list[FloatArray] = []
-        hop_s0: list[FloatArray] = []
-        hop_v: list[FloatArray] = []
-        # interceptable segments of the chip in time: [start, rise above h], [fall below h, ...]
-        seg_start = np.zeros(n)
-        chip_segs: list[tuple[FloatArray, FloatArray, BoolArray]] = []
-        t_now = np.zeros(n)
-        s_now = np.zeros(n)
-        v_now = np.where(chip, vxy, 0.0)
-        vz_now = vz.copy()
-        first = True
-        while True:
-            hopping = chip & (vz_now * vz_now / (2 * g) > params.min_hop_height)
-            if not hopping.any():
-                break
-            t_fly = np.where(hopping, 2 * vz_now / g, 0.0)
-            hop_t0.append(np.where(hopping, t_now, np.inf))
-            hop_s0.append(s_now.copy())
-            hop_v.append(v_now.copy())
-            high = hopping & (vz_now * vz_now / (2 * g) > h_int)
-            root = np.sqrt(np.maximum(vz_now * vz_now - 2 * g * h_int, 0.0))
-            rise = t_now + (vz_now - root) / g
-            fall = t_now + (vz_now + root) / g
-            chip_segs.append((seg_start.copy(), rise, high))
-            seg_start = np.where(high, fall, seg_start)
-            t_now = t_now + t_fly
-            s_now = s_now + v_now * t_fly
-            damp = params.chip_damping_xy_first_hop if first else params.chip_damping_xy_other_hops
-            v_now = np.where(hopping, v_now * damp, v_now)
-            vz_now = np.where(hopping, vz_now * params.chip_damping_z, vz_now)
-            first = False
-        t_roll0 = np.where(chip, t_now, t_sw)
-        s_roll0 = np.where(chip, s_now, d_sw)
-        v_roll0 = np.where(chip, v_now, v_sw)
+        dz = params.chip_damping_z
+        vz_max = float(vz.max(initial=0.0))
+        threshold = np.sqrt(2 * g * params.min_hop_height)
+        n_max = (
+            int(np.ceil(np.log(threshold / vz_max) / np.log(dz))) + 1 if vz_max > threshold else 0
+        )
+        j = np.arange(n_max)
+        vz_j = vz[:, None] * dz**j  # (n, H)
+        hopping = chip[:, None] & (vz_j > threshold)
+        damp = np.concatenate(
+            [
+                [1.0],
+                params.chip_damping_xy_first_hop
+                * params.chip_damping_xy_other_hops ** np.arange(n_max),
+            ]
+        )  # (H + 1,) xy factor after j touchdowns
+        v_j = vxy[:, None] * damp[None, :n_max]
+        fly = np.where(hopping, 2 * vz_j / g, 0.0)
+        run = v_j * fly
+        t_j = np.cumsum(fly, axis=1) - fly
+        s_j = np.cumsum(run, axis=1) - run
+        n_hops = hopping.sum(axis=1)
+        t_roll_c = fly.sum(axis=1)
+        s_roll_c = run.sum(axis=1)
+        v_roll_c = vxy * damp[n_hops]
+        t_roll0 = np.where(chip, t_roll_c, t_sw)
+        s_roll0 = np.where(chip, s_roll_c, d_sw)
+        v_roll0 = np.where(chip, v_roll_c, v_sw)
         t_rest = t_roll0 + v_roll0 / -a_r
         s_rest = s_roll0 + v_roll0 * v_roll0 / (-2 * a_r)
 
-        # segment table: flat [slide, roll]; chip [hop_0 .. hop_k, roll]
-        n_hops = len(hop_t0)
-        m = max(2, n_hops + 1)
-        t0 = np.full((n, m), np.inf)
-        s0 = np.zeros((n, m))
-        v0 = np.zeros((n, m))
-        acc = np.zeros((n, m))
-        flat = ~chip
-        t0[flat, 0], s0[flat, 0], v0[flat, 0], acc[flat, 0] = 0.0, 0.0, vxy[flat], a_s
-        t0[flat, 1], s0[flat, 1], v0[flat, 1], acc[flat, 1] = (
-            t_sw[flat],
-            d_sw[flat],
-            v_sw[flat],
-            a_r,
-        )
-        for j in range(n_hops):
-            t0[chip, j] = hop_t0[j][chip]
-            s0[chip, j] = hop_s0[j][chip]
-            v0[chip, j] = hop_v[j][chip]
-        # the rolling segment of a chip sits right after its last hop
-        n_hop_i = np.zeros(n, dtype=np.int64)
-        for j in range(n_hops):
-            n_hop_i += np.isfinite(hop_t0[j]).astype(np.int64)
-        rows = np.nonzero(chip)[0]
-        cols = n_hop_i[rows]
-        t0[rows, cols], s0[rows, cols], v0[rows, cols], acc[rows, cols] = (
-            t_roll0[rows],
-            s_roll0[rows],
-            v_roll0[rows],
-            a_r,
-        )
+        # segment table: flat [slide, roll]; chip [hop_0 .. hop_k, roll]; unused: t0 = inf
+        m = max(2, n_max + 1)
+        col = np.arange(m)[None, :]
+        pad = np.zeros((n, m - n_max))
+        hop_t = np.concatenate([np.where(hopping, t_j, np.inf), pad], axis=1)
+        hop_s = np.concatenate([s_j, pad], axis=1)
+        hop_v = np.concatenate([v_j, pad], axis=1)
+        is_roll = col == n_hops[:, None]
+        c_t0 = np.where(is_roll, t_roll0[:, None], np.where(col < n_hops[:, None], hop_t, np.inf))
+        c_s0 = np.where(is_roll, s_roll0[:, None], hop_s)
+        c_v0 = np.where(is_roll, v_roll0[:, None], hop_v)
+        c_a = np.where(is_roll, a_r, 0.0)
+        f_t0 = np.where(col == 0, 0.0, np.where(col == 1, t_sw[:, None], np.inf))
+        f_s0 = np.where(col == 1, d_sw[:, None], 0.0)
+        f_v0 = np.where(col == 0, vxy[:, None], np.where(col == 1, v_sw[:, None], 0.0))
+        f_a = np.where(col == 0, a_s, np.where(col == 1, a_r, 0.0))
+        ch = chip[:, None]
+        t0 = np.where(ch, c_t0, f_t0)
+        s0 = np.where(ch, c_s0, f_s0)
+        v0 = np.where(ch, c_v0, f_v0)
+        acc = np.where(ch, c_a, f_a)
 
-        # interceptable time segments
-        n_seg = max(2, len(chip_segs) + 1)
-        segs = np.zeros((n, n_seg, 2))
-        valid = np.zeros((n, n_seg), dtype=bool)
-        segs[flat, 0] = np.stack([np.zeros(flat.sum()), t_sw[flat]], axis=-1)
-        segs[flat, 1] = np.stack([t_sw[flat], t_rest[flat]], axis=-1)
-        valid[flat, :2] = True
-        # chip: segments while high hops continue, then the last one up to rest
-        still_high = chip.copy()
-        for j, (start, rise, high) in enumerate(chip_segs):
-            use = still_high & high
-            segs[use, j, 0], segs[use, j, 1] = start[use], rise[use]
-            valid[use, j] = True
-            last = still_high & ~high
-            segs[last, j, 0], segs[last, j, 1] = start[last], t_rest[last]
-            valid[last, j] = True
-            still_high = use
-        j = len(chip_segs)
-        if j < n_seg:
-            segs[still_high, j, 0], segs[still_high, j, 1] = (
-                seg_start[still_high],
-                t_rest[still_high],
-            )
-            valid[still_high, j] = True
-        # a chip too flat to hop at all is rolling from the start
-        no_hop = chip & (n_hop_i == 0)
-        if no_hop.any():
-            segs[no_hop, 0] = np.stack([np.zeros(no_hop.sum()), t_rest[no_hop]], axis=-1)
-            valid[no_hop, 0] = True
-            valid[no_hop, 1:] = False
+        # interceptable time segments. Chip: hops higher than the interceptable height are a
+        # prefix; segment j runs from the fall of high hop j-1 (0 for j = 0) to the rise of
+        # high hop j, the last one from the fall of the last high hop to rest.
+        h_int = params.max_interceptable_height
+        high = hopping & (vz_j * vz_j / (2 * g) > h_int)
+        root = np.sqrt(np.maximum(vz_j * vz_j - 2 * g * h_int, 0.0))
+        rise = t_j + (vz_j - root) / g
+        fall = t_j + (vz_j + root) / g
+        n_high = high.sum(axis=1)
+        n_seg = max(2, n_max + 1)
+        scol = np.arange(n_seg)[None, :]
+        fall_pad = np.concatenate(
+            [np.zeros((n, 1)), fall, np.zeros((n, n_seg - n_max - 1))], axis=1
+        )
+        rise_pad = np.concatenate([rise, np.zeros((n, n_seg - n_max))], axis=1)
+        c_start = fall_pad[:, :n_seg]
+        c_end = np.where(scol == n_high[:, None], t_rest[:, None], rise_pad)
+        c_valid = scol <= n_high[:, None]
+        f_start = np.where(scol == 1, t_sw[:, None], 0.0)
+        f_end = np.where(scol == 0, t_sw[:, None], t_rest[:, None])
+        f_valid = scol < 2
+        segs = np.stack([np.where(ch, c_start, f_start), np.where(ch, c_end, f_end)], axis=-1)
+        valid = np.where(ch, c_valid, f_valid)
+        segs = np.where(valid[..., None], segs, 0.0)
         return cls(
             t0=t0,
             s0=s0,
