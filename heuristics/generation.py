@@ -18,9 +18,9 @@ earliest point of the ball's trajectory that the shooter reaches in time with a 
 (:func:`interception`); with no ``ball_handler`` the field player who gets there first is the
 shooter, so a pass in progress makes its receiver the shooter who redirects.
 
-Paper over release (Decision 1): random targets that fail the cheap point checks are
-replaced by further draws (paper §2, ``GenerationConfig.refill_rejected_targets``); the
-release keeps them in their slot.
+Paper §2's regeneration of eliminated candidates is done by the pipeline (whole extra draws,
+``PipelineConfig.retry``); ``GenerationConfig.refill_rejected_targets`` offers an in-draw
+variant (random targets failing the cheap point checks are replaced by further draws).
 
 Quirk fix (spec §7.3 [QUIRK]): the generation-circle horizon ``t`` is clamped at 0 (the
 reference lets it go negative for receivers very close to the kick origin).
@@ -103,13 +103,14 @@ class GenerationConfig:
     """The ball cannot be kicked in/behind our penalty area grown by this (2 robot radii)."""
     kickable_their_area_margin: float = 0.0215
     """... nor in/behind their penalty area grown by this (ball radius)."""
-    refill_rejected_targets: bool = True
-    """Paper §2 ("if too many passes are eliminated, new candidates are generated until a
-    predefined number of viable options is reached, with a maximum limit on retries"): random
-    draws that fail the cheap point checks do not take a slot, so drawing goes on (within
-    ``max_random_draws``) until the receiver has ``max_new_targets_per_bot`` viable targets.
-    ``False`` is the release's behaviour (spec §7.4: failed candidates keep their slot).
-    ``IsReachable`` (expensive) runs afterwards; its failures keep their slot in both modes."""
+    refill_rejected_targets: bool = False
+    """Off (default): the release's behaviour (spec §7.4), failed candidates keep their slot.
+    On: random draws that fail the cheap point checks take no slot, so drawing goes on (within
+    ``max_random_draws``) until the receiver has ``max_new_targets_per_bot`` viable targets (a
+    per-receiver reading of paper §2's "new candidates are generated until a predefined number
+    of viable options is reached"; ``IsReachable`` failures still keep their slot). The
+    pipeline implements that sentence as whole extra draws (``PipelineConfig.retry``); this
+    option is the in-draw alternative and needs ``filter_context``."""
     same_target_tolerance: float = 1e-6
     """Previous good targets closer than this to an already taken one are skipped [m] (the
     previous list holds a straight and a chip pass per target)."""
@@ -462,7 +463,7 @@ def candidate_targets(
     receiver consumes exactly ``2 · max_random_draws`` numbers from ``rng`` (angles, then radii,
     for all receivers at once), so the stream does not depend on acceptance.
 
-    With ``filter_context`` and ``refill_rejected_targets`` (the default; paper §2), old
+    With ``filter_context`` and ``refill_rejected_targets`` (off by default), old
     targets, centres and draws are first run through the cheap point checks
     (:func:`heuristics.filters.passes_cheap_checks`): rejected ones stay in the output (so their
     rejections are counted and can be shown) but take no slot and impose no spacing, and a

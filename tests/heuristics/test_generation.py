@@ -321,19 +321,19 @@ def test_generate_with_previous_frame_reuses_its_selected_target() -> None:
     assert np.any(np.all(np.isclose(second.batch.target, chosen.target), axis=1))
 
 
-def test_refill_rejected_targets_paper_mode() -> None:
+def test_refill_rejected_targets_option() -> None:
     # receiver 2 stands at the edge of the NotInPenArea zone (x <= -2.7): part of its circle is
-    # forbidden. Paper mode keeps drawing until 6 viable targets; release mode wastes slots.
+    # forbidden. With refill, drawing goes on until 6 viable targets; the release wastes slots.
     from heuristics.filters import FilterContext, passes_cheap_checks
 
     w = world(our_pos=[[-5.8, 0.0], [-0.2, 0.0], [-2.75, 0.0], [2.0, 2.0]])
     c = generation_circles(w, ORIGIN, considered_receivers(w, 1))
     ctx = FilterContext.build(w, ORIGIN)
-    release_cfg = GenerationConfig(refill_rejected_targets=False)
+    paper_cfg = GenerationConfig(refill_rejected_targets=True)
     paper_viable, release_viable = [], []
     for seed in range(6):
-        paper = candidate_targets(c, np.random.default_rng(seed), filter_context=ctx)
-        release = candidate_targets(c, np.random.default_rng(seed), release_cfg, filter_context=ctx)
+        paper = candidate_targets(c, np.random.default_rng(seed), paper_cfg, filter_context=ctx)
+        release = candidate_targets(c, np.random.default_rng(seed), filter_context=ctx)
         plain = candidate_targets(c, np.random.default_rng(seed))
         np.testing.assert_array_equal(release.targets, plain.targets)  # no context: release
         for got, out in ((paper, paper_viable), (release, release_viable)):
