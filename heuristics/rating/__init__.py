@@ -2,12 +2,27 @@
 
 Usage, once per frame::
 
-    ctx = RatingContext.build(world, RatingConfig(), stats=None)
+    ctx = RatingContext.build(world, RatingConfig(), stats=None, ball=ball_params)
     scores = rate_all(batch, ctx)                  # {PassRating: (n,) float64 in [0, 1]}
     scores = apply_hysteresis(scores, batch, previous_selected, ctx.config.hysteresis)
 
 Each rater is an object with ``rate(batch, ctx) -> (n,)``; :data:`RATERS` maps every
-:class:`PassRating` to its rater. The scores are independent (never mixed, paper §2.3).
+:class:`PassRating` to its rater. The scores are independent (never mixed, paper §2.3):
+
+==================  ==========================================  =====================
+rating              module                                      spec
+==================  ==========================================  =====================
+PASSABILITY         :mod:`heuristics.rating.passability`        §9.1
+PRESSURE            :mod:`heuristics.rating.pressure`           §9.2
+INTERCEPTION        :mod:`heuristics.rating.interception`       §9.3, dynamic §9.4
+GOAL_KICK           :mod:`heuristics.rating.angle_range`        §9.5
+REDIRECT_GOAL_KICK  :mod:`heuristics.rating.angle_range`        §9.6
+FINISHER            :mod:`heuristics.rating.angle_range`        §9.7 (approximated)
+==================  ==========================================  =====================
+
+Hysteresis (§9.8) is applied afterwards by :func:`apply_hysteresis`; only then may scores
+exceed 1. The dynamic interception adaptation reads the session's pass statistics through the
+:class:`PassStatsView` protocol.
 """
 
 from __future__ import annotations
@@ -43,7 +58,7 @@ from heuristics.rating.hysteresis import HysteresisConfig, apply_hysteresis  # n
 from heuristics.rating.interception import InterceptionConfig, RateCombination  # noqa: E402
 from heuristics.rating.passability import PassabilityConfig  # noqa: E402
 from heuristics.rating.pressure import PressureConfig  # noqa: E402
-from heuristics.rating.registry import RATERS, Rater, rate_all  # noqa: E402
+from heuristics.rating.registry import RATERS, Rater, rate_all, validate_batch  # noqa: E402
 
 __all__ = [
     "RATERS",
@@ -65,4 +80,5 @@ __all__ = [
     "RedirectConfig",
     "apply_hysteresis",
     "rate_all",
+    "validate_batch",
 ]
