@@ -170,6 +170,29 @@ def _generate_1d(
     )
 
 
+def _total_time_1d(
+    s0: FloatArray, s1: FloatArray, v0: FloatArray, v_max: FloatArray, a_max: FloatArray
+) -> FloatArray:
+    """Total time of :func:`_generate_1d`'s trajectories, bit-identical, without the parts.
+
+    The α bisection only compares total times, so it runs on this lean version (about a third of
+    the array operations) and builds the parts once at the end.
+    """
+    a = a_max
+    s_stop = s0 + 0.5 * v0 * np.abs(v0) / a
+    d = np.where(s_stop <= s1, 1.0, -1.0)
+    x0, xt, u0 = d * s0, d * s1, d * v0
+    t_up = np.abs(v_max - u0) / a
+    s_up = x0 + 0.5 * (u0 + v_max) * t_up
+    t_brake = v_max / a
+    is_tri = s_up + 0.5 * v_max * t_brake >= xt
+    tri_t2 = np.sqrt(np.maximum((a * (xt - x0) + 0.5 * u0 * u0) / (a * a), 0.0))
+    tri_t1 = np.maximum((a * tri_t2 - u0) / a, 0.0)
+    trap_t2 = np.maximum((xt - 0.5 * v_max * t_brake - s_up) / v_max, 0.0)
+    result: FloatArray = np.where(is_tri, tri_t1 + tri_t2, (t_up + trap_t2) + t_brake)
+    return result
+
+
 def _evaluate(parts: _Parts, t: FloatArray, order: int) -> FloatArray:
     """Position (order 0), velocity (1) or acceleration (2) at ``t``, numpy-broadcast vs ``B``."""
     tau = np.maximum(t, 0.0)
@@ -238,8 +261,8 @@ def _sync_alpha(
     v0_xy = np.moveaxis(np.broadcast_to(v0, (*shape, 2)), -1, 0)
     for inc in _INCREMENTS:
         alpha_used = alpha
-        parts = _solve_axes(s0_xy, s1_xy, v0_xy, v_max, a_max, alpha, asynchronous)
-        tx, ty = parts.total_time[0], parts.total_time[1]
+        times = _solve_axes_time(s0_xy, s1_xy, v0_xy, v_max, a_max, alpha, asynchronous)
+        tx, ty = times[0], times[1]
         done = done | (np.abs(tx - ty) < SYNC_ACCURACY)
         if done.all():
             break
@@ -260,6 +283,20 @@ def _solve_axes(
     angle = alpha + (math.pi / 2 - alpha) * 0.5 if asynchronous else alpha
     share = np.stack([np.cos(angle), np.sin(angle)])
     return _generate_1d(s0_xy, s1_xy, v0_xy, v_max * share, a_max * share)
+
+
+def _solve_axes_time(
+    s0_xy: FloatArray,
+    s1_xy: FloatArray,
+    v0_xy: FloatArray,
+    v_max: FloatArray,
+    a_max: FloatArray,
+    alpha: FloatArray,
+    asynchronous: bool,
+) -> FloatArray:
+    angle = alpha + (math.pi / 2 - alpha) * 0.5 if asynchronous else alpha
+    share = np.stack([np.cos(angle), np.sin(angle)])
+    return _total_time_1d(s0_xy, s1_xy, v0_xy, v_max * share, a_max * share)
 
 
 def _merge_parts(mask: NDArray[np.bool_], new: _Parts, old: _Parts) -> _Parts:

@@ -258,9 +258,14 @@ def test_radius_is_non_decreasing_in_time(
     assert np.all(radius >= 0.09 - 1e-12)
     assert np.all(np.isfinite(center))
     # the robot coasting on (constant velocity) stays inside the fast robot's circle
-    if make == "accelerating" and math.hypot(vx, vy) <= v_max:
-        coast = np.array([vx, vy]) * t[:, None]
-        assert np.all(np.linalg.norm(coast - center, axis=-1) <= radius - 0.09 + 1e-9)
+    # (only while the forward trajectory, aimed 20 m ahead as in the spec, has not started to
+    # brake: with a low acceleration and a high speed it must brake early)
+    speed = math.hypot(vx, vy)
+    if make == "accelerating" and speed <= v_max:
+        cruising = speed * t + speed**2 / (2 * acc) <= 20.0
+        coast = np.array([vx, vy]) * t[cruising, None]
+        gap = np.linalg.norm(coast - center[cruising], axis=-1)
+        assert np.all(gap <= radius[cruising] - 0.09 + 1e-9)
 
 
 # --------------------------------------------------------------------------------------------
