@@ -37,8 +37,9 @@ Model
   robot's actual heading plus noise. A ball arriving at the dribbler of a robot that dribbles
   (or has its kicker armed) slower than ``capture_speed`` (relative normal speed) is captured
   and then held at the dribbler; faster balls bounce. ``RobotCommand.redirect`` kicks on
-  contact (one touch) instead of capturing. Another robot pressing on a held ball, or a wall
-  in the way, knocks it loose. A fired kick disarms the robot's command.
+  contact (one touch) instead of capturing. A held ball acts as part of its holder (another
+  robot pressing on it is stopped: no stealing by pushing); a wall in the way knocks it loose.
+  A fired kick disarms the robot's command.
 
 Events (:class:`Event`) of kind ``"kick"``, ``"capture"``, ``"pass_received"``,
 ``"interception"``, ``"touch"`` come from here; ``"out"``, ``"goal"``, ``"foul"`` from
@@ -808,7 +809,7 @@ class Simulation:
         self._update_band()
         self._time = float(state.time)
         self._frame = int(state.frame)
-        self._holder = self._global(state.holder)
+        self._set_holder(self._global(state.holder))
         self._last_touch = self._global(state.last_touch)
         self._last_kick = self._global(state.last_kick)
         self._kick_live = bool(state.kick_live)
@@ -836,7 +837,7 @@ class Simulation:
         walls = self.field.rect_with_boundary.with_margin(-self.config.ball.radius)
         if not bool(walls.contains(p)):
             raise ValueError(f"pos {p} is outside the field walls")
-        self._holder = None
+        self._set_holder(None)
         self._ball.position = (float(p[0]), float(p[1]))
         self._bv = (float(v[0]), float(v[1]))
         self._ball.velocity = self._bv
@@ -1072,8 +1073,17 @@ class Simulation:
         self._z = self._vz = 0.0
         return True
 
+    def _set_holder(self, g: int | None) -> None:
+        """Who holds the ball. A held ball is re-placed at the dribbler every substep, so it
+        must also *act* as part of the holder in contacts: it gets the robot's mass, and another
+        robot pressing on it is stopped instead of overlapping it (no stealing by pushing)."""
+        self._holder = g
+        mass = self.config.ball_mass if g is None else self.config.robot_mass
+        if self._ball.mass != mass:
+            self._ball.mass = mass
+
     def _release(self) -> None:
-        self._holder = None
+        self._set_holder(None)
         self._spin = self._bv
 
     def _aligned(self, g: int) -> bool:
@@ -1118,7 +1128,7 @@ class Simulation:
         bx = min(max(bx, walls.x_min), walls.x_max)
         by = min(max(by, walls.y_min), walls.y_max)
         c, s = math.cos(direction), math.sin(direction)
-        self._holder = None
+        self._set_holder(None)
         self._z = 0.0
         if kick.kick is KickType.CHIP:
             horizontal = speed * math.cos(cfg.chip_angle)
@@ -1164,7 +1174,7 @@ class Simulation:
                 kind = "pass_received"
                 details["redirect"] = False
         self._kick_live = False
-        self._holder = g
+        self._set_holder(g)
         self._last_touch = g
         self._emit(kind, g, pos, **details)
         if not self._hold(g):
@@ -1189,11 +1199,10 @@ class Simulation:
     # collision callbacks (ball ↔ robot); only Python state changes happen inside them
     def _on_begin(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: Any) -> None:
         g = self._shape_robot[arbiter.shapes[1]]
-        if self._holder is not None:
-            if g == self._holder:
-                arbiter.process_collision = False
-                return
-            self._drop(self._holder)  # another robot knocks the ball off the dribbler
+        if g == self._holder:
+            arbiter.process_collision = False
+            return
+        # (another robot running into a held ball makes a plain contact, see _set_holder)
         pos = self._ball_xy()
         self._last_touch = g
         self._emit("touch", g, pos)
@@ -1211,9 +1220,7 @@ class Simulation:
             arbiter.process_collision = False
             return
         if self._holder is not None:
-            # pressed against another robot's body: the ball comes loose
-            self._drop(self._holder)
-            return
+            return  # pressing on another robot's held ball: plain contact
         if self._pending is not None:
             return
         decision = self._dribbler_decision(g)

@@ -128,6 +128,7 @@ class Referee:
         self._restart_pos: FloatArray | None = None
         self._double_touch: tuple[TeamName, int] | None = None
         self._double_touch_since = 0.0
+        self._double_touch_pos = np.zeros(2)
         self._restart_time = -np.inf
         self._in_area: set[tuple[TeamName, int]] = set()
         self._events: list[Event] = []
@@ -218,6 +219,13 @@ class Referee:
         self, sim: Simulation, stage: Stage, team: TeamName, placement: FloatArray
     ) -> None:
         if self.config.place_ball:
+            placement = free_spot(
+                self.field,
+                placement,
+                np.concatenate([sim.robot_pos("blue"), sim.robot_pos("yellow")]),
+                self.config.robot_radius + sim.config.ball.radius + 0.02,
+                self.config.placement_margin,
+            )
             sim.place_ball(placement)
         self._set_stage(stage, team, sim.time, placement)
         self._restart_pos = placement.copy()
@@ -250,12 +258,19 @@ class Referee:
                     self._set_stage(Stage.RUNNING, None, ev.time, ev.position)
                     self._double_touch = who
                     self._double_touch_since = ev.time
+                    self._double_touch_pos = np.array(ev.position)
                 continue
             if self._double_touch is None:
                 continue
             if who != self._double_touch:
                 self._double_touch = None
-            elif self.config.double_touch and ev.time > self._double_touch_since + 1e-9:
+            elif (
+                self.config.double_touch
+                and ev.time > self._double_touch_since + 1e-9
+                and float(np.hypot(*(np.array(ev.position) - self._double_touch_pos)))
+                >= self.config.release_distance
+            ):
+                # (SSL: a touch before the ball moved release_distance is not a second touch)
                 self._emit(
                     "foul", ev.team, ev.robot, ev.time, ev.position, foul=Foul.DOUBLE_TOUCH.value
                 )
@@ -273,6 +288,7 @@ class Referee:
             self._set_stage(Stage.RUNNING, None, sim.time, ball3[:2])
             self._double_touch = touch
             self._double_touch_since = sim.time
+            self._double_touch_pos = ball3[:2].copy()
 
     def _ball_speed(self, sim: Simulation, events: Sequence[Event]) -> bool:
         for ev in events:
@@ -385,6 +401,30 @@ def ball_out_line(field: Field, ball_pos: ArrayLike, radius: float = 0.0215) -> 
     if y < -field.half_width - radius:
         return "touch_line_neg_y"
     return None
+
+
+def free_spot(
+    field: Field, pos: ArrayLike, robots: ArrayLike, clearance: float, margin: float = 0.2
+) -> FloatArray:
+    """``pos`` (2,), or the nearest point on rings around it (every 5 cm up to 1 m, 16
+    directions) that is ``clearance`` [m] away from every robot centre in ``robots`` (k, 2)
+    and still a legal restart position (:func:`restart_position`). Placing the ball onto a
+    robot would overlap them."""
+    p = np.asarray(pos, dtype=np.float64).reshape(2)
+    rob = np.asarray(robots, dtype=np.float64).reshape(-1, 2)
+    if not len(rob) or np.min(np.hypot(*(rob - p).T)) >= clearance:
+        return p
+    angles = np.linspace(0.0, 2 * np.pi, 16, endpoint=False)
+    ring = np.stack([np.cos(angles), np.sin(angles)], axis=-1)
+    for radius in np.arange(0.05, 1.0001, 0.05):
+        candidates = np.array([restart_position(field, c, margin) for c in p + radius * ring])
+        gaps = np.min(np.linalg.norm(candidates[:, None, :] - rob[None], axis=-1), axis=1)
+        ok = np.flatnonzero(gaps >= clearance)
+        if len(ok):
+            best = ok[np.argmin(np.linalg.norm(candidates[ok] - p, axis=-1))]
+            result: FloatArray = candidates[best]
+            return result
+    return p
 
 
 def restart_position(field: Field, pos: ArrayLike, margin: float = 0.2) -> FloatArray:

@@ -46,7 +46,7 @@ class SkillConfig:
 
     approach_distance: float = 0.2
     align_tolerance: float = 0.1
-    area_margin: float = 0.05
+    area_margin: float = 0.1
     intercept_horizon: float = 4.0
     intercept_dt: float = 0.05
     reaction_time: float = 0.0
@@ -258,12 +258,43 @@ def move_to(
     goal = _legal(world, r, _point(target, "target"), cfg)
     if orientation is None:
         orientation = _angle(world.ball_pos - world.our_pos[r])
+    cap = area_speed_cap(world, r, goal)
+    if cap is not None:
+        max_speed = cap if max_speed is None else min(max_speed, cap)
     return RobotCommand(
         (float(goal[0]), float(goal[1])),
         float(orientation),
         dribble=dribble,
         max_speed=max_speed,
     )
+
+
+def area_speed_cap(world: WorldState, robot: int, goal: FloatArray) -> float | None:
+    """Speed cap [m/s] so robot ``robot`` can still brake (``brk_max``) before touching a
+    penalty area it may not enter, when it heads towards one (``None``: no cap needed).
+
+    Targets are kept outside, but a fast robot whose target jumps along an area's edge would
+    otherwise overshoot into it."""
+    pos, vel = world.our_pos[robot], world.our_vel[robot]
+    f = world.field
+    front = f.half_length - f.penalty_area_depth - ROBOT_RADIUS
+    half_w = f.penalty_area_width / 2 + ROBOT_RADIUS
+    keeper = world.our_keeper is not None and robot == world.our_keeper
+    cap: float | None = None
+    for sign in (1.0, -1.0) if not keeper else (1.0,):
+        x = sign * float(pos[0])
+        nearest = np.array([sign * max(x, front), min(max(float(pos[1]), -half_w), half_w)])
+        gap = pos - nearest
+        dist = float(np.hypot(gap[0], gap[1]))
+        if dist > 1.0 or dist < 1e-9:
+            continue
+        towards = -gap / dist
+        if float(towards @ vel) <= 0 and float(towards @ (goal - pos)) <= 0:
+            continue
+        room = max(dist - 0.06, 0.0)
+        limit = max(math.sqrt(2.0 * world.our_limits.brk_max * room), 0.3)
+        cap = limit if cap is None else min(cap, limit)
+    return cap
 
 
 def kick_to(
@@ -559,6 +590,7 @@ def intercept_ball(
 __all__ = [
     "KickCommand",
     "SkillConfig",
+    "area_speed_cap",
     "ball_at_dribbler",
     "intercept_ball",
     "intercept_points",

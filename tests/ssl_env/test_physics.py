@@ -365,19 +365,19 @@ def test_redirect_kicks_on_contact_towards_the_orientation() -> None:
     assert direction == pytest.approx(facing, abs=0.05)
 
 
-def test_another_robot_pressing_on_the_ball_knocks_it_loose() -> None:
+def test_another_robot_pressing_on_a_held_ball_is_stopped_by_it() -> None:
     sim = Simulation(FIELD, 1, 1)
     sim.reset(ball_at_front(), [[0.0, 0.0]], [[0.5, 0.0]])
     sim.set_command("blue", 0, RobotCommand((0.0, 0.0), 0.0, dribble=True))
     run(sim, 10)
     assert sim.possession == ("blue", 0)
-    sim.set_command("yellow", 0, RobotCommand((0.0, 0.0), math.pi))
-    lost = False
+    sim.set_command("yellow", 0, RobotCommand((0.0, 0.0), math.pi, dribble=True))
     for _ in range(90):
         sim.step(rng())
-        lost = lost or sim.possession is None
         assert sim.max_penetration() < 0.01
-    assert lost
+        assert sim.possession == ("blue", 0)
+    gap = sim.robot_pos("yellow")[0, 0] - sim.ball_pos[0]
+    assert gap == pytest.approx(FRONT + BALL_R, abs=0.01)  # front to front with the ball between
 
 
 # ----------------------------------------------------------------------------- read-outs and state
