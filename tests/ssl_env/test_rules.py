@@ -11,7 +11,15 @@ from heuristics.geometry import Field
 from heuristics.passes import KickType
 from heuristics.world import GameState
 from ssl_env.physics import Event, KickCommand, PhysicsConfig, RobotCommand, Simulation
-from ssl_env.rules import Foul, Referee, RulesConfig, Stage, ball_out_line, restart_position
+from ssl_env.rules import (
+    Foul,
+    Referee,
+    RulesConfig,
+    Stage,
+    ball_out_line,
+    free_spot,
+    restart_position,
+)
 
 FIELD = Field.div_a()
 NONE = np.zeros((0, 2))
@@ -173,3 +181,19 @@ def test_helpers_and_bad_input() -> None:
         Referee(FIELD).game_state("red")
     with pytest.raises(ValueError, match="max_ball_speed"):
         RulesConfig(max_ball_speed=0.0)
+
+
+def test_restart_ball_is_placed_clear_of_robots() -> None:
+    robots = np.array([[1.0, 4.3], [1.2, 4.3]])
+    spot = free_spot(FIELD, [1.0, 4.3], robots, 0.13)
+    assert np.min(np.linalg.norm(robots - spot, axis=1)) >= 0.13
+    assert FIELD.is_inside(spot, margin=-0.19)
+    np.testing.assert_allclose(free_spot(FIELD, [0.0, 0.0], robots, 0.13), [0.0, 0.0])
+    # through the referee: the ball goes out where a robot stands at the restart spot
+    sim = Simulation(FIELD, 1, 0)
+    sim.reset([1.0, 4.45], [[1.0, 4.3]], NONE, ball_vel=[0.0, 1.0])
+    ref = Referee(FIELD)
+    play(sim, ref, 30)
+    assert ref.stage is Stage.FREE_KICK
+    assert np.linalg.norm(sim.ball_pos - sim.robot_pos("blue")[0]) >= 0.13 - 1e-6
+    assert sim.max_penetration() < 0.01

@@ -217,3 +217,13 @@ def test_robots_drive_around_a_forbidden_penalty_area() -> None:
     # straight towards the area's front edge: no detour
     direct = skills.route_around_penalty_areas(FIELD, (3.0, 0.0), (4.06, 0.0), False, 0.05)
     assert direct == (4.06, 0.0)
+
+
+def test_speed_is_capped_towards_a_forbidden_area_only() -> None:
+    sim = Simulation(FIELD, 1, 0)
+    sim.reset([0.0, 4.0], [[3.6, 0.0]], NONE)  # 0.42 m before the +x area (with robot radius)
+    world = sim.world_state("blue", our_keeper=None)
+    towards = skills.move_to(world, 0, (5.0, 0.0))
+    assert towards.max_speed is not None and towards.max_speed < 3.0
+    away = skills.move_to(world, 0, (0.0, 0.0))
+    assert away.max_speed is None
