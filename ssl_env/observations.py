@@ -143,6 +143,12 @@ class ObservationLayout:
         low[ball.start + 4] = 0.0  # height >= 0
         return low, high
 
+    @cached_property
+    def teammate_index(self) -> NDArray[np.int64]:
+        """(n, n - 1): row i lists every own robot but i, by id."""
+        n = self.n_blue
+        return np.array([[j for j in range(n) if j != i] for i in range(n)], dtype=np.int64)
+
     def slot_view(self, vector: NDArray[np.float32]) -> NDArray[np.float32]:
         """(K, 15) view of the slot block of a single observation vector."""
         return vector[self.offsets["slots"]].reshape(self.k, self.SLOT_WIDTH)
@@ -269,9 +275,7 @@ def build_observations(
 
     if n > 1:
         mate_rows = np.column_stack([pos, vel, has_ball, keeper])  # (n, 6)
-        # Row i lists every robot but i, by id: index matrix (n, n-1).
-        others = np.array([[j for j in range(n) if j != i] for i in range(n)], dtype=np.int64)
-        obs[:, layout.offsets["teammates"]] = mate_rows[others].reshape(n, -1)
+        obs[:, layout.offsets["teammates"]] = mate_rows[layout.teammate_index].reshape(n, -1)
 
     if m > 0:
         their_keeper = np.zeros(m)
