@@ -83,6 +83,7 @@ def test_stable_baselines3_check_env(name: str) -> None:
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         sb3_check_env(PassSelectFlatEnv(name), warn=True)
+        sb3_check_env(PassSelectEnv(name), warn=True)  # the Dict (MultiInputPolicy) variant
 
 
 def test_gymnasium_ids_are_registered_on_import() -> None:
