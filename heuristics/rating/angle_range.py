@@ -380,25 +380,45 @@ def _involved(batch: PassBatch, ctx: RatingContext) -> BoolArray | None:
     return result
 
 
+def rate_multiple(
+    origins: FloatArray,
+    time_to_kick: FloatArray,
+    ctx: RatingContext,
+    exclude: BoolArray | None = None,
+) -> UncoveredRanges:
+    """Uncovered ranges of their goal from ``origins`` (N, 2) [m] (spec §9.5 ``rateMultiple``).
+
+    ``time_to_kick`` (N,) [s] is the time the obstacles get to react; ``exclude`` (N, k) masks
+    considered bots (rows of ``ctx.bots``) that are no obstacle for that origin. The best range
+    score per origin is :attr:`UncoveredRanges.best` (the spec's ``rate``), the goal points are
+    :attr:`UncoveredRanges.target`.
+    """
+    o = np.asarray(origins, dtype=np.float64)
+    if o.ndim != 2 or o.shape[1] != 2 or not np.all(np.isfinite(o)):
+        raise ValueError(f"origins must be finite points of shape (N, 2), got {o.shape}")
+    ttk = np.broadcast_to(np.asarray(time_to_kick, dtype=np.float64), (o.shape[0],))
+    if not np.all(np.isfinite(ttk) & (ttk >= 0)):
+        raise ValueError("time_to_kick must be finite and >= 0")
+    if exclude is not None and np.shape(exclude) != (o.shape[0], len(ctx.bots)):
+        raise ValueError(
+            f"exclude must have shape ({o.shape[0]}, {len(ctx.bots)}), got {np.shape(exclude)}"
+        )
+    centre, radius, active = obstacle_circles(o, ttk, ctx, exclude)
+    posts = ctx.world.field.their_goal_posts
+    return uncovered_ranges(
+        o, posts[0], posts[1], centre, radius, active, ctx.config.angle_range.probably_a_goal_angle
+    )
+
+
 def _rate_points(
-    points: FloatArray, owner: np.ndarray, batch: PassBatch, ctx: RatingContext
+    points: FloatArray, owner: NDArray[np.int64], batch: PassBatch, ctx: RatingContext
 ) -> UncoveredRanges:
     """Uncovered ranges from ``points`` (N, 2), each belonging to pass ``owner[i]``."""
     gk = ctx.config.goal_kick
     ttk = (batch.preparation_time + gk.time_to_kick_factor * batch.duration)[owner]
     involved = _involved(batch, ctx)
     exclude = None if involved is None else involved[owner]
-    centre, radius, active = obstacle_circles(points, ttk, ctx, exclude)
-    posts = ctx.world.field.their_goal_posts
-    return uncovered_ranges(
-        points,
-        posts[0],
-        posts[1],
-        centre,
-        radius,
-        active,
-        ctx.config.angle_range.probably_a_goal_angle,
-    )
+    return rate_multiple(points, ttk, ctx, exclude)
 
 
 def _source_target_ranges(

@@ -250,3 +250,21 @@ def test_batch_equals_single_pass_ratings() -> None:
             RATERS[rating].rate(b.take([i]), RatingContext.build(world))[0] for i in range(len(b))
         ]
         np.testing.assert_allclose(together, alone, atol=1e-12)
+
+
+def test_rate_multiple_public_api() -> None:
+    w = _world([(-5.5, 0.0), (-0.1, 0.0), (2.0, 3.0)], [(4.0, 0.0), *FAR])
+    ctx = RatingContext.build(w)
+    from heuristics.rating.angle_range import rate_multiple
+
+    u = rate_multiple(np.array([[3.0, 0.0], [3.0, 2.5]]), np.array([0.5, 0.5]), ctx)
+    assert u.valid.shape[0] == 2
+    # the opponent at (4, 0) splits the view from (3, 0) into two ranges
+    assert u.valid[0].sum() == 2
+    assert np.all(np.abs(u.target[u.valid][:, 0] - 6.0) < 1e-9)
+    with pytest.raises(ValueError, match="origins"):
+        rate_multiple(np.zeros(3), np.zeros(1), ctx)
+    with pytest.raises(ValueError, match="time_to_kick"):
+        rate_multiple(np.zeros((1, 2)), np.array([-1.0]), ctx)
+    with pytest.raises(ValueError, match="exclude"):
+        rate_multiple(np.zeros((1, 2)), np.zeros(1), ctx, np.zeros((1, 1), bool))
