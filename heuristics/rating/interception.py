@@ -218,7 +218,7 @@ class InterceptionConfig:
     _R_FAST,
     _R_SLOW,
     _V0,
-    _VMAX,
+    _VF,
     _T1F,
     _H1F,
     _T12F,
@@ -232,16 +232,20 @@ class InterceptionConfig:
     _TB,
     _STOP,
     _TACC2,
-) = range(22)
-_N_BOT_COLS = 22
+    _VB,
+) = range(23)
+_N_BOT_COLS = 23
 
 
-def _trapz(v0: FloatArray, v1: FloatArray, s3: float, a: FloatArray) -> tuple[FloatArray, ...]:
-    """TRAPZ bang-bang (spec §4.1) from 0 at ``v0`` to ``s3`` cruising at ``v1``.
+def _trapz(v0: FloatArray, v_max: FloatArray, s3: float, a: FloatArray) -> tuple[FloatArray, ...]:
+    """Bang-bang (spec §4.1) from 0 at speed ``v0`` >= 0 towards ``s3`` = ±20 m.
 
-    Valid when the target is far enough for a cruise phase (true for ±20 m and SSL limits).
-    Returns (t1, a1/2, t1 + t2, a3/2, t3).
+    TRAPZ cruising at ``±v_max``, or TRI (no cruise) when the target is too close for
+    reaching ``v_max``: then the peak speed ``sqrt(a·|s3| + v0²/2)`` takes its place.
+    Returns (t1, a1/2, t1 + t2, a3/2, t3, |cruise speed|).
     """
+    peak = np.sqrt(a * abs(s3) + 0.5 * v0 * v0)
+    v1 = np.sign(s3) * np.minimum(v_max, np.maximum(peak, v0 if s3 > 0 else 0.0))
     a1 = np.where(v0 > v1, -a, a)
     a3 = np.where(v1 > 0, -a, a)
     t1 = (v1 - v0) / a1
@@ -249,7 +253,7 @@ def _trapz(v0: FloatArray, v1: FloatArray, s3: float, a: FloatArray) -> tuple[Fl
     s1 = 0.5 * (v0 + v1) * t1
     s2 = s3 - 0.5 * v1 * t3
     t2 = np.maximum((s2 - s1) / v1, 0.0)
-    return t1, 0.5 * a1, t1 + t2, 0.5 * a3, t3
+    return t1, 0.5 * a1, t1 + t2, 0.5 * a3, t3, np.abs(v1)
 
 
 @dataclass(frozen=True, eq=False)
@@ -301,11 +305,24 @@ class InterceptionBots:
         t[:, _R_FAST] = np.where(ours, np.inf, config.fast_reaction_time)
         t[:, _R_SLOW] = np.where(ours, np.inf, config.slow_reaction_time)
         t[:, _V0] = v0
-        t[:, _VMAX] = v_max
-        t1, h1, t12, h3, t3 = _trapz(v0, v_max, LARGE_DISTANCE, acc)
-        t[:, _T1F], t[:, _H1F], t[:, _T12F], t[:, _H3F], t[:, _T3F] = t1, h1, t12, h3, t3
-        t1, h1, t12, h3, t3 = _trapz(v0, -v_max, -LARGE_DISTANCE, acc)
-        t[:, _T1B], t[:, _H1B], t[:, _T12B], t[:, _H3B], t[:, _T3B] = t1, h1, t12, h3, t3
+        t1, h1, t12, h3, t3, vc = _trapz(v0, v_max, LARGE_DISTANCE, acc)
+        t[:, _T1F], t[:, _H1F], t[:, _T12F], t[:, _H3F], t[:, _T3F], t[:, _VF] = (
+            t1,
+            h1,
+            t12,
+            h3,
+            t3,
+            vc,
+        )
+        t1, h1, t12, h3, t3, vc = _trapz(v0, v_max, -LARGE_DISTANCE, acc)
+        t[:, _T1B], t[:, _H1B], t[:, _T12B], t[:, _H3B], t[:, _T3B], t[:, _VB] = (
+            t1,
+            h1,
+            t12,
+            h3,
+            t3,
+            vc,
+        )
         t[:, _TB] = speed / config.slow_brk
         t[:, _STOP] = 0.5 * speed * t[:, _TB]
         t[:, _TACC2] = 2.0 * np.maximum(config.slow_vel - speed, 0.0) / config.slow_acc
@@ -335,23 +352,37 @@ def _fast(
     """Fast robot at horizons ``t_h`` with reaction ``r_react``: (centre offset, dyn. radius)."""
     tm = np.maximum(t_h - r_react, 0.0)
     d_react = _col(p, _SPEED) * (t_h - tm)
-    v0, vmax = _col(p, _V0), _col(p, _VMAX)
+    v0, vf, vb = _col(p, _V0), _col(p, _VF), _col(p, _VB)
     t1f, t1b = _col(p, _T1F), _col(p, _T1B)
     tau = np.minimum(tm, t1f)
-    f = tau * (v0 + _col(p, _H1F) * tau) + vmax * np.maximum(tm - t1f, 0.0)
+    f = tau * (v0 + _col(p, _H1F) * tau) + vf * np.maximum(tm - t1f, 0.0)
     tau = np.minimum(tm, t1b)
-    b = tau * (v0 + _col(p, _H1B) * tau) - vmax * np.maximum(tm - t1b, 0.0)
+    b = tau * (v0 + _col(p, _H1B) * tau) - vb * np.maximum(tm - t1b, 0.0)
     if phase3:
         # the final braking towards ±20 m (and standing there) for very long horizons
-        for sign, t12, h3, t3 in ((1.0, _T12F, _H3F, _T3F), (-1.0, _T12B, _H3B, _T3B)):
+        for sign, t12, h3, t3, vc in ((1.0, _T12F, _H3F, _T3F, vf), (-1.0, _T12B, _H3B, _T3B, vb)):
             over = np.maximum(tm - _col(p, t12), 0.0)
             tau3 = np.minimum(over, _col(p, t3))
-            corr = _col(p, h3) * tau3 * tau3 - sign * vmax * (over - tau3)
+            corr = _col(p, h3) * tau3 * tau3 - sign * vc * (over - tau3)
             if sign > 0:
                 f = f + corr
             else:
                 b = b + corr
     return d_react + 0.5 * (f + b), 0.5 * (f - b)
+
+
+def _fast_radius(table: FloatArray, rows: IntArray, t_h: FloatArray) -> FloatArray:
+    """Dynamic radius of the fast robots ``table[rows]`` at horizons ``t_h`` (same shape),
+    without the final braking phase (callers check that no horizon reaches it)."""
+    tm = np.maximum(t_h - table[rows, _R_FAST], 0.0)
+    v0, vf, vb = table[rows, _V0], table[rows, _VF], table[rows, _VB]
+    t1f, t1b = table[rows, _T1F], table[rows, _T1B]
+    tau = np.minimum(tm, t1f)
+    f = tau * (v0 + table[rows, _H1F] * tau) + vf * np.maximum(tm - t1f, 0.0)
+    tau = np.minimum(tm, t1b)
+    b = tau * (v0 + table[rows, _H1B] * tau) - vb * np.maximum(tm - t1b, 0.0)
+    result: FloatArray = 0.5 * (f - b)
+    return result
 
 
 def _slow(
@@ -908,51 +939,60 @@ def _collect_jobs(
     s_lo, s_hi, i_rng, i_seg, s_ok = _sub_ranges(ranges, valid, profiles)
     bots = ctx.intercept
     pair_pass, pair_bot = np.nonzero(cand)
-    p = bots.table[pair_bot]  # (P, cols)
     marker = bots.is_marker[pair_bot]
     pp = prep[pair_pass]
     shift = np.where(marker, pp, 0.0)  # (P,)
     add = pp - shift
-    lo, hi, ok = s_lo[pair_pass], s_hi[pair_pass], s_ok[pair_pass]  # (P, S)
+    # every (pair, piece of its pass's ranges), flattened: E entries
+    rep = s_ok.sum(axis=1)[pair_pass]
+    e_pair = np.repeat(np.arange(pair_pass.size), rep)
+    e_sub = np.arange(e_pair.size) - (np.cumsum(rep) - rep)[e_pair]
+    e_pass = pair_pass[e_pair]
+    e_bot = pair_bot[e_pair]
+    lo, hi = s_lo[e_pass, e_sub], s_hi[e_pass, e_sub]
     skipped: FloatArray = np.full(n, np.inf)
     if (
         cfg.skip_by_bound
         and cfg.rate_combination is RateCombination.SMALLEST
         and factor > 0
         and _prunable(cfg, ctx)
+        and e_pair.size
     ):
-        # skip (pass, robot, sub-range) whose score provably stays >= the pass's cut-off U
-        # (1, or 1 + chip penalty): ball sub-segment farther than κ·r_fast(end) from the
-        # bounding circle of the centre path (centre offset in [0, v·t])
-        cut = 1.0 + cfg.chip_kick_penalty * batch.is_chip[pair_pass]
-        kappa = np.maximum(1.0, cut / factor)[:, None]
+        # skip (pass, robot, piece) whose score provably stays >= the pass's cut-off U
+        # (1, or 1 + chip penalty): ball piece farther than κ·r_fast(end) from the bounding
+        # circle of the centre path (centre offset in [0, v·t])
+        cut = 1.0 + cfg.chip_kick_penalty * batch.is_chip[e_pass]
+        kappa = np.maximum(1.0, cut / factor)
         pos_lo = profiles.position(batch.source, s_lo)  # (n, S, 2)
         pos_hi = profiles.position(batch.source, s_hi)
-        ax, ay = pos_lo[pair_pass, :, 0], pos_lo[pair_pass, :, 1]
-        ex, ey = pos_hi[pair_pass, :, 0] - ax, pos_hi[pair_pass, :, 1] - ay
-        th = hi + shift[:, None]
-        half = 0.5 * _col(p, _SPEED) * th
-        mx = _col(p, _PX) + _col(p, _DX) * half
-        my = _col(p, _PY) + _col(p, _DY) * half
+        ax, ay = pos_lo[e_pass, e_sub, 0], pos_lo[e_pass, e_sub, 1]
+        ex, ey = pos_hi[e_pass, e_sub, 0] - ax, pos_hi[e_pass, e_sub, 1] - ay
+        th = hi + shift[e_pair]
+        t = bots.table
+        half = 0.5 * t[e_bot, _SPEED] * th
+        mx = t[e_bot, _PX] + t[e_bot, _DX] * half
+        my = t[e_bot, _PY] + t[e_bot, _DY] * half
         # fast circle without the extra reaction time: it contains every circle used below
-        _, r_dyn = _fast(p, th, _col(p, _R_FAST), bool(th.max(initial=0.0) > bots.min_cruise_end))
-        r_dyn = np.where(bots.is_ours[pair_bot][:, None], 0.0, r_dyn)
+        long = bool(th.max(initial=0.0) > bots.min_cruise_end)
+        if long:
+            r_dyn = _fast(t[e_bot], th[:, None], t[e_bot, _R_FAST, None], True)[1][:, 0]
+        else:
+            r_dyn = _fast_radius(t, e_bot, th)
+        r_dyn = np.where(bots.is_ours[e_bot], 0.0, r_dyn)
         e2 = ex * ex + ey * ey
         lam = np.clip(((mx - ax) * ex + (my - ay) * ey) / np.where(e2 > 0, e2, 1.0), 0.0, 1.0)
         gap = np.hypot(mx - ax - lam * ex, my - ay - lam * ey) - half
-        far = ok & (gap >= kappa * (cfg.dist_to_robot + r_dyn))
+        far = gap >= kappa * (cfg.dist_to_robot + r_dyn)
         # a skipped part where both circles coincide (own robots; normal opponents during our
         # preparation) still scores exactly 1
-        r_lo = np.take_along_axis(ranges[..., 0], i_rng, 1)[pair_pass]
-        binary = bots.is_ours[pair_bot][:, None] | (
-            ~marker[:, None] & (np.maximum(lo, r_lo + cfg.time_tolerance) < pp[:, None])
+        r_lo = ranges[e_pass, i_rng[e_pass, e_sub], 0]
+        binary = bots.is_ours[e_bot] | (
+            ~marker[e_pair] & (np.maximum(lo, r_lo + cfg.time_tolerance) < pp[e_pair])
         )
-        has_one = (far & binary).any(axis=1)
-        skipped[pair_pass[has_one]] = 1.0
-        ok = ok & ~far
-    i_pair, i_sub = np.nonzero(ok)
-    i_pass = pair_pass[i_pair]
-    lo, hi = lo[i_pair, i_sub], hi[i_pair, i_sub]
+        skipped[e_pass[far & binary]] = 1.0
+        keep = np.flatnonzero(~far)
+        e_pair, e_sub, e_pass, lo, hi = e_pair[keep], e_sub[keep], e_pass[keep], lo[keep], hi[keep]
+    i_pair, i_sub, i_pass = e_pair, e_sub, e_pass
     rng_idx = i_rng[i_pass, i_sub]
     rl, rh = ranges[i_pass, rng_idx, 0], ranges[i_pass, rng_idx, 1]
     tl = cfg.time_tolerance + cfg.relative_time_tolerance * np.abs(rl)
@@ -968,7 +1008,7 @@ def _collect_jobs(
     sc_lo = np.where(empty, lo, sc_lo)
     sc_hi = np.where(empty, lo - 1.0, sc_hi)
     seg = i_seg[i_pass, i_sub]
-    table = p[i_pair]
+    table = bots.table[pair_bot[i_pair]]
     params = np.empty((i_pass.size, _N_BOT_COLS + 11))
     params[:, :_N_BOT_COLS] = table
     params[:, _WX] = table[:, _PX] - batch.source[i_pass, 0]

@@ -351,3 +351,44 @@ def test_skipping_by_bound_does_not_change_the_scores(seed: int) -> None:
     full = interception_scores(b, RatingContext.build(world, full_cfg))
     np.testing.assert_allclose(fast, full, atol=2e-3)
     assert np.array_equal(fast == 0, full == 0)
+
+
+@pytest.mark.parametrize(
+    ("v_max", "acc", "speed"),
+    [
+        (3.0, 3.5, 0.0),
+        (3.0, 3.5, 2.0),
+        (5.0, 1.0, 0.0),
+        (5.0, 1.0, 4.0),
+        (2.0, 0.5, 2.1),
+        (3.0, 2.0, 4.5),
+    ],
+)
+def test_fast_circles_agree_with_moving_robot_up_to_long_horizons(
+    v_max: float, acc: float, speed: float
+) -> None:
+    # covers the cruise phase, the final braking towards ±20 m and triangular profiles (no
+    # cruise when v_max² / acc is large)
+    from heuristics.rating import interception as itc
+
+    cfg = InterceptionConfig()
+    vel = np.array([[speed * 0.8, speed * 0.6]])
+    bots = itc.InterceptionBots.build(
+        np.array([[0.5, -0.5]]),
+        vel,
+        np.zeros(1, bool),
+        np.zeros(1, np.int64),
+        np.array([v_max]),
+        np.array([acc]),
+        np.zeros(1, bool),
+        cfg,
+    )
+    p = bots.table
+    t = np.linspace(0.0, 14.0, 141)[None, :]
+    c, r = itc._fast(p, t, itc._col(p, itc._R_FAST), True)
+    robot = accelerating_robot(np.array([0.5, -0.5]), vel[0], v_max, acc, cfg.dist_to_robot, 0.0)
+    centre, radius = robot.horizon(t[0])
+    d = p[0, itc._DX : itc._DY + 1]
+    np.testing.assert_allclose(np.array([0.5, -0.5]) + c[0][:, None] * d, centre, atol=1e-6)
+    np.testing.assert_allclose(r[0] + cfg.dist_to_robot, radius, atol=1e-6)
+    np.testing.assert_allclose(itc._fast_radius(p, np.zeros(1, np.int64), t[0][:10]), r[0][:10])
