@@ -351,6 +351,11 @@ _KICK_NO_CAPTURE = 0.1
 """A kicker cannot capture the ball again for this long after its kick [s]."""
 _HOLD_GAP = 0.0005
 _DROP_NO_CAPTURE = 0.25
+_ROBOT_SPEED_BOUND = 5.0
+"""No robot moves faster than this [m/s] (v_max 3 plus being pushed), for contact look-ahead."""
+_cp_space_step = pymunk.space.lib.cpSpaceStep  # type: ignore[attr-defined]
+"""Chipmunk's step. Called directly (pymunk's ``Space.step`` only adds bookkeeping for
+objects added or removed in callbacks, which this simulation never does)."""
 _AWAY_SPEED = 0.1
 """A ball leaving the dribbler faster than this [m/s] (e.g. after a bounce) is not captured."""
 """A robot that lost the ball against a wall cannot capture it again for this long [s]."""
@@ -365,6 +370,8 @@ _ROBOT_FILTER = pymunk.ShapeFilter(
     categories=_CAT_ROBOT, mask=_CAT_WALL | _CAT_GOAL | _CAT_ROBOT | _CAT_BALL
 )
 _WALL_FILTER = pymunk.ShapeFilter(categories=_CAT_WALL)
+_ROBOT_QUERY = pymunk.ShapeFilter(mask=_CAT_ROBOT)
+_GOAL_QUERY = pymunk.ShapeFilter(mask=_CAT_GOAL)
 _GOAL_FILTER = pymunk.ShapeFilter(categories=_CAT_GOAL)
 
 _READ_FIELDS = (
@@ -643,7 +650,7 @@ class Simulation:
     def _build_space(self) -> None:
         cfg = self.config
         space = pymunk.Space()
-        space.iterations = 30
+        space.iterations = 40
         space.collision_slop = 0.0005
         # pymunk's default pushes overlaps apart by ~10 % per 1/60 s; resolve 30 % per step
         space.collision_bias = 0.7 ** (1.0 / cfg.substep_dt)
@@ -938,15 +945,55 @@ class Simulation:
             pymunk.batch.set_space_bodies(self._space, _WRITE_FIELDS, self._write_buf)
             self._check_dribblers(pos, rows[:, self._col_ang], rng)
         h = cfg.substep_dt
-        for k in range(cfg.substeps):
-            self._substep_time = self._time + k * h
-            self._substep(h, rng)
+        if self._ball_untouchable(pos if self._n else None):
+            self._free_ball_frame(h)
+        else:
+            for k in range(cfg.substeps):
+                self._substep_time = self._time + k * h
+                self._substep(h, rng)
         self._frame += 1
         self._time = self._time + cfg.frame_dt
         self._cache = None
         self._keep_ball_inside()
         self._remember()
         return self._events
+
+    def _ball_untouchable(self, robot_pos: FloatArray | None) -> bool:
+        """Whether nothing can touch the ball during this frame: free on the ground, and
+        farther from every robot, wall and goal than both can travel in a frame."""
+        if self._holder is not None or self._pending is not None or self._band or self._ghost:
+            return False
+        if self._z > 0.0 or self._vz > 0.0:
+            return False
+        cfg = self.config
+        r = cfg.ball.radius
+        travel = math.hypot(self._bv[0], self._bv[1]) * cfg.frame_dt + 0.01
+        bx, by = self._ball.position
+        f = self.field
+        if abs(bx) > f.half_length - r - travel or abs(by) > f.half_width + f.boundary_width - (
+            r + travel
+        ):
+            return False
+        if robot_pos is None:
+            return True
+        reach = cfg.robot_radius + r + travel + _ROBOT_SPEED_BOUND * cfg.frame_dt
+        dx = robot_pos[:, 0] - bx
+        dy = robot_pos[:, 1] - by
+        return bool(np.min(dx * dx + dy * dy) > reach * reach)
+
+    def _free_ball_frame(self, h: float) -> None:
+        """A frame in which nothing can touch the ball: its exact flat-model motion over the
+        whole frame, the substeps stepped without per-substep Python work."""
+        dt = self.config.frame_dt
+        dx, dy, vx, vy, wx, wy = ball_ground_motion(self._bv, self._spin, dt, self.config.ball)
+        self._ball.velocity = (dx / dt, dy / dt)
+        self._substep_time = self._time
+        step, space = _cp_space_step, self._space._space
+        for _ in range(self.config.substeps):
+            step(space, h)
+        self._bv = (vx, vy)
+        self._spin = (wx, wy)
+        self._ball.velocity = self._bv
 
     def _substep(self, h: float, rng: np.random.Generator) -> None:
         ball = self._ball
@@ -961,7 +1008,7 @@ class Simulation:
                 if not self._hold(g):
                     self._drop(g)
         if self._holder is not None:
-            self._space.step(h)
+            _cp_space_step(self._space._space, h)
             self._resolve_pending(rng)
             return
         if self._z > 0.0 or self._vz > 0.0:
@@ -972,7 +1019,7 @@ class Simulation:
             self._spin = (wx, wy)
         ax, ay = dx / h, dy / h
         ball.velocity = (ax, ay)
-        self._space.step(h)
+        _cp_space_step(self._space._space, h)
         if self._pending is not None:
             self._resolve_pending(rng)
             return
@@ -1041,15 +1088,16 @@ class Simulation:
         return (float(x), float(y))
 
     def _room_for_ball(self, x: float, y: float) -> bool:
-        """Whether a ball centred at (x, y) overlaps neither the boundary nor a goal wall."""
+        """Whether a ball centred at (x, y) overlaps no wall, goal wall, or robot (by more
+        than a few mm: the holder's own front is ``_HOLD_GAP`` away)."""
         if not self._inside_walls(x, y):
+            return False
+        r = self.config.ball.radius
+        if self._space.point_query_nearest((x, y), r - 0.003, _ROBOT_QUERY) is not None:
             return False
         if abs(x) < self.field.half_length - 0.05:
             return True
-        hit = self._space.point_query_nearest(
-            (x, y), self.config.ball.radius, pymunk.ShapeFilter(mask=_CAT_GOAL)
-        )
-        return hit is None
+        return self._space.point_query_nearest((x, y), r, _GOAL_QUERY) is None
 
     def _inside_walls(self, x: float, y: float) -> bool:
         walls = self.field.rect_with_boundary
