@@ -12,7 +12,10 @@ key                       value
 ``state_dict``            the actor's tensors, keys of :func:`build_actor` (``"0.weight"`` ...)
 ========================  ===================================================================
 
-``metadata`` fields: ``observation_space`` (``{"type": "Box", "shape": [d], "dtype"}``),
+``metadata`` fields: ``observation_space`` (the env's observation, ``{"type": "Box",
+"shape": [d], "dtype"}``), ``heuristic_hint`` (bool: the network also reads
+:func:`heuristic_hint`, so its input is ``d + n`` wide and ``act`` needs
+``info["heuristic_action"]``),
 ``action_space`` (``{"type": "Discrete", "n": n}``), ``network`` (``{"hidden": [64, 64],
 "activation": "tanh"}``), ``scenario`` (name), ``env_overrides`` (dict), ``config`` (the training
 arguments), ``versions`` (package versions), ``timesteps`` (environment steps trained), and
@@ -52,6 +55,7 @@ __all__ = [
     "LearnedAgent",
     "build_actor",
     "describe_space",
+    "heuristic_hint",
     "load_checkpoint",
     "save_checkpoint",
 ]
@@ -59,6 +63,26 @@ __all__ = [
 CHECKPOINT_FORMAT = "ssl-pass-policy"
 CHECKPOINT_VERSION = 1
 _ACTIVATIONS = ("tanh", "relu")
+
+
+def heuristic_hint(info: Mapping[str, Any] | None, n_actions: int) -> np.ndarray:
+    """One-hot ``(n_actions,)`` float32 of ``info["heuristic_action"]``.
+
+    Policies trained with ``--heuristic-hint`` read it appended to the observation: the
+    heuristic's choice becomes an input feature, so behaviour cloning can match it exactly and
+    PPO learns *when to deviate* from it (a residual on the heuristic).
+    """
+    if info is None or "heuristic_action" not in info:
+        raise ValueError(
+            "this policy reads the heuristic's action as a feature: info['heuristic_action'] "
+            "is required (ssl_env puts it in every agent's info)"
+        )
+    action = int(info["heuristic_action"])
+    if not 0 <= action < n_actions:
+        raise ValueError(f"info['heuristic_action'] {action} is outside [0, {n_actions})")
+    hint = np.zeros(n_actions, dtype=np.float32)
+    hint[action] = 1.0
+    return hint
 
 
 class CheckpointError(ValueError):
@@ -190,8 +214,11 @@ class LearnedAgent:
         self.metadata = dict(metadata)
         self.deterministic = deterministic
         self.rng = rng if rng is not None else np.random.default_rng(seed)
-        self.obs_dim = int(self.metadata["observation_space"]["shape"][0])
         self.n_actions = int(self.metadata["action_space"]["n"])
+        self.uses_hint = bool(self.metadata.get("heuristic_hint", False))
+        self.obs_dim = int(self.metadata["observation_space"]["shape"][0]) + (
+            self.n_actions if self.uses_hint else 0
+        )
 
     @classmethod
     def load(
@@ -208,10 +235,9 @@ class LearnedAgent:
             raise CheckpointError(f"checkpoint observation space must be a 1-D Box, got {obs}")
         if act.get("type") != "Discrete":
             raise CheckpointError(f"checkpoint action space must be Discrete, got {act}")
+        n_in = int(obs["shape"][0]) + (int(act["n"]) if metadata.get("heuristic_hint") else 0)
         try:
-            actor = build_actor(
-                int(obs["shape"][0]), int(act["n"]), list(net["hidden"]), str(net["activation"])
-            )
+            actor = build_actor(n_in, int(act["n"]), list(net["hidden"]), str(net["activation"]))
             actor.load_state_dict(state_dict, strict=True)
         except (KeyError, RuntimeError, TypeError) as exc:
             raise CheckpointError(
@@ -243,7 +269,11 @@ class LearnedAgent:
             )
 
     def logits(self, features: np.ndarray) -> np.ndarray:
-        """Raw logits, shape ``(batch, n_actions)``, for features ``(batch, d)`` or ``(d,)``."""
+        """Raw logits ``(batch, n_actions)`` for network inputs ``(batch, d)`` or ``(d,)``.
+
+        ``d`` is the observation width, plus ``n_actions`` for the heuristic hint when the policy
+        uses one (:attr:`uses_hint`).
+        """
         import torch
 
         x = np.asarray(features, dtype=np.float32)
@@ -260,7 +290,10 @@ class LearnedAgent:
 
     def act(self, observation: Any, info: Mapping[str, Any] | None = None) -> int:
         """Greedy (or sampled) valid action for one observation."""
-        logits = self.logits(features_of(observation))[0]
+        features = features_of(observation)
+        if self.uses_hint:
+            features = np.concatenate([features, heuristic_hint(info, self.n_actions)])
+        logits = self.logits(features)[0]
         mask = action_mask_of(observation, info)
         if mask is not None:
             if mask.shape != logits.shape:

@@ -37,8 +37,9 @@ def discounted_returns(rewards: np.ndarray, dones: np.ndarray, gamma: float) -> 
 def collect_heuristic(venv: Any, steps: int, seed: int | None = None) -> dict[str, np.ndarray]:
     """Play the heuristic for at least ``steps`` live slot decisions.
 
-    Returns arrays: ``obs (M, d)``, ``actions (M,)``, ``masks (M, n)``, ``returns (M,)`` over
-    the ``M`` live samples (padding slots are dropped).
+    Returns arrays: ``obs (M, d)``, ``actions (M,)``, ``masks (M, n)``, ``returns (M,)``,
+    ``carrier (M,)`` (the env's ``info["is_carrier"]``, False if absent) over the ``M`` live
+    samples (padding slots are dropped).
     """
     from agents import HeuristicAgent
 
@@ -49,6 +50,7 @@ def collect_heuristic(venv: Any, steps: int, seed: int | None = None) -> dict[st
     n = venv.num_envs
     rounds = max(1, int(np.ceil(steps / n)))
     all_obs, all_act, all_mask, all_rew, all_done, all_live = [], [], [], [], [], []
+    all_carrier = []
     for _ in range(rounds):
         masks = venv.action_masks()
         live = venv.alive
@@ -64,6 +66,7 @@ def collect_heuristic(venv: Any, steps: int, seed: int | None = None) -> dict[st
         all_act.append(actions)
         all_mask.append(masks)
         all_live.append(live)
+        all_carrier.append([bool(info.get("is_carrier", False)) for info in venv.last_infos])
         obs, rewards, dones, _ = venv.step(actions)
         all_rew.append(rewards.astype(np.float64))
         all_done.append(dones.astype(np.float64))
@@ -75,6 +78,7 @@ def collect_heuristic(venv: Any, steps: int, seed: int | None = None) -> dict[st
         "actions": np.stack(all_act)[live_arr],
         "masks": np.stack(all_mask)[live_arr],
         "returns": returns[live_arr],
+        "carrier": np.array(all_carrier, dtype=bool)[live_arr],
     }
 
 

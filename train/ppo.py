@@ -74,6 +74,9 @@ class Args:
     """'maskable': sb3-contrib MaskablePPO; 'none': plain PPO (masked actions act as hold)"""
     init_from: Literal["none", "heuristic"] = "none"
     """warm start: 'heuristic' clones the HeuristicAgent before PPO"""
+    heuristic_hint: bool = False
+    """append the one-hot of the heuristic's action (info['heuristic_action']) to the
+    observation: cloning then matches the heuristic exactly and PPO learns when to deviate"""
     bc_steps: int = 4096
     """robot decisions of heuristic play collected for behaviour cloning"""
     bc_epochs: int = 30
@@ -160,13 +163,14 @@ class Args:
                 raise ValueError(f"--resume: no checkpoint at {ckpt}")
             state = json.loads((self.out / "checkpoints" / "last.json").read_text())
             saved = state["config"]
-            for key in ("scenario", "env", "masking", "hidden", "activation", "env_override"):
+            keys = ("scenario", "env", "masking", "hidden", "activation", "env_override")
+            for key in (*keys, "heuristic_hint"):
                 have = (
                     list(getattr(self, key))
                     if key in ("hidden", "env_override")
                     else getattr(self, key)
                 )
-                want = saved[key]
+                want = saved.get(key, False)
                 if have != want:
                     raise ValueError(
                         f"--resume: --{key.replace('_', '-')} {have!r} differs from the "
@@ -209,7 +213,7 @@ def make_vec_env(args: Args) -> Any:
     from train.vec_env import ParallelVecEnv
 
     make = env_factory(args)
-    return ParallelVecEnv([make for _ in range(args.n_envs)])
+    return ParallelVecEnv([make for _ in range(args.n_envs)], heuristic_hint=args.heuristic_hint)
 
 
 def make_model(args: Args, venv: Any, tb_dir: Path | None = None) -> Any:
@@ -282,7 +286,8 @@ def policy_metadata(
 
     config = {k: (str(v) if isinstance(v, Path) else v) for k, v in asdict(args).items()}
     meta = {
-        "observation_space": describe_space(venv.observation_space),
+        "observation_space": describe_space(venv.full_observation_space),
+        "heuristic_hint": bool(args.heuristic_hint),
         "action_space": describe_space(venv.action_space),
         "network": {"hidden": list(args.hidden), "activation": args.activation},
         "scenario": args.scenario,

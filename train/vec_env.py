@@ -44,12 +44,15 @@ class ParallelVecEnv(VecEnv):
     Args:
         env_fns: one constructor per copy; every copy must have the same agents and spaces.
         agents: the agent ids to control (default: ``possible_agents`` of the first copy).
+        heuristic_hint: append the one-hot of ``info["heuristic_action"]`` (width
+            ``n_actions``) to every observation (:func:`agents.learned.heuristic_hint`).
     """
 
     def __init__(
         self,
         env_fns: Sequence[Callable[[], Any]],
         agents: Sequence[str] | None = None,
+        heuristic_hint: bool = False,
     ) -> None:
         if not env_fns:
             raise ValueError("env_fns must hold at least one environment constructor")
@@ -88,6 +91,15 @@ class ParallelVecEnv(VecEnv):
         self.n_agents = len(self.agent_ids)
         self.full_observation_space = obs_space
         self._n_actions = int(act_space.n)
+        self.heuristic_hint = heuristic_hint
+        if heuristic_hint:
+            if len(flat_space.shape) != 1:
+                raise ValueError("heuristic_hint needs 1-D observations")
+            low = np.concatenate([flat_space.low, np.zeros(self._n_actions, np.float32)])
+            high = np.concatenate([flat_space.high, np.ones(self._n_actions, np.float32)])
+            flat_space = spaces.Box(
+                low.astype(np.float32), high.astype(np.float32), dtype=np.float32
+            )
         self._obs_shape = flat_space.shape
         self._obs_dtype = flat_space.dtype
         super().__init__(self.n_copies * self.n_agents, flat_space, act_space)
@@ -101,12 +113,18 @@ class ParallelVecEnv(VecEnv):
     def _slot(self, copy: int, k: int) -> int:
         return copy * self.n_agents + k
 
-    def _split(self, obs: Any) -> tuple[np.ndarray, np.ndarray]:
+    def _split(self, obs: Any, info: Any) -> tuple[np.ndarray, np.ndarray]:
         if self.dict_observations:
             vec = np.asarray(obs["observation"], dtype=self._obs_dtype)
             mask = np.asarray(obs.get("action_mask", np.ones(self._n_actions)), dtype=bool)
-            return vec, mask.reshape(-1)
-        return np.asarray(obs, dtype=self._obs_dtype), np.ones(self._n_actions, dtype=bool)
+        else:
+            vec = np.asarray(obs, dtype=self._obs_dtype)
+            mask = np.ones(self._n_actions, dtype=bool)
+        if self.heuristic_hint:
+            from agents.learned import heuristic_hint
+
+            vec = np.concatenate([vec.reshape(-1), heuristic_hint(info, self._n_actions)])
+        return vec, mask.reshape(-1)
 
     def _reset_copy(self, copy: int, out_obs: np.ndarray, seed: int | None, options: Any) -> None:
         kwargs: dict[str, Any] = {"seed": seed}
@@ -116,7 +134,7 @@ class ParallelVecEnv(VecEnv):
         for k, agent in enumerate(self.agent_ids):
             j = self._slot(copy, k)
             if agent in obs:
-                out_obs[j], self.last_masks[j] = self._split(obs[agent])
+                out_obs[j], self.last_masks[j] = self._split(obs[agent], infos.get(agent, {}))
                 self._alive[j] = True
             else:
                 out_obs[j] = 0
@@ -165,7 +183,7 @@ class ParallelVecEnv(VecEnv):
                 if agent not in live:
                     continue  # already padded: zero obs, reward and info
                 if agent in o:
-                    obs[j], self.last_masks[j] = self._split(o[agent])
+                    obs[j], self.last_masks[j] = self._split(o[agent], info.get(agent, {}))
                 rewards[j] = float(r.get(agent, 0.0))
                 infos[j] = dict(info.get(agent, {}))
                 terminated = bool(term.get(agent, False))

@@ -101,3 +101,15 @@ def test_discounted_returns() -> None:
     r = np.array([[1.0], [1.0], [1.0]])
     d = np.array([[0.0], [1.0], [0.0]])
     np.testing.assert_allclose(discounted_returns(r, d, 0.5), [[1.5], [1.0], [1.0]])
+
+
+def test_hinted_policy_round_trip(tmp_path: Path, fake_env: None) -> None:
+    out = tmp_path / "run"
+    ppo.train(_args(out, timesteps=64, eval_every=0, heuristic_hint=True, init_from="heuristic"))
+    agent = LearnedAgent.load(out / "policy.pt")
+    assert agent.uses_hint and agent.obs_dim == 4 + 3
+    assert agent.metadata["observation_space"]["shape"] == [4]  # the env's own observation
+    obs = {"observation": np.zeros(4, np.float32), "action_mask": np.ones(3, np.int8)}
+    assert agent.act(obs, {"heuristic_action": 2}) == 2  # cloned: follows the hint
+    with pytest.raises(ValueError, match="heuristic_action"):
+        agent.act(obs, {})

@@ -119,3 +119,16 @@ def test_seeded_training_gives_identical_weights() -> None:
     a, b, c = _train(3), _train(3), _train(4)
     assert all(torch.equal(x, y) for x, y in zip(a, b, strict=True))
     assert not all(torch.equal(x, y) for x, y in zip(a, c, strict=True))
+
+
+def test_heuristic_hint_appends_the_one_hot() -> None:
+    venv = ParallelVecEnv([FakeParallelEnv], heuristic_hint=True)
+    assert venv.observation_space.shape == (7,)
+    venv.seed(0)
+    obs = venv.reset()
+    env = venv.envs[0]
+    for j, agent in enumerate(env.possible_agents):
+        np.testing.assert_array_equal(obs[j, :4], env._obs[agent]["observation"])
+        np.testing.assert_array_equal(obs[j, 4:], np.eye(3)[env._best[agent]])
+    obs, *_ = venv.step(np.zeros(2, dtype=np.int64))
+    assert obs[:, 4:].sum(axis=1).tolist() == [1.0, 1.0]
