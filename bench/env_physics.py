@@ -8,7 +8,9 @@ Usage::
 Each frame every robot gets a new random command with probability 1/30 (a random target on the
 field, a third of them at the ball; dribbler and an armed straight or chip kick at random), then
 :meth:`ssl_env.physics.Simulation.step` advances one 60 Hz frame with its substeps (default 8,
-480 Hz). The wall time covers command setting and stepping, on one core. Targets:
+480 Hz). The time covers command setting and stepping, on one core; the rate is per second of
+this process's CPU time (on a shared machine wall time also counts waiting for a core; it is
+printed too). Targets:
 >= 3,000 frames/s for 11v11 Division A and >= 5,000 frames/s for 6v6 Division B; ``--check``
 exits with status 1 when one is missed.
 """
@@ -53,17 +55,18 @@ def random_command(sim: Simulation, field: Field, gen: np.random.Generator) -> R
     )
 
 
-def frames_per_second(field: Field, n: int, frames: int, seed: int) -> float:
-    """Run ``frames`` frames of ``n`` v ``n`` on ``field``; returns frames per second."""
+def frames_per_second(field: Field, n: int, frames: int, seed: int) -> tuple[float, float]:
+    """Run ``frames`` frames of ``n`` v ``n`` on ``field``; returns frames per second of CPU
+    time of this process (the one-core figure, fair on a shared machine) and of wall time."""
     gen = np.random.default_rng(seed)
     sim = Simulation(field, n, n)
-    start = time.perf_counter()
+    cpu, wall = time.process_time(), time.perf_counter()
     for _ in range(frames):
         for team in TEAMS:
             for i in np.flatnonzero(gen.random(n) < 1 / 30):
                 sim.set_command(team, int(i), random_command(sim, field, gen))
         sim.step(gen)
-    return frames / (time.perf_counter() - start)
+    return frames / (time.process_time() - cpu), frames / (time.perf_counter() - wall)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -76,10 +79,13 @@ def main(argv: list[str] | None = None) -> int:
         parser.error("--frames must be positive")
     missed = False
     for label, field, n, target in CASES:
-        fps = frames_per_second(field, n, args.frames, args.seed)
+        fps, wall = frames_per_second(field, n, args.frames, args.seed)
         ok = fps >= target
         missed |= not ok
-        print(f"{label}: {fps:,.0f} frames/s (target >= {target:,.0f}) {'ok' if ok else 'MISSED'}")
+        print(
+            f"{label}: {fps:,.0f} frames/s of CPU time (wall clock {wall:,.0f}; "
+            f"target >= {target:,.0f}) {'ok' if ok else 'MISSED'}"
+        )
     return 1 if (args.check and missed) else 0
 
 

@@ -411,18 +411,18 @@ def bang_bang_velocity_command(
     target without overshoot at the frame rate.
     """
     err = target - pos
-    dist = np.sqrt(err[:, 0] ** 2 + err[:, 1] ** 2)
-    half = 0.5 * acc_max * dt
-    speed = np.sqrt(half * half + 2.0 * acc_max * dist) - half
-    speed = np.minimum(np.minimum(speed, v_max), dist / dt)
-    scale = speed / np.maximum(dist, 1e-12)
-    desired = err * scale[:, None]
-    change = desired - vel
-    change_norm = np.sqrt(change[:, 0] ** 2 + change[:, 1] ** 2)
-    cur_speed = np.sqrt(vel[:, 0] ** 2 + vel[:, 1] ** 2)
-    limit = np.where(speed < cur_speed, brk_max, acc_max) * dt
-    factor = np.minimum(1.0, limit / np.maximum(change_norm, 1e-12))
-    result: FloatArray = vel + change * factor[:, None]
+    dist = np.hypot(err[:, 0], err[:, 1])
+    half = 0.5 * dt * acc_max
+    speed = np.sqrt(half * half + 2.0 * acc_max * dist)
+    speed -= half
+    np.minimum(speed, v_max, out=speed)
+    np.minimum(speed, dist / dt, out=speed)
+    change = err * (speed / np.maximum(dist, 1e-12))[:, None]
+    change -= vel
+    limit = np.where(speed < np.hypot(vel[:, 0], vel[:, 1]), brk_max, acc_max) * dt
+    factor = np.minimum(1.0, limit / np.maximum(np.hypot(change[:, 0], change[:, 1]), 1e-12))
+    change *= factor[:, None]
+    result: FloatArray = vel + change
     return result
 
 
