@@ -98,10 +98,12 @@ class PhysicsConfig:
         ball: ball model parameters the simulator uses.
         ball_mass: [kg].
         robot_mass: [kg].
-        robot_radius, robot_height: [m].
+        robot_radius: [m].
+        robot_height: [m]; informational (a ball touches robots while below
+            ``ball.max_interceptable_height``, 0.15 m by default, the SSL robot height).
         blue_limits, yellow_limits: movement / kicker limits per team.
         ball_robot_restitution: coefficient of restitution ball ↔ robot body.
-        ball_wall_restitution: ball ↔ field boundary walls and goal walls.
+        ball_wall_restitution: ball ↔ field boundary walls.
         ball_goal_restitution: ball ↔ goal walls (the net absorbs most of the energy).
         robot_max_force_factor: joint force limit as a multiple of ``robot_mass * brk_max``
             (> 1 so a robot tracks its commanded velocity within a substep or two).
@@ -147,6 +149,11 @@ class PhysicsConfig:
     obs_latency_frames: int = 0
 
     def __post_init__(self) -> None:
+        if not isinstance(self.ball, BallParams):
+            raise ValueError(f"ball must be a BallParams, got {type(self.ball).__name__}")
+        for key in ("blue_limits", "yellow_limits"):
+            if not isinstance(getattr(self, key), RobotLimits):
+                raise ValueError(f"{key} must be a RobotLimits, got {getattr(self, key)!r}")
         if not isinstance(self.substeps, int) or self.substeps < 4:
             raise ValueError(f"substeps must be an int >= 4 (>= 240 Hz), got {self.substeps!r}")
         if not isinstance(self.obs_latency_frames, int) or self.obs_latency_frames < 0:
@@ -289,9 +296,19 @@ class Event:
         robot: its row index, or ``None``.
         time: simulation time [s].
         position: (x, y) where it happened, field frame [m].
-        details: kind-specific data (e.g. ``kick``: ``{"kick": KickType, "speed", "direction",
-            "redirect"}``; ``pass_received`` / ``interception``: ``{"kicker_team",
-            "kicker"}``; ``foul``: ``{"foul": name}``; ``out``: ``{"line": ...}``).
+        details: kind-specific data:
+
+            * ``kick``: ``kick`` (KickType), ``speed`` [m/s] (after noise), ``direction``
+              [rad], ``redirect`` (bool), ``vel3`` (initial ball velocity, 3 floats);
+            * ``pass_received``: ``kicker_team``, ``kicker``, ``redirect`` (received by a
+              team-mate of the last kicker: captured, or redirected on);
+            * ``interception``: ``kicker_team``, ``kicker`` (first touch by the other team
+              while the kick was live);
+            * ``capture``: empty, or ``kicker_team`` / ``kicker`` of a live kick;
+            * ``touch``: empty (every new ball–robot contact);
+            * rules: ``goal``: ``own_goal``; ``out``: ``line``, ``restart_team``,
+              ``placement``; ``foul``: ``foul`` (:class:`ssl_env.rules.Foul` value);
+              ``game_state``: ``stage``.
     """
 
     kind: str
