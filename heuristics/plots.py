@@ -430,9 +430,10 @@ def interception_figure(coarse: bool = False) -> Figure:
         f"robot {receiver} can receive here",
         (cr[0], cr[1] + rr + 0.08),
         ha="center",
-        color="0.95",
+        color="black",
         fontsize=8,
         zorder=10,
+        bbox={"boxstyle": "round,pad=0.2", "fc": "white", "ec": "none", "alpha": 0.7},
     )
     fig.colorbar(image, ax=ax, label="INTERCEPTION score", shrink=0.8)
     ax.set_title(
