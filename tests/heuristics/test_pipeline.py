@@ -375,3 +375,37 @@ def test_pipeline_config_and_output_pickle(outputs: list[PipelineOutput]) -> Non
     back = pickle.loads(pickle.dumps(out))
     same_output(out, back)
     assert back.passes == out.passes
+
+
+@pytest.mark.parametrize("preset", ["paper", "release"])
+def test_soak_random_worlds_game_states_and_frame_chains(preset: str) -> None:
+    """Many random worlds (both fields, all game states, rolling balls, 1-11 robots a side),
+    each run for three frames with ``previous``: no exception, invariants hold."""
+    pipe = PassPipeline(PipelineConfig.paper() if preset == "paper" else PipelineConfig.release())
+    rng = np.random.default_rng(11)
+    states = list(GameState)
+    names = {p.name for p in pipe.config.selection.phases}
+    for k in range(30):
+        field = Field.div_a() if k % 2 else Field.div_b()
+        n_ours, n_theirs = int(rng.integers(1, 12)), int(rng.integers(0, 12))
+        world = random_world(
+            rng,
+            field,
+            n_ours,
+            n_theirs,
+            max_ball_speed=float(rng.choice([0.0, 2.5])),
+            game_state=states[k % len(states)],
+        )
+        previous = None
+        for frame in range(3):
+            out = pipe.run(world.replace(time=world.time + frame / 60), previous, rng=rng)
+            n = len(out.batch)
+            assert out.score_array.shape == (n, 6)
+            assert np.all(np.isfinite(out.score_array))
+            assert np.all(out.score_array >= 0)
+            assert np.all(out.score_array <= 1.25 + 1e-9)  # hysteresis may lift scores
+            assert set(out.rejections) <= KNOWN_NAMES
+            if out.selected is not None:
+                assert 0 <= out.selected < n and out.selected_phase in names
+                assert out.selected_pass.receiver != out.kick_origin.shooter
+            previous = out
