@@ -374,13 +374,18 @@ def _fast(
 def _fast_radius(table: FloatArray, rows: IntArray, t_h: FloatArray) -> FloatArray:
     """Dynamic radius of the fast robots ``table[rows]`` at horizons ``t_h`` (same shape),
     without the final braking phase (callers check that no horizon reaches it)."""
-    tm = np.maximum(t_h - table[rows, _R_FAST], 0.0)
-    v0, vf, vb = table[rows, _V0], table[rows, _VF], table[rows, _VB]
-    t1f, t1b = table[rows, _T1F], table[rows, _T1B]
+
+    def col(c: int) -> FloatArray:
+        result: FloatArray = np.take(table[:, c], rows)
+        return result
+
+    tm = np.maximum(t_h - col(_R_FAST), 0.0)
+    v0, vf, vb = col(_V0), col(_VF), col(_VB)
+    t1f, t1b = col(_T1F), col(_T1B)
     tau = np.minimum(tm, t1f)
-    f = tau * (v0 + table[rows, _H1F] * tau) + vf * np.maximum(tm - t1f, 0.0)
+    f = tau * (v0 + col(_H1F) * tau) + vf * np.maximum(tm - t1f, 0.0)
     tau = np.minimum(tm, t1b)
-    b = tau * (v0 + table[rows, _H1B] * tau) - vb * np.maximum(tm - t1b, 0.0)
+    b = tau * (v0 + col(_H1B) * tau) - vb * np.maximum(tm - t1b, 0.0)
     result: FloatArray = 0.5 * (f - b)
     return result
 
@@ -575,8 +580,9 @@ class BallProfiles:
         used = np.isfinite(self.t0)
         s_start = np.where(used, self.s0, np.inf)
         idx = (d[..., None] >= s_start[:, None, 1:]).sum(axis=-1)
-        r = np.arange(n)[:, None]
-        t0, s0, v0, a = self.t0[r, idx], self.s0[r, idx], self.v0[r, idx], self.a[r, idx]
+        flat = idx + (np.arange(n) * self.t0.shape[1])[:, None]
+        t0, s0 = np.take(self.t0, flat), np.take(self.s0, flat)
+        v0, a = np.take(self.v0, flat), np.take(self.a, flat)
         x = np.maximum(d - s0, 0.0)
         disc = np.maximum(v0 * v0 + 2 * a * x, 0.0)
         denom = v0 + np.sqrt(disc)
@@ -949,7 +955,10 @@ def _collect_jobs(
     e_sub = np.arange(e_pair.size) - (np.cumsum(rep) - rep)[e_pair]
     e_pass = pair_pass[e_pair]
     e_bot = pair_bot[e_pair]
-    lo, hi = s_lo[e_pass, e_sub], s_hi[e_pass, e_sub]
+    # 1-D takes on flat indices are much cheaper than 2-D fancy indexing
+    n_sub = s_lo.shape[1]
+    flat = e_pass * n_sub + e_sub
+    lo, hi = np.take(s_lo, flat), np.take(s_hi, flat)
     skipped: FloatArray = np.full(n, np.inf)
     if (
         cfg.skip_by_bound
@@ -961,40 +970,43 @@ def _collect_jobs(
         # skip (pass, robot, piece) whose score provably stays >= the pass's cut-off U
         # (1, or 1 + chip penalty): ball piece farther than κ·r_fast(end) from the bounding
         # circle of the centre path (centre offset in [0, v·t])
-        cut = 1.0 + cfg.chip_kick_penalty * batch.is_chip[e_pass]
-        kappa = np.maximum(1.0, cut / factor)
+        cut = 1.0 + cfg.chip_kick_penalty * batch.is_chip
+        kappa = np.take(np.maximum(1.0, cut / factor), e_pass)
         pos_lo = profiles.position(batch.source, s_lo)  # (n, S, 2)
         pos_hi = profiles.position(batch.source, s_hi)
-        ax, ay = pos_lo[e_pass, e_sub, 0], pos_lo[e_pass, e_sub, 1]
-        ex, ey = pos_hi[e_pass, e_sub, 0] - ax, pos_hi[e_pass, e_sub, 1] - ay
-        th = hi + shift[e_pair]
+        ax, ay = np.take(pos_lo[..., 0], flat), np.take(pos_lo[..., 1], flat)
+        ex, ey = np.take(pos_hi[..., 0], flat) - ax, np.take(pos_hi[..., 1], flat) - ay
+        th = hi + np.take(shift, e_pair)
         t = bots.table
-        half = 0.5 * t[e_bot, _SPEED] * th
-        mx = t[e_bot, _PX] + t[e_bot, _DX] * half
-        my = t[e_bot, _PY] + t[e_bot, _DY] * half
+        cols = {c: np.take(t[:, c], e_bot) for c in (_SPEED, _PX, _PY, _DX, _DY)}
+        half = 0.5 * cols[_SPEED] * th
+        mx = cols[_PX] + cols[_DX] * half
+        my = cols[_PY] + cols[_DY] * half
         # fast circle without the extra reaction time: it contains every circle used below
         long = bool(th.max(initial=0.0) > bots.min_cruise_end)
         if long:
             r_dyn = _fast(t[e_bot], th[:, None], t[e_bot, _R_FAST, None], True)[1][:, 0]
         else:
             r_dyn = _fast_radius(t, e_bot, th)
-        r_dyn = np.where(bots.is_ours[e_bot], 0.0, r_dyn)
+        r_dyn = np.where(np.take(bots.is_ours, e_bot), 0.0, r_dyn)
         e2 = ex * ex + ey * ey
         lam = np.clip(((mx - ax) * ex + (my - ay) * ey) / np.where(e2 > 0, e2, 1.0), 0.0, 1.0)
         gap = np.hypot(mx - ax - lam * ex, my - ay - lam * ey) - half
         far = gap >= kappa * (cfg.dist_to_robot + r_dyn)
         # a skipped part where both circles coincide (own robots; normal opponents during our
         # preparation) still scores exactly 1
-        r_lo = ranges[e_pass, i_rng[e_pass, e_sub], 0]
-        binary = bots.is_ours[e_bot] | (
-            ~marker[e_pair] & (np.maximum(lo, r_lo + cfg.time_tolerance) < pp[e_pair])
+        r_lo = np.take(np.take_along_axis(ranges[..., 0], i_rng, 1), flat)
+        binary = np.take(bots.is_ours, e_bot) | (
+            ~np.take(marker, e_pair)
+            & (np.maximum(lo, r_lo + cfg.time_tolerance) < np.take(pp, e_pair))
         )
         skipped[e_pass[far & binary]] = 1.0
         keep = np.flatnonzero(~far)
-        e_pair, e_sub, e_pass, lo, hi = e_pair[keep], e_sub[keep], e_pass[keep], lo[keep], hi[keep]
-    i_pair, i_sub, i_pass = e_pair, e_sub, e_pass
-    rng_idx = i_rng[i_pass, i_sub]
-    rl, rh = ranges[i_pass, rng_idx, 0], ranges[i_pass, rng_idx, 1]
+        e_pair, e_pass, lo, hi, flat = e_pair[keep], e_pass[keep], lo[keep], hi[keep], flat[keep]
+    i_pair, i_pass = e_pair, e_pass
+    rng_idx = np.take(i_rng, flat)
+    r_flat = i_pass * ranges.shape[1] + rng_idx
+    rl, rh = np.take(ranges[..., 0], r_flat), np.take(ranges[..., 1], r_flat)
     tl = cfg.time_tolerance + cfg.relative_time_tolerance * np.abs(rl)
     tr = cfg.time_tolerance + cfg.relative_time_tolerance * np.abs(rh)
     sc_lo = np.maximum(lo, rl + tl)
@@ -1007,8 +1019,8 @@ def _collect_jobs(
     empty = sc_hi < sc_lo  # sub-range entirely inside a tolerance band: penetration only
     sc_lo = np.where(empty, lo, sc_lo)
     sc_hi = np.where(empty, lo - 1.0, sc_hi)
-    seg = i_seg[i_pass, i_sub]
-    table = bots.table[pair_bot[i_pair]]
+    seg = i_pass * profiles.t0.shape[1] + np.take(i_seg, flat)
+    table = bots.table[np.take(pair_bot, i_pair)]
     params = np.empty((i_pass.size, _N_BOT_COLS + 11))
     params[:, :_N_BOT_COLS] = table
     params[:, _WX] = table[:, _PX] - batch.source[i_pass, 0]
@@ -1018,10 +1030,10 @@ def _collect_jobs(
     a = add[i_pair]
     params[:, _RFA] = table[:, _R_FAST] + a
     params[:, _RSA] = table[:, _R_SLOW] + a
-    params[:, _TK] = profiles.t0[i_pass, seg]
-    params[:, _SK] = profiles.s0[i_pass, seg]
-    params[:, _VK] = profiles.v0[i_pass, seg]
-    params[:, _HK] = 0.5 * profiles.a[i_pass, seg]
+    params[:, _TK] = np.take(profiles.t0, seg)
+    params[:, _SK] = np.take(profiles.s0, seg)
+    params[:, _VK] = np.take(profiles.v0, seg)
+    params[:, _HK] = 0.5 * np.take(profiles.a, seg)
     n_r = ranges.shape[1]
     jobs = _Jobs(
         pass_index=i_pass.astype(np.int64),
