@@ -230,62 +230,83 @@ def uncovered_ranges(
     d = np.hypot(wx, wy)
     blocked_all: BoolArray = np.any(act & (d <= r), axis=1)
     use = act & (d > r) & (d <= np.maximum(la, lb)[:, None] + r)
-    safe_d = np.where(use, d, 1.0)
-    half = np.arcsin(np.clip(np.where(use, r, 0.0) / safe_d, 0.0, 1.0))
-    theta = np.arctan2(wy, wx)
-    t_len = np.sqrt(np.maximum(safe_d * safe_d - np.where(use, r, 0.0) ** 2, 0.0))
-    edges = []
-    # goal segment direction and circle/segment intersections (for tangent points behind it)
+    # only circles that reach into the cone origin → goal can cover part of it; the angles
+    # are computed for those (row, col) pairs only
+    cab = va[:, 0] * vb[:, 1] - va[:, 1] * vb[:, 0]  # (N,)
+    caw = va[:, 0, None] * wy - va[:, 1, None] * wx
+    cwb = wx * vb[:, 1, None] - wy * vb[:, 0, None]
+    inside = (caw * cab[:, None] >= 0) & (cwb * cab[:, None] >= 0)
+    near_a = np.where(
+        va[:, 0, None] * wx + va[:, 1, None] * wy > 0,
+        np.abs(caw) / np.maximum(la, 1e-12)[:, None],
+        d,
+    )
+    near_b = np.where(
+        vb[:, 0, None] * wx + vb[:, 1, None] * wy > 0,
+        np.abs(cwb) / np.maximum(lb, 1e-12)[:, None],
+        d,
+    )
+    relevant = use & (inside | (near_a <= r) | (near_b <= r))
+    rows, cols = np.nonzero(relevant)
     gx, gy = pb - pa
     g2 = gx * gx + gy * gy
-    fx, fy = c[..., 0] - pa[0], c[..., 1] - pa[1]
-    proj = (fx * gx + fy * gy) / g2
-    perp2 = np.maximum(fx * fx + fy * fy - proj * proj * g2, 0.0)
-    chord = np.sqrt(np.maximum(r * r - perp2, 0.0) / g2)
-    hits_goal = (r * r >= perp2) & (proj + chord >= 0) & (proj - chord <= 1)
-    s1 = np.clip(proj - chord, 0.0, 1.0)
-    s2 = np.clip(proj + chord, 0.0, 1.0)
-    rows, cols = np.nonzero(use & hits_goal)
-    for sign in (-1.0, 1.0):
-        a = theta + sign * half
-        if rows.size:
+    lo = np.full(r.shape, np.inf)
+    hi = np.full(r.shape, np.inf)
+    if rows.size:
+        cr, dr = r[rows, cols], d[rows, cols]
+        cwx, cwy = wx[rows, cols], wy[rows, cols]
+        cx, cy = c[rows, cols, 0], c[rows, cols, 1]
+        ox, oy = o[rows, 0], o[rows, 1]
+        half = np.arcsin(np.clip(cr / dr, 0.0, 1.0))
+        theta = np.arctan2(cwy, cwx)
+        t_len = np.sqrt(np.maximum(dr * dr - cr * cr, 0.0))
+        # circle/goal-segment intersections (for tangent points behind the goal line)
+        fx, fy = cx - pa[0], cy - pa[1]
+        proj = (fx * gx + fy * gy) / g2
+        perp2 = np.maximum(fx * fx + fy * fy - proj * proj * g2, 0.0)
+        chord = np.sqrt(np.maximum(cr * cr - perp2, 0.0) / g2)
+        hits_goal = (cr * cr >= perp2) & (proj + chord >= 0) & (proj - chord <= 1)
+        s1 = np.clip(proj - chord, 0.0, 1.0)
+        s2 = np.clip(proj + chord, 0.0, 1.0)
+        qx, qy = pa[0] - ox, pa[1] - oy
+        edges = []
+        for sign in (-1.0, 1.0):
+            ang = theta + sign * half
             # a tangent point behind the goal line (origin → tangent point crosses the goal
             # segment) is replaced by the circle ∩ goal point nearest to it
-            ar = a[rows, cols]
-            ox, oy = o[rows, 0], o[rows, 1]
-            tl = t_len[rows, cols]
-            tx, ty = ox + tl * np.cos(ar), oy + tl * np.sin(ar)
+            tx, ty = ox + t_len * np.cos(ang), oy + t_len * np.sin(ang)
             ex, ey = tx - ox, ty - oy
             den = ex * gy - ey * gx
             okd = np.abs(den) > 1e-12
-            qx, qy = pa[0] - ox, pa[1] - oy
             u = np.where(okd, (qx * gy - qy * gx) / np.where(okd, den, 1.0), -1.0)
             v = np.where(okd, (qx * ey - qy * ex) / np.where(okd, den, 1.0), -1.0)
-            behind = okd & (u > 0) & (u < 1) & (v >= 0) & (v <= 1)
-            sa, sb = s1[rows, cols], s2[rows, cols]
-            i1x, i1y = pa[0] + sa * gx, pa[1] + sa * gy
-            i2x, i2y = pa[0] + sb * gx, pa[1] + sb * gy
+            behind = hits_goal & okd & (u > 0) & (u < 1) & (v >= 0) & (v <= 1)
+            i1x, i1y = pa[0] + s1 * gx, pa[1] + s1 * gy
+            i2x, i2y = pa[0] + s2 * gx, pa[1] + s2 * gy
             first = np.hypot(i1x - tx, i1y - ty) <= np.hypot(i2x - tx, i2y - ty)
             nx, ny = np.where(first, i1x, i2x), np.where(first, i1y, i2y)
-            a = a.copy()
-            a[rows, cols] = np.where(behind, np.arctan2(ny - oy, nx - ox), ar)
-        edges.append(_wrap(a - ref[:, None]))
-    e1, e2 = edges
-    mid = 0.5 * (e1 + e2)
-    width = np.abs(e2 - e1)
-    keep = use & (width > 0) & (width < np.pi)
-    lo = np.where(keep, mid - 0.5 * width, np.inf)
-    hi = np.where(keep, mid + 0.5 * width, np.inf)
+            ang = np.where(behind, np.arctan2(ny - oy, nx - ox), ang)
+            edges.append(_wrap(ang - ref[rows]))
+        e1, e2 = edges
+        mid = 0.5 * (e1 + e2)
+        width = np.abs(e2 - e1)
+        keep = (width > 0) & (width < np.pi)
+        lo[rows, cols] = np.where(keep, mid - 0.5 * width, np.inf)
+        hi[rows, cols] = np.where(keep, mid + 0.5 * width, np.inf)
     order = np.argsort(lo, axis=1)
     lo = np.take_along_axis(lo, order, 1)
     hi = np.take_along_axis(hi, order, 1)
     reach = np.maximum.accumulate(np.where(np.isfinite(hi), hi, -np.inf), axis=1)
-    # gaps: before the first range, between ranges, after the last
+    # gaps: before the first range, between ranges, after the last (covered ranges sorted by
+    # their left edge; gap i ends where range i starts, the one after the last at the post)
+    n_cov = np.isfinite(lo).sum(axis=1)[:, None]
+    gap = np.arange(lo.shape[1] + 1)[None, :]
     starts = np.concatenate([full_lo[:, None], reach], axis=1)
     ends = np.concatenate([lo, full_hi[:, None]], axis=1)
+    ends = np.where(gap < n_cov, ends, full_hi[:, None])
     g_lo = np.maximum(starts, full_lo[:, None])
     g_hi = np.minimum(ends, full_hi[:, None])
-    valid = (g_hi > g_lo + 1e-12) & ~blocked_all[:, None]
+    valid = (gap <= n_cov) & (g_hi > g_lo + 1e-12) & ~blocked_all[:, None]
     g_lo = np.where(valid, g_lo, 0.0)
     g_hi = np.where(valid, g_hi, 0.0)
     offset = 0.5 * (g_lo + g_hi)

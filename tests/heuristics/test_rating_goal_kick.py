@@ -152,24 +152,46 @@ def test_goal_kick_rewards_an_improvement() -> None:
 
 
 def test_moving_opponents_react_with_the_time_to_kick() -> None:
-    # a moving opponent beside the target's shot line covers more the longer the pass takes
-    theirs = [(0.3, 0.0), (4.5, -1.0), *FAR]
-    w = WorldState(
-        field=Field.div_a(),
-        ball_pos=np.zeros(2),
-        ball_vel=np.zeros(2),
-        our_pos=np.array([(-5.5, 0.0), (-0.1, 0.0), (3.1, 1.0)]),
-        our_vel=np.zeros((3, 2)),
-        their_pos=np.array(theirs),
-        their_vel=np.array([(0.0, 0.0), (0.0, 1.5), (0.0, 0.0), (0.0, 0.0)]),
-        their_keeper=None,
-    )
-    widths = []
-    for duration in (0.2, 1.0, 3.0):
-        b = straight_batch([(0.0, 0.0)], [(3.0, 1.0)], duration=duration)
+    # an opponent below the target's shot cone moving up into it covers more of the goal the
+    # longer the pass takes (time to kick = preparation + duration / 2); a resting one does not
+    # care about the pass duration
+    def uncovered(vel: tuple[float, float], duration: float) -> float:
+        w = WorldState(
+            field=Field.div_a(),
+            ball_pos=np.zeros(2),
+            ball_vel=np.zeros(2),
+            our_pos=np.array([(-5.5, 0.0), (-0.1, 0.0), (2.0, 3.5)]),
+            our_vel=np.zeros((3, 2)),
+            their_pos=np.array([(4.5, -1.5), *FAR]),
+            their_vel=np.array([vel, (0.0, 0.0), (0.0, 0.0)]),
+            their_keeper=None,
+        )
+        b = straight_batch([(0.0, 0.0)], [(3.0, 0.0)], duration=duration)
         _, tgt = _source_target_ranges(b, RatingContext.build(w))
-        widths.append(float(tgt.width[0][tgt.valid[0]].sum()))
-    assert widths[0] > widths[1] > widths[2]
+        return float(tgt.width[0][tgt.valid[0]].sum())
+
+    moving = [uncovered((0.0, 1.5), d) for d in (0.2, 0.6, 1.0)]
+    assert moving[0] > moving[1] > moving[2]
+    resting = [uncovered((0.0, 0.0), d) for d in (0.2, 0.6, 1.0)]
+    assert resting[0] == resting[1] == resting[2]
+
+
+def test_uncovered_ranges_are_disjoint_and_inside_the_goal() -> None:
+    rng = np.random.default_rng(9)
+    n, k = 200, 8
+    origins = rng.uniform([-1.0, -2.0], [1.8, 2.0], (n, 2))
+    centres = rng.uniform([0.0, -2.0], [2.5, 2.0], (n, k, 2))
+    radii = rng.uniform(0.05, 0.4, (n, k))
+    active = rng.random((n, k)) < 0.7
+    u = uncovered_ranges(origins, POST_A, POST_B, centres, radii, active)
+    for i in range(n):
+        v = u.valid[i]
+        lo = u.offset[i][v] - u.width[i][v] / 2
+        hi = u.offset[i][v] + u.width[i][v] / 2
+        assert np.all(np.diff(lo) > 0) and np.all(lo[1:] >= hi[:-1] - 1e-12)
+        assert u.width[i][v].sum() <= u.full_width[i] + 1e-12
+        np.testing.assert_allclose(u.target[i][v][:, 0], 2.0, atol=1e-9)
+        assert np.all(np.abs(u.target[i][v][:, 1]) <= 0.5 + 1e-9)
 
 
 # ------------------------------------------------------------------ REDIRECT_GOAL_KICK
@@ -268,3 +290,34 @@ def test_rate_multiple_public_api() -> None:
         rate_multiple(np.zeros((1, 2)), np.array([-1.0]), ctx)
     with pytest.raises(ValueError, match="exclude"):
         rate_multiple(np.zeros((1, 2)), np.zeros(1), ctx, np.zeros((1, 1), bool))
+
+
+def test_uncovered_ranges_match_ray_sampling() -> None:
+    # circles away from the goal line: a ray is covered iff it passes between a circle's tangents
+    rng = np.random.default_rng(21)
+    n, k = 60, 6
+    origins = rng.uniform([-1.0, -1.0], [0.5, 1.0], (n, 2))
+    centres = rng.uniform([0.6, -1.5], [1.6, 1.5], (n, k, 2))
+    radii = rng.uniform(0.05, 0.3, (n, k))
+    active = rng.random((n, k)) < 0.8
+    u = uncovered_ranges(origins, POST_A, POST_B, centres, radii, active)
+    for i in range(n):
+        w = centres[i] - origins[i]
+        d = np.hypot(w[:, 0], w[:, 1])
+        if np.any(active[i] & (d <= radii[i])):
+            assert not u.valid[i].any()
+            continue
+        phis = u.reference[i] + np.linspace(-u.full_width[i] / 2, u.full_width[i] / 2, 401)[1:-1]
+        theta = np.arctan2(w[:, 1], w[:, 0])
+        half = np.arcsin(np.clip(radii[i] / d, 0, 1))
+        diff = np.abs((phis[:, None] - theta[None, :] + np.pi) % (2 * np.pi) - np.pi)
+        covered = np.any(active[i][None, :] & (diff <= half[None, :]), axis=1)
+        rel = phis - u.reference[i]
+        v = u.valid[i]
+        lo = u.offset[i][v] - u.width[i][v] / 2
+        hi = u.offset[i][v] + u.width[i][v] / 2
+        in_range = np.any(
+            (rel[:, None] > lo[None, :] + 1e-9) & (rel[:, None] < hi[None, :] - 1e-9), axis=1
+        )
+        edge = np.any(np.abs(rel[:, None] - np.concatenate([lo, hi])[None, :]) < 1e-6, axis=1)
+        assert np.all((in_range == ~covered) | edge), i
