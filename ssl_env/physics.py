@@ -8,7 +8,8 @@ Model
 -----
 * One frame is ``PhysicsConfig.frame_dt`` (1/60 s) split into ``substeps`` pymunk steps
   (default 8, i.e. 480 Hz; at least 4 = 240 Hz). Eight keep the overlap of two robots meeting
-  head-on at full speed below 1 cm; the per-frame Python work dominates the cost anyway.
+  head-on at full speed below 1 cm; a frame in which a fast ball may hit a robot uses twice as
+  many (pymunk starts a contact only once shapes overlap, by up to closing speed x step).
 * Robots are dynamic bodies (a circle of radius 0.09 m cut flat at the dribbler,
   ``RobotLimits.center_to_dribbler`` from the centre). Each is pulled by a kinematic *control
   body* through a force-limited ``PivotJoint`` (velocity) and ``GearJoint`` (rotation), so
@@ -962,10 +963,15 @@ class Simulation:
             pymunk.batch.set_space_bodies(self._space, _WRITE_FIELDS, self._write_buf)
             self._check_dribblers(pos, rows[:, self._col_ang], rng)
         h = cfg.substep_dt
-        if self._ball_untouchable(pos if self._n else None):
+        robot_pos = pos if self._n else None
+        if self._ball_untouchable(robot_pos):
             self._free_ball_frame(h)
         else:
-            for k in range(cfg.substeps):
+            # a fast ball about to hit a robot gets finer steps: a contact only starts once
+            # the shapes overlap, by up to (closing speed x step)
+            n_steps = cfg.substeps * (2 if self._fast_ball_near(robot_pos) else 1)
+            h = cfg.frame_dt / n_steps
+            for k in range(n_steps):
                 self._substep_time = self._time + k * h
                 self._substep(h, rng)
         self._frame += 1
@@ -997,6 +1003,22 @@ class Simulation:
         dx = robot_pos[:, 0] - bx
         dy = robot_pos[:, 1] - by
         return bool(np.min(dx * dx + dy * dy) > reach * reach)
+
+    def _fast_ball_near(self, robot_pos: FloatArray | None) -> bool:
+        """A free ball fast enough to overlap a robot by > 5 mm in one step, and close enough
+        to reach one during this frame."""
+        if robot_pos is None or self._holder is not None or self._band:
+            return False
+        cfg = self.config
+        speed = math.hypot(self._bv[0], self._bv[1])
+        closing = speed + _ROBOT_SPEED_BOUND * 0.7
+        if closing * cfg.substep_dt < 0.005:
+            return False
+        bx, by = self._ball.position
+        reach = cfg.robot_radius + cfg.ball.radius + closing * cfg.frame_dt
+        dx = robot_pos[:, 0] - bx
+        dy = robot_pos[:, 1] - by
+        return bool(np.min(dx * dx + dy * dy) < reach * reach)
 
     def _free_ball_frame(self, h: float) -> None:
         """A frame in which nothing can touch the ball: its exact flat-model motion over the

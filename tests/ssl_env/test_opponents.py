@@ -188,3 +188,43 @@ def test_free_kick_taker_does_not_run_after_its_own_kick() -> None:
     kicks = [e for e in events if e.kind == "kick"]
     assert kicks and kicks[0].team == "yellow"
     assert not [e for e in events if e.kind == "foul"]
+
+
+def scripted_game(field: Field, n: int, frames: int, seed: int) -> dict[str, int]:
+    """Two scripted teams play with the referee; returns event counts."""
+    hl = field.half_length
+    lanes = np.linspace(-field.half_width + 0.5, field.half_width - 0.5, n - 1)
+    blue_pos = [[-hl + 0.3, 0.0]] + [[-1.0 - 0.3 * (i % 3), y] for i, y in enumerate(lanes)]
+    yellow_pos = [[hl - 0.3, 0.0]] + [[1.0 + 0.3 * (i % 3), y] for i, y in enumerate(lanes)]
+    sim = Simulation(field, n, n)
+    sim.reset([0.0, 0.0], blue_pos, yellow_pos)
+    mix = ["interceptor", "marker", "zone", "passive", "zone"]
+    blue = OpponentTeam(["keeper"] + [mix[i % 5] for i in range(n - 1)], keeper=0)
+    yellow = OpponentTeam(["keeper"] + [mix[(i + 2) % 5] for i in range(n - 1)], keeper=0)
+    referee = Referee(field)
+    referee.start(Stage.KICKOFF, "blue")
+    gen = np.random.default_rng(seed)
+    inside = field.rect_with_boundary.with_margin(-0.0215 + 1e-6)
+    counts: dict[str, int] = {}
+    for _ in range(frames):
+        for name, team in (("blue", blue), ("yellow", yellow)):
+            world = sim.world_state(name, referee.game_state(name))
+            sim.set_commands(name, team.commands(world, gen), team_frame=True)
+        events = sim.step(gen)
+        for e in events + referee.update(sim, events):
+            counts[e.kind] = counts.get(e.kind, 0) + 1
+        assert sim.max_penetration() < 0.01
+        assert bool(inside.contains(sim.ball_pos))
+    return counts
+
+
+def test_scripted_teams_play_a_short_game() -> None:
+    counts = scripted_game(Field.div_b(), 6, 900, 0)
+    assert counts.get("kick", 0) > 0 and counts.get("touch", 0) > 0
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(("division", "n"), [("div_a", 11), ("div_b", 6)])
+def test_scripted_teams_play_a_long_game(division: str, n: int) -> None:
+    counts = scripted_game(Field.from_name(division), n, 7200, 1)
+    assert counts.get("kick", 0) > 10
