@@ -253,10 +253,11 @@ def uncovered_ranges(
     lo = np.full(r.shape, np.inf)
     hi = np.full(r.shape, np.inf)
     if rows.size:
-        cr, dr = r[rows, cols], d[rows, cols]
-        cwx, cwy = wx[rows, cols], wy[rows, cols]
-        cx, cy = c[rows, cols, 0], c[rows, cols, 1]
-        ox, oy = o[rows, 0], o[rows, 1]
+        flat = rows * r.shape[1] + cols  # 1-D takes are much cheaper than 2-D fancy indexing
+        cr, dr = np.take(r, flat), np.take(d, flat)
+        cwx, cwy = np.take(wx, flat), np.take(wy, flat)
+        cx, cy = cwx + np.take(o[:, 0], rows), cwy + np.take(o[:, 1], rows)
+        ox, oy = np.take(o[:, 0], rows), np.take(o[:, 1], rows)
         half = np.arcsin(np.clip(cr / dr, 0.0, 1.0))
         theta = np.arctan2(cwy, cwx)
         t_len = np.sqrt(np.maximum(dr * dr - cr * cr, 0.0))
@@ -269,6 +270,7 @@ def uncovered_ranges(
         s1 = np.clip(proj - chord, 0.0, 1.0)
         s2 = np.clip(proj + chord, 0.0, 1.0)
         qx, qy = pa[0] - ox, pa[1] - oy
+        ref_rows = np.take(ref, rows)
         edges = []
         for sign in (-1.0, 1.0):
             ang = theta + sign * half
@@ -286,13 +288,13 @@ def uncovered_ranges(
             first = np.hypot(i1x - tx, i1y - ty) <= np.hypot(i2x - tx, i2y - ty)
             nx, ny = np.where(first, i1x, i2x), np.where(first, i1y, i2y)
             ang = np.where(behind, np.arctan2(ny - oy, nx - ox), ang)
-            edges.append(_wrap(ang - ref[rows]))
+            edges.append(_wrap(ang - ref_rows))
         e1, e2 = edges
         mid = 0.5 * (e1 + e2)
         width = np.abs(e2 - e1)
         keep = (width > 0) & (width < np.pi)
-        lo[rows, cols] = np.where(keep, mid - 0.5 * width, np.inf)
-        hi[rows, cols] = np.where(keep, mid + 0.5 * width, np.inf)
+        np.put(lo, flat, np.where(keep, mid - 0.5 * width, np.inf))
+        np.put(hi, flat, np.where(keep, mid + 0.5 * width, np.inf))
     order = np.argsort(lo, axis=1)
     lo = np.take_along_axis(lo, order, 1)
     hi = np.take_along_axis(hi, order, 1)
@@ -312,14 +314,18 @@ def uncovered_ranges(
     offset = 0.5 * (g_lo + g_hi)
     w = g_hi - g_lo
     score = np.where(valid, np.minimum(w / goal_angle, 1.0), 0.0)
-    # goal point: the ray at reference + offset meets the goal line
-    ray = ref[:, None] + offset
-    rx, ry = np.cos(ray), np.sin(ray)
-    den = rx * gy - ry * gx
-    okd = np.abs(den) > 1e-12
-    qx, qy = pa[0] - o[:, 0, None], pa[1] - o[:, 1, None]
-    u = np.where(okd, (qx * gy - qy * gx) / np.where(okd, den, 1.0), 0.0)
-    target = np.stack([o[:, 0, None] + u * rx, o[:, 1, None] + u * ry], axis=-1)
+    # goal point: the ray at reference + offset meets the goal line (valid ranges only)
+    target = np.zeros((*offset.shape, 2))
+    vr, vc = np.nonzero(valid)
+    if vr.size:
+        ray = ref[vr] + offset[vr, vc]
+        rx, ry = np.cos(ray), np.sin(ray)
+        den = rx * gy - ry * gx
+        okd = np.abs(den) > 1e-12
+        qx, qy = pa[0] - o[vr, 0], pa[1] - o[vr, 1]
+        u = np.where(okd, (qx * gy - qy * gx) / np.where(okd, den, 1.0), 0.0)
+        target[vr, vc, 0] = o[vr, 0] + u * rx
+        target[vr, vc, 1] = o[vr, 1] + u * ry
     full_width = np.where(blocked_all, 0.0, full_hi - full_lo)
     return UncoveredRanges(offset, w, valid, score, target, ref, full_width)
 
