@@ -843,6 +843,7 @@ class Simulation:
         self._events: list[Event] = []
         self._substep_time = self._time
         self._cache: FloatArray | None = None
+        self._world_cache: dict[tuple[Any, ...], WorldState] = {}
         self._history: deque[tuple[FloatArray, ...]] = deque(
             maxlen=self.config.obs_latency_frames + 1
         )
@@ -872,6 +873,7 @@ class Simulation:
         self._kick_live = False
         self._update_band()
         self._cache = None
+        self._world_cache = {}
 
     # ------------------------------------------------------------------ indices
     def _index(self, team: str, index: int) -> int:
@@ -977,6 +979,7 @@ class Simulation:
         self._frame += 1
         self._time = self._time + cfg.frame_dt
         self._cache = None
+        self._world_cache = {}
         self._keep_ball_inside()
         self._remember()
         return self._events
@@ -1559,9 +1562,13 @@ class Simulation:
         """
         t = check_team(team)
         cfg = self.config
+        noisy = cfg.obs_pos_noise > 0 or cfg.obs_vel_noise > 0 or cfg.obs_orientation_noise > 0
+        key = (t, game_state, our_keeper, their_keeper, self._frame, self.possession)
+        cached = None if noisy else self._world_cache.get(key)
+        if cached is not None:
+            return cached  # frozen, so the same snapshot can be handed out again
         snap = self._history[0] if cfg.obs_latency_frames > 0 else self._snapshot()
         ball3, vel3, spin, pos, vel, ang, w, when = snap
-        noisy = cfg.obs_pos_noise > 0 or cfg.obs_vel_noise > 0 or cfg.obs_orientation_noise > 0
         if noisy:
             if rng is None:
                 raise ValueError("world_state needs an rng when observation noise is configured")
@@ -1580,7 +1587,7 @@ class Simulation:
         sign = 1.0 if t == "blue" else -1.0
         turn = 0.0 if t == "blue" else math.pi
         holder = self.possession
-        return WorldState(
+        world = WorldState(
             field=self.field,
             ball_pos=sign * ball3[:2],
             ball_vel=sign * vel3[:2],
@@ -1603,6 +1610,9 @@ class Simulation:
             ball_handler=holder[1] if holder is not None and holder[0] == t else None,
             ball_spin=sign * spin / cfg.ball.radius,
         )
+        if not noisy:
+            self._world_cache[key] = world
+        return world
 
     # ------------------------------------------------------------------ pickling
     def __getstate__(self) -> dict[str, Any]:

@@ -494,3 +494,15 @@ def test_bad_input_raises_clear_errors() -> None:
         sim.step(None)  # type: ignore[arg-type]
     with pytest.raises(ValueError, match="team"):
         sim.robot_pos("green")
+
+
+def test_world_state_is_cached_within_a_frame_only() -> None:
+    sim = Simulation(FIELD, 1, 1)
+    a = sim.world_state("blue")
+    assert sim.world_state("blue") is a
+    assert sim.world_state("blue", GameState.STOP) is not a
+    assert sim.world_state("yellow").our_pos[0, 0] == pytest.approx(-sim.robot_pos("yellow")[0, 0])
+    sim.step(rng())
+    assert sim.world_state("blue") is not a
+    sim.place_ball([1.0, 1.0])
+    np.testing.assert_allclose(sim.world_state("blue").ball_pos, [1.0, 1.0])
