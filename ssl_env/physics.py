@@ -1129,13 +1129,13 @@ class Simulation:
         x, y = self._ball.position
         return (float(x), float(y))
 
-    def _room_for_ball(self, x: float, y: float) -> bool:
-        """Whether a ball centred at (x, y) overlaps no wall, goal wall, or robot (by more
-        than a few mm: the holder's own front is ``_HOLD_GAP`` away)."""
+    def _room_for_ball(self, x: float, y: float, robots: bool = True) -> bool:
+        """Whether a ball centred at (x, y) overlaps no wall, goal wall, or (``robots``) robot
+        by more than a few mm (the holder's own front is ``_HOLD_GAP`` away)."""
         if not self._inside_walls(x, y):
             return False
         r = self.config.ball.radius
-        if self._space.point_query_nearest((x, y), r - 0.003, _ROBOT_QUERY) is not None:
+        if robots and self._space.point_query_nearest((x, y), r - 0.003, _ROBOT_QUERY):
             return False
         if abs(x) < self.field.half_length - 0.05:
             return True
@@ -1149,7 +1149,8 @@ class Simulation:
     def _hold(self, g: int) -> bool:
         """Put the ball at robot ``g``'s dribbler, moving with it; False if that is in a wall."""
         bx, by, c, s = self._dribbler_point(g, _HOLD_GAP)
-        if not self._room_for_ball(bx, by):
+        # other robots are checked once a frame: a held ball pushes them away like the robot
+        if not self._room_for_ball(bx, by, robots=self._substep_time == self._time):
             return False
         body = self._robots[g]
         vx, vy = body.velocity
