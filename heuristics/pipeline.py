@@ -8,7 +8,7 @@ origin::
     circles    = generation_circles(...)                   # spec §7.3
     repeat (at most 1 + retry.max_retries times, until retry.min_viable_passes survive):
         candidates = candidate_targets(circles, rng, previous)  # spec §7.4 (reuse previous)
-        codes      = check_targets(...)                         # spec §8.1 checks, by name
+        codes      = run_point_checks(...)                      # spec §8.1 checks, by name
         passes     = create_passes_to_targets(passed targets)   # spec §6.4 straight + chip
         passes     = passes[not_reaching_our_pen_area_soon]     # spec §8.3
         passes     = passes[can_target_orientation_be_reached]  # spec §8.2 (rolling ball)
@@ -52,8 +52,8 @@ from heuristics.filters import (
     FilterConfig,
     FilterContext,
     can_target_orientation_be_reached_in_time,
-    check_targets,
     not_reaching_our_penalty_area_soon,
+    run_point_checks,
 )
 from heuristics.generation import (
     TARGET_RANDOM,
@@ -428,7 +428,7 @@ class PassPipeline:
         previous_interception = (
             None if previous is None else previous.score(PassRating.INTERCEPTION)
         )
-        filter_ctx = FilterContext.build(world, origin, cfg.filters, prev_selected)
+        filter_ctx = FilterContext.build(world, origin, cfg.filters, prev_selected, ball=cfg.ball)
         timings["generation"] += clock() - t0
 
         batches: list[PassBatch] = []
@@ -456,17 +456,25 @@ class PassPipeline:
             timings["generation"] += t2 - t1
 
             # ---- point checks (spec §8.1)
-            codes = check_targets(filter_ctx, targets_k, receivers_k)
+            point_checks = run_point_checks(filter_ctx, targets_k, receivers_k)
+            codes = point_checks.codes
             failed = codes != PASSED
             for code, count in zip(*np.unique(codes[failed], return_counts=True), strict=True):
                 _add(rejections, FILTER_NAMES[int(code)], int(count))
             t3 = clock()
             timings["filters"] += t3 - t2
 
-            # ---- creation: straight + chip per surviving target (spec §6.4)
+            # ---- creation: straight + chip per surviving target (spec §6.4). IsReachable planned
+            # the receivers' trajectories to the same reception spots: reuse their times.
             passed = ~failed
             batch, reasons = create_passes_to_targets(
-                world, origin, targets_k[passed], receivers_k[passed], cfg.creation, ball=cfg.ball
+                world,
+                origin,
+                targets_k[passed],
+                receivers_k[passed],
+                cfg.creation,
+                ball=cfg.ball,
+                receiver_times=point_checks.receiver_times[passed],
             )
             rejected = reasons[reasons > 0]
             for code, count in zip(*np.unique(rejected, return_counts=True), strict=True):
