@@ -113,3 +113,12 @@ def test_hinted_policy_round_trip(tmp_path: Path, fake_env: None) -> None:
     assert agent.act(obs, {"heuristic_action": 2}) == 2  # cloned: follows the hint
     with pytest.raises(ValueError, match="heuristic_action"):
         agent.act(obs, {})
+
+
+def test_plain_ppo_without_masks(tmp_path: Path, fake_env: None) -> None:
+    out = tmp_path / "run"
+    ppo.train(_args(out, timesteps=64, eval_every=0, masking="none", init_from="heuristic"))
+    agent = LearnedAgent.load(out / "policy.pt")
+    assert agent.metadata["algorithm"] == "PPO"
+    first = json.loads((out / "checkpoints" / "last.json").read_text())["eval_history"][0]
+    assert first["learned"]["return"]["mean"] >= 4.5
