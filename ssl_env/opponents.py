@@ -3,17 +3,27 @@
 A profile maps the world (in the opponents' own attacking frame: they defend −x there) to one
 robot's command. Profiles:
 
-* ``interceptor``: goes for a rolling ball at its earliest reachable interception point, else
-  presses the ball.
-* ``passive``: holds a home position; challenges a rolling ball only when it comes very close.
-* ``marker``: man-to-man on the other team's receivers (goal side of its man, in the passing
-  lane).
-* ``zone``: stands on the line between the ball and its own goal (spread by zone index).
+* ``interceptor``: goes for a rolling ball at its earliest reachable interception point
+  (:func:`ssl_env.skills.intercept_ball`), presses a ball carrier from the goal side, fetches
+  a loose ball.
+* ``passive``: holds its home position (where it stood on the first frame); goes for the ball
+  only when it comes within ``passive_challenge_radius``, so it rarely challenges a pass.
+* ``marker``: man-to-man on the other team's receivers (not the passer or their keeper):
+  stands ``marking_distance`` from its man towards the ball (in the passing lane) and
+  intercepts a ball rolling towards its man; without a man it plays zone.
+* ``zone``: stands on the line between the ball and its own goal at its zone's distance
+  (``zone_distances``); intercepts a rolling ball passing close by.
 * ``keeper``: on an arc in front of its goal between ball and goal centre; blocks the ball's
-  path when it rolls towards the goal.
+  path when it rolls towards the goal; clears a slow ball in its own penalty area.
+
+Whoever has the ball shoots at the goal when within 5 m, else chips it forward (the keeper
+chips it to a side of the halfway line). At the team's own restart the nearest field player
+takes it; during the other team's restart everybody keeps ``restart_distance`` from the ball.
+A robot that has just kicked does not chase its own kick (double touch).
 
 :class:`OpponentTeam` assigns a profile per robot (``roles``) and produces the whole team's
-commands each frame; ``profile_override`` replaces every non-keeper role.
+commands each frame; ``profile_override`` replaces every non-keeper role. The ``rng`` argument
+is accepted for profiles with random choices; the built-in ones are deterministic.
 """
 
 from __future__ import annotations

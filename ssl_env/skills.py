@@ -4,7 +4,16 @@ Every skill reads a :class:`heuristics.world.WorldState` in the acting team's at
 (``world.our_*`` is the acting team) and returns commands **in that frame**; hand them to
 ``Simulation.set_commands(team, commands, team_frame=True)`` (or ``cmd.mirrored()`` for yellow).
 Skills are stateless: call them every frame. Targets are kept out of the penalty areas a robot
-may not enter (every robot out of the opponent's, everybody but the keeper out of its own).
+may not enter (every robot out of the opponent's, everybody but the keeper out of its own) by
+``area_margin`` plus the robot radius; a straight way through such an area is replaced by a
+detour over its front corners, and the speed towards one is capped so the robot can brake
+before it (:func:`area_speed_cap`).
+
+Skills: :func:`move_to`, :func:`kick_to` (approach from behind on the target line, going around
+the ball if needed; push onto it slowly with the kicker armed; turn with the ball and kick),
+:func:`receive_at`, :func:`redirect_at`, :func:`intercept_ball`; vectorised helpers
+:func:`intercept_points` / :func:`reach_times` (many robots at once) and
+:func:`keep_out_of_penalty_areas` (many points at once; :func:`legal_target` for one).
 """
 
 from __future__ import annotations
