@@ -318,8 +318,9 @@ def kick_to(
 
     A rolling ball is intercepted first. Without the ball: drive to a point behind it on the
     target line (going around it if needed), then push onto it slowly with the kicker armed and
-    the dribbler on. With the ball at the dribbler: turn towards the target; the kicker fires
-    once aligned (physics: ``kick_orientation_tolerance``).
+    the dribbler on; with no room behind it (wall, forbidden area), take it front first. With
+    the ball at the dribbler: turn towards the target; the kicker fires once aligned (physics:
+    ``kick_orientation_tolerance``).
     """
     cfg = _cfg(config)
     r = _robot(world, robot)
@@ -341,6 +342,14 @@ def kick_to(
     along = float(rel @ direction)
     lateral = float(abs(rel[0] * direction[1] - rel[1] * direction[0]))
     behind = ball - direction * (front + cfg.approach_distance)
+    keeper = world.our_keeper is not None and r == world.our_keeper
+    reachable = legal_target(world.field, float(behind[0]), float(behind[1]), keeper, 0.0)
+    if float(np.hypot(reachable[0] - behind[0], reachable[1] - behind[1])) > 0.02:
+        # no room behind the ball (a wall or an area): take it front first, then turn with it
+        cmd = intercept_ball(world, r, config=cfg)
+        return RobotCommand(
+            cmd.target_pos, cmd.target_orientation, dribble=True, max_speed=cmd.max_speed
+        )
     angle_error = abs(
         math.remainder(float(world.our_orientation[r]) - facing, 2 * math.pi)  # type: ignore[index]
     )

@@ -227,3 +227,26 @@ def test_speed_is_capped_towards_a_forbidden_area_only() -> None:
     assert towards.max_speed is not None and towards.max_speed < 3.0
     away = skills.move_to(world, 0, (0.0, 0.0))
     assert away.max_speed is None
+
+
+@pytest.mark.parametrize(
+    ("ball", "start", "target"),
+    [((4.75, 3.25), (4.0, 2.5), (0.0, 0.0)), ((0.0, 3.27), (0.5, 2.5), (0.0, -2.0))],
+)
+def test_kick_to_a_ball_against_the_wall(
+    ball: tuple[float, float], start: tuple[float, float], target: tuple[float, float]
+) -> None:
+    """No room behind the ball: it is taken front first, turned with and kicked."""
+    sim = Simulation(Field.div_b(), 1, 0)
+    sim.reset(ball, [start], NONE)
+    gen = np.random.default_rng(0)
+    kicks: list[Event] = []
+    for _ in range(300):
+        world = sim.world_state("blue", our_keeper=None)
+        sim.set_command("blue", 0, skills.kick_to(world, 0, target, KickType.STRAIGHT, 3.0))
+        kicks += [e for e in sim.step(gen) if e.kind == "kick"]
+        if kicks:
+            break
+    assert kicks
+    want = math.atan2(target[1] - ball[1], target[0] - ball[0])
+    assert abs(math.remainder(kicks[0].details["direction"] - want, 2 * math.pi)) < 0.05
