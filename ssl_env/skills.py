@@ -330,7 +330,9 @@ def kick_to(
     armed = KickCommand(kick, float(speed))
     ball, pos = world.ball_pos, world.our_pos[r]
     if ball_at_dribbler(world, r):
-        facing = _angle(goal - pos)
+        # aim from the ball (it leaves the dribbler along the heading), unless it is too close
+        aim_from = ball if float(np.hypot(*(goal - ball))) > 0.3 else pos
+        facing = _angle(goal - aim_from)
         return RobotCommand((float(pos[0]), float(pos[1])), facing, dribble=True, kick=armed)
     if world.ball_speed > cfg.moving_ball_speed:
         cmd = intercept_ball(world, r, config=cfg)
