@@ -754,7 +754,6 @@ class Simulation:
         self._n_bodies = len(ids)
         self._robot_rows = np.array([row[b.id] for b in self._robots], dtype=np.intp)
         self._control_rows = np.array([row[b.id] for b in self._controls], dtype=np.intp)
-        self._ball_row = row[ball.id]
         layout = pymunk.batch.get_body_layout(_READ_FIELDS)
         self._read_stride = layout.float_stride
         self._col_pos = layout[pymunk.batch.BodyFields.POSITION][0]
