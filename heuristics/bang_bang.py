@@ -250,25 +250,157 @@ def _sync_alpha(
 
     Each element runs the reference loop: stop as soon as ``|Tx - Ty| < SYNC_ACCURACY``, else
     move α by ``inc`` and halve ``inc`` while ``inc > 1e-7``; the last generated pair is kept.
+    The α of each element is found by :func:`_bisect_alpha` (same values bit for bit); the parts
+    are built once, for the final α.
     """
     shape = np.broadcast_shapes(s0.shape[:-1], v_max.shape, a_max.shape)
-    alpha = np.full(shape, math.pi / 4)
-    alpha_used = alpha
-    done = np.zeros(shape, dtype=bool)
     # x and y of the whole batch in one solver call: axis 0 selects the coordinate.
     s0_xy = np.moveaxis(np.broadcast_to(s0, (*shape, 2)), -1, 0)
     s1_xy = np.moveaxis(np.broadcast_to(s1, (*shape, 2)), -1, 0)
     v0_xy = np.moveaxis(np.broadcast_to(v0, (*shape, 2)), -1, 0)
-    for inc in _INCREMENTS:
-        alpha_used = alpha
-        times = _solve_axes_time(s0_xy, s1_xy, v0_xy, v_max, a_max, alpha, asynchronous)
-        tx, ty = times[0], times[1]
-        done = done | (np.abs(tx - ty) < SYNC_ACCURACY)
-        if done.all():
-            break
-        alpha = np.where(done, alpha, np.where(tx > ty, alpha - inc, alpha + inc))
-    parts = _solve_axes(s0_xy, s1_xy, v0_xy, v_max, a_max, alpha_used, asynchronous)
+    alpha_used, _ = _bisect_alpha(
+        s0_xy.reshape(2, -1),
+        s1_xy.reshape(2, -1),
+        v0_xy.reshape(2, -1),
+        np.broadcast_to(v_max, shape).reshape(-1),
+        np.broadcast_to(a_max, shape).reshape(-1),
+        asynchronous,
+    )
+    parts = _solve_axes(s0_xy, s1_xy, v0_xy, v_max, a_max, alpha_used.reshape(shape), asynchronous)
     return _take_axis(parts, 0), _take_axis(parts, 1)
+
+
+def _lookahead_levels(n: int) -> int:
+    """Bisection steps evaluated per round for ``n`` unfinished problems (see _bisect_alpha):
+    a round costs a fixed ~70 numpy calls plus work on ``2 n (2**L - 1)`` elements (measured
+    optimum; α typically converges in 10-13 steps)."""
+    if n <= 48:
+        return 4
+    if n <= 250:
+        return 3
+    if n <= 1000:
+        return 2
+    return 1
+
+
+def _bisect_alpha(
+    s0: FloatArray,
+    s1: FloatArray,
+    v0: FloatArray,
+    v_max: FloatArray,
+    a_max: FloatArray,
+    asynchronous: bool,
+) -> tuple[FloatArray, FloatArray]:
+    """The α that the reference loop of :func:`_sync_alpha` ends with, for ``m`` problems,
+    and ``max(Tx, Ty)`` there (the total time of the trajectory built with it).
+
+    ``s0``, ``s1``, ``v0`` (2, m) (axis 0: x, y), ``v_max``, ``a_max`` (m,) -> (m,) [rad],
+    (m,) [s].
+
+    Speed (same α bit for bit as stepping all problems together through the 22 steps):
+
+    * Look-ahead: with few problems the cost is the fixed overhead per numpy call, so a round
+      evaluates the next ``L`` steps at once: all ``2**L - 1`` values α can take in them (a
+      binary tree in heap order, each child built by the same ``± inc`` as the loop), and the
+      path each problem takes through the tree is found level by level with whole-array ops.
+    * Problems that finished leave the working set once they are a good share of it.
+    * Terms that do not depend on α are computed once; the rest repeats :func:`_total_time_1d`
+      operation for operation (mirroring by ``d = ±1`` is exact, so ``a (xt - x0) = d (a D)``
+      with ``D = s1 - s0``, and ``0.5 u0 u0 = 0.5 v0 v0``).
+    """
+    m = v_max.shape[0]
+    result = np.full(m, math.pi / 4)
+    total = np.zeros(m)
+    rows = np.arange(m)  # problems still iterating, as indices into ``result``
+    alpha = result.copy()
+    # contiguous copies: strided or zero-stride (broadcast) operands slow every ufunc down
+    s0, s1, v0 = (np.ascontiguousarray(x)[:, None] for x in (s0, s1, v0))  # (2, 1, m)
+    dist = s1 - s0
+    half_v0 = 0.5 * v0
+    h = half_v0 * np.abs(v0)
+    q = half_v0 * v0
+    vm_row = np.ascontiguousarray(v_max)[None, None]
+    am_row = np.ascontiguousarray(a_max)[None, None]
+    n_steps = len(_INCREMENTS)
+    step = 0
+    active = np.ones(m, dtype=bool)  # columns of the working set still iterating
+    while True:
+        n = active.size
+        levels = min(_lookahead_levels(int(np.count_nonzero(active))), n_steps - step)
+        width = (1 << levels) - 1
+        cand = np.empty((width, n))
+        cand[0] = alpha
+        for level in range(levels - 1):
+            lo, inc = (1 << level) - 1, _INCREMENTS[step + level]
+            parents = cand[lo : 2 * lo + 1]
+            np.subtract(parents, inc, out=cand[2 * lo + 1 : 4 * lo + 3 : 2])
+            np.add(parents, inc, out=cand[2 * lo + 2 : 4 * lo + 3 : 2])
+        angle = cand + (math.pi / 2 - cand) * 0.5 if asynchronous else cand
+        share = np.empty((2, width, n))
+        np.cos(angle, out=share[0])
+        np.sin(angle, out=share[1])
+        vm = vm_row * share
+        a = am_row * share
+        # _total_time_1d, operation for operation
+        d = np.where(s0 + h / a <= s1, 1.0, -1.0)
+        x0, xt, u0 = d * s0, d * s1, d * v0
+        t_up = np.abs(vm - u0) / a
+        s_up = x0 + 0.5 * (u0 + vm) * t_up
+        t_brake = vm / a
+        brake_dist = 0.5 * vm * t_brake
+        is_tri = s_up + brake_dist >= xt
+        tri_t2 = np.sqrt(np.maximum((d * (a * dist) + q) / (a * a), 0.0))
+        tri_t1 = np.maximum((a * tri_t2 - u0) / a, 0.0)
+        trap_t2 = np.maximum((xt - brake_dist - s_up) / vm, 0.0)
+        times = np.where(is_tri, tri_t1 + tri_t2, (t_up + trap_t2) + t_brake)
+        tx, ty = times[0], times[1]  # (width, n)
+        converged = np.abs(tx - ty) < SYNC_ACCURACY
+        longer_x = tx > ty
+        # The reference moves α down (child 2j+1) where Tx > Ty, else up (2j+2), unless it
+        # converged. ``on``: the node is on the problem's path.
+        go_down = longer_x & ~converged
+        go_up = ~(longer_x | converged)
+        on = np.empty((width, n), dtype=bool)
+        on[0] = active
+        for level in range(levels - 1):
+            lo = (1 << level) - 1
+            np.logical_and(
+                on[lo : 2 * lo + 1], go_down[lo : 2 * lo + 1], out=on[2 * lo + 1 : 4 * lo + 3 : 2]
+            )
+            np.logical_and(
+                on[lo : 2 * lo + 1], go_up[lo : 2 * lo + 1], out=on[2 * lo + 2 : 4 * lo + 3 : 2]
+            )
+        stopped = on & converged  # at most one node per column
+        finished = stopped.any(axis=0)
+        cols = np.arange(n)
+        if finished.any():
+            node = stopped.argmax(axis=0)
+            done = np.flatnonzero(finished)
+            node = node[done]
+            result[rows[done]] = cand[node, done]
+            total[rows[done]] = np.maximum(tx[node, done], ty[node, done])
+        active &= ~finished
+        step += levels
+        last_lo = (1 << (levels - 1)) - 1
+        leaf = last_lo + on[last_lo:].argmax(axis=0)
+        if step >= n_steps:  # the last evaluated α is kept
+            node, col = leaf[active], cols[active]
+            result[rows[active]] = cand[node, col]
+            total[rows[active]] = np.maximum(tx[node, col], ty[node, col])
+            break
+        if not active.any():
+            break
+        inc = _INCREMENTS[step - 1]
+        leaf_alpha = cand[leaf, cols]
+        alpha = np.where(longer_x[leaf, cols], leaf_alpha - inc, leaf_alpha + inc)
+        n_active = int(np.count_nonzero(active))
+        if 3 * n_active <= 2 * n:  # drop finished columns once they are a third or more
+            keep = np.flatnonzero(active)
+            rows, alpha, active = rows[keep], alpha[keep], active[keep]
+            s0, s1, v0 = s0[..., keep], s1[..., keep], v0[..., keep]
+            dist, h, q = dist[..., keep], h[..., keep], q[..., keep]
+            vm_row, am_row = vm_row[..., keep], am_row[..., keep]
+    return result, total
 
 
 def _solve_axes(
@@ -283,20 +415,6 @@ def _solve_axes(
     angle = alpha + (math.pi / 2 - alpha) * 0.5 if asynchronous else alpha
     share = np.stack([np.cos(angle), np.sin(angle)])
     return _generate_1d(s0_xy, s1_xy, v0_xy, v_max * share, a_max * share)
-
-
-def _solve_axes_time(
-    s0_xy: FloatArray,
-    s1_xy: FloatArray,
-    v0_xy: FloatArray,
-    v_max: FloatArray,
-    a_max: FloatArray,
-    alpha: FloatArray,
-    asynchronous: bool,
-) -> FloatArray:
-    angle = alpha + (math.pi / 2 - alpha) * 0.5 if asynchronous else alpha
-    share = np.stack([np.cos(angle), np.sin(angle)])
-    return _total_time_1d(s0_xy, s1_xy, v0_xy, v_max * share, a_max * share)
 
 
 def _merge_parts(mask: NDArray[np.bool_], new: _Parts, old: _Parts) -> _Parts:
@@ -871,8 +989,21 @@ def bang_bang_2d_time(
     s0: ArrayLike, s1: ArrayLike, v0: ArrayLike, v_max: ArrayLike, a_max: ArrayLike
 ) -> FloatArray:
     """Total times [s] of synchronous 2-D trajectories: ``s0``, ``s1``, ``v0`` (n, 2) (or any
-    ``B + (2,)``), limits scalar or broadcasting against ``B`` -> shape ``B``."""
-    return BangBang2DBatch(s0, s1, v0, v_max, a_max).total_time
+    ``B + (2,)``), limits scalar or broadcasting against ``B`` -> shape ``B``.
+
+    Equal to ``BangBang2DBatch(...).total_time`` bit for bit, without building the parts."""
+    s0_, s1_, v0_, vm, am = _check_2d(s0, s1, v0, v_max, a_max)
+    shape = s0_.shape[:-1]
+    v0_ = _adapt_vel_2d(v0_, vm)
+    _, total = _bisect_alpha(
+        np.moveaxis(s0_, -1, 0).reshape(2, -1),
+        np.moveaxis(s1_, -1, 0).reshape(2, -1),
+        np.moveaxis(v0_, -1, 0).reshape(2, -1),
+        vm.reshape(-1),
+        am.reshape(-1),
+        asynchronous=False,
+    )
+    return total.reshape(shape)
 
 
 # ---------------------------------------------------------------------------------------------

@@ -10,6 +10,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from heuristics import bang_bang as bb
 from heuristics.bang_bang import (
     BangBang1D,
     BangBang1DBatch,
@@ -609,3 +610,70 @@ def test_batch_bad_input() -> None:
         BangBang1D.orientation(0.0, 1.0, 0.0, 0.0, 3.0)
     with pytest.raises(ValueError, match="a_max"):
         rotation_time(0.0, 0.0, 1.0, 20.0, -50.0)
+
+
+# --------------------------------------------------------------------------------------------
+# The fast α bisection (look-ahead tree, shrinking working set) against the plain loop
+# --------------------------------------------------------------------------------------------
+
+
+def _reference_alpha(
+    s0: np.ndarray, s1: np.ndarray, v0: np.ndarray, vm: np.ndarray, am: np.ndarray, asyn: bool
+) -> np.ndarray:
+    """The spec §4.2 loop, all problems stepped together (the implementation before the
+    speed-up): (n, 2) inputs (v0 after adaptVel), (n,) limits -> the final α, (n,)."""
+    s0_xy, s1_xy, v0_xy = (np.moveaxis(x, -1, 0) for x in (s0, s1, v0))
+    alpha = np.full(vm.shape, math.pi / 4)
+    alpha_used = alpha
+    done = np.zeros(vm.shape, dtype=bool)
+    for inc in bb._INCREMENTS:
+        alpha_used = alpha
+        angle = alpha + (math.pi / 2 - alpha) * 0.5 if asyn else alpha
+        share = np.stack([np.cos(angle), np.sin(angle)])
+        tx, ty = bb._total_time_1d(s0_xy, s1_xy, v0_xy, vm * share, am * share)
+        done = done | (np.abs(tx - ty) < bb.SYNC_ACCURACY)
+        if done.all():
+            break
+        alpha = np.where(done, alpha, np.where(tx > ty, alpha - inc, alpha + inc))
+    return alpha_used
+
+
+def _random_problems(
+    rng: np.random.Generator, n: int
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    s0 = rng.uniform(-6, 6, (n, 2))
+    s1 = rng.uniform(-6, 6, (n, 2))
+    v0 = rng.normal(0, 1.5, (n, 2))
+    s1[: n // 4] = s0[: n // 4]  # already there
+    v0[n // 4 : n // 3] = 0.0
+    vm = rng.uniform(0.5, 4.0, n)
+    am = rng.uniform(0.5, 5.0, n)
+    return s0, s1, v0, vm, am
+
+
+@pytest.mark.parametrize("asyn", [False, True])
+@pytest.mark.parametrize("n", [1, 3, 7, 30, 100, 400, 1200])
+def test_fast_bisection_equals_reference_loop(n: int, asyn: bool) -> None:
+    rng = np.random.default_rng(n + 1000 * asyn)
+    s0, s1, v0_raw, vm, am = _random_problems(rng, n)
+    v0 = bb._adapt_vel_2d(v0_raw, vm)
+    alpha, total = bb._bisect_alpha(
+        np.moveaxis(s0, -1, 0).copy(), np.moveaxis(s1, -1, 0).copy(),
+        np.moveaxis(v0, -1, 0).copy(), vm, am, asyn,
+    )  # fmt: skip
+    expected = _reference_alpha(s0, s1, v0, vm, am, asyn)
+    assert np.array_equal(alpha, expected)
+    if not asyn:
+        assert np.array_equal(total, BangBang2DBatch(s0, s1, v0_raw, vm, am).total_time)
+
+
+@pytest.mark.parametrize("n", [0, 1, 5, 64, 700])
+def test_time_only_path_equals_batch_total_time(n: int) -> None:
+    rng = np.random.default_rng(n)
+    s0, s1, v0, vm, am = _random_problems(rng, n)
+    v0[::5] *= 3.0  # some above v_max (adaptVel window and beyond)
+    for limits in ((vm, am), (2.5, 3.0)):
+        batch = BangBang2DBatch(s0, s1, v0, *limits).total_time
+        assert np.array_equal(bang_bang_2d_time(s0, s1, v0, *limits), batch)
+    grid = bang_bang_2d_time(s0.reshape(-1, 1, 2), s1.reshape(-1, 1, 2), v0.reshape(-1, 1, 2), 2, 3)
+    assert grid.shape == (n, 1)
