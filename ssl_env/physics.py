@@ -1436,7 +1436,7 @@ class Simulation:
             rows[:, self._col_vel : self._col_vel + 2].copy(),
             _wrap(rows[:, self._col_ang]),
             rows[:, self._col_w].copy(),
-            np.array([self._time]),
+            np.array([self._time, -1.0 if self._holder is None else float(self._holder)]),
         )
 
     @property
@@ -1586,7 +1586,7 @@ class Simulation:
         ours, theirs = self._team_slice(t), self._team_slice(other_team(t))
         sign = 1.0 if t == "blue" else -1.0
         turn = 0.0 if t == "blue" else math.pi
-        holder = self.possession
+        holder = None if when[1] < 0 else self._team_index(int(when[1]))
         world = WorldState(
             field=self.field,
             ball_pos=sign * ball3[:2],
