@@ -8,8 +8,8 @@ Usage::
 
 Steps (each is also a command of its own):
 
-1. ``python -m train.ppo --scenario S --timesteps N --out OUT/run --init-from heuristic``
-   (behaviour cloning of the heuristic, then PPO);
+1. ``python -m train.ppo --scenario S --timesteps N --out OUT/run --init-from heuristic
+   --heuristic-hint`` (behaviour cloning of the heuristic, then PPO);
 2. ``python -m train.evaluate --agent OUT/run/policy.pt heuristic random --episodes E
    --seed 1000 --out OUT/eval.json`` (paired on identical seeds, disjoint from the training and
    the in-training evaluation seeds);
@@ -38,7 +38,7 @@ class Args:
     """scenario preset name"""
     timesteps: int = 6_000
     """PPO training steps (robot decisions) after the behaviour-cloning warm start"""
-    bc_steps: int = 3_000
+    bc_steps: int = 1_500
     """robot decisions of heuristic play for behaviour cloning"""
     episodes: int = 30
     """evaluation episodes per agent"""
@@ -48,8 +48,15 @@ class Args:
     """first seed of the final evaluation"""
     n_envs: int = 2
     """env copies for training"""
-    learning_rate: float = 1e-4
-    """PPO learning rate (small, to refine the cloned heuristic rather than overwrite it)"""
+    n_steps: int = 128
+    """PPO rollout length per robot slot"""
+    bc_epochs: int = 30
+    """behaviour-cloning epochs (enough to match the heuristic exactly with the hint)"""
+    heuristic_hint: bool = True
+    """the policy reads the heuristic's action as a feature, so it starts exactly at the
+    heuristic and PPO learns when to deviate (--no-heuristic-hint: plain observation)"""
+    learning_rate: float = 3e-4
+    """PPO learning rate"""
     out: Path = Path("out/demo")
     """output directory (run/, eval.json, report/)"""
     overwrite: bool = True
@@ -64,7 +71,7 @@ class Args:
             raise ValueError(
                 f"--scenario {self.scenario!r} is unknown; accepted: {sorted(SCENARIOS)}"
             )
-        for name in ("timesteps", "episodes", "n_envs", "bc_steps"):
+        for name in ("timesteps", "episodes", "n_envs", "bc_steps", "bc_epochs", "n_steps"):
             if getattr(self, name) < 1:
                 raise ValueError(f"--{name.replace('_', '-')} must be >= 1")
         if not self.overwrite and (self.out / "run" / "checkpoints").exists():
@@ -80,14 +87,20 @@ def run_demo(args: Args) -> Path:
         shutil.rmtree(run_dir)
     t0 = time.time()
     print(f"[1/3] training on {args.scenario} ({args.timesteps} steps) -> {run_dir}", flush=True)
+    probe = ppo.Args(scenario=args.scenario, n_envs=args.n_envs)
+    slots = args.n_envs * probe.n_agents()
     train_args = ppo.Args(
         scenario=args.scenario,
         timesteps=args.timesteps,
         out=run_dir,
         seed=args.seed,
         n_envs=args.n_envs,
+        n_steps=args.n_steps,
+        batch_size=min(128, args.n_steps * slots),
         init_from="heuristic",
         bc_steps=args.bc_steps,
+        bc_epochs=args.bc_epochs,
+        heuristic_hint=args.heuristic_hint,
         learning_rate=args.learning_rate,
         eval_every=max(args.timesteps // 3, 1),
         checkpoint_every=max(args.timesteps // 3, 1),

@@ -164,3 +164,16 @@ def test_kill_then_resume(tmp_path: Path) -> None:
     from agents import LearnedAgent
 
     assert LearnedAgent.load(out / "policy.pt").metadata["timesteps"] >= 480
+
+
+def test_demo_end_to_end(tmp_path: Path) -> None:
+    out = tmp_path / "demo"
+    proc = _run(
+        "train.demo", "--timesteps", "24", "--bc-steps", "24", "--bc-epochs", "2",
+        "--episodes", "2", "--n-envs", "1", "--n-steps", "8", "--out", str(out), "--no-progress",
+    )  # fmt: skip
+    last = proc.stdout.strip().splitlines()[-1]
+    assert last == f"report: {out / 'report' / 'report.md'}"
+    text = (out / "report" / "report.md").read_text()
+    assert "| learned |" in text and "| heuristic |" in text and "| random |" in text
+    assert (out / "report" / "metrics.png").is_file()
