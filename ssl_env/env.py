@@ -693,34 +693,36 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
         """Move robots off the spot where the referee just placed the ball (games only).
 
         The referee puts the ball on the restart position regardless of robots standing there;
-        a real team would make room, so robots within reach of the ball are moved straight away
-        from it to ``distance`` [m] (the stop distance) before play goes on.
+        a real team would make room, so a robot within reach of the ball is moved to the first
+        free place (clear of every other robot) on rings of ``distance`` [m] and more around the
+        ball, starting straight away from it, before play goes on.
         """
         sim, _ = self._require()
         state = sim.get_state()
         ball = state.ball_pos3[:2]
-        limit = self.field.rect_with_boundary.with_margin(-2 * ROBOT_RADIUS)
-        moved = False
-        positions = []
-        for pos in (state.blue_pos, state.yellow_pos):
-            pos = pos.copy()
-            away = pos - ball
-            dist = np.linalg.norm(away, axis=1)
-            near = dist < ROBOT_RADIUS + BALL_RADIUS + 0.05
-            if np.any(near):
-                moved = True
-                unit = np.where(
-                    dist[:, None] > 1e-6, away / np.maximum(dist, 1e-6)[:, None], [-1, 0]
-                )
-                pos[near] = ball + distance * unit[near]
-                pos[:, 0] = np.clip(pos[:, 0], limit.x_min, limit.x_max)
-                pos[:, 1] = np.clip(pos[:, 1], limit.y_min, limit.y_max)
-            positions.append(pos)
-        if moved:
-            sim.set_state(
-                dataclasses.replace(state, blue_pos=positions[0], yellow_pos=positions[1]),
-                keep_commands=True,
-            )
+        n_blue = state.blue_pos.shape[0]
+        pos = np.concatenate([state.blue_pos, state.yellow_pos])
+        near = np.linalg.norm(pos - ball, axis=1) < ROBOT_RADIUS + BALL_RADIUS + 0.05
+        if not near.any():
+            return
+        inside = self.field.rect_with_boundary.with_margin(-2 * ROBOT_RADIUS)
+        for g in np.flatnonzero(near):
+            away = pos[g] - ball
+            base = float(np.arctan2(away[1], away[0])) if np.hypot(*away) > 1e-6 else np.pi
+            angles = base + np.deg2rad(np.array([0, 30, -30, 60, -60, 90, -90, 135, -135, 180]))
+            others = np.delete(pos, g, axis=0)
+            for radius in (distance, distance + 0.25, distance + 0.5):
+                spots = ball + radius * np.column_stack([np.cos(angles), np.sin(angles)])
+                ok = inside.contains(spots)
+                gaps = np.linalg.norm(spots[:, None] - others[None], axis=2).min(axis=1)
+                ok &= gaps > 2 * ROBOT_RADIUS + 0.05
+                if ok.any():
+                    pos[g] = spots[int(np.argmax(ok))]
+                    break
+        sim.set_state(
+            dataclasses.replace(state, blue_pos=pos[:n_blue], yellow_pos=pos[n_blue:]),
+            keep_commands=True,
+        )
 
     def _kickoff(self, team: str) -> None:
         """Re-place everybody for a kick-off of ``team`` (games only)."""

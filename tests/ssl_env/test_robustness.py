@@ -2,8 +2,8 @@
 
 Every step: no exception, no NaN, every observation inside its space, no robot overlapping
 another robot or the ball by more than 1 cm (the robot shape is the circle cut flat at the
-dribbler: pymunk's exact shape queries, plus an independent exact robot–ball distance), the ball
-never outside the boundary walls.
+dribbler; checked geometrically, independent of the simulator's contact solver), the ball never
+outside the boundary walls.
 """
 
 from __future__ import annotations
@@ -66,6 +66,37 @@ def test_overlap_helper_on_crafted_cases() -> None:
     assert turned == pytest.approx(ROBOT_RADIUS + BALL_RADIUS - (d + BALL_RADIUS) + 0.0)
 
 
+def _boundary_samples(d: float, n_arc: int = 40, n_chord: int = 8) -> np.ndarray:
+    """(k, 2) points on the outline of a robot (circle cut at ``d``), robot frame."""
+    cut = np.arccos(d / ROBOT_RADIUS)
+    a = np.linspace(cut, 2 * np.pi - cut, n_arc)
+    h = np.sqrt(ROBOT_RADIUS**2 - d**2)
+    arc = ROBOT_RADIUS * np.column_stack([np.cos(a), np.sin(a)])
+    chord = np.column_stack([np.full(n_chord, d), np.linspace(-h, h, n_chord)])
+    return np.concatenate([arc, chord])
+
+
+def robot_robot_overlap(pos: np.ndarray, ori: np.ndarray, d: np.ndarray) -> float:
+    """Deepest overlap [m] between any two robots (outlines sampled every ~1.3 cm; inside a
+    robot the signed distance max(|p| - R, x - d) is exact)."""
+    n = pos.shape[0]
+    deepest = 0.0
+    for i in range(n):
+        c, s = np.cos(ori[i]), np.sin(ori[i])
+        local = _boundary_samples(float(d[i]))
+        world = pos[i] + local @ np.array([[c, s], [-s, c]])  # (k, 2) outline of robot i
+        for j in range(n):
+            if j == i or np.hypot(*(pos[j] - pos[i])) > 2 * ROBOT_RADIUS:
+                continue
+            rel = world - pos[j]
+            cj, sj = np.cos(ori[j]), np.sin(ori[j])
+            x = cj * rel[:, 0] + sj * rel[:, 1]
+            y = -sj * rel[:, 0] + cj * rel[:, 1]
+            sdf = np.maximum(np.hypot(x, y) - ROBOT_RADIUS, x - d[j])
+            deepest = max(deepest, float(-sdf.min()))
+    return deepest
+
+
 def _check_world(env: ssl_env.SslParallelEnv, where: str) -> None:
     sim = env._sim  # the soak inspects the simulator directly
     assert sim is not None
@@ -76,22 +107,31 @@ def _check_world(env: ssl_env.SslParallelEnv, where: str) -> None:
     robots = np.concatenate([sim.robot_pos("blue"), sim.robot_pos("yellow")])
     oris = np.concatenate([sim.robot_orientation("blue"), sim.robot_orientation("yellow")])
     assert np.all(np.isfinite(robots)) and np.all(np.isfinite(oris)), where
-    # Robots are circles cut flat at the dribbler, so two robots face to face may be closer than
-    # 2 R: the exact overlap comes from pymunk's shape queries, the centre distance only bounds it.
-    depth = sim.max_penetration()
-    assert depth <= TOLERANCE, f"shapes overlap by {depth:.4f} m: {where}"
-    gap = np.linalg.norm(robots[:, None] - robots[None], axis=2) + np.eye(len(robots))
-    closest = 2 * min(sim.config.blue_limits.center_to_dribbler, 0.074)
-    assert gap.min() >= closest - TOLERANCE, f"robot centres {gap.min():.4f} m apart: {where}"
-    if ball3[2] < 0.15:  # a chipped ball above the robots cannot touch them
-        n_blue = env.config.n_blue
-        d = np.where(
-            np.arange(len(robots)) < n_blue,
-            sim.config.blue_limits.center_to_dribbler,
-            sim.config.yellow_limits.center_to_dribbler,
-        )
+    d = np.where(
+        np.arange(len(robots)) < env.config.n_blue,
+        sim.config.blue_limits.center_to_dribbler,
+        sim.config.yellow_limits.center_to_dribbler,
+    )
+    # Robots are circles cut flat at the dribbler: two facing robots may be closer than 2 R.
+    depth = robot_robot_overlap(robots, oris, d)
+    assert depth <= TOLERANCE, f"robots overlap by {depth:.4f} m: {where}"
+    # A chipped ball above the robots cannot touch them; one that comes down onto a robot passes
+    # through it by the physics' design (its "ghost" state, no contact) until it is clear.
+    in_contact = ball3[2] < sim.config.ball.max_interceptable_height and not getattr(
+        sim, "_ghost", False
+    )
+    if in_contact:
         over = float(robot_ball_overlap(robots, oris, ball3[:2], d).max())
         assert over <= TOLERANCE, f"ball overlaps a robot by {over:.4f} m: {where}"
+
+
+def test_robot_overlap_helper_on_crafted_cases() -> None:
+    d = np.full(2, 0.0715)
+    facing = np.array([[0.0, 0.0], [2 * 0.0715 + 0.001, 0.0]])
+    assert robot_robot_overlap(facing, np.array([0.0, np.pi]), d) == 0.0  # flat fronts touch
+    backs = np.array([[0.0, 0.0], [2 * ROBOT_RADIUS - 0.02, 0.0]])
+    depth = robot_robot_overlap(backs, np.array([np.pi, 0.0]), d)
+    assert depth == pytest.approx(0.02, abs=1e-3)
 
 
 @pytest.mark.slow
