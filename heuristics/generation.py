@@ -442,6 +442,41 @@ def _cheap_viability(
     return ok[: k * w].reshape(k, w), ok[k * w :].reshape(k, n_draw)
 
 
+def _spaced_draws(
+    ok: NDArray[np.bool_],
+    eligible: NDArray[np.bool_],
+    close: NDArray[np.bool_],
+    room: IntArray,
+) -> tuple[NDArray[np.bool_], NDArray[np.bool_]]:
+    """The sequential spacing rule of :func:`candidate_targets`, for all receivers at once.
+
+    Per receiver row (k rows of ``n`` draws in draw order): a draw is *kept* if it is
+    ``eligible`` (passes the cheap checks and is far from the fixed targets) and not ``close``
+    (k, n, n) to a draw kept before it; draws not ``ok`` are shown without taking a slot; the
+    scan stops before the first draw met with ``room`` (k,) draws already kept. Returns
+    ``(shown, kept)`` (k, n).
+
+    The greedy choice depends on earlier choices only through close earlier draws, so instead
+    of a loop over draws it runs in rounds: a draw is decided once every eligible close earlier
+    draw is (at least the first undecided draw of each row is, so a round always makes
+    progress; with the spacing rare, one or two rounds decide everything).
+    """
+    n = ok.shape[1]
+    earlier = close & eligible[:, None, :] & np.tri(n, k=-1, dtype=bool)  # (k, j, q<j)
+    has_earlier = earlier.any(axis=-1)
+    kept = eligible & ~has_earlier
+    decided = ~eligible | kept
+    while not decided.all():
+        pending = ~decided
+        ready = pending & ~np.any(earlier & pending[:, None, :], axis=-1)
+        blocked = np.any(earlier & kept[:, None, :], axis=-1)
+        kept |= ready & ~blocked
+        decided |= ready
+    kept_before = np.cumsum(kept, axis=1) - kept
+    scanned = kept_before < np.asarray(room)[:, None]
+    return (kept | ~ok) & scanned, kept & scanned
+
+
 def candidate_targets(
     circles: GenerationCircles,
     rng: np.random.Generator,
@@ -529,10 +564,13 @@ def candidate_targets(
     d_fixed = (dx[..., None] - fixed[:, None, :, 0]) ** 2 + (
         dy[..., None] - fixed[:, None, :, 1]
     ) ** 2
-    far_fixed = np.all(~(d_fixed < min_d2), axis=-1).tolist()  # NaN padding counts as far
     d_draws = (dx[:, :, None] - dx[:, None, :]) ** 2 + (dy[:, :, None] - dy[:, None, :]) ** 2
-    close = (d_draws < min_d2).tolist()  # (k, n_draw, n_draw)
-    viable_draw = draw_ok.tolist()
+    shown, _ = _spaced_draws(
+        draw_ok,
+        draw_ok & np.all(~(d_fixed < min_d2), axis=-1),  # NaN padding counts as far
+        d_draws < min_d2,
+        limit - np.count_nonzero(fixed_ok[:, :limit], axis=1),  # padding is never ok
+    )
     for i in range(k):
         if limit == 0:
             continue
@@ -541,21 +579,9 @@ def candidate_targets(
         add(old[i][:limit], r, TARGET_PREVIOUS_GOOD)
         if n_old < limit:
             add(centers[i][None], r, TARGET_CENTER)
-        # sequential by nature: each draw must keep its distance to the draws kept before it
-        kept: list[int] = []  # draws that take a slot
-        shown: list[int] = []  # draws in the output (kept, and those rejected by a check)
-        room = limit - int(np.sum(fixed_ok[i, : min(fixed_len[i], limit)]))
-        far_i, close_i, ok_i = far_fixed[i], close[i], viable_draw[i]
-        for j in range(n_draw):
-            if len(kept) >= room:
-                break
-            if not ok_i[j]:
-                shown.append(j)
-            elif far_i[j] and not any(close_i[j][q] for q in kept):
-                kept.append(j)
-                shown.append(j)
-        if shown:
-            add(np.stack([dx[i, shown], dy[i, shown]], axis=-1), r, TARGET_RANDOM)
+        cols = np.flatnonzero(shown[i])
+        if cols.size:
+            add(np.stack([dx[i, cols], dy[i, cols]], axis=-1), r, TARGET_RANDOM)
     if not targets:
         return TargetCandidates(
             np.zeros((0, 2)), np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int8)

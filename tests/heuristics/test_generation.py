@@ -13,6 +13,7 @@ from heuristics.generation import (
     TARGET_RANDOM,
     GenerationCircles,
     GenerationConfig,
+    _spaced_draws,
     candidate_targets,
     considered_receivers,
     generate_passes,
@@ -347,3 +348,37 @@ def test_refill_rejected_targets_option() -> None:
     assert all(p >= r for p, r in zip(paper_viable, release_viable, strict=True))
     assert sum(paper_viable) > sum(release_viable)
     assert max(paper_viable) == 6
+
+
+def _spaced_draws_loop(
+    ok: np.ndarray, eligible: np.ndarray, close: np.ndarray, room: np.ndarray
+) -> np.ndarray:
+    """The per-draw loop the vectorised rule replaced (reference): (k, n) shown draws."""
+    shown = np.zeros(ok.shape, dtype=bool)
+    for i in range(ok.shape[0]):
+        kept: list[int] = []
+        for j in range(ok.shape[1]):
+            if len(kept) >= room[i]:
+                break
+            if not ok[i, j]:
+                shown[i, j] = True
+            elif eligible[i, j] and not any(close[i, j, q] for q in kept):
+                kept.append(j)
+                shown[i, j] = True
+    return shown
+
+
+@pytest.mark.parametrize("spacing", [0.0, 0.05, 0.3, 0.8, 2.0])
+def test_spaced_draws_equal_sequential_loop(spacing: float) -> None:
+    rng = np.random.default_rng(int(spacing * 100))
+    for _ in range(20):
+        k, n = int(rng.integers(0, 6)), int(rng.integers(0, 40))
+        pts = rng.uniform(-1, 1, (k, n, 2))
+        close = np.hypot(*(pts[:, :, None] - pts[:, None, :]).transpose(3, 0, 1, 2)) < spacing
+        ok = rng.random((k, n)) < 0.8
+        eligible = ok & (rng.random((k, n)) < 0.9)
+        room = rng.integers(-1, n + 2, k)
+        shown, kept = _spaced_draws(ok, eligible, close, room)
+        assert np.array_equal(shown, _spaced_draws_loop(ok, eligible, close, room))
+        assert not np.any(kept & ~eligible)
+        assert np.all(np.count_nonzero(kept, axis=1) <= np.maximum(room, 0))
