@@ -154,16 +154,23 @@ def plot_learning_curves(run: Path, path: Path) -> Path | None:
     ax = axes[0]
     if history:
         steps = np.array([h["step"] for h in history])
-        for i, (who, style) in enumerate((("learned", "-o"), ("heuristic", "--"))):
-            s = [h[who]["return"] for h in history]
-            m = np.array([v["mean"] if v["mean"] is not None else np.nan for v in s])
-            lo = np.array([v["ci_low"] if v["ci_low"] is not None else np.nan for v in s])
-            hi = np.array([v["ci_high"] if v["ci_high"] is not None else np.nan for v in s])
-            ax.plot(steps, m, style, label=who, markersize=3, color=colours[i])
-            ax.fill_between(steps, lo, hi, alpha=0.2, color=colours[i])
-        ax.set_ylabel("eval return (95 % CI)")
+
+        def col(rows: list[Any], key: str) -> Any:
+            return np.array([r[key] if r[key] is not None else np.nan for r in rows])
+
+        for i, who in enumerate(("learned", "heuristic")):
+            means = col([h[who]["return"] for h in history], "mean")
+            style = "-o" if i == 0 else "--"
+            ax.plot(steps, means, style, markersize=3, color=colours[i], label=f"{who} return")
+        diff = [h["return_difference"]["difference"] for h in history]
+        label = "learned − heuristic (paired)"
+        ax.plot(steps, col(diff, "mean"), "-s", markersize=3, color=colours[2], label=label)
+        band = (col(diff, "ci_low"), col(diff, "ci_high"))
+        ax.fill_between(steps, *band, alpha=0.2, color=colours[2])
+        ax.axhline(0.0, color="grey", linewidth=0.8)
+        ax.set_ylabel("eval return; band: 95 % CI of the difference")
         ax.set_title("evaluation on fixed seeds")
-        ax.legend()
+        ax.legend(fontsize=8)
     ax = axes[1]
     series = scalars.get("charts/episodic_return", [])
     if series:
