@@ -45,12 +45,16 @@ roll; chip: each hop, the roll). Steps:
 1. *Skip* jobs that provably cannot lower the pass's result (SMALLEST only): if the ball's
    piece stays farther than ``κ·r_fast(end)`` from the bounding circle of the robot's centre
    path, the score stays >= the cut-off (1, or 1 + chip penalty).
-2. *Grid*: ``grid_points`` times over the scored part of each piece plus both true ends.
-3. *Refine* the jobs that can matter (within ``refine_margin`` of their pass's best grid value,
-   or whose *penetration* ``|C − P_t| − r_slow`` may reach 0 between two grid points, judged by
-   the closest approach of the linearised relative motion minus a curvature bound): a zoom grid
-   of ``refine_points`` times around the best score, and one around the penetration minimum
-   (starting from that closest approach), ``refine_steps`` times.
+2. *Grid*: ``grid_points`` times over the scored part of each piece, both true ends, and the
+   release's Brent start point (the ball time at the point of the pass line closest to the
+   robot). Between two grid times the *penetration* ``|C − P_t| − r_slow`` is bounded from
+   below by the closest approach of the linearised relative motion minus a curvature term, and
+   the score by that bound over the larger circle span.
+3. *Refine* the jobs that can matter (grid minimum within ``refine_margin`` of their pass's
+   best, a score bound below the pass's best, or a penetration bound <= 0): zoom grids of
+   ``refine_points`` times around the grid minimum, around the closest approach in the
+   interval with the smallest score bound, and around the one with the smallest penetration
+   bound, ``refine_steps`` times.
 
 A penetration <= 0 anywhere means the ball enters the slow circle: score 0. The minimum found is
 a global one over the piece (Brent finds a local one), and is never above a 1 ms grid's by more
@@ -152,7 +156,7 @@ class InterceptionConfig:
     min_range_duration: float = 0.01
     time_tolerance: float = 0.01
     relative_time_tolerance: float = 1e-3
-    grid_points: int = 9
+    grid_points: int = 7
     skip_by_bound: bool = True
     refine_steps: int = 2
     refine_points: int = 8
@@ -733,6 +737,7 @@ class _Eval:
     dx: FloatArray
     dy: FloatArray
     r_slow: FloatArray
+    span: FloatArray
 
 
 def _evaluate(
@@ -753,7 +758,7 @@ def _evaluate(
     span = r_fast - r_slow
     wide = span > 1e-12
     score = np.where(wide, pen * (factor / np.where(wide, span, 1.0)), (dist > radius) * 1.0)
-    return _Eval(score, pen, dx, dy, r_slow)
+    return _Eval(score, pen, dx, dy, r_slow, span)
 
 
 def _closest(
@@ -777,30 +782,52 @@ def _minimise(
 ) -> FloatArray:
     """Approximate minimum of the score over each job's sub-range, (J,).
 
-    Grid, then (for the jobs that can matter) safeguarded parabolic steps on the score and
-    closest-approach steps on the penetration (see the module docstring). A returned value
-    <= 0 means the ball enters the slow circle.
+    Grid, bounds, then zoom brackets for the jobs that can matter (see the module docstring).
+    A returned value <= 0 means the ball enters the slow circle.
     """
     n_jobs = jobs.lo.shape[0]
     g = cfg.grid_points
     lo, hi = jobs.lo[:, None], jobs.hi[:, None]
     lo_s, hi_s = jobs.lo_s[:, None], jobs.hi_s[:, None]
-    t = np.concatenate([lo, lo_s + (hi_s - lo_s) * np.linspace(0.0, 1.0, g), hi], axis=1)
-    ev = _evaluate(jobs.params, t, factor, cfg, phase3)
+    # plus the release's Brent start point: the ball time at the point of the pass line closest
+    # to the robot (where a narrow dip of the score usually is)
+    p = jobs.params
+    x = (p[:, _WX] * p[:, _UX] + p[:, _WY] * p[:, _UY] - p[:, _SK])[:, None]
+    v_k = p[:, _VK, None]
+    denom = v_k + np.sqrt(np.maximum(v_k * v_k + 4.0 * p[:, _HK, None] * x, 0.0))
+    t0 = p[:, _TK, None] + 2.0 * x / np.where(denom > 1e-12, denom, 1e-12)
+    t = np.concatenate(
+        [lo, lo_s + (hi_s - lo_s) * np.linspace(0.0, 1.0, g), hi, np.clip(t0, lo, hi)], axis=1
+    )
+    ev = _evaluate(p, t, factor, cfg, phase3)
     score = ev.score
     score[:, 0] = np.inf
-    score[:, -1] = np.inf
+    score[:, g + 1] = np.inf
+    score[:, g + 2] = np.where(
+        (t[:, g + 2] >= jobs.lo_s) & (t[:, g + 2] <= jobs.hi_s), score[:, g + 2], np.inf
+    )
     r = np.arange(n_jobs)
     i_s = np.argmin(score, axis=1)
     best: FloatArray = score[r, i_s]
     pen_min = ev.pen.min(axis=1)
     best = np.where(pen_min <= 0, np.minimum(best, 0.0), best)
 
-    # penetration lower bound per grid interval (linearised relative motion, curvature term)
-    lam, dmin = _closest(ev.dx[:, :-1], ev.dy[:, :-1], ev.dx[:, 1:], ev.dy[:, 1:])
-    h = t[:, 1:] - t[:, :-1]
-    bound = dmin - ev.r_slow[:, 1:] - cfg.dist_to_robot - 0.125 * accel_bound * h * h
+    # penetration lower bound per grid interval (linearised relative motion, curvature term),
+    # and from it a lower bound of the score (radii grow with time, so the larger end bounds)
+    # (intervals of the ordered grid lo .. hi only; the extra start-point column is no part)
+    e = g + 2
+    lam, dmin = _closest(ev.dx[:, : e - 1], ev.dy[:, : e - 1], ev.dx[:, 1:e], ev.dy[:, 1:e])
+    h = t[:, 1:e] - t[:, : e - 1]
+    r_slow_max = np.maximum(ev.r_slow[:, : e - 1], ev.r_slow[:, 1:e])
+    bound = dmin - r_slow_max - cfg.dist_to_robot - 0.125 * accel_bound * h * h
     i_b = np.argmin(bound, axis=1)
+    span_max = np.maximum(ev.span[:, : e - 1], ev.span[:, 1:e])
+    score_bound = np.where(
+        bound < 0,
+        bound,
+        np.where(span_max > 1e-12, factor * bound / np.maximum(span_max, 1e-12), 1.0),
+    )
+    i_sb = np.argmin(score_bound, axis=1)
 
     # which jobs to refine
     intercepted = np.zeros(n_passes, dtype=bool)
@@ -810,7 +837,12 @@ def _minimise(
     if cfg.rate_combination is RateCombination.SMALLEST:
         pass_best = np.full(n_passes, np.inf)
         np.minimum.at(pass_best, jobs.pass_index, best)
-        need_score = open_job & (best <= pass_best[jobs.pass_index] + cfg.refine_margin)
+        # refine near the grid minimum, and wherever the bound lets the score dip below the
+        # pass's current best (a narrow dip between two grid points)
+        cut = np.minimum(pass_best, 1.0 + cfg.chip_kick_penalty)[jobs.pass_index]
+        need_score = open_job & (
+            (best <= pass_best[jobs.pass_index] + cfg.refine_margin) | (score_bound[r, i_sb] < cut)
+        )
     else:
         need_score = open_job & np.isfinite(best)
     sel = np.flatnonzero(need_pen | need_score)
@@ -824,10 +856,16 @@ def _minimise(
     lo_a, hi_a = sub.lo[:, None], sub.hi[:, None]
     k = cfg.refine_points
     offsets = np.linspace(-1.0, 1.0, k)
-    # score bracket: centred on the grid minimum, half-width one grid step
-    c_s = ts[rr, i_s[sel]][:, None]
-    v_s = best[sel][:, None]
-    h_s = ((sub.hi_s - sub.lo_s) / (g - 1))[:, None]
+    # two score brackets: around the grid minimum (half-width one grid step) and around the
+    # closest approach in the interval with the smallest score bound (half-width: that
+    # interval), where a narrow dip the grid stepped over would be
+    a1 = i_s[sel]
+    sc_grid = score[sel]
+    ia = i_sb[sel]
+    ta, tb = ts[rr, ia], ts[rr, ia + 1]
+    c_s = np.stack([ts[rr, a1], ta + lam[sel, ia] * (tb - ta)], axis=1)  # (m, 2)
+    v_s = np.stack([sc_grid[rr, a1], np.full(m, np.inf)], axis=1)
+    h_s = np.stack([(sub.hi_s - sub.lo_s) / (g - 1), np.abs(tb - ta)], axis=1)[:, :, None]
     # penetration: the closest approach of the linearised motion in the interval with the
     # smallest bound, plus a uniform spread over that interval
     ib = i_b[sel]
@@ -838,7 +876,8 @@ def _minimise(
     sub_best = best[sel]
     shrink = 2.0 / (k - 1) if k > 2 else 0.5
     for step in range(cfg.refine_steps):
-        tt_s = np.clip(c_s + h_s * offsets, lo_s, hi_s)
+        tt_s = np.clip(c_s[:, :, None] + h_s * offsets, lo_s[:, :, None], hi_s[:, :, None])
+        tt_s = tt_s.reshape(m, 2 * k)
         if step == 0:
             tt_p = np.concatenate([c_p, pa + h_p * np.linspace(0.0, 1.0, k + 1)[1:-1]], axis=1)
         else:
@@ -849,12 +888,13 @@ def _minimise(
         sub_best = np.minimum(sub_best, sc.min(axis=1))
         pen = ev2.pen
         # move each bracket to its best point and shrink it
-        j = np.argmin(sc[:, :k], axis=1)[:, None]
-        new = np.take_along_axis(sc, j, 1)
+        sc_b = sc[:, : 2 * k].reshape(m, 2, k)
+        j = np.argmin(sc_b, axis=2)[..., None]
+        new = np.take_along_axis(sc_b, j, 2)[..., 0]
         better = new < v_s
-        c_s = np.where(better, np.take_along_axis(tt, j, 1), c_s)
+        c_s = np.where(better, np.take_along_axis(tt_s.reshape(m, 2, k), j, 2)[..., 0], c_s)
         v_s = np.where(better, new, v_s)
-        j = (np.argmin(pen[:, k:], axis=1) + k)[:, None]
+        j = (np.argmin(pen[:, 2 * k :], axis=1) + 2 * k)[:, None]
         new = np.take_along_axis(pen, j, 1)
         better = new < v_p
         c_p = np.where(better, np.take_along_axis(tt, j, 1), c_p)

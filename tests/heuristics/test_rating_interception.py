@@ -240,6 +240,8 @@ def _dense(ctx: RatingContext, b: PassBatch, i: int) -> tuple[float, float]:
 def test_never_misses_an_interception_of_a_dense_grid(seed: int) -> None:
     rng = np.random.default_rng(seed)
     world, b = random_passes(rng, 12, n_ours=6, n_theirs=int(rng.integers(2, 8)))
+    world = world.replace(their_markers=rng.random(world.n_theirs) < 0.4)
+    b = dataclasses.replace(b, preparation_time=rng.uniform(0.0, 1.0, len(b)))
     ctx = RatingContext.build(world)
     mine = interception_scores(b, ctx)
     for i in range(len(b)):
