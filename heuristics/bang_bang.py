@@ -761,6 +761,24 @@ class BangBang2DBatch:
         s0_, s1_, v0_, vm, am = _check_2d(s0, s1, v0, v_max, a_max)
         self._init(s0_, s1_, v0_, vm, am, primary_direction=None)
 
+    @classmethod
+    def _trusted(
+        cls, s0: FloatArray, s1: FloatArray, v0: FloatArray, v_max: float, a_max: float
+    ) -> BangBang2DBatch:
+        """The batch for trusted inputs (internal callers): ``s0``, ``s1``, ``v0`` finite float64
+        ``(n, 2)``, positive scalar limits. Skips the argument checks; the same trajectories."""
+        shape = s0.shape[:-1]
+        obj = cls.__new__(cls)
+        obj._init(
+            s0,
+            s1,
+            v0,
+            np.broadcast_to(np.float64(v_max), shape),
+            np.broadcast_to(np.float64(a_max), shape),
+            primary_direction=None,
+        )
+        return obj
+
     def _init(
         self,
         s0: FloatArray,
@@ -993,6 +1011,14 @@ def bang_bang_2d_time(
 
     Equal to ``BangBang2DBatch(...).total_time`` bit for bit, without building the parts."""
     s0_, s1_, v0_, vm, am = _check_2d(s0, s1, v0, v_max, a_max)
+    return _times_2d(s0_, s1_, v0_, vm, am)
+
+
+def _times_2d(
+    s0_: FloatArray, s1_: FloatArray, v0_: FloatArray, vm: FloatArray, am: FloatArray
+) -> FloatArray:
+    """:func:`bang_bang_2d_time` for checked inputs: ``B + (2,)`` arrays, limits of shape ``B``
+    (internal callers pass ``np.broadcast_to(limit, B)``)."""
     shape = s0_.shape[:-1]
     v0_ = _adapt_vel_2d(v0_, vm)
     _, total = _bisect_alpha(

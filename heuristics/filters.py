@@ -496,7 +496,7 @@ def is_reachable(
         return np.zeros(0, dtype=bool), np.zeros(0)
     spots = reception_spots(w, ctx.origin.pos_array, targets)
     lim = w.our_limits
-    traj = BangBang2DBatch(
+    traj = BangBang2DBatch._trusted(
         w.our_pos[receivers], spots, w.our_vel[receivers], lim.v_max, lim.acc_max
     )
     total = traj.total_time

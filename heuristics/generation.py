@@ -35,7 +35,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from heuristics.ball import BallParams
-from heuristics.bang_bang import bang_bang_2d_time
+from heuristics.bang_bang import _times_2d
 from heuristics.filters import (
     PASSED,
     FilterConfig,
@@ -47,7 +47,7 @@ from heuristics.filters import (
     run_point_checks,
 )
 from heuristics.geometry import BALL_RADIUS, ROBOT_RADIUS
-from heuristics.moving_robot import stopping_robot
+from heuristics.moving_robot import _stopping_robots_trusted
 from heuristics.passes import (
     CREATION_REJECTION_NAMES,
     KickOrigin,
@@ -255,12 +255,13 @@ def interception(
     reach = lim.center_to_dribbler + BALL_RADIUS
     spot = pos[None] + side / np.where(norm > 1e-9, norm, 1.0)[..., None] * reach
     c, m = side.shape[:2]
-    t_robot = bang_bang_2d_time(
+    # the world's own finite arrays: the checked entry (bang_bang_2d_time) is not needed
+    t_robot = _times_2d(
         np.repeat(r_pos, m, axis=0),
         spot.reshape(-1, 2),
         np.repeat(world.our_vel[robots], m, axis=0),
-        lim.v_max,
-        lim.acc_max,
+        np.broadcast_to(np.float64(lim.v_max), (c * m,)),
+        np.broadcast_to(np.float64(lim.acc_max), (c * m,)),
     ).reshape(c, m)
     # already touching the ball counts as reached
     t_robot = np.where(norm <= reach, 0.0, t_robot)
@@ -382,7 +383,7 @@ def generation_circles(
     horizon = np.maximum(horizon * cfg.relative_bot_horizon, 0.0)  # quirk fix: clamp at 0
     lim = world.our_limits
     kicker = world.kicker_pos(ours=True, margin=BALL_RADIUS)[recv]
-    robot = stopping_robot(
+    robot = _stopping_robots_trusted(
         kicker, world.our_vel[recv], lim.v_max, lim.acc_max, lim.acc_max, ROBOT_RADIUS, 0.0
     )
     center, radius = robot.horizon(horizon)

@@ -96,6 +96,16 @@ class MovingRobots(ABC):
                 f"got pos {pos.shape}, vel {vel.shape}, "
                 + ", ".join(f"{k} {a.shape}" for k, a in params.items())
             ) from exc
+        self._finish(pos, vel, params, shape)
+
+    def _finish(
+        self,
+        pos: FloatArray,
+        vel: FloatArray,
+        params: dict[str, FloatArray],
+        shape: tuple[int, ...],
+    ) -> None:
+        """Store the (validated) fields broadcast to ``shape`` and precompute the model data."""
         object.__setattr__(self, "pos", np.broadcast_to(pos, (*shape, 2)))
         object.__setattr__(self, "vel", np.broadcast_to(vel, (*shape, 2)))
         for name, arr in params.items():
@@ -285,6 +295,30 @@ def accelerating_robot(
         v_max=np.asarray(v_max),
         acc=np.asarray(acc),
     )
+
+
+def _stopping_robots_trusted(
+    pos: FloatArray,
+    vel: FloatArray,
+    v_limit: float,
+    a_limit: float,
+    brk_limit: float,
+    radius: float,
+    reaction_time: float,
+) -> StoppingRobot:
+    """:func:`stopping_robot` for trusted inputs (the pipeline's own arrays): ``pos``, ``vel``
+    (k, 2) finite float64 arrays the caller does not change afterwards, positive scalar limits.
+    Skips the argument checks and copies (~0.05 ms per call); the same robots otherwise."""
+    robot = object.__new__(StoppingRobot)
+    params = {
+        "radius": np.float64(radius),
+        "reaction_time": np.float64(reaction_time),
+        "v_limit": np.float64(v_limit),
+        "a_limit": np.float64(a_limit),
+        "brk_limit": np.float64(brk_limit),
+    }
+    robot._finish(pos, vel, {k: np.asarray(v) for k, v in params.items()}, pos.shape[:-1])
+    return robot
 
 
 def stopping_robot(

@@ -92,6 +92,9 @@ NO_RECEIVERS = "NoReceivers"
 PEN_AREA_SOON = "NotReachingOurPenAreaSoon"
 ORIENTATION = "CanTargetOrientationBeReachedInTime"
 
+_CODE_NAMES = np.array([*FILTER_NAMES, None], dtype=object)
+"""Point-check code -> name (``PASSED`` = -1 indexes the trailing ``None``)."""
+
 RATING_ORDER: tuple[PassRating, ...] = tuple(PassRating)
 """Column order of :attr:`PipelineOutput.score_array`."""
 
@@ -533,12 +536,10 @@ class PassPipeline:
 
         targets: dict[int, FloatArray] = {}
         target_filters: dict[int, tuple[str | None, ...]] = {}
-        for robot in np.unique(cand_receivers):
-            mine = cand_receivers == robot
-            targets[int(robot)] = cand_targets[mine]
-            target_filters[int(robot)] = tuple(
-                None if c == PASSED else FILTER_NAMES[int(c)] for c in codes[mine]
-            )
+        for robot in np.unique(cand_receivers).tolist():
+            mine = np.flatnonzero(cand_receivers == robot)
+            targets[robot] = cand_targets[mine]
+            target_filters[robot] = tuple(_CODE_NAMES[codes[mine]].tolist())
         return PipelineOutput(
             world=world,
             batch=batch,

@@ -13,6 +13,7 @@ from heuristics.bang_bang import BangBang1D, BangBang2D
 from heuristics.moving_robot import (
     AcceleratingRobot,
     StoppingRobot,
+    _stopping_robots_trusted,
     accelerating_robot,
     stopping_robot,
 )
@@ -326,3 +327,19 @@ def test_robots_do_not_alias_caller_arrays() -> None:
     after = robots.horizon(1.0)
     np.testing.assert_array_equal(before[0], after[0])
     np.testing.assert_array_equal(before[1], after[1])
+
+
+def test_trusted_stopping_robots_equal_checked_ones() -> None:
+    rng = np.random.default_rng(7)
+    pos, vel = rng.uniform(-5, 5, (9, 2)), rng.normal(0, 1.5, (9, 2))
+    vel[0] = 0.0
+    args = (3.0, 2.5, 3.5, 0.09, 0.1)
+    fast = _stopping_robots_trusted(pos, vel, *args)
+    checked = stopping_robot(pos, vel, *args)
+    t = rng.uniform(0, 2, 9)
+    for a, b in zip(fast.horizon(t), checked.horizon(t), strict=True):
+        assert np.array_equal(a, b)
+    assert np.array_equal(fast.speed, checked.speed)
+    assert np.array_equal(fast.direction, checked.direction)
+    for name in ("radius", "reaction_time", "v_limit", "a_limit", "brk_limit"):
+        assert np.array_equal(getattr(fast, name), getattr(checked, name))
