@@ -117,7 +117,13 @@ class GoalKickConfig:
 
 @dataclass(frozen=True)
 class RedirectConfig:
-    """ReflectorRater parameters (spec §9.6): angles [rad], improvement for full marks."""
+    """ReflectorRater parameters (spec §9.6): angles [rad], improvement for full marks.
+
+    The redirect-angle factor is 1 below ``min_critical_angle`` and 0 above
+    ``max_critical_angle``. The paper says 50° / 70°; the defaults are the release's code values
+    0.9 rad (51.6°) / 1.2 rad (68.8°). ``RedirectConfig(np.radians(50), np.radians(70))`` gives
+    the paper's.
+    """
 
     min_critical_angle: float = 0.9
     max_critical_angle: float = 1.2

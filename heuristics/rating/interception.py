@@ -56,10 +56,13 @@ roll; chip: each hop, the roll). Steps:
    interval with the smallest score bound, and around the one with the smallest penetration
    bound, ``refine_steps`` times.
 
-A penetration <= 0 anywhere means the ball enters the slow circle: score 0. The minimum found is
-a global one over the piece (Brent finds a local one), and is never above a 1 ms grid's by more
-than ~1e-3 in the random worlds of the tests, which also check that every interception such a
-grid finds is found.
+The score minimum is taken over each range shrunk by a Brent-like time tolerance at its ends
+(``InterceptionConfig.time_tolerance``; the release's Brent search never evaluates closer to a
+range end, and the spec's reference values depend on that), the penetration over the whole
+range. A penetration <= 0 anywhere means the ball enters the slow circle: score 0. The minimum
+found is a global one over the piece (Brent finds a local one), and is never above a 1 ms grid's
+by more than ~1e-3 in the random worlds of the tests, which also check that every interception
+such a grid finds is found.
 
 The ball model is evaluated here through a per-pass piecewise-quadratic *distance profile* along
 the (straight, in xy) travel line, built from the same :class:`~heuristics.ball.BallParams`
