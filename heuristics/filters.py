@@ -529,8 +529,13 @@ def is_reachable(
         sweep = np.where(opponent, min(t_end, cfg.reachable_opponent_horizon), t_end)
         far_end = robots + vels * sweep[:, None]
         r_lo, r_hi = np.minimum(robots, far_end) - clear, np.maximum(robots, far_end) + clear
-        p_lo, p_hi = pos.min(axis=1), pos.max(axis=1)  # (k, 2)
-        near = np.all((p_lo[:, None] <= r_hi[None]) & (p_hi[:, None] >= r_lo[None]), axis=-1)
+        # per coordinate: reducing (k, m, 2) over its middle axis is ~9x slower in numpy
+        px, py = pos[..., 0], pos[..., 1]
+        near = (px.min(axis=1)[:, None] <= r_hi[None, :, 0]) & (
+            px.max(axis=1)[:, None] >= r_lo[None, :, 0]
+        )
+        near &= py.min(axis=1)[:, None] <= r_hi[None, :, 1]
+        near &= py.max(axis=1)[:, None] >= r_lo[None, :, 1]
         near &= np.arange(n_rob) != receivers[:, None]  # (k, n)
         ti, ri = np.nonzero(near)
         if ti.size:
