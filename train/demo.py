@@ -50,6 +50,8 @@ class Args:
     """env copies for training"""
     n_steps: int = 128
     """PPO rollout length per robot slot"""
+    train_eval_episodes: int = 8
+    """episodes of each evaluation during training (learned vs heuristic)"""
     bc_epochs: int = 30
     """behaviour-cloning epochs (enough to match the heuristic exactly with the hint)"""
     heuristic_hint: bool = True
@@ -71,7 +73,15 @@ class Args:
             raise ValueError(
                 f"--scenario {self.scenario!r} is unknown; accepted: {sorted(SCENARIOS)}"
             )
-        for name in ("timesteps", "episodes", "n_envs", "bc_steps", "bc_epochs", "n_steps"):
+        for name in (
+            "timesteps",
+            "episodes",
+            "n_envs",
+            "bc_steps",
+            "bc_epochs",
+            "n_steps",
+            "train_eval_episodes",
+        ):
             if getattr(self, name) < 1:
                 raise ValueError(f"--{name.replace('_', '-')} must be >= 1")
         if not self.overwrite and (self.out / "run" / "checkpoints").exists():
@@ -104,7 +114,7 @@ def run_demo(args: Args) -> Path:
         learning_rate=args.learning_rate,
         eval_every=max(args.timesteps // 3, 1),
         checkpoint_every=max(args.timesteps // 3, 1),
-        eval_episodes=8,
+        eval_episodes=args.train_eval_episodes,
         progress=args.progress,
     )
     train_args.validate()

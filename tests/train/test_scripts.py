@@ -170,7 +170,8 @@ def test_demo_end_to_end(tmp_path: Path) -> None:
     out = tmp_path / "demo"
     proc = _run(
         "train.demo", "--timesteps", "24", "--bc-steps", "24", "--bc-epochs", "2",
-        "--episodes", "2", "--n-envs", "1", "--n-steps", "8", "--out", str(out), "--no-progress",
+        "--episodes", "2", "--n-envs", "1", "--n-steps", "8", "--train-eval-episodes", "1",
+        "--out", str(out), "--no-progress",
     )  # fmt: skip
     last = proc.stdout.strip().splitlines()[-1]
     assert last == f"report: {out / 'report' / 'report.md'}"
