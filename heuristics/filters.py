@@ -550,7 +550,14 @@ def is_reachable(
             collided[ti[np.any(hit, axis=1)]] = True
             ok &= ~collided[:, None]
     if w.ball_speed > 1e-6 or w.ball_z > 1e-3 or abs(w.ball_vel_z) > 1e-3:
-        ball_xy = ball_trajectory(w, ctx.ball).pos_at(t)[..., :2]
+        # t[i, j] is times[j] or total[i]: evaluate the ball at those m + k times only (the
+        # model is elementwise in t, so the values are the same as at t itself)
+        ball_traj = ball_trajectory(w, ctx.ball)
+        at_times = ball_traj.pos_at(times)[..., :2]
+        at_total = ball_traj.pos_at(total)[..., :2]
+        ball_xy = np.where(
+            (times[None, :] < total[:, None])[..., None], at_times[None], at_total[:, None]
+        )
     else:
         ball_xy = w.ball_pos
     dx, dy = pos[..., 0] - ball_xy[..., 0], pos[..., 1] - ball_xy[..., 1]

@@ -441,3 +441,26 @@ def test_accessibility_is_invariant_to_full_turns() -> None:
         assert angles_accessible([a], ranges + 2 * np.pi * turns)[0] == base
 
     check()
+
+
+@pytest.mark.parametrize("chip", [False, True])
+def test_ball_at_clipped_times_equals_ball_at_distinct_times(chip: bool) -> None:
+    """IsReachable evaluates the ball only at the m sample times and the k path end times; that
+    is exact only because the ball models are elementwise in t."""
+    from heuristics.ball import ChipBallTrajectory, FlatBallTrajectory
+
+    traj: FlatBallTrajectory | ChipBallTrajectory
+    if chip:
+        traj = ChipBallTrajectory.from_state(np.array([0.5, -1, 0.0]), np.array([2.5, 1.0, 3.0]))
+    else:
+        traj = FlatBallTrajectory(np.array([0.5, -1]), np.array([3.0, 1.5]))
+    rng = np.random.default_rng(3)
+    times = 0.1 + 0.05 * np.arange(57)
+    total = rng.uniform(0, 3.5, 301)
+    direct = traj.pos_at(np.minimum(times[None, :], total[:, None]))[..., :2]
+    split = np.where(
+        (times[None, :] < total[:, None])[..., None],
+        traj.pos_at(times)[None, :, :2],
+        traj.pos_at(total)[:, None, :2],
+    )
+    assert np.array_equal(direct, split)
