@@ -458,17 +458,88 @@ def _source_target_ranges(
     batch: PassBatch, ctx: RatingContext
 ) -> tuple[UncoveredRanges, UncoveredRanges]:
     """Uncovered ranges from every source and every target (computed once per batch)."""
+    shared = _shared_ranges(batch, ctx)
+    return shared.source, shared.target
+
+
+@dataclass(frozen=True, eq=False)
+class _FinisherSamples:
+    """The finisher's dribbling samples of one batch.
+
+    ``rows`` (q,) passes whose target is on the shape; ``i_row`` (N,) owner (index into
+    ``rows``) of each sample; ``points`` (N, 2) [m].
+    """
+
+    rows: NDArray[np.int64]
+    i_row: NDArray[np.int64]
+    points: FloatArray
+
+
+@dataclass(frozen=True, eq=False)
+class _SharedRanges:
+    """Per-batch angle ranges of the three goal-kick raters; ``finisher_best`` (N,) the best
+    range score of each finisher sample."""
+
+    source: UncoveredRanges
+    target: UncoveredRanges
+    samples: _FinisherSamples
+    finisher_best: FloatArray
+
+
+def _finisher_samples(batch: PassBatch, ctx: RatingContext) -> _FinisherSamples:
+    """Samples every ``sampling_step`` along the finisher shape within reach of the target."""
+    cfg = ctx.config.finisher
+    shape = FinisherShape.for_targets(batch.target, ctx.world.field, cfg)
+    rows = np.flatnonzero(shape.distance(batch.target) <= cfg.on_shape_tolerance)
+    if rows.size == 0:
+        empty = np.zeros(0, dtype=np.int64)
+        return _FinisherSamples(rows, empty, np.zeros((0, 2)))
+    sub = FinisherShape(shape.half_length, shape.x1[rows], shape.w[rows], shape.corner[rows])
+    n_samples = int(np.ceil(float(sub.length.max()) / cfg.sampling_step)) + 1
+    s = np.arange(n_samples)[None, :] * cfg.sampling_step
+    pts = sub.point_at(np.broadcast_to(s, (rows.size, n_samples)))
+    near = (s <= sub.length[:, None]) & (
+        np.hypot(
+            pts[..., 0] - batch.target[rows, 0, None], pts[..., 1] - batch.target[rows, 1, None]
+        )
+        <= cfg.max_dribbling_length
+    )
+    i_row, i_sample = np.nonzero(near)
+    return _FinisherSamples(rows, i_row, pts[i_row, i_sample])
+
+
+def _shared_ranges(batch: PassBatch, ctx: RatingContext) -> _SharedRanges:
+    """Sources, targets and finisher samples rated in one batched call (cached per batch).
+
+    One :func:`rate_multiple` over all origins instead of one per rater: at tens of passes the
+    cost is the number of numpy calls, not the data. Each origin's row is computed
+    independently, so the results equal separate calls.
+    """
     cache = ctx.cache
     hit = cache.get("goal_ranges")
     if hit is not None and hit[0] is batch:
-        return hit[1], hit[2]
+        result: _SharedRanges = hit[1]
+        return result
     n = len(batch)
-    owner = np.concatenate([np.arange(n), np.arange(n)])
-    both = _rate_points(np.concatenate([batch.source, batch.target]), owner, batch, ctx)
-    src = _take_rows(both, slice(0, n))
-    tgt = _take_rows(both, slice(n, 2 * n))
-    cache["goal_ranges"] = (batch, src, tgt)
-    return src, tgt
+    samples = _finisher_samples(batch, ctx)
+    q = samples.i_row.size
+    owner = np.empty(2 * n + q, dtype=np.int64)
+    owner[:n] = np.arange(n)
+    owner[n : 2 * n] = owner[:n]
+    owner[2 * n :] = samples.rows[samples.i_row]
+    points = np.empty((2 * n + q, 2))
+    points[:n] = batch.source
+    points[n : 2 * n] = batch.target
+    points[2 * n :] = samples.points
+    both = _rate_points(points, owner, batch, ctx)
+    result = _SharedRanges(
+        source=_take_rows(both, slice(0, n)),
+        target=_take_rows(both, slice(n, 2 * n)),
+        samples=samples,
+        finisher_best=both.best[2 * n :],
+    )
+    cache["goal_ranges"] = (batch, result)
+    return result
 
 
 def _take_rows(u: UncoveredRanges, rows: slice) -> UncoveredRanges:
@@ -625,28 +696,14 @@ class FinisherRater:
         if n == 0:
             return np.zeros(0)
         cfg = ctx.config.finisher
-        shape = FinisherShape.for_targets(batch.target, ctx.world.field, cfg)
-        on_shape = shape.distance(batch.target) <= cfg.on_shape_tolerance
         result = np.zeros(n)
-        rows = np.flatnonzero(on_shape)
+        shared = _shared_ranges(batch, ctx)
+        rows = shared.samples.rows
         if rows.size == 0:
             return result
-        src, _ = _source_target_ranges(batch, ctx)
-        sub = FinisherShape(shape.half_length, shape.x1[rows], shape.w[rows], shape.corner[rows])
-        n_samples = int(np.ceil(float(sub.length.max()) / cfg.sampling_step)) + 1
-        s = np.arange(n_samples)[None, :] * cfg.sampling_step
-        pts = sub.point_at(np.broadcast_to(s, (rows.size, n_samples)))
-        near = (s <= sub.length[:, None]) & (
-            np.hypot(
-                pts[..., 0] - batch.target[rows, 0, None], pts[..., 1] - batch.target[rows, 1, None]
-            )
-            <= cfg.max_dribbling_length
-        )
-        i_row, i_sample = np.nonzero(near)
         best = np.zeros(rows.size)
-        if i_row.size:
-            ranges = _rate_points(pts[i_row, i_sample], rows[i_row], batch, ctx)
-            np.maximum.at(best, i_row, ranges.best)
-        gain = relative(best - src.best[rows], 0.0, cfg.best_improvement)
+        if shared.samples.i_row.size:
+            np.maximum.at(best, shared.samples.i_row, shared.finisher_best)
+        gain = relative(best - shared.source.best[rows], 0.0, cfg.best_improvement)
         result[rows] = np.minimum(gain, best) * cfg.penalty_factor
         return result
