@@ -502,13 +502,15 @@ def evaluate(args: Args) -> dict[str, Any]:
         args.persist_statistics,
         parse_overrides(args.env_override),
     )
-    env = make_env(args.scenario, args.env, **overrides)
+    probe = make_env(args.scenario, args.env, **overrides)
     seeds = [args.seed + k for k in range(args.episodes)]
     labels = [agent_label(s, args.agent) for s in args.agent]
+    # Every checkpoint is checked against the env before any episode runs.
     built = [
-        build_agent(s, env, args.scenario, args.sample, args.allow_scenario_mismatch)
+        build_agent(s, probe, args.scenario, args.sample, args.allow_scenario_mismatch)
         for s in args.agent
     ]
+    probe.close()
     per_agent: dict[str, Any] = {}
     records: dict[str, list[dict[str, Any]]] = {}
     for label, spec, agent in zip(labels, args.agent, built, strict=True):
@@ -522,14 +524,17 @@ def evaluate(args: Args) -> dict[str, Any]:
                     file=sys.stderr,
                 )
 
+        # A fresh env per agent: state the env keeps across episodes (persist_statistics) must
+        # not leak from one agent's episodes into the next agent's, or the pairing breaks.
+        env = make_env(args.scenario, args.env, **overrides)
         records[label] = run_agent(env, agent, seeds, progress)
+        env.close()
         metrics = aggregate(records[label], args.confidence)
         per_agent[label] = {
             "spec": spec,
             "metrics": {k: v.to_json() for k, v in metrics.items()},
             "episodes": records[label],
         }
-    env.close()
     rng = np.random.default_rng(args.bootstrap_seed)
     comparisons = []
     for a, b in itertools.combinations(labels, 2):
