@@ -340,6 +340,14 @@ def _add(counts: dict[str, int], name: str, n: int) -> None:
         counts[name] = counts.get(name, 0) + int(n)
 
 
+def _add_counts(counts: dict[str, int], codes: NDArray[Any], names: tuple[str, ...]) -> None:
+    """Count ``codes`` (indices into ``names``) into ``counts``, in code order (as np.unique)."""
+    if codes.size:
+        per_code = np.bincount(codes.astype(np.intp))
+        for code in np.flatnonzero(per_code).tolist():
+            _add(counts, names[code], int(per_code[code]))
+
+
 def default_rng(world: WorldState) -> np.random.Generator:
     """The generator ``run`` uses when none is given: seeded from ``world.time`` [µs]."""
     seed = round(abs(world.time) * 1e6) % (1 << 63)
@@ -462,8 +470,7 @@ class PassPipeline:
             point_checks = run_point_checks(filter_ctx, targets_k, receivers_k)
             codes = point_checks.codes
             failed = codes != PASSED
-            for code, count in zip(*np.unique(codes[failed], return_counts=True), strict=True):
-                _add(rejections, FILTER_NAMES[int(code)], int(count))
+            _add_counts(rejections, codes[failed], FILTER_NAMES)
             t3 = clock()
             timings["filters"] += t3 - t2
 
@@ -479,9 +486,7 @@ class PassPipeline:
                 ball=cfg.ball,
                 receiver_times=point_checks.receiver_times[passed],
             )
-            rejected = reasons[reasons > 0]
-            for code, count in zip(*np.unique(rejected, return_counts=True), strict=True):
-                _add(rejections, CREATION_REJECTION_NAMES[int(code) - 1], int(count))
+            _add_counts(rejections, reasons[reasons > 0] - 1, CREATION_REJECTION_NAMES)
             t4 = clock()
             timings["creation"] += t4 - t3
 
