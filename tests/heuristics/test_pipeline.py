@@ -409,3 +409,41 @@ def test_soak_random_worlds_game_states_and_frame_chains(preset: str) -> None:
                 assert 0 <= out.selected < n and out.selected_phase in names
                 assert out.selected_pass.receiver != out.kick_origin.shooter
             previous = out
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_is_reachable_times_equal_the_creators_own_receiver_times(seed: int) -> None:
+    """The pipeline hands IsReachable's receiver times to the pass creator instead of planning
+    the same trajectories again; both ways give the same times and passes."""
+    from heuristics.filters import PASSED, FilterContext, run_point_checks
+    from heuristics.generation import (
+        candidate_targets,
+        considered_receivers,
+        generation_circles,
+        kick_origins,
+    )
+    from heuristics.passes import create_passes_to_targets, receiver_arrival_times
+
+    cfg = PipelineConfig()
+    world = random_world(np.random.default_rng(seed), Field.div_a(), 11, 11, max_ball_speed=2.0)
+    origins = kick_origins(world, cfg.generation, ball=cfg.ball)
+    assert origins
+    origin = origins[0]
+    receivers = considered_receivers(world, origin.shooter)
+    circles = generation_circles(world, origin, receivers, cfg.generation, cfg.creation)
+    cand = candidate_targets(circles, np.random.default_rng(seed), cfg.generation)
+    ctx = FilterContext.build(world, origin, cfg.filters, ball=cfg.ball)
+    checked = run_point_checks(ctx, cand.targets, cand.receivers)
+    ok = checked.codes == PASSED
+    assert ok.any()
+    tgt, recv = cand.targets[ok], cand.receivers[ok]
+    fresh = receiver_arrival_times(world, origin.pos_array, tgt, recv)
+    np.testing.assert_array_equal(checked.receiver_times[ok], fresh)
+    a, ra = create_passes_to_targets(world, origin, tgt, recv, cfg.creation, ball=cfg.ball)
+    b, rb = create_passes_to_targets(
+        world, origin, tgt, recv, cfg.creation, ball=cfg.ball,
+        receiver_times=checked.receiver_times[ok],
+    )  # fmt: skip
+    np.testing.assert_array_equal(ra, rb)
+    for key in PassBatch.__dataclass_fields__:
+        np.testing.assert_array_equal(getattr(a, key), getattr(b, key))
