@@ -76,6 +76,7 @@ from __future__ import annotations
 
 import enum
 from dataclasses import dataclass
+from functools import cached_property
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -340,6 +341,12 @@ class InterceptionBots:
             index=np.asarray(index, dtype=np.int64),
             is_marker=np.asarray(is_marker, dtype=bool) & ~ours,
         )
+
+    @cached_property
+    def table_t(self) -> FloatArray:
+        """``table`` transposed, (22, k) contiguous rows (the job tables are built by rows)."""
+        result: FloatArray = np.ascontiguousarray(self.table.T)
+        return result
 
     @property
     def min_cruise_end(self) -> float:
@@ -709,8 +716,9 @@ _WX, _WY, _UX, _UY, _SHIFT, _RFA, _RSA, _TK, _SK, _VK, _HK = range(_N_BOT_COLS, 
 class _Jobs:
     """Sub-ranges to minimise: one (pass, robot, time range, ball segment) each.
 
-    ``params`` (J, 33); ``lo``/``hi`` the sub-range, ``lo_s``/``hi_s`` where the score counts
-    (shrunk by the time tolerance at true range ends); ``group`` the (pass, robot, range) id.
+    ``params`` (34, J), one row per parameter; ``lo``/``hi`` the sub-range, ``lo_s``/``hi_s``
+    where the score counts (shrunk by the time tolerance at true range ends); ``group`` the
+    (pass, robot, range) id.
     """
 
     pass_index: IntArray
@@ -729,7 +737,7 @@ class _Jobs:
             self.hi[idx],
             self.lo_s[idx],
             self.hi_s[idx],
-            self.params[idx],
+            self.params[:, idx],
         )
 
 
@@ -744,9 +752,138 @@ class _Eval:
 
 
 def _evaluate(
+    q: FloatArray, t: FloatArray, factor: float, cfg: InterceptionConfig, phase3: bool
+) -> _Eval:
+    """Score, penetration, ball-minus-centre vector and slow radius at times ``t`` (J, X).
+
+    ``q`` (C, J) holds the job parameters as rows (the transposed job table). The work runs in
+    a (X, J) layout with mostly in-place operations: with a per-job (J, 1) parameter against a
+    (J, X) grid numpy's inner loops would only be X long, and the (1, J) rows against (X, J)
+    give loops over all jobs instead (about 2–3x faster at thousands of jobs). The formulas and
+    their operation order are those of :func:`_fast` and :func:`_slow` (the tests compare), so
+    the values are the same bit for bit. The returned arrays are (J, X) views.
+    """
+    tt = t.T.copy()  # a copy: modified in place below
+    th = tt + q[_SHIFT]
+    # fast robot (see _fast)
+    tm = th - q[_RFA]
+    np.maximum(tm, 0.0, out=tm)
+    d_fast = th - tm
+    d_fast *= q[_SPEED]
+    v0 = q[_V0]
+    tau = np.minimum(tm, q[_T1F])
+    f = q[_H1F] * tau
+    f += v0
+    f *= tau
+    w = tm - q[_T1F]
+    np.maximum(w, 0.0, out=w)
+    w *= q[_VF]
+    f += w
+    np.minimum(tm, q[_T1B], out=tau)
+    bk = q[_H1B] * tau
+    bk += v0
+    bk *= tau
+    np.subtract(tm, q[_T1B], out=w)
+    np.maximum(w, 0.0, out=w)
+    w *= q[_VB]
+    bk -= w
+    if phase3:
+        for sign, t12, h3, t3, vc, acc in (
+            (1.0, _T12F, _H3F, _T3F, _VF, f),
+            (-1.0, _T12B, _H3B, _T3B, _VB, bk),
+        ):
+            over = tm - q[t12]
+            np.maximum(over, 0.0, out=over)
+            tau3 = np.minimum(over, q[t3])
+            corr = q[h3] * tau3
+            corr *= tau3
+            over -= tau3
+            over *= sign * q[vc]
+            corr -= over
+            acc += corr
+    c = f + bk
+    c *= 0.5
+    c += d_fast
+    r_fast = f
+    r_fast -= bk
+    r_fast *= 0.5
+    # slow robot (see _slow); tm, w, tau, bk reused as buffers
+    al = cfg.slow_acc
+    v = q[_SPEED]
+    t_b = q[_TB]
+    np.subtract(th, q[_RSA], out=tm)
+    np.maximum(tm, 0.0, out=tm)
+    d_slow = th
+    d_slow -= tm
+    d_slow *= v
+    t_rem = w
+    np.subtract(tm, t_b, out=t_rem)
+    np.maximum(t_rem, 0.0, out=t_rem)
+    t_ab = tau
+    np.minimum(t_rem, q[_TACC2], out=t_ab)
+    hump = (0.25 * al) * t_ab
+    hump += v
+    hump *= t_ab
+    x = (0.5 * al) * t_ab
+    x += v
+    t_ab = np.subtract(t_rem, t_ab, out=t_ab)
+    x *= t_ab
+    hump += x
+    t_ab0 = np.minimum(t_rem, 2.0 * cfg.slow_vel / al, out=t_ab)
+    back = np.multiply(t_ab0, 0.5 * al, out=bk)
+    np.multiply(t_ab0, 0.5, out=x)
+    np.subtract(t_rem, x, out=x)
+    back *= x
+    cannot_stop = t_b > tm
+    braking = tm * (0.5 * cfg.slow_brk)
+    np.subtract(v, braking, out=braking)
+    braking *= tm
+    x = np.subtract(hump, back, out=x)
+    x *= 0.5
+    x += q[_STOP]
+    centre = np.where(cannot_stop, braking, x)
+    centre += d_slow
+    hump += back
+    hump *= 0.5
+    r_slow = np.where(cannot_stop, 0.0, hump)
+    # ball and distance
+    c += centre
+    c *= 0.5
+    np.subtract(tt, q[_TK], out=tt)
+    s_ball = q[_HK] * tt
+    s_ball += q[_VK]
+    s_ball *= tt
+    s_ball += q[_SK]
+    dx = q[_DX] * c
+    dx += q[_WX]
+    np.multiply(q[_UX], s_ball, out=tm)
+    dx -= tm
+    dy = np.multiply(q[_DY], c, out=c)
+    dy += q[_WY]
+    np.multiply(q[_UY], s_ball, out=tm)
+    dy -= tm
+    dist = np.multiply(dx, dx, out=s_ball)
+    np.multiply(dy, dy, out=tm)
+    dist += tm
+    np.sqrt(dist, out=dist)
+    radius = cfg.dist_to_robot
+    pen = dist - r_slow
+    pen -= radius
+    span = r_fast
+    span -= r_slow
+    wide = span > 1e-12
+    scale = np.where(wide, span, 1.0)
+    np.divide(factor, scale, out=scale)
+    scale *= pen
+    score = np.where(wide, scale, (dist > radius) * 1.0)
+    return _Eval(score.T, pen.T, dx.T, dy.T, r_slow.T, span.T)
+
+
+def _evaluate_reference(
     p: FloatArray, t: FloatArray, factor: float, cfg: InterceptionConfig, phase3: bool
 ) -> _Eval:
-    """Score, penetration, ball-minus-centre vector and slow radius at times ``t`` (J, X)."""
+    """:func:`_evaluate` written plainly with :func:`_fast` / :func:`_slow` (``p`` (J, C)),
+    for the tests."""
     t_h = t + _col(p, _SHIFT)
     c_fast, r_fast = _fast(p, t_h, _col(p, _RFA), phase3)
     c_slow, r_slow = _slow(p, t_h, _col(p, _RSA), cfg)
@@ -795,10 +932,10 @@ def _minimise(
     # plus the release's Brent start point: the ball time at the point of the pass line closest
     # to the robot (where a narrow dip of the score usually is)
     p = jobs.params
-    x = (p[:, _WX] * p[:, _UX] + p[:, _WY] * p[:, _UY] - p[:, _SK])[:, None]
-    v_k = p[:, _VK, None]
-    denom = v_k + np.sqrt(np.maximum(v_k * v_k + 4.0 * p[:, _HK, None] * x, 0.0))
-    t0 = p[:, _TK, None] + 2.0 * x / np.where(denom > 1e-12, denom, 1e-12)
+    x = (p[_WX] * p[_UX] + p[_WY] * p[_UY] - p[_SK])[:, None]
+    v_k = p[_VK, :, None]
+    denom = v_k + np.sqrt(np.maximum(v_k * v_k + 4.0 * p[_HK, :, None] * x, 0.0))
+    t0 = p[_TK, :, None] + 2.0 * x / np.where(denom > 1e-12, denom, 1e-12)
     t = np.concatenate(
         [lo, lo_s + (hi_s - lo_s) * np.linspace(0.0, 1.0, g), hi, np.clip(t0, lo, hi)], axis=1
     )
@@ -1063,20 +1200,21 @@ def _collect_jobs(
     sc_lo = np.where(empty, lo, sc_lo)
     sc_hi = np.where(empty, lo - 1.0, sc_hi)
     seg = i_pass * profiles.t0.shape[1] + np.take(i_seg, flat)
-    table = bots.table[np.take(pair_bot, i_pair)]
-    params = np.empty((i_pass.size, _N_BOT_COLS + 11))
-    params[:, :_N_BOT_COLS] = table
-    params[:, _WX] = table[:, _PX] - batch.source[i_pass, 0]
-    params[:, _WY] = table[:, _PY] - batch.source[i_pass, 1]
-    params[:, _UX : _UY + 1] = profiles.direction[i_pass]
-    params[:, _SHIFT] = shift[i_pair]
+    params = np.empty((_N_BOT_COLS + 11, i_pass.size))
+    table = params[:_N_BOT_COLS]
+    np.take(bots.table_t, np.take(pair_bot, i_pair), axis=1, out=table)
+    params[_WX] = table[_PX] - batch.source[i_pass, 0]
+    params[_WY] = table[_PY] - batch.source[i_pass, 1]
+    params[_UX] = profiles.direction[i_pass, 0]
+    params[_UY] = profiles.direction[i_pass, 1]
+    params[_SHIFT] = shift[i_pair]
     a = add[i_pair]
-    params[:, _RFA] = table[:, _R_FAST] + a
-    params[:, _RSA] = table[:, _R_SLOW] + a
-    params[:, _TK] = np.take(profiles.t0, seg)
-    params[:, _SK] = np.take(profiles.s0, seg)
-    params[:, _VK] = np.take(profiles.v0, seg)
-    params[:, _HK] = 0.5 * np.take(profiles.a, seg)
+    params[_RFA] = table[_R_FAST] + a
+    params[_RSA] = table[_R_SLOW] + a
+    params[_TK] = np.take(profiles.t0, seg)
+    params[_SK] = np.take(profiles.s0, seg)
+    params[_VK] = np.take(profiles.v0, seg)
+    params[_HK] = 0.5 * np.take(profiles.a, seg)
     n_r = ranges.shape[1]
     jobs = _Jobs(
         pass_index=i_pass.astype(np.int64),
@@ -1143,7 +1281,7 @@ def interception_scores(batch: PassBatch, ctx: RatingContext) -> FloatArray:
     jobs, collected, skipped = _collect_jobs(batch, ctx, profiles, factor)
     raw = skipped
     if jobs.lo.size:
-        max_h = float(np.max(jobs.hi + jobs.params[:, _SHIFT]))
+        max_h = float(np.max(jobs.hi + jobs.params[_SHIFT]))
         phase3 = max_h > ctx.intercept.min_cruise_end
         minima = _minimise(jobs, factor, cfg, phase3, n, _accel_bound(ctx))
         raw = np.minimum(raw, _combine(minima, jobs, n, cfg.rate_combination))
@@ -1211,5 +1349,5 @@ def _pair_eval(
     params = np.concatenate([np.repeat(row[None], t.size, axis=0), extra], axis=1)
     tc = np.minimum(t, prof.t_rest[0])[:, None]
     factor = max(0.0, cfg.scoring_factor + ctx.scoring_factor_offset)
-    ev = _evaluate(params, tc, factor, cfg, True)
+    ev = _evaluate(np.ascontiguousarray(params.T), tc, factor, cfg, True)
     return ev.score[:, 0], ev.pen[:, 0]

@@ -394,3 +394,34 @@ def test_fast_circles_agree_with_moving_robot_up_to_long_horizons(
     np.testing.assert_allclose(np.array([0.5, -0.5]) + c[0][:, None] * d, centre, atol=1e-6)
     np.testing.assert_allclose(r[0] + cfg.dist_to_robot, radius, atol=1e-6)
     np.testing.assert_allclose(itc._fast_radius(p, np.zeros(1, np.int64), t[0][:10]), r[0][:10])
+
+
+# ------------------------------------------------------------------ fast kernels vs plain formulas
+
+
+@pytest.mark.parametrize("phase3", [False, True])
+def test_fused_evaluation_equals_the_plain_formulas(phase3: bool) -> None:
+    # the in-place (X, J) kernel must give the plain _fast/_slow formulas bit for bit, and
+    # leave its input times alone (also for a single time column, where t.T is contiguous)
+    from heuristics.rating import interception as itc
+
+    rng = np.random.default_rng(11)
+    checked = 0
+    for _ in range(4):
+        world, b = random_passes(rng, 24, 6, 8, Field.div_a())
+        ctx = RatingContext.build(world)
+        cfg = ctx.config.interception
+        prof = BallProfiles.build(b, ctx.ball)
+        jobs, _, _ = itc._collect_jobs(b, ctx, prof, 1.0)
+        if jobs.lo.size == 0:
+            continue
+        for x in (1, 7):
+            t = jobs.lo[:, None] + (jobs.hi - jobs.lo)[:, None] * rng.random((jobs.lo.size, x))
+            t_before = t.copy()
+            fast = itc._evaluate(jobs.params, t, 0.9, cfg, phase3)
+            plain = itc._evaluate_reference(jobs.params.T.copy(), t, 0.9, cfg, phase3)
+            np.testing.assert_array_equal(t, t_before)
+            for key in ("score", "pen", "dx", "dy", "r_slow", "span"):
+                np.testing.assert_array_equal(getattr(fast, key), getattr(plain, key), key)
+            checked += 1
+    assert checked >= 4
