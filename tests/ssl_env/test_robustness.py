@@ -142,16 +142,23 @@ def test_random_action_soak(name: str) -> None:
     rng = np.random.default_rng(2024)
     observations, _ = env.reset(seed=0)
     episode = 0
+    overlaps: list[str] = []  # geometric violations are collected, so one run reports them all
+    events: list[str] = []
     for step in range(steps):
         where = f"{name} episode {episode} step {step}"
         for agent, obs in observations.items():
             assert env.observation_space(agent).contains(obs), where
             assert not np.any(np.isnan(obs["observation"])), where
-        _check_world(env, where)
+        try:
+            _check_world(env, where)
+        except AssertionError as exc:
+            overlaps.append(f"{exc} (events of the step before: {events[-4:]})")
         actions = {a: int(rng.integers(env.config.n_actions)) for a in env.agents}
-        observations, rewards, _, _, _ = env.step(actions)
+        observations, rewards, _, _, infos = env.step(actions)
         assert all(np.isfinite(r) for r in rewards.values()), where
+        events = list(next(iter(infos.values()))["events"]) if infos else []
         if not env.agents:
             episode += 1
             observations, _ = env.reset(seed=episode)
     assert episode > 0
+    assert not overlaps, f"{len(overlaps)} of {steps} steps violate the geometry: {overlaps[:5]}"
