@@ -15,7 +15,10 @@ robot first gets onto the line through the target.
 
 Everything is array-based: :func:`_generate_1d` solves any number of 1-D problems at once, and the
 scalar classes (:class:`BangBang1D`, :class:`BangBang2D`) are batches of shape ``()``, so the
-scalar and the batched solvers share one code path.
+scalar and the batched solvers share one code path. The 2-D α bisection (:func:`_bisect_alpha`)
+evaluates several steps per numpy call for small batches (a look-ahead tree) and drops finished
+problems, with the same α bit for bit as the plain loop; :func:`bang_bang_2d_time` returns the
+times without building the parts (the pass pipeline calls it every frame).
 
 Time arguments. ``t`` [s] is clamped at 0 (negative times evaluate the initial state); after
 ``total_time`` a trajectory is at rest at its target. Batch classes take ``t`` as a scalar or as an
