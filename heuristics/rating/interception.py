@@ -76,7 +76,7 @@ from __future__ import annotations
 
 import enum
 from dataclasses import dataclass
-from functools import cached_property
+from functools import cached_property, lru_cache
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -901,13 +901,21 @@ def _evaluate_reference(
     return _Eval(score, pen, dx, dy, r_slow, span)
 
 
+@lru_cache(maxsize=32)
+def _linspace(start: float, stop: float, num: int) -> FloatArray:
+    """A read-only ``np.linspace`` (cached: the minimiser's grids have fixed sizes)."""
+    result: FloatArray = np.linspace(start, stop, num)
+    result.setflags(write=False)
+    return result
+
+
 def _closest(
     ax: FloatArray, ay: FloatArray, bx: FloatArray, by: FloatArray
 ) -> tuple[FloatArray, FloatArray]:
     """Closest point of segments a→b to the origin: (parameter in [0, 1], distance)."""
     ex, ey = bx - ax, by - ay
     e2 = ex * ex + ey * ey
-    lam = np.clip(-(ax * ex + ay * ey) / np.where(e2 > 0, e2, 1.0), 0.0, 1.0)
+    lam = np.minimum(np.maximum(-(ax * ex + ay * ey) / np.where(e2 > 0, e2, 1.0), 0.0), 1.0)
     qx, qy = ax + lam * ex, ay + lam * ey
     return lam, np.sqrt(qx * qx + qy * qy)
 
@@ -936,9 +944,12 @@ def _minimise(
     v_k = p[_VK, :, None]
     denom = v_k + np.sqrt(np.maximum(v_k * v_k + 4.0 * p[_HK, :, None] * x, 0.0))
     t0 = p[_TK, :, None] + 2.0 * x / np.where(denom > 1e-12, denom, 1e-12)
-    t = np.concatenate(
-        [lo, lo_s + (hi_s - lo_s) * np.linspace(0.0, 1.0, g), hi, np.clip(t0, lo, hi)], axis=1
-    )
+    t = np.empty((n_jobs, g + 3))
+    t[:, :1] = lo
+    np.multiply(hi_s - lo_s, _linspace(0.0, 1.0, g), out=t[:, 1 : g + 1])
+    t[:, 1 : g + 1] += lo_s
+    t[:, g + 1 : g + 2] = hi
+    np.minimum(np.maximum(t0, lo), hi, out=t[:, g + 2 :])
     ev = _evaluate(p, t, factor, cfg, phase3)
     score = ev.score
     score[:, 0] = np.inf
@@ -995,7 +1006,8 @@ def _minimise(
     lo_s, hi_s = sub.lo_s[:, None], sub.hi_s[:, None]
     lo_a, hi_a = sub.lo[:, None], sub.hi[:, None]
     k = cfg.refine_points
-    offsets = np.linspace(-1.0, 1.0, k)
+    offsets = _linspace(-1.0, 1.0, k)
+    r2 = np.arange(2 * m)
     # two score brackets: around the grid minimum (half-width one grid step) and around the
     # closest approach in the interval with the smallest score bound (half-width: that
     # interval), where a narrow dip the grid stepped over would be
@@ -1003,9 +1015,16 @@ def _minimise(
     sc_grid = score[sel]
     ia = i_sb[sel]
     ta, tb = ts[rr, ia], ts[rr, ia + 1]
-    c_s = np.stack([ts[rr, a1], ta + lam[sel, ia] * (tb - ta)], axis=1)  # (m, 2)
-    v_s = np.stack([sc_grid[rr, a1], np.full(m, np.inf)], axis=1)
-    h_s = np.stack([(sub.hi_s - sub.lo_s) / (g - 1), np.abs(tb - ta)], axis=1)[:, :, None]
+    c_s = np.empty((m, 2))
+    c_s[:, 0] = ts[rr, a1]
+    c_s[:, 1] = ta + lam[sel, ia] * (tb - ta)
+    v_s = np.full((m, 2), np.inf)
+    v_s[:, 0] = sc_grid[rr, a1]
+    h_s = np.empty((m, 2, 1))
+    h_s[:, 0, 0] = (sub.hi_s - sub.lo_s) / (g - 1)
+    h_s[:, 1, 0] = np.abs(tb - ta)
+    lo_s3, hi_s3 = lo_s[:, :, None], hi_s[:, :, None]
+    spread = _linspace(0.0, 1.0, k + 1)[1:-1]
     # penetration: the closest approach of the linearised motion in the interval with the
     # smallest bound, plus a uniform spread over that interval
     ib = i_b[sel]
@@ -1016,28 +1035,37 @@ def _minimise(
     sub_best = best[sel]
     shrink = 2.0 / (k - 1) if k > 2 else 0.5
     for step in range(cfg.refine_steps):
-        tt_s = np.clip(c_s[:, :, None] + h_s * offsets, lo_s[:, :, None], hi_s[:, :, None])
-        tt_s = tt_s.reshape(m, 2 * k)
+        tt = np.empty((m, 3 * k if step == 0 else 3 * k - 1))
+        tt_s = tt[:, : 2 * k].reshape(m, 2, k)
+        np.multiply(h_s, offsets, out=tt_s)
+        tt_s += c_s[:, :, None]
+        np.maximum(tt_s, lo_s3, out=tt_s)
+        np.minimum(tt_s, hi_s3, out=tt_s)
         if step == 0:
-            tt_p = np.concatenate([c_p, pa + h_p * np.linspace(0.0, 1.0, k + 1)[1:-1]], axis=1)
+            tt[:, 2 * k : 2 * k + 1] = c_p
+            np.multiply(h_p, spread, out=tt[:, 2 * k + 1 :])
+            tt[:, 2 * k + 1 :] += pa
         else:
-            tt_p = np.clip(c_p + h_p * offsets[1:], lo_a, hi_a)
-        tt = np.concatenate([tt_s, tt_p], axis=1)
+            tt_p = tt[:, 2 * k :]
+            np.multiply(h_p, offsets[1:], out=tt_p)
+            tt_p += c_p
+            np.maximum(tt_p, lo_a, out=tt_p)
+            np.minimum(tt_p, hi_a, out=tt_p)
         ev2 = _evaluate(sub.params, tt, factor, cfg, phase3)
         sc = np.where((tt >= lo_s) & (tt <= hi_s), ev2.score, np.inf)
         sub_best = np.minimum(sub_best, sc.min(axis=1))
         pen = ev2.pen
         # move each bracket to its best point and shrink it
-        sc_b = sc[:, : 2 * k].reshape(m, 2, k)
-        j = np.argmin(sc_b, axis=2)[..., None]
-        new = np.take_along_axis(sc_b, j, 2)[..., 0]
+        sc_b = sc[:, : 2 * k].reshape(2 * m, k)
+        j = np.argmin(sc_b, axis=1)
+        new = sc_b[r2, j].reshape(m, 2)
         better = new < v_s
-        c_s = np.where(better, np.take_along_axis(tt_s.reshape(m, 2, k), j, 2)[..., 0], c_s)
+        c_s = np.where(better, tt[:, : 2 * k].reshape(2 * m, k)[r2, j].reshape(m, 2), c_s)
         v_s = np.where(better, new, v_s)
-        j = (np.argmin(pen[:, 2 * k :], axis=1) + 2 * k)[:, None]
-        new = np.take_along_axis(pen, j, 1)
+        j = np.argmin(pen[:, 2 * k :], axis=1) + 2 * k
+        new = pen[rr, j][:, None]
         better = new < v_p
-        c_p = np.where(better, np.take_along_axis(tt, j, 1), c_p)
+        c_p = np.where(better, tt[rr, j][:, None], c_p)
         v_p = np.where(better, new, v_p)
         h_s = h_s * shrink
         h_p = h_p * (0.5 if step == 0 else shrink)
