@@ -9,13 +9,14 @@ set-ups:
 * 11v11 Division A with a dense config rating >= 1,000 passes (target <= 25 ms).
 
 Each world is run ``--repeats`` times (default 3, same seed) and its fastest run counts (the
-machine is shared). Each line prints the median (and 90th percentile) over worlds, the median
-number of rated passes, and the median time per stage (generation, filters, creation, rating,
-selection) as measured inside the pipeline, then the median time of each rater on the rated
-passes. Run: ``python bench/pipeline.py [--worlds 200] [--seed 0] [--repeats 3] [--check]
-[--profile NAME]``; ``--check``
-exits with status 1 when a median misses its target; ``--profile`` prints the top functions of a
-cProfile run of that set-up instead.
+machine is shared). Each line prints the median (and 90th percentile) wall time over worlds, the
+median CPU time of the process (``time.process_time``: robust against time stolen by other
+processes on a loaded machine, which the wall time is not), the median number of rated passes,
+and the median wall time per stage (generation, filters, creation, rating, selection) as
+measured inside the pipeline, then the median time of each rater on the rated passes. Run:
+``python bench/pipeline.py [--worlds 200] [--seed 0] [--repeats 3] [--check] [--profile NAME]``;
+``--check`` exits with status 1 when a (wall-time) median misses its target; ``--profile``
+prints the top functions of a cProfile run of that set-up instead.
 """
 
 from __future__ import annotations
@@ -82,27 +83,30 @@ def run_setup(name: str, n: int, seed: int, repeats: int = 3) -> dict[str, float
     scenes = worlds(name, n, seed)
     for world in scenes[:5]:  # warm-up (imports, caches)
         pipeline.run(world, rng=np.random.default_rng(0))
-    totals, counts = [], []
+    totals, cpu_totals, counts = [], [], []
     stages: dict[str, list[float]] = {s: [] for s in STAGES}
     for i, world in enumerate(scenes):
         # Best of ``repeats`` identical runs per world: the machine is shared, and the minimum
         # filters out time stolen by other processes (same seed, so the same work each time).
-        best, best_out = np.inf, None
+        best, best_cpu, best_out = np.inf, np.inf, None
         for _ in range(repeats):
             rng = np.random.default_rng(seed + i)
-            t0 = time.perf_counter()
+            c0, t0 = time.process_time(), time.perf_counter()
             out = pipeline.run(world, rng=rng)
-            elapsed = time.perf_counter() - t0
+            elapsed, cpu = time.perf_counter() - t0, time.process_time() - c0
+            best_cpu = min(best_cpu, cpu)
             if elapsed < best:
                 best, best_out = elapsed, out
         assert best_out is not None
         totals.append(best)
+        cpu_totals.append(best_cpu)
         counts.append(len(best_out.batch))
         for s in STAGES:
             stages[s].append(best_out.timings.get(s, 0.0))
     result = {
         "median": float(np.median(totals)),
         "p90": float(np.percentile(totals, 90)),
+        "cpu": float(np.median(cpu_totals)),
         "passes": float(np.median(counts)),
         "target": target,
     }
@@ -157,14 +161,17 @@ def main() -> None:
         profile(args.profile, args.worlds, args.seed)
         return
     header = " | ".join(f"{s} [ms]" for s in STAGES)
-    print(f"| set-up | median [ms] | p90 [ms] | target [ms] | rated passes | {header} |")
-    print("|---" * (5 + len(STAGES)) + "|")
+    print(
+        f"| set-up | median [ms] | p90 [ms] | median CPU [ms] | target [ms] | rated passes "
+        f"| {header} |"
+    )
+    print("|---" * (6 + len(STAGES)) + "|")
     missed = []
     for name in SETUPS:
         r = run_setup(name, args.worlds, args.seed, args.repeats)
         stages = " | ".join(f"{1e3 * r[s]:.2f}" for s in STAGES)
         print(
-            f"| {name} | {1e3 * r['median']:.2f} | {1e3 * r['p90']:.2f} | "
+            f"| {name} | {1e3 * r['median']:.2f} | {1e3 * r['p90']:.2f} | {1e3 * r['cpu']:.2f} | "
             f"{1e3 * r['target']:.0f} | {r['passes']:.0f} | {stages} |",
             flush=True,
         )
