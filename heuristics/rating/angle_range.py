@@ -60,6 +60,13 @@ FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
 
 
+def _norm(x: FloatArray, y: FloatArray) -> FloatArray:
+    """``sqrt(x² + y²)``: several times faster than ``np.hypot`` on large arrays (no overflow
+    guard needed at field scales)."""
+    result: FloatArray = np.sqrt(x * x + y * y)
+    return result
+
+
 def _check(obj: object, positive: tuple[str, ...], non_negative: tuple[str, ...]) -> None:
     name = type(obj).__name__
     for key in positive:
@@ -233,7 +240,7 @@ def uncovered_ranges(
     r = np.asarray(radii, dtype=np.float64).reshape(n, -1)
     act = np.asarray(active, dtype=bool).reshape(n, -1)
     wx, wy = c[..., 0] - o[:, 0, None], c[..., 1] - o[:, 1, None]
-    d = np.hypot(wx, wy)
+    d = _norm(wx, wy)
     blocked_all: BoolArray = np.any(act & (d <= r), axis=1)
     use = act & (d > r) & (d <= np.maximum(la, lb)[:, None] + r)
     # only circles that reach into the cone origin → goal can cover part of it; the angles
@@ -256,10 +263,14 @@ def uncovered_ranges(
     rows, cols = np.nonzero(relevant)
     gx, gy = pb - pa
     g2 = gx * gx + gy * gy
-    lo = np.full(r.shape, np.inf)
-    hi = np.full(r.shape, np.inf)
+    # covered ranges compacted per row: only the relevant circles get a column (at thousands of
+    # origins most circles are irrelevant, and the sort below is the largest single step)
+    n_cols = int(np.count_nonzero(relevant, axis=1).max(initial=0))
+    lo = np.full((n, n_cols), np.inf)
+    hi = np.full((n, n_cols), np.inf)
     if rows.size:
         flat = rows * r.shape[1] + cols  # 1-D takes are much cheaper than 2-D fancy indexing
+        slot = rows * n_cols + (np.cumsum(relevant, axis=1) - 1).take(flat)
         cr, dr = np.take(r, flat), np.take(d, flat)
         cwx, cwy = np.take(wx, flat), np.take(wy, flat)
         cx, cy = cwx + np.take(o[:, 0], rows), cwy + np.take(o[:, 1], rows)
@@ -291,7 +302,7 @@ def uncovered_ranges(
             behind = hits_goal & okd & (u > 0) & (u < 1) & (v >= 0) & (v <= 1)
             i1x, i1y = pa[0] + s1 * gx, pa[1] + s1 * gy
             i2x, i2y = pa[0] + s2 * gx, pa[1] + s2 * gy
-            first = np.hypot(i1x - tx, i1y - ty) <= np.hypot(i2x - tx, i2y - ty)
+            first = _norm(i1x - tx, i1y - ty) <= _norm(i2x - tx, i2y - ty)
             nx, ny = np.where(first, i1x, i2x), np.where(first, i1y, i2y)
             ang = np.where(behind, np.arctan2(ny - oy, nx - ox), ang)
             edges.append(_wrap(ang - ref_rows))
@@ -299,8 +310,8 @@ def uncovered_ranges(
         mid = 0.5 * (e1 + e2)
         width = np.abs(e2 - e1)
         keep = (width > 0) & (width < np.pi)
-        np.put(lo, flat, np.where(keep, mid - 0.5 * width, np.inf))
-        np.put(hi, flat, np.where(keep, mid + 0.5 * width, np.inf))
+        np.put(lo, slot, np.where(keep, mid - 0.5 * width, np.inf))
+        np.put(hi, slot, np.where(keep, mid + 0.5 * width, np.inf))
     order = np.argsort(lo, axis=1)
     lo = np.take_along_axis(lo, order, 1)
     hi = np.take_along_axis(hi, order, 1)
@@ -382,7 +393,7 @@ def obstacle_circles(
     react = np.where(inside, relative(speed, 0.0, cfg.max_opponent_reaction_vel), 0.0)
     t_r = time_to_kick[:, None] * react[None, :] + cfg.time_for_bot_to_react  # (N, k)
     pos_r = bots.pos[None] + bots.vel[None] * t_r[..., None]
-    dist = np.hypot(pos_r[..., 0] - origins[:, 0, None], pos_r[..., 1] - origins[:, 1, None])
+    dist = _norm(pos_r[..., 0] - origins[:, 0, None], pos_r[..., 1] - origins[:, 1, None])
     shot = _flat_time_for_kick(dist, cfg.kick_speed, ctx.ball)
     h = np.maximum(
         0.0,
@@ -499,9 +510,7 @@ def _finisher_samples(batch: PassBatch, ctx: RatingContext) -> _FinisherSamples:
     s = np.arange(n_samples)[None, :] * cfg.sampling_step
     pts = sub.point_at(np.broadcast_to(s, (rows.size, n_samples)))
     near = (s <= sub.length[:, None]) & (
-        np.hypot(
-            pts[..., 0] - batch.target[rows, 0, None], pts[..., 1] - batch.target[rows, 1, None]
-        )
+        _norm(pts[..., 0] - batch.target[rows, 0, None], pts[..., 1] - batch.target[rows, 1, None])
         <= cfg.max_dribbling_length
     )
     i_row, i_sample = np.nonzero(near)
@@ -577,8 +586,8 @@ def redirect_angle(source: FloatArray, target: FloatArray, goal: FloatArray) -> 
     """|∠(source − target, goal − target)| [rad], π where a vector is zero; (..., 2) → (...)."""
     a = source - target
     b = goal - target
-    na = np.hypot(a[..., 0], a[..., 1])
-    nb = np.hypot(b[..., 0], b[..., 1])
+    na = _norm(a[..., 0], a[..., 1])
+    nb = _norm(b[..., 0], b[..., 1])
     cross = a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
     dot = a[..., 0] * b[..., 0] + a[..., 1] * b[..., 1]
     result: FloatArray = np.where((na > 1e-9) & (nb > 1e-9), np.abs(np.arctan2(cross, dot)), np.pi)

@@ -102,6 +102,13 @@ _ROLLING_TOL = 1e-5
 """Kick speed [m/s] below which a flat ball counts as already rolling (spec: 0.01 mm/s)."""
 
 
+def _norm(x: FloatArray, y: FloatArray) -> FloatArray:
+    """``sqrt(x² + y²)``: several times faster than ``np.hypot`` on large arrays (no overflow
+    guard needed at field scales)."""
+    result: FloatArray = np.sqrt(x * x + y * y)
+    return result
+
+
 class RateCombination(enum.Enum):
     """How the per-(robot, range) minima of one pass are combined (spec §9.3)."""
 
@@ -1088,7 +1095,7 @@ def _candidates(batch: PassBatch, ctx: RatingContext, prep: FloatArray) -> BoolA
         | (bots.index[None, :] == batch.receiver[:, None])
     )
     px, py = p[None, :, _PX], p[None, :, _PY]
-    d_src = np.hypot(px - src[:, 0, None], py - src[:, 1, None])
+    d_src = _norm(px - src[:, 0, None], py - src[:, 1, None])
     own_ok = own[None, :] & (d_src < cfg.max_dist_own_bots)
     # opponents: fast circle at the end of the pass (no extra reaction) touches the pass line
     horizon = np.broadcast_to((batch.duration + prep)[None, :], (k, n))
@@ -1101,7 +1108,7 @@ def _candidates(batch: PassBatch, ctx: RatingContext, prep: FloatArray) -> BoolA
     ab2 = np.maximum(abx * abx + aby * aby, 1e-18)
     wx, wy = cx - src[:, 0, None], cy - src[:, 1, None]
     lam = np.clip((wx * abx + wy * aby) / ab2, 0.0, 1.0)
-    dist = np.hypot(wx - lam * abx, wy - lam * aby)
+    dist = _norm(wx - lam * abx, wy - lam * aby)
     opp_ok = ~own[None, :] & (dist < r_dyn.T + cfg.dist_to_robot + cfg.min_dist_to_robot)
     result: BoolArray = (own_ok | opp_ok) & ~involved
     return result
@@ -1199,7 +1206,7 @@ def _collect_jobs(
         r_dyn = np.where(np.take(bots.is_ours, e_bot), 0.0, r_dyn)
         e2 = ex * ex + ey * ey
         lam = np.clip(((mx - ax) * ex + (my - ay) * ey) / np.where(e2 > 0, e2, 1.0), 0.0, 1.0)
-        gap = np.hypot(mx - ax - lam * ex, my - ay - lam * ey) - half
+        gap = _norm(mx - ax - lam * ex, my - ay - lam * ey) - half
         far = gap >= kappa * (cfg.dist_to_robot + r_dyn)
         # a skipped part where both circles coincide (own robots; normal opponents during our
         # preparation) still scores exactly 1
