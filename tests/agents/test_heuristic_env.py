@@ -65,7 +65,7 @@ def test_heuristic_beats_random_on_return() -> None:
     reason=(
         "measured: the pipeline's candidate passes are all vetted, so a uniformly random choice "
         "among them completes as often (0.84-0.90 over 60-100 seeds) as the phase selector's "
-        "(0.86-0.88), which prefers goal-threatening passes; strict, so it flags when it changes"
+        "(0.78-0.88), which prefers goal-threatening passes; strict, so it flags when it changes"
     ),
 )
 def test_heuristic_beats_random_on_pass_success() -> None:
