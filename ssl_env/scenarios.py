@@ -547,9 +547,17 @@ def sample_start(config: ScenarioConfig, rng: np.random.Generator) -> StartState
             jitter = rng.uniform(-0.15, 0.15, size=2)
             blue[i] = corners[c] + inset[c] + jitter + (i // 3) * np.array([0.0, 0.3])
         ball = blue[carrier] + np.array([behind, 0.0])
-        for j in range(first_yellow, m):
-            jitter = rng.uniform(-0.2, 0.2, size=2)
-            yellow[j] = corners[takers] + inset[takers] * (1 + 0.8 * j) + jitter
+        corner = corners[takers]
+        near = corner + inset[takers]
+        lo, hi = (
+            np.minimum(corner, near + 2 * inset[takers]),
+            np.maximum(corner, near + 2 * inset[takers]),
+        )
+        takers_box = (float(lo[0]), float(hi[0]), float(lo[1]), float(hi[1]))
+        opp = list(range(first_yellow, m))
+        taken_k = [*blue, ball]
+        for j, p in zip(opp, _sample_points(rng, len(opp), takers_box, taken_k, fld), strict=True):
+            yellow[j] = p
     elif config.start == "kickoff":
         ball = np.zeros(2)
         blue[carrier] = np.array([-behind, 0.0])

@@ -101,14 +101,18 @@ def test_sampled_starts_are_valid_and_reproducible(name: str) -> None:
     c = sample_start(cfg, np.random.default_rng(8))
     assert np.array_equal(a.blue_pos, b.blue_pos) and np.array_equal(a.yellow_pos, b.yellow_pos)
     assert not np.array_equal(a.blue_pos, c.blue_pos)
-    robots = np.concatenate([a.blue_pos, a.yellow_pos])
-    assert robots.shape == (cfg.n_blue + cfg.n_yellow, 2)
-    assert np.all(fld.is_inside(robots)) and fld.is_inside(a.ball_pos[None])[0]
-    d = np.linalg.norm(robots[:, None] - robots[None], axis=2) + np.eye(len(robots)) * 9
-    assert d.min() > 0.18, "robots overlap at the start"
-    assert np.linalg.norm(a.blue_pos[a.carrier] - a.ball_pos) < 0.15
-    for role, pool in zip(a.roles, cfg.opponents, strict=True):
-        assert role in pool
+    for seed in range(150):
+        s = sample_start(cfg, np.random.default_rng(seed))
+        robots = np.concatenate([s.blue_pos, s.yellow_pos])
+        assert robots.shape == (cfg.n_blue + cfg.n_yellow, 2)
+        assert np.all(fld.is_inside(robots)) and fld.is_inside(s.ball_pos[None])[0]
+        d = np.linalg.norm(robots[:, None] - robots[None], axis=2) + np.eye(len(robots)) * 9
+        assert d.min() > 0.2, f"robots overlap at the start (seed {seed})"
+        to_ball = np.linalg.norm(robots - s.ball_pos, axis=1)
+        assert np.argmin(to_ball) == s.carrier and to_ball[s.carrier] < 0.15, seed
+        assert np.sort(to_ball)[1] > 0.2, f"a second robot touches the ball (seed {seed})"
+        for role, pool in zip(s.roles, cfg.opponents, strict=True):
+            assert role in pool
 
 
 # ----------------------------------------------------------------------------- actions
