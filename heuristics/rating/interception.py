@@ -99,6 +99,8 @@ LARGE_DISTANCE = 20.0
 _ADAPT_VEL_MARGIN = 0.2
 """adaptVel (spec §4.1): a speed up to this much above v_max is treated as v_max [m/s]."""
 _ROLLING_TOL = 1e-5
+_PRUNE_MIN_JOBS = 400
+"""Jobs from which on :func:`_prune` runs (below, its extra evaluation costs more than it saves)."""
 """Kick speed [m/s] below which a flat ball counts as already rolling (spec: 0.01 mm/s)."""
 
 
@@ -725,7 +727,8 @@ class _Jobs:
 
     ``params`` (34, J), one row per parameter; ``lo``/``hi`` the sub-range, ``lo_s``/``hi_s``
     where the score counts (shrunk by the time tolerance at true range ends); ``group`` the
-    (pass, robot, range) id.
+    (pass, robot, range) id. ``gap`` (J,) [m], when the skip bound was computed: a lower
+    bound of the ball's distance to the robot's circle centres over the sub-range.
     """
 
     pass_index: IntArray
@@ -735,6 +738,7 @@ class _Jobs:
     lo_s: FloatArray
     hi_s: FloatArray
     params: FloatArray
+    gap: FloatArray | None = None
 
     def take(self, idx: IntArray) -> _Jobs:
         return _Jobs(
@@ -745,6 +749,7 @@ class _Jobs:
             self.lo_s[idx],
             self.hi_s[idx],
             self.params[:, idx],
+            None if self.gap is None else self.gap[idx],
         )
 
 
@@ -908,6 +913,51 @@ def _evaluate_reference(
     return _Eval(score, pen, dx, dy, r_slow, span)
 
 
+def _start_time(jobs: _Jobs) -> FloatArray:
+    """(J,) the release's Brent start point: the ball time at the point of the pass line
+    closest to the robot (where a narrow dip of the score usually is), clipped to the job."""
+    p = jobs.params
+    x = p[_WX] * p[_UX] + p[_WY] * p[_UY] - p[_SK]
+    v_k = p[_VK]
+    denom = v_k + np.sqrt(np.maximum(v_k * v_k + 4.0 * p[_HK] * x, 0.0))
+    t0 = p[_TK] + 2.0 * x / np.where(denom > 1e-12, denom, 1e-12)
+    result: FloatArray = np.minimum(np.maximum(t0, jobs.lo), jobs.hi)
+    return result
+
+
+def _prune(
+    jobs: _Jobs, factor: float, cfg: InterceptionConfig, phase3: bool, n_passes: int
+) -> _Jobs:
+    """Drop the jobs that provably cannot set their pass's minimum (SMALLEST only).
+
+    Per pass, the score at the start point of any job is an upper bound ``U`` of the pass's
+    result (that time is a grid time of the job). A job whose score stays above ``U`` cannot
+    lower the result, nor take part in the refinement's choices (the pass's grid best is
+    unchanged), so dropping it changes no value. Its lower bound: the ball stays ``gap`` away
+    from the circle centres, and both radii grow with time, so with ``r_slow``/``r_fast`` at
+    the job's end the score is at least ``factor·(gap − radius − r_slow)/r_fast`` (1 where the
+    circles coincide) while that numerator is positive.
+    """
+    assert jobs.gap is not None
+    t = np.empty((jobs.lo.size, 2))
+    t[:, 0] = _start_time(jobs)
+    t[:, 1] = jobs.hi
+    ev = _evaluate(jobs.params, t, factor, cfg, phase3)
+    scored = (t[:, 0] >= jobs.lo_s) & (t[:, 0] <= jobs.hi_s)
+    upper = np.full(n_passes, np.inf)
+    np.minimum.at(upper, jobs.pass_index, np.where(scored, ev.score[:, 0], np.inf))
+    r_slow = ev.r_slow[:, 1]
+    r_fast = ev.span[:, 1] + r_slow
+    # (1e-9: rounding of the centre-path bound)
+    num = jobs.gap - cfg.dist_to_robot - r_slow - 1e-9
+    wide = r_fast > 1e-12
+    lower = np.minimum(np.where(wide, factor * num / np.where(wide, r_fast, 1.0), 1.0), 1.0)
+    drop = (num > 0) & (lower > upper[jobs.pass_index])
+    if not drop.any():
+        return jobs
+    return jobs.take(np.flatnonzero(~drop))
+
+
 @lru_cache(maxsize=32)
 def _linspace(start: float, stop: float, num: int) -> FloatArray:
     """A read-only ``np.linspace`` (cached: the minimiser's grids have fixed sizes)."""
@@ -947,16 +997,12 @@ def _minimise(
     # plus the release's Brent start point: the ball time at the point of the pass line closest
     # to the robot (where a narrow dip of the score usually is)
     p = jobs.params
-    x = (p[_WX] * p[_UX] + p[_WY] * p[_UY] - p[_SK])[:, None]
-    v_k = p[_VK, :, None]
-    denom = v_k + np.sqrt(np.maximum(v_k * v_k + 4.0 * p[_HK, :, None] * x, 0.0))
-    t0 = p[_TK, :, None] + 2.0 * x / np.where(denom > 1e-12, denom, 1e-12)
     t = np.empty((n_jobs, g + 3))
     t[:, :1] = lo
     np.multiply(hi_s - lo_s, _linspace(0.0, 1.0, g), out=t[:, 1 : g + 1])
     t[:, 1 : g + 1] += lo_s
     t[:, g + 1 : g + 2] = hi
-    np.minimum(np.maximum(t0, lo), hi, out=t[:, g + 2 :])
+    t[:, g + 2] = _start_time(jobs)
     ev = _evaluate(p, t, factor, cfg, phase3)
     score = ev.score
     score[:, 0] = np.inf
@@ -1218,6 +1264,9 @@ def _collect_jobs(
         skipped[e_pass[far & binary]] = 1.0
         keep = np.flatnonzero(~far)
         e_pair, e_pass, lo, hi, flat = e_pair[keep], e_pass[keep], lo[keep], hi[keep], flat[keep]
+        gap_kept: FloatArray | None = gap[keep]
+    else:
+        gap_kept = None
     i_pair, i_pass = e_pair, e_pass
     rng_idx = np.take(i_rng, flat)
     r_flat = i_pass * ranges.shape[1] + rng_idx
@@ -1259,6 +1308,7 @@ def _collect_jobs(
         lo_s=sc_lo,
         hi_s=sc_hi,
         params=params,
+        gap=gap_kept,
     )
     return jobs, collected, skipped
 
@@ -1318,6 +1368,8 @@ def interception_scores(batch: PassBatch, ctx: RatingContext) -> FloatArray:
     if jobs.lo.size:
         max_h = float(np.max(jobs.hi + jobs.params[_SHIFT]))
         phase3 = max_h > ctx.intercept.min_cruise_end
+        if jobs.gap is not None and jobs.lo.size >= _PRUNE_MIN_JOBS:
+            jobs = _prune(jobs, factor, cfg, phase3, n)
         minima = _minimise(jobs, factor, cfg, phase3, n, _accel_bound(ctx))
         raw = np.minimum(raw, _combine(minima, jobs, n, cfg.rate_combination))
     raw = raw - cfg.chip_kick_penalty * batch.is_chip

@@ -425,3 +425,31 @@ def test_fused_evaluation_equals_the_plain_formulas(phase3: bool) -> None:
                 np.testing.assert_array_equal(getattr(fast, key), getattr(plain, key), key)
             checked += 1
     assert checked >= 4
+
+
+def test_pruning_by_the_pass_upper_bound_changes_nothing(monkeypatch: pytest.MonkeyPatch) -> None:
+    # _prune drops jobs whose lower bound exceeds a score the pass already reaches: the
+    # scores must be the same bit for bit with and without it (and it must drop something)
+    from heuristics.rating import interception as itc
+
+    rng = np.random.default_rng(5)
+    dropped = 0
+    original = itc._prune
+
+    def counting(jobs: itc._Jobs, *args: object) -> itc._Jobs:
+        nonlocal dropped
+        out = original(jobs, *args)  # type: ignore[arg-type]
+        dropped += jobs.lo.size - out.lo.size
+        return out
+
+    for _ in range(6):
+        world, b = random_passes(rng, 40, 11, 11, Field.div_a())
+        ctx = RatingContext.build(world)
+        monkeypatch.setattr(itc, "_PRUNE_MIN_JOBS", 10**9)
+        plain = interception_scores(b, ctx)
+        monkeypatch.setattr(itc, "_PRUNE_MIN_JOBS", 0)
+        monkeypatch.setattr(itc, "_prune", counting)
+        pruned = interception_scores(b, ctx)
+        monkeypatch.setattr(itc, "_prune", original)
+        np.testing.assert_array_equal(pruned, plain)
+    assert dropped > 0
