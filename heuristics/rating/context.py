@@ -184,17 +184,7 @@ class RatingContext:
             )
         bots = ConsideredBots.from_world(world)
         offset, bonus = stats_adjustments(stats, config.dynamic)
-        keep = ~bots.is_their_keeper
-        intercept = InterceptionBots.build(
-            pos=bots.pos[keep],
-            vel=bots.vel[keep],
-            is_ours=bots.is_ours[keep],
-            index=bots.index[keep],
-            v_max=bots.v_max[keep],
-            acc_max=bots.acc_max[keep],
-            is_marker=bots.is_marker[keep],
-            config=config.interception,
-        )
+        keep = np.flatnonzero(~bots.is_their_keeper)
         obstacles = InterceptionBots.build(
             pos=bots.pos,
             vel=bots.vel,
@@ -206,6 +196,10 @@ class RatingContext:
             config=replace(
                 config.interception, fast_reaction_time=config.angle_range.obstacle_reaction_time
             ),
+        )
+        # same robot constants, the interception rater's teams and reaction times
+        intercept = obstacles.subset(
+            keep, bots.is_ours[keep], bots.is_marker[keep], config.interception
         )
         return cls(
             world=world,

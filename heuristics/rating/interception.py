@@ -351,6 +351,27 @@ class InterceptionBots:
             is_marker=np.asarray(is_marker, dtype=bool) & ~ours,
         )
 
+    def subset(
+        self, rows: IntArray, is_ours: BoolArray, is_marker: BoolArray, config: InterceptionConfig
+    ) -> InterceptionBots:
+        """The robots ``rows`` with other team flags and reaction times (``config``'s).
+
+        The bang-bang and stopping constants depend on the robot and the slow-robot limits
+        only, so a context builds one table for the goal-kick obstacles and takes the
+        interception robots from it (``config`` must have this table's slow-robot limits).
+        """
+        ours = np.asarray(is_ours, dtype=bool)
+        t = self.table[rows]
+        t[:, _R_FAST] = np.where(ours, np.inf, config.fast_reaction_time)
+        t[:, _R_SLOW] = np.where(ours, np.inf, config.slow_reaction_time)
+        t.setflags(write=False)
+        return InterceptionBots(
+            table=t,
+            is_ours=ours,
+            index=self.index[rows],
+            is_marker=np.asarray(is_marker, dtype=bool) & ~ours,
+        )
+
     @cached_property
     def table_t(self) -> FloatArray:
         """``table`` transposed, (22, k) contiguous rows (the job tables are built by rows)."""

@@ -453,3 +453,29 @@ def test_pruning_by_the_pass_upper_bound_changes_nothing(monkeypatch: pytest.Mon
         monkeypatch.setattr(itc, "_prune", original)
         np.testing.assert_array_equal(pruned, plain)
     assert dropped > 0
+
+
+def test_context_interception_table_equals_a_direct_build() -> None:
+    # RatingContext takes the interception robots from the obstacle table (one build per frame)
+    from heuristics.rating import interception as itc
+
+    rng = np.random.default_rng(2)
+    for _ in range(3):
+        world, _ = random_passes(rng, 4, 11, 11, Field.div_a())
+        ctx = RatingContext.build(world)
+        bots = ctx.bots
+        keep = ~bots.is_their_keeper
+        direct = itc.InterceptionBots.build(
+            bots.pos[keep],
+            bots.vel[keep],
+            bots.is_ours[keep],
+            bots.index[keep],
+            bots.v_max[keep],
+            bots.acc_max[keep],
+            bots.is_marker[keep],
+            ctx.config.interception,
+        )
+        np.testing.assert_array_equal(ctx.intercept.table, direct.table)
+        np.testing.assert_array_equal(ctx.intercept.is_ours, direct.is_ours)
+        np.testing.assert_array_equal(ctx.intercept.index, direct.index)
+        np.testing.assert_array_equal(ctx.intercept.is_marker, direct.is_marker)
