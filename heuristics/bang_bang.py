@@ -32,6 +32,7 @@ uses float32, agreement is ~1e-6).
 
 from __future__ import annotations
 
+import functools
 import math
 from typing import Any, NamedTuple, overload
 
@@ -273,9 +274,60 @@ def _sync_alpha(
     return _take_axis(parts, 0), _take_axis(parts, 1)
 
 
+_SUBTREE_SCALE = np.array([1 << int(math.log2(j + 1)) for j in range(127)], dtype=np.intp)
+_SUBTREE_OFFSET = np.arange(127, dtype=np.intp) - _SUBTREE_SCALE
+
+
+def _finish(
+    result: FloatArray,
+    total: FloatArray,
+    dest: IntArray,
+    local: IntArray,
+    col: IntArray,
+    tx: FloatArray,
+    ty: FloatArray,
+    source: NDArray[Any],
+    from_table: bool,
+    alpha_table: FloatArray,
+) -> None:
+    """Store α and ``max(Tx, Ty)`` at local tree nodes ``local`` of columns ``col`` into rows
+    ``dest``; ``source`` holds the node ids (``from_table``) or the α values of the round."""
+    picked = source[local, col]
+    result[dest] = alpha_table[picked] if from_table else picked
+    total[dest] = np.maximum(tx[local, col], ty[local, col])
+
+
+_TABLE_DEPTH = 16
+"""Bisection steps covered by the node tables of :func:`_alpha_tables` (α converges in ~10-13)."""
+
+
+@functools.cache
+def _alpha_tables(asynchronous: bool) -> tuple[FloatArray, FloatArray]:
+    """Every α the first ``_TABLE_DEPTH`` bisection steps can visit, and its limit shares.
+
+    The problems all start at π/4 and each step moves α by ``∓ inc``, so the visited values form
+    one binary tree shared by every problem (heap order: node ``g`` has the children ``2g + 1``
+    (``- inc``) and ``2g + 2`` (``+ inc``)), built here with the loop's own operations. Returns
+    ``alpha`` (N,) [rad] and ``share`` (2, N): cos and sin of the (asynchronous: shifted) angle,
+    so a bisection round looks its values up instead of evaluating cos/sin per problem.
+    """
+    alpha = np.empty((1 << _TABLE_DEPTH) - 1)
+    alpha[0] = math.pi / 4
+    for level in range(_TABLE_DEPTH - 1):
+        lo, inc = (1 << level) - 1, _INCREMENTS[level]
+        parents = alpha[lo : 2 * lo + 1]
+        np.subtract(parents, inc, out=alpha[2 * lo + 1 : 4 * lo + 3 : 2])
+        np.add(parents, inc, out=alpha[2 * lo + 2 : 4 * lo + 3 : 2])
+    angle = alpha + (math.pi / 2 - alpha) * 0.5 if asynchronous else alpha
+    share = np.stack([np.cos(angle), np.sin(angle)])
+    for arr in (alpha, share):
+        arr.setflags(write=False)
+    return alpha, share
+
+
 def _lookahead_levels(n: int) -> int:
     """Bisection steps evaluated per round for ``n`` unfinished problems (see _bisect_alpha):
-    a round costs a fixed ~70 numpy calls plus work on ``2 n (2**L - 1)`` elements (measured
+    a round costs a fixed ~50 numpy calls plus work on ``2 n (2**L - 1)`` elements (measured
     optimum; α typically converges in 10-13 steps)."""
     if n <= 48:
         return 4
@@ -304,49 +356,64 @@ def _bisect_alpha(
 
     * Look-ahead: with few problems the cost is the fixed overhead per numpy call, so a round
       evaluates the next ``L`` steps at once: all ``2**L - 1`` values α can take in them (a
-      binary tree in heap order, each child built by the same ``± inc`` as the loop), and the
-      path each problem takes through the tree is found level by level with whole-array ops.
+      binary tree in heap order), and the path each problem takes through the tree is found
+      level by level with whole-array ops.
+    * For the first ``_TABLE_DEPTH`` steps a problem is tracked by its node in the tree of
+      every reachable α (:func:`_alpha_tables`); α, cos α and sin α are looked up (cos/sin
+      were a third of a round). Deeper steps compute them from α as the loop does.
     * Problems that finished leave the working set once they are a good share of it.
     * Terms that do not depend on α are computed once; the rest repeats :func:`_total_time_1d`
       operation for operation (mirroring by ``d = ±1`` is exact, so ``a (xt - x0) = d (a D)``
-      with ``D = s1 - s0``, and ``0.5 u0 u0 = 0.5 v0 v0``).
+      with ``D = s1 - s0``, and ``0.5 u0 u0 = 0.5 v0 v0``; ``d`` is taken as
+      ``copysign(1, s1 - stop)``, the same ±1 as ``stop <= s1``).
     """
     m = v_max.shape[0]
+    alpha_table, share_table = _alpha_tables(asynchronous)
     result = np.full(m, math.pi / 4)
     total = np.zeros(m)
     rows = np.arange(m)  # problems still iterating, as indices into ``result``
-    alpha = result.copy()
-    # contiguous copies: strided or zero-stride (broadcast) operands slow every ufunc down
-    s0, s1, v0 = (np.ascontiguousarray(x)[:, None] for x in (s0, s1, v0))  # (2, 1, m)
+    node = np.zeros(m, dtype=np.intp)  # tree node of each working column (table steps)
+    alpha = result.copy()  # α of each working column (steps past the tables)
+    # contiguous copies: strided or zero-stride (broadcast) operands slow every ufunc down;
+    # s0, s1, v0 stacked (3, 2, 1, m) so that one product mirrors all three by d
+    svs = np.stack([np.ascontiguousarray(x) for x in (s0, s1, v0)])[:, :, None]
+    s0, s1, v0 = svs
     dist = s1 - s0
     half_v0 = 0.5 * v0
     h = half_v0 * np.abs(v0)
     q = half_v0 * v0
-    vm_row = np.ascontiguousarray(v_max)[None, None]
-    am_row = np.ascontiguousarray(a_max)[None, None]
+    # (2 [v_max, a_max], 1, 1, m): one product gives both limits of both axes
+    limits = np.stack([np.ascontiguousarray(v_max), np.ascontiguousarray(a_max)])[:, None, None]
     n_steps = len(_INCREMENTS)
     step = 0
     active = np.ones(m, dtype=bool)  # columns of the working set still iterating
     while True:
         n = active.size
         levels = min(_lookahead_levels(int(np.count_nonzero(active))), n_steps - step)
+        from_table = step < _TABLE_DEPTH
+        if from_table:
+            levels = min(levels, _TABLE_DEPTH - step)
         width = (1 << levels) - 1
-        cand = np.empty((width, n))
-        cand[0] = alpha
-        for level in range(levels - 1):
-            lo, inc = (1 << level) - 1, _INCREMENTS[step + level]
-            parents = cand[lo : 2 * lo + 1]
-            np.subtract(parents, inc, out=cand[2 * lo + 1 : 4 * lo + 3 : 2])
-            np.add(parents, inc, out=cand[2 * lo + 2 : 4 * lo + 3 : 2])
-        angle = cand + (math.pi / 2 - cand) * 0.5 if asynchronous else cand
-        share = np.empty((2, width, n))
-        np.cos(angle, out=share[0])
-        np.sin(angle, out=share[1])
-        vm = vm_row * share
-        a = am_row * share
+        if from_table:
+            # local heap node j (level l, offset p) of the subtree under g is 2**l (g + 1) - 1 + p
+            ids = (node + 1) * _SUBTREE_SCALE[:width, None] + _SUBTREE_OFFSET[:width, None]
+            share = share_table.take(ids, axis=1)  # (2, width, n)
+        else:
+            cand = np.empty((width, n))
+            cand[0] = alpha
+            for level in range(levels - 1):
+                lo, inc = (1 << level) - 1, _INCREMENTS[step + level]
+                parents = cand[lo : 2 * lo + 1]
+                np.subtract(parents, inc, out=cand[2 * lo + 1 : 4 * lo + 3 : 2])
+                np.add(parents, inc, out=cand[2 * lo + 2 : 4 * lo + 3 : 2])
+            angle = cand + (math.pi / 2 - cand) * 0.5 if asynchronous else cand
+            share = np.empty((2, width, n))
+            np.cos(angle, out=share[0])
+            np.sin(angle, out=share[1])
+        vm, a = limits * share  # (2, width, n) each
         # _total_time_1d, operation for operation
-        d = np.where(s0 + h / a <= s1, 1.0, -1.0)
-        x0, xt, u0 = d * s0, d * s1, d * v0
+        d = np.copysign(1.0, s1 - (s0 + h / a))
+        x0, xt, u0 = svs * d
         t_up = np.abs(vm - u0) / a
         s_up = x0 + 0.5 * (u0 + vm) * t_up
         t_brake = vm / a
@@ -358,51 +425,63 @@ def _bisect_alpha(
         times = np.where(is_tri, tri_t1 + tri_t2, (t_up + trap_t2) + t_brake)
         tx, ty = times[0], times[1]  # (width, n)
         converged = np.abs(tx - ty) < SYNC_ACCURACY
-        longer_x = tx > ty
         # The reference moves α down (child 2j+1) where Tx > Ty, else up (2j+2), unless it
-        # converged. ``on``: the node is on the problem's path.
-        go_down = longer_x & ~converged
-        go_up = ~(longer_x | converged)
+        # converged: go[j, 0] / go[j, 1]. ``on``: the node is on the problem's path.
+        # (``longer_x`` is a view of go[:, 0], so it is False where converged: the leaf of a
+        # column still iterating did not converge, where it is read below.)
+        go = np.empty((width, 2, n), dtype=bool)
+        longer_x = np.greater(tx, ty, out=go[:, 0])
+        np.logical_not(longer_x, out=go[:, 1])
+        go &= ~converged[:, None]
         on = np.empty((width, n), dtype=bool)
         on[0] = active
         for level in range(levels - 1):
             lo = (1 << level) - 1
             np.logical_and(
-                on[lo : 2 * lo + 1], go_down[lo : 2 * lo + 1], out=on[2 * lo + 1 : 4 * lo + 3 : 2]
-            )
-            np.logical_and(
-                on[lo : 2 * lo + 1], go_up[lo : 2 * lo + 1], out=on[2 * lo + 2 : 4 * lo + 3 : 2]
+                on[lo : 2 * lo + 1, None],
+                go[lo : 2 * lo + 1],
+                out=on[2 * lo + 1 : 4 * lo + 3].reshape(lo + 1, 2, n),
             )
         stopped = on & converged  # at most one node per column
-        finished = stopped.any(axis=0)
+        finished = np.logical_or.reduce(stopped, axis=0)
         cols = np.arange(n)
         if finished.any():
-            node = stopped.argmax(axis=0)
             done = np.flatnonzero(finished)
-            node = node[done]
-            result[rows[done]] = cand[node, done]
-            total[rows[done]] = np.maximum(tx[node, done], ty[node, done])
+            hit = stopped[:, done].argmax(axis=0)
+            src = ids if from_table else cand
+            _finish(result, total, rows[done], hit, done, tx, ty, src, from_table, alpha_table)
         active &= ~finished
         step += levels
         last_lo = (1 << (levels - 1)) - 1
         leaf = last_lo + on[last_lo:].argmax(axis=0)
         if step >= n_steps:  # the last evaluated α is kept
-            node, col = leaf[active], cols[active]
-            result[rows[active]] = cand[node, col]
-            total[rows[active]] = np.maximum(tx[node, col], ty[node, col])
+            col = cols[active]
+            src = ids if from_table else cand
+            _finish(
+                result, total, rows[active], leaf[active], col, tx, ty, src, from_table, alpha_table
+            )
             break
         if not active.any():
             break
-        inc = _INCREMENTS[step - 1]
-        leaf_alpha = cand[leaf, cols]
-        alpha = np.where(longer_x[leaf, cols], leaf_alpha - inc, leaf_alpha + inc)
+        down = longer_x[leaf, cols]
+        if from_table:
+            node = 2 * ids[leaf, cols] + 2 - down
+            if step >= _TABLE_DEPTH:  # leaving the tables: α of the new node, as the loop
+                inc = _INCREMENTS[step - 1]
+                leaf_alpha = alpha_table[ids[leaf, cols]]
+                alpha = np.where(down, leaf_alpha - inc, leaf_alpha + inc)
+        else:
+            inc = _INCREMENTS[step - 1]
+            leaf_alpha = cand[leaf, cols]
+            alpha = np.where(down, leaf_alpha - inc, leaf_alpha + inc)
         n_active = int(np.count_nonzero(active))
         if 3 * n_active <= 2 * n:  # drop finished columns once they are a third or more
             keep = np.flatnonzero(active)
-            rows, alpha, active = rows[keep], alpha[keep], active[keep]
-            s0, s1, v0 = s0[..., keep], s1[..., keep], v0[..., keep]
+            rows, node, alpha, active = rows[keep], node[keep], alpha[keep], active[keep]
+            svs = svs[..., keep]
+            s0, s1, v0 = svs
             dist, h, q = dist[..., keep], h[..., keep], q[..., keep]
-            vm_row, am_row = vm_row[..., keep], am_row[..., keep]
+            limits = limits[..., keep]
     return result, total
 
 

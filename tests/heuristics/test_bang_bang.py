@@ -677,3 +677,36 @@ def test_time_only_path_equals_batch_total_time(n: int) -> None:
         assert np.array_equal(bang_bang_2d_time(s0, s1, v0, *limits), batch)
     grid = bang_bang_2d_time(s0.reshape(-1, 1, 2), s1.reshape(-1, 1, 2), v0.reshape(-1, 1, 2), 2, 3)
     assert grid.shape == (n, 1)
+
+
+@pytest.mark.parametrize("depth", [1, 3, 6, 16])
+@pytest.mark.parametrize("asyn", [False, True])
+def test_bisection_leaving_the_node_tables_equals_reference_loop(
+    depth: int, asyn: bool, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # Steps past _TABLE_DEPTH compute α, cos and sin themselves; the hand-over must keep the
+    # loop's α bit for bit (a shallow table forces it for every problem).
+    monkeypatch.setattr(bb, "_TABLE_DEPTH", depth)
+    rng = np.random.default_rng(depth + 10 * asyn)
+    for n in (1, 7, 60, 300):
+        s0, s1, v0_raw, vm, am = _random_problems(rng, n)
+        v0 = bb._adapt_vel_2d(v0_raw, vm)
+        alpha, _ = bb._bisect_alpha(
+            np.moveaxis(s0, -1, 0).copy(), np.moveaxis(s1, -1, 0).copy(),
+            np.moveaxis(v0, -1, 0).copy(), vm, am, asyn,
+        )  # fmt: skip
+        assert np.array_equal(alpha, _reference_alpha(s0, s1, v0, vm, am, asyn))
+
+
+@pytest.mark.parametrize("asyn", [False, True])
+def test_alpha_tables_hold_the_loop_values(asyn: bool) -> None:
+    alpha, share = bb._alpha_tables(asyn)
+    # node 2g+1 is α_g - inc, 2g+2 is α_g + inc, inc of the parent's depth
+    rng = np.random.default_rng(3)
+    for g in rng.integers(0, (alpha.size - 1) // 2, 50):
+        depth = int(math.log2(g + 1))
+        assert alpha[2 * g + 1] == alpha[g] - bb._INCREMENTS[depth]
+        assert alpha[2 * g + 2] == alpha[g] + bb._INCREMENTS[depth]
+    angle = alpha + (math.pi / 2 - alpha) * 0.5 if asyn else alpha
+    assert np.array_equal(share, np.stack([np.cos(angle), np.sin(angle)]))
+    assert not share.flags.writeable
