@@ -659,22 +659,32 @@ class FinisherShape:
         # bottom side, lower corner, front, upper corner, top side
         phi1 = -0.5 * np.pi - (s - b1) / np.maximum(rc, 1e-9)
         phi2 = np.pi - (s - b3) / np.maximum(rc, 1e-9)
-        x = np.select(
-            [s < b1, s < b2, s < b3, s < b4],
-            [self.half_length - s, x1 + rc + rc * np.cos(phi1), x1, x1 + rc + rc * np.cos(phi2)],
-            x1 + rc + (s - b4),
+        # nested wheres: np.select's choice stacking costs more than the work here
+        c1, c2, c3, c4 = s < b1, s < b2, s < b3, s < b4
+        x = np.where(
+            c1,
+            self.half_length - s,
+            np.where(
+                c2,
+                x1 + rc + rc * np.cos(phi1),
+                np.where(c3, x1, np.where(c4, x1 + rc + rc * np.cos(phi2), x1 + rc + (s - b4))),
+            ),
         )
-        y = np.select(
-            [s < b1, s < b2, s < b3, s < b4],
-            [
-                -w + 0 * s,
+        y = np.where(
+            c1,
+            -w + 0 * s,
+            np.where(
+                c2,
                 -w + rc + rc * np.sin(phi1),
-                -w + rc + (s - b2),
-                w - rc + rc * np.sin(phi2),
-            ],
-            w + 0 * s,
+                np.where(
+                    c3, -w + rc + (s - b2), np.where(c4, w - rc + rc * np.sin(phi2), w + 0 * s)
+                ),
+            ),
         )
-        return np.stack([x, y], axis=-1)
+        out = np.empty((*x.shape, 2))
+        out[..., 0] = x
+        out[..., 1] = y
+        return out
 
     def distance(self, points: FloatArray) -> FloatArray:
         """(n,) distance [m] from one point per pass (n, 2) to its shape."""
