@@ -623,7 +623,7 @@ class BallProfiles:
         # segment index: last segment whose start distance is <= d (only used segments)
         used = np.isfinite(self.t0)
         s_start = np.where(used, self.s0, np.inf)
-        idx = (d[..., None] >= s_start[:, None, 1:]).sum(axis=-1)
+        idx = _count_reached(d, s_start)
         flat = idx + (np.arange(n) * self.t0.shape[1])[:, None]
         t0, s0 = np.take(self.t0, flat), np.take(self.s0, flat)
         v0, a = np.take(self.v0, flat), np.take(self.a, flat)
@@ -635,6 +635,18 @@ class BallProfiles:
             d > self.s_rest[:, None] + 1e-9, np.inf, np.minimum(t0 + tau, self.t_rest[:, None])
         )
         return result
+
+
+def _count_reached(x: FloatArray, starts: FloatArray) -> IntArray:
+    """(n, X) how many of the segment starts ``starts[:, 1:]`` (n, m) each ``x`` reaches.
+
+    A loop over the few segments: a sum over a short last axis of an (n, X, m) array is
+    several times slower in numpy.
+    """
+    idx = np.zeros(x.shape, dtype=np.int64)
+    for j in range(1, starts.shape[1]):
+        idx += x >= starts[:, j, None]
+    return idx
 
 
 def _profile_dist(
@@ -650,7 +662,7 @@ def _profile_dist(
         t0, s0, v0, a, t_rest = t0[rows], s0[rows], v0[rows], a[rows], t_rest[rows]
     m = t0.shape[1]
     tc = np.minimum(t, t_rest[:, None])
-    idx = (tc[..., None] >= t0[:, None, 1:]).sum(axis=-1)
+    idx = _count_reached(tc, t0)
     flat_idx = idx + (np.arange(t0.shape[0]) * m)[:, None]
     tau = tc - np.take(t0, flat_idx)
     result: FloatArray = np.take(s0, flat_idx) + tau * (
@@ -1196,15 +1208,21 @@ def _sub_ranges(
     lo = np.maximum(ranges[:, :, None, 0], t0[:, None, :]).reshape(n, n_r * m)
     hi = np.minimum(ranges[:, :, None, 1], seg_end[:, None, :]).reshape(n, n_r * m)
     ok = np.repeat(valid, m, axis=1) & (hi > lo + 1e-12)
-    n_sub = max(int(ok.sum(axis=1).max(initial=0)), 1)
-    order = np.argsort(~ok, axis=1, kind="stable")[:, :n_sub]
-    take = np.take_along_axis
-    ok = take(ok, order, 1)
+    # compaction: each valid entry goes to the slot given by its rank in its row (unused
+    # slots hold column 0 and are invalid)
+    rank = np.cumsum(ok, axis=1)
+    count = rank[:, -1:]
+    n_sub = max(int(count.max(initial=0)), 1)
+    rows, cols = np.nonzero(ok)
+    order = np.zeros((n, n_sub), dtype=np.int64)
+    order[rows, rank[rows, cols] - 1] = cols
+    ok = np.arange(n_sub)[None, :] < count
+    flat = order + (np.arange(n) * (n_r * m))[:, None]
     return (
-        np.where(ok, take(lo, order, 1), 0.0),
-        np.where(ok, take(hi, order, 1), 0.0),
-        (order // m).astype(np.int64),
-        (order % m).astype(np.int64),
+        np.where(ok, np.take(lo, flat), 0.0),
+        np.where(ok, np.take(hi, flat), 0.0),
+        order // m,
+        order % m,
         ok,
     )
 
