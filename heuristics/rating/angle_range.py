@@ -226,6 +226,22 @@ def uncovered_ranges(
     """
     o = np.asarray(origins, dtype=np.float64).reshape(-1, 2)
     n = o.shape[0]
+    c = np.asarray(centres, dtype=np.float64).reshape(n, -1, 2)
+    return _uncovered(o, post_a, post_b, c[..., 0], c[..., 1], radii, active, goal_angle)
+
+
+def _uncovered(
+    o: FloatArray,
+    post_a: FloatArray,
+    post_b: FloatArray,
+    c_x: FloatArray,
+    c_y: FloatArray,
+    radii: FloatArray,
+    active: BoolArray,
+    goal_angle: float,
+) -> UncoveredRanges:
+    """:func:`uncovered_ranges` with the circle centres as x and y arrays (N, k)."""
+    n = o.shape[0]
     pa, pb = np.asarray(post_a, dtype=np.float64), np.asarray(post_b, dtype=np.float64)
     va, vb = pa - o, pb - o
     la, lb = np.hypot(va[:, 0], va[:, 1]), np.hypot(vb[:, 0], vb[:, 1])
@@ -236,10 +252,9 @@ def uncovered_ranges(
     ang_b = _wrap(np.arctan2(vb[:, 1], vb[:, 0]) - ref)
     full_lo, full_hi = np.minimum(ang_a, ang_b), np.maximum(ang_a, ang_b)
 
-    c = np.asarray(centres, dtype=np.float64).reshape(n, -1, 2)
     r = np.asarray(radii, dtype=np.float64).reshape(n, -1)
     act = np.asarray(active, dtype=bool).reshape(n, -1)
-    wx, wy = c[..., 0] - o[:, 0, None], c[..., 1] - o[:, 1, None]
+    wx, wy = c_x - o[:, 0, None], c_y - o[:, 1, None]
     d = _norm(wx, wy)
     blocked_all: BoolArray = np.any(act & (d <= r), axis=1)
     use = act & (d > r) & (d <= np.maximum(la, lb)[:, None] + r)
@@ -383,17 +398,33 @@ def obstacle_circles(
     ``origins`` (N, 2) [m], ``time_to_kick`` (N,) [s]; ``exclude`` (N, k) robots to leave out.
     Returns centres (N, k, 2), radii (N, k) and the active mask (N, k).
     """
+    c_x, c_y, radius, active = _obstacle_circles_xy(origins, time_to_kick, ctx, exclude)
+    centre = np.empty((*c_x.shape, 2))
+    centre[..., 0] = c_x
+    centre[..., 1] = c_y
+    return centre, radius, active
+
+
+def _obstacle_circles_xy(
+    origins: FloatArray,
+    time_to_kick: FloatArray,
+    ctx: RatingContext,
+    exclude: BoolArray | None = None,
+) -> tuple[FloatArray, FloatArray, FloatArray, BoolArray]:
+    """:func:`obstacle_circles` with the centres as x and y arrays (N, k): (N, k, 2) arrays
+    make numpy loop over their last axis of length 2."""
     cfg = ctx.config.angle_range
     bots = ctx.bots
     n, k = origins.shape[0], len(bots)
     if k == 0:
-        return np.zeros((n, 0, 2)), np.zeros((n, 0)), np.zeros((n, 0), dtype=bool)
+        return np.zeros((n, 0)), np.zeros((n, 0)), np.zeros((n, 0)), np.zeros((n, 0), dtype=bool)
     speed = np.hypot(bots.vel[:, 0], bots.vel[:, 1])
     inside = ctx.world.field.is_inside(bots.pos, margin=cfg.reaction_field_margin)
     react = np.where(inside, relative(speed, 0.0, cfg.max_opponent_reaction_vel), 0.0)
     t_r = time_to_kick[:, None] * react[None, :] + cfg.time_for_bot_to_react  # (N, k)
-    pos_r = bots.pos[None] + bots.vel[None] * t_r[..., None]
-    dist = _norm(pos_r[..., 0] - origins[:, 0, None], pos_r[..., 1] - origins[:, 1, None])
+    px = bots.pos[:, 0] + bots.vel[:, 0] * t_r
+    py = bots.pos[:, 1] + bots.vel[:, 1] * t_r
+    dist = _norm(px - origins[:, 0, None], py - origins[:, 1, None])
     shot = _flat_time_for_kick(dist, cfg.kick_speed, ctx.ball)
     h = np.maximum(
         0.0,
@@ -402,15 +433,17 @@ def obstacle_circles(
         - cfg.time_for_bot_to_react,
     )
     horizon = np.where(bots.is_ours[None, :], 0.0, np.minimum(cfg.max_horizon, h))
-    # accelerating moving robots at pos_r with the current velocity (the bang-bang constants
+    # accelerating moving robots at (px, py) with the current velocity (the bang-bang constants
     # depend on the robot only, so one table row per robot serves every origin)
     table = ctx.obstacle_table
     long = bool(horizon.max(initial=0.0) > _min_cruise_end(table))
     c_off, r_dyn = _fast(table, horizon.T, _col(table, _R_FAST), long)  # (k, N)
-    centre = pos_r + table[None, :, _DX : _DY + 1] * c_off.T[..., None]
+    c_off = c_off.T
+    c_x = px + table[:, _DX] * c_off
+    c_y = py + table[:, _DY] * c_off
     radius = r_dyn.T + cfg.obstacle_radius
     active = np.ones((n, k), dtype=bool) if exclude is None else ~exclude
-    return centre, radius, active
+    return c_x, c_y, radius, active
 
 
 def _involved(batch: PassBatch, ctx: RatingContext) -> BoolArray | None:
@@ -447,10 +480,17 @@ def rate_multiple(
         raise ValueError(
             f"exclude must have shape ({o.shape[0]}, {len(ctx.bots)}), got {np.shape(exclude)}"
         )
-    centre, radius, active = obstacle_circles(o, ttk, ctx, exclude)
+    c_x, c_y, radius, active = _obstacle_circles_xy(o, ttk, ctx, exclude)
     posts = ctx.world.field.their_goal_posts
-    return uncovered_ranges(
-        o, posts[0], posts[1], centre, radius, active, ctx.config.angle_range.probably_a_goal_angle
+    return _uncovered(
+        o,
+        posts[0],
+        posts[1],
+        c_x,
+        c_y,
+        radius,
+        active,
+        ctx.config.angle_range.probably_a_goal_angle,
     )
 
 
