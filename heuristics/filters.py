@@ -26,17 +26,21 @@ Quirk fixes (spec [QUIRK] markers), each covered by a test:
 
 from __future__ import annotations
 
+import weakref
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, fields
+from functools import cached_property
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from heuristics.ball import BallParams, ChipBallTrajectory, FlatBallTrajectory
-from heuristics.bang_bang import BangBang2DBatch, rotation_time
+from heuristics.bang_bang import _sync_paths_trusted, rotation_time
 from heuristics.geometry import (
     BALL_RADIUS,
     ROBOT_RADIUS,
+    PenaltyArea,
+    Rect,
     normalize_angle,
     relative,
     segment_intersections,
@@ -52,6 +56,7 @@ from heuristics.passes import (
 from heuristics.world import GameState, WorldState
 
 FloatArray = NDArray[np.float64]
+BallTrajectory = FlatBallTrajectory | ChipBallTrajectory
 BoolArray = NDArray[np.bool_]
 CodeArray = NDArray[np.int8]
 
@@ -204,6 +209,24 @@ def ball_trajectory(
     return FlatBallTrajectory(world.ball_pos, world.ball_vel, world.ball_spin, ball)
 
 
+_BALL_CACHE: list[tuple[weakref.ref[WorldState], BallParams | None, BallTrajectory]] = []
+
+
+def _shared_ball_trajectory(world: WorldState, ball: BallParams | None) -> BallTrajectory:
+    """:func:`ball_trajectory` built once per world snapshot for the pipeline's own read-only
+    use (the kick-origin interception and ``IsReachable`` ask for the same one each frame).
+
+    The snapshot is frozen with read-only arrays, so the trajectory cannot go stale; the entry
+    holds the world weakly (a new world at a recycled address is a new key)."""
+    if _BALL_CACHE:
+        ref, params, traj = _BALL_CACHE[0]
+        if ref() is world and params is ball:
+            return traj
+    traj = ball_trajectory(world, ball)
+    _BALL_CACHE[:] = [(weakref.ref(world), ball, traj)]
+    return traj
+
+
 @dataclass(frozen=True, eq=False)
 class FilterContext:
     """Per-frame, per-kick-origin data the point checks share (built once by :meth:`build`).
@@ -254,6 +277,41 @@ class FilterContext:
                 direction = float(np.arctan2(p.kick_vel[1], p.kick_vel[0]))
         ranges = inaccessible_ball_angles(world, origin.shooter, cfg)
         return cls(world, origin, cfg, direction, ranges, ball)
+
+    @cached_property
+    def _robot_table(self) -> tuple[FloatArray, FloatArray, BoolArray, NDArray[np.intp]]:
+        """IsReachable's obstacles: every robot's position (n, 2) [m], velocity (n, 2) [m/s],
+        whether it is an opponent (n,) and its row (n,) (ours first)."""
+        w = self.world
+        rows = np.arange(w.n_ours + w.n_theirs)
+        return (
+            np.concatenate([w.our_pos, w.their_pos]),
+            np.concatenate([w.our_vel, w.their_vel]),
+            rows >= w.n_ours,
+            rows,
+        )
+
+    @cached_property
+    def _reachable_rects(self) -> tuple[Rect, Rect, Rect]:
+        """IsReachable's areas: the allowed field rectangle, our and their grown penalty areas."""
+        w, cfg = self.world, self.config
+        fld = w.field
+        standard = w.game_state.is_standard_situation or w.game_state is GameState.STOP
+        their_margin = (
+            cfg.reachable_their_area_margin_standard
+            if standard
+            else cfg.reachable_their_area_margin
+        )
+        return (
+            fld.rect_with_boundary.with_margin(cfg.reachable_border_margin),
+            _area_rect(fld.our_penalty_area, cfg.reachable_our_area_margin),
+            _area_rect(fld.their_penalty_area, their_margin),
+        )
+
+
+def _area_rect(area: PenaltyArea, margin: float) -> Rect:
+    """The rectangle ``PenaltyArea.contains(points, margin)`` tests."""
+    return area.with_margin(margin).rect if margin else area.rect
 
 
 def _tangent_ranges(center: FloatArray, radius: FloatArray, viewer: FloatArray) -> FloatArray:
@@ -496,53 +554,42 @@ def is_reachable(
         return np.zeros(0, dtype=bool), np.zeros(0)
     spots = reception_spots(w, ctx.origin.pos_array, targets)
     lim = w.our_limits
-    traj = BangBang2DBatch._trusted(
+    paths = _sync_paths_trusted(
         w.our_pos[receivers], spots, w.our_vel[receivers], lim.v_max, lim.acc_max
     )
-    total = traj.total_time
+    total = paths.total_time
+    total_max = float(total.max())
     n_samples = max(
-        1,
-        int(np.ceil((float(total.max()) - cfg.reachable_start_time) / cfg.reachable_time_step)) + 1,
+        1, int(np.ceil((total_max - cfg.reachable_start_time) / cfg.reachable_time_step)) + 1
     )
     times = cfg.reachable_start_time + cfg.reachable_time_step * np.arange(n_samples)
     t = np.minimum(times[None, :], total[:, None])  # (k, m): the end is sampled at rest
-    pos = traj.position(t)  # (k, m, 2)
-    fld = w.field
-    ok = fld.rect_with_boundary.with_margin(cfg.reachable_border_margin).contains(pos)
-    ok &= ~fld.in_our_penalty_area(pos, cfg.reachable_our_area_margin)
-    standard = w.game_state.is_standard_situation or w.game_state is GameState.STOP
-    their_margin = (
-        cfg.reachable_their_area_margin_standard if standard else cfg.reachable_their_area_margin
-    )
-    ok &= ~fld.in_their_penalty_area(pos, their_margin)
+    px, py = paths.positions(t)  # (k, m) each
+    ok = _path_in_allowed_area(ctx, px, py)
     # other robots, predicted with constant velocity; opponents only count for the first
     # ``reachable_opponent_horizon`` seconds. Only (target, robot) pairs whose bounding boxes
     # (sampled path / the robot's swept positions, grown by the clearance) overlap are
     # sampled; the others cannot collide.
-    n_rob = w.n_ours + w.n_theirs
-    if n_rob:
-        robots = np.concatenate([w.our_pos, w.their_pos])
-        vels = np.concatenate([w.our_vel, w.their_vel])
+    robots, vels, opponent, rows = ctx._robot_table
+    if rows.size:
         clear = cfg.reachable_robot_clearance
-        opponent = np.arange(n_rob) >= w.n_ours
-        t_end = float(t.max())
+        t_end = min(float(times[-1]), total_max)  # = t.max(): t[i, j] = min(times[j], total[i])
         sweep = np.where(opponent, min(t_end, cfg.reachable_opponent_horizon), t_end)
         far_end = robots + vels * sweep[:, None]
         r_lo, r_hi = np.minimum(robots, far_end) - clear, np.maximum(robots, far_end) + clear
         # per coordinate: reducing (k, m, 2) over its middle axis is ~9x slower in numpy
-        px, py = pos[..., 0], pos[..., 1]
         near = (px.min(axis=1)[:, None] <= r_hi[None, :, 0]) & (
             px.max(axis=1)[:, None] >= r_lo[None, :, 0]
         )
         near &= py.min(axis=1)[:, None] <= r_hi[None, :, 1]
         near &= py.max(axis=1)[:, None] >= r_lo[None, :, 1]
-        near &= np.arange(n_rob) != receivers[:, None]  # (k, n)
+        near &= rows != receivers[:, None]  # (k, n)
         ti, ri = np.nonzero(near)
         if ti.size:
             tt = t[ti]  # (P, m)
             rx = robots[ri, 0, None] + vels[ri, 0, None] * tt
             ry = robots[ri, 1, None] + vels[ri, 1, None] * tt
-            d2 = (pos[ti, :, 0] - rx) ** 2 + (pos[ti, :, 1] - ry) ** 2
+            d2 = (px[ti] - rx) ** 2 + (py[ti] - ry) ** 2
             hit = d2 < clear * clear
             # (the horizon is inclusive; 1e-9 absorbs the rounding of 0.1 + 0.05 j)
             hit &= ~(opponent[ri, None] & (tt > cfg.reachable_opponent_horizon + 1e-9))
@@ -551,21 +598,45 @@ def is_reachable(
             ok &= ~collided[:, None]
     if w.ball_speed > 1e-6 or w.ball_z > 1e-3 or abs(w.ball_vel_z) > 1e-3:
         # t[i, j] is times[j] or total[i]: evaluate the ball at those m + k times only (the
-        # model is elementwise in t, so the values are the same as at t itself)
-        ball_traj = ball_trajectory(w, ctx.ball)
-        at_times = ball_traj.pos_at(times)[..., :2]
-        at_total = ball_traj.pos_at(total)[..., :2]
-        ball_xy = np.where(
-            (times[None, :] < total[:, None])[..., None], at_times[None], at_total[:, None]
-        )
+        # model is elementwise in t, so the values are the same as at t itself), in one call
+        ball_traj = _shared_ball_trajectory(w, ctx.ball)
+        at = ball_traj.pos_at(np.concatenate([times, total]))
+        m = times.shape[0]
+        early = times[None, :] < total[:, None]
+        bx = np.where(early, at[None, :m, 0], at[m:, 0, None])
+        by = np.where(early, at[None, :m, 1], at[m:, 1, None])
+        dx, dy = px - bx, py - by
     else:
-        ball_xy = w.ball_pos
-    dx, dy = pos[..., 0] - ball_xy[..., 0], pos[..., 1] - ball_xy[..., 1]
+        dx, dy = px - w.ball_pos[0], py - w.ball_pos[1]
     keep_away = w.game_state in (GameState.STOP, GameState.FREE_KICK_THEM, GameState.KICKOFF_THEM)
     clearance = cfg.reachable_stop_clearance if keep_away else cfg.reachable_ball_clearance
     ok &= dx * dx + dy * dy >= clearance**2
     result: BoolArray = np.all(ok, axis=-1)
     return result, total
+
+
+def _path_in_allowed_area(ctx: FilterContext, px: FloatArray, py: FloatArray) -> BoolArray:
+    """IsReachable's area rules for sampled points (x, y arrays of one shape): inside the field
+    plus boundary grown by ``reachable_border_margin``, outside our penalty area grown by
+    ``reachable_our_area_margin`` and theirs grown by the game-state margin.
+
+    The same comparisons as ``Rect.contains``; the field rectangle and the areas' y ranges are
+    symmetric about 0 (``[-h, h]`` exactly), where ``-h <= v <= h`` is ``|v| <= h``."""
+    border, ours, theirs = ctx._reachable_rects
+    ay = np.abs(py)
+    if border.x_min == -border.x_max and border.y_min == -border.y_max:
+        ok = (np.abs(px) <= border.x_max) & (ay <= border.y_max)
+    else:  # (every Field is centred; kept for safety)
+        ok = (px >= border.x_min) & (px <= border.x_max)
+        ok &= (py >= border.y_min) & (py <= border.y_max)
+    for area in (ours, theirs):
+        if area.y_min == -area.y_max:
+            inside = (px >= area.x_min) & (px <= area.x_max) & (ay <= area.y_max)
+        else:
+            inside = (px >= area.x_min) & (px <= area.x_max)
+            inside &= (py >= area.y_min) & (py <= area.y_max)
+        ok &= ~inside
+    return ok
 
 
 POINT_CHECKS: tuple[tuple[str, PointCheck], ...] = (

@@ -40,7 +40,7 @@ from heuristics.filters import (
     PASSED,
     FilterConfig,
     FilterContext,
-    ball_trajectory,
+    _shared_ball_trajectory,
     count_rejections,
     not_reaching_our_penalty_area_soon,
     passes_cheap_checks,
@@ -241,7 +241,7 @@ def interception(
     Returns ``(robot row, impact time [s], interception point (2,) [m])``.
     """
     cfg = config or _DEFAULT_GENERATION
-    traj = ball_trajectory(world, ball)
+    traj = _shared_ball_trajectory(world, ball)
     t_rest = float(np.asarray(traj.time_at_rest))
     horizon = min(cfg.max_interception_time, t_rest)
     times = np.arange(0.0, horizon, cfg.interception_time_step)

@@ -710,3 +710,17 @@ def test_alpha_tables_hold_the_loop_values(asyn: bool) -> None:
     angle = alpha + (math.pi / 2 - alpha) * 0.5 if asyn else alpha
     assert np.array_equal(share, np.stack([np.cos(angle), np.sin(angle)]))
     assert not share.flags.writeable
+
+
+@pytest.mark.parametrize("n", [1, 6, 90])
+def test_sync_paths_equal_the_batch(n: int) -> None:
+    rng = np.random.default_rng(n + 7)
+    s0, s1, v0, _, _ = _random_problems(rng, n)
+    v0[::4] *= 2.5  # some above v_max
+    batch = BangBang2DBatch(s0, s1, v0, 2.5, 3.2)
+    paths = bb._sync_paths_trusted(s0, s1, v0, 2.5, 3.2)
+    assert np.array_equal(paths.total_time, batch.total_time)
+    t = np.minimum(np.linspace(-0.1, 6.0, 40)[None, :], paths.total_time[:, None])
+    xy = paths.positions(t)
+    assert xy.shape == (2, n, 40)
+    assert np.array_equal(np.moveaxis(xy, 0, -1), batch.position(t))  # (-0.0 == 0.0)

@@ -464,3 +464,59 @@ def test_ball_at_clipped_times_equals_ball_at_distinct_times(chip: bool) -> None
         traj.pos_at(total)[:, None, :2],
     )
     assert np.array_equal(direct, split)
+    # one call on the concatenated times (as IsReachable does) gives the same values again
+    both = traj.pos_at(np.concatenate([times, total]))
+    assert np.array_equal(both[: times.size], traj.pos_at(times))
+    assert np.array_equal(both[times.size :], traj.pos_at(total))
+
+
+def test_shared_ball_trajectory_is_built_once_per_world() -> None:
+    from heuristics.ball import BallParams
+    from heuristics.filters import _shared_ball_trajectory, ball_trajectory
+
+    w = world(ball_vel=(1.5, -0.4))
+    first = _shared_ball_trajectory(w, None)
+    assert _shared_ball_trajectory(w, None) is first
+    times = np.linspace(0.0, 3.0, 7)
+    assert np.array_equal(first.pos_at(times), ball_trajectory(w).pos_at(times))
+    other_ball = BallParams(acc_roll=-0.5)
+    assert _shared_ball_trajectory(w, other_ball) is not first
+    w2 = world(ball_vel=(-0.7, 0.2))
+    assert np.array_equal(
+        _shared_ball_trajectory(w2, None).pos_at(times), ball_trajectory(w2).pos_at(times)
+    )
+
+
+@pytest.mark.parametrize("state", [GameState.RUNNING, GameState.STOP, GameState.FREE_KICK_US])
+def test_reachable_area_rules_equal_the_field_predicates(state: GameState) -> None:
+    from heuristics.filters import _path_in_allowed_area
+    from heuristics.scenes import random_world
+
+    rng = np.random.default_rng(5)
+    for fld in (Field.div_a(), Field.div_b()):
+        w = random_world(rng, fld, 6, 6, game_state=state)
+        ctx = FilterContext.build(w, KickOrigin(pos=tuple(w.ball_pos), shooter=1))
+        cfg = ctx.config
+        border, ours, theirs = ctx._reachable_rects
+        pts = rng.uniform(-fld.half_length - 0.4, fld.half_length + 0.4, (400, 2))
+        pts[:, 1] *= fld.width / fld.length
+        # points exactly on every edge (the inclusive comparisons must agree there)
+        edge_pts = np.array(
+            [
+                e
+                for r in (border, ours, theirs)
+                for e in ((r.x_min, r.y_max), (r.x_max, r.y_min), (r.x_min, 0.0), (0.0, r.y_max))
+            ]
+        )
+        pts = np.concatenate([pts, edge_pts, -edge_pts])
+        standard = state.is_standard_situation or state is GameState.STOP
+        margin = (
+            cfg.reachable_their_area_margin_standard
+            if standard
+            else cfg.reachable_their_area_margin
+        )
+        expected = fld.rect_with_boundary.with_margin(cfg.reachable_border_margin).contains(pts)
+        expected &= ~fld.in_our_penalty_area(pts, cfg.reachable_our_area_margin)
+        expected &= ~fld.in_their_penalty_area(pts, margin)
+        got = _path_in_allowed_area(ctx, pts[:, 0].reshape(-1, 1), pts[:, 1].reshape(-1, 1))
+        assert np.array_equal(got[:, 0], expected)
