@@ -303,25 +303,23 @@ def _uncovered(
         s2 = np.clip(proj + chord, 0.0, 1.0)
         qx, qy = pa[0] - ox, pa[1] - oy
         ref_rows = np.take(ref, rows)
-        edges = []
-        for sign in (-1.0, 1.0):
-            ang = theta + sign * half
-            # a tangent point behind the goal line (origin → tangent point crosses the goal
-            # segment) is replaced by the circle ∩ goal point nearest to it
-            tx, ty = ox + t_len * np.cos(ang), oy + t_len * np.sin(ang)
-            ex, ey = tx - ox, ty - oy
-            den = ex * gy - ey * gx
-            okd = np.abs(den) > 1e-12
-            u = np.where(okd, (qx * gy - qy * gx) / np.where(okd, den, 1.0), -1.0)
-            v = np.where(okd, (qx * ey - qy * ex) / np.where(okd, den, 1.0), -1.0)
-            behind = hits_goal & okd & (u > 0) & (u < 1) & (v >= 0) & (v <= 1)
-            i1x, i1y = pa[0] + s1 * gx, pa[1] + s1 * gy
-            i2x, i2y = pa[0] + s2 * gx, pa[1] + s2 * gy
-            first = _norm(i1x - tx, i1y - ty) <= _norm(i2x - tx, i2y - ty)
-            nx, ny = np.where(first, i1x, i2x), np.where(first, i1y, i2y)
-            ang = np.where(behind, np.arctan2(ny - oy, nx - ox), ang)
-            edges.append(_wrap(ang - ref_rows))
-        e1, e2 = edges
+        # both tangents at once, (2, R): right (−) and left (+) edge
+        ang = theta + np.array([[-1.0], [1.0]]) * half
+        # a tangent point behind the goal line (origin → tangent point crosses the goal
+        # segment) is replaced by the circle ∩ goal point nearest to it
+        tx, ty = ox + t_len * np.cos(ang), oy + t_len * np.sin(ang)
+        ex, ey = tx - ox, ty - oy
+        den = ex * gy - ey * gx
+        okd = np.abs(den) > 1e-12
+        u = np.where(okd, (qx * gy - qy * gx) / np.where(okd, den, 1.0), -1.0)
+        v = np.where(okd, (qx * ey - qy * ex) / np.where(okd, den, 1.0), -1.0)
+        behind = hits_goal & okd & (u > 0) & (u < 1) & (v >= 0) & (v <= 1)
+        i1x, i1y = pa[0] + s1 * gx, pa[1] + s1 * gy
+        i2x, i2y = pa[0] + s2 * gx, pa[1] + s2 * gy
+        first = _norm(i1x - tx, i1y - ty) <= _norm(i2x - tx, i2y - ty)
+        nx, ny = np.where(first, i1x, i2x), np.where(first, i1y, i2y)
+        ang = np.where(behind, np.arctan2(ny - oy, nx - ox), ang)
+        e1, e2 = _wrap(ang - ref_rows)
         mid = 0.5 * (e1 + e2)
         width = np.abs(e2 - e1)
         keep = (width > 0) & (width < np.pi)
