@@ -331,3 +331,32 @@ def test_tracking_is_deterministic() -> None:
     a = run_episode(scene, plans, kicked_ball(p, 0.5, stop_at=p.target), 2.5)
     b = run_episode(scene, plans, kicked_ball(p, 0.5, stop_at=p.target), 2.5)
     assert [x.to_dict() for x in a] == [x.to_dict() for x in b]
+
+
+def test_statistics_drive_the_dynamic_interception_rater() -> None:
+    """PassStatistics satisfies the rater's statistics view (spec §9.4 offsets and zone bonus)."""
+    from heuristics.rating.dynamic import DynamicInterceptionConfig, stats_adjustments
+
+    cfg = DynamicInterceptionConfig()
+    p = straight_pass((3.0, 0.0), 4.0)
+
+    def tracked(ok: bool, zo: int = 8, zt: int = 7) -> TrackedPass:
+        outcome = PassOutcome.SUCCESS if ok else PassOutcome.INTERCEPTED
+        return TrackedPass(p, 0.0, 1.0, 0, outcome, zo, zt, False, 1.0, None)
+
+    for ratio, expected in ((0.2, -0.30), (0.5, -0.12), (0.7, 0.0), (0.8, 0.06), (1.0, 0.18)):
+        stats = PassStatistics()
+        n_ok = round(20 * ratio)
+        for i in range(20):
+            stats.record(tracked(i < n_ok))
+        offset, table = stats_adjustments(stats, cfg)
+        assert offset == pytest.approx(expected, abs=1e-12)
+        assert table is not None
+        # zone pair (MIDFIELD -> CLOSE_MIDFIELD_CENTER): clip(0.03 (succ - fail), ±0.15)
+        assert table[8, 7] == pytest.approx(float(np.clip(0.03 * (2 * n_ok - 20), -0.15, 0.15)))
+        assert table[0, 0] == 0.0
+    # no offset before more than ten passes
+    few = PassStatistics()
+    for _ in range(10):
+        few.record(tracked(False))
+    assert stats_adjustments(few, cfg)[0] == 0.0
