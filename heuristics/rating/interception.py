@@ -676,29 +676,20 @@ def _profile_dist(
 # ---------------------------------------------------------------------------------------------
 
 
-def _ray_box(
-    origin: FloatArray,
-    direction: FloatArray,
-    x_min: float,
-    x_max: float,
-    y_min: float,
-    y_max: float,
+def _ray_boxes(
+    origin: FloatArray, direction: FloatArray, boxes: FloatArray
 ) -> tuple[FloatArray, FloatArray]:
-    """Parameter interval [enter, exit] of the line ``origin + s·direction`` inside a box."""
-    enter = np.full(origin.shape[0], -np.inf)
-    exit_ = np.full(origin.shape[0], np.inf)
-    for axis, lo, hi in ((0, x_min, x_max), (1, y_min, y_max)):
-        p, u = origin[:, axis], direction[:, axis]
-        par = np.abs(u) < 1e-12
-        safe = np.where(par, 1.0, u)
-        a, b = (lo - p) / safe, (hi - p) / safe
-        inside = (p >= lo) & (p <= hi)
-        enter = np.maximum(
-            enter, np.where(par, np.where(inside, -np.inf, np.inf), np.minimum(a, b))
-        )
-        exit_ = np.minimum(
-            exit_, np.where(par, np.where(inside, np.inf, -np.inf), np.maximum(a, b))
-        )
+    """Parameter intervals [enter, exit] (B, n) of the lines ``origin + s·direction`` (n, 2)
+    inside each of the boxes ``boxes`` (B, 2, 2) = [[x_min, x_max], [y_min, y_max]]."""
+    p = origin.T[None]  # (1, 2, n)
+    u = direction.T[None]
+    lo, hi = boxes[:, :, 0, None], boxes[:, :, 1, None]  # (B, 2, 1)
+    par = np.abs(u) < 1e-12
+    safe = np.where(par, 1.0, u)
+    a, b = (lo - p) / safe, (hi - p) / safe
+    inside = (p >= lo) & (p <= hi)
+    enter = np.where(par, np.where(inside, -np.inf, np.inf), np.minimum(a, b)).max(axis=1)
+    exit_ = np.where(par, np.where(inside, np.inf, -np.inf), np.maximum(a, b)).min(axis=1)
     return enter, exit_
 
 
@@ -714,9 +705,14 @@ def time_ranges(
     src = batch.source
     u = profiles.direction
     rect = field.rect
-    f_in, f_out = _ray_box(src, u, rect.x_min, rect.x_max, rect.y_min, rect.y_max)
     pa = field.their_penalty_area.rect
-    p_in, p_out = _ray_box(src, u, pa.x_min, pa.x_max, pa.y_min, pa.y_max)
+    boxes = np.array(
+        [
+            [[rect.x_min, rect.x_max], [rect.y_min, rect.y_max]],
+            [[pa.x_min, pa.x_max], [pa.y_min, pa.y_max]],
+        ]
+    )
+    (f_in, p_in), (f_out, p_out) = _ray_boxes(src, u, boxes)
     segs = profiles.segments
     m = segs.shape[1]
     # distances of the segment ends along the line
