@@ -1167,6 +1167,17 @@ def rotation_time(
     """
     v0_, s0_, s2_ = _finite(v0, "v0"), _finite(s0, "s0"), _finite(s2, "s2")
     vm, am = _positive(v_max, "v_max"), _positive(a_max, "a_max")
+    return _rotation_time_trusted(v0_, s0_, s2_, vm, am)
+
+
+def _rotation_time_trusted(
+    v0_: FloatArray | float,
+    s0_: FloatArray | float,
+    s2_: FloatArray,
+    vm: FloatArray | float,
+    am: FloatArray | float,
+) -> FloatArray:
+    """:func:`rotation_time` for finite float64 arguments and positive limits (no checks)."""
     s = _normalize_angle(s2_ - s0_)
     v1 = np.where(s >= 0, vm, -vm)
     a = np.where(v0_ < v1, am, -am)

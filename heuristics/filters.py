@@ -35,7 +35,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from heuristics.ball import BallParams, ChipBallTrajectory, FlatBallTrajectory
-from heuristics.bang_bang import _sync_paths_trusted, rotation_time
+from heuristics.bang_bang import _rotation_time_trusted, _sync_paths_trusted
 from heuristics.geometry import (
     BALL_RADIUS,
     ROBOT_RADIUS,
@@ -772,16 +772,21 @@ def not_reaching_our_penalty_area_soon(
     segs = fld.our_penalty_area.perimeter_segments  # (3, 2, 2)
     s, _, hit = segment_intersections(b, far[:, None, :], segs[None, :, 0], segs[None, :, 1])
     hit &= (norm > 1e-9)[:, None]
-    crossing = b + s[..., None] * (far - b)[:, None, :]  # (n, 3, 2)
-    dist = np.hypot(*(crossing - batch.source[:, None, :]).transpose(2, 0, 1))
-    speed = np.broadcast_to(batch.kick_speed[:, None], dist.shape)
-    t, _ = flat_travel(dist.ravel(), speed.ravel(), ball)
-    if cfg.chip_model_for_pen_area_timing and batch.is_chip.any():
-        t_chip, _ = chip_travel(dist.ravel(), speed.ravel(), ball, chip_angle)
-        chip = np.broadcast_to(batch.is_chip[:, None], dist.shape).ravel()
+    result: BoolArray = np.ones(n, dtype=bool)
+    # only the crossings decide, and every step below is elementwise: time those alone
+    row, edge = np.nonzero(hit)
+    if row.size == 0:
+        return result
+    crossing = b + s[row, edge, None] * (far[row] - b)  # (h, 2)
+    src = batch.source[row]
+    dist = np.hypot(crossing[:, 0] - src[:, 0], crossing[:, 1] - src[:, 1])
+    speed = batch.kick_speed[row]
+    t, _ = flat_travel(dist, speed, ball)
+    chip = batch.is_chip[row]
+    if cfg.chip_model_for_pen_area_timing and chip.any():
+        t_chip, _ = chip_travel(dist, speed, ball, chip_angle)
         t = np.where(chip, t_chip, t)
-    too_soon = hit & (t.reshape(dist.shape) < cfg.min_pass_duration_until_reaching_penalty_area)
-    result: BoolArray = ~np.any(too_soon, axis=1)
+    result[row[t < cfg.min_pass_duration_until_reaching_penalty_area]] = False
     return result
 
 
@@ -810,7 +815,7 @@ def can_target_orientation_be_reached_in_time(
     angle = np.where(batch.redirect, to_target, to_ball)
     assert world.our_orientation is not None and world.our_angular_vel is not None
     lim = world.our_limits
-    t_rot = rotation_time(
+    t_rot = _rotation_time_trusted(  # (the world's finite arrays, positive limits)
         world.our_angular_vel[batch.shooter],
         world.our_orientation[batch.shooter],
         angle,

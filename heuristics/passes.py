@@ -35,7 +35,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from heuristics.ball import BallParams
-from heuristics.bang_bang import bang_bang_2d_time, rotation_time
+from heuristics.bang_bang import _rotation_time_trusted, bang_bang_2d_time
 from heuristics.geometry import BALL_RADIUS
 from heuristics.world import WorldState
 
@@ -1047,7 +1047,37 @@ def create_passes(
     min_dur = _float_array(min_durations, n, "min_durations")
     prep = _float_array(preparation_times, n, "preparation_times")
     impact = _float_array(impact_times, n, "impact_times")
+    if redirect is None:
+        redirect_arr = redirect_angle(world.ball_pos, src, tgt) < cfg.max_redirect_angle
+    else:
+        redirect_arr = np.asarray(redirect, dtype=bool)
+        if redirect_arr.ndim == 0:
+            redirect_arr = np.full(n, bool(redirect_arr))
+        if redirect_arr.shape != (n,):
+            raise ValueError(f"redirect must have shape ({n},), got {redirect_arr.shape}")
+    return _create_passes_trusted(
+        world, src, tgt, shooter, receiver, chip, min_dur, prep, impact, redirect_arr, cfg, ball
+    )
 
+
+def _create_passes_trusted(
+    world: WorldState,
+    src: FloatArray,
+    tgt: FloatArray,
+    shooter: IntArray,
+    receiver: IntArray,
+    chip: BoolArray,
+    min_dur: FloatArray,
+    prep: FloatArray,
+    impact: FloatArray,
+    redirect_arr: BoolArray,
+    cfg: PassCreationConfig,
+    ball: BallParams | None,
+) -> tuple[PassBatch, NDArray[np.int8]]:
+    """:func:`create_passes` for checked arrays (internal callers build them): ``src``,
+    ``tgt`` finite (n, 2); ``shooter``, ``receiver`` int64 rows; ``chip``, ``redirect_arr``
+    bool; ``min_dur``, ``prep``, ``impact`` finite >= 0, all (n,)."""
+    n = src.shape[0]
     delta = tgt - src
     dist = np.hypot(delta[:, 0], delta[:, 1])
     cap_straight = min(cfg.max_kick_speed, world.our_limits.max_straight_kick)
@@ -1069,15 +1099,6 @@ def create_passes(
     reasons[recv_speed < cfg.min_receiving_speed] = REJECT_RECEIVING_SPEED
     reasons[duration + slack < min_dur] = REJECT_DURATION
     reasons[dist < 1e-6] = REJECT_DEGENERATE
-
-    if redirect is None:
-        redirect_arr = redirect_angle(world.ball_pos, src, tgt) < cfg.max_redirect_angle
-    else:
-        redirect_arr = np.asarray(redirect, dtype=bool)
-        if redirect_arr.ndim == 0:
-            redirect_arr = np.full(n, bool(redirect_arr))
-        if redirect_arr.shape != (n,):
-            raise ValueError(f"redirect must have shape ({n},), got {redirect_arr.shape}")
 
     keep = reasons == ACCEPTED
     unit = delta[keep] / np.where(dist[keep] > 0, dist[keep], 1.0)[:, None]
@@ -1233,21 +1254,22 @@ def create_passes_to_targets(
     lim = world.our_limits
     s = origin.shooter
     direction = np.arctan2(tgt[:, 1] - o[1], tgt[:, 0] - o[0])
-    prep = rotation_time(
+    prep = _rotation_time_trusted(
         world.our_angular_vel[s], world.our_orientation[s], direction, lim.vel_max_w, lim.acc_max_w
     )
     redirect = redirect_angle(world.ball_pos, o, tgt) < cfg.max_redirect_angle
-    return create_passes(
+    # (the arrays create_passes would check and convert: all finite, rows valid, kicks 0/1)
+    return _create_passes_trusted(
         world,
         np.broadcast_to(o, (2 * k, 2)),
         np.repeat(tgt, 2, axis=0),
-        np.full(2 * k, s),
+        np.full(2 * k, s, dtype=np.int64),
         np.repeat(recv, 2),
-        np.tile(np.array([KickType.STRAIGHT, KickType.CHIP], dtype=np.int64), k),
+        np.tile(np.array([False, True]), k),
         np.repeat(min_dur, 2),
         np.repeat(prep, 2),
-        np.full(2 * k, origin.impact_time),
+        np.full(2 * k, float(origin.impact_time)),
+        np.repeat(redirect, 2),
         cfg,
-        ball=ball,
-        redirect=np.repeat(redirect, 2),
+        ball,
     )

@@ -520,3 +520,54 @@ def test_reachable_area_rules_equal_the_field_predicates(state: GameState) -> No
         expected &= ~fld.in_their_penalty_area(pts, margin)
         got = _path_in_allowed_area(ctx, pts[:, 0].reshape(-1, 1), pts[:, 1].reshape(-1, 1))
         assert np.array_equal(got[:, 0], expected)
+
+
+def test_pen_area_timing_on_the_crossings_alone_equals_all_edges() -> None:
+    """not_reaching_our_penalty_area_soon times only the half-lines that cross an edge; the
+    result equals timing all n x 3 edge crossings and masking afterwards."""
+    from heuristics.ball import BallParams
+    from heuristics.geometry import segment_intersections
+    from heuristics.passes import chip_travel, flat_travel
+
+    rng = np.random.default_rng(9)
+    cfg = FilterConfig()
+    for ball_x in (-1.0, -3.5, 2.0):
+        w = world(ball_pos=[ball_x, 0.3])
+        n = 300
+        kick_speed = rng.uniform(0.5, 6.5, n)
+        chip = rng.random(n) < 0.5
+        target = rng.uniform([-6.0, -4.5], [6.0, 4.5], (n, 2))
+        target[:5] = w.ball_pos  # zero direction
+        batch = PassBatch(
+            source=np.tile(w.ball_pos, (n, 1)),
+            target=target,
+            kick_vel=np.column_stack([kick_speed, np.zeros(n), np.where(chip, 1.0, 0.0)]),
+            kick_speed=kick_speed,
+            duration=np.ones(n),
+            receiving_speed=np.ones(n),
+            shooter=np.ones(n, dtype=np.int64),
+            receiver=np.full(n, 2, dtype=np.int64),
+            redirect=np.zeros(n, dtype=bool),
+            preparation_time=np.zeros(n),
+            impact_time=np.zeros(n),
+        )
+        got = not_reaching_our_penalty_area_soon(w, batch, cfg)
+        # the plain (n, 3) formulation
+        fld, b = w.field, w.ball_pos
+        direction = batch.target - b
+        norm = np.hypot(direction[:, 0], direction[:, 1])
+        reach = 2.0 * float(np.hypot(fld.length, fld.width)) + 1.0
+        far = b + direction / np.where(norm > 1e-9, norm, 1.0)[:, None] * reach
+        segs = fld.our_penalty_area.perimeter_segments
+        s, _, hit = segment_intersections(b, far[:, None, :], segs[None, :, 0], segs[None, :, 1])
+        hit &= (norm > 1e-9)[:, None]
+        crossing = b + s[..., None] * (far - b)[:, None, :]
+        dist = np.hypot(*(crossing - batch.source[:, None, :]).transpose(2, 0, 1))
+        speed = np.broadcast_to(batch.kick_speed[:, None], dist.shape)
+        t, _ = flat_travel(dist.ravel(), speed.ravel(), BallParams())
+        t_chip, _ = chip_travel(dist.ravel(), speed.ravel(), BallParams(), math.pi / 4)
+        t = np.where(np.broadcast_to(chip[:, None], dist.shape).ravel(), t_chip, t)
+        too_soon = hit & (t.reshape(dist.shape) < cfg.min_pass_duration_until_reaching_penalty_area)
+        expected = ~np.any(too_soon, axis=1)
+        assert np.array_equal(got, expected)
+        assert (~expected).sum() > 0 and expected.sum() > 0

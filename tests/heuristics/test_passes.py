@@ -413,3 +413,59 @@ def test_straight_search_without_closed_form() -> None:
     np.testing.assert_allclose(t[:2], t_min[:2], atol=2e-3)
     v_desired = flat_speed_for_distance(d[2:], np.array([3.2]), params)
     np.testing.assert_allclose(v[2], min(v_desired[0], 6.2))
+
+
+@pytest.mark.parametrize("moving", [False, True])
+def test_pass_creator_equals_the_checked_create_passes(moving: bool) -> None:
+    """create_passes_to_targets builds its request arrays itself and skips create_passes'
+    argument checks; the passes and reasons must be those of the checked entry point."""
+    from heuristics.passes import KickOrigin, PassCreationConfig
+    from heuristics.scenes import random_world
+
+    rng = np.random.default_rng(11 + moving)
+    cfg = PassCreationConfig()
+    for _ in range(6):
+        w = random_world(rng, Field.div_b(), 6, 6, max_ball_speed=2.0 if moving else 0.0)
+        origin = KickOrigin(
+            pos=(float(w.ball_pos[0]) + 0.3, float(w.ball_pos[1])),
+            shooter=1,
+            impact_time=0.4 if moving else 0.0,
+            at_rest=not moving,
+        )
+        k = 25
+        targets = rng.uniform([-4.0, -2.8], [4.0, 2.8], (k, 2))
+        targets[0] = origin.pos  # degenerate
+        receivers = rng.integers(2, 6, k)
+        t_recv = rng.uniform(0.0, 3.0, k)
+        batch, reasons = create_passes_to_targets(
+            w, origin, targets, receivers, cfg, receiver_times=t_recv
+        )
+        o = origin.pos_array
+        min_dur = np.maximum(
+            t_recv - origin.impact_time + cfg.receiver_preparation_time, cfg.min_pass_duration
+        )
+        direction = np.arctan2(targets[:, 1] - o[1], targets[:, 0] - o[0])
+        lim = w.our_limits
+        assert w.our_angular_vel is not None and w.our_orientation is not None
+        prep = rotation_time(
+            w.our_angular_vel[1], w.our_orientation[1], direction, lim.vel_max_w, lim.acc_max_w
+        )
+        redirect = redirect_angle(w.ball_pos, o, targets) < cfg.max_redirect_angle
+        expected, expected_reasons = create_passes(
+            w,
+            np.tile(o, (2 * k, 1)),
+            np.repeat(targets, 2, axis=0),
+            1,
+            np.repeat(receivers, 2),
+            np.tile([0, 1], k),
+            np.repeat(min_dur, 2),
+            np.repeat(prep, 2),
+            origin.impact_time,
+            cfg,
+            redirect=np.repeat(redirect, 2),
+        )
+        assert np.array_equal(reasons, expected_reasons)
+        assert len(batch) == len(expected) > 0
+        for name in expected.__dataclass_fields__:
+            got, want = getattr(batch, name), getattr(expected, name)
+            assert got.dtype == want.dtype and np.array_equal(got, want), name
