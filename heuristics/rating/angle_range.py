@@ -280,16 +280,19 @@ def _uncovered(
     g2 = gx * gx + gy * gy
     # covered ranges compacted per row: only the relevant circles get a column (at thousands of
     # origins most circles are irrelevant, and the sort below is the largest single step)
-    n_cols = int(np.count_nonzero(relevant, axis=1).max(initial=0))
+    per_row = np.count_nonzero(relevant, axis=1)
+    n_cols = int(per_row.max(initial=0))
     lo = np.full((n, n_cols), np.inf)
     hi = np.full((n, n_cols), np.inf)
     if rows.size:
         flat = rows * r.shape[1] + cols  # 1-D takes are much cheaper than 2-D fancy indexing
-        slot = rows * n_cols + (np.cumsum(relevant, axis=1) - 1).take(flat)
+        # np.nonzero lists each row's circles in order: rank = position minus the row's start
+        row_start = np.cumsum(per_row) - per_row
+        slot = rows * n_cols + (np.arange(rows.size) - row_start.take(rows))
         cr, dr = np.take(r, flat), np.take(d, flat)
         cwx, cwy = np.take(wx, flat), np.take(wy, flat)
-        cx, cy = cwx + np.take(o[:, 0], rows), cwy + np.take(o[:, 1], rows)
         ox, oy = np.take(o[:, 0], rows), np.take(o[:, 1], rows)
+        cx, cy = cwx + ox, cwy + oy
         half = np.arcsin(np.clip(cr / dr, 0.0, 1.0))
         theta = np.arctan2(cwy, cwx)
         t_len = np.sqrt(np.maximum(dr * dr - cr * cr, 0.0))
@@ -299,26 +302,31 @@ def _uncovered(
         perp2 = np.maximum(fx * fx + fy * fy - proj * proj * g2, 0.0)
         chord = np.sqrt(np.maximum(cr * cr - perp2, 0.0) / g2)
         hits_goal = (cr * cr >= perp2) & (proj + chord >= 0) & (proj - chord <= 1)
-        s1 = np.clip(proj - chord, 0.0, 1.0)
-        s2 = np.clip(proj + chord, 0.0, 1.0)
-        qx, qy = pa[0] - ox, pa[1] - oy
         ref_rows = np.take(ref, rows)
         # both tangents at once, (2, R): right (−) and left (+) edge
         ang = theta + np.array([[-1.0], [1.0]]) * half
         # a tangent point behind the goal line (origin → tangent point crosses the goal
-        # segment) is replaced by the circle ∩ goal point nearest to it
-        tx, ty = ox + t_len * np.cos(ang), oy + t_len * np.sin(ang)
-        ex, ey = tx - ox, ty - oy
-        den = ex * gy - ey * gx
-        okd = np.abs(den) > 1e-12
-        u = np.where(okd, (qx * gy - qy * gx) / np.where(okd, den, 1.0), -1.0)
-        v = np.where(okd, (qx * ey - qy * ex) / np.where(okd, den, 1.0), -1.0)
-        behind = hits_goal & okd & (u > 0) & (u < 1) & (v >= 0) & (v <= 1)
-        i1x, i1y = pa[0] + s1 * gx, pa[1] + s1 * gy
-        i2x, i2y = pa[0] + s2 * gx, pa[1] + s2 * gy
-        first = _norm(i1x - tx, i1y - ty) <= _norm(i2x - tx, i2y - ty)
-        nx, ny = np.where(first, i1x, i2x), np.where(first, i1y, i2y)
-        ang = np.where(behind, np.arctan2(ny - oy, nx - ox), ang)
+        # segment) is replaced by the circle ∩ goal point nearest to it; only circles that
+        # meet the goal segment can have one
+        hit = np.flatnonzero(hits_goal)
+        if hit.size:
+            h_ox, h_oy, h_len = ox[hit], oy[hit], t_len[hit]
+            h_ang = ang[:, hit]
+            tx, ty = h_ox + h_len * np.cos(h_ang), h_oy + h_len * np.sin(h_ang)
+            ex, ey = tx - h_ox, ty - h_oy
+            den = ex * gy - ey * gx
+            okd = np.abs(den) > 1e-12
+            qx, qy = pa[0] - h_ox, pa[1] - h_oy
+            u = np.where(okd, (qx * gy - qy * gx) / np.where(okd, den, 1.0), -1.0)
+            v = np.where(okd, (qx * ey - qy * ex) / np.where(okd, den, 1.0), -1.0)
+            behind = okd & (u > 0) & (u < 1) & (v >= 0) & (v <= 1)
+            s1 = np.clip(proj[hit] - chord[hit], 0.0, 1.0)
+            s2 = np.clip(proj[hit] + chord[hit], 0.0, 1.0)
+            i1x, i1y = pa[0] + s1 * gx, pa[1] + s1 * gy
+            i2x, i2y = pa[0] + s2 * gx, pa[1] + s2 * gy
+            first = _norm(i1x - tx, i1y - ty) <= _norm(i2x - tx, i2y - ty)
+            nx, ny = np.where(first, i1x, i2x), np.where(first, i1y, i2y)
+            ang[:, hit] = np.where(behind, np.arctan2(ny - h_oy, nx - h_ox), h_ang)
         e1, e2 = _wrap(ang - ref_rows)
         mid = 0.5 * (e1 + e2)
         width = np.abs(e2 - e1)
