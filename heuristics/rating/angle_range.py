@@ -430,24 +430,32 @@ def _obstacle_circles_xy(
     t_r = time_to_kick[:, None] * react[None, :] + cfg.time_for_bot_to_react  # (N, k)
     px = bots.pos[:, 0] + bots.vel[:, 0] * t_r
     py = bots.pos[:, 1] + bots.vel[:, 1] * t_r
-    dist = _norm(px - origins[:, 0, None], py - origins[:, 1, None])
-    shot = _flat_time_for_kick(dist, cfg.kick_speed, ctx.ball)
-    h = np.maximum(
-        0.0,
-        cfg.none_optimal_drive_factor * shot
-        + cfg.time_before_reaction_usage_factor * t_r
-        - cfg.time_for_bot_to_react,
-    )
-    horizon = np.where(bots.is_ours[None, :], 0.0, np.minimum(cfg.max_horizon, h))
-    # accelerating moving robots at (px, py) with the current velocity (the bang-bang constants
-    # depend on the robot only, so one table row per robot serves every origin)
-    table = ctx.obstacle_table
-    long = bool(horizon.max(initial=0.0) > _min_cruise_end(table))
-    c_off, r_dyn = _fast(table, horizon.T, _col(table, _R_FAST), long)  # (k, N)
-    c_off = c_off.T
-    c_x = px + table[:, _DX] * c_off
-    c_y = py + table[:, _DY] * c_off
-    radius = r_dyn.T + cfg.obstacle_radius
+    # our robots get the horizon 0 (just their body): centre (px, py), radius the obstacle
+    # radius, exactly what the moving-robot formulas give at 0; only opponents are evaluated
+    opp = np.flatnonzero(~bots.is_ours)
+    c_x, c_y = px, py
+    radius = np.full((n, k), cfg.obstacle_radius)
+    if opp.size:
+        o_px, o_py, o_tr = px[:, opp], py[:, opp], t_r[:, opp]
+        dist = _norm(o_px - origins[:, 0, None], o_py - origins[:, 1, None])
+        shot = _flat_time_for_kick(dist, cfg.kick_speed, ctx.ball)
+        h = np.maximum(
+            0.0,
+            cfg.none_optimal_drive_factor * shot
+            + cfg.time_before_reaction_usage_factor * o_tr
+            - cfg.time_for_bot_to_react,
+        )
+        horizon = np.minimum(cfg.max_horizon, h)
+        # accelerating moving robots at (px, py) with the current velocity (the bang-bang
+        # constants depend on the robot only, so one table row per robot serves every origin)
+        table = ctx.obstacle_table[opp]
+        long = bool(horizon.max(initial=0.0) > _min_cruise_end(table))
+        c_off, r_dyn = _fast(table, horizon.T, _col(table, _R_FAST), long)  # (k_opp, N)
+        c_off = c_off.T
+        c_x, c_y = px.copy(), py.copy()
+        c_x[:, opp] = o_px + table[:, _DX] * c_off
+        c_y[:, opp] = o_py + table[:, _DY] * c_off
+        radius[:, opp] = r_dyn.T + cfg.obstacle_radius
     active = np.ones((n, k), dtype=bool) if exclude is None else ~exclude
     return c_x, c_y, radius, active
 
