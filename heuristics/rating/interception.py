@@ -45,6 +45,9 @@ roll; chip: each hop, the roll). Steps:
 1. *Skip* jobs that provably cannot lower the pass's result (SMALLEST only): if the ball's
    piece stays farther than ``κ·r_fast(end)`` from the bounding circle of the robot's centre
    path, the score stays >= the cut-off (1, or 1 + chip penalty).
+   With many jobs (>= 400), also drop those whose score provably stays above a value the
+   pass already reaches (its best score at any job's start point, see :func:`_prune`); this
+   changes no result, the tests compare.
 2. *Grid*: ``grid_points`` times over the scored part of each piece, both true ends, and the
    release's Brent start point (the ball time at the point of the pass line closest to the
    robot). Between two grid times the *penetration* ``|C − P_t| − r_slow`` is bounded from
@@ -69,7 +72,9 @@ the (straight, in xy) travel line, built from the same :class:`~heuristics.ball.
 formulas as :mod:`heuristics.ball` (the tests check both agree); the moving-robot circles are
 evaluated by a kernel over gathered per-job parameters (the tests check it against
 :mod:`heuristics.moving_robot`). Both exist so that the whole rating is a handful of large numpy
-calls instead of per-pass object construction.
+calls instead of per-pass object construction. The job parameters are stored as rows (one
+per parameter) and the kernel runs in a (times, jobs) layout, so that numpy's inner loops run
+over all jobs rather than over a handful of times.
 """
 
 from __future__ import annotations
