@@ -279,6 +279,24 @@ class FilterContext:
         return cls(world, origin, cfg, direction, ranges, ball)
 
     @cached_property
+    def _point_rects(self) -> tuple[Rect, Rect, Rect, Rect, Rect]:
+        """The rectangles the cheap point checks test: the field, our area grown by
+        ``safety_distance_to_penalty_area``, their area grown by the game-state margin, the
+        field grown by ``field_margin`` and their area grown by ``receive_margin``."""
+        fld, cfg = self.world.field, self.config
+        standard = self.world.game_state.is_standard_situation
+        margin = (
+            cfg.their_penalty_area_margin_standard if standard else cfg.their_penalty_area_margin
+        )
+        return (
+            fld.rect.with_margin(0.0),
+            _area_rect(fld.our_penalty_area, cfg.safety_distance_to_penalty_area),
+            _area_rect(fld.their_penalty_area, margin),
+            fld.rect.with_margin(cfg.field_margin),
+            _area_rect(fld.their_penalty_area, cfg.receive_margin),
+        )
+
+    @cached_property
     def _robot_table(self) -> tuple[FloatArray, FloatArray, BoolArray, NDArray[np.intp]]:
         """IsReachable's obstacles: every robot's position (n, 2) [m], velocity (n, 2) [m/s],
         whether it is an opponent (n,) and its row (n,) (ours first)."""
@@ -656,13 +674,66 @@ POINT_CHECKS: tuple[tuple[str, PointCheck], ...] = (
 _REACHABLE_CODE = POINT_CHECK_NAMES.index("IsReachable")
 
 
+def _in_rect(x: FloatArray, y: FloatArray, ax: FloatArray, ay: FloatArray, r: Rect) -> BoolArray:
+    """``r.contains`` for points given as x, y and |x|, |y| arrays: the same comparisons, with
+    ``-h <= v <= h`` as ``|v| <= h`` on an axis where the rectangle is exactly symmetric."""
+    inside = ax <= r.x_max if r.x_min == -r.x_max else (x >= r.x_min) & (x <= r.x_max)
+    if r.y_min == -r.y_max:
+        inside &= ay <= r.y_max
+    else:
+        inside &= (y >= r.y_min) & (y <= r.y_max)
+    return inside
+
+
+def _cheap_check_results(ctx: FilterContext, targets: FloatArray) -> list[tuple[int, BoolArray]]:
+    """``(index into POINT_CHECKS, ok (k,))`` of the cheap checks that can fail in this frame.
+
+    The same booleans as the functions of :data:`POINT_CHECKS` (tested against them), in fewer
+    array passes: the rectangles come from the context, |x| and |y| are taken once, and checks
+    that cannot fail in this frame (no kick-off, no restart direction, no blocked approach
+    angles) are left out.
+    """
+    fld_rect, our_area, their_area, field_margin_rect, receive_area = ctx._point_rects
+    x, y = targets[:, 0], targets[:, 1]
+    ax, ay = np.abs(x), np.abs(y)
+    results: list[tuple[int, BoolArray]] = [
+        (0, _in_rect(x, y, ax, ay, fld_rect)),
+        (1, ~_in_rect(x, y, ax, ay, our_area)),
+        (2, ~_in_rect(x, y, ax, ay, their_area)),
+    ]
+    if ctx.world.game_state.is_kickoff:
+        results.append((3, kick_off_rules(ctx, targets, _NO_RECEIVERS)))
+    results.append((4, _in_rect(x, y, ax, ay, field_margin_rect)))
+    if ctx.world.game_state.is_our_restart and ctx.previous_direction is not None:
+        results.append((5, keep_direction_during_free_kick(ctx, targets, _NO_RECEIVERS)))
+    o = ctx.origin.pos_array
+    cfg = ctx.config
+    away_x, away_y = x - o[0], y - o[1]
+    norm = np.hypot(away_x, away_y)
+    results.append((6, norm > cfg.min_distance_to_ball))
+    # CanBeReceivedOutsidePenArea: targets + away / norm' * m, per coordinate
+    m = cfg.receive_margin
+    safe = np.where(norm > 1e-9, norm, 1.0)
+    qx = x + away_x / safe * m
+    qy = y + away_y / safe * m
+    results.append((7, ~_in_rect(qx, qy, np.abs(qx), np.abs(qy), receive_area)))
+    if ctx.inaccessible.shape[0]:
+        results.append((8, is_target_approach_angle_accessible(ctx, targets, _NO_RECEIVERS)))
+    limit = ctx.world.field.half_length - cfg.safety_distance_to_goal_line
+    results.append((9, x < limit))
+    return results
+
+
+_NO_RECEIVERS = np.zeros(0, dtype=np.int64)  # (the cheap checks do not read the receivers)
+
+
 def passes_cheap_checks(ctx: FilterContext, targets: ArrayLike, receivers: ArrayLike) -> BoolArray:
     """(k,) True where a target passes every point check except ``IsReachable`` (the cheap
     ones; used to refill rejected random targets, paper §2)."""
-    tgt, recv = _targets_and_receivers(ctx.world, targets, receivers)
+    tgt, _ = _targets_and_receivers(ctx.world, targets, receivers)
     ok = np.ones(tgt.shape[0], dtype=bool)
-    for _, check in POINT_CHECKS:
-        ok &= check(ctx, tgt, recv)
+    for _, passed in _cheap_check_results(ctx, tgt):
+        ok &= passed
     return ok
 
 
@@ -699,12 +770,12 @@ def run_point_checks(
     """All point checks (spec §8.1) with the receivers' times to their reception spots."""
     tgt, recv = _targets_and_receivers(ctx.world, targets, receivers)
     k = tgt.shape[0]
-    codes = np.full(k, PASSED, dtype=np.int8)
-    alive = np.ones(k, dtype=bool)
-    for i, (_, check) in enumerate(POINT_CHECKS):
-        ok = check(ctx, tgt, recv)
-        codes[alive & ~ok] = i
-        alive &= ok
+    results = _cheap_check_results(ctx, tgt)
+    # the first failed check per target: argmin of the (checks, k) table finds its first False
+    table = np.array([ok for _, ok in results])
+    alive = np.logical_and.reduce(table, axis=0)
+    index = np.array([i for i, _ in results], dtype=np.int8)
+    codes = np.where(alive, np.int8(PASSED), index[table.argmin(axis=0)])
     times = np.full(k, np.nan)
     idx = np.flatnonzero(alive)
     if idx.size:

@@ -28,6 +28,7 @@ from heuristics.passes import (
     CREATION_REJECTION_NAMES,
     KickOrigin,
     KickType,
+    Pass,
     PassBatch,
     ReceiveMode,
     chip_travel,
@@ -571,3 +572,52 @@ def test_pen_area_timing_on_the_crossings_alone_equals_all_edges() -> None:
         expected = ~np.any(too_soon, axis=1)
         assert np.array_equal(got, expected)
         assert (~expected).sum() > 0 and expected.sum() > 0
+
+
+@pytest.mark.parametrize("state", list(GameState))
+def test_fused_cheap_checks_equal_the_check_functions(state: GameState) -> None:
+    """run_point_checks / passes_cheap_checks evaluate the cheap checks in one fused pass; each
+    result equals its POINT_CHECKS function, and the left-out checks pass everything."""
+    from heuristics.filters import POINT_CHECKS, _cheap_check_results, check_targets
+    from heuristics.scenes import random_world
+
+    rng = np.random.default_rng(21)
+    # a teammate next to the ball blocks approach angles (IsTargetApproachAngleAccessible)
+    blocked = world(our_pos=[[-5.8, 0.0], [-0.2, 0.0], [2.0, 2.0], [0.05, 0.12]], game_state=state)
+    cases = [(fld, speed) for fld in (Field.div_a(), Field.div_b()) for speed in (0.0, 0.3, 2.0)]
+    for case, (fld, speed) in enumerate([(Field.div_a(), 0.0), *cases]):
+        if case == 0:
+            w = blocked
+            assert FilterContext.build(w, KickOrigin(pos=(0.0, 0.0), shooter=1)).inaccessible.size
+        else:
+            w = random_world(rng, fld, 6, 6, max_ball_speed=speed, game_state=state)
+            ball = (float(w.ball_pos[0]), float(w.ball_pos[1]))
+            previous = Pass(
+                source=ball, target=(ball[0] + 1.0, ball[1] + 1.0), kick=KickType.STRAIGHT,
+                duration=1.0, kick_speed=3.0, receiving_speed=1.0, shooter=1, receiver=2,
+                receive_mode=ReceiveMode.RECEIVE, preparation_time=0.0, kick_vel=(2.1, 2.1, 0.0),
+            )  # fmt: skip
+            ctx = FilterContext.build(w, KickOrigin(pos=ball, shooter=1), None, previous)
+            n = 500
+            targets = rng.uniform(
+                [-fld.half_length - 0.2, -fld.half_width - 0.2],
+                [fld.half_length + 0.2, fld.half_width + 0.2],
+                (n, 2),
+            )
+            receivers = rng.integers(2, 6, n)
+            fused = dict(_cheap_check_results(ctx, targets))
+            for i, (name, check) in enumerate(POINT_CHECKS):
+                expected = check(ctx, targets, receivers)
+                got = fused.get(i, np.ones(n, dtype=bool))
+                assert np.array_equal(got, expected), name
+            # first failure by the plain loop over the checks
+            codes = np.full(n, -1)
+            alive = np.ones(n, dtype=bool)
+            for i, (_, check) in enumerate(POINT_CHECKS):
+                ok = check(ctx, targets, receivers)
+                codes[alive & ~ok] = i
+                alive &= ok
+            got_codes = check_targets(ctx, targets, receivers)
+            cheap_failed = codes >= 0
+            assert np.array_equal(got_codes[cheap_failed], codes[cheap_failed])
+            assert np.all(np.isin(got_codes[~cheap_failed], [-1, len(POINT_CHECKS)]))
