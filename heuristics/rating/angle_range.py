@@ -226,7 +226,8 @@ def uncovered_ranges(
     """
     o = np.asarray(origins, dtype=np.float64).reshape(-1, 2)
     n = o.shape[0]
-    c = np.asarray(centres, dtype=np.float64).reshape(n, -1, 2)
+    # explicit k: reshape(-1) cannot infer it for zero origins
+    c = np.asarray(centres, dtype=np.float64).reshape(n, np.shape(radii)[-1], 2)
     return _uncovered(o, post_a, post_b, c[..., 0], c[..., 1], radii, active, goal_angle)
 
 
@@ -252,41 +253,43 @@ def _uncovered(
     ang_b = _wrap(np.arctan2(vb[:, 1], vb[:, 0]) - ref)
     full_lo, full_hi = np.minimum(ang_a, ang_b), np.maximum(ang_a, ang_b)
 
-    r = np.asarray(radii, dtype=np.float64).reshape(n, -1)
-    act = np.asarray(active, dtype=bool).reshape(n, -1)
+    k = np.shape(radii)[-1]
+    r = np.asarray(radii, dtype=np.float64).reshape(n, k)
+    act = np.asarray(active, dtype=bool).reshape(n, k)
     wx, wy = c_x - o[:, 0, None], c_y - o[:, 1, None]
     d = _norm(wx, wy)
     blocked_all: BoolArray = np.any(act & (d <= r), axis=1)
     use = act & (d > r) & (d <= np.maximum(la, lb)[:, None] + r)
     # only circles that reach into the cone origin → goal can cover part of it; the angles
     # are computed for those (row, col) pairs only
-    cab = va[:, 0] * vb[:, 1] - va[:, 1] * vb[:, 0]  # (N,)
-    caw = va[:, 0, None] * wy - va[:, 1, None] * wx
-    cwb = wx * vb[:, 1, None] - wy * vb[:, 0, None]
-    inside = (caw * cab[:, None] >= 0) & (cwb * cab[:, None] >= 0)
+    # (tested on the usable circles only, as flat indices in row order)
+    cand = np.flatnonzero(use)
+    u_row = cand // k
+    u_wx, u_wy, u_d, u_r = wx.take(cand), wy.take(cand), d.take(cand), r.take(cand)
+    vax, vay, vbx, vby = va[u_row, 0], va[u_row, 1], vb[u_row, 0], vb[u_row, 1]
+    cab = vax * vby - vay * vbx
+    caw = vax * u_wy - vay * u_wx
+    cwb = u_wx * vby - u_wy * vbx
+    inside = (caw * cab >= 0) & (cwb * cab >= 0)
     near_a = np.where(
-        va[:, 0, None] * wx + va[:, 1, None] * wy > 0,
-        np.abs(caw) / np.maximum(la, 1e-12)[:, None],
-        d,
+        vax * u_wx + vay * u_wy > 0, np.abs(caw) / np.maximum(la, 1e-12).take(u_row), u_d
     )
     near_b = np.where(
-        vb[:, 0, None] * wx + vb[:, 1, None] * wy > 0,
-        np.abs(cwb) / np.maximum(lb, 1e-12)[:, None],
-        d,
+        vbx * u_wx + vby * u_wy > 0, np.abs(cwb) / np.maximum(lb, 1e-12).take(u_row), u_d
     )
-    relevant = use & (inside | (near_a <= r) | (near_b <= r))
-    rows, cols = np.nonzero(relevant)
+    flat = cand[inside | (near_a <= u_r) | (near_b <= u_r)]
+    rows = flat // k
     gx, gy = pb - pa
     g2 = gx * gx + gy * gy
     # covered ranges compacted per row: only the relevant circles get a column (at thousands of
     # origins most circles are irrelevant, and the sort below is the largest single step)
-    per_row = np.count_nonzero(relevant, axis=1)
+    per_row = np.bincount(rows, minlength=n)
     n_cols = int(per_row.max(initial=0))
     lo = np.full((n, n_cols), np.inf)
     hi = np.full((n, n_cols), np.inf)
     if rows.size:
-        flat = rows * r.shape[1] + cols  # 1-D takes are much cheaper than 2-D fancy indexing
-        # np.nonzero lists each row's circles in order: rank = position minus the row's start
+        # 1-D takes on the flat indices are much cheaper than 2-D fancy indexing; ``flat``
+        # lists each row's circles in order: rank = position minus the row's start
         row_start = np.cumsum(per_row) - per_row
         slot = rows * n_cols + (np.arange(rows.size) - row_start.take(rows))
         cr, dr = np.take(r, flat), np.take(d, flat)
@@ -336,7 +339,9 @@ def _uncovered(
     order = np.argsort(lo, axis=1)
     lo = np.take_along_axis(lo, order, 1)
     hi = np.take_along_axis(hi, order, 1)
-    reach = np.maximum.accumulate(np.where(np.isfinite(hi), hi, -np.inf), axis=1)
+    reach = np.where(np.isfinite(hi), hi, -np.inf)
+    for j in range(1, reach.shape[1]):  # running maximum (accumulate is slow on short rows)
+        np.maximum(reach[:, j - 1], reach[:, j], out=reach[:, j])
     # gaps: before the first range, between ranges, after the last (covered ranges sorted by
     # their left edge; gap i ends where range i starts, the one after the last at the post)
     n_cov = np.isfinite(lo).sum(axis=1)[:, None]

@@ -321,3 +321,46 @@ def test_uncovered_ranges_match_ray_sampling() -> None:
         )
         edge = np.any(np.abs(rel[:, None] - np.concatenate([lo, hi])[None, :]) < 1e-6, axis=1)
         assert np.all((in_range == ~covered) | edge), i
+
+
+def test_uncovered_ranges_of_no_origins_and_no_obstacles() -> None:
+    none = uncovered_ranges(
+        np.zeros((0, 2)),
+        POST_A,
+        POST_B,
+        np.zeros((0, 4, 2)),
+        np.zeros((0, 4)),
+        np.zeros((0, 4), bool),
+    )
+    assert none.best.shape == (0,)
+    free = uncovered_ranges(
+        np.zeros((2, 2)),
+        POST_A,
+        POST_B,
+        np.zeros((2, 0, 2)),
+        np.zeros((2, 0)),
+        np.zeros((2, 0), bool),
+    )
+    # nothing blocks: the whole goal (about 0.49 rad from 2 m) is one uncovered range
+    np.testing.assert_allclose(free.width[free.valid], [2 * np.arctan(0.25)] * 2)
+    assert np.all(free.best == 1.0)
+
+
+def test_shared_angle_ranges_equal_separate_calls() -> None:
+    # sources, targets and finisher samples are rated in one call; every row must equal a
+    # separate rate_multiple of that origin group
+    from heuristics.rating import angle_range as ar
+
+    rng = np.random.default_rng(4)
+    for _ in range(3):
+        world, b = random_passes(rng, 30, 11, 11, Field.div_a())
+        ctx = RatingContext.build(world)
+        shared = ar._shared_ranges(b, ctx)
+        src = ar._rate_points(b.source, np.arange(len(b)), b, ctx)
+        tgt = ar._rate_points(b.target, np.arange(len(b)), b, ctx)
+        np.testing.assert_allclose(shared.source.best, src.best, atol=1e-12)
+        np.testing.assert_allclose(shared.target.best, tgt.best, atol=1e-12)
+        smp = shared.samples
+        if smp.i_row.size:
+            alone = ar._rate_points(smp.points, smp.rows[smp.i_row], b, ctx)
+            np.testing.assert_allclose(shared.finisher_best, alone.best, atol=1e-12)
