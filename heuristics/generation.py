@@ -47,7 +47,7 @@ from heuristics.filters import (
     run_point_checks,
 )
 from heuristics.geometry import BALL_RADIUS, ROBOT_RADIUS
-from heuristics.moving_robot import _stopping_robots_trusted
+from heuristics.moving_robot import _stopping_horizon_trusted
 from heuristics.passes import (
     CREATION_REJECTION_NAMES,
     KickOrigin,
@@ -383,13 +383,10 @@ def generation_circles(
     horizon = np.maximum(horizon * cfg.relative_bot_horizon, 0.0)  # quirk fix: clamp at 0
     lim = world.our_limits
     kicker = world.kicker_pos(ours=True, margin=BALL_RADIUS)[recv]
-    robot = _stopping_robots_trusted(
-        kicker, world.our_vel[recv], lim.v_max, lim.acc_max, lim.acc_max, ROBOT_RADIUS, 0.0
+    center, radius = _stopping_horizon_trusted(
+        kicker, world.our_vel[recv], lim.v_max, lim.acc_max, lim.acc_max, ROBOT_RADIUS, 0.0, horizon
     )
-    center, radius = robot.horizon(horizon)
-    return GenerationCircles(
-        recv, np.asarray(center, dtype=np.float64), np.asarray(radius, dtype=np.float64), horizon
-    )
+    return GenerationCircles(recv, center, radius, horizon)
 
 
 def _previous_good_targets(
@@ -555,6 +552,7 @@ def candidate_targets(
         fixed[i, : fixed_len[i] - 1] = old[i]
         fixed[i, fixed_len[i] - 1] = centers[i]
     limit = cfg.max_new_targets_per_bot
+    fixed_all = fixed  # (the output takes the old targets and centres from here)
     if filter_context is not None and cfg.refill_rejected_targets and k and limit:
         fixed_ok, draw_ok = _cheap_viability(filter_context, recv_all, fixed, dx, dy)
         fixed = np.where(fixed_ok[..., None], fixed, np.nan)  # rejected ones impose no spacing
@@ -572,25 +570,38 @@ def candidate_targets(
         d_draws < min_d2,
         limit - np.count_nonzero(fixed_ok[:, :limit], axis=1),  # padding is never ok
     )
-    for i in range(k):
-        if limit == 0:
-            continue
-        r = int(recv_all[i])
-        n_old = fixed_len[i] - 1
-        add(old[i][:limit], r, TARGET_PREVIOUS_GOOD)
-        if n_old < limit:
-            add(centers[i][None], r, TARGET_CENTER)
-        cols = np.flatnonzero(shown[i])
-        if cols.size:
-            add(np.stack([dx[i, cols], dy[i, cols]], axis=-1), r, TARGET_RANDOM)
+    recv_parts = [np.repeat(np.array(owners, dtype=np.int64), counts)]
+    kind_parts = [np.repeat(np.array(kinds, dtype=np.int8), counts)]
+    if limit and k:
+        # per receiver row, in order: its old targets (at most ``limit``), the centre (if room
+        # is left) and the shown draws; one masked pass over all rows instead of a loop
+        n_old = np.array(fixed_len) - 1
+        j = np.arange(width)[None, :]
+        take_fixed = (j < np.minimum(n_old, limit)[:, None]) | (
+            (j == n_old[:, None]) & (n_old < limit)[:, None]
+        )
+        row, col = np.nonzero(np.concatenate([take_fixed, shown], axis=1))
+        if row.size:
+            from_fixed = col < width
+            fixed_col = np.minimum(col, width - 1)
+            draw_col = np.maximum(col - width, 0)
+            points = np.empty((row.size, 2))
+            points[:, 0] = np.where(from_fixed, fixed_all[row, fixed_col, 0], dx[row, draw_col])
+            points[:, 1] = np.where(from_fixed, fixed_all[row, fixed_col, 1], dy[row, draw_col])
+            kind = np.where(
+                from_fixed,
+                np.where(fixed_col < n_old[row], TARGET_PREVIOUS_GOOD, TARGET_CENTER),
+                TARGET_RANDOM,
+            )
+            targets.append(points)
+            recv_parts.append(recv_all[row].astype(np.int64))
+            kind_parts.append(kind.astype(np.int8))
     if not targets:
         return TargetCandidates(
             np.zeros((0, 2)), np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int8)
         )
     return TargetCandidates(
-        np.concatenate(targets),
-        np.repeat(np.array(owners, dtype=np.int64), counts),
-        np.repeat(np.array(kinds, dtype=np.int8), counts),
+        np.concatenate(targets), np.concatenate(recv_parts), np.concatenate(kind_parts)
     )
 
 

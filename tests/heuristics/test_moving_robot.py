@@ -343,3 +343,22 @@ def test_trusted_stopping_robots_equal_checked_ones() -> None:
     assert np.array_equal(fast.direction, checked.direction)
     for name in ("radius", "reaction_time", "v_limit", "a_limit", "brk_limit"):
         assert np.array_equal(getattr(fast, name), getattr(checked, name))
+
+
+@pytest.mark.parametrize("reaction_time", [0.0, 0.15])
+def test_stopping_horizon_without_the_robots_equals_the_robots(reaction_time: float) -> None:
+    from heuristics.moving_robot import _stopping_horizon_trusted, stopping_robot
+
+    rng = np.random.default_rng(8)
+    n = 200
+    pos = rng.uniform(-4, 4, (n, 2))
+    vel = rng.normal(0, 1.5, (n, 2))
+    vel[::7] = 0.0  # at rest
+    t = rng.uniform(-0.5, 3.0, n)  # negative horizons are clamped
+    robots = stopping_robot(pos, vel, 2.5, 3.0, 4.0, 0.09, reaction_time)
+    center, radius = robots.horizon(t)
+    got_center, got_radius = _stopping_horizon_trusted(
+        pos, vel, 2.5, 3.0, 4.0, 0.09, reaction_time, t
+    )
+    assert np.array_equal(got_center, center)
+    assert np.array_equal(got_radius, radius)
