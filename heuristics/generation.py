@@ -582,20 +582,17 @@ def candidate_targets(
         )
         row, col = np.nonzero(np.concatenate([take_fixed, shown], axis=1))
         if row.size:
-            from_fixed = col < width
-            fixed_col = np.minimum(col, width - 1)
-            draw_col = np.maximum(col - width, 0)
-            points = np.empty((row.size, 2))
-            points[:, 0] = np.where(from_fixed, fixed_all[row, fixed_col, 0], dx[row, draw_col])
-            points[:, 1] = np.where(from_fixed, fixed_all[row, fixed_col, 1], dy[row, draw_col])
-            kind = np.where(
-                from_fixed,
-                np.where(fixed_col < n_old[row], TARGET_PREVIOUS_GOOD, TARGET_CENTER),
-                TARGET_RANDOM,
-            )
-            targets.append(points)
+            points = np.concatenate([fixed_all, np.stack([dx, dy], axis=-1)], axis=1)
+            kind = np.concatenate(
+                [
+                    np.where(j < n_old[:, None], TARGET_PREVIOUS_GOOD, TARGET_CENTER),
+                    np.full(dx.shape, TARGET_RANDOM),
+                ],
+                axis=1,
+            ).astype(np.int8)
+            targets.append(points[row, col])
             recv_parts.append(recv_all[row].astype(np.int64))
-            kind_parts.append(kind.astype(np.int8))
+            kind_parts.append(kind[row, col])
     if not targets:
         return TargetCandidates(
             np.zeros((0, 2)), np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int8)
