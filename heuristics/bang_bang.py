@@ -372,7 +372,7 @@ def _bisect_alpha(
     result = np.full(m, math.pi / 4)
     total = np.zeros(m)
     rows = np.arange(m)  # problems still iterating, as indices into ``result``
-    node = np.zeros(m, dtype=np.intp)  # tree node of each working column (table steps)
+    node1 = np.ones(m, dtype=np.intp)  # tree node + 1 of each working column (table steps)
     alpha = result.copy()  # α of each working column (steps past the tables)
     # contiguous copies: strided or zero-stride (broadcast) operands slow every ufunc down;
     # s0, s1, v0 stacked (3, 2, 1, m) so that one product mirrors all three by d
@@ -387,16 +387,17 @@ def _bisect_alpha(
     n_steps = len(_INCREMENTS)
     step = 0
     active = np.ones(m, dtype=bool)  # columns of the working set still iterating
+    n_active = m
     while True:
         n = active.size
-        levels = min(_lookahead_levels(int(np.count_nonzero(active))), n_steps - step)
+        levels = min(_lookahead_levels(n_active), n_steps - step)
         from_table = step < _TABLE_DEPTH
         if from_table:
             levels = min(levels, _TABLE_DEPTH - step)
         width = (1 << levels) - 1
         if from_table:
             # local heap node j (level l, offset p) of the subtree under g is 2**l (g + 1) - 1 + p
-            ids = (node + 1) * _SUBTREE_SCALE[:width, None] + _SUBTREE_OFFSET[:width, None]
+            ids = node1 * _SUBTREE_SCALE[:width, None] + _SUBTREE_OFFSET[:width, None]
             share = share_table.take(ids, axis=1)  # (2, width, n)
         else:
             cand = np.empty((width, n))
@@ -424,7 +425,8 @@ def _bisect_alpha(
         trap_t2 = np.maximum((xt - brake_dist - s_up) / vm, 0.0)
         times = np.where(is_tri, tri_t1 + tri_t2, (t_up + trap_t2) + t_brake)
         tx, ty = times[0], times[1]  # (width, n)
-        converged = np.abs(tx - ty) < SYNC_ACCURACY
+        # not converged: the complement of the loop's ``|Tx - Ty| < SYNC_ACCURACY`` (finite)
+        moving = np.abs(tx - ty) >= SYNC_ACCURACY
         # The reference moves α down (child 2j+1) where Tx > Ty, else up (2j+2), unless it
         # converged: go[j, 0] / go[j, 1]. ``on``: the node is on the problem's path.
         # (``longer_x`` is a view of go[:, 0], so it is False where converged: the leaf of a
@@ -432,7 +434,7 @@ def _bisect_alpha(
         go = np.empty((width, 2, n), dtype=bool)
         longer_x = np.greater(tx, ty, out=go[:, 0])
         np.logical_not(longer_x, out=go[:, 1])
-        go &= ~converged[:, None]
+        go &= moving[:, None]
         on = np.empty((width, n), dtype=bool)
         on[0] = active
         for level in range(levels - 1):
@@ -442,15 +444,15 @@ def _bisect_alpha(
                 go[lo : 2 * lo + 1],
                 out=on[2 * lo + 1 : 4 * lo + 3].reshape(lo + 1, 2, n),
             )
-        stopped = on & converged  # at most one node per column
+        stopped = np.greater(on, moving)  # on & converged: at most one node per column
         finished = np.logical_or.reduce(stopped, axis=0)
         cols = np.arange(n)
-        if finished.any():
-            done = np.flatnonzero(finished)
+        done = np.flatnonzero(finished)
+        if done.size:
             hit = stopped[:, done].argmax(axis=0)
             src = ids if from_table else cand
             _finish(result, total, rows[done], hit, done, tx, ty, src, from_table, alpha_table)
-        active &= ~finished
+        np.greater(active, finished, out=active)  # active &= ~finished
         step += levels
         last_lo = (1 << (levels - 1)) - 1
         leaf = last_lo + on[last_lo:].argmax(axis=0)
@@ -461,11 +463,12 @@ def _bisect_alpha(
                 result, total, rows[active], leaf[active], col, tx, ty, src, from_table, alpha_table
             )
             break
-        if not active.any():
+        n_active = int(np.count_nonzero(active))
+        if n_active == 0:
             break
         down = longer_x[leaf, cols]
         if from_table:
-            node = 2 * ids[leaf, cols] + 2 - down
+            node1 = 2 * ids[leaf, cols] + 3 - down  # child 2g+1 (down) or 2g+2, plus one
             if step >= _TABLE_DEPTH:  # leaving the tables: α of the new node, as the loop
                 inc = _INCREMENTS[step - 1]
                 leaf_alpha = alpha_table[ids[leaf, cols]]
@@ -474,10 +477,9 @@ def _bisect_alpha(
             inc = _INCREMENTS[step - 1]
             leaf_alpha = cand[leaf, cols]
             alpha = np.where(down, leaf_alpha - inc, leaf_alpha + inc)
-        n_active = int(np.count_nonzero(active))
         if 3 * n_active <= 2 * n:  # drop finished columns once they are a third or more
             keep = np.flatnonzero(active)
-            rows, node, alpha, active = rows[keep], node[keep], alpha[keep], active[keep]
+            rows, node1, alpha, active = rows[keep], node1[keep], alpha[keep], active[keep]
             svs = svs[..., keep]
             s0, s1, v0 = svs
             dist, h, q = dist[..., keep], h[..., keep], q[..., keep]
