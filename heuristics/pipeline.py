@@ -541,10 +541,18 @@ class PassPipeline:
 
         targets: dict[int, FloatArray] = {}
         target_filters: dict[int, tuple[str | None, ...]] = {}
-        for robot in np.unique(cand_receivers).tolist():
-            mine = np.flatnonzero(cand_receivers == robot)
-            targets[robot] = cand_targets[mine]
-            target_filters[robot] = tuple(_CODE_NAMES[codes[mine]].tolist())
+        # grouped by receiver (stable: each robot's targets keep their candidate order)
+        order = np.argsort(cand_receivers, kind="stable")
+        robots, starts, counts = np.unique(
+            cand_receivers[order], return_index=True, return_counts=True
+        )
+        grouped = cand_targets[order]
+        names = _CODE_NAMES[codes[order]].tolist()
+        for robot, start, count in zip(
+            robots.tolist(), starts.tolist(), counts.tolist(), strict=True
+        ):
+            targets[robot] = grouped[start : start + count]
+            target_filters[robot] = tuple(names[start : start + count])
         return PipelineOutput(
             world=world,
             batch=batch,
