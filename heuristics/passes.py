@@ -740,6 +740,20 @@ def _max_end(
     return speed
 
 
+def _as_shape(value: ArrayLike, shape: tuple[int, ...]) -> FloatArray:
+    """``value`` as float64 broadcast to ``shape`` (no copy when it has that shape already)."""
+    arr = np.asarray(value, dtype=np.float64)
+    return arr if arr.shape == shape else np.broadcast_to(arr, shape)
+
+
+def _filled(value: FloatArray, shape: tuple[int, ...]) -> FloatArray:
+    """``value`` broadcast into a new array of ``shape`` (the same values as
+    ``np.broadcast_to``, without its Python-level cost on small arrays)."""
+    out = np.empty(shape)
+    out[...] = value
+    return out
+
+
 def straight_kick_speed(
     distance: FloatArray,
     min_duration: FloatArray,
@@ -759,7 +773,7 @@ def straight_kick_speed(
     def travel(dd: FloatArray, v: FloatArray) -> tuple[FloatArray, FloatArray]:
         return flat_travel(dd, v, ball)
 
-    t_min = np.broadcast_to(np.asarray(min_duration, dtype=np.float64), d.shape)
+    t_min = _as_shape(min_duration, d.shape)
     p = _ball_params(ball)
     if cfg.kick_speed_search == "brent" or p.acc_roll <= p.acc_slide:
         # (the closed form assumes rolling decelerates less than sliding, as real balls do)
@@ -833,7 +847,7 @@ def _chip_kick(
     p = _ball_params(ball)
     d = np.asarray(distance, dtype=np.float64)
     v = chip_speed_for_touchdown(d, cfg.touchdowns_for_passes, p, cfg.chip_angle)
-    t_min = np.broadcast_to(np.asarray(min_duration, dtype=np.float64), d.shape)
+    t_min = _as_shape(min_duration, d.shape)
     if cfg.kick_speed_search == "brent":
 
         def travel(dd: FloatArray, vv: FloatArray) -> tuple[FloatArray, FloatArray]:
@@ -896,17 +910,17 @@ def _chip_search(
         if quantity == "time":
             # in air, hop j: (T_j h_j - D_j) v² - t h_j v + d = 0
             qb = -gc * h
-            air = _quadratic_roots(np.broadcast_to(ct * h - cd, qb.shape), qb, dc + 0.0 * qb)
+            air = _quadratic_roots(_filled(ct * h - cd, qb.shape), qb, dc + 0.0 * qb)
             # rolling after N hops: tau = t - T_N v, d - D_N v² = h_N v tau + a_r tau²/2
             rb = gc * (h - a_r * ct)
-            ra = np.broadcast_to(cd - h * ct + 0.5 * a_r * ct * ct, rb.shape)
+            ra = _filled(cd - h * ct + 0.5 * a_r * ct * ct, rb.shape)
             roll = _quadratic_roots(ra, rb, 0.5 * a_r * gc * gc - dc + 0.0 * rb)
         else:
             air = gc / h
             roll = np.sqrt((gc * gc - 2.0 * a_r * dc) / (h * h - 2.0 * a_r * cd))
         leave = np.sqrt(dc / cd[1:])
     exact = np.concatenate([air, roll], axis=1)
-    jumps = np.concatenate([np.broadcast_to(v_thr[j], (dd.shape[0], j.shape[0])), leave], axis=1)
+    jumps = np.concatenate([_filled(v_thr[j], (dd.shape[0], j.shape[0])), leave], axis=1)
     cand = np.concatenate([exact, jumps], axis=1) * (1.0 - 1e-10)
     rows, cols = cand.shape
     usable = np.isfinite(cand) & (cand > 0) & (cand <= vd[:, None])
@@ -1261,7 +1275,7 @@ def create_passes_to_targets(
     # (the arrays create_passes would check and convert: all finite, rows valid, kicks 0/1)
     return _create_passes_trusted(
         world,
-        np.broadcast_to(o, (2 * k, 2)),
+        np.repeat(o[None, :], 2 * k, axis=0),
         np.repeat(tgt, 2, axis=0),
         np.full(2 * k, s, dtype=np.int64),
         np.repeat(recv, 2),
