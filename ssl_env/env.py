@@ -820,7 +820,7 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
                         i,
                         selected,
                         cfg.n_candidates,
-                        shoot_valid=True,
+                        shoot_valid=cfg.allow_shoot,
                     )
                 )
             else:

@@ -115,6 +115,8 @@ class ScenarioConfig:
         max_decision_steps: decision steps after which it is truncated (``None``: no cap).
         n_candidates: K, the number of candidate slots in observation and action.
         shoot_threshold: direct-shot score at which the heuristic behaviour shoots.
+        allow_shoot: whether the carrier's shoot action exists (False in keepaway, where there
+            is no goal to play for and a shot only leaves the region).
         reward: reward weights (a :class:`RewardWeights` or a mapping of overrides).
         kick_noise: relative standard deviation of the kick speed and absolute one of the kick
             direction [rad], passed to the physics.
@@ -148,6 +150,7 @@ class ScenarioConfig:
     max_decision_steps: int | None = None
     n_candidates: int = 8
     shoot_threshold: float = 0.5
+    allow_shoot: bool = True
     reward: RewardWeights = dataclasses.field(default_factory=RewardWeights)
     kick_noise: float = 0.02
     opponent_speed: float = 1.0
@@ -341,6 +344,7 @@ _PRESETS: dict[str, ScenarioConfig] = {
         start_region=_keepaway_region(),
         region=_keepaway_region(),
         max_episode_time=60.0,
+        allow_shoot=False,
         reward=RewardWeights(
             goal=0.0, conceded=0.0, possession_lost=0.0, ball_out=0.0, time_held=1.0
         ),
