@@ -102,9 +102,20 @@ Per agent: ``action_mask``, ``heuristic_action`` (what the TIGERs strategy would
 ``events`` (kinds seen this step), ``stats`` (episode counters: passes attempted / completed,
 shots, interceptions, goals, conceded, ball_out, possession_time [s]), ``time`` [s],
 ``decision_steps``, ``end_reason`` (``goal``, ``conceded``, ``ball_out``, ``left_region``,
-``foul``, ``possession_lost``, ``time_limit`` or ``None``). ``env.pass_statistics`` holds the
-pass success statistics fed to the dynamic interception rating; ``env.profile`` the wall time
-per stage (``physics``, ``opponents``, ``behaviour``, ``pipeline``, ``observation``).
+``foul``, ``possession_lost``, ``time_limit`` or ``None``), ``pass_events`` (ground truth: our
+passes that ended in the step, each ``kick_time``, ``end_time`` [s], ``shooter``, planned
+``receiver``, ``target`` [m], ``kick`` (``STRAIGHT``/``CHIP``), the executed ``pass``
+(:class:`~heuristics.passes.Pass` or None), ``outcome`` (a
+:class:`~heuristics.tracking.PassOutcome` value; success = the intended receiver got the ball
+within ``success_target_distance`` of the planned target and ``success_time_tolerance`` of the
+planned arrival, paper §3.2 / spec §11) and ``end_robot``) and ``tracked_passes`` (the
+:class:`~heuristics.tracking.PassTracker`'s finished ``TrackedPass.to_dict()`` records; the
+tracker runs every physics frame on the observed world and our current plan, so
+``bench/tracking.py`` can score it against ``pass_events``). ``env.pass_statistics`` holds the
+pass success statistics fed to the dynamic interception rating, from the tracker
+(``statistics_source="tracker"``, default) or from ``pass_events``
+(``statistics_source="ground_truth"``); ``env.profile`` the wall time per stage (``physics``,
+``opponents``, ``behaviour``, ``pipeline``, ``observation``).
 
 The heuristic (TIGERs) team
 ---------------------------
@@ -117,6 +128,9 @@ all agents is the baseline team.
 Version history
 ---------------
 * v0: initial release.
+* v0 (issue 6): pass statistics from the pass tracker on the observed ball (option
+  ``statistics_source``); ``info["pass_events"]`` / ``info["tracked_passes"]``; ground-truth pass
+  success by the spec §11 rule (was: any reception by the intended receiver).
 """
 
 from __future__ import annotations
@@ -136,7 +150,13 @@ from pettingzoo.utils.env import AECEnv  # type: ignore[import-untyped]
 
 from heuristics.geometry import BALL_RADIUS, ROBOT_RADIUS
 from heuristics.passes import KickType, Pass
-from heuristics.tracking import PassOutcome, PassStatistics, TrackedPass
+from heuristics.tracking import (
+    PassOutcome,
+    PassStatistics,
+    PassTracker,
+    TrackedPass,
+    TrackingConfig,
+)
 from heuristics.world import GameState, WorldState
 from heuristics.zones import ZoneGrid
 from ssl_env import behaviours as bh
@@ -239,6 +259,8 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
         """Pass success statistics (spec §12) fed to the dynamic interception rating; reset
         every episode unless ``persist_statistics``."""
         self._zones = ZoneGrid(self.field)
+        self._tracking = TrackingConfig()
+        self._tracker = PassTracker(self.field, self._tracking, self._physics.ball)
 
     # ------------------------------------------------------------------ spaces
     def _make_observation_space(self) -> spaces.Dict:
@@ -306,6 +328,13 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
         self._held_since = self._sim.time
         if not cfg.persist_statistics:
             self.pass_statistics.reset()
+        self._tracker.reset()
+        self._tracker.statistics = (
+            self.pass_statistics if cfg.statistics_source == "tracker" else None
+        )
+        self._pass_events: list[dict[str, Any]] = []
+        self._tracked: list[dict[str, Any]] = []
+        self._selected_pass: Pass | None = None
         self._previous: PipelineOutput | None = None
         self._start_time = self._sim.time
         self._frames = 0
@@ -437,6 +466,7 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
         t0 = _time.perf_counter()
         blue_world, yellow_world = self._worlds()
         self._update_tasks(blue_world)
+        planned = self._current_plan()
         # Ball work (kick, receive, intercept, hold) is commanded every frame; positioning and
         # moves at 20 Hz or when the task changes (commands persist in the simulator), which
         # saves two thirds of the skill calls without changing what a robot is doing.
@@ -462,7 +492,34 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
         prof["behaviour"] += t1 - t0
         prof["opponents"] += t2 - t1
         prof["physics"] += t3 - t2
-        return self._account(events, tally)
+        gained = self._account(events, tally)
+        self._track(planned)
+        return gained
+
+    def _current_plan(self) -> Pass | None:
+        """The pass our team intends to play in this frame (taken before the frame's physics,
+        so a kick in this frame still has its plan buffered): the plan of the robot executing
+        a pass task (it may lose dribbler contact for a frame while it turns), else the
+        selector's pass while its shooter holds the ball, else ``None``."""
+        sim, _ = self._require()
+        for i, task in enumerate(self._tasks):
+            if task.kind is TaskKind.PASS:
+                return self._planned.get(i)
+        holder = sim.possession
+        p = self._selected_pass
+        if holder is not None and holder[0] == "blue" and p is not None and p.shooter == holder[1]:
+            return p
+        return None
+
+    def _track(self, planned: Pass | None) -> None:
+        """Feed the frame's observed world (the one the pipeline sees) and our plan to the pass
+        tracker (issue 6: kick detection and matching from the observed ball alone); finished
+        passes go to ``info["tracked_passes"]`` and, with ``statistics_source="tracker"``,
+        into ``pass_statistics``."""
+        sim, referee = self._require()
+        world = blue_world(sim, referee.game_state("blue"), self._blue_keeper, self._yellow_keeper)
+        for tracked in self._tracker.update(world, planned):
+            self._tracked.append(tracked.to_dict())
 
     def _warm_up(self, carrier: int) -> None:
         """Let the starting carrier take the ball (at most 1 s) before the first decision."""
@@ -586,15 +643,12 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
             elif ev.kind in ("capture", "pass_received", "interception") and ev.robot is not None:
                 if ev.team == "blue":
                     gained = True
-                    outcome = PassOutcome.MISSED_TARGET
+                    outcome = PassOutcome.WRONG_RECEIVER
                     if self._pass is not None and ev.robot != self._pass["kicker"]:
                         t.pass_completed += 1
                         self._stats["passes_completed"] += counting
-                        outcome = (
-                            PassOutcome.SUCCESS
-                            if ev.robot == self._pass["receiver"]
-                            else PassOutcome.WRONG_RECEIVER
-                        )
+                        if ev.robot == self._pass["receiver"]:
+                            outcome = self._judge_reception(ev.robot, now)
                     self._end_pass(outcome, ("ours", ev.robot))
                     self._control = "blue"
                     self._tasks[ev.robot] = Task(TaskKind.HOLD, since=now)
@@ -640,22 +694,58 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
             "kicker": kicker,
             "receiver": task.receiver,
             "target": task.target,
+            "kick": task.kick,
             "plan": planned,
             "kick_time": now,
             "eta": now + duration,
             "deadline": now + duration + 1.5,
         }
 
+    def _judge_reception(self, receiver: int, now: float) -> PassOutcome:
+        """Ground-truth success of a pass that reached its intended receiver, by the rule of
+        paper §3.2 / spec §11 (the tracker's :meth:`~heuristics.tracking.PassTracker` test):
+        the receiver is within ``success_target_distance`` of the planned target and the ball
+        arrived within ``success_time_tolerance`` of kick time + planned duration."""
+        assert self._pass is not None
+        plan = self._pass["plan"]
+        if plan is None:
+            return PassOutcome.SUCCESS
+        c = self._tracking
+        sim, _ = self._require()
+        pos = sim.robot_pos("blue")[receiver]
+        if float(np.hypot(*(pos - np.asarray(plan.target)))) >= c.success_target_distance:
+            return PassOutcome.MISSED_TARGET
+        late = now - (self._pass["kick_time"] + plan.duration)
+        if late >= c.success_time_tolerance:
+            return PassOutcome.TOO_LATE
+        if late <= -c.success_time_tolerance:
+            return PassOutcome.TOO_EARLY
+        return PassOutcome.SUCCESS
+
     def _end_pass(
         self, outcome: PassOutcome = PassOutcome.TIMEOUT, end_robot: tuple[str, int] | None = None
     ) -> None:
-        """Close the ongoing pass, count it in the pass statistics (spec §12) and free the
-        receiver."""
+        """Close the ongoing pass, report it in ``info["pass_events"]``, count it in the pass
+        statistics (spec §12) when they come from the ground truth, and free the receiver."""
         if self._pass is None:
             return
         ongoing, self._pass = self._pass, None
         plan = ongoing["plan"]
-        if plan is not None:
+        target = ongoing["target"]
+        self._pass_events.append(
+            {
+                "kick_time": ongoing["kick_time"],
+                "end_time": self._sim_time,
+                "shooter": ongoing["kicker"],
+                "receiver": ongoing["receiver"],
+                "target": [float(target[0]), float(target[1])],
+                "kick": ongoing["kick"].name,
+                "pass": plan,
+                "outcome": outcome.value,
+                "end_robot": end_robot,
+            }
+        )
+        if plan is not None and self.config.statistics_source == "ground_truth":
             zones = self._zones.zone_of(np.array([plan.source, plan.target]))
             self.pass_statistics.record(
                 TrackedPass(
@@ -678,6 +768,8 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
     def _after_restart(self, reason: str, kickoff_for: str | None = None) -> None:
         """Non-game scenarios end here; games restart (kick-off after a goal)."""
         self._end_pass(PassOutcome.OUT)
+        if self.config.game:  # the ball is placed anew: not a kick the tracker should see
+            self._tracker.reset()
         self._control = None
         if not self.config.game:
             self._end(reason)
@@ -803,6 +895,7 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
         batch = output.batch
         scores = np.asarray(output.score_array, dtype=np.float64).reshape(len(batch), N_RATINGS)
         selected = output.selected
+        self._selected_pass = None if selected is None else batch.get(int(selected))
         shoot_score, shoot_target = 0.0, self.field.their_goal_center
         if carrier is not None:
             shoot_score, shoot_target = bh.direct_shot(world, carrier, self._behaviour.goal_samples)
@@ -940,8 +1033,12 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
             "time": self._sim_time - self._start_time,
             "decision_steps": self._steps,
             "end_reason": self._end_reason,
+            "pass_events": list(self._pass_events),
+            "tracked_passes": list(self._tracked),
         }
         self._last_events = []
+        self._pass_events = []
+        self._tracked = []
         return {
             a: {
                 **common,

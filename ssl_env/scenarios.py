@@ -33,6 +33,7 @@ OPPONENT_PROFILES = ("interceptor", "passive", "marker", "zone", "keeper")
 """Scripted opponent profiles an opponent slot may draw from (see :mod:`ssl_env.opponents`)."""
 
 DECISION_MODES = ("event", "fixed")
+STATISTICS_SOURCES = ("tracker", "ground_truth")
 START_KINDS = ("attack", "keepaway", "free_kick", "kickoff")
 
 
@@ -125,6 +126,9 @@ class ScenarioConfig:
             rating (spec §9.4); off: the plain interception rating.
         persist_statistics: keep the pass statistics across episodes (TIGERs keep them for a
             whole game); off: they start empty every episode.
+        statistics_source: what feeds the pass statistics: ``"tracker"`` (default: the passes
+            :class:`heuristics.tracking.PassTracker` detects and judges from the observed ball,
+            as on a real robot) or ``"ground_truth"`` (the simulator's pass outcomes).
         pipeline: the pass pipeline's config: ``"paper"`` (default: the paper's four selection
             phases), ``"release"`` (the release's phase table), a
             ``heuristics.pipeline.PipelineConfig`` or a mapping of overrides for
@@ -156,6 +160,7 @@ class ScenarioConfig:
     opponent_speed: float = 1.0
     dynamic_scoring: bool = True
     persist_statistics: bool = False
+    statistics_source: str = "tracker"
     pipeline: Any = "paper"
 
     def __post_init__(self) -> None:
@@ -209,6 +214,11 @@ class ScenarioConfig:
         ):
             if not isinstance(getattr(self, key), bool):
                 raise ValueError(f"{key} must be True or False, got {getattr(self, key)!r}")
+        if self.statistics_source not in STATISTICS_SOURCES:
+            raise ValueError(
+                f"statistics_source must be one of {STATISTICS_SOURCES}, "
+                f"got {self.statistics_source!r}"
+            )
         if not 0.0 <= self.kick_noise <= 0.5:
             raise ValueError(f"kick_noise must be in [0, 0.5], got {self.kick_noise!r}")
         if not 0.0 <= self.shoot_threshold <= 1.0:
