@@ -8,8 +8,10 @@ Model
 -----
 * One frame is ``PhysicsConfig.frame_dt`` (1/60 s) split into ``substeps`` pymunk steps
   (default 8, i.e. 480 Hz; at least 4 = 240 Hz). Eight keep the overlap of two robots meeting
-  head-on at full speed below 1 cm; a frame in which a fast ball may hit a robot uses twice as
-  many (pymunk starts a contact only once shapes overlap, by up to closing speed x step).
+  head-on at full speed below 1 cm. A frame in which the ball may hit a robot uses 2-4 times as
+  many, so that a contact starts at most 7 mm deep (pymunk starts a contact only once shapes
+  overlap, by up to closing speed x step); a kick fired mid-frame switches the rest of the
+  frame to the step its ball needs, before the ball moves.
 * Robots are dynamic bodies (a circle of radius 0.09 m cut flat at the dribbler,
   ``RobotLimits.center_to_dribbler`` from the centre). Each is pulled by a kinematic *control
   body* through a force-limited ``PivotJoint`` (velocity) and ``GearJoint`` (rotation), so
@@ -374,6 +376,9 @@ _ROBOT_SPEED_BOUND = 5.0
 _cp_space_step = pymunk.space.lib.cpSpaceStep  # type: ignore[attr-defined]
 """Chipmunk's step. Called directly (pymunk's ``Space.step`` only adds bookkeeping for
 objects added or removed in callbacks, which this simulation never does)."""
+_CONTACT_STEP = 0.007
+"""Deepest a ball-robot contact may start [m] (closing speed x step); with the 3 mm the solver
+leaves, under the 1 cm overlap budget."""
 _AWAY_SPEED = 0.1
 """A ball leaving the dribbler faster than this [m/s] (e.g. after a bounce) is not captured."""
 """A robot that lost the ball against a wall cannot capture it again for this long [s]."""
@@ -839,6 +844,8 @@ class Simulation:
         self._kick_live = bool(state.kick_live)
         self._no_capture_until = np.full(n, -np.inf)
         self._pending: tuple[str, int] | None = None
+        self._kicks = 0
+        """Kicks fired since the last set_state (step() watches it for mid-frame kicks)."""
         self._events: list[Event] = []
         self._substep_time = self._time
         self._cache: FloatArray | None = None
@@ -968,13 +975,22 @@ class Simulation:
         if self._ball_untouchable(robot_pos):
             self._free_ball_frame(h)
         else:
-            # a fast ball about to hit a robot gets finer steps: a contact only starts once
-            # the shapes overlap, by up to (closing speed x step)
-            n_steps = cfg.substeps * (2 if self._fast_ball_near(robot_pos) else 1)
-            h = cfg.frame_dt / n_steps
-            for k in range(n_steps):
-                self._substep_time = self._time + k * h
+            # a ball about to hit a robot gets finer steps: a contact only starts once the
+            # shapes overlap, by up to (closing speed x step)
+            factor = self._contact_refinement(robot_pos)
+            h = cfg.substep_dt / factor
+            elapsed = 0.0
+            while elapsed < cfg.frame_dt - 0.5 * h:
+                self._substep_time = self._time + elapsed
+                kicks = self._kicks
+                self._holder_substep(rng)
+                if self._kicks != kicks:
+                    factor, h = self._refine_after_kick(robot_pos, factor, h, elapsed)
+                    kicks = self._kicks
                 self._substep(h, rng)
+                elapsed += h
+                if self._kicks != kicks:
+                    factor, h = self._refine_after_kick(robot_pos, factor, h, elapsed)
         self._frame += 1
         self._time = self._time + cfg.frame_dt
         self._cache = None
@@ -1006,21 +1022,22 @@ class Simulation:
         dy = robot_pos[:, 1] - by
         return bool(np.min(dx * dx + dy * dy) > reach * reach)
 
-    def _fast_ball_near(self, robot_pos: FloatArray | None) -> bool:
-        """A free ball fast enough to overlap a robot by > 5 mm in one step, and close enough
-        to reach one during this frame."""
+    def _contact_refinement(self, robot_pos: FloatArray | None) -> int:
+        """How many steps per substep this frame needs (1 if no free ball can reach a robot
+        during the frame): enough that a contact starts at most ``_CONTACT_STEP`` deep, from
+        the ball's speed plus a robot's closing speed."""
         if robot_pos is None or self._holder is not None or self._band:
-            return False
+            return 1
         cfg = self.config
-        speed = math.hypot(self._bv[0], self._bv[1])
-        closing = speed + _ROBOT_SPEED_BOUND * 0.7
-        if closing * cfg.substep_dt < 0.005:
-            return False
+        closing = math.hypot(self._bv[0], self._bv[1]) + _ROBOT_SPEED_BOUND * 0.7
+        factor = math.ceil(closing * cfg.substep_dt / _CONTACT_STEP)
+        if factor <= 1:
+            return 1
         bx, by = self._ball.position
         reach = cfg.robot_radius + cfg.ball.radius + closing * cfg.frame_dt
         dx = robot_pos[:, 0] - bx
         dy = robot_pos[:, 1] - by
-        return bool(np.min(dx * dx + dy * dy) < reach * reach)
+        return factor if bool(np.min(dx * dx + dy * dy) < reach * reach) else 1
 
     def _free_ball_frame(self, h: float) -> None:
         """A frame in which nothing can touch the ball: its exact flat-model motion over the
@@ -1036,18 +1053,38 @@ class Simulation:
         self._spin = (wx, wy)
         self._ball.velocity = self._bv
 
+    def _refine_after_kick(
+        self, robot_pos: FloatArray | None, factor: int, h: float, elapsed: float
+    ) -> tuple[int, float]:
+        """``(factor, h)`` for the rest of a frame after a kick fired in it (from a held ball,
+        or a contact / pending capture turned kick), ``elapsed`` [s] into it: the fast ball
+        the kick made needs the finer steps at once, or it enters a robot in front by up to
+        6.5 m/s x 1/480 s (the soak's 1.1-1.5 cm; the step count is otherwise chosen at the
+        start of the frame, when the ball was still held or slow)."""
+        finer = self._contact_refinement(robot_pos)
+        if finer <= factor:
+            return factor, h
+        rest = self.config.frame_dt - elapsed
+        return finer, rest / max(1, math.ceil(rest * finer / self.config.substep_dt - 1e-9))
+
+    def _holder_substep(self, rng: np.random.Generator) -> None:
+        """At the start of a substep: the holder kicks, lets go, or keeps the ball at its
+        dribbler (a kick here happens before the substep's pymunk step, which ``step`` then
+        makes with the finer steps the kicked ball needs)."""
+        if self._holder is None:
+            return
+        g = self._holder
+        cmd = self._commands[g]
+        if cmd.kick is not None and self._aligned(g):
+            self._kick(g, rng)
+        elif not cmd.dribble and cmd.kick is None:
+            self._release()
+        elif not self._hold(g):
+            self._drop(g)
+
     def _substep(self, h: float, rng: np.random.Generator) -> None:
+        """One pymunk step of ``h`` [s] (after :meth:`_holder_substep`)."""
         ball = self._ball
-        if self._holder is not None:
-            g = self._holder
-            cmd = self._commands[g]
-            if cmd.kick is not None and self._aligned(g):
-                self._kick(g, rng)
-            elif not cmd.dribble and cmd.kick is None:
-                self._release()
-            else:
-                if not self._hold(g):
-                    self._drop(g)
         if self._holder is not None:
             _cp_space_step(self._space._space, h)
             self._resolve_pending(rng)
@@ -1240,6 +1277,7 @@ class Simulation:
         self._last_kick = g
         self._last_touch = g
         self._kick_live = True
+        self._kicks += 1
         self._no_capture_until[g] = self._substep_time + _KICK_NO_CAPTURE
         self._emit(
             "kick",

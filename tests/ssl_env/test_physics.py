@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import math
 import pickle
 
@@ -209,6 +210,80 @@ def test_fast_ball_bounces_off_a_robot() -> None:
     kinds = run(sim, 60)
     assert "touch" in kinds
     assert sim.ball_pos[0] < -0.1 and sim.ball_vel[0] < 0
+
+
+def ball_depth_in_robot(robot: np.ndarray, orientation: float, ball: np.ndarray) -> float:
+    """How deep [m] a ball centred at ``ball`` (2,) reaches into the robot at ``robot`` (2,)
+    (circle of radius 0.09 m cut flat at FRONT): ball radius minus the exact distance to that
+    convex shape (negative: a gap). Independent of pymunk's contact read-out."""
+    c, s = math.cos(orientation), math.sin(orientation)
+    rel = ball - robot
+    x, y = c * rel[0] + s * rel[1], abs(-s * rel[0] + c * rel[1])
+    r, half = math.hypot(x, y), math.sqrt(0.09**2 - FRONT**2)
+    if r <= 0.09 and x <= FRONT:
+        distance = max(r - 0.09, x - FRONT)
+    elif x >= FRONT and y <= half:
+        distance = x - FRONT
+    elif x * half <= FRONT * y:
+        distance = r - 0.09
+    else:
+        distance = math.hypot(x - FRONT, y - half)
+    return BALL_R - distance
+
+
+def robot_with_gap(kick_point: np.ndarray, orientation: float, gap: float, lateral: float) -> list:
+    """Centre of a robot (facing ``orientation``) on the +x side of ``kick_point`` with ``gap``
+    [m] between its outline and a ball there, ``lateral`` [m] off the kick line."""
+    lo, hi = 0.0, 0.5
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        centre = kick_point + np.array([mid, lateral])
+        if -ball_depth_in_robot(centre, orientation, kick_point) < gap:
+            lo = mid
+        else:
+            hi = mid
+    return [float(kick_point[0] + hi), float(kick_point[1] + lateral)]
+
+
+@pytest.mark.parametrize("noise", [0.0, 0.1])
+def test_full_speed_kick_into_a_robot_overlaps_it_by_at_most_1cm(noise: float) -> None:
+    """A 6.5 m/s kick from one dribbler into another robot's front, side or back, near and
+    far, the target plain / dribbling (fast balls bounce) / armed (its kick is pending on
+    contact), both robots standing or driving at each other, the kicker turning onto its
+    target so the kick fires at different substeps of a frame (mid-frame kicks once ran the
+    rest of the frame on coarse steps: 1.1 cm deep). Every frame: <= 1 cm geometrically and by
+    pymunk's own read-out."""
+    cfg = PhysicsConfig(kick_speed_noise=noise, kick_direction_noise=noise / 10)
+    gen = np.random.default_rng(7)
+    kick = KickCommand(KickType.STRAIGHT, 6.5)
+    kick_point = np.array([FRONT + BALL_R + 0.002, 0.0])
+    worst, kicks = 0.0, 0
+    for gap, facing, state, turn, driving in itertools.product(
+        (0.002, 0.02, 0.05),
+        (math.pi, 0.75 * math.pi, 0.5 * math.pi, 0.0),
+        ("plain", "dribble", "armed"),
+        (0.0, 0.045),
+        (False, True),
+    ):
+        lateral = 0.03 if facing == 0.5 * math.pi else 0.0
+        other = robot_with_gap(kick_point, facing, gap, lateral)
+        sim = Simulation(FIELD, 2, 0, cfg)
+        sim.reset(ball_at_front(), [[0.0, 0.0], other], NONE, blue_orientation=[turn, facing])
+        ahead = (0.5, 0.0) if driving else (0.0, 0.0)
+        sim.set_command("blue", 0, RobotCommand(ahead, 0.0, dribble=True, kick=kick))
+        target = (-0.5, lateral) if driving else tuple(other)
+        armed = kick if state == "armed" else None
+        cmd = RobotCommand(target, facing, dribble=state != "plain", kick=armed)
+        sim.set_command("blue", 1, cmd)
+        for _ in range(30):
+            kicks += sum(e.kind == "kick" and e.robot == 0 for e in sim.step(gen))
+            ori = sim.robot_orientation("blue")
+            pos = sim.robot_pos("blue")
+            depth = max(ball_depth_in_robot(pos[i], ori[i], sim.ball_pos) for i in range(2))
+            worst = max(worst, depth, sim.max_penetration())
+            assert worst <= 0.01, (gap, facing, state, turn, driving)
+    assert kicks >= 3 * 4 * 3 * 2 * 2  # every case fired its kick
+    assert worst > 0.002  # the ball did hit the robots
 
 
 def soak(seed: int, frames: int) -> None:
