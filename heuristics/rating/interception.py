@@ -104,9 +104,11 @@ LARGE_DISTANCE = 20.0
 _ADAPT_VEL_MARGIN = 0.2
 """adaptVel (spec §4.1): a speed up to this much above v_max is treated as v_max [m/s]."""
 _ROLLING_TOL = 1e-5
+"""Kick speed [m/s] below which a flat ball counts as already rolling (spec: 0.01 mm/s)."""
 _PRUNE_MIN_JOBS = 400
 """Jobs from which on :func:`_prune` runs (below, its extra evaluation costs more than it saves)."""
-"""Kick speed [m/s] below which a flat ball counts as already rolling (spec: 0.01 mm/s)."""
+_COUNT_BROADCAST_MAX = 8192
+"""Up to this many (time, segment) pairs :func:`_count_reached` compares in one broadcast."""
 
 
 def _norm(x: FloatArray, y: FloatArray) -> FloatArray:
@@ -383,7 +385,7 @@ class InterceptionBots:
         result: FloatArray = np.ascontiguousarray(self.table.T)
         return result
 
-    @property
+    @cached_property
     def min_cruise_end(self) -> float:
         """Earliest time [s] at which a fast robot's final braking phase starts."""
         if len(self) == 0:
@@ -435,6 +437,19 @@ def _fast_radius(table: FloatArray, rows: IntArray, t_h: FloatArray) -> FloatArr
     f = tau * (v0 + col(_H1F) * tau) + vf * np.maximum(tm - t1f, 0.0)
     tau = np.minimum(tm, t1b)
     b = tau * (v0 + col(_H1B) * tau) - vb * np.maximum(tm - t1b, 0.0)
+    result: FloatArray = 0.5 * (f - b)
+    return result
+
+
+def _fast_radius_rows(q: FloatArray, t_h: FloatArray) -> FloatArray:
+    """:func:`_fast_radius` on gathered rows ``q`` (C, E) of the transposed table (same values)."""
+    tm = np.maximum(t_h - q[_R_FAST], 0.0)
+    v0, vf, vb = q[_V0], q[_VF], q[_VB]
+    t1f, t1b = q[_T1F], q[_T1B]
+    tau = np.minimum(tm, t1f)
+    f = tau * (v0 + q[_H1F] * tau) + vf * np.maximum(tm - t1f, 0.0)
+    tau = np.minimum(tm, t1b)
+    b = tau * (v0 + q[_H1B] * tau) - vb * np.maximum(tm - t1b, 0.0)
     result: FloatArray = 0.5 * (f - b)
     return result
 
@@ -648,8 +663,14 @@ def _count_reached(x: FloatArray, starts: FloatArray) -> IntArray:
     A loop over the few segments: a sum over a short last axis of an (n, X, m) array is
     several times slower in numpy.
     """
+    m = starts.shape[1]
+    if x.size * m <= _COUNT_BROADCAST_MAX:
+        # small batches: one comparison in a (segment, n, X) layout and a sum over its first
+        # axis cost two calls instead of one per segment
+        small: IntArray = np.add.reduce(x[None] >= starts.T[1:, :, None], axis=0, dtype=np.int64)
+        return small
     idx = np.zeros(x.shape, dtype=np.int64)
-    for j in range(1, starts.shape[1]):
+    for j in range(1, m):
         idx += x >= starts[:, j, None]
     return idx
 
@@ -1044,9 +1065,10 @@ def _minimise(
     score[:, g + 2] = np.where(
         (t[:, g + 2] >= jobs.lo_s) & (t[:, g + 2] <= jobs.hi_s), score[:, g + 2], np.inf
     )
-    r = np.arange(n_jobs)
     i_s = np.argmin(score, axis=1)
-    best: FloatArray = score[r, i_s]
+    # (the (J, X) arrays are transposed views: reductions over axis 1 are cheap, 2-D fancy
+    # indexing is not)
+    best: FloatArray = score.min(axis=1)
     pen_min = ev.pen.min(axis=1)
     best = np.where(pen_min <= 0, np.minimum(best, 0.0), best)
 
@@ -1071,7 +1093,7 @@ def _minimise(
     intercepted = np.zeros(n_passes, dtype=bool)
     intercepted[jobs.pass_index[best <= 0]] = True
     open_job = ~intercepted[jobs.pass_index]
-    need_pen = open_job & (bound[r, i_b] <= 0)
+    need_pen = open_job & (bound.min(axis=1) <= 0)
     if cfg.rate_combination is RateCombination.SMALLEST:
         pass_best = np.full(n_passes, np.inf)
         np.minimum.at(pass_best, jobs.pass_index, best)
@@ -1079,7 +1101,8 @@ def _minimise(
         # pass's current best (a narrow dip between two grid points)
         cut = np.minimum(pass_best, 1.0 + cfg.chip_kick_penalty)[jobs.pass_index]
         need_score = open_job & (
-            (best <= pass_best[jobs.pass_index] + cfg.refine_margin) | (score_bound[r, i_sb] < cut)
+            (best <= pass_best[jobs.pass_index] + cfg.refine_margin)
+            | (score_bound.min(axis=1) < cut)
         )
     else:
         need_score = open_job & np.isfinite(best)
@@ -1166,7 +1189,6 @@ def _candidates(batch: PassBatch, ctx: RatingContext, prep: FloatArray) -> BoolA
     bots = ctx.intercept
     cfg = ctx.config.interception
     p = bots.table
-    k, n = len(bots), len(batch)
     src, tgt = batch.source, batch.target
     own = bots.is_ours
     # shooter and receiver are never obstacles of their own pass
@@ -1178,7 +1200,7 @@ def _candidates(batch: PassBatch, ctx: RatingContext, prep: FloatArray) -> BoolA
     d_src = _norm(px - src[:, 0, None], py - src[:, 1, None])
     own_ok = own[None, :] & (d_src < cfg.max_dist_own_bots)
     # opponents: fast circle at the end of the pass (no extra reaction) touches the pass line
-    horizon = np.broadcast_to((batch.duration + prep)[None, :], (k, n))
+    horizon = (batch.duration + prep)[None, :]  # (1, n): broadcast against (k, 1) columns
     c_off, r_dyn = _fast(
         p, horizon, _col(p, _R_FAST), horizon.max(initial=0.0) > bots.min_cruise_end
     )
@@ -1187,7 +1209,7 @@ def _candidates(batch: PassBatch, ctx: RatingContext, prep: FloatArray) -> BoolA
     abx, aby = (tgt - src)[:, 0, None], (tgt - src)[:, 1, None]
     ab2 = np.maximum(abx * abx + aby * aby, 1e-18)
     wx, wy = cx - src[:, 0, None], cy - src[:, 1, None]
-    lam = np.clip((wx * abx + wy * aby) / ab2, 0.0, 1.0)
+    lam = np.minimum(np.maximum((wx * abx + wy * aby) / ab2, 0.0), 1.0)
     dist = _norm(wx - lam * abx, wy - lam * aby)
     opp_ok = ~own[None, :] & (dist < r_dyn.T + cfg.dist_to_robot + cfg.min_dist_to_robot)
     result: BoolArray = (own_ok | opp_ok) & ~involved
@@ -1279,7 +1301,8 @@ def _collect_jobs(
         ex, ey = np.take(pos_hi[..., 0], flat) - ax, np.take(pos_hi[..., 1], flat) - ay
         th = hi + np.take(shift, e_pair)
         t = bots.table
-        cols = {c: np.take(t[:, c], e_bot) for c in (_SPEED, _PX, _PY, _DX, _DY)}
+        # one 2-D take of the row table (a take per column costs a call each)
+        cols = np.take(bots.table_t, e_bot, axis=1)
         half = 0.5 * cols[_SPEED] * th
         mx = cols[_PX] + cols[_DX] * half
         my = cols[_PY] + cols[_DY] * half
@@ -1288,15 +1311,17 @@ def _collect_jobs(
         if long:
             r_dyn = _fast(t[e_bot], th[:, None], t[e_bot, _R_FAST, None], True)[1][:, 0]
         else:
-            r_dyn = _fast_radius(t, e_bot, th)
+            r_dyn = _fast_radius_rows(cols, th)
         r_dyn = np.where(np.take(bots.is_ours, e_bot), 0.0, r_dyn)
         e2 = ex * ex + ey * ey
-        lam = np.clip(((mx - ax) * ex + (my - ay) * ey) / np.where(e2 > 0, e2, 1.0), 0.0, 1.0)
+        lam = np.minimum(
+            np.maximum(((mx - ax) * ex + (my - ay) * ey) / np.where(e2 > 0, e2, 1.0), 0.0), 1.0
+        )
         gap = _norm(mx - ax - lam * ex, my - ay - lam * ey) - half
         far = gap >= kappa * (cfg.dist_to_robot + r_dyn)
         # a skipped part where both circles coincide (own robots; normal opponents during our
         # preparation) still scores exactly 1
-        r_lo = np.take(np.take_along_axis(ranges[..., 0], i_rng, 1), flat)
+        r_lo = np.take(ranges[..., 0], e_pass * ranges.shape[1] + np.take(i_rng, flat))
         binary = np.take(bots.is_ours, e_bot) | (
             ~np.take(marker, e_pair)
             & (np.maximum(lo, r_lo + cfg.time_tolerance) < np.take(pp, e_pair))
@@ -1413,7 +1438,7 @@ def interception_scores(batch: PassBatch, ctx: RatingContext) -> FloatArray:
         minima = _minimise(jobs, factor, cfg, phase3, n, _accel_bound(ctx))
         raw = np.minimum(raw, _combine(minima, jobs, n, cfg.rate_combination))
     raw = raw - cfg.chip_kick_penalty * batch.is_chip
-    result: FloatArray = np.clip(np.where(collected, raw, 1.0), 0.0, 1.0)
+    result: FloatArray = np.minimum(np.maximum(np.where(collected, raw, 1.0), 0.0), 1.0)
     return result
 
 
