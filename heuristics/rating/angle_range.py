@@ -49,7 +49,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from heuristics.ball import BallParams
-from heuristics.geometry import BALL_RADIUS, ROBOT_RADIUS, Field, relative
+from heuristics.geometry import BALL_RADIUS, ROBOT_RADIUS, Field
 from heuristics.passes import PassBatch
 from heuristics.rating.interception import _DX, _DY, _R_FAST, _T12B, _T12F, _col, _fast
 
@@ -64,6 +64,20 @@ def _norm(x: FloatArray, y: FloatArray) -> FloatArray:
     """``sqrt(x² + y²)``: several times faster than ``np.hypot`` on large arrays (no overflow
     guard needed at field scales)."""
     result: FloatArray = np.sqrt(x * x + y * y)
+    return result
+
+
+def _clip(x: FloatArray, lo: FloatArray | float, hi: FloatArray | float) -> FloatArray:
+    """``np.clip`` (same values, NaN included) without its Python-level dispatch."""
+    result: FloatArray = np.minimum(np.maximum(x, lo), hi)
+    return result
+
+
+def relative(value: FloatArray, start: float, end: float) -> FloatArray:
+    """:func:`heuristics.geometry.relative` (spec §1.4, same values) for float arrays, without
+    ``np.clip``'s dispatch (called a few times per batch)."""
+    lo, hi = min(start, end), max(start, end)
+    result: FloatArray = (_clip(value, lo, hi) - start) / (end - start)
     return result
 
 
@@ -296,7 +310,7 @@ def _uncovered(
         cwx, cwy = np.take(wx, flat), np.take(wy, flat)
         ox, oy = np.take(o[:, 0], rows), np.take(o[:, 1], rows)
         cx, cy = cwx + ox, cwy + oy
-        half = np.arcsin(np.clip(cr / dr, 0.0, 1.0))
+        half = np.arcsin(_clip(cr / dr, 0.0, 1.0))
         theta = np.arctan2(cwy, cwx)
         t_len = np.sqrt(np.maximum(dr * dr - cr * cr, 0.0))
         # circle/goal-segment intersections (for tangent points behind the goal line)
@@ -323,8 +337,8 @@ def _uncovered(
             u = np.where(okd, (qx * gy - qy * gx) / np.where(okd, den, 1.0), -1.0)
             v = np.where(okd, (qx * ey - qy * ex) / np.where(okd, den, 1.0), -1.0)
             behind = okd & (u > 0) & (u < 1) & (v >= 0) & (v <= 1)
-            s1 = np.clip(proj[hit] - chord[hit], 0.0, 1.0)
-            s2 = np.clip(proj[hit] + chord[hit], 0.0, 1.0)
+            s1 = _clip(proj[hit] - chord[hit], 0.0, 1.0)
+            s2 = _clip(proj[hit] + chord[hit], 0.0, 1.0)
             i1x, i1y = pa[0] + s1 * gx, pa[1] + s1 * gy
             i2x, i2y = pa[0] + s2 * gx, pa[1] + s2 * gy
             first = _norm(i1x - tx, i1y - ty) <= _norm(i2x - tx, i2y - ty)
@@ -337,8 +351,10 @@ def _uncovered(
         np.put(lo, slot, np.where(keep, mid - 0.5 * width, np.inf))
         np.put(hi, slot, np.where(keep, mid + 0.5 * width, np.inf))
     order = np.argsort(lo, axis=1)
-    lo = np.take_along_axis(lo, order, 1)
-    hi = np.take_along_axis(hi, order, 1)
+    # flat takes: take_along_axis builds its index grid in Python
+    order += (np.arange(n) * lo.shape[1])[:, None]
+    lo = np.take(lo, order)
+    hi = np.take(hi, order)
     reach = np.where(np.isfinite(hi), hi, -np.inf)
     for j in range(1, reach.shape[1]):  # running maximum (accumulate is slow on short rows)
         np.maximum(reach[:, j - 1], reach[:, j], out=reach[:, j])
@@ -492,7 +508,9 @@ def rate_multiple(
     o = np.asarray(origins, dtype=np.float64)
     if o.ndim != 2 or o.shape[1] != 2 or not np.all(np.isfinite(o)):
         raise ValueError(f"origins must be finite points of shape (N, 2), got {o.shape}")
-    ttk = np.broadcast_to(np.asarray(time_to_kick, dtype=np.float64), (o.shape[0],))
+    ttk = np.asarray(time_to_kick, dtype=np.float64)
+    if ttk.shape != (o.shape[0],):
+        ttk = np.broadcast_to(ttk, (o.shape[0],))
     if not np.all(np.isfinite(ttk) & (ttk >= 0)):
         raise ValueError("time_to_kick must be finite and >= 0")
     if exclude is not None and np.shape(exclude) != (o.shape[0], len(ctx.bots)):
@@ -696,8 +714,8 @@ class FinisherShape:
         half_l = field.half_length
         y_min = field.penalty_area_width / 2 + cfg.side_margin
         x_max = half_l - field.penalty_area_depth - cfg.front_margin
-        w = np.clip(np.abs(targets[:, 1]), y_min, y_min + cfg.side_band)
-        x1 = np.clip(targets[:, 0], x_max - cfg.front_band, x_max)
+        w = _clip(np.abs(targets[:, 1]), y_min, y_min + cfg.side_band)
+        x1 = _clip(targets[:, 0], x_max - cfg.front_band, x_max)
         corner = np.minimum(cfg.corner_radius, np.minimum(w, half_l - x1))
         return cls(half_l, x1, w, corner)
 
@@ -750,8 +768,8 @@ class FinisherShape:
         px, py = points[:, 0], points[:, 1]
         x1, w, rc, hl = self.x1, self.w, self.corner, self.half_length
         ay = np.abs(py)  # the shape is symmetric in y
-        d_side = np.hypot(px - np.clip(px, x1 + rc, hl), ay - w)
-        d_front = np.hypot(px - x1, ay - np.clip(ay, 0.0, w - rc))
+        d_side = np.hypot(px - _clip(px, x1 + rc, hl), ay - w)
+        d_front = np.hypot(px - x1, ay - _clip(ay, 0.0, w - rc))
         cx, cy = x1 + rc, w - rc
         in_quarter = (px <= cx) & (ay >= cy)
         d_arc = np.where(in_quarter, np.abs(np.hypot(px - cx, ay - cy) - rc), np.inf)

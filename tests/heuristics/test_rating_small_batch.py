@@ -52,3 +52,29 @@ def test_count_reached_broadcast_equals_the_segment_loop(
     np.testing.assert_array_equal(small, loop)
     if x.size:
         assert 0 < loop.max() <= m - 1
+
+
+def test_angle_range_clip_and_relative_equal_numpy_and_geometry() -> None:
+    from heuristics.geometry import relative as geometry_relative
+    from heuristics.rating import angle_range as ar
+
+    rng = np.random.default_rng(5)
+    x = rng.uniform(-2.0, 2.0, (7, 5))
+    x[0, 0] = np.nan
+    np.testing.assert_array_equal(ar._clip(x, -0.5, 0.75), np.clip(x, -0.5, 0.75))
+    for start, end in ((0.0, 0.5), (1.2, 0.3), (-1.0, 1.5)):
+        np.testing.assert_array_equal(ar.relative(x, start, end), geometry_relative(x, start, end))
+
+
+def test_uncovered_ranges_with_no_relevant_circle() -> None:
+    from heuristics.rating import angle_range as ar
+
+    origins = np.array([[1.0, 0.5], [2.0, -1.0]])
+    post_a, post_b = np.array([4.5, 0.5]), np.array([4.5, -0.5])
+    far = np.full((2, 3, 2), -4.0)
+    u = ar.uncovered_ranges(
+        origins, post_a, post_b, far, np.full((2, 3), 0.1), np.ones((2, 3), bool)
+    )
+    # nothing covers the goal: one range, the whole goal, per origin
+    assert u.valid.sum(axis=1).tolist() == [1, 1]
+    np.testing.assert_allclose(u.width[u.valid], u.full_width)
