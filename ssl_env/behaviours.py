@@ -79,6 +79,7 @@ class TaskKind(enum.Enum):
     MOVE = "move"
     POSITION = "position"
     RECEIVE = "receive"
+    REDIRECT = "redirect"
     INTERCEPT = "intercept"
     KEEP_GOAL = "keep_goal"
 
@@ -94,6 +95,7 @@ class Task:
         speed: kick speed [m/s].
         receiver: receiver of a pass (robot index) or -1.
         since: simulation time the task was assigned [s].
+        aim: (x, y) [m]: where a ``REDIRECT`` receiver kicks the ball on (one touch).
     """
 
     kind: TaskKind
@@ -102,6 +104,7 @@ class Task:
     speed: float = 0.0
     receiver: int = -1
     since: float = 0.0
+    aim: tuple[float, float] = (0.0, 0.0)
 
 
 # ---------------------------------------------------------------------------------- decisions
@@ -268,6 +271,10 @@ def task_command(
         return skills.kick_to(world, robot, task.target, task.kick, task.speed, skill_config)
     if kind is TaskKind.RECEIVE:
         return skills.receive_at(world, robot, task.target, skill_config)
+    if kind is TaskKind.REDIRECT:
+        return skills.redirect_at(
+            world, robot, task.target, task.aim, config.shoot_speed, config=skill_config
+        )
     if kind is TaskKind.INTERCEPT:
         return skills.intercept_ball(world, robot, config=skill_config)
     if kind is TaskKind.HOLD:

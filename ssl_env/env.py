@@ -192,7 +192,15 @@ FRAME_DT = 1.0 / 60.0
 STAGES = ("decide", "behaviour", "opponents", "physics", "pipeline", "observation")
 """Profiled stages (``env.profile`` accumulates seconds per stage)."""
 
-_BALL_WORK = (TaskKind.PASS, TaskKind.SHOOT, TaskKind.RECEIVE, TaskKind.INTERCEPT, TaskKind.HOLD)
+_BALL_WORK = (
+    TaskKind.PASS,
+    TaskKind.SHOOT,
+    TaskKind.RECEIVE,
+    TaskKind.REDIRECT,
+    TaskKind.INTERCEPT,
+    TaskKind.HOLD,
+)
+_RECEIVING = (TaskKind.RECEIVE, TaskKind.REDIRECT)
 _KICKING = (TaskKind.PASS, TaskKind.SHOOT)
 _STATS = (
     "passes_attempted",
@@ -411,6 +419,8 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
         now = self._sim_time
         output = self._decision["output"]
         passes: list[Task] = []
+        kicking: list[int] = []
+        redirects: dict[int, bool] = {}
         for robot, intent in sorted(intents.items()):
             task = self._tasks[robot]
             if not self._decision["free"][robot]:
@@ -427,7 +437,10 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
                     since=now,
                 )
                 passes.append(task)
+                kicking.append(robot)
                 self._planned[robot] = batch.get(p)
+                if bool(batch.redirect[p]):
+                    redirects[robot] = True
             elif intent.kind is IntentKind.SHOOT:
                 task = bh.shoot_task(self._decision["shoot_target"], self._behaviour, now)
             elif intent.kind is IntentKind.MOVE:
@@ -436,9 +449,25 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
             else:
                 task = Task(TaskKind.HOLD, since=now) if carrier else self._default_task(robot, now)
             self._tasks[robot] = task
-        for task in passes:
+        for kicker, task in zip(kicking, passes, strict=True):
             if 0 <= task.receiver < len(self._tasks):
-                self._tasks[task.receiver] = Task(TaskKind.RECEIVE, target=task.target, since=now)
+                self._tasks[task.receiver] = self._receive_task(task, redirects.get(kicker), now)
+
+    def _receive_task(self, task: Task, redirect: bool | None, now: float) -> Task:
+        """The receiver's task for the pass ``task``: stop the ball at the target, or, for a
+        pass planned with receive mode REDIRECT, kick it on in one touch at the best free goal
+        target seen from the pass target (:func:`~ssl_env.behaviours.direct_shot`)."""
+        if not redirect:
+            return Task(TaskKind.RECEIVE, target=task.target, since=now)
+        world = self._decision["world"].replace(ball_pos=np.array(task.target))
+        _, aim = bh.direct_shot(world, task.receiver, self._behaviour.goal_samples)
+        return Task(
+            TaskKind.REDIRECT,
+            target=task.target,
+            aim=(float(aim[0]), float(aim[1])),
+            receiver=task.receiver,
+            since=now,
+        )
 
     def _default_task(self, robot: int, now: float) -> Task:
         if self._blue_keeper is not None and robot == self._blue_keeper:
@@ -651,6 +680,13 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
                             outcome = self._judge_reception(ev.robot, now)
                     self._end_pass(outcome, ("ours", ev.robot))
                     self._control = "blue"
+                    if ev.details.get("redirect"):
+                        # one-touch redirect: the ball is kicked on at once (a shot), nobody
+                        # holds it, so this is not a decision point
+                        self._stats["shots"] += counting
+                        self._tasks[ev.robot] = self._default_task(ev.robot, now)
+                        gained = False
+                        continue
                     self._tasks[ev.robot] = Task(TaskKind.HOLD, since=now)
                     self._held_since = now
                 elif ev.team == "yellow" and self._control != "yellow":
@@ -762,7 +798,7 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
                 )
             )
         receiver = ongoing["receiver"]
-        if 0 <= receiver < len(self._tasks) and self._tasks[receiver].kind is TaskKind.RECEIVE:
+        if 0 <= receiver < len(self._tasks) and self._tasks[receiver].kind in _RECEIVING:
             self._tasks[receiver] = self._default_task(receiver, self._sim_time)
 
     def _after_restart(self, reason: str, kickoff_for: str | None = None) -> None:
@@ -1128,7 +1164,7 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
         carrier = self._decision["carrier"]
         if carrier is not None:
             return str(self.possible_agents[carrier])
-        for kind in (TaskKind.INTERCEPT, TaskKind.RECEIVE):
+        for kind in (TaskKind.INTERCEPT, TaskKind.RECEIVE, TaskKind.REDIRECT):
             for i, task in enumerate(self._tasks):
                 if task.kind is kind:
                     return self.possible_agents[i]

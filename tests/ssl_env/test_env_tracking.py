@@ -2,12 +2,15 @@
 
 from __future__ import annotations
 
+import dataclasses
 from typing import Any
 
+import numpy as np
 import pytest
 
 import ssl_env
 from heuristics.tracking import PassOutcome
+from ssl_env.behaviours import TaskKind
 
 OUTCOMES = {o.value for o in PassOutcome}
 
@@ -55,3 +58,40 @@ def test_pass_events_and_tracked_records_agree(source: str) -> None:
 def test_statistics_source_is_validated() -> None:
     with pytest.raises(ValueError, match="statistics_source"):
         ssl_env.parallel_env("pass_3v2", statistics_source="oracle")
+
+
+def _force_redirect(env: Any) -> None:
+    """Mark every candidate of the current decision as planned with receive mode REDIRECT."""
+    d = env._decision
+    out = d["output"]
+    batch = dataclasses.replace(out.batch, redirect=np.ones(len(out.batch), dtype=bool))
+    d["output"] = dataclasses.replace(out, batch=batch)
+
+
+def test_redirect_pass_is_redirected_not_stopped() -> None:
+    env = ssl_env.parallel_env("pass_3v2", kick_noise=0.0, decision="fixed")
+    redirected = 0
+    for seed in range(8):
+        _, infos = env.reset(seed=seed)
+        carrier = next(iter(infos.values()))["carrier"]
+        slots = env._decision["slots"][env.possible_agents.index(carrier)]
+        if not slots.valid[0]:
+            continue
+        _force_redirect(env)
+        receiver = int(env._decision["output"].batch.receiver[slots.pass_index[0]])
+        _, _, _, _, infos = env.step({carrier: 0})
+        assert env._tasks[receiver].kind is TaskKind.REDIRECT
+        assert env._tasks[receiver].aim[0] == pytest.approx(env.field.half_length)  # their goal
+        events: list[str] = []
+        while env.agents and not any(
+            e["receiver"] == receiver for e in next(iter(infos.values()))["pass_events"]
+        ):
+            _, _, _, _, infos = env.step({})
+            events += next(iter(infos.values()))["events"]
+        if "pass_received" in events:
+            # kicked on at once: counted as a shot, nobody holds the ball afterwards
+            assert events[events.index("pass_received") + 1] == "kick"
+            assert env._stats["shots"] == 1
+            assert env._stats["passes_completed"] == 1
+            redirected += 1
+    assert redirected >= 2
