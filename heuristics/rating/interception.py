@@ -611,7 +611,9 @@ class BallProfiles:
         f_start = np.where(scol == 1, t_sw[:, None], 0.0)
         f_end = np.where(scol == 0, t_sw[:, None], t_rest[:, None])
         f_valid = scol < 2
-        segs = np.stack([np.where(ch, c_start, f_start), np.where(ch, c_end, f_end)], axis=-1)
+        segs = np.empty((n, n_seg, 2))
+        segs[..., 0] = np.where(ch, c_start, f_start)
+        segs[..., 1] = np.where(ch, c_end, f_end)
         valid = np.where(ch, c_valid, f_valid)
         segs = np.where(valid[..., None], segs, 0.0)
         return cls(
@@ -750,9 +752,13 @@ def time_ranges(
     # left piece: up to the penalty area; right piece: after it
     left_end = np.where(pa_hit, np.minimum(end, p_in[:, None]), end)
     right_start = np.where(pa_hit, np.maximum(start, p_out[:, None]), end)
-    pieces = np.stack(
-        [np.stack([start, left_end], -1), np.stack([right_start, end], -1)], axis=2
-    ).reshape(n, 2 * m, 2)
+    # (np.empty and assignments: np.stack's Python-level checks cost more at tens of passes)
+    quad = np.empty((n, m, 2, 2))
+    quad[:, :, 0, 0] = start
+    quad[:, :, 0, 1] = left_end
+    quad[:, :, 1, 0] = right_start
+    quad[:, :, 1, 1] = end
+    pieces = quad.reshape(n, 2 * m, 2)
     ok = np.repeat(profiles.segment_valid, 2, axis=1) & (pieces[..., 1] > pieces[..., 0])
     times = profiles.time_by_dist(np.where(ok[..., None], pieces, 0.0).reshape(n, 4 * m))
     times = times.reshape(n, 2 * m, 2)
@@ -763,8 +769,10 @@ def time_ranges(
     ok &= (lo < dur - config.receiver_margin / v_recv) & (
         np.abs(hi - lo) > config.min_range_duration
     )
-    ranges = np.stack([lo, hi], axis=-1)
-    return np.where(ok[..., None], ranges, 0.0), ok
+    ranges = np.zeros((n, 2 * m, 2))
+    np.copyto(ranges[..., 0], lo, where=ok)
+    np.copyto(ranges[..., 1], hi, where=ok)
+    return ranges, ok
 
 
 # ---------------------------------------------------------------------------------------------
@@ -1342,7 +1350,7 @@ def _collect_jobs(
     sc_hi = np.minimum(hi, rh - tr)
     # a range shorter than both tolerances is scored at its middle only
     short = rh - rl <= tl + tr
-    mid = np.clip(0.5 * (rl + rh), lo, hi)
+    mid = np.minimum(np.maximum(0.5 * (rl + rh), lo), hi)
     sc_lo = np.where(short, mid, sc_lo)
     sc_hi = np.where(short, mid, sc_hi)
     empty = sc_hi < sc_lo  # sub-range entirely inside a tolerance band: penetration only

@@ -60,15 +60,16 @@ def pressure(
     min_x = max_x * np.minimum(source[..., 0] / half - c.source_shift, c.min_x_cap)
     tx, ty = target[..., 0], target[..., 1]
     # relative() with per-element bounds: min_x < max_x always (min_x <= 0.25·max_x).
-    x_rating = (np.clip(tx, min_x, max_x) - min_x) / (max_x - min_x)
+    x_rating = (np.minimum(np.maximum(tx, min_x), max_x) - min_x) / (max_x - min_x)
     y_dist = np.abs(np.abs(ty) - width / c.lane_width_divisor)
     y_span = width / c.y_falloff_divisor
-    y_rating = 1.0 - np.clip(y_dist, 0.0, y_span) / y_span
+    y_rating = 1.0 - np.minimum(y_dist, y_span) / y_span
     score = (
         x_rating * np.maximum(c.y_rating_floor, y_rating)
         + np.maximum(0.0, c.forward_bonus * tx) / half
     )
-    result: FloatArray = np.clip(score, 0.0, 1.0)
+    # (minimum/maximum: np.clip's dispatch costs more than the work at tens of passes)
+    result: FloatArray = np.minimum(np.maximum(score, 0.0), 1.0)
     return result
 
 
