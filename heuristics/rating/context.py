@@ -14,6 +14,7 @@ statistics, the zone grid.
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
+from functools import lru_cache
 from typing import Any
 
 import numpy as np
@@ -131,6 +132,13 @@ class ConsideredBots:
         )
 
 
+@lru_cache(maxsize=16)
+def _obstacle_config(interception: InterceptionConfig, reaction_time: float) -> InterceptionConfig:
+    """The interception config with the goal-kick obstacles' reaction time (cached: replacing
+    and validating a dataclass every frame costs more than building the robot tables)."""
+    return replace(interception, fast_reaction_time=reaction_time)
+
+
 @dataclass(frozen=True, eq=False)
 class RatingContext:
     """Everything the raters need besides the passes, built once per frame.
@@ -193,9 +201,7 @@ class RatingContext:
             v_max=bots.v_max,
             acc_max=bots.acc_max,
             is_marker=np.zeros(len(bots), dtype=bool),
-            config=replace(
-                config.interception, fast_reaction_time=config.angle_range.obstacle_reaction_time
-            ),
+            config=_obstacle_config(config.interception, config.angle_range.obstacle_reaction_time),
         )
         # same robot constants, the interception rater's teams and reaction times
         intercept = obstacles.subset(

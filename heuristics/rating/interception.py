@@ -314,8 +314,12 @@ class InterceptionBots:
         pos = np.asarray(pos, dtype=np.float64).reshape(-1, 2)
         vel = np.asarray(vel, dtype=np.float64).reshape(-1, 2)
         k = pos.shape[0]
-        v_max = np.broadcast_to(np.asarray(v_max, dtype=np.float64), (k,))
-        acc = np.broadcast_to(np.asarray(acc_max, dtype=np.float64), (k,))
+        v_max = np.asarray(v_max, dtype=np.float64)
+        if v_max.shape != (k,):  # (broadcast_to only when needed: it is slow at small k)
+            v_max = np.broadcast_to(v_max, (k,))
+        acc = np.asarray(acc_max, dtype=np.float64)
+        if acc.shape != (k,):
+            acc = np.broadcast_to(acc, (k,))
         speed = np.hypot(vel[:, 0], vel[:, 1])
         moving = speed > 1e-9
         direction = np.where(moving[:, None], vel / np.where(moving, speed, 1.0)[:, None], 0.0)
