@@ -78,3 +78,41 @@ def test_uncovered_ranges_with_no_relevant_circle() -> None:
     # nothing covers the goal: one range, the whole goal, per origin
     assert u.valid.sum(axis=1).tolist() == [1, 1]
     np.testing.assert_allclose(u.width[u.valid], u.full_width)
+
+
+@pytest.mark.parametrize(
+    ("key", "value", "col"),
+    [
+        ("source", np.nan, 0),
+        ("target", np.inf, 1),
+        ("kick_vel", -np.inf, 2),
+        ("kick_speed", np.nan, None),
+        ("kick_speed", -1.0, None),
+        ("duration", np.inf, None),
+        ("duration", -0.5, None),
+        ("receiving_speed", np.nan, None),
+        ("preparation_time", np.nan, None),
+        ("preparation_time", -0.1, None),
+        ("shooter", -1, None),
+        ("receiver", 99, None),
+    ],
+)
+def test_rate_all_names_the_bad_field_of_a_batch(key: str, value: float, col: int | None) -> None:
+    import dataclasses
+
+    from heuristics.rating import RatingContext
+    from heuristics.rating.registry import rate_all
+    from tests.heuristics.test_rating_support import random_passes
+
+    world, batch = random_passes(np.random.default_rng(6), 6)
+    ctx = RatingContext.build(world)
+    rate_all(batch, ctx)  # the unmodified batch is fine
+    arr = np.array(getattr(batch, key))
+    # the last pass, so that a NaN is not the first value any reduction sees
+    if col is None:
+        arr[-1] = value
+    else:
+        arr[-1, col] = value
+    bad = dataclasses.replace(batch, **{key: arr})
+    with pytest.raises(ValueError, match=f"batch.{key}"):
+        rate_all(bad, ctx)
