@@ -14,7 +14,9 @@ median CPU time of the process (``time.process_time``: robust against time stole
 processes on a loaded machine, which the wall time is not), the median number of rated passes,
 and the median wall time per stage (generation, filters, creation, rating, selection) as
 measured inside the pipeline, then the median time of each rater on the rated passes. Run:
-``python bench/pipeline.py [--worlds 200] [--seed 0] [--repeats 3] [--check] [--profile NAME]``;
+``python bench/pipeline.py [--worlds 200] [--seed 0] [--repeats 3] [--cpu-stages] [--check]
+[--profile NAME]``; ``--cpu-stages`` measures the stage columns with the process CPU clock
+(best of the repeats per stage; robust on a loaded machine);
 ``--check`` exits with status 1 when a (wall-time) median misses its target; ``--profile``
 prints the top functions of a cProfile run of that set-up instead.
 """
@@ -76,10 +78,13 @@ def worlds(name: str, n: int, seed: int) -> list[WorldState]:
     ]
 
 
-def run_setup(name: str, n: int, seed: int, repeats: int = 3) -> dict[str, float]:
-    """Time one set-up; returns medians over worlds of the best of ``repeats`` runs."""
+def run_setup(
+    name: str, n: int, seed: int, repeats: int = 3, cpu_stages: bool = False
+) -> dict[str, float]:
+    """Time one set-up; returns medians over worlds of the best of ``repeats`` runs (stage
+    times by the process CPU clock with ``cpu_stages``, else wall time)."""
     _, _, _, config, target = SETUPS[name]
-    pipeline = PassPipeline(config())
+    pipeline = PassPipeline(config(), clock=time.process_time if cpu_stages else None)
     scenes = worlds(name, n, seed)
     for world in scenes[:5]:  # warm-up (imports, caches)
         pipeline.run(world, rng=np.random.default_rng(0))
@@ -89,10 +94,12 @@ def run_setup(name: str, n: int, seed: int, repeats: int = 3) -> dict[str, float
         # Best of ``repeats`` identical runs per world: the machine is shared, and the minimum
         # filters out time stolen by other processes (same seed, so the same work each time).
         best, best_cpu, best_out = np.inf, np.inf, None
+        outs = []
         for _ in range(repeats):
             rng = np.random.default_rng(seed + i)
             c0, t0 = time.process_time(), time.perf_counter()
             out = pipeline.run(world, rng=rng)
+            outs.append(out)
             elapsed, cpu = time.perf_counter() - t0, time.process_time() - c0
             best_cpu = min(best_cpu, cpu)
             if elapsed < best:
@@ -103,6 +110,8 @@ def run_setup(name: str, n: int, seed: int, repeats: int = 3) -> dict[str, float
         counts.append(len(best_out.batch))
         for s in STAGES:
             stages[s].append(best_out.timings.get(s, 0.0))
+            if cpu_stages:  # the best of the repeats per stage (CPU time is additive)
+                stages[s][-1] = min(o.timings.get(s, 0.0) for o in outs)
     result = {
         "median": float(np.median(totals)),
         "p90": float(np.percentile(totals, 90)),
@@ -154,6 +163,9 @@ def main() -> None:
     parser.add_argument("--profile", choices=list(SETUPS), help="cProfile one set-up instead")
     parser.add_argument("--check", action="store_true", help="exit 1 if a target is missed")
     parser.add_argument("--repeats", type=int, default=3, help="runs per world (best counts)")
+    parser.add_argument(
+        "--cpu-stages", action="store_true", help="stage columns in process CPU time, not wall"
+    )
     args = parser.parse_args()
     if hasattr(os, "sched_setaffinity"):
         os.sched_setaffinity(0, {min(os.sched_getaffinity(0))})  # one core
@@ -168,7 +180,7 @@ def main() -> None:
     print("|---" * (6 + len(STAGES)) + "|")
     missed = []
     for name in SETUPS:
-        r = run_setup(name, args.worlds, args.seed, args.repeats)
+        r = run_setup(name, args.worlds, args.seed, args.repeats, args.cpu_stages)
         stages = " | ".join(f"{1e3 * r[s]:.2f}" for s in STAGES)
         print(
             f"| {name} | {1e3 * r['median']:.2f} | {1e3 * r['p90']:.2f} | {1e3 * r['cpu']:.2f} | "

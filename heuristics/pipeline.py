@@ -37,7 +37,7 @@ import enum
 import time
 import types
 import typing
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Any
@@ -281,7 +281,8 @@ class PipelineOutput:
         receiver_target_filters: {robot row: k names of the failed point check, ``None`` for
             targets that passed}, aligned with ``receiver_targets``.
         circles: the receivers' generation circles, or ``None``.
-        timings: wall time per stage [s] (keys :data:`STAGES`).
+        timings: time per stage [s] (keys :data:`STAGES`), wall time unless the pipeline was
+            built with another ``clock``.
     """
 
     world: WorldState
@@ -360,11 +361,17 @@ def default_rng(world: WorldState) -> np.random.Generator:
 class PassPipeline:
     """The pass pipeline with a fixed configuration (``config=None``: the defaults)."""
 
-    def __init__(self, config: PipelineConfig | None = None) -> None:
+    def __init__(
+        self, config: PipelineConfig | None = None, *, clock: Callable[[], float] | None = None
+    ) -> None:
         config = PipelineConfig() if config is None else config
         if not isinstance(config, PipelineConfig):
             raise ValueError(f"config must be a PipelineConfig, got {type(config).__name__}")
+        if clock is not None and not callable(clock):
+            raise ValueError(f"clock must be a callable returning seconds, got {clock!r}")
         self.config = config
+        self.clock: Callable[[], float] = time.perf_counter if clock is None else clock
+        """Clock of :attr:`PipelineOutput.timings` [s] (``time.process_time`` for CPU time)."""
 
     def __repr__(self) -> str:
         return f"PassPipeline({self.config!r})"
@@ -404,7 +411,7 @@ class PassPipeline:
         prev_selected = None if previous is None else previous.selected_pass
         rejections: dict[str, int] = {}
         timings = dict.fromkeys(STAGES, 0.0)
-        clock = time.perf_counter
+        clock = self.clock
 
         def empty(origin: KickOrigin | None, reason: str | None) -> PipelineOutput:
             if reason is not None:

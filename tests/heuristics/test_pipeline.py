@@ -447,3 +447,21 @@ def test_is_reachable_times_equal_the_creators_own_receiver_times(seed: int) -> 
     np.testing.assert_array_equal(ra, rb)
     for key in PassBatch.__dataclass_fields__:
         np.testing.assert_array_equal(getattr(a, key), getattr(b, key))
+
+
+def test_stage_timings_use_the_pipeline_clock() -> None:
+    ticks = iter(range(10_000))
+    calls = []
+
+    def fake_clock() -> float:
+        calls.append(1)
+        return float(next(ticks))  # one second per reading
+
+    w = world_of(3)
+    timed = PassPipeline(clock=fake_clock).run(w, rng=np.random.default_rng(0))
+    assert calls and all(v >= 1.0 and v == int(v) for v in timed.timings.values())
+    plain = PassPipeline().run(w, rng=np.random.default_rng(0))
+    assert np.array_equal(plain.score_array, timed.score_array)  # the clock changes nothing else
+    assert all(v < 1.0 for v in plain.timings.values())
+    with pytest.raises(ValueError, match="clock"):
+        PassPipeline(clock=0.5)  # type: ignore[arg-type]
