@@ -1307,10 +1307,12 @@ def _collect_jobs(
         # circle of the centre path (centre offset in [0, v·t])
         cut = 1.0 + cfg.chip_kick_penalty * batch.is_chip
         kappa = np.take(np.maximum(1.0, cut / factor), e_pass)
-        pos_lo = profiles.position(batch.source, s_lo)  # (n, S, 2)
-        pos_hi = profiles.position(batch.source, s_hi)
-        ax, ay = np.take(pos_lo[..., 0], flat), np.take(pos_lo[..., 1], flat)
-        ex, ey = np.take(pos_hi[..., 0], flat) - ax, np.take(pos_hi[..., 1], flat) - ay
+        # both ends in one profile evaluation: (n, 2S, 2), the starts first
+        pos = profiles.position(batch.source, np.concatenate([s_lo, s_hi], axis=1))
+        px, py = pos[..., 0], pos[..., 1]
+        f_lo = e_pass * n_sub + flat  # flat = e_pass·S + e_sub, so this is e_pass·2S + e_sub
+        ax, ay = np.take(px, f_lo), np.take(py, f_lo)
+        ex, ey = np.take(px, f_lo + n_sub) - ax, np.take(py, f_lo + n_sub) - ay
         th = hi + np.take(shift, e_pair)
         t = bots.table
         # one 2-D take of the row table (a take per column costs a call each)
