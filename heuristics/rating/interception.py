@@ -80,6 +80,7 @@ over all jobs rather than over a handful of times.
 from __future__ import annotations
 
 import enum
+from collections.abc import Mapping
 from dataclasses import dataclass
 from functools import cached_property, lru_cache
 from typing import TYPE_CHECKING
@@ -107,6 +108,8 @@ _ROLLING_TOL = 1e-5
 """Kick speed [m/s] below which a flat ball counts as already rolling (spec: 0.01 mm/s)."""
 _PRUNE_MIN_JOBS = 400
 """Jobs from which on :func:`_prune` runs (below, its extra evaluation costs more than it saves)."""
+_ONE_TAKE_MAX = 2048
+"""Up to this many jobs the skip bound gathers the whole robot table in one take."""
 _COUNT_BROADCAST_MAX = 8192
 """Up to this many (time, segment) pairs :func:`_count_reached` compares in one broadcast."""
 
@@ -259,6 +262,8 @@ class InterceptionConfig:
     _VB,
 ) = range(23)
 _N_BOT_COLS = 23
+_SKIP_COLS = (_SPEED, _PX, _PY, _DX, _DY, _R_FAST, _V0, _VF, _VB, _T1F, _T1B, _H1F, _H1B)
+"""Robot-table rows the skip bound uses."""
 
 
 def _trapz(v0: FloatArray, v_max: FloatArray, s3: float, a: FloatArray) -> tuple[FloatArray, ...]:
@@ -445,8 +450,9 @@ def _fast_radius(table: FloatArray, rows: IntArray, t_h: FloatArray) -> FloatArr
     return result
 
 
-def _fast_radius_rows(q: FloatArray, t_h: FloatArray) -> FloatArray:
-    """:func:`_fast_radius` on gathered rows ``q`` (C, E) of the transposed table (same values)."""
+def _fast_radius_rows(q: Mapping[int, FloatArray] | FloatArray, t_h: FloatArray) -> FloatArray:
+    """:func:`_fast_radius` on gathered rows ``q`` (C, E) of the transposed table, or a mapping
+    of the rows used (same values)."""
     tm = np.maximum(t_h - q[_R_FAST], 0.0)
     v0, vf, vb = q[_V0], q[_VF], q[_VB]
     t1f, t1b = q[_T1F], q[_T1B]
@@ -1315,8 +1321,13 @@ def _collect_jobs(
         ex, ey = np.take(px, f_lo + n_sub) - ax, np.take(py, f_lo + n_sub) - ay
         th = hi + np.take(shift, e_pair)
         t = bots.table
-        # one 2-D take of the row table (a take per column costs a call each)
-        cols = np.take(bots.table_t, e_bot, axis=1)
+        # small batches: one 2-D take of the row table (a take per column costs a call each);
+        # large ones: only the rows used (the others would be copied for nothing)
+        cols: Mapping[int, FloatArray] | FloatArray
+        if e_bot.size <= _ONE_TAKE_MAX:
+            cols = np.take(bots.table_t, e_bot, axis=1)
+        else:
+            cols = {c: np.take(bots.table_t[c], e_bot) for c in _SKIP_COLS}
         half = 0.5 * cols[_SPEED] * th
         mx = cols[_PX] + cols[_DX] * half
         my = cols[_PY] + cols[_DY] * half

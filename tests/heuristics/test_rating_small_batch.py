@@ -116,3 +116,19 @@ def test_rate_all_names_the_bad_field_of_a_batch(key: str, value: float, col: in
     bad = dataclasses.replace(batch, **{key: arr})
     with pytest.raises(ValueError, match=f"batch.{key}"):
         rate_all(bad, ctx)
+
+
+@pytest.mark.parametrize("seed", [7, 8])
+def test_small_and_large_batch_gathers_give_the_same_scores(
+    seed: int, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from heuristics.rating import RatingContext
+    from tests.heuristics.test_rating_support import random_passes
+
+    world, batch = random_passes(np.random.default_rng(seed), 40)
+    ctx = RatingContext.build(world)
+    small = itc.interception_scores(batch, ctx)
+    assert np.any((small > 0) & (small < 1))
+    monkeypatch.setattr(itc, "_ONE_TAKE_MAX", -1)
+    monkeypatch.setattr(itc, "_COUNT_BROADCAST_MAX", -1)
+    np.testing.assert_array_equal(itc.interception_scores(batch, ctx), small)
