@@ -376,14 +376,14 @@ def _bisect_alpha(
     alpha = result.copy()  # α of each working column (steps past the tables)
     # contiguous copies: strided or zero-stride (broadcast) operands slow every ufunc down;
     # s0, s1, v0 stacked (3, 2, 1, m) so that one product mirrors all three by d
-    svs = np.stack([np.ascontiguousarray(x) for x in (s0, s1, v0)])[:, :, None]
+    svs = np.array([s0, s1, v0], dtype=np.float64)[:, :, None]  # (a contiguous copy)
     s0, s1, v0 = svs
     dist = s1 - s0
     half_v0 = 0.5 * v0
     h = half_v0 * np.abs(v0)
     q = half_v0 * v0
     # (2 [v_max, a_max], 1, 1, m): one product gives both limits of both axes
-    limits = np.stack([np.ascontiguousarray(v_max), np.ascontiguousarray(a_max)])[:, None, None]
+    limits = np.array([v_max, a_max], dtype=np.float64)[:, None, None]
     n_steps = len(_INCREMENTS)
     step = 0
     active = np.ones(m, dtype=bool)  # columns of the working set still iterating
@@ -1106,9 +1106,9 @@ def _times_2d(
     shape = s0_.shape[:-1]
     v0_ = _adapt_vel_2d(v0_, vm)
     _, total = _bisect_alpha(
-        np.moveaxis(s0_, -1, 0).reshape(2, -1),
-        np.moveaxis(s1_, -1, 0).reshape(2, -1),
-        np.moveaxis(v0_, -1, 0).reshape(2, -1),
+        s0_.reshape(-1, 2).T,  # (2, n) views; _bisect_alpha copies them contiguously
+        s1_.reshape(-1, 2).T,
+        v0_.reshape(-1, 2).T,
         vm.reshape(-1),
         am.reshape(-1),
         asynchronous=False,
