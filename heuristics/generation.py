@@ -260,8 +260,8 @@ def interception(
         np.repeat(r_pos, m, axis=0),
         spot.reshape(-1, 2),
         np.repeat(world.our_vel[robots], m, axis=0),
-        np.broadcast_to(np.float64(lim.v_max), (c * m,)),
-        np.broadcast_to(np.float64(lim.acc_max), (c * m,)),
+        np.full(c * m, lim.v_max),
+        np.full(c * m, lim.acc_max),
     ).reshape(c, m)
     # already touching the ball counts as reached
     t_robot = np.where(norm <= reach, 0.0, t_robot)

@@ -450,6 +450,22 @@ def _chip_tables(ball: BallParams, chip_angle: float) -> tuple[FloatArray, ...]:
     return v_threshold, cum_time, cum_dist, hop_speed
 
 
+_LAST_CHIP_TABLES: list[tuple[BallParams, float, tuple[FloatArray, ...]]] = []
+
+
+def _chip_tables_of(ball: BallParams, chip_angle: float) -> tuple[FloatArray, ...]:
+    """:func:`_chip_tables` with a one-entry identity cache in front (the pipeline asks for the
+    same ball object several times per frame; hashing the dataclass costs more than the look-up).
+    """
+    if _LAST_CHIP_TABLES:
+        last_ball, last_angle, tables = _LAST_CHIP_TABLES[0]
+        if last_ball is ball and last_angle == chip_angle:
+            return tables
+    tables = _chip_tables(ball, chip_angle)
+    _LAST_CHIP_TABLES[:] = [(ball, chip_angle, tables)]
+    return tables
+
+
 def chip_travel(
     distance: FloatArray,
     kick_speed: FloatArray,
@@ -472,7 +488,7 @@ def chip_travel(
     p = _ball_params(ball)
     d = np.asarray(distance, dtype=np.float64)
     v = np.maximum(np.asarray(kick_speed, dtype=np.float64), 1e-12)
-    v_thr, cum_t, cum_d, hop_v = _chip_tables(p, float(chip_angle))
+    v_thr, cum_t, cum_d, hop_v = _chip_tables_of(p, float(chip_angle))
     # real hops (higher than min_hop_height), and the hop in which the ball passes d
     n_hops = np.minimum(np.searchsorted(v_thr, v), _MAX_HOPS)
     hop = np.minimum(np.searchsorted(cum_d, d / (v * v), side="right") - 1, n_hops)
@@ -900,7 +916,7 @@ def _chip_search(
         return desired, t_desired, s_desired
     idx = np.flatnonzero(need)
     dd, vd, g = distance[idx], desired[idx], goal[idx]
-    v_thr, cum_t, cum_d, hop_v = _chip_tables(ball, float(chip_angle))
+    v_thr, cum_t, cum_d, hop_v = _chip_tables_of(ball, float(chip_angle))
     j_max = min(int(np.searchsorted(v_thr, float(vd.max()))) + 1, _MAX_HOPS)
     j = np.arange(j_max + 1)
     h, ct, cd = hop_v[j], cum_t[j], cum_d[j]
