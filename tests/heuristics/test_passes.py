@@ -469,3 +469,18 @@ def test_pass_creator_equals_the_checked_create_passes(moving: bool) -> None:
         for name in expected.__dataclass_fields__:
             got, want = getattr(batch, name), getattr(expected, name)
             assert got.dtype == want.dtype and np.array_equal(got, want), name
+
+
+def test_chip_tables_identity_cache_follows_the_ball() -> None:
+    from heuristics.passes import _chip_tables, _chip_tables_of
+
+    a, b = BallParams(), BallParams(chip_damping_z=0.5)
+    first = _chip_tables_of(a, math.pi / 4)
+    assert _chip_tables_of(a, math.pi / 4) is first
+    other = _chip_tables_of(b, math.pi / 4)
+    assert not np.array_equal(other[0], first[0])
+    assert all(
+        np.array_equal(x, y) for x, y in zip(other, _chip_tables(b, math.pi / 4), strict=True)
+    )
+    steeper = _chip_tables_of(b, math.pi / 3)
+    assert not np.array_equal(steeper[1], other[1])
