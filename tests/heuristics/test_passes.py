@@ -474,7 +474,8 @@ def test_pass_creator_equals_the_checked_create_passes(moving: bool) -> None:
 def test_chip_tables_identity_cache_follows_the_ball() -> None:
     from heuristics.passes import _chip_tables, _chip_tables_of
 
-    a, b = BallParams(), BallParams(chip_damping_z=0.5)
+    a = BallParams()
+    b = BallParams(chip_damping_z=0.5 * a.chip_damping_z + 0.2)
     first = _chip_tables_of(a, math.pi / 4)
     assert _chip_tables_of(a, math.pi / 4) is first
     other = _chip_tables_of(b, math.pi / 4)
