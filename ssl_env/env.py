@@ -58,9 +58,26 @@ pass is always among the carrier's slots). Masked actions are executed as hold; 
 Rewards
 -------
 One team reward for all agents: Σ weight · component over the named components ``goal``,
-``conceded``, ``pass_completed``, ``possession_lost``, ``ball_out`` (counts) and ``time_held``
-(seconds); weights per scenario (:class:`~ssl_env.scenarios.RewardWeights`, override with
-``reward={...}``). ``info[agent]["reward_components"]`` holds the weighted components.
+``conceded``, ``pass_completed``, ``possession_lost``, ``ball_out`` (counts), ``time_held`` and
+``time_elapsed`` (seconds); weights per scenario (:class:`~ssl_env.scenarios.RewardWeights`,
+override with ``reward={...}``). ``info[agent]["reward_components"]`` holds the weighted
+components.
+
+==================================  ====  ========  =========  ====  ========  =========  ========
+scenario                            goal  conceded  pass_comp  lost  ball_out  time_held  time_ela
+==================================  ====  ========  =========  ====  ========  =========  ========
+pass_3v2, attack_4v3, freekick_4v4  1     -1        0.1        -1    -1        0          -0.05
+keepaway_3v2                        0     0         0          0     0         1          0
+game_6v6, game_11v11                1     -1        0.02       -0.1  -0.1      0          0
+==================================  ====  ========  =========  ====  ========  =========  ========
+
+(``pass_comp`` = ``pass_completed``, ``lost`` = ``possession_lost``, ``time_ela`` =
+``time_elapsed``, per second.)
+
+The ``time_elapsed`` weight of the attack scenarios (v0, issue: the reward could be gamed) makes
+running out the clock cost as much as losing the ball: always-hold used to score 0 on
+pass_3v2 (every episode truncated) and beat the heuristic team (-0.48 on 20 seeds); now it
+scores -1.0 and the heuristic -0.61.
 
 Starting state
 --------------
@@ -131,6 +148,10 @@ Version history
 * v0 (issue 6): pass statistics from the pass tracker on the observed ball (option
   ``statistics_source``); ``info["pass_events"]`` / ``info["tracked_passes"]``; ground-truth pass
   success by the spec §11 rule (was: any reception by the intended receiver).
+* v0 (redirects): a pass planned with receive mode REDIRECT is redirected one-touch at their goal
+  by its receiver (was: always stopped).
+* v0 (reward): reward component ``time_elapsed`` [s], weight -0.05 in pass_3v2, attack_4v3 and
+  freekick_4v4 (always-hold no longer beats attacking; table above).
 """
 
 from __future__ import annotations
@@ -718,6 +739,7 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
                 t.ball_out += 1
                 self._stats["ball_out"] += counting
             self._end("left_region")
+        t.time_elapsed += FRAME_DT
         if self._control == "blue" and (sim.possession is None or sim.possession[0] == "blue"):
             t.time_held += FRAME_DT
             self._stats["possession_time"] += FRAME_DT * counting

@@ -17,7 +17,7 @@ from ssl_env.scenarios import RewardWeights
 class StepTally:
     """Raw reward components accumulated over one decision step (see :class:`RewardWeights`).
 
-    Counts are events in the step; ``time_held`` is in seconds.
+    Counts are events in the step; ``time_held`` and ``time_elapsed`` are in seconds.
     """
 
     goal: float = 0.0
@@ -26,6 +26,7 @@ class StepTally:
     possession_lost: float = 0.0
     ball_out: float = 0.0
     time_held: float = 0.0
+    time_elapsed: float = 0.0
 
     def as_dict(self) -> dict[str, float]:
         """Component name → raw value."""

@@ -33,6 +33,12 @@ OPPONENT_PROFILES = ("interceptor", "passive", "marker", "zone", "keeper")
 """Scripted opponent profiles an opponent slot may draw from (see :mod:`ssl_env.opponents`)."""
 
 DECISION_MODES = ("event", "fixed")
+ATTACK_TIME_WEIGHT = -0.05
+"""Reward per simulated second in the attack scenarios (pass_3v2, attack_4v3, freekick_4v4):
+without it a team that always holds the ball scores 0 (the clock runs out) and beats attacking
+play, whose possession losses cost -1 (measured: hold 0.0, heuristic -0.48 on 20 seeds of
+pass_3v2); with it holding for a whole episode costs -1 as well."""
+
 STATISTICS_SOURCES = ("tracker", "ground_truth")
 START_KINDS = ("attack", "keepaway", "free_kick", "kickoff")
 
@@ -49,6 +55,9 @@ class RewardWeights:
         possession_lost: times the opponents gained control of the ball (count).
         ball_out: times the ball left the field, or the scenario's region, last touched by us.
         time_held: time our team had the ball at a dribbler or in a pass between us [s].
+        time_elapsed: simulated time that passed [s]; a negative weight in the attack scenarios
+            (``pass_3v2``, ``attack_4v3``, ``freekick_4v4``) makes running out the clock with
+            the ball cost as much as losing it, so always-hold no longer beats attacking.
     """
 
     goal: float = 1.0
@@ -57,6 +66,7 @@ class RewardWeights:
     possession_lost: float = -1.0
     ball_out: float = -1.0
     time_held: float = 0.0
+    time_elapsed: float = 0.0
 
     def __post_init__(self) -> None:
         for key in self.__dataclass_fields__:
@@ -340,7 +350,7 @@ _PRESETS: dict[str, ScenarioConfig] = {
         start_region=(0.3, 3.2, -2.6, 2.6),
         region=(0.0, 4.5, -3.0, 3.0),
         max_episode_time=20.0,
-        reward=RewardWeights(pass_completed=0.1),
+        reward=RewardWeights(pass_completed=0.1, time_elapsed=ATTACK_TIME_WEIGHT),
     ),
     "keepaway_3v2": ScenarioConfig(
         name="keepaway_3v2",
@@ -371,7 +381,7 @@ _PRESETS: dict[str, ScenarioConfig] = {
         start_region=(0.3, 4.0, -4.0, 4.0),
         region=(0.0, 6.0, -4.5, 4.5),
         max_episode_time=25.0,
-        reward=RewardWeights(pass_completed=0.1),
+        reward=RewardWeights(pass_completed=0.1, time_elapsed=ATTACK_TIME_WEIGHT),
     ),
     "freekick_4v4": ScenarioConfig(
         name="freekick_4v4",
@@ -385,7 +395,7 @@ _PRESETS: dict[str, ScenarioConfig] = {
         start_region=(0.5, 4.0, -4.0, 4.0),
         region=(0.0, 6.0, -4.5, 4.5),
         max_episode_time=20.0,
-        reward=RewardWeights(pass_completed=0.1),
+        reward=RewardWeights(pass_completed=0.1, time_elapsed=ATTACK_TIME_WEIGHT),
     ),
     "game_6v6": ScenarioConfig(
         name="game_6v6",

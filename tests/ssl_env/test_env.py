@@ -341,7 +341,10 @@ def test_goal_terminates_a_scenario_with_the_goal_reward() -> None:
     rewards, terms, infos = _score_a_goal(env)
     assert terms["blue_0"] and infos["blue_0"]["end_reason"] == "goal"
     assert infos["blue_0"]["tally"]["goal"] == 1
-    assert rewards["blue_0"] >= env.config.reward.goal - 1e-9
+    # the step's time_elapsed component (negative in the attack scenarios) comes on top
+    elapsed = infos["blue_0"]["reward_components"]["time_elapsed"]
+    assert elapsed <= 0.0
+    assert rewards["blue_0"] >= env.config.reward.goal + elapsed - 1e-9
     assert infos["blue_0"]["stats"]["goals"] == 1
 
 
