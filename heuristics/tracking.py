@@ -101,6 +101,9 @@ class TrackingConfig:
     stopped_speed: float = 0.05
     timeout_after_duration: float = 1.5
     shooter_release_time: float = 0.25
+    touch_speed_drop: float = 0.15
+    touch_direction_change: float = float(np.deg2rad(8.0))
+    touch_min_speed: float = 0.3
 
     def __post_init__(self) -> None:
         for key in self.__dataclass_fields__:
@@ -620,6 +623,22 @@ class PassTracker:
                 best = ("theirs", i)
         return best
 
+    def _ball_disturbed(self, world: WorldState) -> bool:
+        """Whether the observed ball changed its motion since the last frame (a touch): slowed
+        down by more than ``touch_speed_drop``, turned by more than ``touch_direction_change``,
+        or is nearly at rest. A ball that merely rolls past a robot is not disturbed."""
+        c = self.config
+        if self._prev_ball is None:
+            return True
+        v, pv = world.ball_vel, np.array(self._prev_ball[3:])
+        speed, prev_speed = float(np.hypot(*v)), float(np.hypot(*pv))
+        if speed < c.touch_min_speed or prev_speed < 1e-6:
+            return True
+        if speed < (1.0 - c.touch_speed_drop) * prev_speed:
+            return True
+        turn = abs(float(normalize_angle(np.arctan2(v[1], v[0]) - np.arctan2(pv[1], pv[0]))))
+        return turn > c.touch_direction_change
+
     def _check_end(self, world: WorldState, new_kick: KickEvent | None) -> TrackedPass | None:
         assert self._ongoing is not None
         c = self.config
@@ -629,6 +648,12 @@ class PassTracker:
         age = now - og.kick.time
         shooter_free = age < c.shooter_release_time
         contact = self._contact(world, exclude_shooter=og.kick.kicker if shooter_free else None)
+        # Only the intended receiver's dribbler ends a pass by proximity alone; any other robot
+        # has to actually touch the ball (its motion changes), since a pass often rolls past an
+        # opponent or a teammate within a few centimetres.
+        bystander = contact is not None and contact != ("ours", p.receiver) and new_kick is None
+        if bystander and not self._ball_disturbed(world):
+            contact = None
         if new_kick is not None and contact is None:
             contact = ("ours", new_kick.kicker)
         outcome: PassOutcome | None = None
