@@ -459,6 +459,9 @@ def make_config(
 ) -> ScenarioConfig:
     """The preset ``scenario`` (a name in :data:`SCENARIOS` or a config) with ``overrides``.
 
+    Besides the :class:`ScenarioConfig` fields, ``opponent_profile=NAME`` makes every opponent
+    but the keeper play profile ``NAME`` (``interceptor``, ``passive``, ``marker``, ``zone``).
+
     Raises:
         ValueError: unknown scenario name or override key (the message lists the accepted ones),
             or an override value the config rejects.
@@ -471,6 +474,17 @@ def make_config(
         raise ValueError(f"unknown scenario {scenario!r}; accepted: {sorted(SCENARIOS)}")
     if not overrides:
         return base
+    profile = overrides.pop("opponent_profile", None)
+    if profile is not None:
+        # every opponent except the keeper plays this profile (the scenario's role mix otherwise)
+        if profile not in OPPONENT_PROFILES or profile == "keeper":
+            field_players = [p for p in OPPONENT_PROFILES if p != "keeper"]
+            raise ValueError(f"opponent_profile must be one of {field_players}, got {profile!r}")
+        n_yellow = int(overrides.get("n_yellow", base.n_yellow))
+        keeper = bool(overrides.get("yellow_keeper", base.yellow_keeper))
+        overrides["opponents"] = tuple(
+            ("keeper",) if (i == 0 and keeper) else (profile,) for i in range(n_yellow)
+        )
     try:
         return base.replace(**overrides)
     except TypeError as exc:  # e.g. a wrongly typed nested value caught by dataclasses
