@@ -152,6 +152,10 @@ Version history
   by its receiver (was: always stopped).
 * v0 (reward): reward component ``time_elapsed`` [s], weight -0.05 in pass_3v2, attack_4v3 and
   freekick_4v4 (always-hold no longer beats attacking; table above).
+* v0 (keepaway): keepaway_3v2 has no shoot action (``allow_shoot=False``) and only passes to
+  targets inside the play region are candidates (``candidates_in_region=True``); before, the
+  heuristic carrier shot at once and most episodes ended by the ball leaving the region.
+* v0 (opponents): ``opponent_profile=NAME`` override (every opponent but the keeper plays NAME).
 """
 
 from __future__ import annotations
@@ -233,6 +237,22 @@ _STATS = (
     "ball_out",
     "possession_time",
 )
+
+
+REGION_CANDIDATE_MARGIN = 0.3
+"""Candidate pass targets stay this far [m] inside the play region (``candidates_in_region``)."""
+
+
+def _inside_region(
+    points: NDArray[np.float64], region: tuple[float, float, float, float], margin: float
+) -> NDArray[np.bool_]:
+    """(n,) whether points (n, 2) lie inside ``region`` shrunk by ``margin``."""
+    x0, x1, y0, y1 = region
+    x, y = points[:, 0], points[:, 1]
+    inside: NDArray[np.bool_] = (
+        (x >= x0 + margin) & (x <= x1 - margin) & (y >= y0 + margin) & (y <= y1 - margin)
+    )
+    return inside
 
 
 class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
@@ -953,6 +973,24 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
         batch = output.batch
         scores = np.asarray(output.score_array, dtype=np.float64).reshape(len(batch), N_RATINGS)
         selected = output.selected
+        shooters = batch.shooter
+        if cfg.candidates_in_region and cfg.region is not None and len(batch):
+            # Passes out of the play region end the episode, so they are no candidates; the phase
+            # selector then chooses among the passes that stay inside (same rule for every agent).
+            inside = _inside_region(batch.target, cfg.region, REGION_CANDIDATE_MARGIN)
+            shooters = np.where(inside, batch.shooter, -1)
+            if selected is not None and not inside[selected]:
+                from heuristics.selection import select  # the pipeline is imported lazily
+
+                keep = np.flatnonzero(inside)
+                sub, _ = select(
+                    batch.take(keep),
+                    {r: v[keep] for r, v in output.scores.items()},
+                    world.game_state,
+                    self._selected_pass,
+                    self._pipeline.config.selection,
+                )
+                selected = None if sub is None else int(keep[sub])
         self._selected_pass = None if selected is None else batch.get(int(selected))
         shoot_score, shoot_target = 0.0, self.field.their_goal_center
         if carrier is not None:
@@ -967,7 +1005,7 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
                     carrier_slots(
                         scores,
                         batch.target,
-                        batch.shooter,
+                        shooters,
                         i,
                         selected,
                         cfg.n_candidates,

@@ -128,6 +128,8 @@ class ScenarioConfig:
         shoot_threshold: direct-shot score at which the heuristic behaviour shoots.
         allow_shoot: whether the carrier's shoot action exists (False in keepaway, where there
             is no goal to play for and a shot only leaves the region).
+        candidates_in_region: only passes with targets inside ``region`` (0.3 m margin) are
+            candidates, and the phase selector chooses among those (keepaway).
         reward: reward weights (a :class:`RewardWeights` or a mapping of overrides).
         kick_noise: relative standard deviation of the kick speed and absolute one of the kick
             direction [rad], passed to the physics.
@@ -165,6 +167,7 @@ class ScenarioConfig:
     n_candidates: int = 8
     shoot_threshold: float = 0.5
     allow_shoot: bool = True
+    candidates_in_region: bool = False
     reward: RewardWeights = dataclasses.field(default_factory=RewardWeights)
     kick_noise: float = 0.02
     opponent_speed: float = 1.0
@@ -365,6 +368,7 @@ _PRESETS: dict[str, ScenarioConfig] = {
         region=_keepaway_region(),
         max_episode_time=60.0,
         allow_shoot=False,
+        candidates_in_region=True,
         reward=RewardWeights(
             goal=0.0, conceded=0.0, possession_lost=0.0, ball_out=0.0, time_held=1.0
         ),
