@@ -13,10 +13,10 @@ import time
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
-import numpy as np  # noqa: E402
+import numpy as np
 
-from heuristics.bang_bang import BangBang2DBatch  # noqa: E402
-from heuristics.ball import BallParams, ChipBallTrajectory, FlatBallTrajectory  # noqa: E402
+from heuristics.ball import BallParams, ChipBallTrajectory, FlatBallTrajectory
+from heuristics.bang_bang import BangBang2DBatch
 
 
 def best_of(fn: object, repeat: int = 5) -> float:
