@@ -1347,6 +1347,10 @@ class Simulation:
         if g == self._holder or (self._pending is not None and self._pending[1] == g):
             arbiter.process_collision = False
             return
+        # pymunk keeps a False set in begin (or an earlier pre_solve) for the whole contact:
+        # a ball captured and then dropped while still touching (the soak's ball 4.4 cm inside
+        # its robot for several frames) must get its contact back, so decide every step
+        arbiter.process_collision = True
         if self._holder is not None:
             return  # pressing on another robot's held ball: plain contact
         if self._pending is not None:

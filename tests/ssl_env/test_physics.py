@@ -581,3 +581,30 @@ def test_world_state_is_cached_within_a_frame_only() -> None:
     assert sim.world_state("blue") is not a
     sim.place_ball([1.0, 1.0])
     np.testing.assert_allclose(sim.world_state("blue").ball_pos, [1.0, 1.0])
+
+
+def test_ball_dropped_while_pressed_into_its_holder_is_pushed_out() -> None:
+    """Regression (soak, 4.4 cm overlap for ~6 frames): an opponent pressed a held ball into
+    its holder, so a ball-holder contact began, disabled while held; the blocked hold dropped
+    the ball and the robot kept dribbling forward. pymunk keeps ``process_collision = False``
+    for a contact's lifetime, so the dropped ball passed into the robot. The press and the
+    blocked hold are crafted here (ball nudged 4 mm into the front, then the drop a blocked
+    hold makes); the contact must push the ball out at once."""
+    sim = Simulation(FIELD, 1, 0)
+    sim.reset(ball_at_front(), [[0.0, 0.0]], NONE)
+    sim.set_command("blue", 0, RobotCommand((0.0, 0.0), 0.0, dribble=True))
+    run(sim, 10)
+    assert sim.possession == ("blue", 0)
+    sim.set_command("blue", 0, RobotCommand((1.0, 0.0), 0.0, dribble=True, max_speed=1.0))
+    run(sim, 5)
+    # crafted through internals: the pressed contact and the drop a blocked hold makes
+    ball = sim._ball
+    x, y = ball.position
+    ball.position = (x - 0.0005 - 0.004, y)
+    sim._space.step(1e-4)  # the contact begins while held, disabled
+    sim._drop(0)
+    assert sim.possession is None
+    for _ in range(40):
+        sim.step(rng())
+        depth = ball_depth_in_robot(sim.robot_pos("blue")[0], 0.0, sim.ball_pos)
+        assert depth < 0.01
