@@ -191,9 +191,24 @@ class Renderer:
             self._window = None
 
 
+MACRO_BLOCK = 16
+"""H.264 encodes 16 x 16 pixel blocks; MP4 frames are padded to a multiple of it."""
+
+
+def _pad_to_macro_blocks(frames: NDArray[np.uint8]) -> NDArray[np.uint8]:
+    """(T, H, W, 3) frames padded at the bottom/right edge (edge pixels repeated) to multiples of
+    :data:`MACRO_BLOCK`, so the encoder neither rescales (blurring the field lines) nor warns."""
+    _, h, w, _ = frames.shape
+    pad_h, pad_w = -h % MACRO_BLOCK, -w % MACRO_BLOCK
+    if pad_h == 0 and pad_w == 0:
+        return frames
+    return np.pad(frames, ((0, 0), (0, pad_h), (0, pad_w), (0, 0)), mode="edge")
+
+
 def write_video(frames: Sequence[Frame], path: str | Path, fps: float = 30.0) -> Path:
-    """Write frames (each (H, W, 3) uint8) to ``path``: ``.gif`` (pillow) or ``.mp4`` (needs the
-    ``imageio-ffmpeg`` package). Returns the path."""
+    """Write frames (each (H, W, 3) uint8) to ``path``: ``.gif`` (pillow) or ``.mp4``
+    (H.264 through the ``imageio-ffmpeg`` package of the ``render`` extra; frames are padded to
+    multiples of 16 pixels). Returns the path."""
     path = Path(path)
     if not frames:
         raise ValueError("write_video needs at least one frame")
@@ -206,11 +221,26 @@ def write_video(frames: Sequence[Frame], path: str | Path, fps: float = 30.0) ->
         iio.imwrite(path, np.stack(frames), duration=1000.0 / fps, loop=0)
         return path
     try:
-        iio.imwrite(path, np.stack(frames), fps=fps, codec="libx264", plugin="FFMPEG")
-    except (ImportError, ValueError, RuntimeError) as exc:
+        import imageio_ffmpeg
+    except ImportError as exc:
         raise ValueError(
             f"writing {suffix} needs the imageio-ffmpeg package ({exc}); write a .gif instead"
         ) from exc
+    video = _pad_to_macro_blocks(np.stack(frames))
+    # The encoder process is driven directly so that its pipes are closed deterministically.
+    writer = imageio_ffmpeg.write_frames(
+        str(path),
+        (video.shape[2], video.shape[1]),
+        fps=fps,
+        codec="libx264",
+        macro_block_size=MACRO_BLOCK,
+    )
+    writer.send(None)
+    try:
+        for frame in video:
+            writer.send(np.ascontiguousarray(frame))
+    finally:
+        writer.close()
     return path
 
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import subprocess
 from pathlib import Path
 
 os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
@@ -79,9 +80,31 @@ def test_gif_writer_round_trips(tmp_path: Path) -> None:
         write_video([], tmp_path / "empty.gif")
 
 
-def test_record_episode_writes_a_gif(tmp_path: Path) -> None:
+def test_mp4_writer_round_trips_and_keeps_the_picture(tmp_path: Path) -> None:
+    import imageio_ffmpeg
+
+    # Odd sizes: the writer pads to 16-pixel blocks instead of rescaling the picture.
+    frames = [np.full((21, 31, 3), v, dtype=np.uint8) for v in (0, 120, 250, 60)]
+    frames[1][5:10, 5:10] = (255, 0, 0)
+    path = write_video(frames, tmp_path / "clip.mp4", fps=10)
+    # Decoded with the packaged ffmpeg binary (imageio's reader leaks its pipes at exit).
+    decode = ["-v", "error", "-i", str(path), "-f", "rawvideo", "-pix_fmt", "rgb24", "pipe:1"]
+    raw = subprocess.run(
+        [imageio_ffmpeg.get_ffmpeg_exe(), *decode],
+        check=True,
+        capture_output=True,
+    ).stdout
+    back = np.frombuffer(raw, np.uint8).reshape(-1, 32, 32, 3)
+    assert back.shape == (4, 32, 32, 3)
+    # Lossy codec: flat grey levels survive within a few per cent; the red square stays red.
+    assert np.allclose(back[:, 17, 25, 0], [0, 120, 250, 60], atol=12)
+    assert back[1, 7, 7, 0] > 180 and back[1, 7, 7, 1] < 80
+
+
+@pytest.mark.parametrize("suffix", [".gif", ".mp4"])
+def test_record_episode_writes_a_video(tmp_path: Path, suffix: str) -> None:
     env = _env()
-    path = record_episode(env, None, tmp_path / "episode.gif", seed=3, max_steps=4, every=6)
+    path = record_episode(env, None, tmp_path / f"episode{suffix}", seed=3, max_steps=4, every=6)
     assert path.exists() and path.stat().st_size > 1000
     with pytest.raises(ValueError, match="rgb_array"):
         record_episode(_env(None), None, tmp_path / "x.gif")
