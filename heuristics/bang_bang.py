@@ -16,9 +16,9 @@ robot first gets onto the line through the target.
 Everything is array-based: :func:`_generate_1d` solves any number of 1-D problems at once, and the
 scalar classes (:class:`BangBang1D`, :class:`BangBang2D`) are batches of shape ``()``, so the
 scalar and the batched solvers share one code path. The 2-D α bisection (:func:`_bisect_alpha`)
-evaluates several steps per numpy call for small batches (a look-ahead tree) and drops finished
-problems, with the same α bit for bit as the plain loop; :func:`bang_bang_2d_time` returns the
-times without building the parts (the pass pipeline calls it every frame).
+is a compiled loop per problem (:mod:`heuristics._bang_bang_kernels`) with the same α bit for
+bit as the plain numpy loop; :func:`bang_bang_2d_time` returns the times without building the
+parts (the pass pipeline calls it every frame).
 
 Time arguments. ``t`` [s] is clamped at 0 (negative times evaluate the initial state); after
 ``total_time`` a trajectory is at rest at its target. Batch classes take ``t`` as a scalar or as an
@@ -38,6 +38,8 @@ from typing import Any, NamedTuple, overload
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+
+from heuristics import _bang_bang_kernels as _kernels
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
@@ -60,6 +62,8 @@ def _bisection_increments() -> tuple[float, ...]:
 
 
 _INCREMENTS = _bisection_increments()  # 22 steps, as the reference loop
+_INCREMENT_ARRAY = np.array(_INCREMENTS)
+_INCREMENT_ARRAY.setflags(write=False)
 
 
 class BangBangPart(NamedTuple):
@@ -274,29 +278,6 @@ def _sync_alpha(
     return _take_axis(parts, 0), _take_axis(parts, 1)
 
 
-_SUBTREE_SCALE = np.array([1 << int(math.log2(j + 1)) for j in range(127)], dtype=np.intp)
-_SUBTREE_OFFSET = np.arange(127, dtype=np.intp) - _SUBTREE_SCALE
-
-
-def _finish(
-    result: FloatArray,
-    total: FloatArray,
-    dest: IntArray,
-    local: IntArray,
-    col: IntArray,
-    tx: FloatArray,
-    ty: FloatArray,
-    source: NDArray[Any],
-    from_table: bool,
-    alpha_table: FloatArray,
-) -> None:
-    """Store α and ``max(Tx, Ty)`` at local tree nodes ``local`` of columns ``col`` into rows
-    ``dest``; ``source`` holds the node ids (``from_table``) or the α values of the round."""
-    picked = source[local, col]
-    result[dest] = alpha_table[picked] if from_table else picked
-    total[dest] = np.maximum(tx[local, col], ty[local, col])
-
-
 _TABLE_DEPTH = 16
 """Bisection steps covered by the node tables of :func:`_alpha_tables` (α converges in ~10-13)."""
 
@@ -325,19 +306,6 @@ def _alpha_tables(asynchronous: bool) -> tuple[FloatArray, FloatArray]:
     return alpha, share
 
 
-def _lookahead_levels(n: int) -> int:
-    """Bisection steps evaluated per round for ``n`` unfinished problems (see _bisect_alpha):
-    a round costs a fixed ~50 numpy calls plus work on ``2 n (2**L - 1)`` elements (measured
-    optimum; α typically converges in 10-13 steps)."""
-    if n <= 48:
-        return 4
-    if n <= 250:
-        return 3
-    if n <= 1000:
-        return 2
-    return 1
-
-
 def _bisect_alpha(
     s0: FloatArray,
     s1: FloatArray,
@@ -352,139 +320,19 @@ def _bisect_alpha(
     ``s0``, ``s1``, ``v0`` (2, m) (axis 0: x, y), ``v_max``, ``a_max`` (m,) -> (m,) [rad],
     (m,) [s].
 
-    Speed (same α bit for bit as stepping all problems together through the 22 steps):
-
-    * Look-ahead: with few problems the cost is the fixed overhead per numpy call, so a round
-      evaluates the next ``L`` steps at once: all ``2**L - 1`` values α can take in them (a
-      binary tree in heap order), and the path each problem takes through the tree is found
-      level by level with whole-array ops.
-    * For the first ``_TABLE_DEPTH`` steps a problem is tracked by its node in the tree of
-      every reachable α (:func:`_alpha_tables`); α, cos α and sin α are looked up (cos/sin
-      were a third of a round). Deeper steps compute them from α as the loop does.
-    * Problems that finished leave the working set once they are a good share of it.
-    * Terms that do not depend on α are computed once; the rest repeats :func:`_total_time_1d`
-      operation for operation (mirroring by ``d = ±1`` is exact, so ``a (xt - x0) = d (a D)``
-      with ``D = s1 - s0``, and ``0.5 u0 u0 = 0.5 v0 v0``; ``d`` is taken as
-      ``copysign(1, s1 - stop)``, the same ±1 as ``stop <= s1``).
+    A compiled loop per problem (:func:`heuristics._bang_bang_kernels.bisect_alpha`): each
+    problem runs the reference steps until ``|Tx - Ty| < SYNC_ACCURACY`` or the 22 steps are
+    done, with the operations of :func:`_total_time_1d` (same α and times bit for bit, the
+    tests compare against the plain all-problems loop). For the first ``_TABLE_DEPTH`` steps
+    cos α and sin α are looked up in :func:`_alpha_tables`, deeper steps evaluate them.
     """
-    m = v_max.shape[0]
-    alpha_table, share_table = _alpha_tables(asynchronous)
-    result = np.full(m, math.pi / 4)
-    total = np.zeros(m)
-    rows = np.arange(m)  # problems still iterating, as indices into ``result``
-    node1 = np.ones(m, dtype=np.intp)  # tree node + 1 of each working column (table steps)
-    alpha = result.copy()  # α of each working column (steps past the tables)
-    # contiguous copies: strided or zero-stride (broadcast) operands slow every ufunc down;
-    # s0, s1, v0 stacked (3, 2, 1, m) so that one product mirrors all three by d
-    svs = np.array([s0, s1, v0], dtype=np.float64)[:, :, None]  # (a contiguous copy)
-    s0, s1, v0 = svs
-    dist = s1 - s0
-    half_v0 = 0.5 * v0
-    h = half_v0 * np.abs(v0)
-    q = half_v0 * v0
-    # (2 [v_max, a_max], 1, 1, m): one product gives both limits of both axes
-    limits = np.array([v_max, a_max], dtype=np.float64)[:, None, None]
-    n_steps = len(_INCREMENTS)
-    step = 0
-    active = np.ones(m, dtype=bool)  # columns of the working set still iterating
-    n_active = m
-    while True:
-        n = active.size
-        levels = min(_lookahead_levels(n_active), n_steps - step)
-        from_table = step < _TABLE_DEPTH
-        if from_table:
-            levels = min(levels, _TABLE_DEPTH - step)
-        width = (1 << levels) - 1
-        if from_table:
-            # local heap node j (level l, offset p) of the subtree under g is 2**l (g + 1) - 1 + p
-            ids = node1 * _SUBTREE_SCALE[:width, None] + _SUBTREE_OFFSET[:width, None]
-            share = share_table.take(ids, axis=1)  # (2, width, n)
-        else:
-            cand = np.empty((width, n))
-            cand[0] = alpha
-            for level in range(levels - 1):
-                lo, inc = (1 << level) - 1, _INCREMENTS[step + level]
-                parents = cand[lo : 2 * lo + 1]
-                np.subtract(parents, inc, out=cand[2 * lo + 1 : 4 * lo + 3 : 2])
-                np.add(parents, inc, out=cand[2 * lo + 2 : 4 * lo + 3 : 2])
-            angle = cand + (math.pi / 2 - cand) * 0.5 if asynchronous else cand
-            share = np.empty((2, width, n))
-            np.cos(angle, out=share[0])
-            np.sin(angle, out=share[1])
-        vm, a = limits * share  # (2, width, n) each
-        # _total_time_1d, operation for operation
-        d = np.copysign(1.0, s1 - (s0 + h / a))
-        x0, xt, u0 = svs * d
-        t_up = np.abs(vm - u0) / a
-        s_up = x0 + 0.5 * (u0 + vm) * t_up
-        t_brake = vm / a
-        brake_dist = 0.5 * vm * t_brake
-        is_tri = s_up + brake_dist >= xt
-        tri_t2 = np.sqrt(np.maximum((d * (a * dist) + q) / (a * a), 0.0))
-        tri_t1 = np.maximum((a * tri_t2 - u0) / a, 0.0)
-        trap_t2 = np.maximum((xt - brake_dist - s_up) / vm, 0.0)
-        times = np.where(is_tri, tri_t1 + tri_t2, (t_up + trap_t2) + t_brake)
-        tx, ty = times[0], times[1]  # (width, n)
-        # not converged: the complement of the loop's ``|Tx - Ty| < SYNC_ACCURACY`` (finite)
-        moving = np.abs(tx - ty) >= SYNC_ACCURACY
-        # The reference moves α down (child 2j+1) where Tx > Ty, else up (2j+2), unless it
-        # converged: go[j, 0] / go[j, 1]. ``on``: the node is on the problem's path.
-        # (``longer_x`` is a view of go[:, 0], so it is False where converged: the leaf of a
-        # column still iterating did not converge, where it is read below.)
-        go = np.empty((width, 2, n), dtype=bool)
-        longer_x = np.greater(tx, ty, out=go[:, 0])
-        np.logical_not(longer_x, out=go[:, 1])
-        go &= moving[:, None]
-        on = np.empty((width, n), dtype=bool)
-        on[0] = active
-        for level in range(levels - 1):
-            lo = (1 << level) - 1
-            np.logical_and(
-                on[lo : 2 * lo + 1, None],
-                go[lo : 2 * lo + 1],
-                out=on[2 * lo + 1 : 4 * lo + 3].reshape(lo + 1, 2, n),
-            )
-        stopped = np.greater(on, moving)  # on & converged: at most one node per column
-        finished = np.logical_or.reduce(stopped, axis=0)
-        cols = np.arange(n)
-        done = np.flatnonzero(finished)
-        if done.size:
-            hit = stopped[:, done].argmax(axis=0)
-            src = ids if from_table else cand
-            _finish(result, total, rows[done], hit, done, tx, ty, src, from_table, alpha_table)
-        np.greater(active, finished, out=active)  # active &= ~finished
-        step += levels
-        last_lo = (1 << (levels - 1)) - 1
-        leaf = last_lo + on[last_lo:].argmax(axis=0)
-        if step >= n_steps:  # the last evaluated α is kept
-            col = cols[active]
-            src = ids if from_table else cand
-            _finish(
-                result, total, rows[active], leaf[active], col, tx, ty, src, from_table, alpha_table
-            )
-            break
-        n_active = int(np.count_nonzero(active))
-        if n_active == 0:
-            break
-        down = longer_x[leaf, cols]
-        if from_table:
-            node1 = 2 * ids[leaf, cols] + 3 - down  # child 2g+1 (down) or 2g+2, plus one
-            if step >= _TABLE_DEPTH:  # leaving the tables: α of the new node, as the loop
-                inc = _INCREMENTS[step - 1]
-                leaf_alpha = alpha_table[ids[leaf, cols]]
-                alpha = np.where(down, leaf_alpha - inc, leaf_alpha + inc)
-        else:
-            inc = _INCREMENTS[step - 1]
-            leaf_alpha = cand[leaf, cols]
-            alpha = np.where(down, leaf_alpha - inc, leaf_alpha + inc)
-        if 3 * n_active <= 2 * n:  # drop finished columns once they are a third or more
-            keep = np.flatnonzero(active)
-            rows, node1, alpha, active = rows[keep], node1[keep], alpha[keep], active[keep]
-            svs = svs[..., keep]
-            s0, s1, v0 = svs
-            dist, h, q = dist[..., keep], h[..., keep], q[..., keep]
-            limits = limits[..., keep]
-    return result, total
+    # contiguous float64 copies: one compiled specialisation, whatever views come in
+    svs = np.array([s0, s1, v0], dtype=np.float64)
+    limits = np.array([v_max, a_max], dtype=np.float64)
+    share = _alpha_tables(asynchronous)[1]
+    if _TABLE_DEPTH < 16:  # (a shallower table: only the tests hand over earlier)
+        share = np.ascontiguousarray(share[:, : (1 << _TABLE_DEPTH) - 1])
+    return _kernels.bisect_alpha(svs, limits, asynchronous, _INCREMENT_ARRAY, SYNC_ACCURACY, share)
 
 
 def _solve_axes(
