@@ -42,16 +42,19 @@ Everything is vectorised over passes (origins × robots).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
 
-from heuristics.ball import BallParams
 from heuristics.geometry import BALL_RADIUS, ROBOT_RADIUS, Field
 from heuristics.passes import PassBatch
-from heuristics.rating.interception import _DX, _DY, _R_FAST, _T12B, _T12F, _col, _fast
+from heuristics.rating._angle_kernels import (
+    finisher_samples_kernel,
+    obstacle_circles_kernel,
+    uncovered_kernel,
+)
 
 if TYPE_CHECKING:
     from heuristics.rating.context import RatingContext
@@ -201,7 +204,8 @@ class UncoveredRanges:
 
     ``offset`` / ``width`` (N, m) [rad] relative to ``reference`` (N,) [rad, field frame];
     ``valid`` (N, m); ``score`` (N, m) = min(width / probably-a-goal angle, 1) (0 if invalid);
-    ``target`` (N, m, 2) the goal points [m]; ``full_width`` (N,) the goal's angular width.
+    ``target`` (N, m, 2) the goal points [m]; ``full_width`` (N,) the goal's angular width;
+    ``best_score`` (N,) the best score per origin if known (else computed from ``score``).
     """
 
     offset: FloatArray
@@ -211,10 +215,13 @@ class UncoveredRanges:
     target: FloatArray
     reference: FloatArray
     full_width: FloatArray
+    best_score: FloatArray | None = field(default=None, repr=False)
 
     @property
     def best(self) -> FloatArray:
         """(N,) best range score (0 where nothing is uncovered)."""
+        if self.best_score is not None:
+            return self.best_score
         result: FloatArray = self.score.max(axis=1, initial=0.0)
         return result
 
@@ -255,163 +262,56 @@ def _uncovered(
     active: BoolArray,
     goal_angle: float,
 ) -> UncoveredRanges:
-    """:func:`uncovered_ranges` with the circle centres as x and y arrays (N, k)."""
-    n = o.shape[0]
-    pa, pb = np.asarray(post_a, dtype=np.float64), np.asarray(post_b, dtype=np.float64)
-    va, vb = pa - o, pb - o
-    la, lb = np.hypot(va[:, 0], va[:, 1]), np.hypot(vb[:, 0], vb[:, 1])
-    ratio = la / np.maximum(la + lb, 1e-12)
-    bis = pa + (pb - pa) * ratio[:, None]
-    ref = np.arctan2(bis[:, 1] - o[:, 1], bis[:, 0] - o[:, 0])
-    ang_a = _wrap(np.arctan2(va[:, 1], va[:, 0]) - ref)
-    ang_b = _wrap(np.arctan2(vb[:, 1], vb[:, 0]) - ref)
-    full_lo, full_hi = np.minimum(ang_a, ang_b), np.maximum(ang_a, ang_b)
+    """:func:`uncovered_ranges` with the circle centres as x and y arrays (N, k).
 
+    Runs :func:`heuristics.rating._angle_kernels.uncovered_kernel` (one origin at a time; the
+    numpy formulation was a few hundred array calls per batch). The layout is the padded one
+    of the numpy formulation: as many columns as the most covering circles of one origin, plus
+    one.
+    """
+    n = o.shape[0]
     k = np.shape(radii)[-1]
-    r = np.asarray(radii, dtype=np.float64).reshape(n, k)
-    act = np.asarray(active, dtype=bool).reshape(n, k)
-    wx, wy = c_x - o[:, 0, None], c_y - o[:, 1, None]
-    d = _norm(wx, wy)
-    blocked_all: BoolArray = np.any(act & (d <= r), axis=1)
-    use = act & (d > r) & (d <= np.maximum(la, lb)[:, None] + r)
-    # only circles that reach into the cone origin → goal can cover part of it; the angles
-    # are computed for those (row, col) pairs only
-    # (tested on the usable circles only, as flat indices in row order)
-    cand = np.flatnonzero(use)
-    u_row = cand // k
-    u_wx, u_wy, u_d, u_r = wx.take(cand), wy.take(cand), d.take(cand), r.take(cand)
-    vax, vay, vbx, vby = va[u_row, 0], va[u_row, 1], vb[u_row, 0], vb[u_row, 1]
-    cab = vax * vby - vay * vbx
-    caw = vax * u_wy - vay * u_wx
-    cwb = u_wx * vby - u_wy * vbx
-    inside = (caw * cab >= 0) & (cwb * cab >= 0)
-    near_a = np.where(
-        vax * u_wx + vay * u_wy > 0, np.abs(caw) / np.maximum(la, 1e-12).take(u_row), u_d
+    pa = np.ascontiguousarray(post_a, dtype=np.float64)
+    pb = np.ascontiguousarray(post_b, dtype=np.float64)
+    cx = np.ascontiguousarray(c_x, dtype=np.float64).reshape(n, k)
+    cy = np.ascontiguousarray(c_y, dtype=np.float64).reshape(n, k)
+    r = np.ascontiguousarray(radii, dtype=np.float64).reshape(n, k)
+    act = np.ascontiguousarray(active, dtype=np.bool_).reshape(n, k)
+    offset = np.empty((n, k + 1))
+    width = np.empty((n, k + 1))
+    valid = np.empty((n, k + 1), dtype=np.bool_)
+    score = np.empty((n, k + 1))
+    target = np.empty((n, k + 1, 2))
+    ref = np.empty(n)
+    full_width = np.empty(n)
+    best = np.empty(n)
+    cols = 1 + uncovered_kernel(
+        np.ascontiguousarray(o, dtype=np.float64),
+        pa,
+        pb,
+        cx,
+        cy,
+        r,
+        act,
+        float(goal_angle),
+        offset,
+        width,
+        valid,
+        score,
+        target,
+        ref,
+        full_width,
+        best,
     )
-    near_b = np.where(
-        vbx * u_wx + vby * u_wy > 0, np.abs(cwb) / np.maximum(lb, 1e-12).take(u_row), u_d
-    )
-    flat = cand[inside | (near_a <= u_r) | (near_b <= u_r)]
-    rows = flat // k
-    gx, gy = pb - pa
-    g2 = gx * gx + gy * gy
-    # covered ranges compacted per row: only the relevant circles get a column (at thousands of
-    # origins most circles are irrelevant, and the sort below is the largest single step)
-    per_row = np.bincount(rows, minlength=n)
-    n_cols = int(per_row.max(initial=0))
-    lo = np.full((n, n_cols), np.inf)
-    hi = np.full((n, n_cols), np.inf)
-    if rows.size:
-        # 1-D takes on the flat indices are much cheaper than 2-D fancy indexing; ``flat``
-        # lists each row's circles in order: rank = position minus the row's start
-        row_start = np.cumsum(per_row) - per_row
-        slot = rows * n_cols + (np.arange(rows.size) - row_start.take(rows))
-        cr, dr = np.take(r, flat), np.take(d, flat)
-        cwx, cwy = np.take(wx, flat), np.take(wy, flat)
-        ox, oy = np.take(o[:, 0], rows), np.take(o[:, 1], rows)
-        cx, cy = cwx + ox, cwy + oy
-        half = np.arcsin(_clip(cr / dr, 0.0, 1.0))
-        theta = np.arctan2(cwy, cwx)
-        t_len = np.sqrt(np.maximum(dr * dr - cr * cr, 0.0))
-        # circle/goal-segment intersections (for tangent points behind the goal line)
-        fx, fy = cx - pa[0], cy - pa[1]
-        proj = (fx * gx + fy * gy) / g2
-        perp2 = np.maximum(fx * fx + fy * fy - proj * proj * g2, 0.0)
-        chord = np.sqrt(np.maximum(cr * cr - perp2, 0.0) / g2)
-        hits_goal = (cr * cr >= perp2) & (proj + chord >= 0) & (proj - chord <= 1)
-        ref_rows = np.take(ref, rows)
-        # both tangents at once, (2, R): right (−) and left (+) edge
-        ang = theta + np.array([[-1.0], [1.0]]) * half
-        # a tangent point behind the goal line (origin → tangent point crosses the goal
-        # segment) is replaced by the circle ∩ goal point nearest to it; only circles that
-        # meet the goal segment can have one
-        hit = np.flatnonzero(hits_goal)
-        if hit.size:
-            h_ox, h_oy, h_len = ox[hit], oy[hit], t_len[hit]
-            h_ang = ang[:, hit]
-            tx, ty = h_ox + h_len * np.cos(h_ang), h_oy + h_len * np.sin(h_ang)
-            ex, ey = tx - h_ox, ty - h_oy
-            den = ex * gy - ey * gx
-            okd = np.abs(den) > 1e-12
-            qx, qy = pa[0] - h_ox, pa[1] - h_oy
-            u = np.where(okd, (qx * gy - qy * gx) / np.where(okd, den, 1.0), -1.0)
-            v = np.where(okd, (qx * ey - qy * ex) / np.where(okd, den, 1.0), -1.0)
-            behind = okd & (u > 0) & (u < 1) & (v >= 0) & (v <= 1)
-            s1 = _clip(proj[hit] - chord[hit], 0.0, 1.0)
-            s2 = _clip(proj[hit] + chord[hit], 0.0, 1.0)
-            i1x, i1y = pa[0] + s1 * gx, pa[1] + s1 * gy
-            i2x, i2y = pa[0] + s2 * gx, pa[1] + s2 * gy
-            first = _norm(i1x - tx, i1y - ty) <= _norm(i2x - tx, i2y - ty)
-            nx, ny = np.where(first, i1x, i2x), np.where(first, i1y, i2y)
-            ang[:, hit] = np.where(behind, np.arctan2(ny - h_oy, nx - h_ox), h_ang)
-        e1, e2 = _wrap(ang - ref_rows)
-        mid = 0.5 * (e1 + e2)
-        width = np.abs(e2 - e1)
-        keep = (width > 0) & (width < np.pi)
-        np.put(lo, slot, np.where(keep, mid - 0.5 * width, np.inf))
-        np.put(hi, slot, np.where(keep, mid + 0.5 * width, np.inf))
-    order = np.argsort(lo, axis=1)
-    # flat takes: take_along_axis builds its index grid in Python
-    order += (np.arange(n) * lo.shape[1])[:, None]
-    lo = np.take(lo, order)
-    hi = np.take(hi, order)
-    reach = np.where(np.isfinite(hi), hi, -np.inf)
-    for j in range(1, reach.shape[1]):  # running maximum (accumulate is slow on short rows)
-        np.maximum(reach[:, j - 1], reach[:, j], out=reach[:, j])
-    # gaps: before the first range, between ranges, after the last (covered ranges sorted by
-    # their left edge; gap i ends where range i starts, the one after the last at the post)
-    n_cov = np.isfinite(lo).sum(axis=1)[:, None]
-    gap = np.arange(lo.shape[1] + 1)[None, :]
-    starts = np.concatenate([full_lo[:, None], reach], axis=1)
-    ends = np.concatenate([lo, full_hi[:, None]], axis=1)
-    ends = np.where(gap < n_cov, ends, full_hi[:, None])
-    g_lo = np.maximum(starts, full_lo[:, None])
-    g_hi = np.minimum(ends, full_hi[:, None])
-    valid = (gap <= n_cov) & (g_hi > g_lo + 1e-12) & ~blocked_all[:, None]
-    g_lo = np.where(valid, g_lo, 0.0)
-    g_hi = np.where(valid, g_hi, 0.0)
-    offset = 0.5 * (g_lo + g_hi)
-    w = g_hi - g_lo
-    score = np.where(valid, np.minimum(w / goal_angle, 1.0), 0.0)
-    # goal point: the ray at reference + offset meets the goal line (valid ranges only)
-    target = np.zeros((*offset.shape, 2))
-    vr, vc = np.nonzero(valid)
-    if vr.size:
-        ray = ref[vr] + offset[vr, vc]
-        rx, ry = np.cos(ray), np.sin(ray)
-        den = rx * gy - ry * gx
-        okd = np.abs(den) > 1e-12
-        qx, qy = pa[0] - o[vr, 0], pa[1] - o[vr, 1]
-        u = np.where(okd, (qx * gy - qy * gx) / np.where(okd, den, 1.0), 0.0)
-        target[vr, vc, 0] = o[vr, 0] + u * rx
-        target[vr, vc, 1] = o[vr, 1] + u * ry
-    full_width = np.where(blocked_all, 0.0, full_hi - full_lo)
-    return UncoveredRanges(offset, w, valid, score, target, ref, full_width)
+    if cols < k + 1:
+        offset, width, valid = offset[:, :cols], width[:, :cols], valid[:, :cols]
+        score, target = score[:, :cols], target[:, :cols]
+    return UncoveredRanges(offset, width, valid, score, target, ref, full_width, best)
 
 
 # ---------------------------------------------------------------------------------------------
 # Obstacles and the per-batch cache
 # ---------------------------------------------------------------------------------------------
-
-
-def _flat_time_for_kick(d: FloatArray, v0: float, ball: BallParams) -> FloatArray:
-    """Travel time [s] of a flat kick at ``v0`` [m/s] over distances ``d`` [m] (inf if short)."""
-    a_s, a_r, inertia = ball.acc_slide, ball.acc_roll, ball.inertia_distribution
-    t_sw = v0 * inertia / ((1 + inertia) * -a_s)
-    v_sw = v0 / (1 + inertia)
-    d_sw = 0.5 * (v0 + v_sw) * t_sw
-    slide = 2 * d / (v0 + np.sqrt(np.maximum(v0 * v0 + 2 * a_s * d, 0.0)))
-    p = d - d_sw
-    disc = v_sw * v_sw + 2 * a_r * p
-    roll = t_sw + 2 * p / (v_sw + np.sqrt(np.maximum(disc, 0.0)))
-    result: FloatArray = np.where(d < d_sw, slide, np.where(disc >= 0, roll, np.inf))
-    return result
-
-
-def _min_cruise_end(table: FloatArray) -> float:
-    if table.shape[0] == 0:
-        return np.inf
-    return float(min(table[:, _T12F].min(), table[:, _T12B].min()))
 
 
 def obstacle_circles(
@@ -437,48 +337,89 @@ def _obstacle_circles_xy(
     time_to_kick: FloatArray,
     ctx: RatingContext,
     exclude: BoolArray | None = None,
+    owner: NDArray[np.int64] | None = None,
 ) -> tuple[FloatArray, FloatArray, FloatArray, BoolArray]:
-    """:func:`obstacle_circles` with the centres as x and y arrays (N, k): (N, k, 2) arrays
-    make numpy loop over their last axis of length 2."""
-    cfg = ctx.config.angle_range
+    """:func:`obstacle_circles` with the centres as x and y arrays (N, k).
+
+    ``exclude`` is (N, k), or (n, k) per pass with ``owner`` (N,) the pass of each origin.
+    Runs :func:`heuristics.rating._angle_kernels.obstacle_circles_kernel`.
+    """
     bots = ctx.bots
     n, k = origins.shape[0], len(bots)
     if k == 0:
         return np.zeros((n, 0)), np.zeros((n, 0)), np.zeros((n, 0)), np.zeros((n, 0), dtype=bool)
+    react, is_opp, params = _obstacle_constants(ctx)
+    c_x = np.empty((n, k))
+    c_y = np.empty((n, k))
+    radius = np.empty((n, k))
+    active = np.empty((n, k), dtype=np.bool_)
+    if exclude is None:
+        excl, own, use = np.zeros((1, k), dtype=np.bool_), np.zeros(1, dtype=np.int64), False
+    else:
+        excl = np.ascontiguousarray(exclude, dtype=np.bool_)
+        own = np.arange(n, dtype=np.int64) if owner is None else owner.astype(np.int64)
+        use = True
+    obstacle_circles_kernel(
+        np.ascontiguousarray(origins, dtype=np.float64),
+        np.ascontiguousarray(time_to_kick, dtype=np.float64),
+        np.ascontiguousarray(bots.pos, dtype=np.float64),
+        np.ascontiguousarray(bots.vel, dtype=np.float64),
+        react,
+        is_opp,
+        np.ascontiguousarray(ctx.obstacle_table, dtype=np.float64),
+        excl,
+        own,
+        use,
+        params,
+        c_x,
+        c_y,
+        radius,
+        active,
+    )
+    return c_x, c_y, radius, active
+
+
+def _obstacle_constants(ctx: RatingContext) -> tuple[FloatArray, BoolArray, FloatArray]:
+    """Per-frame inputs of the obstacle kernel (cached in ``ctx.cache``): the reaction factor
+    (k,), the opponent mask (k,) and the kernel's parameter vector."""
+    hit = ctx.cache.get("obstacle_constants")
+    if hit is not None:
+        result: tuple[FloatArray, BoolArray, FloatArray] = hit
+        return result
+    cfg = ctx.config.angle_range
+    bots = ctx.bots
     speed = np.hypot(bots.vel[:, 0], bots.vel[:, 1])
     inside = ctx.world.field.is_inside(bots.pos, margin=cfg.reaction_field_margin)
-    react = np.where(inside, relative(speed, 0.0, cfg.max_opponent_reaction_vel), 0.0)
-    t_r = time_to_kick[:, None] * react[None, :] + cfg.time_for_bot_to_react  # (N, k)
-    px = bots.pos[:, 0] + bots.vel[:, 0] * t_r
-    py = bots.pos[:, 1] + bots.vel[:, 1] * t_r
-    # our robots get the horizon 0 (just their body): centre (px, py), radius the obstacle
-    # radius, exactly what the moving-robot formulas give at 0; only opponents are evaluated
-    opp = np.flatnonzero(~bots.is_ours)
-    c_x, c_y = px, py
-    radius = np.full((n, k), cfg.obstacle_radius)
-    if opp.size:
-        o_px, o_py, o_tr = px[:, opp], py[:, opp], t_r[:, opp]
-        dist = _norm(o_px - origins[:, 0, None], o_py - origins[:, 1, None])
-        shot = _flat_time_for_kick(dist, cfg.kick_speed, ctx.ball)
-        h = np.maximum(
-            0.0,
-            cfg.none_optimal_drive_factor * shot
-            + cfg.time_before_reaction_usage_factor * o_tr
-            - cfg.time_for_bot_to_react,
-        )
-        horizon = np.minimum(cfg.max_horizon, h)
-        # accelerating moving robots at (px, py) with the current velocity (the bang-bang
-        # constants depend on the robot only, so one table row per robot serves every origin)
-        table = ctx.obstacle_table[opp]
-        long = bool(horizon.max(initial=0.0) > _min_cruise_end(table))
-        c_off, r_dyn = _fast(table, horizon.T, _col(table, _R_FAST), long)  # (k_opp, N)
-        c_off = c_off.T
-        c_x, c_y = px.copy(), py.copy()
-        c_x[:, opp] = o_px + table[:, _DX] * c_off
-        c_y[:, opp] = o_py + table[:, _DY] * c_off
-        radius[:, opp] = r_dyn.T + cfg.obstacle_radius
-    active = np.ones((n, k), dtype=bool) if exclude is None else ~exclude
-    return c_x, c_y, radius, active
+    react = np.ascontiguousarray(
+        np.where(inside, relative(speed, 0.0, cfg.max_opponent_reaction_vel), 0.0),
+        dtype=np.float64,
+    )
+    is_opp = np.ascontiguousarray(~bots.is_ours, dtype=np.bool_)
+    # flat-kick constants (spec §2.1), in the order of the reference formulation
+    ball, v0 = ctx.ball, cfg.kick_speed
+    a_s, a_r, inertia = ball.acc_slide, ball.acc_roll, ball.inertia_distribution
+    t_sw = v0 * inertia / ((1 + inertia) * -a_s)
+    v_sw = v0 / (1 + inertia)
+    d_sw = 0.5 * (v0 + v_sw) * t_sw
+    params = np.array(
+        [
+            cfg.time_for_bot_to_react,
+            cfg.obstacle_radius,
+            v0,
+            cfg.none_optimal_drive_factor,
+            cfg.time_before_reaction_usage_factor,
+            cfg.max_horizon,
+            a_s,
+            a_r,
+            t_sw,
+            v_sw,
+            d_sw,
+        ],
+        dtype=np.float64,
+    )
+    result = (react, is_opp, params)
+    ctx.cache["obstacle_constants"] = result
+    return result
 
 
 def _involved(batch: PassBatch, ctx: RatingContext) -> BoolArray | None:
@@ -517,7 +458,19 @@ def rate_multiple(
         raise ValueError(
             f"exclude must have shape ({o.shape[0]}, {len(ctx.bots)}), got {np.shape(exclude)}"
         )
-    c_x, c_y, radius, active = _obstacle_circles_xy(o, ttk, ctx, exclude)
+    return _ranges_trusted(o, ttk, ctx, exclude, None)
+
+
+def _ranges_trusted(
+    o: FloatArray,
+    ttk: FloatArray,
+    ctx: RatingContext,
+    exclude: BoolArray | None,
+    owner: NDArray[np.int64] | None,
+) -> UncoveredRanges:
+    """:func:`rate_multiple` on checked inputs; ``exclude`` per origin, or per pass with
+    ``owner`` (N,) the pass of each origin."""
+    c_x, c_y, radius, active = _obstacle_circles_xy(o, ttk, ctx, exclude, owner)
     posts = ctx.world.field.their_goal_posts
     return _uncovered(
         o,
@@ -537,9 +490,7 @@ def _rate_points(
     """Uncovered ranges from ``points`` (N, 2), each belonging to pass ``owner[i]``."""
     gk = ctx.config.goal_kick
     ttk = (batch.preparation_time + gk.time_to_kick_factor * batch.duration)[owner]
-    involved = _involved(batch, ctx)
-    exclude = None if involved is None else involved[owner]
-    return rate_multiple(points, ttk, ctx, exclude)
+    return _ranges_trusted(points, ttk, ctx, _involved(batch, ctx), owner)
 
 
 def _source_target_ranges(
@@ -575,23 +526,41 @@ class _SharedRanges:
 
 
 def _finisher_samples(batch: PassBatch, ctx: RatingContext) -> _FinisherSamples:
-    """Samples every ``sampling_step`` along the finisher shape within reach of the target."""
+    """Samples every ``sampling_step`` along the finisher shape within reach of the target.
+
+    Runs :func:`heuristics.rating._angle_kernels.finisher_samples_kernel` (the formulas of
+    :class:`FinisherShape`, one pass at a time).
+    """
     cfg = ctx.config.finisher
-    shape = FinisherShape.for_targets(batch.target, ctx.world.field, cfg)
-    rows = np.flatnonzero(shape.distance(batch.target) <= cfg.on_shape_tolerance)
-    if rows.size == 0:
-        empty = np.zeros(0, dtype=np.int64)
-        return _FinisherSamples(rows, empty, np.zeros((0, 2)))
-    sub = FinisherShape(shape.half_length, shape.x1[rows], shape.w[rows], shape.corner[rows])
-    n_samples = int(np.ceil(float(sub.length.max()) / cfg.sampling_step)) + 1
-    s = np.arange(n_samples)[None, :] * cfg.sampling_step
-    pts = sub.point_at(np.broadcast_to(s, (rows.size, n_samples)))
-    near = (s <= sub.length[:, None]) & (
-        _norm(pts[..., 0] - batch.target[rows, 0, None], pts[..., 1] - batch.target[rows, 1, None])
-        <= cfg.max_dribbling_length
+    fld = ctx.world.field
+    half_l = fld.half_length
+    y_min = fld.penalty_area_width / 2 + cfg.side_margin
+    x_max = half_l - fld.penalty_area_depth - cfg.front_margin
+    params = np.array(
+        [
+            half_l,
+            y_min,
+            cfg.side_band,
+            x_max,
+            cfg.front_band,
+            cfg.corner_radius,
+            cfg.on_shape_tolerance,
+            cfg.sampling_step,
+            cfg.max_dribbling_length,
+        ]
     )
-    i_row, i_sample = np.nonzero(near)
-    return _FinisherSamples(rows, i_row, pts[i_row, i_sample])
+    # no shape is longer than its widest, deepest variant (x1 lowest, w highest)
+    longest = 2 * (half_l - x_max + cfg.front_band) + 2 * (y_min + cfg.side_band)
+    longest += np.pi * cfg.corner_radius
+    per_row = int(longest / cfg.sampling_step) + 2
+    n = len(batch)
+    rows = np.empty(n, dtype=np.int64)
+    i_row = np.empty(n * per_row, dtype=np.int64)
+    points = np.empty((n * per_row, 2))
+    n_rows, n_pts = finisher_samples_kernel(
+        np.ascontiguousarray(batch.target, dtype=np.float64), params, rows, i_row, points
+    )
+    return _FinisherSamples(rows[:n_rows], i_row[:n_pts], points[:n_pts])
 
 
 def _shared_ranges(batch: PassBatch, ctx: RatingContext) -> _SharedRanges:
@@ -637,6 +606,7 @@ def _take_rows(u: UncoveredRanges, rows: slice) -> UncoveredRanges:
         u.target[rows],
         u.reference[rows],
         u.full_width[rows],
+        u.best[rows],
     )
 
 
