@@ -34,6 +34,7 @@ from functools import cached_property
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from heuristics._filter_kernels import reachable_kernel
 from heuristics.ball import BallParams, ChipBallTrajectory, FlatBallTrajectory
 from heuristics.bang_bang import _rotation_time_trusted, _sync_paths_trusted
 from heuristics.geometry import (
@@ -297,17 +298,24 @@ class FilterContext:
         )
 
     @cached_property
-    def _robot_table(self) -> tuple[FloatArray, FloatArray, BoolArray, NDArray[np.intp]]:
+    def _robot_table(self) -> tuple[FloatArray, FloatArray, BoolArray, NDArray[np.int64]]:
         """IsReachable's obstacles: every robot's position (n, 2) [m], velocity (n, 2) [m/s],
         whether it is an opponent (n,) and its row (n,) (ours first)."""
         w = self.world
-        rows = np.arange(w.n_ours + w.n_theirs)
+        rows = np.arange(w.n_ours + w.n_theirs, dtype=np.int64)
         return (
-            np.concatenate([w.our_pos, w.their_pos]),
-            np.concatenate([w.our_vel, w.their_vel]),
+            np.concatenate([w.our_pos, w.their_pos]).astype(np.float64).reshape(-1, 2),
+            np.concatenate([w.our_vel, w.their_vel]).astype(np.float64).reshape(-1, 2),
             rows >= w.n_ours,
             rows,
         )
+
+    @cached_property
+    def _reachable_bounds(self) -> FloatArray:
+        """:attr:`_reachable_rects` as (12,) x_min, x_max, y_min, y_max of each rectangle."""
+        bounds = [[r.x_min, r.x_max, r.y_min, r.y_max] for r in self._reachable_rects]
+        result: FloatArray = np.array(bounds, dtype=np.float64).reshape(-1)
+        return result
 
     @cached_property
     def _reachable_rects(self) -> tuple[Rect, Rect, Rect]:
@@ -580,56 +588,45 @@ def is_reachable(
     n_samples = max(
         1, int(np.ceil((total_max - cfg.reachable_start_time) / cfg.reachable_time_step)) + 1
     )
-    times = cfg.reachable_start_time + cfg.reachable_time_step * np.arange(n_samples)
+    times: FloatArray = cfg.reachable_start_time + cfg.reachable_time_step * np.arange(
+        n_samples, dtype=np.float64
+    )
     t = np.minimum(times[None, :], total[:, None])  # (k, m): the end is sampled at rest
     px, py = paths.positions(t)  # (k, m) each
-    ok = _path_in_allowed_area(ctx, px, py)
-    # other robots, predicted with constant velocity; opponents only count for the first
-    # ``reachable_opponent_horizon`` seconds. Only (target, robot) pairs whose bounding boxes
-    # (sampled path / the robot's swept positions, grown by the clearance) overlap are
-    # sampled; the others cannot collide.
+    # Area rules, other robots (constant velocity; opponents only for the first
+    # ``reachable_opponent_horizon`` seconds; only robots whose swept box, grown by the
+    # clearance, overlaps the path's box are sampled) and the predicted ball, per target in
+    # one compiled loop (heuristics._filter_kernels; the tests compare it with the numpy
+    # formulation).
     robots, vels, opponent, rows = ctx._robot_table
-    if rows.size:
-        clear = cfg.reachable_robot_clearance
-        t_end = min(float(times[-1]), total_max)  # = t.max(): t[i, j] = min(times[j], total[i])
-        sweep = np.where(opponent, min(t_end, cfg.reachable_opponent_horizon), t_end)
-        far_end = robots + vels * sweep[:, None]
-        r_lo, r_hi = np.minimum(robots, far_end) - clear, np.maximum(robots, far_end) + clear
-        # per coordinate: reducing (k, m, 2) over its middle axis is ~9x slower in numpy
-        near = (px.min(axis=1)[:, None] <= r_hi[None, :, 0]) & (
-            px.max(axis=1)[:, None] >= r_lo[None, :, 0]
-        )
-        near &= py.min(axis=1)[:, None] <= r_hi[None, :, 1]
-        near &= py.max(axis=1)[:, None] >= r_lo[None, :, 1]
-        near &= rows != receivers[:, None]  # (k, n)
-        ti, ri = np.nonzero(near)
-        if ti.size:
-            tt = t[ti]  # (P, m)
-            rx = robots[ri, 0, None] + vels[ri, 0, None] * tt
-            ry = robots[ri, 1, None] + vels[ri, 1, None] * tt
-            d2 = (px[ti] - rx) ** 2 + (py[ti] - ry) ** 2
-            hit = d2 < clear * clear
-            # (the horizon is inclusive; 1e-9 absorbs the rounding of 0.1 + 0.05 j)
-            hit &= ~(opponent[ri, None] & (tt > cfg.reachable_opponent_horizon + 1e-9))
-            collided = np.zeros(k, dtype=bool)
-            collided[ti[np.any(hit, axis=1)]] = True
-            ok &= ~collided[:, None]
     if w.ball_speed > 1e-6 or w.ball_z > 1e-3 or abs(w.ball_vel_z) > 1e-3:
         # t[i, j] is times[j] or total[i]: evaluate the ball at those m + k times only (the
-        # model is elementwise in t, so the values are the same as at t itself), in one call
-        ball_traj = _shared_ball_trajectory(w, ctx.ball)
-        at = ball_traj.pos_at(np.concatenate([times, total]))
-        m = times.shape[0]
-        early = times[None, :] < total[:, None]
-        bx = np.where(early, at[None, :m, 0], at[m:, 0, None])
-        by = np.where(early, at[None, :m, 1], at[m:, 1, None])
-        dx, dy = px - bx, py - by
+        # model is elementwise in t), in one call
+        at = _shared_ball_trajectory(w, ctx.ball).pos_at(np.concatenate([times, total]))
+        ball_x, ball_y, moving = at[:, 0].copy(), at[:, 1].copy(), True
     else:
-        dx, dy = px - w.ball_pos[0], py - w.ball_pos[1]
+        ball_x, ball_y, moving = w.ball_pos[:1].copy(), w.ball_pos[1:2].copy(), False
     keep_away = w.game_state in (GameState.STOP, GameState.FREE_KICK_THEM, GameState.KICKOFF_THEM)
     clearance = cfg.reachable_stop_clearance if keep_away else cfg.reachable_ball_clearance
-    ok &= dx * dx + dy * dy >= clearance**2
-    result: BoolArray = np.all(ok, axis=-1)
+    result = np.empty(k, dtype=np.bool_)
+    reachable_kernel(
+        np.ascontiguousarray(px),
+        np.ascontiguousarray(py),
+        np.ascontiguousarray(t),
+        times,
+        np.ascontiguousarray(total, dtype=np.float64),
+        receivers.astype(np.int64),
+        robots,
+        vels,
+        opponent,
+        rows,
+        ctx._reachable_bounds,
+        ball_x,
+        ball_y,
+        moving,
+        np.array([cfg.reachable_robot_clearance, cfg.reachable_opponent_horizon, clearance**2]),
+        result,
+    )
     return result, total
 
 
