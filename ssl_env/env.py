@@ -111,6 +111,26 @@ Arguments
 ``reward={"time_held": 0.1}``, ``pipeline="release"``, ``dynamic_scoring=False``,
 ``persist_statistics=True``). Unknown names raise ``ValueError`` listing the accepted ones.
 
+Observation noise and latency (overrides; default 0 = the exact, current state):
+
+======================  ======  ====================================================  ==========
+key                     unit    meaning                                               accepted
+======================  ======  ====================================================  ==========
+``obs_noise_position``  m       std of Gaussian noise on observed robot and ball      [0, 0.5]
+                                positions (x, y independently, clipped to the walls)
+``obs_noise_velocity``  m/s     std of the noise on observed robot / ball velocities  [0, 5]
+``obs_noise_angle``     rad     std of the noise on observed robot orientations       [0, π]
+``obs_latency``         s       the observation shows the state this long ago         [0, 1],
+                                (whole frames: ``obs_latency * 60`` frames)           k / 60
+======================  ======  ====================================================  ==========
+
+Per physics frame there is one observed world (noise drawn from the env's generator, so the
+same seed gives the same episode): our robots' skills, the pass tracker, the pipeline input,
+the agents' observations and, mirrored, the scripted opponents all read it (one shared vision
+system, as in the SSL). Possession (the dribbler's ball sensor), events, rewards, the referee
+and the episode end use the true state. A value outside its range, NaN, a bool or a
+non-number, or a latency that is not a whole number of frames raises ``ValueError``.
+
 Info
 ----
 Per agent: ``action_mask``, ``heuristic_action`` (what the TIGERs strategy would do,
@@ -131,8 +151,9 @@ tracker runs every physics frame on the observed world and our current plan, so
 ``bench/tracking.py`` can score it against ``pass_events``). ``env.pass_statistics`` holds the
 pass success statistics fed to the dynamic interception rating, from the tracker
 (``statistics_source="tracker"``, default) or from ``pass_events``
-(``statistics_source="ground_truth"``); ``env.profile`` the wall time per stage (``physics``,
-``opponents``, ``behaviour``, ``pipeline``, ``observation``).
+(``statistics_source="ground_truth"``); ``env.profile`` the time per stage (``physics``,
+``opponents``, ``behaviour``, ``tracking``, ``pipeline``, ``observation``) of ``env.clock``
+(default ``time.perf_counter``, wall time; ``time.process_time`` for CPU time).
 
 The heuristic (TIGERs) team
 ---------------------------
@@ -156,6 +177,9 @@ Version history
   targets inside the play region are candidates (``candidates_in_region=True``); before, the
   heuristic carrier shot at once and most episodes ended by the ball leaving the region.
 * v0 (opponents): ``opponent_profile=NAME`` override (every opponent but the keeper plays NAME).
+* v0 (vision): observation noise and latency overrides ``obs_noise_position``,
+  ``obs_noise_velocity``, ``obs_noise_angle``, ``obs_latency`` (default 0: unchanged); the
+  stage ``tracking`` in ``env.profile``; ``env.clock`` selects the profile's clock.
 """
 
 from __future__ import annotations
@@ -163,7 +187,7 @@ from __future__ import annotations
 import copy
 import dataclasses
 import time as _time
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from typing import TYPE_CHECKING, Any, ClassVar
 
 import numpy as np
@@ -214,8 +238,8 @@ if TYPE_CHECKING:
 
 RENDER_MODES = ("human", "rgb_array")
 FRAME_DT = 1.0 / 60.0
-STAGES = ("decide", "behaviour", "opponents", "physics", "pipeline", "observation")
-"""Profiled stages (``env.profile`` accumulates seconds per stage)."""
+STAGES = ("decide", "behaviour", "opponents", "physics", "tracking", "pipeline", "observation")
+"""Profiled stages (``env.profile`` accumulates seconds per stage of ``env.clock``)."""
 
 _BALL_WORK = (
     TaskKind.PASS,
@@ -288,6 +312,10 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
         self._physics = PhysicsConfig(
             kick_speed_noise=cfg.kick_noise,
             kick_direction_noise=cfg.kick_noise,
+            obs_pos_noise=cfg.obs_noise_position,
+            obs_vel_noise=cfg.obs_noise_velocity,
+            obs_orientation_noise=cfg.obs_noise_angle,
+            obs_latency_frames=cfg.obs_latency_frames,
         ).replace(yellow_limits=_scaled_limits(PhysicsConfig().yellow_limits, cfg.opponent_speed))
         self._blue_keeper = 0 if cfg.blue_keeper else None
         self._yellow_keeper = 0 if (cfg.yellow_keeper and cfg.n_yellow) else None
@@ -303,6 +331,9 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
         self._recording: list[NDArray[np.uint8]] | None = None
         self._record_every = 2
         self.profile = dict.fromkeys(STAGES, 0.0)
+        self.clock: Callable[[], float] = _time.perf_counter
+        """Clock of :attr:`profile` [s] (``time.process_time`` for CPU time)."""
+        self._observed: WorldState | None = None
         self.decision_count = 0
         self.pass_statistics = PassStatistics()
         """Pass success statistics (spec §12) fed to the dynamic interception rating; reset
@@ -359,6 +390,7 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
             blue_orientation=start.blue_orientation,
             yellow_orientation=start.yellow_orientation,
         )
+        self._observed = None
         if start.restart == "kickoff":
             self._referee.start(Stage.KICKOFF, "blue")
         elif start.restart == "free_kick":
@@ -533,7 +565,8 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
     def _frame(self, tally: StepTally | None) -> bool:
         """One physics frame; returns whether one of our robots gained the ball."""
         sim, referee = self._require()
-        t0 = _time.perf_counter()
+        clock = self.clock
+        t0 = clock()
         blue_world, yellow_world = self._worlds()
         self._update_tasks(blue_world)
         planned = self._current_plan()
@@ -546,14 +579,15 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
                 command = bh.task_command(task, blue_world, i, self._positions[i], self._behaviour)
                 sim.set_command("blue", i, command)
                 self._commanded[i] = task
-        t1 = _time.perf_counter()
+        t1 = clock()
         sim.set_commands(
             "yellow", self._opponents.commands(yellow_world, self._rng), team_frame=True
         )
-        t2 = _time.perf_counter()
+        t2 = clock()
+        self._observed = None
         events = sim.step(self._rng)
         events += referee.update(sim, events)
-        t3 = _time.perf_counter()
+        t3 = clock()
         self._frames += 1
         self._frames_total = self.physics_frames + 1
         if self._recording is not None and self._frames % self._record_every == 0:
@@ -563,7 +597,9 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
         prof["opponents"] += t2 - t1
         prof["physics"] += t3 - t2
         gained = self._account(events, tally)
+        t4 = clock()
         self._track(planned)
+        prof["tracking"] += clock() - t4
         return gained
 
     def _current_plan(self) -> Pass | None:
@@ -586,8 +622,7 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
         tracker (issue 6: kick detection and matching from the observed ball alone); finished
         passes go to ``info["tracked_passes"]`` and, with ``statistics_source="tracker"``,
         into ``pass_statistics``."""
-        sim, referee = self._require()
-        world = blue_world(sim, referee.game_state("blue"), self._blue_keeper, self._yellow_keeper)
+        world = self._observed_world()
         for tracked in self._tracker.update(world, planned):
             self._tracked.append(tracked.to_dict())
 
@@ -601,10 +636,28 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
             if self._terminal:
                 break
 
+    def _observed_world(self) -> WorldState:
+        """Our observation of the current simulator state (attacking frame): one snapshot per
+        physics frame, with observation noise drawn from the env's rng and latency applied,
+        shared by the tracker, our skills, the opponents (mirrored) and the pipeline, so every
+        consumer sees the same (noisy, delayed) vision frame. Taken after a frame's physics
+        and rules, it stays valid until the next frame's physics (nothing between changes the
+        simulator)."""
+        if self._observed is None:
+            sim, referee = self._require()
+            self._observed = blue_world(
+                sim,
+                referee.game_state("blue"),
+                self._blue_keeper,
+                self._yellow_keeper,
+                rng=self._rng,
+            )
+        return self._observed
+
     def _worlds(self) -> tuple[WorldState, WorldState]:
         """The frame's snapshots for blue and yellow (each in its attacking frame)."""
         sim, referee = self._require()
-        blue = blue_world(sim, referee.game_state("blue"), self._blue_keeper, self._yellow_keeper)
+        blue = self._observed_world()
         holder = sim.possession
         yellow = mirrored_world(
             blue,
@@ -951,25 +1004,21 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
     def _decide(self) -> dict[str, Any]:
         """Run the pipeline once and build every agent's slots, observation, mask and the
         heuristic action."""
-        sim, referee = self._require()
+        sim, _ = self._require()
         cfg = self.config
-        t0 = _time.perf_counter()
+        clock = self.clock
+        t0 = clock()
         holder = sim.possession
         carrier = holder[1] if holder is not None and holder[0] == "blue" else None
         getter = next((i for i, t in enumerate(self._tasks) if t.kind is TaskKind.INTERCEPT), None)
         handler = carrier if carrier is not None else getter
-        world = sim.world_state(
-            "blue",
-            referee.game_state("blue"),
-            our_keeper=self._blue_keeper,
-            their_keeper=self._yellow_keeper,
-        )
+        world = self._observed_world()
         if handler is not None:
             world = world.replace(ball_handler=handler)
         stats = self.pass_statistics if cfg.dynamic_scoring else None
         output = self._pipeline.run(world, previous=self._previous, rng=self._rng, stats=stats)
         self._previous = output
-        t1 = _time.perf_counter()
+        t1 = clock()
         batch = output.batch
         scores = np.asarray(output.score_array, dtype=np.float64).reshape(len(batch), N_RATINGS)
         selected = output.selected
@@ -1046,7 +1095,7 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
             bh.heuristic_action(s, selected, shoot_score, cfg.shoot_threshold, must_play)
             for s in slots
         ]
-        t2 = _time.perf_counter()
+        t2 = clock()
         self.profile["pipeline"] += t1 - t0
         self.profile["observation"] += t2 - t1
         self.decision_count += 1
@@ -1273,6 +1322,9 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
         return clone
 
 
+_WORLD_FIELDS = frozenset(WorldState.__dataclass_fields__)
+
+
 def _trusted_world(values: dict[str, Any]) -> WorldState:
     """A ``WorldState`` from values that are already valid (skips ``__post_init__``).
 
@@ -1280,19 +1332,26 @@ def _trusted_world(values: dict[str, Any]) -> WorldState:
     snapshots every physics frame, straight from the simulator, so it skips the checks there.
     ``tests/ssl_env/test_env_parts.py`` checks both fast paths equal ``Simulation.world_state``.
     """
-    assert set(values) == set(WorldState.__dataclass_fields__)
+    assert values.keys() == _WORLD_FIELDS
     world = object.__new__(WorldState)
-    for key, value in values.items():
+    for value in values.values():
         if isinstance(value, np.ndarray):
             value.setflags(write=False)
-        object.__setattr__(world, key, value)
+    # a frozen dataclass without slots keeps its fields in __dict__
+    world.__dict__.update(values)
     return world
 
 
 def blue_world(
-    sim: Simulation, game_state: GameState, our_keeper: int | None, their_keeper: int | None
+    sim: Simulation,
+    game_state: GameState,
+    our_keeper: int | None,
+    their_keeper: int | None,
+    rng: np.random.Generator | None = None,
 ) -> WorldState:
-    """``sim.world_state("blue", ...)`` without re-validation (no observation noise/latency)."""
+    """``sim.world_state("blue", ..., rng=rng)``; without observation noise and latency
+    (``PhysicsConfig.obs_*``) the same snapshot built without re-validation. ``rng`` draws the
+    noise (required with noise)."""
     cfg = sim.config
     if (
         cfg.obs_pos_noise
@@ -1300,31 +1359,36 @@ def blue_world(
         or cfg.obs_orientation_noise
         or (cfg.obs_latency_frames)
     ):
-        return sim.world_state("blue", game_state, our_keeper=our_keeper, their_keeper=their_keeper)
+        return sim.world_state(
+            "blue", game_state, our_keeper=our_keeper, their_keeper=their_keeper, rng=rng
+        )
     ball3, vel3 = sim.ball_pos3, sim.ball_vel3
     holder = sim.possession
-    n_blue, n_yellow = sim.robot_pos("blue").shape[0], sim.robot_pos("yellow").shape[0]
+    (our_pos, our_vel, our_ori, our_w), (their_pos, their_vel, their_ori, their_w) = (
+        sim.team_arrays()
+    )
+    n_blue, n_yellow = our_pos.shape[0], their_pos.shape[0]
     return _trusted_world(
         {
             "field": sim.field,
             "ball_pos": ball3[:2].copy(),
             "ball_vel": vel3[:2].copy(),
-            "our_pos": sim.robot_pos("blue"),
-            "our_vel": sim.robot_vel("blue"),
-            "their_pos": sim.robot_pos("yellow"),
-            "their_vel": sim.robot_vel("yellow"),
-            "our_orientation": sim.robot_orientation("blue"),
-            "their_orientation": sim.robot_orientation("yellow"),
+            "our_pos": our_pos,
+            "our_vel": our_vel,
+            "their_pos": their_pos,
+            "their_vel": their_vel,
+            "our_orientation": our_ori,
+            "their_orientation": their_ori,
             "our_keeper": our_keeper if n_blue else None,
             "their_keeper": their_keeper if n_yellow else None,
             "game_state": game_state,
             "ball_z": float(ball3[2]),
             "ball_vel_z": float(vel3[2]),
             "time": float(sim.time),
-            "our_angular_vel": sim.robot_angular_vel("blue"),
-            "their_angular_vel": sim.robot_angular_vel("yellow"),
-            "our_limits": cfg.limits("blue"),
-            "their_limits": cfg.limits("yellow"),
+            "our_angular_vel": our_w,
+            "their_angular_vel": their_w,
+            "our_limits": cfg.blue_limits,
+            "their_limits": cfg.yellow_limits,
             "ball_handler": holder[1] if holder is not None and holder[0] == "blue" else None,
             "their_markers": np.zeros(n_yellow, dtype=bool),
             "ball_spin": sim.ball_spin / cfg.ball.radius,

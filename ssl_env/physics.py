@@ -1539,6 +1539,29 @@ class Simulation:
         result: FloatArray = self._read()[rows, self._col_w].copy()
         return result
 
+    def team_arrays(
+        self,
+    ) -> tuple[
+        tuple[FloatArray, FloatArray, FloatArray, FloatArray],
+        tuple[FloatArray, FloatArray, FloatArray, FloatArray],
+    ]:
+        """``(blue, yellow)``, each ``(pos (n, 2) [m], vel (n, 2) [m/s], orientation (n,)
+        [rad] in [-pi, pi), angular_vel (n,) [rad/s])``: fresh arrays equal to
+        :meth:`robot_pos`, :meth:`robot_vel`, :meth:`robot_orientation` and
+        :meth:`robot_angular_vel`, from one read-out (the per-frame snapshot's fast path)."""
+        rows = self._read()[self._robot_rows]
+        p, v = self._col_pos, self._col_vel
+        # contiguous copies, as the per-team read-outs give (compiled kernels downstream)
+        pos = np.ascontiguousarray(rows[:, p : p + 2])
+        vel = np.ascontiguousarray(rows[:, v : v + 2])
+        ang = _wrap(rows[:, self._col_ang])
+        w = np.ascontiguousarray(rows[:, self._col_w])
+        nb = self.n_blue
+        return (
+            (pos[:nb], vel[:nb], ang[:nb], w[:nb]),
+            (pos[nb:], vel[nb:], ang[nb:], w[nb:]),
+        )
+
     def dribbler_pos(self, team: str) -> FloatArray:
         """(n, 2) centres of the robots' flat fronts [m]."""
         ang = self.robot_orientation(team)

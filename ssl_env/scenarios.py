@@ -40,6 +40,15 @@ play, whose possession losses cost -1 (measured: hold 0.0, heuristic -0.48 on 20
 pass_3v2); with it holding for a whole episode costs -1 as well."""
 
 STATISTICS_SOURCES = ("tracker", "ground_truth")
+
+MAX_OBS_NOISE_POSITION = 0.5
+"""Largest accepted ``obs_noise_position`` [m] (SSL vision errs by millimetres to centimetres)."""
+MAX_OBS_NOISE_VELOCITY = 5.0
+"""Largest accepted ``obs_noise_velocity`` [m/s]."""
+MAX_OBS_NOISE_ANGLE = float(np.pi)
+"""Largest accepted ``obs_noise_angle`` [rad]."""
+MAX_OBS_LATENCY = 1.0
+"""Largest accepted ``obs_latency`` [s] (60 frames; real vision + network is ~20-100 ms)."""
 START_KINDS = ("attack", "keepaway", "free_kick", "kickoff")
 
 
@@ -145,6 +154,19 @@ class ScenarioConfig:
             phases), ``"release"`` (the release's phase table), a
             ``heuristics.pipeline.PipelineConfig`` or a mapping of overrides for
             ``PipelineConfig.from_dict``.
+        obs_noise_position: standard deviation [m] of the Gaussian noise on every observed
+            robot and ball position (x and y independently; 0 = exact), at most
+            :data:`MAX_OBS_NOISE_POSITION`.
+        obs_noise_velocity: standard deviation [m/s] of the noise on observed robot and ball
+            velocities, at most :data:`MAX_OBS_NOISE_VELOCITY`.
+        obs_noise_angle: standard deviation [rad] of the noise on observed robot
+            orientations, at most :data:`MAX_OBS_NOISE_ANGLE`.
+        obs_latency: vision latency [s]: what is observed is the simulator's state this long
+            ago; a multiple of the 1/60 s physics frame in [0, :data:`MAX_OBS_LATENCY`]
+            (``obs_latency_frames`` frames). Noise and latency apply to the one observed
+            world per frame that our robots' skills, the pass tracker, the pipeline, the agents'
+            observations and (mirrored) the opponents all read; possession (the dribbler's
+            ball sensor), events, rewards and the referee use the true state.
     """
 
     name: str = "custom"
@@ -175,6 +197,10 @@ class ScenarioConfig:
     persist_statistics: bool = False
     statistics_source: str = "tracker"
     pipeline: Any = "paper"
+    obs_noise_position: float = 0.0
+    obs_noise_velocity: float = 0.0
+    obs_noise_angle: float = 0.0
+    obs_latency: float = 0.0
 
     def __post_init__(self) -> None:
         set_ = object.__setattr__
@@ -231,6 +257,26 @@ class ScenarioConfig:
             raise ValueError(
                 f"statistics_source must be one of {STATISTICS_SOURCES}, "
                 f"got {self.statistics_source!r}"
+            )
+        for key, high, unit in (
+            ("obs_noise_position", MAX_OBS_NOISE_POSITION, "m"),
+            ("obs_noise_velocity", MAX_OBS_NOISE_VELOCITY, "m/s"),
+            ("obs_noise_angle", MAX_OBS_NOISE_ANGLE, "rad"),
+            ("obs_latency", MAX_OBS_LATENCY, "s"),
+        ):
+            value = getattr(self, key)
+            if (
+                isinstance(value, bool)
+                or not isinstance(value, (int, float))
+                or not 0.0 <= value <= high
+            ):
+                raise ValueError(f"{key} must be a number in [0, {high:g}] [{unit}], got {value!r}")
+            set_(self, key, float(value))
+        latency_frames = self.obs_latency * 60.0
+        if abs(latency_frames - round(latency_frames)) > 1e-6:
+            raise ValueError(
+                f"obs_latency must be a multiple of the 1/60 s physics frame, got "
+                f"{self.obs_latency!r} (e.g. 0.05 = 3 frames, or 2 / 60)"
             )
         if not 0.0 <= self.kick_noise <= 0.5:
             raise ValueError(f"kick_noise must be in [0, 0.5], got {self.kick_noise!r}")
@@ -292,6 +338,11 @@ class ScenarioConfig:
     def n_actions(self) -> int:
         """K + 2: K candidate slots, shoot, hold."""
         return self.n_candidates + 2
+
+    @property
+    def obs_latency_frames(self) -> int:
+        """``obs_latency`` in physics frames (1/60 s)."""
+        return round(self.obs_latency * 60.0)
 
     @property
     def frames_per_period(self) -> int:
@@ -653,6 +704,10 @@ def sample_start(config: ScenarioConfig, rng: np.random.Generator) -> StartState
 
 __all__ = [
     "DEFAULT_SCENARIO",
+    "MAX_OBS_LATENCY",
+    "MAX_OBS_NOISE_ANGLE",
+    "MAX_OBS_NOISE_POSITION",
+    "MAX_OBS_NOISE_VELOCITY",
     "OPPONENT_PROFILES",
     "SCENARIOS",
     "RewardWeights",
