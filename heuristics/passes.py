@@ -34,6 +34,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from heuristics._passes_kernels import kick_speeds_kernel
 from heuristics.ball import BallParams
 from heuristics.bang_bang import _rotation_time_trusted, bang_bang_2d_time
 from heuristics.geometry import BALL_RADIUS
@@ -1113,8 +1114,16 @@ def _create_passes_trusted(
     cap_straight = min(cfg.max_kick_speed, world.our_limits.max_straight_kick)
     cap_chip = min(cfg.max_kick_speed, world.our_limits.max_chip_kick)
     speed, duration, recv_speed = np.zeros(n), np.zeros(n), np.zeros(n)
-    straight_idx = np.flatnonzero(~chip)
-    chip_idx = np.flatnonzero(chip)
+    p = _ball_params(ball)
+    if cfg.kick_speed_search == "vectorised" and p.acc_roll > p.acc_slide:
+        # the closed-form searches, one pass at a time in a compiled loop (same formulas)
+        _kick_speeds_compiled(
+            dist, chip, min_dur, cap_straight, cap_chip, cfg, p, speed, duration, recv_speed
+        )
+        straight_idx = chip_idx = np.zeros(0, dtype=np.intp)
+    else:
+        straight_idx = np.flatnonzero(~chip)
+        chip_idx = np.flatnonzero(chip)
     if straight_idx.size:
         d_s = dist[straight_idx]
         v_s = straight_kick_speed(d_s, min_dur[straight_idx], cap_straight, cfg, ball)
@@ -1151,6 +1160,46 @@ def _create_passes_trusted(
         impact_time=impact[keep],
     )
     return batch, reasons
+
+
+def _kick_speeds_compiled(
+    dist: FloatArray,
+    chip: BoolArray,
+    min_dur: FloatArray,
+    cap_straight: float,
+    cap_chip: float,
+    cfg: PassCreationConfig,
+    ball: BallParams,
+    speed: FloatArray,
+    duration: FloatArray,
+    recv_speed: FloatArray,
+) -> None:
+    """Kick speeds, travel times and arrival speeds (n,) into the last three arrays, by
+    :func:`heuristics._passes_kernels.kick_speeds_kernel`: the values of
+    :func:`straight_kick_speed` + :func:`flat_travel` and :func:`_chip_kick` (closed forms)."""
+    v_thr, cum_t, cum_d, hop_v = _chip_tables_of(ball, float(cfg.chip_angle))
+    n_td = cfg.touchdowns_for_passes
+    i = np.arange(n_td + 1, dtype=np.float64)
+    damp_xy = np.ones(n_td + 1)
+    damp_xy[1:] = ball.chip_damping_xy_first_hop * ball.chip_damping_xy_other_hops ** i[:-1]
+    f = float(np.sum(damp_xy * ball.chip_damping_z**i))
+    # (chip_speed_for_touchdown's denominator, in its order of operations)
+    factor = f * np.cos(cfg.chip_angle) * np.sin(cfg.chip_angle)
+    kick_speeds_kernel(
+        np.ascontiguousarray(dist, dtype=np.float64),
+        np.ascontiguousarray(chip, dtype=np.bool_),
+        np.ascontiguousarray(min_dur, dtype=np.float64),
+        np.array([ball.acc_slide, ball.acc_roll, ball.inertia_distribution]),
+        np.array([cfg.receiving_speed_straight, cap_straight]),
+        np.array([factor, ball.gravity, cfg.receiving_speed_chip, cap_chip]),
+        v_thr,
+        cum_t,
+        cum_d,
+        hop_v,
+        speed,
+        duration,
+        recv_speed,
+    )
 
 
 def create_pass(
