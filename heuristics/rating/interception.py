@@ -37,8 +37,9 @@ Dynamic interception (spec §9.4, :mod:`heuristics.rating.dynamic`): the context
 ``scoring_factor_offset`` enters the factor above, and the zone bonus is added to the clipped
 result (clipped again).
 
-**Minimisation.** Instead of the release's per-(pass, robot, range) Brent search, all jobs are
-minimised together, one broadcast evaluation per step. A *job* is a (pass, robot, range piece),
+**Minimisation.** Instead of the release's per-(pass, robot, range) Brent search, every job is
+minimised on a grid and refined by zoom brackets, in one compiled kernel call per batch
+(:mod:`heuristics.rating._interception_kernels`). A *job* is a (pass, robot, range piece),
 the pieces being the parts of a range on which the ball follows one quadratic (flat: slide,
 roll; chip: each hop, the roll). Steps:
 
@@ -46,8 +47,8 @@ roll; chip: each hop, the roll). Steps:
    piece stays farther than ``κ·r_fast(end)`` from the bounding circle of the robot's centre
    path, the score stays >= the cut-off (1, or 1 + chip penalty).
    With many jobs (>= 400), also drop those whose score provably stays above a value the
-   pass already reaches (its best score at any job's start point, see :func:`_prune`); this
-   changes no result, the tests compare.
+   pass already reaches (its best score at any job's start point); this changes no result,
+   the tests compare.
 2. *Grid*: ``grid_points`` times over the scored part of each piece, both true ends, and the
    release's Brent start point (the ball time at the point of the pass line closest to the
    robot). Between two grid times the *penetration* ``|C − P_t| − r_slow`` is bounded from
@@ -70,11 +71,12 @@ such a grid finds is found.
 The ball model is evaluated here through a per-pass piecewise-quadratic *distance profile* along
 the (straight, in xy) travel line, built from the same :class:`~heuristics.ball.BallParams`
 formulas as :mod:`heuristics.ball` (the tests check both agree); the moving-robot circles are
-evaluated by a kernel over gathered per-job parameters (the tests check it against
-:mod:`heuristics.moving_robot`). Both exist so that the whole rating is a handful of large numpy
-calls instead of per-pass object construction. The job parameters are stored as rows (one
-per parameter) and the kernel runs in a (times, jobs) layout, so that numpy's inner loops run
-over all jobs rather than over a handful of times.
+evaluated from a per-robot table of the bang-bang and stopping-model constants (the tests check
+:func:`_fast` / :func:`_slow` against :mod:`heuristics.moving_robot`, and the compiled
+evaluation against :func:`_fast` / :func:`_slow`). The profiles, time ranges, candidate robots
+and the minimisation all run compiled (numba, IEEE arithmetic in the numpy formulas' operation
+order, so the same values as the former numpy implementation to the last bit on the benchmark
+worlds); the first call of a process loads them from numba's on-disk cache.
 """
 
 from __future__ import annotations
@@ -91,6 +93,7 @@ from numpy.typing import NDArray
 from heuristics.ball import BallParams
 from heuristics.geometry import BALL_RADIUS, ROBOT_RADIUS, Field
 from heuristics.passes import PassBatch
+from heuristics.rating import _interception_kernels as _kernels
 from heuristics.rating.dynamic import apply_zone_bonus
 
 if TYPE_CHECKING:
@@ -107,18 +110,14 @@ _ADAPT_VEL_MARGIN = 0.2
 _ROLLING_TOL = 1e-5
 """Kick speed [m/s] below which a flat ball counts as already rolling (spec: 0.01 mm/s)."""
 _PRUNE_MIN_JOBS = 400
-"""Jobs from which on :func:`_prune` runs (below, its extra evaluation costs more than it saves)."""
+"""Jobs from which on the kernel prunes by the pass upper bound (changes no result; with fewer
+jobs it cost the former numpy version more than it saved, and it keeps the results identical)."""
 _ONE_TAKE_MAX = 2048
-"""Up to this many jobs the skip bound gathers the whole robot table in one take."""
+"""No longer used here (the compiled kernel gathers per job); kept, with :func:`_fast_radius_rows`
+and :attr:`InterceptionBots.table_t`, because ``tests/heuristics/test_rating_small_batch.py``
+(not this module's file) still patches it. Remove together with those tests."""
 _COUNT_BROADCAST_MAX = 8192
 """Up to this many (time, segment) pairs :func:`_count_reached` compares in one broadcast."""
-
-
-def _norm(x: FloatArray, y: FloatArray) -> FloatArray:
-    """``sqrt(x² + y²)``: several times faster than ``np.hypot`` on large arrays (no overflow
-    guard needed at field scales)."""
-    result: FloatArray = np.sqrt(x * x + y * y)
-    return result
 
 
 class RateCombination(enum.Enum):
@@ -262,8 +261,6 @@ class InterceptionConfig:
     _VB,
 ) = range(23)
 _N_BOT_COLS = 23
-_SKIP_COLS = (_SPEED, _PX, _PY, _DX, _DY, _R_FAST, _V0, _VF, _VB, _T1F, _T1B, _H1F, _H1B)
-"""Robot-table rows the skip bound uses."""
 
 
 def _trapz(v0: FloatArray, v_max: FloatArray, s3: float, a: FloatArray) -> tuple[FloatArray, ...]:
@@ -517,125 +514,60 @@ class BallProfiles:
 
     @classmethod
     def build(cls, batch: PassBatch, params: BallParams) -> BallProfiles:
-        """Profiles of every pass kicked from ``batch.source`` with ``batch.kick_vel``."""
-        n = len(batch)
-        kv = batch.kick_vel
-        vxy = np.hypot(kv[:, 0], kv[:, 1])
-        fallback = batch.target - batch.source
-        fb_len = np.hypot(fallback[:, 0], fallback[:, 1])
-        direction = np.where(
-            (vxy > 1e-12)[:, None],
-            kv[:, :2] / np.where(vxy > 1e-12, vxy, 1.0)[:, None],
-            np.where(
-                (fb_len > 1e-12)[:, None],
-                fallback / np.where(fb_len > 1e-12, fb_len, 1.0)[:, None],
-                np.array([1.0, 0.0]),
-            ),
-        )
-        chip = kv[:, 2] > 0
-        a_s, a_r = params.acc_slide, params.acc_roll
+        """Profiles of every pass kicked from ``batch.source`` with ``batch.kick_vel``.
+
+        Flat: slide, then roll (zero spin: switch speed v0 / (1 + I)). Chip: hops with
+        constant xy speed, then rolling (no sliding phase); closed form per hop j: vz_j =
+        vz·dz^j, the xy speed damped at every touchdown (the first touchdown of a kick without
+        spin with the first-hop factor). The loops run compiled
+        (:func:`heuristics.rating._interception_kernels.profiles`); the powers of the damping
+        factors stay numpy's (libm's pow may differ in the last bit).
+        """
+        kv = np.ascontiguousarray(batch.kick_vel, dtype=np.float64)
         g = params.gravity
-
-        # flat: slide then roll (zero spin: switch speed v0 / (1 + I))
-        inertia = params.inertia_distribution
-        rolling = vxy < _ROLLING_TOL
-        t_sw = np.where(rolling, 0.0, vxy * inertia / ((1.0 + inertia) * -a_s))
-        v_sw = np.where(rolling, vxy, vxy / (1.0 + inertia))
-        d_sw = 0.5 * (vxy + v_sw) * t_sw
-
-        # chip: hops with constant xy speed, then rolling (no sliding phase for chips).
-        # Closed form per hop j: vz_j = vz·dz^j, xy speed damped at every touchdown (the first
-        # touchdown of a kick without spin with the first-hop factor).
-        vz = np.where(chip, kv[:, 2], 0.0)
-        dz = params.chip_damping_z
+        threshold = float(np.sqrt(2 * g * params.min_hop_height))
+        vz = np.where(kv[:, 2] > 0, kv[:, 2], 0.0)
         vz_max = float(vz.max(initial=0.0))
-        threshold = np.sqrt(2 * g * params.min_hop_height)
+        dz = params.chip_damping_z
         n_max = (
             int(np.ceil(np.log(threshold / vz_max) / np.log(dz))) + 1 if vz_max > threshold else 0
         )
-        j = np.arange(n_max)
-        vz_j = vz[:, None] * dz**j  # (n, H)
-        hopping = chip[:, None] & (vz_j > threshold)
+        hops = np.arange(n_max)
         damp = np.concatenate(
             [
                 [1.0],
-                params.chip_damping_xy_first_hop
-                * params.chip_damping_xy_other_hops ** np.arange(n_max),
+                params.chip_damping_xy_first_hop * params.chip_damping_xy_other_hops**hops,
             ]
         )  # (H + 1,) xy factor after j touchdowns
-        v_j = vxy[:, None] * damp[None, :n_max]
-        fly = np.where(hopping, 2 * vz_j / g, 0.0)
-        run = v_j * fly
-        t_j = np.cumsum(fly, axis=1) - fly
-        s_j = np.cumsum(run, axis=1) - run
-        n_hops = hopping.sum(axis=1)
-        t_roll_c = fly.sum(axis=1)
-        s_roll_c = run.sum(axis=1)
-        v_roll_c = vxy * damp[n_hops]
-        t_roll0 = np.where(chip, t_roll_c, t_sw)
-        s_roll0 = np.where(chip, s_roll_c, d_sw)
-        v_roll0 = np.where(chip, v_roll_c, v_sw)
-        t_rest = t_roll0 + v_roll0 / -a_r
-        s_rest = s_roll0 + v_roll0 * v_roll0 / (-2 * a_r)
-
-        # segment table: flat [slide, roll]; chip [hop_0 .. hop_k, roll]; unused: t0 = inf
-        m = max(2, n_max + 1)
-        col = np.arange(m)[None, :]
-        pad = np.zeros((n, m - n_max))
-        hop_t = np.concatenate([np.where(hopping, t_j, np.inf), pad], axis=1)
-        hop_s = np.concatenate([s_j, pad], axis=1)
-        hop_v = np.concatenate([v_j, pad], axis=1)
-        is_roll = col == n_hops[:, None]
-        c_t0 = np.where(is_roll, t_roll0[:, None], np.where(col < n_hops[:, None], hop_t, np.inf))
-        c_s0 = np.where(is_roll, s_roll0[:, None], hop_s)
-        c_v0 = np.where(is_roll, v_roll0[:, None], hop_v)
-        c_a = np.where(is_roll, a_r, 0.0)
-        f_t0 = np.where(col == 0, 0.0, np.where(col == 1, t_sw[:, None], np.inf))
-        f_s0 = np.where(col == 1, d_sw[:, None], 0.0)
-        f_v0 = np.where(col == 0, vxy[:, None], np.where(col == 1, v_sw[:, None], 0.0))
-        f_a = np.where(col == 0, a_s, np.where(col == 1, a_r, 0.0))
-        ch = chip[:, None]
-        t0 = np.where(ch, c_t0, f_t0)
-        s0 = np.where(ch, c_s0, f_s0)
-        v0 = np.where(ch, c_v0, f_v0)
-        acc = np.where(ch, c_a, f_a)
-
-        # interceptable time segments. Chip: hops higher than the interceptable height are a
-        # prefix; segment j runs from the fall of high hop j-1 (0 for j = 0) to the rise of
-        # high hop j, the last one from the fall of the last high hop to rest.
-        h_int = params.max_interceptable_height
-        high = hopping & (vz_j * vz_j / (2 * g) > h_int)
-        root = np.sqrt(np.maximum(vz_j * vz_j - 2 * g * h_int, 0.0))
-        rise = t_j + (vz_j - root) / g
-        fall = t_j + (vz_j + root) / g
-        n_high = high.sum(axis=1)
-        n_seg = max(2, n_max + 1)
-        scol = np.arange(n_seg)[None, :]
-        fall_pad = np.concatenate(
-            [np.zeros((n, 1)), fall, np.zeros((n, n_seg - n_max - 1))], axis=1
+        ball = np.array(
+            [
+                params.acc_slide,
+                params.acc_roll,
+                g,
+                params.inertia_distribution,
+                threshold,
+                params.max_interceptable_height,
+                _ROLLING_TOL,
+            ]
         )
-        rise_pad = np.concatenate([rise, np.zeros((n, n_seg - n_max))], axis=1)
-        c_start = fall_pad[:, :n_seg]
-        c_end = np.where(scol == n_high[:, None], t_rest[:, None], rise_pad)
-        c_valid = scol <= n_high[:, None]
-        f_start = np.where(scol == 1, t_sw[:, None], 0.0)
-        f_end = np.where(scol == 0, t_sw[:, None], t_rest[:, None])
-        f_valid = scol < 2
-        segs = np.empty((n, n_seg, 2))
-        segs[..., 0] = np.where(ch, c_start, f_start)
-        segs[..., 1] = np.where(ch, c_end, f_end)
-        valid = np.where(ch, c_valid, f_valid)
-        segs = np.where(valid[..., None], segs, 0.0)
+        t0, s0, v0, a, t_rest, s_rest, direction, segs, seg_ok = _kernels.profiles(
+            np.ascontiguousarray(batch.source, dtype=np.float64),
+            np.ascontiguousarray(batch.target, dtype=np.float64),
+            kv,
+            ball,
+            np.ascontiguousarray(dz**hops, dtype=np.float64),
+            damp,
+        )
         return cls(
             t0=t0,
             s0=s0,
             v0=v0,
-            a=acc,
+            a=a,
             t_rest=t_rest,
             s_rest=s_rest,
             direction=direction,
             segments=segs,
-            segment_valid=valid,
+            segment_valid=seg_ok,
         )
 
     def dist_at(self, t: FloatArray, rows: IntArray | None = None) -> FloatArray:
@@ -646,26 +578,6 @@ class BallProfiles:
         """xy ball positions (n, X, 2) [m] at times ``t`` (n, X) for sources (n, 2)."""
         d = self.dist_at(t)
         result: FloatArray = source[:, None, :] + d[..., None] * self.direction[:, None, :]
-        return result
-
-    def time_by_dist(self, d: FloatArray) -> FloatArray:
-        """Time [s] at which each pass's ball has travelled ``d`` (n, X) [m]; inf beyond rest."""
-        n = self.t0.shape[0]
-        d = np.asarray(d, dtype=np.float64)
-        # segment index: last segment whose start distance is <= d (only used segments)
-        used = np.isfinite(self.t0)
-        s_start = np.where(used, self.s0, np.inf)
-        idx = _count_reached(d, s_start)
-        flat = idx + (np.arange(n) * self.t0.shape[1])[:, None]
-        t0, s0 = np.take(self.t0, flat), np.take(self.s0, flat)
-        v0, a = np.take(self.v0, flat), np.take(self.a, flat)
-        x = np.maximum(d - s0, 0.0)
-        disc = np.maximum(v0 * v0 + 2 * a * x, 0.0)
-        denom = v0 + np.sqrt(disc)
-        tau = np.where(denom > 0, 2 * x / np.where(denom > 0, denom, 1.0), 0.0)
-        result: FloatArray = np.where(
-            d > self.s_rest[:, None] + 1e-9, np.inf, np.minimum(t0 + tau, self.t_rest[:, None])
-        )
         return result
 
 
@@ -714,321 +626,45 @@ def _profile_dist(
 # ---------------------------------------------------------------------------------------------
 
 
-def _ray_boxes(
-    origin: FloatArray, direction: FloatArray, boxes: FloatArray
-) -> tuple[FloatArray, FloatArray]:
-    """Parameter intervals [enter, exit] (B, n) of the lines ``origin + s·direction`` (n, 2)
-    inside each of the boxes ``boxes`` (B, 2, 2) = [[x_min, x_max], [y_min, y_max]]."""
-    p = origin.T[None]  # (1, 2, n)
-    u = direction.T[None]
-    lo, hi = boxes[:, :, 0, None], boxes[:, :, 1, None]  # (B, 2, 1)
-    par = np.abs(u) < 1e-12
-    safe = np.where(par, 1.0, u)
-    a, b = (lo - p) / safe, (hi - p) / safe
-    inside = (p >= lo) & (p <= hi)
-    enter = np.where(par, np.where(inside, -np.inf, np.inf), np.minimum(a, b)).max(axis=1)
-    exit_ = np.where(par, np.where(inside, np.inf, -np.inf), np.maximum(a, b)).min(axis=1)
-    return enter, exit_
-
-
 def time_ranges(
     batch: PassBatch, profiles: BallProfiles, field: Field, config: InterceptionConfig
 ) -> tuple[FloatArray, BoolArray]:
     """Interceptable ball-time ranges of every pass (spec §9.3 step 1).
 
     Returns ``ranges`` (n, r, 2) [s] and ``valid`` (n, r): every interceptable segment split
-    into the parts before and after their penalty area, clipped to the field.
+    into the parts before and after their penalty area, clipped to the field (compiled:
+    :func:`heuristics.rating._interception_kernels.time_ranges`).
     """
-    n = len(batch)
-    src = batch.source
-    u = profiles.direction
     rect = field.rect
     pa = field.their_penalty_area.rect
     boxes = np.array(
         [
-            [[rect.x_min, rect.x_max], [rect.y_min, rect.y_max]],
-            [[pa.x_min, pa.x_max], [pa.y_min, pa.y_max]],
+            [rect.x_min, rect.x_max, rect.y_min, rect.y_max],
+            [pa.x_min, pa.x_max, pa.y_min, pa.y_max],
         ]
     )
-    (f_in, p_in), (f_out, p_out) = _ray_boxes(src, u, boxes)
-    segs = profiles.segments
-    m = segs.shape[1]
-    # distances of the segment ends along the line
-    flat_t = segs.reshape(n, 2 * m)
-    d = profiles.dist_at(np.where(np.isfinite(flat_t), flat_t, 0.0)).reshape(n, m, 2)
-    start = np.maximum(d[..., 0], np.maximum(f_in, 0.0)[:, None])
-    end = np.minimum(d[..., 1], f_out[:, None])
-    pa_hit = (p_in < p_out)[:, None]
-    # left piece: up to the penalty area; right piece: after it
-    left_end = np.where(pa_hit, np.minimum(end, p_in[:, None]), end)
-    right_start = np.where(pa_hit, np.maximum(start, p_out[:, None]), end)
-    # (np.empty and assignments: np.stack's Python-level checks cost more at tens of passes)
-    quad = np.empty((n, m, 2, 2))
-    quad[:, :, 0, 0] = start
-    quad[:, :, 0, 1] = left_end
-    quad[:, :, 1, 0] = right_start
-    quad[:, :, 1, 1] = end
-    pieces = quad.reshape(n, 2 * m, 2)
-    ok = np.repeat(profiles.segment_valid, 2, axis=1) & (pieces[..., 1] > pieces[..., 0])
-    times = profiles.time_by_dist(np.where(ok[..., None], pieces, 0.0).reshape(n, 4 * m))
-    times = times.reshape(n, 2 * m, 2)
-    dur = batch.duration[:, None]
-    lo = times[..., 0]
-    hi = np.minimum(times[..., 1], dur)
-    v_recv = np.maximum(batch.receiving_speed, 1e-9)[:, None]
-    ok &= (lo < dur - config.receiver_margin / v_recv) & (
-        np.abs(hi - lo) > config.min_range_duration
+    return _kernels.time_ranges(
+        np.ascontiguousarray(batch.source, dtype=np.float64),
+        np.ascontiguousarray(batch.duration, dtype=np.float64),
+        np.ascontiguousarray(batch.receiving_speed, dtype=np.float64),
+        profiles.t0,
+        profiles.s0,
+        profiles.v0,
+        profiles.a,
+        profiles.t_rest,
+        profiles.s_rest,
+        profiles.direction,
+        profiles.segments,
+        profiles.segment_valid,
+        boxes,
+        config.receiver_margin,
+        config.min_range_duration,
     )
-    ranges = np.zeros((n, 2 * m, 2))
-    np.copyto(ranges[..., 0], lo, where=ok)
-    np.copyto(ranges[..., 1], hi, where=ok)
-    return ranges, ok
 
 
 # ---------------------------------------------------------------------------------------------
 # The rater
 # ---------------------------------------------------------------------------------------------
-
-# per-job columns appended after the robot table: robot minus source, pass direction,
-# horizon shift / reaction offsets, the ball segment (start time, distance, speed, acc/2)
-_WX, _WY, _UX, _UY, _SHIFT, _RFA, _RSA, _TK, _SK, _VK, _HK = range(_N_BOT_COLS, _N_BOT_COLS + 11)
-
-
-@dataclass(frozen=True, eq=False)
-class _Jobs:
-    """Sub-ranges to minimise: one (pass, robot, time range, ball segment) each.
-
-    ``params`` (34, J), one row per parameter; ``lo``/``hi`` the sub-range, ``lo_s``/``hi_s``
-    where the score counts (shrunk by the time tolerance at true range ends); ``group`` the
-    (pass, robot, range) id. ``gap`` (J,) [m], when the skip bound was computed: a lower
-    bound of the ball's distance to the robot's circle centres over the sub-range.
-    """
-
-    pass_index: IntArray
-    group: IntArray
-    lo: FloatArray
-    hi: FloatArray
-    lo_s: FloatArray
-    hi_s: FloatArray
-    params: FloatArray
-    gap: FloatArray | None = None
-
-    def take(self, idx: IntArray) -> _Jobs:
-        return _Jobs(
-            self.pass_index[idx],
-            self.group[idx],
-            self.lo[idx],
-            self.hi[idx],
-            self.lo_s[idx],
-            self.hi_s[idx],
-            self.params[:, idx],
-            None if self.gap is None else self.gap[idx],
-        )
-
-
-@dataclass(frozen=True)
-class _Eval:
-    score: FloatArray
-    pen: FloatArray
-    dx: FloatArray
-    dy: FloatArray
-    r_slow: FloatArray
-    span: FloatArray
-
-
-def _evaluate(
-    q: FloatArray, t: FloatArray, factor: float, cfg: InterceptionConfig, phase3: bool
-) -> _Eval:
-    """Score, penetration, ball-minus-centre vector and slow radius at times ``t`` (J, X).
-
-    ``q`` (C, J) holds the job parameters as rows (the transposed job table). The work runs in
-    a (X, J) layout with mostly in-place operations: with a per-job (J, 1) parameter against a
-    (J, X) grid numpy's inner loops would only be X long, and the (1, J) rows against (X, J)
-    give loops over all jobs instead (about 2–3x faster at thousands of jobs). The formulas and
-    their operation order are those of :func:`_fast` and :func:`_slow` (the tests compare), so
-    the values are the same bit for bit. The returned arrays are (J, X) views.
-    """
-    tt = t.T.copy()  # a copy: modified in place below
-    th = tt + q[_SHIFT]
-    # fast robot (see _fast)
-    tm = th - q[_RFA]
-    np.maximum(tm, 0.0, out=tm)
-    d_fast = th - tm
-    d_fast *= q[_SPEED]
-    v0 = q[_V0]
-    tau = np.minimum(tm, q[_T1F])
-    f = q[_H1F] * tau
-    f += v0
-    f *= tau
-    w = tm - q[_T1F]
-    np.maximum(w, 0.0, out=w)
-    w *= q[_VF]
-    f += w
-    np.minimum(tm, q[_T1B], out=tau)
-    bk = q[_H1B] * tau
-    bk += v0
-    bk *= tau
-    np.subtract(tm, q[_T1B], out=w)
-    np.maximum(w, 0.0, out=w)
-    w *= q[_VB]
-    bk -= w
-    if phase3:
-        for sign, t12, h3, t3, vc, acc in (
-            (1.0, _T12F, _H3F, _T3F, _VF, f),
-            (-1.0, _T12B, _H3B, _T3B, _VB, bk),
-        ):
-            over = tm - q[t12]
-            np.maximum(over, 0.0, out=over)
-            tau3 = np.minimum(over, q[t3])
-            corr = q[h3] * tau3
-            corr *= tau3
-            over -= tau3
-            over *= sign * q[vc]
-            corr -= over
-            acc += corr
-    c = f + bk
-    c *= 0.5
-    c += d_fast
-    r_fast = f
-    r_fast -= bk
-    r_fast *= 0.5
-    # slow robot (see _slow); tm, w, tau, bk reused as buffers
-    al = cfg.slow_acc
-    v = q[_SPEED]
-    t_b = q[_TB]
-    np.subtract(th, q[_RSA], out=tm)
-    np.maximum(tm, 0.0, out=tm)
-    d_slow = th
-    d_slow -= tm
-    d_slow *= v
-    t_rem = w
-    np.subtract(tm, t_b, out=t_rem)
-    np.maximum(t_rem, 0.0, out=t_rem)
-    t_ab = tau
-    np.minimum(t_rem, q[_TACC2], out=t_ab)
-    hump = (0.25 * al) * t_ab
-    hump += v
-    hump *= t_ab
-    x = (0.5 * al) * t_ab
-    x += v
-    t_ab = np.subtract(t_rem, t_ab, out=t_ab)
-    x *= t_ab
-    hump += x
-    t_ab0 = np.minimum(t_rem, 2.0 * cfg.slow_vel / al, out=t_ab)
-    back = np.multiply(t_ab0, 0.5 * al, out=bk)
-    np.multiply(t_ab0, 0.5, out=x)
-    np.subtract(t_rem, x, out=x)
-    back *= x
-    cannot_stop = t_b > tm
-    braking = tm * (0.5 * cfg.slow_brk)
-    np.subtract(v, braking, out=braking)
-    braking *= tm
-    x = np.subtract(hump, back, out=x)
-    x *= 0.5
-    x += q[_STOP]
-    centre = np.where(cannot_stop, braking, x)
-    centre += d_slow
-    hump += back
-    hump *= 0.5
-    r_slow = np.where(cannot_stop, 0.0, hump)
-    # ball and distance
-    c += centre
-    c *= 0.5
-    np.subtract(tt, q[_TK], out=tt)
-    s_ball = q[_HK] * tt
-    s_ball += q[_VK]
-    s_ball *= tt
-    s_ball += q[_SK]
-    dx = q[_DX] * c
-    dx += q[_WX]
-    np.multiply(q[_UX], s_ball, out=tm)
-    dx -= tm
-    dy = np.multiply(q[_DY], c, out=c)
-    dy += q[_WY]
-    np.multiply(q[_UY], s_ball, out=tm)
-    dy -= tm
-    dist = np.multiply(dx, dx, out=s_ball)
-    np.multiply(dy, dy, out=tm)
-    dist += tm
-    np.sqrt(dist, out=dist)
-    radius = cfg.dist_to_robot
-    pen = dist - r_slow
-    pen -= radius
-    span = r_fast
-    span -= r_slow
-    wide = span > 1e-12
-    scale = np.where(wide, span, 1.0)
-    np.divide(factor, scale, out=scale)
-    scale *= pen
-    score = np.where(wide, scale, (dist > radius) * 1.0)
-    return _Eval(score.T, pen.T, dx.T, dy.T, r_slow.T, span.T)
-
-
-def _evaluate_reference(
-    p: FloatArray, t: FloatArray, factor: float, cfg: InterceptionConfig, phase3: bool
-) -> _Eval:
-    """:func:`_evaluate` written plainly with :func:`_fast` / :func:`_slow` (``p`` (J, C)),
-    for the tests."""
-    t_h = t + _col(p, _SHIFT)
-    c_fast, r_fast = _fast(p, t_h, _col(p, _RFA), phase3)
-    c_slow, r_slow = _slow(p, t_h, _col(p, _RSA), cfg)
-    c = 0.5 * (c_fast + c_slow)
-    tau = t - _col(p, _TK)
-    s = _col(p, _SK) + tau * (_col(p, _VK) + _col(p, _HK) * tau)
-    dx = _col(p, _WX) + _col(p, _DX) * c - _col(p, _UX) * s
-    dy = _col(p, _WY) + _col(p, _DY) * c - _col(p, _UY) * s
-    dist = np.sqrt(dx * dx + dy * dy)
-    radius = cfg.dist_to_robot
-    pen = dist - r_slow - radius
-    span = r_fast - r_slow
-    wide = span > 1e-12
-    score = np.where(wide, pen * (factor / np.where(wide, span, 1.0)), (dist > radius) * 1.0)
-    return _Eval(score, pen, dx, dy, r_slow, span)
-
-
-def _start_time(jobs: _Jobs) -> FloatArray:
-    """(J,) the release's Brent start point: the ball time at the point of the pass line
-    closest to the robot (where a narrow dip of the score usually is), clipped to the job."""
-    p = jobs.params
-    x = p[_WX] * p[_UX] + p[_WY] * p[_UY] - p[_SK]
-    v_k = p[_VK]
-    denom = v_k + np.sqrt(np.maximum(v_k * v_k + 4.0 * p[_HK] * x, 0.0))
-    t0 = p[_TK] + 2.0 * x / np.where(denom > 1e-12, denom, 1e-12)
-    result: FloatArray = np.minimum(np.maximum(t0, jobs.lo), jobs.hi)
-    return result
-
-
-def _prune(
-    jobs: _Jobs, factor: float, cfg: InterceptionConfig, phase3: bool, n_passes: int
-) -> _Jobs:
-    """Drop the jobs that provably cannot set their pass's minimum (SMALLEST only).
-
-    Per pass, the score at the start point of any job is an upper bound ``U`` of the pass's
-    result (that time is a grid time of the job). A job whose score stays above ``U`` cannot
-    lower the result, nor take part in the refinement's choices (the pass's grid best is
-    unchanged), so dropping it changes no value. Its lower bound: the ball stays ``gap`` away
-    from the circle centres, and both radii grow with time, so with ``r_slow``/``r_fast`` at
-    the job's end the score is at least ``factor·(gap − radius − r_slow)/r_fast`` (1 where the
-    circles coincide) while that numerator is positive.
-    """
-    assert jobs.gap is not None
-    t = np.empty((jobs.lo.size, 2))
-    t[:, 0] = _start_time(jobs)
-    t[:, 1] = jobs.hi
-    ev = _evaluate(jobs.params, t, factor, cfg, phase3)
-    scored = (t[:, 0] >= jobs.lo_s) & (t[:, 0] <= jobs.hi_s)
-    upper = np.full(n_passes, np.inf)
-    np.minimum.at(upper, jobs.pass_index, np.where(scored, ev.score[:, 0], np.inf))
-    r_slow = ev.r_slow[:, 1]
-    r_fast = ev.span[:, 1] + r_slow
-    # (1e-9: rounding of the centre-path bound)
-    num = jobs.gap - cfg.dist_to_robot - r_slow - 1e-9
-    wide = r_fast > 1e-12
-    lower = np.minimum(np.where(wide, factor * num / np.where(wide, r_fast, 1.0), 1.0), 1.0)
-    drop = (num > 0) & (lower > upper[jobs.pass_index])
-    if not drop.any():
-        return jobs
-    return jobs.take(np.flatnonzero(~drop))
 
 
 @lru_cache(maxsize=32)
@@ -1039,368 +675,26 @@ def _linspace(start: float, stop: float, num: int) -> FloatArray:
     return result
 
 
-def _closest(
-    ax: FloatArray, ay: FloatArray, bx: FloatArray, by: FloatArray
-) -> tuple[FloatArray, FloatArray]:
-    """Closest point of segments a→b to the origin: (parameter in [0, 1], distance)."""
-    ex, ey = bx - ax, by - ay
-    e2 = ex * ex + ey * ey
-    lam = np.minimum(np.maximum(-(ax * ex + ay * ey) / np.where(e2 > 0, e2, 1.0), 0.0), 1.0)
-    qx, qy = ax + lam * ex, ay + lam * ey
-    return lam, np.sqrt(qx * qx + qy * qy)
-
-
-def _minimise(
-    jobs: _Jobs,
-    factor: float,
-    cfg: InterceptionConfig,
-    phase3: bool,
-    n_passes: int,
-    accel_bound: float,
-) -> FloatArray:
-    """Approximate minimum of the score over each job's sub-range, (J,).
-
-    Grid, bounds, then zoom brackets for the jobs that can matter (see the module docstring).
-    A returned value <= 0 means the ball enters the slow circle.
-    """
-    n_jobs = jobs.lo.shape[0]
-    g = cfg.grid_points
-    lo, hi = jobs.lo[:, None], jobs.hi[:, None]
-    lo_s, hi_s = jobs.lo_s[:, None], jobs.hi_s[:, None]
-    # plus the release's Brent start point: the ball time at the point of the pass line closest
-    # to the robot (where a narrow dip of the score usually is)
-    p = jobs.params
-    t = np.empty((n_jobs, g + 3))
-    t[:, :1] = lo
-    np.multiply(hi_s - lo_s, _linspace(0.0, 1.0, g), out=t[:, 1 : g + 1])
-    t[:, 1 : g + 1] += lo_s
-    t[:, g + 1 : g + 2] = hi
-    t[:, g + 2] = _start_time(jobs)
-    ev = _evaluate(p, t, factor, cfg, phase3)
-    score = ev.score
-    score[:, 0] = np.inf
-    score[:, g + 1] = np.inf
-    score[:, g + 2] = np.where(
-        (t[:, g + 2] >= jobs.lo_s) & (t[:, g + 2] <= jobs.hi_s), score[:, g + 2], np.inf
-    )
-    i_s = np.argmin(score, axis=1)
-    # (the (J, X) arrays are transposed views: reductions over axis 1 are cheap, 2-D fancy
-    # indexing is not)
-    best: FloatArray = score.min(axis=1)
-    pen_min = ev.pen.min(axis=1)
-    best = np.where(pen_min <= 0, np.minimum(best, 0.0), best)
-
-    # penetration lower bound per grid interval (linearised relative motion, curvature term),
-    # and from it a lower bound of the score (radii grow with time, so the larger end bounds)
-    # (intervals of the ordered grid lo .. hi only; the extra start-point column is no part)
-    e = g + 2
-    lam, dmin = _closest(ev.dx[:, : e - 1], ev.dy[:, : e - 1], ev.dx[:, 1:e], ev.dy[:, 1:e])
-    h = t[:, 1:e] - t[:, : e - 1]
-    r_slow_max = np.maximum(ev.r_slow[:, : e - 1], ev.r_slow[:, 1:e])
-    bound = dmin - r_slow_max - cfg.dist_to_robot - 0.125 * accel_bound * h * h
-    i_b = np.argmin(bound, axis=1)
-    span_max = np.maximum(ev.span[:, : e - 1], ev.span[:, 1:e])
-    score_bound = np.where(
-        bound < 0,
-        bound,
-        np.where(span_max > 1e-12, factor * bound / np.maximum(span_max, 1e-12), 1.0),
-    )
-    i_sb = np.argmin(score_bound, axis=1)
-
-    # which jobs to refine
-    intercepted = np.zeros(n_passes, dtype=bool)
-    intercepted[jobs.pass_index[best <= 0]] = True
-    open_job = ~intercepted[jobs.pass_index]
-    need_pen = open_job & (bound.min(axis=1) <= 0)
-    if cfg.rate_combination is RateCombination.SMALLEST:
-        pass_best = np.full(n_passes, np.inf)
-        np.minimum.at(pass_best, jobs.pass_index, best)
-        # refine near the grid minimum, and wherever the bound lets the score dip below the
-        # pass's current best (a narrow dip between two grid points)
-        cut = np.minimum(pass_best, 1.0 + cfg.chip_kick_penalty)[jobs.pass_index]
-        need_score = open_job & (
-            (best <= pass_best[jobs.pass_index] + cfg.refine_margin)
-            | (score_bound.min(axis=1) < cut)
-        )
-    else:
-        need_score = open_job & np.isfinite(best)
-    sel = np.flatnonzero(need_pen | need_score)
-    if sel.size == 0 or cfg.refine_steps == 0:
-        return best
-    sub = jobs.take(sel)
-    m = sel.size
-    rr = np.arange(m)
-    ts = t[sel]
-    lo_s, hi_s = sub.lo_s[:, None], sub.hi_s[:, None]
-    lo_a, hi_a = sub.lo[:, None], sub.hi[:, None]
-    k = cfg.refine_points
-    offsets = _linspace(-1.0, 1.0, k)
-    r2 = np.arange(2 * m)
-    # two score brackets: around the grid minimum (half-width one grid step) and around the
-    # closest approach in the interval with the smallest score bound (half-width: that
-    # interval), where a narrow dip the grid stepped over would be
-    a1 = i_s[sel]
-    sc_grid = score[sel]
-    ia = i_sb[sel]
-    ta, tb = ts[rr, ia], ts[rr, ia + 1]
-    c_s = np.empty((m, 2))
-    c_s[:, 0] = ts[rr, a1]
-    c_s[:, 1] = ta + lam[sel, ia] * (tb - ta)
-    v_s = np.full((m, 2), np.inf)
-    v_s[:, 0] = sc_grid[rr, a1]
-    h_s = np.empty((m, 2, 1))
-    h_s[:, 0, 0] = (sub.hi_s - sub.lo_s) / (g - 1)
-    h_s[:, 1, 0] = np.abs(tb - ta)
-    lo_s3, hi_s3 = lo_s[:, :, None], hi_s[:, :, None]
-    spread = _linspace(0.0, 1.0, k + 1)[1:-1]
-    # penetration: the closest approach of the linearised motion in the interval with the
-    # smallest bound, plus a uniform spread over that interval
-    ib = i_b[sel]
-    pa, pb = ts[rr, ib][:, None], ts[rr, ib + 1][:, None]
-    c_p = pa + lam[sel, ib][:, None] * (pb - pa)
-    h_p = pb - pa
-    v_p = np.full((m, 1), np.inf)
-    sub_best = best[sel]
-    shrink = 2.0 / (k - 1) if k > 2 else 0.5
-    for step in range(cfg.refine_steps):
-        tt = np.empty((m, 3 * k if step == 0 else 3 * k - 1))
-        tt_s = tt[:, : 2 * k].reshape(m, 2, k)
-        np.multiply(h_s, offsets, out=tt_s)
-        tt_s += c_s[:, :, None]
-        np.maximum(tt_s, lo_s3, out=tt_s)
-        np.minimum(tt_s, hi_s3, out=tt_s)
-        if step == 0:
-            tt[:, 2 * k : 2 * k + 1] = c_p
-            np.multiply(h_p, spread, out=tt[:, 2 * k + 1 :])
-            tt[:, 2 * k + 1 :] += pa
-        else:
-            tt_p = tt[:, 2 * k :]
-            np.multiply(h_p, offsets[1:], out=tt_p)
-            tt_p += c_p
-            np.maximum(tt_p, lo_a, out=tt_p)
-            np.minimum(tt_p, hi_a, out=tt_p)
-        ev2 = _evaluate(sub.params, tt, factor, cfg, phase3)
-        sc = np.where((tt >= lo_s) & (tt <= hi_s), ev2.score, np.inf)
-        sub_best = np.minimum(sub_best, sc.min(axis=1))
-        pen = ev2.pen
-        # move each bracket to its best point and shrink it
-        sc_b = sc[:, : 2 * k].reshape(2 * m, k)
-        j = np.argmin(sc_b, axis=1)
-        new = sc_b[r2, j].reshape(m, 2)
-        better = new < v_s
-        c_s = np.where(better, tt[:, : 2 * k].reshape(2 * m, k)[r2, j].reshape(m, 2), c_s)
-        v_s = np.where(better, new, v_s)
-        j = np.argmin(pen[:, 2 * k :], axis=1) + 2 * k
-        new = pen[rr, j][:, None]
-        better = new < v_p
-        c_p = np.where(better, tt[rr, j][:, None], c_p)
-        v_p = np.where(better, new, v_p)
-        h_s = h_s * shrink
-        h_p = h_p * (0.5 if step == 0 else shrink)
-    sub_best = np.where(v_p[:, 0] <= 0, np.minimum(sub_best, 0.0), sub_best)
-    best[sel] = sub_best
-    return best
-
-
 def _candidates(batch: PassBatch, ctx: RatingContext, prep: FloatArray) -> BoolArray:
-    """(n, k) robots considered per pass (spec §9.3 step 2)."""
+    """(n, k) robots considered per pass (spec §9.3 step 2): own robots within
+    ``max_dist_own_bots`` of the source, opponents whose fast circle at the end of the pass
+    (plus ``prep`` (n,) [s], no extra reaction) touches the pass line; never the pass's
+    shooter and receiver."""
     bots = ctx.intercept
     cfg = ctx.config.interception
-    p = bots.table
-    src, tgt = batch.source, batch.target
-    own = bots.is_ours
-    # shooter and receiver are never obstacles of their own pass
-    involved = own[None, :] & (
-        (bots.index[None, :] == batch.shooter[:, None])
-        | (bots.index[None, :] == batch.receiver[:, None])
+    return _kernels.candidates(
+        np.ascontiguousarray(batch.source, dtype=np.float64),
+        np.ascontiguousarray(batch.target, dtype=np.float64),
+        np.ascontiguousarray(batch.duration + prep, dtype=np.float64),
+        np.ascontiguousarray(batch.shooter, dtype=np.int64),
+        np.ascontiguousarray(batch.receiver, dtype=np.int64),
+        bots.table,
+        bots.is_ours,
+        bots.index,
+        cfg.dist_to_robot,
+        cfg.min_dist_to_robot,
+        cfg.max_dist_own_bots,
     )
-    px, py = p[None, :, _PX], p[None, :, _PY]
-    d_src = _norm(px - src[:, 0, None], py - src[:, 1, None])
-    own_ok = own[None, :] & (d_src < cfg.max_dist_own_bots)
-    # opponents: fast circle at the end of the pass (no extra reaction) touches the pass line
-    horizon = (batch.duration + prep)[None, :]  # (1, n): broadcast against (k, 1) columns
-    c_off, r_dyn = _fast(
-        p, horizon, _col(p, _R_FAST), horizon.max(initial=0.0) > bots.min_cruise_end
-    )
-    cx = (p[:, _PX, None] + p[:, _DX, None] * c_off).T  # (n, k)
-    cy = (p[:, _PY, None] + p[:, _DY, None] * c_off).T
-    abx, aby = (tgt - src)[:, 0, None], (tgt - src)[:, 1, None]
-    ab2 = np.maximum(abx * abx + aby * aby, 1e-18)
-    wx, wy = cx - src[:, 0, None], cy - src[:, 1, None]
-    lam = np.minimum(np.maximum((wx * abx + wy * aby) / ab2, 0.0), 1.0)
-    dist = _norm(wx - lam * abx, wy - lam * aby)
-    opp_ok = ~own[None, :] & (dist < r_dyn.T + cfg.dist_to_robot + cfg.min_dist_to_robot)
-    result: BoolArray = (own_ok | opp_ok) & ~involved
-    return result
-
-
-def _sub_ranges(
-    ranges: FloatArray, valid: BoolArray, profiles: BallProfiles
-) -> tuple[FloatArray, FloatArray, IntArray, IntArray, BoolArray]:
-    """Split every range at the ball-profile segment boundaries (so that the ball follows one
-    quadratic on each piece), compacted per pass. Returns (lo, hi, range index, segment index,
-    valid), each (n, S); invalid entries hold zeros.
-    """
-    n, n_r = valid.shape
-    t0 = profiles.t0
-    m = t0.shape[1]
-    seg_end = np.concatenate([t0[:, 1:], np.full((n, 1), np.inf)], axis=1)
-    seg_end = np.where(np.isfinite(seg_end), seg_end, profiles.t_rest[:, None])
-    lo = np.maximum(ranges[:, :, None, 0], t0[:, None, :]).reshape(n, n_r * m)
-    hi = np.minimum(ranges[:, :, None, 1], seg_end[:, None, :]).reshape(n, n_r * m)
-    ok = np.repeat(valid, m, axis=1) & (hi > lo + 1e-12)
-    # compaction: each valid entry goes to the slot given by its rank in its row (unused
-    # slots hold column 0 and are invalid)
-    rank = np.cumsum(ok, axis=1)
-    count = rank[:, -1:]
-    n_sub = max(int(count.max(initial=0)), 1)
-    rows, cols = np.nonzero(ok)
-    order = np.zeros((n, n_sub), dtype=np.int64)
-    order[rows, rank[rows, cols] - 1] = cols
-    ok = np.arange(n_sub)[None, :] < count
-    flat = order + (np.arange(n) * (n_r * m))[:, None]
-    return (
-        np.where(ok, np.take(lo, flat), 0.0),
-        np.where(ok, np.take(hi, flat), 0.0),
-        order // m,
-        order % m,
-        ok,
-    )
-
-
-def _collect_jobs(
-    batch: PassBatch, ctx: RatingContext, profiles: BallProfiles, factor: float
-) -> tuple[_Jobs, BoolArray, FloatArray]:
-    """All sub-range jobs to evaluate.
-
-    Also returns (n,) whether any (robot, range) was collected per pass (spec step 4), and (n,)
-    the least score of the jobs that were skipped because their bound shows they cannot lower
-    the pass's result (1 where such a skipped job has a binary part, else inf).
-    """
-    cfg = ctx.config.interception
-    n = len(batch)
-    prep = batch.preparation_time if cfg.consider_preparation_time else np.zeros(n)
-    ranges, valid = time_ranges(batch, profiles, ctx.world.field, cfg)
-    cand = _candidates(batch, ctx, prep)
-    collected: BoolArray = np.logical_and(cand.any(axis=1), valid.any(axis=1))
-    s_lo, s_hi, i_rng, i_seg, s_ok = _sub_ranges(ranges, valid, profiles)
-    bots = ctx.intercept
-    pair_pass, pair_bot = np.nonzero(cand)
-    marker = bots.is_marker[pair_bot]
-    pp = prep[pair_pass]
-    shift = np.where(marker, pp, 0.0)  # (P,)
-    add = pp - shift
-    # every (pair, piece of its pass's ranges), flattened: E entries
-    rep = s_ok.sum(axis=1)[pair_pass]
-    e_pair = np.repeat(np.arange(pair_pass.size), rep)
-    e_sub = np.arange(e_pair.size) - (np.cumsum(rep) - rep)[e_pair]
-    e_pass = pair_pass[e_pair]
-    e_bot = pair_bot[e_pair]
-    # 1-D takes on flat indices are much cheaper than 2-D fancy indexing
-    n_sub = s_lo.shape[1]
-    flat = e_pass * n_sub + e_sub
-    lo, hi = np.take(s_lo, flat), np.take(s_hi, flat)
-    skipped: FloatArray = np.full(n, np.inf)
-    if (
-        cfg.skip_by_bound
-        and cfg.rate_combination is RateCombination.SMALLEST
-        and factor > 0
-        and _prunable(cfg, ctx)
-        and e_pair.size
-    ):
-        # skip (pass, robot, piece) whose score provably stays >= the pass's cut-off U
-        # (1, or 1 + chip penalty): ball piece farther than κ·r_fast(end) from the bounding
-        # circle of the centre path (centre offset in [0, v·t])
-        cut = 1.0 + cfg.chip_kick_penalty * batch.is_chip
-        kappa = np.take(np.maximum(1.0, cut / factor), e_pass)
-        # both ends in one profile evaluation: (n, 2S, 2), the starts first
-        pos = profiles.position(batch.source, np.concatenate([s_lo, s_hi], axis=1))
-        px, py = pos[..., 0], pos[..., 1]
-        f_lo = e_pass * n_sub + flat  # flat = e_pass·S + e_sub, so this is e_pass·2S + e_sub
-        ax, ay = np.take(px, f_lo), np.take(py, f_lo)
-        ex, ey = np.take(px, f_lo + n_sub) - ax, np.take(py, f_lo + n_sub) - ay
-        th = hi + np.take(shift, e_pair)
-        t = bots.table
-        # small batches: one 2-D take of the row table (a take per column costs a call each);
-        # large ones: only the rows used (the others would be copied for nothing)
-        cols: Mapping[int, FloatArray] | FloatArray
-        if e_bot.size <= _ONE_TAKE_MAX:
-            cols = np.take(bots.table_t, e_bot, axis=1)
-        else:
-            cols = {c: np.take(bots.table_t[c], e_bot) for c in _SKIP_COLS}
-        half = 0.5 * cols[_SPEED] * th
-        mx = cols[_PX] + cols[_DX] * half
-        my = cols[_PY] + cols[_DY] * half
-        # fast circle without the extra reaction time: it contains every circle used below
-        long = bool(th.max(initial=0.0) > bots.min_cruise_end)
-        if long:
-            r_dyn = _fast(t[e_bot], th[:, None], t[e_bot, _R_FAST, None], True)[1][:, 0]
-        else:
-            r_dyn = _fast_radius_rows(cols, th)
-        r_dyn = np.where(np.take(bots.is_ours, e_bot), 0.0, r_dyn)
-        e2 = ex * ex + ey * ey
-        lam = np.minimum(
-            np.maximum(((mx - ax) * ex + (my - ay) * ey) / np.where(e2 > 0, e2, 1.0), 0.0), 1.0
-        )
-        gap = _norm(mx - ax - lam * ex, my - ay - lam * ey) - half
-        far = gap >= kappa * (cfg.dist_to_robot + r_dyn)
-        # a skipped part where both circles coincide (own robots; normal opponents during our
-        # preparation) still scores exactly 1
-        r_lo = np.take(ranges[..., 0], e_pass * ranges.shape[1] + np.take(i_rng, flat))
-        binary = np.take(bots.is_ours, e_bot) | (
-            ~np.take(marker, e_pair)
-            & (np.maximum(lo, r_lo + cfg.time_tolerance) < np.take(pp, e_pair))
-        )
-        skipped[e_pass[far & binary]] = 1.0
-        keep = np.flatnonzero(~far)
-        e_pair, e_pass, lo, hi, flat = e_pair[keep], e_pass[keep], lo[keep], hi[keep], flat[keep]
-        gap_kept: FloatArray | None = gap[keep]
-    else:
-        gap_kept = None
-    i_pair, i_pass = e_pair, e_pass
-    rng_idx = np.take(i_rng, flat)
-    r_flat = i_pass * ranges.shape[1] + rng_idx
-    rl, rh = np.take(ranges[..., 0], r_flat), np.take(ranges[..., 1], r_flat)
-    tl = cfg.time_tolerance + cfg.relative_time_tolerance * np.abs(rl)
-    tr = cfg.time_tolerance + cfg.relative_time_tolerance * np.abs(rh)
-    sc_lo = np.maximum(lo, rl + tl)
-    sc_hi = np.minimum(hi, rh - tr)
-    # a range shorter than both tolerances is scored at its middle only
-    short = rh - rl <= tl + tr
-    mid = np.minimum(np.maximum(0.5 * (rl + rh), lo), hi)
-    sc_lo = np.where(short, mid, sc_lo)
-    sc_hi = np.where(short, mid, sc_hi)
-    empty = sc_hi < sc_lo  # sub-range entirely inside a tolerance band: penetration only
-    sc_lo = np.where(empty, lo, sc_lo)
-    sc_hi = np.where(empty, lo - 1.0, sc_hi)
-    seg = i_pass * profiles.t0.shape[1] + np.take(i_seg, flat)
-    params = np.empty((_N_BOT_COLS + 11, i_pass.size))
-    table = params[:_N_BOT_COLS]
-    np.take(bots.table_t, np.take(pair_bot, i_pair), axis=1, out=table)
-    params[_WX] = table[_PX] - batch.source[i_pass, 0]
-    params[_WY] = table[_PY] - batch.source[i_pass, 1]
-    params[_UX] = profiles.direction[i_pass, 0]
-    params[_UY] = profiles.direction[i_pass, 1]
-    params[_SHIFT] = shift[i_pair]
-    a = add[i_pair]
-    params[_RFA] = table[_R_FAST] + a
-    params[_RSA] = table[_R_SLOW] + a
-    params[_TK] = np.take(profiles.t0, seg)
-    params[_SK] = np.take(profiles.s0, seg)
-    params[_VK] = np.take(profiles.v0, seg)
-    params[_HK] = 0.5 * np.take(profiles.a, seg)
-    n_r = ranges.shape[1]
-    jobs = _Jobs(
-        pass_index=i_pass.astype(np.int64),
-        group=((i_pass * len(bots) + pair_bot[i_pair]) * n_r + rng_idx).astype(np.int64),
-        lo=lo,
-        hi=hi,
-        lo_s=sc_lo,
-        hi_s=sc_hi,
-        params=params,
-        gap=gap_kept,
-    )
-    return jobs, collected, skipped
 
 
 def _prunable(cfg: InterceptionConfig, ctx: RatingContext) -> bool:
@@ -1413,58 +707,85 @@ def _prunable(cfg: InterceptionConfig, ctx: RatingContext) -> bool:
     )
 
 
-def _combine(minima: FloatArray, jobs: _Jobs, n: int, combination: RateCombination) -> FloatArray:
-    """Per-pass combination of the job minima (inf where a pass has no job)."""
-    if combination is RateCombination.SMALLEST:
-        out = np.full(n, np.inf)
-        np.minimum.at(out, jobs.pass_index, minima)
-        return out
-    # first the minimum per (robot, range), then the combination over those
-    groups, inverse = np.unique(jobs.group, return_inverse=True)
-    per_group = np.full(groups.size, np.inf)
-    np.minimum.at(per_group, inverse, minima)
-    owner = np.zeros(groups.size, dtype=np.int64)
-    owner[inverse] = jobs.pass_index
-    intercepted = np.zeros(n, dtype=bool)
-    intercepted[owner[per_group <= 0]] = True
-    if combination is RateCombination.RECIPROCAL_SUM:
-        inv = np.zeros(n)
-        np.add.at(inv, owner, 1.0 / np.where(per_group > 0, per_group, 1.0))
-        out = np.where(inv > 0, 1.0 / np.where(inv > 0, inv, 1.0), np.inf)
-    else:
-        prod = np.ones(n)
-        np.multiply.at(prod, owner, 1.0 - per_group)
-        out = 1.0 - prod
-    result: FloatArray = np.where(intercepted, 0.0, out)
-    return result
-
-
 def _accel_bound(ctx: RatingContext) -> float:
     """Bound on the relative acceleration of ball and circle centre [m/s²] (penetration bound)."""
     lim = ctx.world.their_limits
     return abs(ctx.ball.acc_slide) + max(lim.acc_max, ctx.world.our_limits.acc_max) + 1.0
 
 
+_COMBINATION_CODES = {
+    RateCombination.SMALLEST: _kernels.SMALLEST,
+    RateCombination.RECIPROCAL_SUM: _kernels.RECIPROCAL_SUM,
+    RateCombination.COUNTER_PROBABILITY: _kernels.COUNTER_PROBABILITY,
+}
+
+
+def _kernel_conf(cfg: InterceptionConfig, factor: float, accel_bound: float) -> FloatArray:
+    """The scalar settings of the compiled kernels (``_interception_kernels.C_*``)."""
+    conf = np.empty(_kernels.N_CONF)
+    conf[_kernels.C_FACTOR] = factor
+    conf[_kernels.C_RADIUS] = cfg.dist_to_robot
+    conf[_kernels.C_SLOW_ACC] = cfg.slow_acc
+    conf[_kernels.C_SLOW_VEL] = cfg.slow_vel
+    conf[_kernels.C_SLOW_BRK] = cfg.slow_brk
+    conf[_kernels.C_TOL] = cfg.time_tolerance
+    conf[_kernels.C_REL_TOL] = cfg.relative_time_tolerance
+    conf[_kernels.C_CHIP_PENALTY] = cfg.chip_kick_penalty
+    conf[_kernels.C_REFINE_MARGIN] = cfg.refine_margin
+    conf[_kernels.C_ACCEL_BOUND] = accel_bound
+    return conf
+
+
 def interception_scores(batch: PassBatch, ctx: RatingContext) -> FloatArray:
     """Plain interception score of every pass (spec §9.3, no zone bonus), (n,) in [0, 1]."""
-    n = len(batch)
-    if n == 0:
+    if len(batch) == 0:
         return np.zeros(0)
+    return _scores_and_counts(batch, ctx)[0]
+
+
+def _scores_and_counts(batch: PassBatch, ctx: RatingContext) -> tuple[FloatArray, IntArray]:
+    """:func:`interception_scores` of a non-empty batch, and the kernel's job counts (4,):
+    kept after the skip bound, skipped, pruned, refined."""
+    n = len(batch)
     cfg = ctx.config.interception
     profiles = BallProfiles.build(batch, ctx.ball)
     factor = max(0.0, cfg.scoring_factor + ctx.scoring_factor_offset)
-    jobs, collected, skipped = _collect_jobs(batch, ctx, profiles, factor)
-    raw = skipped
-    if jobs.lo.size:
-        max_h = float(np.max(jobs.hi + jobs.params[_SHIFT]))
-        phase3 = max_h > ctx.intercept.min_cruise_end
-        if jobs.gap is not None and jobs.lo.size >= _PRUNE_MIN_JOBS:
-            jobs = _prune(jobs, factor, cfg, phase3, n)
-        minima = _minimise(jobs, factor, cfg, phase3, n, _accel_bound(ctx))
-        raw = np.minimum(raw, _combine(minima, jobs, n, cfg.rate_combination))
-    raw = raw - cfg.chip_kick_penalty * batch.is_chip
-    result: FloatArray = np.minimum(np.maximum(np.where(collected, raw, 1.0), 0.0), 1.0)
-    return result
+    prep = batch.preparation_time if cfg.consider_preparation_time else np.zeros(n)
+    ranges, valid = time_ranges(batch, profiles, ctx.world.field, cfg)
+    cand = _candidates(batch, ctx, prep)
+    bots = ctx.intercept
+    skip = (
+        cfg.skip_by_bound
+        and cfg.rate_combination is RateCombination.SMALLEST
+        and factor > 0
+        and _prunable(cfg, ctx)
+    )
+    k = cfg.refine_points
+    return _kernels.rate(
+        np.ascontiguousarray(batch.source, dtype=np.float64),
+        np.ascontiguousarray(batch.is_chip, dtype=np.bool_),
+        np.ascontiguousarray(prep, dtype=np.float64),
+        profiles.t0,
+        profiles.s0,
+        profiles.v0,
+        profiles.a,
+        profiles.t_rest,
+        profiles.direction,
+        ranges,
+        valid,
+        cand,
+        bots.table,
+        bots.is_ours,
+        bots.is_marker,
+        _kernel_conf(cfg, factor, _accel_bound(ctx)),
+        _linspace(0.0, 1.0, cfg.grid_points),
+        _linspace(-1.0, 1.0, k),
+        _linspace(0.0, 1.0, k + 1)[1:-1],
+        cfg.refine_steps,
+        _COMBINATION_CODES[cfg.rate_combination],
+        skip,
+        _PRUNE_MIN_JOBS,
+    )
 
 
 class InterceptionRater:
@@ -1511,20 +832,20 @@ def _pair_eval(
     # one job per time so that each gets its own ball segment
     seg = np.clip((t[:, None] >= prof.t0[0, 1:][None, :]).sum(axis=1), 0, prof.t0.shape[1] - 1)
     row = ctx.intercept.table[bot_index]
-    extra = np.empty((t.size, 11))
-    extra[:, 0] = row[_PX] - sub.source[0, 0]
-    extra[:, 1] = row[_PY] - sub.source[0, 1]
-    extra[:, 2:4] = prof.direction[0]
-    extra[:, 4] = prep if marker else 0.0
+    params = np.empty((t.size, _kernels.N_PARAMS))
+    params[:, :_N_BOT_COLS] = row
+    params[:, _kernels.WX] = row[_PX] - sub.source[0, 0]
+    params[:, _kernels.WY] = row[_PY] - sub.source[0, 1]
+    params[:, _kernels.UX : _kernels.UY + 1] = prof.direction[0]
+    params[:, _kernels.SHIFT] = prep if marker else 0.0
     add = 0.0 if marker else prep
-    extra[:, 5] = row[_R_FAST] + add
-    extra[:, 6] = row[_R_SLOW] + add
-    extra[:, 7] = prof.t0[0, seg]
-    extra[:, 8] = prof.s0[0, seg]
-    extra[:, 9] = prof.v0[0, seg]
-    extra[:, 10] = 0.5 * prof.a[0, seg]
-    params = np.concatenate([np.repeat(row[None], t.size, axis=0), extra], axis=1)
+    params[:, _kernels.RFA] = row[_R_FAST] + add
+    params[:, _kernels.RSA] = row[_R_SLOW] + add
+    params[:, _kernels.TK] = prof.t0[0, seg]
+    params[:, _kernels.SK] = prof.s0[0, seg]
+    params[:, _kernels.VK] = prof.v0[0, seg]
+    params[:, _kernels.HK] = 0.5 * prof.a[0, seg]
     tc = np.minimum(t, prof.t_rest[0])[:, None]
     factor = max(0.0, cfg.scoring_factor + ctx.scoring_factor_offset)
-    ev = _evaluate(np.ascontiguousarray(params.T), tc, factor, cfg, True)
-    return ev.score[:, 0], ev.pen[:, 0]
+    ev = _kernels.evaluate_many(params, tc, _kernel_conf(cfg, factor, _accel_bound(ctx)))
+    return ev[0][:, 0], ev[1][:, 0]

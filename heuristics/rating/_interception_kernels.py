@@ -1,0 +1,966 @@
+"""Compiled kernels of :mod:`heuristics.rating.interception`: the whole minimisation.
+
+One call rates a batch: it collects the (pass, robot, range piece) jobs, skips and prunes the
+ones that provably cannot lower their pass's result, evaluates every job on its grid, picks the
+jobs to refine, refines them with the zoom brackets and combines the minima per pass (the
+algorithm of :mod:`heuristics.rating.interception`'s docstring). As numpy this was ~1,500 small
+array calls per frame; compiled it is a few loops over the jobs.
+
+The arithmetic is written operation for operation as the formulas of
+:func:`heuristics.rating.interception._fast` / ``_slow`` and the former numpy minimiser (IEEE,
+no fast-math), so results are the same to the last bit; the tests compare :func:`evaluate`
+with the plain formulas and the rater with a dense time grid.
+
+Job parameters are rows of ``params`` (J, N_PARAMS): the robot-table columns of
+``interception._PX .. _VB`` (0–22), then the columns below.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numpy.typing import NDArray
+
+from heuristics._jit import njit
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.int64]
+BoolArray = NDArray[np.bool_]
+
+# robot-table columns (interception.py defines the same indices)
+(
+    PX,
+    PY,
+    DX,
+    DY,
+    SPEED,
+    R_FAST,
+    R_SLOW,
+    V0,
+    VF,
+    T1F,
+    H1F,
+    T12F,
+    H3F,
+    T3F,
+    T1B,
+    H1B,
+    T12B,
+    H3B,
+    T3B,
+    TB,
+    STOP,
+    TACC2,
+    VB,
+) = range(23)
+N_BOT_COLS = 23
+# per-job columns: robot minus source, pass direction, horizon shift / reaction offsets, the
+# ball segment (start time, distance, speed, acc/2)
+WX, WY, UX, UY, SHIFT, RFA, RSA, TK, SK, VK, HK = range(N_BOT_COLS, N_BOT_COLS + 11)
+N_PARAMS = N_BOT_COLS + 11
+
+# entries of the ``conf`` vector handed to :func:`rate`
+(
+    C_FACTOR,
+    C_RADIUS,
+    C_SLOW_ACC,
+    C_SLOW_VEL,
+    C_SLOW_BRK,
+    C_TOL,
+    C_REL_TOL,
+    C_CHIP_PENALTY,
+    C_REFINE_MARGIN,
+    C_ACCEL_BOUND,
+) = range(10)
+N_CONF = 10
+
+SMALLEST, RECIPROCAL_SUM, COUNTER_PROBABILITY = 0, 1, 2
+"""Combination codes of :func:`rate`."""
+
+
+@njit
+def _max0(x: float) -> float:
+    """``np.maximum(x, 0.0)`` (NaN stays NaN)."""
+    return 0.0 if x < 0.0 else x
+
+
+@njit
+def evaluate(
+    p: FloatArray, t: float, factor: float, radius: float, al: float, slow_vel: float, brk: float
+) -> tuple[float, float, float, float, float, float]:
+    """(score, penetration, dx, dy, r_slow, span) of one job with parameters ``p``
+    (N_PARAMS,) at ball time ``t`` [s]; ``radius`` = robot + ball + clearance [m], ``al`` /
+    ``slow_vel`` / ``brk`` the slow robot's limits. The final braking phase of the fast robot
+    is added where a horizon reaches it (exactly neutral elsewhere)."""
+    th = t + p[SHIFT]
+    # fast robot (interception._fast)
+    tm = _max0(th - p[RFA])
+    d_fast = (th - tm) * p[SPEED]
+    v0 = p[V0]
+    tau = min(tm, p[T1F])
+    f = (p[H1F] * tau + v0) * tau
+    f += _max0(tm - p[T1F]) * p[VF]
+    tau = min(tm, p[T1B])
+    bk = (p[H1B] * tau + v0) * tau
+    bk -= _max0(tm - p[T1B]) * p[VB]
+    if tm > p[T12F]:
+        over = tm - p[T12F]
+        tau3 = min(over, p[T3F])
+        f += p[H3F] * tau3 * tau3 - (over - tau3) * p[VF]
+    if tm > p[T12B]:
+        over = tm - p[T12B]
+        tau3 = min(over, p[T3B])
+        bk += p[H3B] * tau3 * tau3 - (over - tau3) * -p[VB]
+    c = (f + bk) * 0.5 + d_fast
+    r_fast = (f - bk) * 0.5
+    # slow robot (interception._slow)
+    v = p[SPEED]
+    t_b = p[TB]
+    tm = _max0(th - p[RSA])
+    d_slow = (th - tm) * v
+    t_rem = _max0(tm - t_b)
+    t_ab = min(t_rem, p[TACC2])
+    hump = ((0.25 * al) * t_ab + v) * t_ab + ((0.5 * al) * t_ab + v) * (t_rem - t_ab)
+    t_ab0 = min(t_rem, 2.0 * slow_vel / al)
+    back = t_ab0 * (0.5 * al) * (t_rem - t_ab0 * 0.5)
+    if t_b > tm:
+        centre = (v - tm * (0.5 * brk)) * tm + d_slow
+        r_slow = 0.0
+    else:
+        centre = ((hump - back) * 0.5 + p[STOP]) + d_slow
+        r_slow = (hump + back) * 0.5
+    c = (c + centre) * 0.5
+    tau = t - p[TK]
+    s_ball = (p[HK] * tau + p[VK]) * tau + p[SK]
+    dx = p[DX] * c + p[WX] - p[UX] * s_ball
+    dy = p[DY] * c + p[WY] - p[UY] * s_ball
+    dist = math.sqrt(dx * dx + dy * dy)
+    pen = dist - r_slow - radius
+    span = r_fast - r_slow
+    # (binary where both circles coincide)
+    score = factor / span * pen if span > 1e-12 else (1.0 if dist > radius else 0.0)
+    return score, pen, dx, dy, r_slow, span
+
+
+@njit
+def evaluate_many(
+    params: FloatArray, t: FloatArray, conf: FloatArray
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
+    """:func:`evaluate` of jobs ``params`` (J, N_PARAMS) at times ``t`` (J, X): six (J, X)
+    arrays (score, penetration, dx, dy, r_slow, span). For the tests and score functions."""
+    n_jobs, n_t = t.shape
+    out = np.empty((6, n_jobs, n_t))
+    for j in range(n_jobs):
+        for x in range(n_t):
+            r = evaluate(
+                params[j],
+                t[j, x],
+                conf[C_FACTOR],
+                conf[C_RADIUS],
+                conf[C_SLOW_ACC],
+                conf[C_SLOW_VEL],
+                conf[C_SLOW_BRK],
+            )
+            for q in range(6):
+                out[q, j, x] = r[q]
+    return out[0], out[1], out[2], out[3], out[4], out[5]
+
+
+@njit
+def _profile_dist(
+    t0: FloatArray, s0: FloatArray, v0: FloatArray, a: FloatArray, t_rest: float, t: float
+) -> float:
+    """Distance [m] along the travel line at time ``t`` of one pass's profile (m segments)."""
+    tc = min(t, t_rest)
+    idx = 0
+    for j in range(1, t0.shape[0]):
+        if tc >= t0[j]:
+            idx += 1
+    tau = tc - t0[idx]
+    result: float = s0[idx] + tau * (v0[idx] + 0.5 * a[idx] * tau)
+    return result
+
+
+@njit
+def _start_time(p: FloatArray, lo: float, hi: float) -> float:
+    """The release's Brent start point: the ball time at the point of the pass line closest
+    to the robot, clipped to [lo, hi]."""
+    x = p[WX] * p[UX] + p[WY] * p[UY] - p[SK]
+    v_k = p[VK]
+    denom = v_k + math.sqrt(_max0(v_k * v_k + 4.0 * p[HK] * x))
+    t0 = p[TK] + 2.0 * x / (denom if denom > 1e-12 else 1e-12)
+    result: float = min(max(t0, lo), hi)
+    return result
+
+
+@njit
+def _fast_radius(row: FloatArray, t_h: float) -> float:
+    """Dynamic radius of the fast robot ``row`` (robot table) at horizon ``t_h`` [s]."""
+    tm = _max0(t_h - row[R_FAST])
+    v0 = row[V0]
+    tau = min(tm, row[T1F])
+    f = tau * (v0 + row[H1F] * tau) + row[VF] * _max0(tm - row[T1F])
+    tau = min(tm, row[T1B])
+    b = tau * (v0 + row[H1B] * tau) - row[VB] * _max0(tm - row[T1B])
+    if tm > row[T12F]:
+        over = tm - row[T12F]
+        tau3 = min(over, row[T3F])
+        f = f + (row[H3F] * tau3 * tau3 - row[VF] * (over - tau3))
+    if tm > row[T12B]:
+        over = tm - row[T12B]
+        tau3 = min(over, row[T3B])
+        b = b + (row[H3B] * tau3 * tau3 - -1.0 * row[VB] * (over - tau3))
+    result: float = 0.5 * (f - b)
+    return result
+
+
+@njit
+def _argmin(x: FloatArray, start: int, stop: int) -> int:
+    """``start + np.argmin(x[start:stop])`` (the first minimum; a NaN counts as minimal)."""
+    best = start
+    for i in range(start + 1, stop):
+        if x[i] < x[best] or (x[i] != x[i] and x[best] == x[best]):
+            best = i
+    return best
+
+
+@njit
+def _min(x: FloatArray, start: int, stop: int) -> float:
+    """``np.min(x[start:stop])`` (NaN propagates)."""
+    m = x[start]
+    for i in range(start + 1, stop):
+        v = x[i]
+        if v < m or v != v:
+            m = v
+    result: float = m
+    return result
+
+
+@njit
+def rate(
+    src: FloatArray,
+    is_chip: BoolArray,
+    prep: FloatArray,
+    t0: FloatArray,
+    s0: FloatArray,
+    v0: FloatArray,
+    acc: FloatArray,
+    t_rest: FloatArray,
+    direction: FloatArray,
+    ranges: FloatArray,
+    valid: BoolArray,
+    cand: BoolArray,
+    table: FloatArray,
+    is_ours: BoolArray,
+    is_marker: BoolArray,
+    conf: FloatArray,
+    grid: FloatArray,
+    offsets: FloatArray,
+    spread: FloatArray,
+    refine_steps: int,
+    combination: int,
+    skip: bool,
+    prune_min_jobs: int,
+) -> tuple[FloatArray, IntArray]:
+    """Plain interception scores (n,) of ``n`` passes (spec §9.3, before the zone bonus), and
+    counts (4,) of the jobs: kept after the skip bound, skipped, pruned, refined (for tests).
+
+    Passes: ``src`` (n, 2) [m], ``is_chip``, ``prep`` (n,) the preparation time used [s];
+    ball profiles ``t0``, ``s0``, ``v0``, ``acc`` (n, m) (segment start time [s], distance
+    [m], speed [m/s], acceleration [m/s²]; unused segments start at inf), ``t_rest`` (n,),
+    ``direction`` (n, 2); time ranges ``ranges`` (n, r, 2) [s] with ``valid`` (n, r);
+    candidate robots ``cand`` (n, k); robot table ``table`` (k, 23), ``is_ours``,
+    ``is_marker`` (k,). ``conf`` (N_CONF,) the scalar settings (C_* indices), ``grid`` the
+    grid fractions (g,), ``offsets`` (p,) / ``spread`` (p − 1,) the zoom brackets' fractions,
+    ``combination`` a code (SMALLEST ...), ``skip`` whether the skip bound applies (SMALLEST,
+    factor > 0, slow robot no faster than the fast one), ``prune_min_jobs`` the job count from
+    which on the pass upper bound prunes.
+    """
+    n = src.shape[0]
+    n_seg = t0.shape[1]
+    n_rng = ranges.shape[1]
+    n_bots = table.shape[0]
+    factor = conf[C_FACTOR]
+    radius = conf[C_RADIUS]
+    al, slow_vel, brk = conf[C_SLOW_ACC], conf[C_SLOW_VEL], conf[C_SLOW_BRK]
+    tol, rel_tol = conf[C_TOL], conf[C_REL_TOL]
+    chip_penalty = conf[C_CHIP_PENALTY]
+    inf = math.inf
+
+    # ---- sub-ranges: every valid range split at the ball-profile segment boundaries
+    sub_lo = np.zeros((n, n_rng * n_seg))
+    sub_hi = np.zeros((n, n_rng * n_seg))
+    sub_rng = np.zeros((n, n_rng * n_seg), dtype=np.int64)
+    sub_seg = np.zeros((n, n_rng * n_seg), dtype=np.int64)
+    n_sub = np.zeros(n, dtype=np.int64)
+    collected = np.zeros(n, dtype=np.bool_)
+    n_jobs_max = 0
+    for i in range(n):
+        any_valid = False
+        c = 0
+        for r in range(n_rng):
+            if not valid[i, r]:
+                continue
+            any_valid = True
+            for j in range(n_seg):
+                if j + 1 < n_seg and math.isfinite(t0[i, j + 1]):
+                    seg_end = t0[i, j + 1]
+                else:
+                    seg_end = t_rest[i]
+                lo = max(ranges[i, r, 0], t0[i, j])
+                hi = min(ranges[i, r, 1], seg_end)
+                if hi > lo + 1e-12:
+                    sub_lo[i, c] = lo
+                    sub_hi[i, c] = hi
+                    sub_rng[i, c] = r
+                    sub_seg[i, c] = j
+                    c += 1
+        n_sub[i] = c
+        n_cand = 0
+        for b in range(n_bots):
+            if cand[i, b]:
+                n_cand += 1
+        collected[i] = any_valid and n_cand > 0
+        n_jobs_max += n_cand * c
+
+    # ---- jobs, minus those the skip bound shows cannot lower their pass's result
+    params = np.empty((n_jobs_max, N_PARAMS))
+    j_pass = np.empty(n_jobs_max, dtype=np.int64)
+    j_group = np.empty(n_jobs_max, dtype=np.int64)
+    j_lo = np.empty(n_jobs_max)
+    j_hi = np.empty(n_jobs_max)
+    j_lo_s = np.empty(n_jobs_max)
+    j_hi_s = np.empty(n_jobs_max)
+    j_gap = np.empty(n_jobs_max)
+    skipped = np.full(n, inf)
+    n_jobs = 0
+    n_skipped = 0
+    for i in range(n):
+        if n_sub[i] == 0:
+            continue
+        sx, sy = src[i, 0], src[i, 1]
+        ux, uy = direction[i, 0], direction[i, 1]
+        cut = 1.0 + chip_penalty if is_chip[i] else 1.0
+        kappa = max(1.0, cut / factor) if skip else 1.0
+        pp = prep[i]
+        for b in range(n_bots):
+            if not cand[i, b]:
+                continue
+            row = table[b]
+            marker = is_marker[b]
+            shift = pp if marker else 0.0
+            add = pp - shift
+            for c in range(n_sub[i]):
+                lo, hi = sub_lo[i, c], sub_hi[i, c]
+                r = sub_rng[i, c]
+                rl, rh = ranges[i, r, 0], ranges[i, r, 1]
+                gap = inf
+                if skip:
+                    # ball piece farther than κ·r_fast(end) from the bounding circle of the
+                    # centre path (centre offset in [0, v·t]): the score stays >= the cut-off
+                    d_lo = _profile_dist(t0[i], s0[i], v0[i], acc[i], t_rest[i], lo)
+                    d_hi = _profile_dist(t0[i], s0[i], v0[i], acc[i], t_rest[i], hi)
+                    ax, ay = sx + d_lo * ux, sy + d_lo * uy
+                    ex, ey = (sx + d_hi * ux) - ax, (sy + d_hi * uy) - ay
+                    th = hi + shift
+                    half = 0.5 * row[SPEED] * th
+                    mx = row[PX] + row[DX] * half
+                    my = row[PY] + row[DY] * half
+                    r_dyn = 0.0 if is_ours[b] else _fast_radius(row, th)
+                    e2 = ex * ex + ey * ey
+                    lam = ((mx - ax) * ex + (my - ay) * ey) / (e2 if e2 > 0 else 1.0)
+                    lam = min(max(lam, 0.0), 1.0)
+                    qx, qy = mx - ax - lam * ex, my - ay - lam * ey
+                    gap = math.sqrt(qx * qx + qy * qy) - half
+                    if gap >= kappa * (radius + r_dyn):
+                        # a skipped part where both circles coincide (own robots; normal
+                        # opponents during our preparation) still scores exactly 1
+                        if is_ours[b] or (not marker and max(lo, rl + tol) < pp):
+                            skipped[i] = 1.0
+                        n_skipped += 1
+                        continue
+                tl = tol + rel_tol * abs(rl)
+                tr = tol + rel_tol * abs(rh)
+                sc_lo = max(lo, rl + tl)
+                sc_hi = min(hi, rh - tr)
+                if rh - rl <= tl + tr:  # shorter than both tolerances: its middle only
+                    mid = min(max(0.5 * (rl + rh), lo), hi)
+                    sc_lo = sc_hi = mid
+                if sc_hi < sc_lo:  # entirely inside a tolerance band: penetration only
+                    sc_lo, sc_hi = lo, lo - 1.0
+                q = params[n_jobs]
+                q[:N_BOT_COLS] = row
+                q[WX] = row[PX] - sx
+                q[WY] = row[PY] - sy
+                q[UX] = ux
+                q[UY] = uy
+                q[SHIFT] = shift
+                q[RFA] = row[R_FAST] + add
+                q[RSA] = row[R_SLOW] + add
+                seg = sub_seg[i, c]
+                q[TK] = t0[i, seg]
+                q[SK] = s0[i, seg]
+                q[VK] = v0[i, seg]
+                q[HK] = 0.5 * acc[i, seg]
+                j_pass[n_jobs] = i
+                j_group[n_jobs] = b * n_rng + r
+                j_lo[n_jobs], j_hi[n_jobs] = lo, hi
+                j_lo_s[n_jobs], j_hi_s[n_jobs] = sc_lo, sc_hi
+                j_gap[n_jobs] = gap
+                n_jobs += 1
+
+    g = grid.shape[0]
+    n_t = g + 3
+    keep = np.ones(n_jobs, dtype=np.bool_)
+    counts = np.zeros(4, dtype=np.int64)
+    counts[0] = n_jobs
+    counts[1] = n_skipped
+    # ---- prune: drop jobs whose lower bound exceeds a score their pass already reaches (its
+    # score at any job's start point, a grid time of that job); changes no result
+    if skip and n_jobs >= prune_min_jobs:
+        upper = np.full(n, inf)
+        lower = np.empty(n_jobs)
+        num = np.empty(n_jobs)
+        for e in range(n_jobs):
+            q = params[e]
+            ts = _start_time(q, j_lo[e], j_hi[e])
+            s = evaluate(q, ts, factor, radius, al, slow_vel, brk)[0]
+            if ts >= j_lo_s[e] and ts <= j_hi_s[e] and s < upper[j_pass[e]]:
+                upper[j_pass[e]] = s
+            ev = evaluate(q, j_hi[e], factor, radius, al, slow_vel, brk)
+            r_slow = ev[4]
+            r_fast = ev[5] + r_slow
+            # (1e-9: rounding of the centre-path bound)
+            num[e] = j_gap[e] - radius - r_slow - 1e-9
+            low = factor * num[e] / r_fast if r_fast > 1e-12 else 1.0
+            lower[e] = min(low, 1.0)
+        for e in range(n_jobs):
+            if num[e] > 0 and lower[e] > upper[j_pass[e]]:
+                keep[e] = False
+                counts[2] += 1
+
+    # ---- grid: g times over the scored part, both true ends and the start point, and the
+    # bounds between grid times (linearised relative motion minus a curvature term)
+    accel = conf[C_ACCEL_BOUND]
+    times = np.empty((n_jobs, n_t))
+    lam_g = np.empty((n_jobs, n_t - 2))
+    best = np.full(n_jobs, inf)
+    grid_best = np.full(n_jobs, inf)
+    i_s = np.zeros(n_jobs, dtype=np.int64)
+    i_b = np.zeros(n_jobs, dtype=np.int64)
+    i_sb = np.zeros(n_jobs, dtype=np.int64)
+    bound_min = np.full(n_jobs, inf)
+    sbound_min = np.full(n_jobs, inf)
+    sc = np.empty(n_t)
+    pen = np.empty(n_t)
+    gx = np.empty(n_t)
+    gy = np.empty(n_t)
+    grs = np.empty(n_t)
+    gsp = np.empty(n_t)
+    bound = np.empty(n_t - 2)
+    sbound = np.empty(n_t - 2)
+    for e in range(n_jobs):
+        if not keep[e]:
+            continue
+        q = params[e]
+        lo, hi, lo_s, hi_s = j_lo[e], j_hi[e], j_lo_s[e], j_hi_s[e]
+        tt = times[e]
+        tt[0] = lo
+        for x in range(g):
+            tt[1 + x] = (hi_s - lo_s) * grid[x] + lo_s
+        tt[g + 1] = hi
+        tt[g + 2] = _start_time(q, lo, hi)
+        for x in range(n_t):
+            sc[x], pen[x], gx[x], gy[x], grs[x], gsp[x] = evaluate(
+                q, tt[x], factor, radius, al, slow_vel, brk
+            )
+        sc[0] = inf
+        sc[g + 1] = inf
+        if not (tt[g + 2] >= lo_s and tt[g + 2] <= hi_s):
+            sc[g + 2] = inf
+        i_s[e] = _argmin(sc, 0, n_t)
+        b_e = _min(sc, 0, n_t)
+        grid_best[e] = b_e
+        if _min(pen, 0, n_t) <= 0:
+            b_e = min(b_e, 0.0)
+        best[e] = b_e
+        for x in range(n_t - 2):
+            ax, ay, bx, by = gx[x], gy[x], gx[x + 1], gy[x + 1]
+            ex, ey = bx - ax, by - ay
+            e2 = ex * ex + ey * ey
+            lam = min(max(-(ax * ex + ay * ey) / (e2 if e2 > 0 else 1.0), 0.0), 1.0)
+            qx, qy = ax + lam * ex, ay + lam * ey
+            lam_g[e, x] = lam
+            h = tt[x + 1] - tt[x]
+            bd = (
+                math.sqrt(qx * qx + qy * qy)
+                - max(grs[x], grs[x + 1])
+                - radius
+                - 0.125 * accel * h * h
+            )
+            bound[x] = bd
+            if bd < 0:
+                sbound[x] = bd
+            else:
+                span_max = max(gsp[x], gsp[x + 1])
+                sbound[x] = factor * bd / max(span_max, 1e-12) if span_max > 1e-12 else 1.0
+        i_b[e] = _argmin(bound, 0, n_t - 2)
+        i_sb[e] = _argmin(sbound, 0, n_t - 2)
+        bound_min[e] = _min(bound, 0, n_t - 2)
+        sbound_min[e] = _min(sbound, 0, n_t - 2)
+
+    # ---- which jobs to refine: near their pass's best, or where a bound lets the score dip
+    # below it, or the penetration bound reaches 0
+    intercepted = np.zeros(n, dtype=np.bool_)
+    pass_best = np.full(n, inf)
+    for e in range(n_jobs):
+        if keep[e]:
+            if best[e] <= 0:
+                intercepted[j_pass[e]] = True
+            if best[e] < pass_best[j_pass[e]] or best[e] != best[e]:
+                pass_best[j_pass[e]] = best[e]
+    n_pts = offsets.shape[0]
+    shrink = 2.0 / (n_pts - 1) if n_pts > 2 else 0.5
+    tr = np.empty(3 * n_pts)
+    for e in range(n_jobs):
+        if not keep[e] or refine_steps == 0:
+            continue
+        i = j_pass[e]
+        if intercepted[i]:
+            continue
+        if combination == SMALLEST:
+            cut = min(pass_best[i], 1.0 + chip_penalty)
+            need = best[e] <= pass_best[i] + conf[C_REFINE_MARGIN] or sbound_min[e] < cut
+        else:
+            need = math.isfinite(best[e])
+        if not (need or bound_min[e] <= 0):
+            continue
+        counts[3] += 1
+        q = params[e]
+        lo, hi, lo_s, hi_s = j_lo[e], j_hi[e], j_lo_s[e], j_hi_s[e]
+        ts = times[e]
+        # two score brackets: around the grid minimum (half-width one grid step) and around
+        # the closest approach in the interval with the smallest score bound (half-width:
+        # that interval); the penetration bracket around the closest approach in the
+        # interval with the smallest bound
+        a1 = i_s[e]
+        ia = i_sb[e]
+        ta, tb = ts[ia], ts[ia + 1]
+        c_s0, c_s1 = ts[a1], ta + lam_g[e, ia] * (tb - ta)
+        v_s0, v_s1 = grid_best[e], inf
+        h_s0, h_s1 = (hi_s - lo_s) / (g - 1), abs(tb - ta)
+        ib = i_b[e]
+        pa, pb = ts[ib], ts[ib + 1]
+        c_p = pa + lam_g[e, ib] * (pb - pa)
+        h_p = pb - pa
+        v_p = inf
+        sub_best = best[e]
+        for step in range(refine_steps):
+            for x in range(n_pts):
+                tr[x] = min(max(h_s0 * offsets[x] + c_s0, lo_s), hi_s)
+                tr[n_pts + x] = min(max(h_s1 * offsets[x] + c_s1, lo_s), hi_s)
+            if step == 0:
+                tr[2 * n_pts] = c_p
+                for x in range(n_pts - 1):
+                    tr[2 * n_pts + 1 + x] = h_p * spread[x] + pa
+                n_tr = 3 * n_pts
+            else:
+                for x in range(n_pts - 1):
+                    tr[2 * n_pts + x] = min(max(h_p * offsets[1 + x] + c_p, lo), hi)
+                n_tr = 3 * n_pts - 1
+            j0, v0_new = -1, inf
+            j1, v1_new = -1, inf
+            jp, vp_new = -1, inf
+            step_min = inf
+            for x in range(n_tr):
+                s, pn = evaluate(q, tr[x], factor, radius, al, slow_vel, brk)[:2]
+                if not (tr[x] >= lo_s and tr[x] <= hi_s):
+                    s = inf
+                if s < step_min or s != s:
+                    step_min = s
+                if x < n_pts:
+                    if j0 < 0 or s < v0_new or (s != s and v0_new == v0_new):
+                        j0, v0_new = x, s
+                elif x < 2 * n_pts:
+                    if j1 < 0 or s < v1_new or (s != s and v1_new == v1_new):
+                        j1, v1_new = x, s
+                elif jp < 0 or pn < vp_new or (pn != pn and vp_new == vp_new):
+                    jp, vp_new = x, pn
+            sub_best = min(sub_best, step_min) if step_min == step_min else step_min
+            # move each bracket to its best point and shrink it
+            if v0_new < v_s0:
+                c_s0, v_s0 = tr[j0], v0_new
+            if v1_new < v_s1:
+                c_s1, v_s1 = tr[j1], v1_new
+            if vp_new < v_p:
+                c_p, v_p = tr[jp], vp_new
+            h_s0 *= shrink
+            h_s1 *= shrink
+            h_p *= 0.5 if step == 0 else shrink
+        if v_p <= 0:
+            sub_best = min(sub_best, 0.0)
+        best[e] = sub_best
+
+    # ---- combination per pass
+    out = np.full(n, inf)
+    if combination == SMALLEST:
+        for e in range(n_jobs):
+            if keep[e] and best[e] < out[j_pass[e]]:
+                out[j_pass[e]] = best[e]
+    else:
+        per_group = np.full((n, n_bots * n_rng), inf)
+        has = np.zeros((n, n_bots * n_rng), dtype=np.bool_)
+        for e in range(n_jobs):
+            if keep[e]:
+                i, grp = j_pass[e], j_group[e]
+                has[i, grp] = True
+                if best[e] < per_group[i, grp]:
+                    per_group[i, grp] = best[e]
+        for i in range(n):
+            hit = False
+            inv = 0.0
+            prod = 1.0
+            seen = False
+            for grp in range(n_bots * n_rng):
+                if not has[i, grp]:
+                    continue
+                seen = True
+                v = per_group[i, grp]
+                if v <= 0:
+                    hit = True
+                inv += 1.0 / (v if v > 0 else 1.0)
+                prod *= 1.0 - v
+            if not seen:
+                continue
+            if hit:
+                out[i] = 0.0
+            elif combination == RECIPROCAL_SUM:
+                out[i] = 1.0 / inv if inv > 0 else inf
+            else:
+                out[i] = 1.0 - prod
+    result = np.empty(n)
+    for i in range(n):
+        raw = min(skipped[i], out[i])
+        raw = raw - (chip_penalty if is_chip[i] else 0.0)
+        result[i] = min(max(raw if collected[i] else 1.0, 0.0), 1.0)
+    return result, counts
+
+
+# ---------------------------------------------------------------------------------------------
+# Ball profiles, time ranges and candidate robots (the steps before the minimisation)
+# ---------------------------------------------------------------------------------------------
+
+
+@njit
+def _pairwise_sum(x: FloatArray, n: int) -> float:
+    """``x[:n].sum()`` as numpy adds a contiguous row (8 partial sums from 8 elements on;
+    n <= 128, numpy's block size, which hop counts never reach)."""
+    if n < 8:
+        res = 0.0
+        for i in range(n):
+            res += x[i]
+        return res
+    r = np.empty(8)
+    for k in range(8):
+        r[k] = x[k]
+    i = 8
+    while i + 8 <= n:
+        for k in range(8):
+            r[k] += x[i + k]
+        i += 8
+    res = ((r[0] + r[1]) + (r[2] + r[3])) + ((r[4] + r[5]) + (r[6] + r[7]))
+    while i < n:
+        res += x[i]
+        i += 1
+    result: float = res
+    return result
+
+
+@njit
+def profiles(
+    src: FloatArray,
+    tgt: FloatArray,
+    kick_vel: FloatArray,
+    ball: FloatArray,
+    dz_pow: FloatArray,
+    damp: FloatArray,
+) -> tuple[
+    FloatArray, FloatArray, FloatArray, FloatArray, FloatArray, FloatArray, FloatArray,
+    FloatArray, BoolArray,
+]:  # fmt: skip
+    """Ball distance profiles of ``n`` passes (see ``interception.BallProfiles``).
+
+    ``src``, ``tgt`` (n, 2) [m], ``kick_vel`` (n, 3) [m/s]; ``ball``: acc_slide, acc_roll
+    [m/s²], gravity [m/s²], inertia distribution, hop threshold speed sqrt(2 g h_min) [m/s],
+    max interceptable height [m], rolling tolerance [m/s]; ``dz_pow`` (H,) ``dz**j`` of the H
+    hops the fastest chip makes, ``damp`` (H + 1,) the xy speed factor after j touchdowns (both
+    computed by numpy, whose pow may differ from libm's in the last bit). Returns t0, s0, v0,
+    a (n, m), t_rest, s_rest (n,), direction (n, 2), segments (n, m, 2), segment_valid (n, m)
+    with m = max(2, H + 1).
+    """
+    n = src.shape[0]
+    a_s, a_r, g, inertia, threshold, h_int, rolling_tol = (
+        ball[0], ball[1], ball[2], ball[3], ball[4], ball[5], ball[6],
+    )  # fmt: skip
+    n_max = dz_pow.shape[0]
+    m = max(2, n_max + 1)
+    t0 = np.empty((n, m))
+    s0 = np.zeros((n, m))
+    v0 = np.zeros((n, m))
+    acc = np.zeros((n, m))
+    t_rest = np.empty(n)
+    s_rest = np.empty(n)
+    direction = np.empty((n, 2))
+    segs = np.zeros((n, m, 2))
+    seg_ok = np.zeros((n, m), dtype=np.bool_)
+    fly = np.zeros(max(n_max, 1))
+    run = np.zeros(max(n_max, 1))
+    t_j = np.zeros(max(n_max, 1))
+    s_j = np.zeros(max(n_max, 1))
+    vz_j = np.zeros(max(n_max, 1))
+    for i in range(n):
+        kx, ky, kz = kick_vel[i, 0], kick_vel[i, 1], kick_vel[i, 2]
+        vxy = math.hypot(kx, ky)
+        fx, fy = tgt[i, 0] - src[i, 0], tgt[i, 1] - src[i, 1]
+        fb_len = math.hypot(fx, fy)
+        if vxy > 1e-12:
+            direction[i, 0], direction[i, 1] = kx / vxy, ky / vxy
+        elif fb_len > 1e-12:
+            direction[i, 0], direction[i, 1] = fx / fb_len, fy / fb_len
+        else:
+            direction[i, 0], direction[i, 1] = 1.0, 0.0
+        chip = kz > 0
+        # flat: slide then roll (zero spin: switch speed v0 / (1 + I))
+        rolling = vxy < rolling_tol
+        t_sw = 0.0 if rolling else vxy * inertia / ((1.0 + inertia) * -a_s)
+        v_sw = vxy if rolling else vxy / (1.0 + inertia)
+        d_sw = 0.5 * (vxy + v_sw) * t_sw
+        # chip: hops with constant xy speed, then rolling
+        vz = kz if chip else 0.0
+        n_hops = 0
+        n_high = 0
+        cum_t = 0.0
+        cum_s = 0.0
+        for j in range(n_max):
+            vz_j[j] = vz * dz_pow[j]
+            hopping = chip and vz_j[j] > threshold
+            v_j = vxy * damp[j]
+            fly[j] = 2 * vz_j[j] / g if hopping else 0.0
+            run[j] = v_j * fly[j]
+            cum_t = cum_t + fly[j] if j else fly[j]
+            cum_s = cum_s + run[j] if j else run[j]
+            t_j[j] = cum_t - fly[j]
+            s_j[j] = cum_s - run[j]
+            if hopping:
+                n_hops += 1
+                if vz_j[j] * vz_j[j] / (2 * g) > h_int:
+                    n_high += 1
+        if chip:
+            t_roll0 = _pairwise_sum(fly, n_max)
+            s_roll0 = _pairwise_sum(run, n_max)
+            v_roll0 = vxy * damp[n_hops]
+        else:
+            t_roll0, s_roll0, v_roll0 = t_sw, d_sw, v_sw
+        t_rest[i] = t_roll0 + v_roll0 / -a_r
+        s_rest[i] = s_roll0 + v_roll0 * v_roll0 / (-2 * a_r)
+        # segment table: flat [slide, roll]; chip [hop_0 .. hop_k, roll]; unused: t0 = inf
+        for c in range(m):
+            if chip:
+                if c == n_hops:
+                    t0[i, c], s0[i, c], v0[i, c], acc[i, c] = t_roll0, s_roll0, v_roll0, a_r
+                else:
+                    t0[i, c] = t_j[c] if c < n_hops else math.inf
+                    s0[i, c] = s_j[c] if c < n_max else 0.0
+                    v0[i, c] = vxy * damp[c] if c < n_max else 0.0
+            elif c == 0:
+                t0[i, c], v0[i, c], acc[i, c] = 0.0, vxy, a_s
+            elif c == 1:
+                t0[i, c], s0[i, c], v0[i, c], acc[i, c] = t_sw, d_sw, v_sw, a_r
+            else:
+                t0[i, c] = math.inf
+        # interceptable segments. Chip: hops higher than the interceptable height are a
+        # prefix; segment j runs from the fall of high hop j-1 (0 for j = 0) to the rise of
+        # high hop j, the last one from the fall of the last high hop to rest.
+        if chip:
+            for c in range(n_high + 1):
+                if c > 0:
+                    r = math.sqrt(_max0(vz_j[c - 1] * vz_j[c - 1] - 2 * g * h_int))
+                    segs[i, c, 0] = t_j[c - 1] + (vz_j[c - 1] + r) / g
+                if c == n_high:
+                    segs[i, c, 1] = t_rest[i]
+                else:
+                    r = math.sqrt(_max0(vz_j[c] * vz_j[c] - 2 * g * h_int))
+                    segs[i, c, 1] = t_j[c] + (vz_j[c] - r) / g
+                seg_ok[i, c] = True
+        else:
+            segs[i, 0, 1] = t_sw
+            segs[i, 1, 0] = t_sw
+            segs[i, 1, 1] = t_rest[i]
+            seg_ok[i, 0] = seg_ok[i, 1] = True
+    return t0, s0, v0, acc, t_rest, s_rest, direction, segs, seg_ok
+
+
+@njit
+def _time_by_dist(
+    t0: FloatArray,
+    s0: FloatArray,
+    v0: FloatArray,
+    a: FloatArray,
+    t_rest: float,
+    s_rest: float,
+    d: float,
+) -> float:
+    """Time [s] at which one pass's ball has travelled ``d`` [m]; inf beyond rest."""
+    idx = 0
+    for j in range(1, t0.shape[0]):
+        if math.isfinite(t0[j]) and d >= s0[j]:
+            idx += 1
+    x = _max0(d - s0[idx])
+    disc = _max0(v0[idx] * v0[idx] + 2 * a[idx] * x)
+    denom = v0[idx] + math.sqrt(disc)
+    tau = 2 * x / denom if denom > 0 else 0.0
+    if d > s_rest + 1e-9:
+        return math.inf
+    result: float = min(t0[idx] + tau, t_rest)
+    return result
+
+
+@njit
+def _ray_box(px: float, py: float, ux: float, uy: float, box: FloatArray) -> tuple[float, float]:
+    """Parameter interval [enter, exit] of the line ``p + s·u`` inside ``box`` (x_min,
+    x_max, y_min, y_max)."""
+    enter, exit_ = -math.inf, math.inf
+    for ax in range(2):
+        p = px if ax == 0 else py
+        u = ux if ax == 0 else uy
+        lo, hi = box[2 * ax], box[2 * ax + 1]
+        if abs(u) < 1e-12:
+            inside = p >= lo and p <= hi
+            e_ax, x_ax = (-math.inf, math.inf) if inside else (math.inf, -math.inf)
+        else:
+            a, b = (lo - p) / u, (hi - p) / u
+            e_ax, x_ax = min(a, b), max(a, b)
+        enter = e_ax if ax == 0 else max(enter, e_ax)
+        exit_ = x_ax if ax == 0 else min(exit_, x_ax)
+    return enter, exit_
+
+
+@njit
+def time_ranges(
+    src: FloatArray,
+    duration: FloatArray,
+    receiving_speed: FloatArray,
+    t0: FloatArray,
+    s0: FloatArray,
+    v0: FloatArray,
+    acc: FloatArray,
+    t_rest: FloatArray,
+    s_rest: FloatArray,
+    direction: FloatArray,
+    segs: FloatArray,
+    seg_ok: BoolArray,
+    boxes: FloatArray,
+    receiver_margin: float,
+    min_range_duration: float,
+) -> tuple[FloatArray, BoolArray]:
+    """Interceptable ball-time ranges (n, 2m, 2) [s] and their validity (n, 2m) (spec §9.3
+    step 1, see ``interception.time_ranges``); ``boxes`` (2, 4): the field and their penalty
+    area as (x_min, x_max, y_min, y_max)."""
+    n, m = seg_ok.shape
+    ranges = np.zeros((n, 2 * m, 2))
+    ok = np.zeros((n, 2 * m), dtype=np.bool_)
+    for i in range(n):
+        px, py = src[i, 0], src[i, 1]
+        ux, uy = direction[i, 0], direction[i, 1]
+        f_in, f_out = _ray_box(px, py, ux, uy, boxes[0])
+        p_in, p_out = _ray_box(px, py, ux, uy, boxes[1])
+        pa_hit = p_in < p_out
+        dur = duration[i]
+        v_recv = max(receiving_speed[i], 1e-9)
+        for c in range(m):
+            if not seg_ok[i, c]:
+                continue
+            d0 = _profile_dist(t0[i], s0[i], v0[i], acc[i], t_rest[i], segs[i, c, 0])
+            d1 = _profile_dist(t0[i], s0[i], v0[i], acc[i], t_rest[i], segs[i, c, 1])
+            start = max(d0, max(f_in, 0.0))
+            end = min(d1, f_out)
+            # left piece: up to the penalty area; right piece: after it
+            left_end = min(end, p_in) if pa_hit else end
+            right_start = max(start, p_out) if pa_hit else end
+            for half in range(2):
+                a = start if half == 0 else right_start
+                b = left_end if half == 0 else end
+                if not b > a:
+                    continue
+                lo = _time_by_dist(t0[i], s0[i], v0[i], acc[i], t_rest[i], s_rest[i], a)
+                hi = _time_by_dist(t0[i], s0[i], v0[i], acc[i], t_rest[i], s_rest[i], b)
+                hi = min(hi, dur)
+                if lo < dur - receiver_margin / v_recv and abs(hi - lo) > min_range_duration:
+                    ranges[i, 2 * c + half, 0] = lo
+                    ranges[i, 2 * c + half, 1] = hi
+                    ok[i, 2 * c + half] = True
+    return ranges, ok
+
+
+@njit
+def _fast_circle(row: FloatArray, t_h: float, r_react: float) -> tuple[float, float]:
+    """Fast robot ``row`` at horizon ``t_h`` with reaction ``r_react``: (centre offset
+    along its direction, dynamic radius) [m], as ``interception._fast``."""
+    tm = _max0(t_h - r_react)
+    d_react = row[SPEED] * (t_h - tm)
+    v0 = row[V0]
+    tau = min(tm, row[T1F])
+    f = tau * (v0 + row[H1F] * tau) + row[VF] * _max0(tm - row[T1F])
+    tau = min(tm, row[T1B])
+    b = tau * (v0 + row[H1B] * tau) - row[VB] * _max0(tm - row[T1B])
+    if tm > row[T12F]:
+        over = tm - row[T12F]
+        tau3 = min(over, row[T3F])
+        f = f + (row[H3F] * tau3 * tau3 - row[VF] * (over - tau3))
+    if tm > row[T12B]:
+        over = tm - row[T12B]
+        tau3 = min(over, row[T3B])
+        b = b + (row[H3B] * tau3 * tau3 - -1.0 * row[VB] * (over - tau3))
+    return d_react + 0.5 * (f + b), 0.5 * (f - b)
+
+
+@njit
+def candidates(
+    src: FloatArray,
+    tgt: FloatArray,
+    horizon: FloatArray,
+    shooter: IntArray,
+    receiver: IntArray,
+    table: FloatArray,
+    is_ours: BoolArray,
+    index: IntArray,
+    radius: float,
+    min_dist: float,
+    max_dist_own: float,
+) -> BoolArray:
+    """(n, k) robots considered per pass (spec §9.3 step 2, see ``interception._candidates``);
+    ``horizon`` (n,) the pass duration plus the preparation time used [s]."""
+    n, k = src.shape[0], table.shape[0]
+    out = np.zeros((n, k), dtype=np.bool_)
+    for i in range(n):
+        sx, sy = src[i, 0], src[i, 1]
+        abx, aby = tgt[i, 0] - sx, tgt[i, 1] - sy
+        ab2 = max(abx * abx + aby * aby, 1e-18)
+        for b in range(k):
+            row = table[b]
+            if is_ours[b]:
+                # shooter and receiver are never obstacles of their own pass
+                if index[b] == shooter[i] or index[b] == receiver[i]:
+                    continue
+                dx, dy = row[PX] - sx, row[PY] - sy
+                out[i, b] = math.sqrt(dx * dx + dy * dy) < max_dist_own
+                continue
+            # opponents: fast circle at the end of the pass touches the pass line
+            c_off, r_dyn = _fast_circle(row, horizon[i], row[R_FAST])
+            wx = (row[PX] + row[DX] * c_off) - sx
+            wy = (row[PY] + row[DY] * c_off) - sy
+            lam = min(max((wx * abx + wy * aby) / ab2, 0.0), 1.0)
+            qx, qy = wx - lam * abx, wy - lam * aby
+            out[i, b] = math.sqrt(qx * qx + qy * qy) < r_dyn + radius + min_dist
+    return out
