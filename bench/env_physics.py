@@ -10,7 +10,7 @@ field, a third of them at the ball; dribbler and an armed straight or chip kick 
 :meth:`ssl_env.physics.Simulation.step` advances one 60 Hz frame with its substeps (default 8,
 480 Hz). The time covers command setting and stepping, on one core; the rate is per second of
 this process's CPU time (on a shared machine wall time also counts waiting for a core; it is
-printed too). Targets:
+printed too), after a few untimed warm-up frames (loading the compiled kernels). Targets:
 >= 3,000 frames/s for 11v11 Division A and >= 5,000 frames/s for 6v6 Division B; ``--check``
 exits with status 1 when one is missed.
 """
@@ -36,6 +36,8 @@ CASES = (
     ("6v6 Division B", Field.div_b(), 6, 5000.0),
 )
 """(label, field, robots per team, target frames/s)."""
+WARM_UP_FRAMES = 5
+"""Untimed frames first: the compiled kernels load from numba's disk cache on first use."""
 
 
 def random_command(sim: Simulation, field: Field, gen: np.random.Generator) -> RobotCommand:
@@ -60,6 +62,8 @@ def frames_per_second(field: Field, n: int, frames: int, seed: int) -> tuple[flo
     time of this process (the one-core figure, fair on a shared machine) and of wall time."""
     gen = np.random.default_rng(seed)
     sim = Simulation(field, n, n)
+    for _ in range(WARM_UP_FRAMES):
+        sim.step(gen)
     cpu, wall = time.process_time(), time.perf_counter()
     for _ in range(frames):
         for team in TEAMS:

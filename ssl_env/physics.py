@@ -67,6 +67,7 @@ from heuristics.ball import BallParams
 from heuristics.geometry import BALL_RADIUS, ROBOT_HEIGHT, ROBOT_RADIUS, Field
 from heuristics.passes import KickType
 from heuristics.world import GameState, RobotLimits, WorldState
+from ssl_env._kernels import control_into
 
 FloatArray = NDArray[np.float64]
 
@@ -254,20 +255,35 @@ class RobotCommand:
     max_speed: float | None = None
 
     def __post_init__(self) -> None:
-        pos = np.asarray(self.target_pos, dtype=np.float64)
-        if pos.shape != (2,) or not np.all(np.isfinite(pos)):
+        # Skills build several commands per robot and frame: plain float checks (no numpy
+        # round trip) keep this cheap; the values stored are the same floats.
+        target = self.target_pos
+        try:
+            if len(target) != 2:
+                raise TypeError
+            x, y = float(target[0]), float(target[1])
+            angle = float(self.target_orientation)
+        except (TypeError, ValueError):
+            x = y = angle = math.nan
+            if not isinstance(self.target_orientation, (int, float, np.number)):
+                raise ValueError(
+                    f"target_orientation must be finite [rad], got {self.target_orientation!r}"
+                ) from None
+        if not (math.isfinite(x) and math.isfinite(y)):
             raise ValueError(
                 f"target_pos must be a finite (x, y) pair [m], got {self.target_pos!r}"
             )
-        object.__setattr__(self, "target_pos", (float(pos[0]), float(pos[1])))
-        if not np.isfinite(self.target_orientation):
+        if not math.isfinite(angle):
             raise ValueError(
                 f"target_orientation must be finite [rad], got {self.target_orientation!r}"
             )
-        object.__setattr__(self, "target_orientation", float(self.target_orientation))
+        set_ = object.__setattr__
+        set_(self, "target_pos", (x, y))
+        set_(self, "target_orientation", angle)
         if self.redirect and self.kick is None:
             raise ValueError("redirect=True needs a kick command (the one-touch kick)")
-        if self.max_speed is not None and (not np.isfinite(self.max_speed) or self.max_speed <= 0):
+        cap = self.max_speed
+        if cap is not None and (not math.isfinite(cap) or cap <= 0):
             raise ValueError(
                 f"max_speed must be positive and finite or None, got {self.max_speed!r}"
             )
@@ -949,24 +965,29 @@ class Simulation:
             data = self._read()
             rows = data[self._robot_rows]
             pos = rows[:, self._col_pos : self._col_pos + 2]
-            vel = rows[:, self._col_vel : self._col_vel + 2]
-            v_cmd = bang_bang_velocity_command(
-                pos, vel, self._target, self._v_cap, self._acc, self._brk, cfg.frame_dt
-            )
-            w_cmd = bang_bang_angular_command(
-                rows[:, self._col_ang],
-                rows[:, self._col_w],
+            out = self._write
+            # the bang-bang law of bang_bang_velocity_command / bang_bang_angular_command for
+            # every control body, compiled (same bits)
+            control_into(
+                data,
+                self._robot_rows,
+                self._control_rows,
+                self._col_pos,
+                self._col_vel,
+                self._col_ang,
+                self._col_w,
+                self._target,
                 self._target_ori,
+                self._v_cap,
+                self._acc,
+                self._brk,
                 self._w_max,
                 self._alpha,
                 cfg.frame_dt,
+                out,
+                self._w_col_vel,
+                self._w_col_w,
             )
-            out = self._write
-            cv, cw = self._w_col_vel, self._w_col_w
-            out[:, cv : cv + 2] = data[:, self._col_vel : self._col_vel + 2]
-            out[:, cw] = data[:, self._col_w]
-            out[self._control_rows, cv : cv + 2] = v_cmd
-            out[self._control_rows, cw] = w_cmd
             self._write_buf.set_float_buf(out.reshape(-1))
             pymunk.batch.set_space_bodies(self._space, _WRITE_FIELDS, self._write_buf)
             self._check_dribblers(pos, rows[:, self._col_ang], rng)
@@ -1537,6 +1558,12 @@ class Simulation:
         """(n,) angular velocities [rad/s]."""
         rows = self._robot_rows[self._team_slice(team)]
         result: FloatArray = self._read()[rows, self._col_w].copy()
+        return result
+
+    def robot_positions(self) -> FloatArray:
+        """(n_blue + n_yellow, 2) all robot centres [m], blue rows first (a fresh array)."""
+        rows = self._read()[self._robot_rows]
+        result: FloatArray = rows[:, self._col_pos : self._col_pos + 2]
         return result
 
     def team_arrays(

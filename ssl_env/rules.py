@@ -353,6 +353,14 @@ class Referee:
         grow = self.config.robot_radius - self.config.area_tolerance
         front = f.half_length - f.penalty_area_depth - grow
         half_w = f.penalty_area_width / 2 + grow
+        # Nearly always nobody is in a penalty area: one scalar pass over all robots (cheaper
+        # than the per-team arrays below for a few robots) settles that case.
+        for x, y in sim.robot_positions().tolist():
+            if abs(y) <= half_w and (front <= x <= f.half_length or -f.half_length <= x <= -front):
+                break
+        else:
+            self._in_area = set()
+            return False
         inside_now: set[tuple[TeamName, int]] = set()
         fouls: list[tuple[TeamName, int, Foul, FloatArray]] = []
         for t in ("blue", "yellow"):
@@ -391,7 +399,10 @@ def ball_out_line(field: Field, ball_pos: ArrayLike, radius: float = 0.0215) -> 
     """Which line the ball (centre ``ball_pos`` (2,), ``radius`` [m]) is completely over:
     ``"goal_line_pos_x"``, ``"goal_line_neg_x"``, ``"touch_line_pos_y"``,
     ``"touch_line_neg_y"``, or ``None`` (inside or on a line)."""
-    x, y = (float(v) for v in np.asarray(ball_pos, dtype=np.float64).reshape(2))
+    if isinstance(ball_pos, np.ndarray) and ball_pos.shape == (2,):
+        x, y = float(ball_pos[0]), float(ball_pos[1])  # the per-frame case, without a copy
+    else:
+        x, y = (float(v) for v in np.asarray(ball_pos, dtype=np.float64).reshape(2))
     if x > field.half_length + radius:
         return "goal_line_pos_x"
     if x < -field.half_length - radius:

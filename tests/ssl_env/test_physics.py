@@ -545,6 +545,18 @@ def test_bad_input_raises_clear_errors() -> None:
         RobotCommand((math.nan, 0.0))
     with pytest.raises(ValueError, match="target_orientation"):
         RobotCommand((0.0, 0.0), math.inf)
+    with pytest.raises(ValueError, match="target_orientation"):
+        RobotCommand((0.0, 0.0), "north")  # type: ignore[arg-type]
+    for bad in ((1.0, 2.0, 3.0), (1.0,), "ab", None, (1.0, "x")):
+        with pytest.raises(ValueError, match="target_pos"):
+            RobotCommand(bad)  # type: ignore[arg-type]
+    with pytest.raises(ValueError, match="max_speed"):
+        RobotCommand((0.0, 0.0), max_speed=0.0)
+    with pytest.raises(ValueError, match="max_speed"):
+        RobotCommand((0.0, 0.0), max_speed=math.nan)
+    cmd = RobotCommand(np.array([1.5, -2.0]), np.float64(0.25))  # type: ignore[arg-type]
+    assert cmd.target_pos == (1.5, -2.0) and type(cmd.target_pos[0]) is float
+    assert type(cmd.target_orientation) is float
     with pytest.raises(ValueError, match="team"):
         sim.set_command("red", 0, RobotCommand((0.0, 0.0)))
     with pytest.raises(ValueError, match="out of range"):
@@ -608,3 +620,40 @@ def test_ball_dropped_while_pressed_into_its_holder_is_pushed_out() -> None:
         sim.step(rng())
         depth = ball_depth_in_robot(sim.robot_pos("blue")[0], 0.0, sim.ball_pos)
         assert depth < 0.01
+
+
+# ----------------------------------------------------------------------------- compiled kernel
+def test_compiled_control_law_equals_the_numpy_reference_bit_for_bit() -> None:
+    from ssl_env._kernels import control_into
+    from ssl_env.physics import bang_bang_angular_command, bang_bang_velocity_command
+
+    gen = np.random.default_rng(3)
+    for trial in range(200):
+        n = int(gen.integers(1, 23))
+        n_bodies = 2 * n + 1
+        data = gen.normal(0.0, 2.0, (n_bodies, 6))
+        data[:, 4] *= 1.0 if trial % 2 else 40.0  # unwrapped angles too
+        rows = gen.permutation(n_bodies)
+        robot_rows, control_rows = rows[:n].astype(np.intp), rows[n : 2 * n].astype(np.intp)
+        target = gen.normal(0.0, 3.0, (n, 2))
+        if trial % 5 == 0:
+            target = data[robot_rows, :2].copy()  # at the target: zero distance
+        target_ori = gen.uniform(-10.0, 10.0, n)
+        limits = [gen.uniform(lo, hi, n) for lo, hi in ((0.5, 3), (1, 4), (1, 6), (1, 10), (1, 50))]
+        v_cap, acc, brk, w_max, alpha = limits
+        dt = 1.0 / 60.0
+        out = np.zeros((n_bodies, 3))
+        control_into(
+            data, robot_rows, control_rows, 0, 2, 4, 5, target, target_ori,
+            v_cap, acc, brk, w_max, alpha, dt, out, 0, 2,
+        )  # fmt: skip
+        ref = np.zeros((n_bodies, 3))
+        ref[:, :2], ref[:, 2] = data[:, 2:4], data[:, 5]
+        r = data[robot_rows]
+        ref[control_rows, :2] = bang_bang_velocity_command(
+            r[:, :2], r[:, 2:4], target, v_cap, acc, brk, dt
+        )
+        ref[control_rows, 2] = bang_bang_angular_command(
+            r[:, 4], r[:, 5], target_ori, w_max, alpha, dt
+        )
+        assert np.array_equal(out, ref), trial
