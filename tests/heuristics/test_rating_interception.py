@@ -399,58 +399,96 @@ def test_fast_circles_agree_with_moving_robot_up_to_long_horizons(
 # ------------------------------------------------------------------ fast kernels vs plain formulas
 
 
-@pytest.mark.parametrize("phase3", [False, True])
-def test_fused_evaluation_equals_the_plain_formulas(phase3: bool) -> None:
-    # the in-place (X, J) kernel must give the plain _fast/_slow formulas bit for bit, and
-    # leave its input times alone (also for a single time column, where t.T is contiguous)
+def _plain_evaluate(
+    p: np.ndarray, t: np.ndarray, factor: float, cfg: InterceptionConfig
+) -> tuple[np.ndarray, ...]:
+    """The score evaluation written plainly with ``_fast`` / ``_slow`` (``p`` (J, C) job
+    parameters, ``t`` (J, X)): (score, pen, dx, dy, r_slow, span)."""
+    from heuristics.rating import _interception_kernels as k
+    from heuristics.rating import interception as itc
+
+    t_h = t + itc._col(p, k.SHIFT)
+    c_fast, r_fast = itc._fast(p, t_h, itc._col(p, k.RFA), True)
+    c_slow, r_slow = itc._slow(p, t_h, itc._col(p, k.RSA), cfg)
+    c = 0.5 * (c_fast + c_slow)
+    tau = t - itc._col(p, k.TK)
+    s = itc._col(p, k.SK) + tau * (itc._col(p, k.VK) + itc._col(p, k.HK) * tau)
+    dx = itc._col(p, k.WX) + itc._col(p, k.DX) * c - itc._col(p, k.UX) * s
+    dy = itc._col(p, k.WY) + itc._col(p, k.DY) * c - itc._col(p, k.UY) * s
+    dist = np.sqrt(dx * dx + dy * dy)
+    radius = cfg.dist_to_robot
+    pen = dist - r_slow - radius
+    span = r_fast - r_slow
+    wide = span > 1e-12
+    score = np.where(wide, pen * (factor / np.where(wide, span, 1.0)), (dist > radius) * 1.0)
+    return score, pen, dx, dy, r_slow, span
+
+
+def _random_jobs(rng: np.random.Generator, n_jobs: int) -> tuple[np.ndarray, RatingContext]:
+    """Job parameter rows (J, N_PARAMS) of random (pass, robot, ball segment) triples."""
+    from heuristics.rating import _interception_kernels as k
+
+    world, b = random_passes(rng, 24, 6, 8, Field.div_a())
+    world = world.replace(their_markers=rng.random(world.n_theirs) < 0.4)
+    ctx = RatingContext.build(world)
+    prof = BallProfiles.build(b, ctx.ball)
+    table = ctx.intercept.table
+    i = rng.integers(0, len(b), n_jobs)
+    bot = rng.integers(0, len(table), n_jobs)
+    seg = rng.integers(0, 2, n_jobs)
+    p = np.empty((n_jobs, k.N_PARAMS))
+    p[:, : k.N_BOT_COLS] = table[bot]
+    p[:, k.WX] = table[bot, k.PX] - b.source[i, 0]
+    p[:, k.WY] = table[bot, k.PY] - b.source[i, 1]
+    p[:, k.UX : k.UY + 1] = prof.direction[i]
+    shift = np.where(rng.random(n_jobs) < 0.5, rng.uniform(0.0, 1.0, n_jobs), 0.0)
+    p[:, k.SHIFT] = shift
+    p[:, k.RFA] = table[bot, k.R_FAST] + shift[::-1]
+    p[:, k.RSA] = table[bot, k.R_SLOW] + shift[::-1]
+    p[:, k.TK] = prof.t0[i, seg]
+    p[:, k.SK] = prof.s0[i, seg]
+    p[:, k.VK] = prof.v0[i, seg]
+    p[:, k.HK] = 0.5 * prof.a[i, seg]
+    return p, ctx
+
+
+@pytest.mark.parametrize("horizon", [2.0, 12.0])
+def test_compiled_evaluation_equals_the_plain_formulas(horizon: float) -> None:
+    # the kernel's evaluation must give the plain _fast/_slow formulas bit for bit, also
+    # for horizons in the fast robot's final braking phase (12 s) and at negative times
+    from heuristics.rating import _interception_kernels as k
     from heuristics.rating import interception as itc
 
     rng = np.random.default_rng(11)
-    checked = 0
-    for _ in range(4):
-        world, b = random_passes(rng, 24, 6, 8, Field.div_a())
-        ctx = RatingContext.build(world)
+    for _ in range(3):
+        p, ctx = _random_jobs(rng, 60)
         cfg = ctx.config.interception
-        prof = BallProfiles.build(b, ctx.ball)
-        jobs, _, _ = itc._collect_jobs(b, ctx, prof, 1.0)
-        if jobs.lo.size == 0:
-            continue
-        for x in (1, 7):
-            t = jobs.lo[:, None] + (jobs.hi - jobs.lo)[:, None] * rng.random((jobs.lo.size, x))
-            t_before = t.copy()
-            fast = itc._evaluate(jobs.params, t, 0.9, cfg, phase3)
-            plain = itc._evaluate_reference(jobs.params.T.copy(), t, 0.9, cfg, phase3)
-            np.testing.assert_array_equal(t, t_before)
-            for key in ("score", "pen", "dx", "dy", "r_slow", "span"):
-                np.testing.assert_array_equal(getattr(fast, key), getattr(plain, key), key)
-            checked += 1
-    assert checked >= 4
+        t = rng.uniform(-0.2, horizon, (60, 7))
+        t[:, 0] = 0.0
+        conf = itc._kernel_conf(cfg, 0.9, itc._accel_bound(ctx))
+        fast = k.evaluate_many(p, t, conf)
+        plain = _plain_evaluate(p, t, 0.9, cfg)
+        keys = ("score", "pen", "dx", "dy", "r_slow", "span")
+        for key, got, want in zip(keys, fast, plain, strict=True):
+            np.testing.assert_array_equal(got, want, key)
 
 
 def test_pruning_by_the_pass_upper_bound_changes_nothing(monkeypatch: pytest.MonkeyPatch) -> None:
-    # _prune drops jobs whose lower bound exceeds a score the pass already reaches: the
+    # the kernel drops jobs whose lower bound exceeds a score the pass already reaches: the
     # scores must be the same bit for bit with and without it (and it must drop something)
     from heuristics.rating import interception as itc
 
     rng = np.random.default_rng(5)
     dropped = 0
-    original = itc._prune
-
-    def counting(jobs: itc._Jobs, *args: object) -> itc._Jobs:
-        nonlocal dropped
-        out = original(jobs, *args)  # type: ignore[arg-type]
-        dropped += jobs.lo.size - out.lo.size
-        return out
-
     for _ in range(6):
         world, b = random_passes(rng, 40, 11, 11, Field.div_a())
         ctx = RatingContext.build(world)
         monkeypatch.setattr(itc, "_PRUNE_MIN_JOBS", 10**9)
-        plain = interception_scores(b, ctx)
+        plain, counts = itc._scores_and_counts(b, ctx)
+        assert counts[2] == 0
         monkeypatch.setattr(itc, "_PRUNE_MIN_JOBS", 0)
-        monkeypatch.setattr(itc, "_prune", counting)
-        pruned = interception_scores(b, ctx)
-        monkeypatch.setattr(itc, "_prune", original)
+        pruned, counts = itc._scores_and_counts(b, ctx)
+        dropped += counts[2]
         np.testing.assert_array_equal(pruned, plain)
     assert dropped > 0
 

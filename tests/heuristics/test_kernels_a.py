@@ -1,0 +1,178 @@
+"""The compiled kernels of the interception rater and the bang-bang bisection against
+straightforward references: the former numpy code (bit for bit), the plain spec loop, and a
+dense time grid; with the edge cases (zero distance, zero speed, already at the target, chips,
+no opponents)."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+from heuristics import bang_bang as bb
+from heuristics.geometry import Field
+from heuristics.passes import PassBatch
+from heuristics.rating import RatingContext
+from heuristics.rating import interception as itc
+from tests.heuristics._interception_reference import (
+    reference_candidates,
+    reference_profiles,
+    reference_time_ranges,
+)
+from tests.heuristics.test_rating_support import random_passes, spec_pass, spec_world
+
+
+def _edge_batch(rng: np.random.Generator, world_batch: PassBatch) -> PassBatch:
+    """The batch plus passes with edge-case kicks: zero speed, source on the target, a slow
+    roll, a steep high chip (many hops) and a chip that barely leaves the ground."""
+    b = world_batch
+    n = len(b)
+    extra = 5
+    idx = rng.integers(0, n, extra)
+    e = b.take(idx)
+    kv = e.kick_vel.copy()
+    kv[0] = 0.0  # zero kick speed
+    kv[2] = [1e-6, 0.0, 0.0]  # already rolling
+    kv[3] = [0.8, 0.3, 6.5]  # high chip: many hops
+    kv[4] = [2.0, -1.0, 0.05]  # chip below the hop threshold
+    tgt = e.target.copy()
+    tgt[1] = e.source[1]  # zero distance
+    e = dataclasses.replace(e, kick_vel=kv, target=tgt)
+    fields = {
+        f.name: np.concatenate([getattr(b, f.name), getattr(e, f.name)])
+        for f in dataclasses.fields(b)
+    }
+    return PassBatch(**fields)
+
+
+def _cases(seed: int) -> list[tuple[RatingContext, PassBatch]]:
+    rng = np.random.default_rng(seed)
+    out = []
+    for n_theirs, field in ((6, Field.div_b()), (11, Field.div_a()), (1, Field.div_b())):
+        world, b = random_passes(rng, 30, 6, n_theirs, field)
+        world = world.replace(their_markers=rng.random(world.n_theirs) < 0.4)
+        b = dataclasses.replace(b, preparation_time=rng.uniform(0.0, 1.0, len(b)))
+        out.append((RatingContext.build(world), _edge_batch(rng, b)))
+    return out
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_profiles_kernel_equals_numpy(seed: int) -> None:
+    for ctx, b in _cases(seed):
+        got = itc.BallProfiles.build(b, ctx.ball)
+        want = reference_profiles(b, ctx.ball)
+        assert b.is_chip.any()
+        for f in dataclasses.fields(got):
+            np.testing.assert_array_equal(getattr(got, f.name), getattr(want, f.name), f.name)
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_time_ranges_and_candidates_kernels_equal_numpy(seed: int) -> None:
+    for ctx, b in _cases(seed):
+        cfg = ctx.config.interception
+        prof = itc.BallProfiles.build(b, ctx.ball)
+        for field in (ctx.world.field, Field.div_b()):
+            got = itc.time_ranges(b, prof, field, cfg)
+            want = reference_time_ranges(b, prof, field, cfg)
+            np.testing.assert_array_equal(got[0], want[0])
+            np.testing.assert_array_equal(got[1], want[1])
+        assert got[1].any()
+        for prep in (b.preparation_time, np.full(len(b), 9.0)):  # 9 s: final braking phase
+            cand = itc._candidates(b, ctx, prep)
+            np.testing.assert_array_equal(cand, reference_candidates(b, ctx, prep))
+        assert cand.any()
+
+
+def test_no_robots_no_ranges_and_empty_batches() -> None:
+    # no opponent (and only the three own robots that never count): nothing is collected
+    w = spec_world([], ours=((-5.5, 0.0), (-0.1, 0.0), (3.1, 0.0)))
+    ctx = RatingContext.build(w)
+    for chip in (False, True):
+        assert itc.interception_scores(spec_pass(chip), ctx)[0] == 1.0
+    assert itc.interception_scores(spec_pass().take(np.zeros(0, np.int64)), ctx).shape == (0,)
+    # a zero-speed pass has no interceptable range: 1 as well
+    b = dataclasses.replace(spec_pass(), kick_vel=np.zeros((1, 3)))
+    assert itc.interception_scores(b, RatingContext.build(spec_world([(1.5, 0.05)])))[0] == 1.0
+
+
+def _dense_rating(ctx: RatingContext, b: PassBatch) -> np.ndarray:
+    """SMALLEST rating from a 1 ms grid over every candidate's every range (the spec's
+    definition evaluated plainly, with the score function of the rater)."""
+    cfg = ctx.config.interception
+    prof = itc.BallProfiles.build(b, ctx.ball)
+    ranges, valid = itc.time_ranges(b, prof, ctx.world.field, cfg)
+    cand = itc._candidates(b, ctx, b.preparation_time)
+    out = np.ones(len(b))
+    for i in range(len(b)):
+        best, hit, any_job = np.inf, False, False
+        for j in np.flatnonzero(cand[i]):
+            for r in np.flatnonzero(valid[i]):
+                any_job = True
+                lo, hi = ranges[i, r]
+                ts = np.append(np.arange(lo, hi, 0.001), hi)
+                hit |= bool(itc.penetration_function(b, ctx, i, j, ts).min() <= 0)
+                tl = cfg.time_tolerance + cfg.relative_time_tolerance * abs(lo)
+                th = cfg.time_tolerance + cfg.relative_time_tolerance * abs(hi)
+                inner = ts[(ts >= lo + tl) & (ts <= hi - th)]
+                if hi - lo > tl + th and inner.size:
+                    best = min(best, float(itc.score_function(b, ctx, i, j, inner).min()))
+        if any_job:
+            raw = 0.0 if hit else best - cfg.chip_kick_penalty * b.is_chip[i]
+            out[i] = min(max(raw, 0.0), 1.0)
+    return out
+
+
+@pytest.mark.parametrize("seed", range(2))
+def test_rating_kernel_agrees_with_a_dense_grid_both_ways(seed: int) -> None:
+    rng = np.random.default_rng(40 + seed)
+    world, b = random_passes(rng, 10, 6, int(rng.integers(2, 7)))
+    b = dataclasses.replace(b, preparation_time=rng.uniform(0.0, 0.6, len(b)))
+    ctx = RatingContext.build(world)
+    mine = itc.interception_scores(b, ctx)
+    dense = _dense_rating(ctx, b)
+    assert np.array_equal(mine == 0, dense == 0)
+    np.testing.assert_allclose(mine, dense, atol=0.03)
+    assert np.any((mine > 0) & (mine < 1))
+
+
+# ------------------------------------------------------------------ bang-bang α bisection
+
+
+def _loop_alpha(
+    s0: np.ndarray, s1: np.ndarray, v0: np.ndarray, vm: float, am: float, asyn: bool
+) -> tuple[float, float]:
+    """The spec §4.2 loop for one problem in plain Python floats (math.cos/sin)."""
+    alpha = math.pi / 4
+    tx = ty = 0.0
+    for k, inc in enumerate(bb._INCREMENTS):
+        angle = alpha + (math.pi / 2 - alpha) * 0.5 if asyn else alpha
+        c, s = math.cos(angle), math.sin(angle)
+        t = bb._total_time_1d(s0, s1, v0, np.array([vm * c, vm * s]), np.array([am * c, am * s]))
+        tx, ty = float(t[0]), float(t[1])
+        if abs(tx - ty) < bb.SYNC_ACCURACY or k == len(bb._INCREMENTS) - 1:
+            break
+        alpha = alpha - inc if tx > ty else alpha + inc
+    return alpha, max(tx, ty)
+
+
+@pytest.mark.parametrize("asyn", [False, True])
+def test_bisection_kernel_equals_the_plain_loop_with_edge_cases(asyn: bool) -> None:
+    rng = np.random.default_rng(8 + asyn)
+    n = 60
+    s0 = rng.uniform(-5, 5, (n, 2))
+    s1 = rng.uniform(-5, 5, (n, 2))
+    v0 = rng.normal(0.0, 1.5, (n, 2))
+    s1[:6] = s0[:6]  # already at the target ...
+    v0[:3] = 0.0  # ... and at rest
+    s1[6:9, 0] = s0[6:9, 0]  # zero distance on one axis
+    v0[9:12] = [[3.2, 0.0], [0.0, -3.1], [2.0, 2.0]]  # at / above v_max
+    vm, am = 2.5, 3.0
+    v0 = bb._adapt_vel_2d(v0, np.full(n, vm))
+    alpha, total = bb._bisect_alpha(s0.T, s1.T, v0.T, np.full(n, vm), np.full(n, am), asyn)
+    for i in range(n):
+        a, t = _loop_alpha(s0[i], s1[i], v0[i], vm, am, asyn)
+        assert alpha[i] == a, i
+        assert total[i] == t, i
+    assert np.all(total[:3] == 0.0)
