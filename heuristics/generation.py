@@ -34,6 +34,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
+from heuristics._generation_kernels import candidate_lists_kernel
 from heuristics.ball import BallParams
 from heuristics.bang_bang import _times_2d
 from heuristics.filters import (
@@ -72,6 +73,8 @@ TARGET_CENTER = 2
 """Target kind: the centre of the receiver's generation circle."""
 TARGET_RANDOM = 3
 """Target kind: a random point of the circle."""
+
+_KIND_CODES = np.array([TARGET_PREVIOUS_GOOD, TARGET_CENTER, TARGET_RANDOM], dtype=np.int64)
 
 
 @dataclass(frozen=True)
@@ -440,41 +443,6 @@ def _cheap_viability(
     return ok[: k * w].reshape(k, w), ok[k * w :].reshape(k, n_draw)
 
 
-def _spaced_draws(
-    ok: NDArray[np.bool_],
-    eligible: NDArray[np.bool_],
-    close: NDArray[np.bool_],
-    room: IntArray,
-) -> tuple[NDArray[np.bool_], NDArray[np.bool_]]:
-    """The sequential spacing rule of :func:`candidate_targets`, for all receivers at once.
-
-    Per receiver row (k rows of ``n`` draws in draw order): a draw is *kept* if it is
-    ``eligible`` (passes the cheap checks and is far from the fixed targets) and not ``close``
-    (k, n, n) to a draw kept before it; draws not ``ok`` are shown without taking a slot; the
-    scan stops before the first draw met with ``room`` (k,) draws already kept. Returns
-    ``(shown, kept)`` (k, n).
-
-    The greedy choice depends on earlier choices only through close earlier draws, so instead
-    of a loop over draws it runs in rounds: a draw is decided once every eligible close earlier
-    draw is (at least the first undecided draw of each row is, so a round always makes
-    progress; with the spacing rare, one or two rounds decide everything).
-    """
-    n = ok.shape[1]
-    earlier = close & eligible[:, None, :] & np.tri(n, k=-1, dtype=bool)  # (k, j, q<j)
-    has_earlier = earlier.any(axis=-1)
-    kept = eligible & ~has_earlier
-    decided = ~eligible | kept
-    while not decided.all():
-        pending = ~decided
-        ready = pending & ~np.any(earlier & pending[:, None, :], axis=-1)
-        blocked = np.any(earlier & kept[:, None, :], axis=-1)
-        kept |= ready & ~blocked
-        decided |= ready
-    kept_before = np.cumsum(kept, axis=1) - kept
-    scanned = kept_before < np.asarray(room)[:, None]
-    return (kept | ~ok) & scanned, kept & scanned
-
-
 def candidate_targets(
     circles: GenerationCircles,
     rng: np.random.Generator,
@@ -559,40 +527,34 @@ def candidate_targets(
     else:
         fixed_ok = ~np.isnan(fixed[..., 0])
         draw_ok = np.ones(dx.shape, dtype=bool)
-    min_d2 = cfg.min_distance_between_targets**2
-    d_fixed = (dx[..., None] - fixed[:, None, :, 0]) ** 2 + (
-        dy[..., None] - fixed[:, None, :, 1]
-    ) ** 2
-    d_draws = (dx[:, :, None] - dx[:, None, :]) ** 2 + (dy[:, :, None] - dy[:, None, :]) ** 2
-    shown, _ = _spaced_draws(
-        draw_ok,
-        draw_ok & np.all(~(d_fixed < min_d2), axis=-1),  # NaN padding counts as far
-        d_draws < min_d2,
-        limit - np.count_nonzero(fixed_ok[:, :limit], axis=1),  # padding is never ok
-    )
     recv_parts = [np.repeat(np.array(owners, dtype=np.int64), counts)]
     kind_parts = [np.repeat(np.array(kinds, dtype=np.int8), counts)]
     if limit and k:
         # per receiver row, in order: its old targets (at most ``limit``), the centre (if room
-        # is left) and the shown draws; one masked pass over all rows instead of a loop
-        n_old = np.array(fixed_len) - 1
-        j = np.arange(width)[None, :]
-        take_fixed = (j < np.minimum(n_old, limit)[:, None]) | (
-            (j == n_old[:, None]) & (n_old < limit)[:, None]
+        # is left) and the shown draws (the sequential spacing rule, in a compiled loop)
+        n_out = k * (width + n_draw)
+        out_points = np.empty((n_out, 2))
+        out_row = np.empty(n_out, dtype=np.int64)
+        out_kind = np.empty(n_out, dtype=np.int64)
+        m = candidate_lists_kernel(
+            np.ascontiguousarray(dx),
+            np.ascontiguousarray(dy),
+            fixed_all,
+            np.ascontiguousarray(fixed),
+            np.array(fixed_len, dtype=np.int64) - 1,
+            np.ascontiguousarray(fixed_ok, dtype=np.bool_),
+            np.ascontiguousarray(draw_ok, dtype=np.bool_),
+            int(limit),
+            float(cfg.min_distance_between_targets**2),
+            _KIND_CODES,
+            out_points,
+            out_row,
+            out_kind,
         )
-        row, col = np.nonzero(np.concatenate([take_fixed, shown], axis=1))
-        if row.size:
-            points = np.concatenate([fixed_all, np.stack([dx, dy], axis=-1)], axis=1)
-            kind = np.concatenate(
-                [
-                    np.where(j < n_old[:, None], TARGET_PREVIOUS_GOOD, TARGET_CENTER),
-                    np.full(dx.shape, TARGET_RANDOM),
-                ],
-                axis=1,
-            ).astype(np.int8)
-            targets.append(points[row, col])
-            recv_parts.append(recv_all[row].astype(np.int64))
-            kind_parts.append(kind[row, col])
+        if m:
+            targets.append(out_points[:m])
+            recv_parts.append(recv_all[out_row[:m]].astype(np.int64))
+            kind_parts.append(out_kind[:m].astype(np.int8))
     if not targets:
         return TargetCandidates(
             np.zeros((0, 2)), np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int8)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from numpy.typing import NDArray
 
 from heuristics.filters import FILTER_NAMES, PASSED
 from heuristics.generation import (
@@ -13,7 +14,6 @@ from heuristics.generation import (
     TARGET_RANDOM,
     GenerationCircles,
     GenerationConfig,
-    _spaced_draws,
     candidate_targets,
     considered_receivers,
     generate_passes,
@@ -350,6 +350,43 @@ def test_refill_rejected_targets_option() -> None:
     assert max(paper_viable) == 6
 
 
+def _spaced_draws(
+    ok: NDArray[np.bool_],
+    eligible: NDArray[np.bool_],
+    close: NDArray[np.bool_],
+    room: NDArray[np.int64],
+) -> tuple[NDArray[np.bool_], NDArray[np.bool_]]:
+    """The numpy formulation of the spacing rule that the candidate-list kernel replaced.
+
+    The sequential spacing rule of :func:`candidate_targets`, for all receivers at once.
+
+    Per receiver row (k rows of ``n`` draws in draw order): a draw is *kept* if it is
+    ``eligible`` (passes the cheap checks and is far from the fixed targets) and not ``close``
+    (k, n, n) to a draw kept before it; draws not ``ok`` are shown without taking a slot; the
+    scan stops before the first draw met with ``room`` (k,) draws already kept. Returns
+    ``(shown, kept)`` (k, n).
+
+    The greedy choice depends on earlier choices only through close earlier draws, so instead
+    of a loop over draws it runs in rounds: a draw is decided once every eligible close earlier
+    draw is (at least the first undecided draw of each row is, so a round always makes
+    progress; with the spacing rare, one or two rounds decide everything).
+    """
+    n = ok.shape[1]
+    earlier = close & eligible[:, None, :] & np.tri(n, k=-1, dtype=bool)  # (k, j, q<j)
+    has_earlier = earlier.any(axis=-1)
+    kept = eligible & ~has_earlier
+    decided = ~eligible | kept
+    while not decided.all():
+        pending = ~decided
+        ready = pending & ~np.any(earlier & pending[:, None, :], axis=-1)
+        blocked = np.any(earlier & kept[:, None, :], axis=-1)
+        kept |= ready & ~blocked
+        decided |= ready
+    kept_before = np.cumsum(kept, axis=1) - kept
+    scanned = kept_before < np.asarray(room)[:, None]
+    return (kept | ~ok) & scanned, kept & scanned
+
+
 def _spaced_draws_loop(
     ok: np.ndarray, eligible: np.ndarray, close: np.ndarray, room: np.ndarray
 ) -> np.ndarray:
@@ -382,3 +419,70 @@ def test_spaced_draws_equal_sequential_loop(spacing: float) -> None:
         assert np.array_equal(shown, _spaced_draws_loop(ok, eligible, close, room))
         assert not np.any(kept & ~eligible)
         assert np.all(np.count_nonzero(kept, axis=1) <= np.maximum(room, 0))
+
+
+def _lists_reference(
+    dx: np.ndarray,
+    dy: np.ndarray,
+    fixed_all: np.ndarray,
+    fixed: np.ndarray,
+    n_old: np.ndarray,
+    fixed_ok: np.ndarray,
+    draw_ok: np.ndarray,
+    limit: int,
+    min_d2: float,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The numpy assembly of candidate_targets before its kernel: (points, rows, kinds)."""
+    width = fixed.shape[1]
+    d_fixed = (dx[..., None] - fixed[:, None, :, 0]) ** 2 + (
+        dy[..., None] - fixed[:, None, :, 1]
+    ) ** 2
+    d_draws = (dx[:, :, None] - dx[:, None, :]) ** 2 + (dy[:, :, None] - dy[:, None, :]) ** 2
+    shown, _ = _spaced_draws(
+        draw_ok,
+        draw_ok & np.all(~(d_fixed < min_d2), axis=-1),
+        d_draws < min_d2,
+        limit - np.count_nonzero(fixed_ok[:, :limit], axis=1),
+    )
+    j = np.arange(width)[None, :]
+    take_fixed = (j < np.minimum(n_old, limit)[:, None]) | (
+        (j == n_old[:, None]) & (n_old < limit)[:, None]
+    )
+    row, col = np.nonzero(np.concatenate([take_fixed, shown], axis=1))
+    points = np.concatenate([fixed_all, np.stack([dx, dy], axis=-1)], axis=1)
+    kind = np.concatenate(
+        [
+            np.where(j < n_old[:, None], TARGET_PREVIOUS_GOOD, TARGET_CENTER),
+            np.full(dx.shape, TARGET_RANDOM),
+        ],
+        axis=1,
+    )
+    return points[row, col], row, kind[row, col]
+
+
+@pytest.mark.parametrize("spacing", [0.0, 0.1, 0.4, 1.5])
+def test_candidate_lists_kernel_equals_numpy_formulation(spacing: float) -> None:
+    from heuristics._generation_kernels import candidate_lists_kernel
+    from heuristics.generation import _KIND_CODES
+
+    rng = np.random.default_rng(int(spacing * 10) + 3)
+    for _ in range(30):
+        k, n, w = int(rng.integers(1, 6)), int(rng.integers(0, 30)), int(rng.integers(1, 4))
+        dx, dy = rng.uniform(-1, 1, (k, n)), rng.uniform(-1, 1, (k, n))
+        n_old = rng.integers(0, w, k)
+        fixed_all = np.full((k, w, 2), np.nan)
+        for i in range(k):
+            fixed_all[i, : n_old[i] + 1] = rng.uniform(-1, 1, (n_old[i] + 1, 2))
+        fixed_ok = ~np.isnan(fixed_all[..., 0]) & (rng.random((k, w)) < 0.8)
+        fixed = np.where(fixed_ok[..., None], fixed_all, np.nan)
+        draw_ok = rng.random((k, n)) < 0.85
+        limit = int(rng.integers(0, n + w + 2))
+        args = (dx, dy, fixed_all, fixed, n_old, fixed_ok, draw_ok, limit, spacing**2)
+        want_pts, want_row, want_kind = _lists_reference(*args)
+        size = k * (w + n)
+        pts, rows, kinds = np.empty((size, 2)), np.empty(size, np.int64), np.empty(size, np.int64)
+        m = candidate_lists_kernel(*args, _KIND_CODES, pts, rows, kinds)
+        assert m == want_row.size
+        np.testing.assert_array_equal(pts[:m], want_pts)
+        np.testing.assert_array_equal(rows[:m], want_row)
+        np.testing.assert_array_equal(kinds[:m], want_kind)
