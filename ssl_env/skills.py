@@ -18,6 +18,7 @@ the ball if needed; push onto it slowly with the kicker armed; turn with the bal
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import itertools
 import math
@@ -51,6 +52,14 @@ class SkillConfig:
         ball_approach_speed: speed cap for the final push onto the ball [m/s] (slow enough to
             capture it instead of bouncing it away).
         moving_ball_speed: a ball faster than this [m/s] is intercepted before it is kicked.
+        receive_area_margin: the margin kept from the opponent's penalty area by a robot
+            receiving or redirecting a pass at its target [m] (instead of ``area_margin``).
+            The pipeline plans receptions up to the area (CanBeReceivedOutsidePenArea: the
+            receiver's body behind the target outside their area grown by a robot radius) and
+            the referee fouls only a robot reaching in by more than 2 cm, so 0 lets the receiver
+            stand where the pass was planned; with ``area_margin`` (0.1) a target in that
+            0.1 m band was unreachable, the receiver was held off the ball's line and the ball
+            hit the side of its body (``bench/pass_failures.py``, pass_3v2 seed 5039).
     """
 
     approach_distance: float = 0.2
@@ -61,6 +70,7 @@ class SkillConfig:
     reaction_time: float = 0.0
     ball_approach_speed: float = 1.0
     moving_ball_speed: float = 0.5
+    receive_area_margin: float = 0.0
 
     def __post_init__(self) -> None:
         for key in self.__dataclass_fields__:
@@ -79,6 +89,14 @@ _DRIBBLER_REACH = BALL_RADIUS
 
 def _cfg(config: SkillConfig | None) -> SkillConfig:
     return _DEFAULT if config is None else config
+
+
+@functools.lru_cache(maxsize=16)
+def _receiving(config: SkillConfig) -> SkillConfig:
+    """``config`` with ``area_margin = receive_area_margin`` (receive / redirect at a target)."""
+    if config.area_margin == config.receive_area_margin:
+        return config
+    return dataclasses.replace(config, area_margin=config.receive_area_margin)
 
 
 def _point(value: ArrayLike, name: str) -> FloatArray:
@@ -383,7 +401,7 @@ def receive_at(
 ) -> RobotCommand:
     """Wait at ``target`` (2,) facing the ball with the dribbler on, to capture it; when the
     ball rolls this way, stand on its path (the target projected onto the ball's line) so the
-    dribbler meets it."""
+    dribbler meets it. The opponent's penalty area is kept at ``receive_area_margin``."""
     cfg = _cfg(config)
     r = _robot(world, robot)
     spot = _point(target, "target")
@@ -397,7 +415,7 @@ def receive_at(
             if float(np.hypot(*(on_path - spot))) < 1.0:
                 facing = _angle(-heading)
                 spot = on_path + heading * (_front(world) + _DRIBBLER_REACH)
-    return move_to(world, r, spot, facing, dribble=True, config=cfg)
+    return move_to(world, r, spot, facing, dribble=True, config=_receiving(cfg))
 
 
 def redirect_at(
@@ -410,7 +428,8 @@ def redirect_at(
     config: SkillConfig | None = None,
 ) -> RobotCommand:
     """Stand so the dribbler is at ``target`` (2,) facing ``next_target`` (2,), with a
-    one-touch kick at ``speed`` [m/s] armed (physics kicks on contact)."""
+    one-touch kick at ``speed`` [m/s] armed (physics kicks on contact); the opponent's penalty
+    area is kept at ``receive_area_margin``."""
     cfg = _cfg(config)
     r = _robot(world, robot)
     spot = _point(target, "target")
@@ -423,7 +442,7 @@ def redirect_at(
             if float(np.hypot(*(on_path - spot))) < 0.5:
                 spot = on_path
     centre = spot - out * (_front(world) + _DRIBBLER_REACH)
-    goal = _legal(world, r, centre, cfg)
+    goal = _legal(world, r, centre, _receiving(cfg))
     return RobotCommand(
         (float(goal[0]), float(goal[1])),
         _angle(out),

@@ -250,3 +250,34 @@ def test_kick_to_a_ball_against_the_wall(
     assert kicks
     want = math.atan2(target[1] - ball[1], target[0] - ball[0])
     assert abs(math.remainder(kicks[0].details["direction"] - want, 2 * math.pi)) < 0.05
+
+
+@pytest.mark.parametrize(("margin", "captured"), [(0.0, True), (0.1, False)])
+def test_receive_at_a_target_next_to_their_penalty_area(margin: float, captured: bool) -> None:
+    """A pass the pipeline may plan (the body behind the target a robot radius off their area)
+    arriving diagonally: with the default ``receive_area_margin`` (0) the receiver stands on the
+    ball's line and captures it, without a penalty-area foul; held back by the general 0.1 m
+    ``area_margin`` (the old behaviour) it stands off the line and the ball hits its side."""
+    field = Field.div_b()
+    front = field.half_length - field.penalty_area_depth
+    u = np.array([math.sqrt(0.5), math.sqrt(0.5)])
+    reach = 0.073 + 0.0215
+    target = np.array([front - ROBOT_RADIUS - reach * u[0] - 0.005, 0.4])
+    body = target + u * ROBOT_RADIUS  # CanBeReceivedOutsidePenArea's test point (0.09 m on)
+    assert not field.in_their_penalty_area(body[None], margin=ROBOT_RADIUS)[0]
+    sim = Simulation(field, 1, 0)
+    sim.reset(target - 1.5 * u, [target - 0.05 * u], NONE, blue_orientation=[-3 * math.pi / 4])
+    sim.place_ball(target - 1.5 * u, 2.0 * u)
+    referee = Referee(field, blue_keeper=None)
+    config = skills.SkillConfig(receive_area_margin=margin)
+    gen = np.random.default_rng(0)
+    fouls: list[Event] = []
+    for _ in range(90):
+        world = sim.world_state("blue", our_keeper=None)
+        sim.set_command("blue", 0, skills.receive_at(world, 0, target, config))
+        events = sim.step(gen)
+        fouls += [e for e in referee.update(sim, events) if e.kind == "foul"]
+        if sim.possession is not None:
+            break
+    assert (sim.possession == ("blue", 0)) is captured
+    assert not fouls
