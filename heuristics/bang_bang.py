@@ -968,35 +968,42 @@ class SyncPaths(NamedTuple):
     """Synchronous 2-D trajectories of trusted inputs as two stacked 1-D axes (internal).
 
     ``parts`` holds both axes with a leading axis 2 (x, y), ``total_time`` (k,) [s]. The same
-    trajectories as :class:`BangBang2DBatch` bit for bit (built by the same solver calls), for
-    callers that only sample positions (the pipeline's ``IsReachable``)."""
+    trajectories as :class:`BangBang2DBatch` bit for bit, for callers that only sample
+    positions (the pipeline's ``IsReachable``). ``packed`` (4, 2, k, 3) and ``ends`` (2, 2, k)
+    are the compiled solver's arrays that ``parts`` views (see
+    :func:`heuristics._bang_bang_kernels.sync_paths`)."""
 
     parts: _Parts
     total_time: FloatArray
+    packed: FloatArray
+    ends: FloatArray
 
     def positions(self, t: FloatArray) -> FloatArray:
         """(2, k, m) x and y [m] at ``t`` (k, m) [s] (the batch's ``position(t)`` moved to the
         front axis; up to the sign of zero, which the batch's ``+ origin`` turns positive)."""
-        k = self.total_time.shape[0]
-        result: FloatArray = _evaluate(self.parts.reshaped((2, k, 1)), t, 0)
-        return result
+        t = np.ascontiguousarray(t, dtype=np.float64)
+        return _kernels.positions(self.packed, self.ends, t)
 
 
 def _sync_paths_trusted(
     s0: FloatArray, s1: FloatArray, v0: FloatArray, v_max: float, a_max: float
 ) -> SyncPaths:
     """:class:`SyncPaths` for finite float64 ``s0``, ``s1``, ``v0`` (k, 2) and positive scalar
-    limits (no argument checks; :meth:`BangBang2DBatch._trusted` without the object, the
-    per-axis copies and the rotation into the frame)."""
-    shape = s0.shape[:-1]
-    vm = np.broadcast_to(np.float64(v_max), shape)
-    am = np.broadcast_to(np.float64(a_max), shape)
-    v0 = _adapt_vel_2d(v0, vm)
-    s0_xy, s1_xy, v0_xy = s0.T, s1.T, v0.T
-    alpha, _ = _bisect_alpha(s0_xy, s1_xy, v0_xy, vm, am, False)
-    parts = _solve_axes(s0_xy, s1_xy, v0_xy, vm, am, alpha, False)
-    total = np.maximum(parts.t_end[0, :, 2], parts.t_end[1, :, 2])
-    return SyncPaths(parts, total)
+    limits (no argument checks): adaptVel, α bisection and the parts in one compiled loop
+    (:func:`heuristics._bang_bang_kernels.sync_paths`, the operations of
+    :class:`BangBang2DBatch`)."""
+    packed, ends, total = _kernels.sync_paths(
+        np.ascontiguousarray(s0, dtype=np.float64),
+        np.ascontiguousarray(s1, dtype=np.float64),
+        np.ascontiguousarray(v0, dtype=np.float64),
+        float(v_max),
+        float(a_max),
+        _INCREMENT_ARRAY,
+        SYNC_ACCURACY,
+        _alpha_tables(False)[1],
+    )
+    parts = _Parts(packed[0], packed[1], packed[2], packed[3], ends[0], ends[1].astype(np.int64))
+    return SyncPaths(parts, total, packed, ends)
 
 
 # ---------------------------------------------------------------------------------------------
