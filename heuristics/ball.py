@@ -346,6 +346,9 @@ class FlatBallTrajectory:
         p0 = _as_vectors(pos, 2, "pos")
         v0 = _as_vectors(vel, 2, "vel")
         w0 = np.zeros(2) if spin is None else _as_vectors(spin, 2, "spin")
+        if p0.shape == v0.shape == w0.shape == (2,):
+            self._init_single(p0, v0, w0)
+            return
         shape = _broadcast_batch(
             [("pos", p0.shape[:-1]), ("vel", v0.shape[:-1]), ("spin", w0.shape[:-1])]
         )
@@ -387,6 +390,61 @@ class FlatBallTrajectory:
             out=np.full(shape, a_s),
             where=self._t_switch > 0,
         )
+
+    def _init_single(self, p0: FloatArray, v0: FloatArray, w0: FloatArray) -> None:
+        """``__init__`` for one ball (batch shape ``()``), in Python floats: the same IEEE
+        operations in the same order as the array code (a frame builds one such trajectory,
+        where the array code's ~40 tiny numpy calls cost more than the physics)."""
+        prm = self.params
+        r, a_s, a_r, inertia = prm.radius, prm.acc_slide, prm.acc_roll, prm.inertia_distribution
+        px, py = float(p0[0]), float(p0[1])
+        vx, vy = float(v0[0]), float(v0[1])
+        wx, wy = float(w0[0]), float(w0[1])
+        sx, sy = vx - wx * r, vy - wy * r
+        slip_speed = math.sqrt(sx * sx + sy * sy)
+        rolling = slip_speed < _ROLLING_SLIP_TOL
+        speed0 = math.sqrt(vx * vx + vy * vy)
+        if rolling:
+            ux, uy = (vx / speed0, vy / speed0) if speed0 > 0 else (0.0, 0.0)
+            ax, ay = ux * a_r, uy * a_r
+            spin_x, spin_y = ax / r, ay / r
+            t_switch = 0.0
+        else:
+            ux, uy = (sx / slip_speed, sy / slip_speed) if slip_speed > 0 else (0.0, 0.0)
+            ax, ay = ux * a_s, uy * a_s
+            spin_x, spin_y = ax / (r * inertia), ay / (r * inertia)
+            t_switch = slip_speed * (inertia / (1.0 + inertia)) / -a_s
+        ts = t_switch
+        vsx, vsy = vx + ax * ts, vy + ay * ts
+        psx = px + vx * ts + 0.5 * ax * ts * ts
+        psy = py + vy * ts + 0.5 * ay * ts * ts
+        speed_switch = math.sqrt(vsx * vsx + vsy * vsy)
+        if speed_switch > 0:
+            usx, usy = vsx / speed_switch, vsy / speed_switch
+        else:
+            usx, usy = 0.0, 0.0
+        t_roll = speed_switch / -a_r
+        d_roll = speed_switch * speed_switch / (-2.0 * a_r)
+        self._shape = ()
+        self._p0 = np.array([px, py])
+        self._v0 = np.array([vx, vy])
+        self._w0 = np.array([wx, wy])
+        self._speed0 = np.asarray(speed0, dtype=np.float64)
+        self._a_slide = np.array([ax, ay])
+        self._a_slide_spin = np.array([spin_x, spin_y])
+        self._t_switch = np.asarray(t_switch, dtype=np.float64)
+        self._v_switch = np.array([vsx, vsy])
+        self._p_switch = np.array([psx, psy])
+        self._speed_switch = np.asarray(speed_switch, dtype=np.float64)
+        self._u_switch = np.array([usx, usy])
+        self._a_roll = np.array([usx * a_r, usy * a_r])
+        self._t_roll = np.asarray(t_roll, dtype=np.float64)
+        self._t_rest = np.asarray(t_switch + t_roll, dtype=np.float64)
+        self._d_switch = np.asarray(0.5 * (speed0 + speed_switch) * t_switch, dtype=np.float64)
+        self._d_roll = np.asarray(d_roll, dtype=np.float64)
+        self._p_rest = np.array([psx + usx * d_roll, psy + usy * d_roll])
+        along = (speed_switch - speed0) / t_switch if t_switch > 0 else a_s
+        self._a_slide_along = np.asarray(along, dtype=np.float64)
 
     # ---- construction -----------------------------------------------------------------------
 

@@ -997,3 +997,34 @@ def test_to_list_needs_a_single_trajectory() -> None:
     batch = FlatBallTrajectory.from_kick(np.zeros((2, 2)), np.ones((2, 2)))
     with pytest.raises(ValueError, match="single trajectory"):
         batch.travel_segments.to_list()
+
+
+def test_single_ball_fast_path_equals_the_array_code() -> None:
+    # one ball (batch shape ()) is built in Python floats; every attribute must equal the
+    # array code's (a batch of one) bit for bit, and keep its shape
+    rng = np.random.default_rng(12)
+    names = [
+        "_p0", "_v0", "_w0", "_speed0", "_a_slide", "_a_slide_spin", "_t_switch", "_v_switch",
+        "_p_switch", "_speed_switch", "_u_switch", "_a_roll", "_t_roll", "_t_rest", "_d_switch",
+        "_d_roll", "_p_rest", "_a_slide_along",
+    ]  # fmt: skip
+    for i in range(300):
+        p = rng.uniform(-5, 5, 2)
+        v = rng.uniform(-6, 6, 2) * (0.0 if i % 17 == 0 else 1.0)
+        params = (
+            BallParams(acc_slide=-3.6, acc_roll=-0.4, inertia_distribution=0.61) if i % 2 else DIV_A
+        )
+        w = None
+        if i % 3 == 1:
+            w = v / params.radius  # already rolling
+        elif i % 3 == 2:
+            w = rng.uniform(-200, 200, 2)
+        one = FlatBallTrajectory(p, v, w, params)
+        batch = FlatBallTrajectory(p[None], v[None], None if w is None else w[None], params)
+        assert one.batch_shape == ()
+        for name in names:
+            a, b = np.asarray(getattr(one, name)), np.asarray(getattr(batch, name))[0]
+            assert a.shape == b.shape, name
+            np.testing.assert_array_equal(a, b, err_msg=name)
+        t = np.array([0.0, 0.05, 0.3, 1.0, 4.0, 30.0])
+        np.testing.assert_array_equal(one.pos_at(t), batch.pos_at(t[:, None])[:, 0])
