@@ -9,6 +9,8 @@ the numpy formulation).
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numpy.typing import NDArray
 
@@ -99,3 +101,70 @@ def candidate_lists_kernel(
                 out_kind[m] = kinds[2]
                 m += 1
     return m
+
+
+@njit
+def interception_spots_kernel(
+    pos: FloatArray, r_pos: FloatArray, reach: float, spots: FloatArray, dist: FloatArray
+) -> None:
+    """Where each robot's centre must be to touch the ball with its dribbler at each sample.
+
+    ``pos`` (m, 2) ball samples, ``r_pos`` (c, 2) robots; writes ``spots`` (c·m, 2) (robot-major)
+    ``reach`` from the ball towards the robot, and ``dist`` (c, m) robot-ball distances.
+    """
+    c = r_pos.shape[0]
+    m = pos.shape[0]
+    for i in range(c):
+        for j in range(m):
+            sx = r_pos[i, 0] - pos[j, 0]
+            sy = r_pos[i, 1] - pos[j, 1]
+            d = math.hypot(sx, sy)
+            dist[i, j] = d
+            safe = d if d > 1e-9 else 1.0
+            spots[i * m + j, 0] = pos[j, 0] + sx / safe * reach
+            spots[i * m + j, 1] = pos[j, 1] + sy / safe * reach
+
+
+@njit
+def first_interception_kernel(
+    times: FloatArray, low: BoolArray, t_robot: FloatArray, dist: FloatArray, reach: float
+) -> tuple[int, float, bool]:
+    """The earliest interception (see :func:`heuristics.generation.interception`).
+
+    ``times`` (m,) samples, ``low`` (m,) the ball low enough there, ``t_robot`` (c, m) each
+    robot's time to its spot (0 where it touches the ball already: ``dist <= reach``). Per
+    robot the first feasible sample (``times >= t_robot`` and low), refined by interpolating
+    the slack's zero crossing towards the previous sample (if that one is low). Returns (robot
+    index, time, True); without any feasible sample (robot first at the last sample, its
+    arrival there, False).
+    """
+    c, m = t_robot.shape
+    best = -1
+    t_best = math.inf
+    for i in range(c):
+        for j in range(m):
+            t_j = 0.0 if dist[i, j] <= reach else t_robot[i, j]
+            s1 = times[j] - t_j
+            if not (s1 >= 0 and low[j]):
+                continue
+            t_hit = times[j]
+            if j > 0:
+                t_p = 0.0 if dist[i, j - 1] <= reach else t_robot[i, j - 1]
+                s0 = times[j - 1] - t_p
+                frac = -s0 / (s1 - s0) if s1 - s0 > 0 else 1.0
+                if low[j - 1]:
+                    t_hit = times[j - 1] + min(max(frac, 0.0), 1.0) * (times[j] - times[j - 1])
+            if best < 0 or t_hit < t_best:
+                best = i
+                t_best = t_hit
+            break
+    if best >= 0:
+        return best, t_best, True
+    last = 0
+    t_last = math.inf
+    for i in range(c):
+        t_i = 0.0 if dist[i, m - 1] <= reach else t_robot[i, m - 1]
+        if i == 0 or t_i < t_last:
+            last = i
+            t_last = t_i
+    return last, max(t_last, times[m - 1]), False

@@ -34,7 +34,11 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
-from heuristics._generation_kernels import candidate_lists_kernel
+from heuristics._generation_kernels import (
+    candidate_lists_kernel,
+    first_interception_kernel,
+    interception_spots_kernel,
+)
 from heuristics.ball import BallParams
 from heuristics.bang_bang import _times_2d
 from heuristics.filters import (
@@ -252,43 +256,30 @@ def interception(
     pos = np.asarray(traj.pos_at(times))[:, :2]  # (m, 2)
     low = np.asarray(traj.is_interceptable_at(times))
     lim = world.our_limits
-    r_pos = world.our_pos[robots]  # (c, 2)
-    side = r_pos[:, None, :] - pos[None, :, :]  # (c, m, 2)
-    norm = np.hypot(side[..., 0], side[..., 1])
+    r_pos = np.ascontiguousarray(world.our_pos[robots], dtype=np.float64)  # (c, 2)
     reach = lim.center_to_dribbler + BALL_RADIUS
-    spot = pos[None] + side / np.where(norm > 1e-9, norm, 1.0)[..., None] * reach
-    c, m = side.shape[:2]
+    c, m = r_pos.shape[0], times.shape[0]
+    spots = np.empty((c * m, 2))
+    dist = np.empty((c, m))
+    interception_spots_kernel(
+        np.ascontiguousarray(pos, dtype=np.float64), r_pos, reach, spots, dist
+    )
     # the world's own finite arrays: the checked entry (bang_bang_2d_time) is not needed
     t_robot = _times_2d(
         np.repeat(r_pos, m, axis=0),
-        spot.reshape(-1, 2),
+        spots,
         np.repeat(world.our_vel[robots], m, axis=0),
         np.full(c * m, lim.v_max),
         np.full(c * m, lim.acc_max),
     ).reshape(c, m)
-    # already touching the ball counts as reached
-    t_robot = np.where(norm <= reach, 0.0, t_robot)
-    slack = times[None, :] - t_robot  # >= 0: the robot is there in time
-    feasible = (slack >= 0) & low[None, :]
-    if not feasible.any():
-        last = int(np.argmin(t_robot[:, -1]))
-        return int(robots[last]), float(max(t_robot[last, -1], times[-1])), pos[-1].copy()
-    first = np.where(feasible.any(axis=1), np.argmax(feasible, axis=1), m)
-    t_hit = np.full(c, np.inf)
-    for_robot = np.flatnonzero(first < m)
-    j = first[for_robot]
-    t_hit[for_robot] = times[j]
-    prev = for_robot[j > 0]
-    jp = first[prev]
-    s0, s1 = slack[prev, jp - 1], slack[prev, jp]
-    # interpolate the zero crossing of the slack (s0 < 0 <= s1) between the two samples
-    frac = np.where(s1 - s0 > 0, -s0 / np.where(s1 - s0 > 0, s1 - s0, 1.0), 1.0)
-    ok_prev = low[jp - 1]
-    t_hit[prev] = np.where(
-        ok_prev, times[jp - 1] + np.clip(frac, 0.0, 1.0) * (times[jp] - times[jp - 1]), times[jp]
+    # first feasible sample per robot (already touching the ball counts as reached), the
+    # slack's zero crossing interpolated, the earliest robot (compiled: a few dozen tiny steps)
+    low_c = np.ascontiguousarray(low, dtype=np.bool_)
+    best, t_best, feasible = first_interception_kernel(
+        times, low_c, np.ascontiguousarray(t_robot), dist, reach
     )
-    best = int(np.argmin(t_hit))
-    t_best = float(t_hit[best])
+    if not feasible:
+        return int(robots[best]), float(t_best), pos[-1].copy()
     point = np.asarray(traj.pos_at(t_best))[:2].astype(np.float64)
     return int(robots[best]), t_best, point
 
