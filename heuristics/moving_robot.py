@@ -38,6 +38,7 @@ from typing import Any, Self
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from heuristics import _moving_robot_kernels as _kernels
 from heuristics.bang_bang import _adapt_vel_1d, _evaluate, _generate_1d, _Parts
 
 FloatArray = NDArray[np.float64]
@@ -332,33 +333,16 @@ def _stopping_horizon_trusted(
     t: FloatArray,
 ) -> tuple[FloatArray, FloatArray]:
     """``_stopping_robots_trusted(pos, vel, ...).horizon(t)`` for finite (k, 2) ``pos``,
-    ``vel`` and horizons ``t`` (k,), without building the robots: the same operations on the
-    scalar limits (broadcasting them first changes no value), no argument checks."""
-    speed = np.linalg.norm(vel, axis=-1)
-    moving = speed > 0.0
-    direction = np.where(moving[..., None], vel, 0.0) / np.where(moving, speed, 1.0)[..., None]
-    vl, al, bl = (np.asarray(x, dtype=np.float64) for x in (v_limit, a_limit, brk_limit))
-    # MovingRobots.offsets with additional_reaction_time = 0
-    th = np.maximum(t, 0.0)
-    t_react = np.minimum(np.float64(reaction_time) + 0.0, th)
-    t_model = np.maximum(th - t_react, 0.0)
-    d_react = speed * t_react
-    # StoppingRobot.forward_backward
-    t_brake = speed / bl
-    braking = (speed - bl * t_model) * t_model + 0.5 * bl * t_model * t_model
-    forward = _stop_distance(speed, t_model, vl, al, bl)
-    zero = np.zeros_like(speed)
-    backward = 0.5 * speed * t_brake - _stop_distance(
-        zero, np.maximum(t_model - t_brake, 0.0), vl, al, bl
+    ``vel`` and horizons ``t`` (k,), without building the robots: a compiled loop with the
+    same operations (:func:`heuristics._moving_robot_kernels.stopping_horizon`, bit for bit),
+    no argument checks."""
+    limits = np.array([v_limit, a_limit, brk_limit, radius, reaction_time], dtype=np.float64)
+    return _kernels.stopping_horizon(
+        np.ascontiguousarray(pos, dtype=np.float64),
+        np.ascontiguousarray(vel, dtype=np.float64),
+        np.ascontiguousarray(t, dtype=np.float64),
+        limits,
     )
-    cannot_stop = t_brake > t_model
-    forward = d_react + np.where(cannot_stop, braking, forward)
-    backward = d_react + np.where(cannot_stop, braking, backward)
-    # MovingRobots.horizon
-    r_dyn = 0.5 * np.abs(forward - backward)
-    center: FloatArray = pos + direction * (backward + r_dyn)[..., None]
-    result: FloatArray = r_dyn + np.float64(radius)
-    return center, result
 
 
 def stopping_robot(

@@ -964,3 +964,68 @@ def candidates(
             qx, qy = wx - lam * abx, wy - lam * aby
             out[i, b] = math.sqrt(qx * qx + qy * qy) < r_dyn + radius + min_dist
     return out
+
+
+@njit
+def _trapz_row(
+    v0: float, v_max: float, s3: float, a: float, out: FloatArray, c_t1: int, c_h1: int,
+    c_t12: int, c_h3: int, c_t3: int, c_v: int,
+) -> None:  # fmt: skip
+    """Bang-bang (spec §4.1) from 0 at speed ``v0`` >= 0 towards ``s3`` = ±20 m: TRAPZ
+    cruising at ±v_max, or TRI (no cruise) when the target is too close for reaching v_max
+    (the peak speed ``sqrt(a·|s3| + v0²/2)`` takes its place). Writes t1, a1/2, t1 + t2,
+    a3/2, t3 and the cruise speed |v1| into ``out`` at the given columns."""
+    peak = math.sqrt(a * abs(s3) + 0.5 * v0 * v0)
+    sign = 1.0 if s3 > 0 else (-1.0 if s3 < 0 else 0.0)
+    v1 = sign * min(v_max, max(peak, v0 if s3 > 0 else 0.0))
+    a1 = -a if v0 > v1 else a
+    a3 = -a if v1 > 0 else a
+    t1 = (v1 - v0) / a1
+    t3 = -v1 / a3
+    s1 = 0.5 * (v0 + v1) * t1
+    s2 = s3 - 0.5 * v1 * t3
+    t2 = _max0((s2 - s1) / v1)
+    out[c_t1], out[c_h1], out[c_t12] = t1, 0.5 * a1, t1 + t2
+    out[c_h3], out[c_t3], out[c_v] = 0.5 * a3, t3, abs(v1)
+
+
+@njit
+def bot_table(
+    pos: FloatArray,
+    vel: FloatArray,
+    v_max: FloatArray,
+    acc: FloatArray,
+    is_ours: BoolArray,
+    conf: FloatArray,
+) -> FloatArray:
+    """The (k, 23) robot table of ``interception.InterceptionBots`` for ``pos``, ``vel``
+    (k, 2) [m, m/s], limits ``v_max``, ``acc`` (k,); ``conf``: fast and slow reaction time
+    [s], slow robot v, a, brake [m/s, m/s², m/s²], the bang-bang target distance [m] and the
+    adaptVel margin [m/s]."""
+    k = pos.shape[0]
+    fast_react, slow_react, slow_vel, slow_acc, slow_brk, large, margin = (
+        conf[0], conf[1], conf[2], conf[3], conf[4], conf[5], conf[6],
+    )  # fmt: skip
+    t = np.empty((k, N_BOT_COLS))
+    for b in range(k):
+        row = t[b]
+        vx, vy = vel[b, 0], vel[b, 1]
+        speed = math.hypot(vx, vy)
+        row[PX], row[PY] = pos[b, 0], pos[b, 1]
+        if speed > 1e-9:
+            row[DX], row[DY] = vx / speed, vy / speed
+        else:
+            row[DX], row[DY] = 0.0, 0.0
+        row[SPEED] = speed
+        row[R_FAST] = math.inf if is_ours[b] else fast_react
+        row[R_SLOW] = math.inf if is_ours[b] else slow_react
+        # adaptVel (spec §4.1): slightly too fast counts as v_max
+        vm = v_max[b]
+        v0 = vm if (speed > vm and speed < vm + margin) else speed
+        row[V0] = v0
+        _trapz_row(v0, vm, large, acc[b], row, T1F, H1F, T12F, H3F, T3F, VF)
+        _trapz_row(v0, vm, -large, acc[b], row, T1B, H1B, T12B, H3B, T3B, VB)
+        row[TB] = speed / slow_brk
+        row[STOP] = 0.5 * speed * row[TB]
+        row[TACC2] = 2.0 * _max0(slow_vel - speed) / slow_acc
+    return t

@@ -263,25 +263,6 @@ class InterceptionConfig:
 _N_BOT_COLS = 23
 
 
-def _trapz(v0: FloatArray, v_max: FloatArray, s3: float, a: FloatArray) -> tuple[FloatArray, ...]:
-    """Bang-bang (spec §4.1) from 0 at speed ``v0`` >= 0 towards ``s3`` = ±20 m.
-
-    TRAPZ cruising at ``±v_max``, or TRI (no cruise) when the target is too close for
-    reaching ``v_max``: then the peak speed ``sqrt(a·|s3| + v0²/2)`` takes its place.
-    Returns (t1, a1/2, t1 + t2, a3/2, t3, |cruise speed|).
-    """
-    peak = np.sqrt(a * abs(s3) + 0.5 * v0 * v0)
-    v1 = np.sign(s3) * np.minimum(v_max, np.maximum(peak, v0 if s3 > 0 else 0.0))
-    a1 = np.where(v0 > v1, -a, a)
-    a3 = np.where(v1 > 0, -a, a)
-    t1 = (v1 - v0) / a1
-    t3 = -v1 / a3
-    s1 = 0.5 * (v0 + v1) * t1
-    s2 = s3 - 0.5 * v1 * t3
-    t2 = np.maximum((s2 - s1) / v1, 0.0)
-    return t1, 0.5 * a1, t1 + t2, 0.5 * a3, t3, np.abs(v1)
-
-
 @dataclass(frozen=True, eq=False)
 class InterceptionBots:
     """The interception rater's robots (spec §9: considered bots minus their keeper).
@@ -322,40 +303,26 @@ class InterceptionBots:
         acc = np.asarray(acc_max, dtype=np.float64)
         if acc.shape != (k,):
             acc = np.broadcast_to(acc, (k,))
-        speed = np.hypot(vel[:, 0], vel[:, 1])
-        moving = speed > 1e-9
-        direction = np.where(moving[:, None], vel / np.where(moving, speed, 1.0)[:, None], 0.0)
-        # adaptVel (spec §4.1): slightly too fast counts as v_max
-        v0 = np.where((speed > v_max) & (speed < v_max + _ADAPT_VEL_MARGIN), v_max, speed)
         ours = np.asarray(is_ours, dtype=bool)
-        t = np.empty((k, _N_BOT_COLS))
-        t[:, _PX : _PY + 1] = pos
-        t[:, _DX : _DY + 1] = direction
-        t[:, _SPEED] = speed
-        t[:, _R_FAST] = np.where(ours, np.inf, config.fast_reaction_time)
-        t[:, _R_SLOW] = np.where(ours, np.inf, config.slow_reaction_time)
-        t[:, _V0] = v0
-        t1, h1, t12, h3, t3, vc = _trapz(v0, v_max, LARGE_DISTANCE, acc)
-        t[:, _T1F], t[:, _H1F], t[:, _T12F], t[:, _H3F], t[:, _T3F], t[:, _VF] = (
-            t1,
-            h1,
-            t12,
-            h3,
-            t3,
-            vc,
+        conf = np.array(
+            [
+                config.fast_reaction_time,
+                config.slow_reaction_time,
+                config.slow_vel,
+                config.slow_acc,
+                config.slow_brk,
+                LARGE_DISTANCE,
+                _ADAPT_VEL_MARGIN,
+            ]
         )
-        t1, h1, t12, h3, t3, vc = _trapz(v0, v_max, -LARGE_DISTANCE, acc)
-        t[:, _T1B], t[:, _H1B], t[:, _T12B], t[:, _H3B], t[:, _T3B], t[:, _VB] = (
-            t1,
-            h1,
-            t12,
-            h3,
-            t3,
-            vc,
+        t = _kernels.bot_table(
+            np.ascontiguousarray(pos),
+            np.ascontiguousarray(vel),
+            np.ascontiguousarray(v_max),
+            np.ascontiguousarray(acc),
+            np.ascontiguousarray(ours),
+            conf,
         )
-        t[:, _TB] = speed / config.slow_brk
-        t[:, _STOP] = 0.5 * speed * t[:, _TB]
-        t[:, _TACC2] = 2.0 * np.maximum(config.slow_vel - speed, 0.0) / config.slow_acc
         t.setflags(write=False)
         return cls(
             table=t,

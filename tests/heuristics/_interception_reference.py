@@ -14,12 +14,33 @@ from heuristics.geometry import Field
 from heuristics.passes import PassBatch
 from heuristics.rating.context import RatingContext
 from heuristics.rating.interception import (
+    _ADAPT_VEL_MARGIN,
     _DX,
     _DY,
+    _H1B,
+    _H1F,
+    _H3B,
+    _H3F,
+    _N_BOT_COLS,
     _PX,
     _PY,
     _R_FAST,
+    _R_SLOW,
     _ROLLING_TOL,
+    _SPEED,
+    _STOP,
+    _T1B,
+    _T1F,
+    _T3B,
+    _T3F,
+    _T12B,
+    _T12F,
+    _TACC2,
+    _TB,
+    _V0,
+    _VB,
+    _VF,
+    LARGE_DISTANCE,
     BallProfiles,
     InterceptionConfig,
     _col,
@@ -278,3 +299,77 @@ def reference_candidates(batch: PassBatch, ctx: RatingContext, prep: FloatArray)
     opp_ok = ~own[None, :] & (dist < r_dyn.T + cfg.dist_to_robot + cfg.min_dist_to_robot)
     result: BoolArray = (own_ok | opp_ok) & ~involved
     return result
+
+
+def _trapz(v0: FloatArray, v_max: FloatArray, s3: float, a: FloatArray) -> tuple[FloatArray, ...]:
+    """Bang-bang (spec §4.1) from 0 at speed ``v0`` >= 0 towards ``s3`` = ±20 m.
+
+    TRAPZ cruising at ``±v_max``, or TRI (no cruise) when the target is too close for
+    reaching ``v_max``: then the peak speed ``sqrt(a·|s3| + v0²/2)`` takes its place.
+    Returns (t1, a1/2, t1 + t2, a3/2, t3, |cruise speed|).
+    """
+    peak = np.sqrt(a * abs(s3) + 0.5 * v0 * v0)
+    v1 = np.sign(s3) * np.minimum(v_max, np.maximum(peak, v0 if s3 > 0 else 0.0))
+    a1 = np.where(v0 > v1, -a, a)
+    a3 = np.where(v1 > 0, -a, a)
+    t1 = (v1 - v0) / a1
+    t3 = -v1 / a3
+    s1 = 0.5 * (v0 + v1) * t1
+    s2 = s3 - 0.5 * v1 * t3
+    t2 = np.maximum((s2 - s1) / v1, 0.0)
+    return t1, 0.5 * a1, t1 + t2, 0.5 * a3, t3, np.abs(v1)
+
+
+def reference_bot_table(
+    pos: FloatArray,
+    vel: FloatArray,
+    is_ours: BoolArray,
+    v_max: FloatArray,
+    acc_max: FloatArray,
+    config: InterceptionConfig,
+) -> FloatArray:
+    """The former numpy table of ``InterceptionBots.build``."""
+    pos = np.asarray(pos, dtype=np.float64).reshape(-1, 2)
+    vel = np.asarray(vel, dtype=np.float64).reshape(-1, 2)
+    k = pos.shape[0]
+    v_max = np.asarray(v_max, dtype=np.float64)
+    if v_max.shape != (k,):  # (broadcast_to only when needed: it is slow at small k)
+        v_max = np.broadcast_to(v_max, (k,))
+    acc = np.asarray(acc_max, dtype=np.float64)
+    if acc.shape != (k,):
+        acc = np.broadcast_to(acc, (k,))
+    speed = np.hypot(vel[:, 0], vel[:, 1])
+    moving = speed > 1e-9
+    direction = np.where(moving[:, None], vel / np.where(moving, speed, 1.0)[:, None], 0.0)
+    # adaptVel (spec §4.1): slightly too fast counts as v_max
+    v0 = np.where((speed > v_max) & (speed < v_max + _ADAPT_VEL_MARGIN), v_max, speed)
+    ours = np.asarray(is_ours, dtype=bool)
+    t = np.empty((k, _N_BOT_COLS))
+    t[:, _PX : _PY + 1] = pos
+    t[:, _DX : _DY + 1] = direction
+    t[:, _SPEED] = speed
+    t[:, _R_FAST] = np.where(ours, np.inf, config.fast_reaction_time)
+    t[:, _R_SLOW] = np.where(ours, np.inf, config.slow_reaction_time)
+    t[:, _V0] = v0
+    t1, h1, t12, h3, t3, vc = _trapz(v0, v_max, LARGE_DISTANCE, acc)
+    t[:, _T1F], t[:, _H1F], t[:, _T12F], t[:, _H3F], t[:, _T3F], t[:, _VF] = (
+        t1,
+        h1,
+        t12,
+        h3,
+        t3,
+        vc,
+    )
+    t1, h1, t12, h3, t3, vc = _trapz(v0, v_max, -LARGE_DISTANCE, acc)
+    t[:, _T1B], t[:, _H1B], t[:, _T12B], t[:, _H3B], t[:, _T3B], t[:, _VB] = (
+        t1,
+        h1,
+        t12,
+        h3,
+        t3,
+        vc,
+    )
+    t[:, _TB] = speed / config.slow_brk
+    t[:, _STOP] = 0.5 * speed * t[:, _TB]
+    t[:, _TACC2] = 2.0 * np.maximum(config.slow_vel - speed, 0.0) / config.slow_acc
+    return t

@@ -17,6 +17,7 @@ from heuristics.passes import PassBatch
 from heuristics.rating import RatingContext
 from heuristics.rating import interception as itc
 from tests.heuristics._interception_reference import (
+    reference_bot_table,
     reference_candidates,
     reference_profiles,
     reference_time_ranges,
@@ -83,6 +84,30 @@ def test_time_ranges_and_candidates_kernels_equal_numpy(seed: int) -> None:
             cand = itc._candidates(b, ctx, prep)
             np.testing.assert_array_equal(cand, reference_candidates(b, ctx, prep))
         assert cand.any()
+
+
+def test_robot_table_kernel_equals_numpy() -> None:
+    # at rest, slow, at v_max, in the adaptVel window, beyond it; own and opponent robots
+    rng = np.random.default_rng(6)
+    k = 40
+    vel = rng.normal(0.0, 1.5, (k, 2))
+    vel[:4] = 0.0
+    vel[4:8] = [[2.5, 0.0], [0.0, 2.6], [1.9, 1.9], [4.0, -1.0]]
+    vel[8] = [1e-10, 0.0]  # below the moving threshold
+    pos = rng.uniform(-5, 5, (k, 2))
+    ours = rng.random(k) < 0.5
+    v_max = rng.choice([2.5, 3.0, 5.0], k)
+    acc = rng.choice([0.5, 3.0, 3.5], k)
+    cfg = itc.InterceptionConfig(slow_reaction_time=0.1, fast_reaction_time=0.02)
+    bots = itc.InterceptionBots.build(
+        pos, vel, ours, np.arange(k), v_max, acc, np.zeros(k, bool), cfg
+    )
+    np.testing.assert_array_equal(bots.table, reference_bot_table(pos, vel, ours, v_max, acc, cfg))
+    assert not bots.table.flags.writeable
+    assert len(itc.InterceptionBots.build(
+        np.zeros((0, 2)), np.zeros((0, 2)), np.zeros(0, bool), np.zeros(0, np.int64),
+        np.zeros(0), np.zeros(0), np.zeros(0, bool), cfg,
+    )) == 0  # fmt: skip
 
 
 def test_no_robots_no_ranges_and_empty_batches() -> None:
