@@ -291,11 +291,14 @@ class RobotCommand:
     def mirrored(self) -> RobotCommand:
         """The same command expressed in the point-mirrored frame (yellow's attacking frame)."""
         angle = (self.target_orientation + 2 * math.pi) % (2 * math.pi) - math.pi
-        return dataclasses.replace(
-            self,
-            target_pos=(-self.target_pos[0], -self.target_pos[1]),
-            target_orientation=angle,
-        )
+        # the fields are valid already: a copy without __post_init__ (every opponent command
+        # is mirrored every frame)
+        out = object.__new__(RobotCommand)
+        fields = out.__dict__
+        fields.update(self.__dict__)
+        fields["target_pos"] = (-self.target_pos[0], -self.target_pos[1])
+        fields["target_orientation"] = angle
+        return out
 
     @classmethod
     def stop_at(cls, pos: ArrayLike, orientation: float) -> RobotCommand:
@@ -586,6 +589,9 @@ class Simulation:
             raise ValueError(f"config must be a PhysicsConfig, got {type(cfg).__name__}")
         self.field = field
         self.config = cfg
+        walls, r = field.rect_with_boundary, cfg.ball.radius
+        self._ball_box = (walls.x_min + r, walls.x_max - r, walls.y_min + r, walls.y_max - r)
+        """Where the ball centre may be: inside the walls by its radius (x_lo, x_hi, y_lo, y_hi)."""
         self.n_blue = int(n_blue)
         self.n_yellow = int(n_yellow)
         n = self.n_blue + self.n_yellow
@@ -1199,9 +1205,8 @@ class Simulation:
         return self._space.point_query_nearest((x, y), r, _GOAL_QUERY) is None
 
     def _inside_walls(self, x: float, y: float) -> bool:
-        walls = self.field.rect_with_boundary
-        r = self.config.ball.radius
-        return walls.x_min + r <= x <= walls.x_max - r and walls.y_min + r <= y <= walls.y_max - r
+        x_lo, x_hi, y_lo, y_hi = self._ball_box
+        return x_lo <= x <= x_hi and y_lo <= y <= y_hi
 
     def _hold(self, g: int) -> bool:
         """Put the ball at robot ``g``'s dribbler, moving with it; False if that is in a wall."""

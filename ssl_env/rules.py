@@ -353,39 +353,31 @@ class Referee:
         grow = self.config.robot_radius - self.config.area_tolerance
         front = f.half_length - f.penalty_area_depth - grow
         half_w = f.penalty_area_width / 2 + grow
-        # Nearly always nobody is in a penalty area: one scalar pass over all robots (cheaper
-        # than the per-team arrays below for a few robots) settles that case.
-        for x, y in sim.robot_positions().tolist():
-            if abs(y) <= half_w and (front <= x <= f.half_length or -f.half_length <= x <= -front):
-                break
-        else:
-            self._in_area = set()
-            return False
+        # one scalar pass over all robots (blue rows first, as the per-team order of the fouls):
+        # cheaper than per-team numpy masks for a few robots
+        length = f.half_length
+        n_blue = sim.n_blue
         inside_now: set[tuple[TeamName, int]] = set()
         fouls: list[tuple[TeamName, int, Foul, FloatArray]] = []
-        for t in ("blue", "yellow"):
-            team = check_team(t)
-            pos = sim.robot_pos(team)
-            x, y = pos[:, 0], pos[:, 1]
-            lateral = np.abs(y) <= half_w
-            at_plus = lateral & (x >= front) & (x <= f.half_length)
-            at_minus = lateral & (x <= -front) & (x >= -f.half_length)
-            if not (at_plus.any() or at_minus.any()):
+        positions = sim.robot_positions()
+        for g, (x, y) in enumerate(positions.tolist()):
+            if abs(y) > half_w:
                 continue
+            at_plus = front <= x <= length
+            at_minus = -length <= x <= -front
+            if not (at_plus or at_minus):
+                continue
+            team: TeamName = "blue" if g < n_blue else "yellow"
+            robot = g if g < n_blue else g - n_blue
             # blue defends the -x area, yellow the +x one
-            in_own, in_theirs = (at_minus, at_plus) if team == "blue" else (at_plus, at_minus)
-            keeper = self.keepers[team]
-            for i in np.flatnonzero(in_own | in_theirs):
-                robot = int(i)
-                if robot == keeper and not in_theirs[i]:
-                    continue
-                inside_now.add((team, robot))
-                if (team, robot) in self._in_area:
-                    continue  # reported when it entered
-                kind = (
-                    Foul.ATTACKER_IN_DEFENSE_AREA if in_theirs[i] else Foul.DEFENDER_IN_DEFENSE_AREA
-                )
-                fouls.append((team, robot, kind, pos[i]))
+            in_theirs = at_plus if team == "blue" else at_minus
+            if robot == self.keepers[team] and not in_theirs:
+                continue
+            inside_now.add((team, robot))
+            if (team, robot) in self._in_area:
+                continue  # reported when it entered
+            kind = Foul.ATTACKER_IN_DEFENSE_AREA if in_theirs else Foul.DEFENDER_IN_DEFENSE_AREA
+            fouls.append((team, robot, kind, positions[g]))
         self._in_area = inside_now
         if not fouls:
             return False
