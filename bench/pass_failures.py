@@ -47,6 +47,7 @@ from heuristics.passes import Pass, PassBatch, ReceiveMode
 from heuristics.pipeline import RATING_ORDER
 from heuristics.rating.context import RatingContext
 from heuristics.rating.interception import interception_scores
+from ssl_env import skills
 from ssl_env.actions import IntentKind, decode_action
 from ssl_env.behaviours import TaskKind
 from train.stats import wilson_interval
@@ -355,10 +356,22 @@ def flag_markers(env: Any, which: str) -> None:
     pipeline.run = run
 
 
+@dataclasses.dataclass
+class PlayResult:
+    """Analysed pass records of one agent and the env's own pass counters (``info["stats"]``,
+    summed over the episodes), which the records must reproduce."""
+
+    records: list[dict[str, Any]]
+    attempted: int
+    completed: int
+
+
 def play(
     agent_name: str, seeds: Sequence[int], markers: str = "none", **overrides: Any
-) -> list[dict[str, Any]]:
-    """Play ``agent_name`` on every seed; returns the analysed pass records."""
+) -> PlayResult:
+    """Play ``agent_name`` (``heuristic`` or ``random``) on pass_3v2 with every seed."""
+    if agent_name not in ("heuristic", "random"):
+        raise ValueError(f"agent must be 'heuristic' or 'random', got {agent_name!r}")
     env = ssl_env.parallel_env("pass_3v2", **overrides)
     flag_markers(env, markers)
     recorder = PassRecorder(env)
@@ -393,7 +406,7 @@ def play(
             f"{completed}/{attempts}",
             file=sys.stderr,
         )
-    return records
+    return PlayResult(records, attempts, completed)
 
 
 def _fmt(x: float | None, spec: str = ".2f") -> str:
@@ -447,15 +460,26 @@ def main(argv: Sequence[str] | None = None) -> int:
         help="experiment: opponents flagged as reacting during our preparation (flag_markers)",
     )
     parser.add_argument(
+        "--skill",
+        nargs="*",
+        default=[],
+        help="A/B experiment: default SkillConfig fields KEY=VALUE for our robots' skills "
+        "(e.g. receive_area_margin=0.1, the value before the fix)",
+    )
+    parser.add_argument(
         "--override", nargs="*", default=[], help="scenario overrides KEY=VALUE (JSON values)"
     )
     args = parser.parse_args(argv)
     overrides = {k: json.loads(v) for k, v in (o.split("=", 1) for o in args.override)}
+    if args.skill:
+        values = {k: float(v) for k, v in (o.split("=", 1) for o in args.skill)}
+        # every skill call without an explicit config reads this module default
+        skills._DEFAULT = skills.SkillConfig(**values)
     seeds = range(args.seeds, args.seeds + args.episodes)
     everything: dict[str, list[dict[str, Any]]] = {}
     for name in args.agents:
         t0 = time.perf_counter()
-        records = play(name, seeds, args.markers, **overrides)
+        records = play(name, seeds, args.markers, **overrides).records
         report(name, records, len(seeds))
         print(f"({time.perf_counter() - t0:.1f} s)")
         everything[name] = records
