@@ -331,7 +331,8 @@ def _bisect_alpha(
     limits = np.array([v_max, a_max], dtype=np.float64)
     share = _alpha_tables(asynchronous)[1]
     if _TABLE_DEPTH < 16:  # (a shallower table: only the tests hand over earlier)
-        share = np.ascontiguousarray(share[:, : (1 << _TABLE_DEPTH) - 1])
+        share = share[:, : (1 << _TABLE_DEPTH) - 1].copy()
+        share.setflags(write=False)  # (read-only as the full table: the same specialisation)
     return _kernels.bisect_alpha(svs, limits, asynchronous, _INCREMENT_ARRAY, SYNC_ACCURACY, share)
 
 
@@ -981,7 +982,7 @@ class SyncPaths(NamedTuple):
     def positions(self, t: FloatArray) -> FloatArray:
         """(2, k, m) x and y [m] at ``t`` (k, m) [s] (the batch's ``position(t)`` moved to the
         front axis; up to the sign of zero, which the batch's ``+ origin`` turns positive)."""
-        t = np.ascontiguousarray(t, dtype=np.float64)
+        t = np.array(t, dtype=np.float64)
         return _kernels.positions(self.packed, self.ends, t)
 
 
@@ -993,9 +994,9 @@ def _sync_paths_trusted(
     (:func:`heuristics._bang_bang_kernels.sync_paths`, the operations of
     :class:`BangBang2DBatch`)."""
     packed, ends, total = _kernels.sync_paths(
-        np.ascontiguousarray(s0, dtype=np.float64),
-        np.ascontiguousarray(s1, dtype=np.float64),
-        np.ascontiguousarray(v0, dtype=np.float64),
+        np.array(s0, dtype=np.float64),
+        np.array(s1, dtype=np.float64),
+        np.array(v0, dtype=np.float64),
         float(v_max),
         float(a_max),
         _INCREMENT_ARRAY,

@@ -338,9 +338,9 @@ def _stopping_horizon_trusted(
     no argument checks."""
     limits = np.array([v_limit, a_limit, brk_limit, radius, reaction_time], dtype=np.float64)
     return _kernels.stopping_horizon(
-        np.ascontiguousarray(pos, dtype=np.float64),
-        np.ascontiguousarray(vel, dtype=np.float64),
-        np.ascontiguousarray(t, dtype=np.float64),
+        np.array(pos, dtype=np.float64),
+        np.array(vel, dtype=np.float64),
+        np.array(t, dtype=np.float64),
         limits,
     )
 

@@ -316,11 +316,11 @@ class InterceptionBots:
             ]
         )
         t = _kernels.bot_table(
-            np.ascontiguousarray(pos),
-            np.ascontiguousarray(vel),
-            np.ascontiguousarray(v_max),
-            np.ascontiguousarray(acc),
-            np.ascontiguousarray(ours),
+            np.array(pos),
+            np.array(vel),
+            np.array(v_max),
+            np.array(acc),
+            np.array(ours),
             conf,
         )
         t.setflags(write=False)
@@ -490,7 +490,7 @@ class BallProfiles:
         (:func:`heuristics.rating._interception_kernels.profiles`); the powers of the damping
         factors stay numpy's (libm's pow may differ in the last bit).
         """
-        kv = np.ascontiguousarray(batch.kick_vel, dtype=np.float64)
+        kv = np.array(batch.kick_vel, dtype=np.float64)
         g = params.gravity
         threshold = float(np.sqrt(2 * g * params.min_hop_height))
         vz = np.where(kv[:, 2] > 0, kv[:, 2], 0.0)
@@ -518,11 +518,11 @@ class BallProfiles:
             ]
         )
         t0, s0, v0, a, t_rest, s_rest, direction, segs, seg_ok = _kernels.profiles(
-            np.ascontiguousarray(batch.source, dtype=np.float64),
-            np.ascontiguousarray(batch.target, dtype=np.float64),
+            np.array(batch.source, dtype=np.float64),
+            np.array(batch.target, dtype=np.float64),
             kv,
             ball,
-            np.ascontiguousarray(dz**hops, dtype=np.float64),
+            np.array(dz**hops, dtype=np.float64),
             damp,
         )
         return cls(
@@ -611,9 +611,9 @@ def time_ranges(
         ]
     )
     return _kernels.time_ranges(
-        np.ascontiguousarray(batch.source, dtype=np.float64),
-        np.ascontiguousarray(batch.duration, dtype=np.float64),
-        np.ascontiguousarray(batch.receiving_speed, dtype=np.float64),
+        np.array(batch.source, dtype=np.float64),
+        np.array(batch.duration, dtype=np.float64),
+        np.array(batch.receiving_speed, dtype=np.float64),
         profiles.t0,
         profiles.s0,
         profiles.v0,
@@ -650,14 +650,14 @@ def _candidates(batch: PassBatch, ctx: RatingContext, prep: FloatArray) -> BoolA
     bots = ctx.intercept
     cfg = ctx.config.interception
     return _kernels.candidates(
-        np.ascontiguousarray(batch.source, dtype=np.float64),
-        np.ascontiguousarray(batch.target, dtype=np.float64),
-        np.ascontiguousarray(batch.duration + prep, dtype=np.float64),
-        np.ascontiguousarray(batch.shooter, dtype=np.int64),
-        np.ascontiguousarray(batch.receiver, dtype=np.int64),
+        np.array(batch.source, dtype=np.float64),
+        np.array(batch.target, dtype=np.float64),
+        np.array(batch.duration + prep, dtype=np.float64),
+        np.array(batch.shooter, dtype=np.int64),
+        np.array(batch.receiver, dtype=np.int64),
         bots.table,
-        bots.is_ours,
-        bots.index,
+        np.array(bots.is_ours, dtype=np.bool_),
+        np.array(bots.index, dtype=np.int64),
         cfg.dist_to_robot,
         cfg.min_dist_to_robot,
         cfg.max_dist_own_bots,
@@ -728,10 +728,12 @@ def _scores_and_counts(batch: PassBatch, ctx: RatingContext) -> tuple[FloatArray
         and _prunable(cfg, ctx)
     )
     k = cfg.refine_points
+    # (copies of the caller's arrays: writable and contiguous whatever they were, so that one
+    # compiled specialisation serves every caller; ``bots.table`` is always read-only)
     return _kernels.rate(
-        np.ascontiguousarray(batch.source, dtype=np.float64),
-        np.ascontiguousarray(batch.is_chip, dtype=np.bool_),
-        np.ascontiguousarray(prep, dtype=np.float64),
+        np.array(batch.source, dtype=np.float64),
+        np.array(batch.is_chip, dtype=np.bool_),
+        np.array(prep, dtype=np.float64),
         profiles.t0,
         profiles.s0,
         profiles.v0,
@@ -742,8 +744,8 @@ def _scores_and_counts(batch: PassBatch, ctx: RatingContext) -> tuple[FloatArray
         valid,
         cand,
         bots.table,
-        bots.is_ours,
-        bots.is_marker,
+        np.array(bots.is_ours, dtype=np.bool_),
+        np.array(bots.is_marker, dtype=np.bool_),
         _kernel_conf(cfg, factor, _accel_bound(ctx)),
         _linspace(0.0, 1.0, cfg.grid_points),
         _linspace(-1.0, 1.0, k),
@@ -812,7 +814,7 @@ def _pair_eval(
     params[:, _kernels.SK] = prof.s0[0, seg]
     params[:, _kernels.VK] = prof.v0[0, seg]
     params[:, _kernels.HK] = 0.5 * prof.a[0, seg]
-    tc = np.minimum(t, prof.t_rest[0])[:, None]
+    tc = np.array(np.minimum(t, prof.t_rest[0])[:, None])
     factor = max(0.0, cfg.scoring_factor + ctx.scoring_factor_offset)
     ev = _kernels.evaluate_many(params, tc, _kernel_conf(cfg, factor, _accel_bound(ctx)))
     return ev[0][:, 0], ev[1][:, 0]
