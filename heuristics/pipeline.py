@@ -34,6 +34,7 @@ from __future__ import annotations
 
 import dataclasses
 import enum
+import itertools
 import time
 import types
 import typing
@@ -550,16 +551,16 @@ class PassPipeline:
         target_filters: dict[int, tuple[str | None, ...]] = {}
         # grouped by receiver (stable: each robot's targets keep their candidate order)
         order = np.argsort(cand_receivers, kind="stable")
-        robots, starts, counts = np.unique(
-            cand_receivers[order], return_index=True, return_counts=True
-        )
+        by_robot = cand_receivers[order]
+        # the runs of equal robots (what np.unique's index/counts give, without its sort)
+        bounds = [0, *(np.flatnonzero(by_robot[1:] != by_robot[:-1]) + 1).tolist(), order.size]
         grouped = cand_targets[order]
         names = _CODE_NAMES[codes[order]].tolist()
-        for robot, start, count in zip(
-            robots.tolist(), starts.tolist(), counts.tolist(), strict=True
-        ):
-            targets[robot] = grouped[start : start + count]
-            target_filters[robot] = tuple(names[start : start + count])
+        robots = by_robot.tolist()
+        for start, stop in itertools.pairwise(bounds):
+            if stop > start:
+                targets[robots[start]] = grouped[start:stop]
+                target_filters[robots[start]] = tuple(names[start:stop])
         return PipelineOutput(
             world=world,
             batch=batch,

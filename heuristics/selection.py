@@ -497,6 +497,28 @@ def _pick(
     return int(index[order[-1]])
 
 
+_ACTIVE: list[tuple[SelectionConfig, GameState, tuple[SelectionPhase, ...], list[PassRating]]] = []
+
+
+def _active_phases(
+    config: SelectionConfig, game_state: GameState
+) -> tuple[tuple[SelectionPhase, ...], list[PassRating]]:
+    """The phases active in ``game_state`` and every rating they read (sorted by name), behind
+    a one-entry identity cache (the pipeline asks with the same config every frame; the
+    config is frozen)."""
+    if _ACTIVE:
+        cfg, state, phases, needed = _ACTIVE[0]
+        if cfg is config and state is game_state:
+            return phases, needed
+    phases = tuple(p for p in config.phases if p.runs_in(game_state))
+    used: set[PassRating] = set()
+    for phase in phases:
+        used |= phase.ratings
+    needed = sorted(used, key=lambda r: r.value)
+    _ACTIVE[:] = [(config, game_state, phases, needed)]
+    return phases, needed
+
+
 def select(
     batch: PassBatch,
     scores: Mapping[PassRating, ArrayLike],
@@ -523,11 +545,8 @@ def select(
     n = len(batch)
     if n == 0:
         return None, None
-    phases = [p for p in config.phases if p.runs_in(game_state)]
-    needed: set[PassRating] = set()
-    for phase in phases:
-        needed |= phase.ratings
-    arrays = _score_arrays(scores, sorted(needed, key=lambda r: r.value), n)
+    phases, needed = _active_phases(config, game_state)
+    arrays = _score_arrays(scores, needed, n)
     continues = hysteresis_mask(batch, previous_selected, config)
     is_chip = batch.is_chip
     for phase in phases:
