@@ -108,6 +108,8 @@ class TeamContext:
         zone_index: robot → its index among the zone defenders.
         home: (n, 2) home positions (where the robots stood on the first frame) [m].
         carrier: index of the other team's robot that has the ball at its dribbler, or None.
+        ball_speed: ``world.ball_speed`` of the frame [m/s] (computed once for all profiles),
+            or ``None`` to compute it from the world.
     """
 
     config: OpponentConfig
@@ -115,6 +117,7 @@ class TeamContext:
     zone_index: Mapping[int, int]
     home: FloatArray
     carrier: int | None
+    ball_speed: float | None = None
 
 
 class Profile(Protocol):
@@ -136,7 +139,8 @@ def _unit(v: FloatArray) -> FloatArray:
 
 
 def _rolling(world: WorldState, ctx: TeamContext) -> bool:
-    return world.ball_speed > ctx.config.rolling_speed and world.ball_z < 0.15
+    speed = world.ball_speed if ctx.ball_speed is None else ctx.ball_speed
+    return speed > ctx.config.rolling_speed and world.ball_z < 0.15
 
 
 def _ball_passes_near(world: WorldState, point: FloatArray, radius: float) -> bool:
@@ -154,8 +158,21 @@ def other_carrier(world: WorldState, tolerance: float = 0.05) -> int | None:
     """Index of the other team's robot whose dribbler touches the ball (``None`` if none)."""
     if world.n_theirs == 0 or world.ball_z > 0.05:
         return None
-    touching = world.kicker_pos(False, BALL_RADIUS)
-    d = np.hypot(*(touching - world.ball_pos).T)
+    # Called every frame, and nearly always no dribbler is near the ball: a scalar pass settles
+    # that (|dx| and |dy| bound the distance from below) before the exact array test.
+    ori = world.their_orientation
+    assert ori is not None
+    offset = world.their_limits.center_to_dribbler + BALL_RADIUS
+    bx, by = world.ball_pos.tolist()
+    for (px, py), c, s in zip(
+        world.their_pos.tolist(), np.cos(ori).tolist(), np.sin(ori).tolist(), strict=True
+    ):
+        if abs(px + offset * c - bx) < tolerance and abs(py + offset * s - by) < tolerance:
+            break
+    else:
+        return None
+    gap = world.kicker_pos(False, BALL_RADIUS) - world.ball_pos
+    d = np.hypot(gap[:, 0], gap[:, 1])
     i = int(np.argmin(d))
     return i if d[i] < tolerance else None
 
@@ -371,6 +388,7 @@ class OpponentTeam:
             zone_index={r: k for k, r in enumerate(i for i in zones if i not in self._marks)},
             home=self._home,
             carrier=carrier,
+            ball_speed=world.ball_speed,
         )
         restart = world.game_state
         kicker = self._restart_kicker(world) if restart.is_our_restart else None
