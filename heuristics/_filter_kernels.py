@@ -1,18 +1,25 @@
-"""Compiled kernel of the ``IsReachable`` point check (:func:`heuristics.filters.is_reachable`).
+"""Compiled kernels of the point and pass checks (:mod:`heuristics.filters`).
 
-The numpy formulation sampled every receiver path on a (targets, samples) grid and tested the
-area rules, the other robots and the ball in some forty array calls; at the pipeline's few
-dozen targets their dispatch was the cost. The kernel runs the same comparisons per target
-(with the same bounding-box pre-selection of robots), so its booleans are those of the numpy
-formulation; ``tests/heuristics/test_filter_kernels.py`` compares both on random inputs.
+``IsReachable`` (:func:`reachable_kernel`), the cheap point checks (:func:`cheap_codes_kernel`)
+and ``NotReachingOurPenAreaSoon`` (:func:`pen_area_soon_kernel`).
+
+The numpy formulations ran some tens of array calls per frame on a few dozen targets (the
+``IsReachable`` one sampled every receiver path on a (targets, samples) grid against the area
+rules, the other robots and the ball); their dispatch was the cost. The kernels run the same
+comparisons per target (``IsReachable`` with the same bounding-box pre-selection of robots),
+so their booleans are those of the numpy formulations; ``tests/heuristics/test_filter_kernels.py``
+and ``test_filters.py`` compare both on random inputs.
 """
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 from numpy.typing import NDArray
 
 from heuristics._jit import njit
+from heuristics._passes_kernels import chip_travel_1, flat_travel_1
 
 FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
@@ -130,3 +137,133 @@ def reachable_kernel(
                 if not ok:
                     break
         out[i] = ok
+
+
+@njit
+def _in_rect(x: float, y: float, r: FloatArray) -> bool:
+    """``Rect.contains`` for one point, ``r`` = (x_min, x_max, y_min, y_max)."""
+    inside: bool = r[0] <= x <= r[1] and r[2] <= y <= r[3]
+    return inside
+
+
+@njit
+def cheap_codes_kernel(
+    targets: FloatArray,
+    origin: FloatArray,
+    rects: FloatArray,
+    params: FloatArray,
+    extra: BoolArray,
+    use_extra: BoolArray,
+    codes: NDArray[np.int8],
+) -> None:
+    """The first failed cheap point check (spec §8.1, ``IsReachable`` left out) per target.
+
+    ``targets`` (k, 2), ``origin`` (2,); ``rects`` (5, 4) the field, our area grown by the
+    safety distance, their area grown by the game-state margin, the field grown by
+    ``field_margin`` and their area grown by ``receive_margin``; ``params``: min distance to
+    the ball, receive margin, the goal-line limit on x. The checks without a closed form here
+    (kick-off rules, free-kick direction, approach angle: codes 3, 5, 8) come as ``extra``
+    (3, k) results, used where ``use_extra`` (3,). Writes ``codes`` (k,): -1 or the index
+    into the point-check names.
+    """
+    ox = origin[0]
+    oy = origin[1]
+    min_dist = params[0]
+    margin = params[1]
+    limit = params[2]
+    for i in range(targets.shape[0]):
+        x = targets[i, 0]
+        y = targets[i, 1]
+        code = -1
+        if not _in_rect(x, y, rects[0]):
+            code = 0
+        elif _in_rect(x, y, rects[1]):
+            code = 1
+        elif _in_rect(x, y, rects[2]):
+            code = 2
+        elif use_extra[0] and not extra[0, i]:
+            code = 3
+        elif not _in_rect(x, y, rects[3]):
+            code = 4
+        elif use_extra[1] and not extra[1, i]:
+            code = 5
+        else:
+            away_x = x - ox
+            away_y = y - oy
+            norm = math.hypot(away_x, away_y)
+            safe = norm if norm > 1e-9 else 1.0
+            qx = x + away_x / safe * margin
+            qy = y + away_y / safe * margin
+            if not norm > min_dist:
+                code = 6
+            elif _in_rect(qx, qy, rects[4]):
+                code = 7
+            elif use_extra[2] and not extra[2, i]:
+                code = 8
+            elif not x < limit:
+                code = 9
+        codes[i] = code
+
+
+@njit
+def pen_area_soon_kernel(
+    ball: FloatArray,
+    sources: FloatArray,
+    targets: FloatArray,
+    kick_speed: FloatArray,
+    chip: BoolArray,
+    segments: FloatArray,
+    reach: float,
+    min_duration: float,
+    flat: FloatArray,
+    v_thr: FloatArray,
+    cum_t: FloatArray,
+    cum_d: FloatArray,
+    hop_v: FloatArray,
+    out: BoolArray,
+) -> None:
+    """``NotReachingOurPenAreaSoon`` (spec §8.3) per pass into ``out`` (n,).
+
+    The half-line from ``ball`` (2,) through each target (cut at ``reach`` m) is intersected
+    with the ``segments`` (3, 2, 2) of our penalty area; a pass fails when the ball, kicked
+    from its source at its speed, reaches a crossing in less than ``min_duration``. ``chip``
+    (n,) passes are timed with the chip model (the hop tables ``v_thr``, ``cum_t``, ``cum_d``,
+    ``hop_v`` of :func:`heuristics.passes._chip_tables`), the others with the flat model
+    (``flat``: acc_slide, acc_roll, inertia).
+    """
+    bx = ball[0]
+    by = ball[1]
+    for i in range(targets.shape[0]):
+        out[i] = True
+        dx = targets[i, 0] - bx
+        dy = targets[i, 1] - by
+        norm = math.hypot(dx, dy)
+        if not norm > 1e-9:
+            continue
+        fx = bx + dx / norm * reach
+        fy = by + dy / norm * reach
+        d0 = fx - bx
+        d1 = fy - by
+        for e in range(segments.shape[0]):
+            q0x = segments[e, 0, 0]
+            q0y = segments[e, 0, 1]
+            e0 = segments[e, 1, 0] - q0x
+            e1 = segments[e, 1, 1] - q0y
+            w0 = q0x - bx
+            w1 = q0y - by
+            den = d0 * e1 - d1 * e0
+            if abs(den) < 1e-12:
+                continue
+            s = (w0 * e1 - w1 * e0) / den
+            u = (w0 * d1 - w1 * d0) / den
+            if not (s >= 0 and s <= 1 and u >= 0 and u <= 1):
+                continue
+            cx = bx + s * (fx - bx)
+            cy = by + s * (fy - by)
+            dist = math.hypot(cx - sources[i, 0], cy - sources[i, 1])
+            if chip[i]:
+                t, _ = chip_travel_1(dist, kick_speed[i], flat[1], v_thr, cum_t, cum_d, hop_v)
+            else:
+                t, _ = flat_travel_1(dist, kick_speed[i], flat)
+            if t < min_duration:
+                out[i] = False

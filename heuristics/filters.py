@@ -34,7 +34,7 @@ from functools import cached_property
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from heuristics._filter_kernels import reachable_kernel
+from heuristics._filter_kernels import cheap_codes_kernel, pen_area_soon_kernel, reachable_kernel
 from heuristics.ball import BallParams, ChipBallTrajectory, FlatBallTrajectory
 from heuristics.bang_bang import _rotation_time_trusted, _sync_paths_trusted
 from heuristics.geometry import (
@@ -44,15 +44,14 @@ from heuristics.geometry import (
     Rect,
     normalize_angle,
     relative,
-    segment_intersections,
 )
 from heuristics.passes import (
     CREATION_REJECTION_NAMES,
     KickOrigin,
     Pass,
     PassBatch,
-    chip_travel,
-    flat_travel,
+    _ball_params,
+    _chip_tables_of,
 )
 from heuristics.world import GameState, WorldState
 
@@ -296,6 +295,20 @@ class FilterContext:
             fld.rect.with_margin(cfg.field_margin),
             _area_rect(fld.their_penalty_area, cfg.receive_margin),
         )
+
+    @cached_property
+    def _point_bounds(self) -> FloatArray:
+        """:attr:`_point_rects` as (5, 4) x_min, x_max, y_min, y_max rows."""
+        bounds = [[r.x_min, r.x_max, r.y_min, r.y_max] for r in self._point_rects]
+        result: FloatArray = np.array(bounds, dtype=np.float64)
+        return result
+
+    @cached_property
+    def _point_params(self) -> FloatArray:
+        """The cheap checks' scalars: min distance to the ball, receive margin, x limit."""
+        cfg = self.config
+        limit = self.world.field.half_length - cfg.safety_distance_to_goal_line
+        return np.array([cfg.min_distance_to_ball, cfg.receive_margin, limit])
 
     @cached_property
     def _robot_table(self) -> tuple[FloatArray, FloatArray, BoolArray, NDArray[np.int64]]:
@@ -671,54 +684,37 @@ POINT_CHECKS: tuple[tuple[str, PointCheck], ...] = (
 _REACHABLE_CODE = POINT_CHECK_NAMES.index("IsReachable")
 
 
-def _in_rect(x: FloatArray, y: FloatArray, ax: FloatArray, ay: FloatArray, r: Rect) -> BoolArray:
-    """``r.contains`` for points given as x, y and |x|, |y| arrays: the same comparisons, with
-    ``-h <= v <= h`` as ``|v| <= h`` on an axis where the rectangle is exactly symmetric."""
-    inside = ax <= r.x_max if r.x_min == -r.x_max else (x >= r.x_min) & (x <= r.x_max)
-    if r.y_min == -r.y_max:
-        inside &= ay <= r.y_max
-    else:
-        inside &= (y >= r.y_min) & (y <= r.y_max)
-    return inside
+def _cheap_codes(ctx: FilterContext, targets: FloatArray) -> CodeArray:
+    """(k,) the first failed cheap point check of each target (``IsReachable`` left out):
+    ``PASSED`` or the index into :data:`POINT_CHECK_NAMES`.
 
-
-def _cheap_check_results(ctx: FilterContext, targets: FloatArray) -> list[tuple[int, BoolArray]]:
-    """``(index into POINT_CHECKS, ok (k,))`` of the cheap checks that can fail in this frame.
-
-    The same booleans as the functions of :data:`POINT_CHECKS` (tested against them), in fewer
-    array passes: the rectangles come from the context, |x| and |y| are taken once, and checks
-    that cannot fail in this frame (no kick-off, no restart direction, no blocked approach
-    angles) are left out.
+    The same comparisons as the functions of :data:`POINT_CHECKS` (tested against them), in
+    one compiled pass (:func:`heuristics._filter_kernels.cheap_codes_kernel`); the checks that
+    cannot fail in this frame (no kick-off, no restart direction, no blocked approach angles)
+    are not evaluated, the others without a closed form there run here.
     """
-    fld_rect, our_area, their_area, field_margin_rect, receive_area = ctx._point_rects
-    x, y = targets[:, 0], targets[:, 1]
-    ax, ay = np.abs(x), np.abs(y)
-    results: list[tuple[int, BoolArray]] = [
-        (0, _in_rect(x, y, ax, ay, fld_rect)),
-        (1, ~_in_rect(x, y, ax, ay, our_area)),
-        (2, ~_in_rect(x, y, ax, ay, their_area)),
-    ]
-    if ctx.world.game_state.is_kickoff:
-        results.append((3, kick_off_rules(ctx, targets, _NO_RECEIVERS)))
-    results.append((4, _in_rect(x, y, ax, ay, field_margin_rect)))
-    if ctx.world.game_state.is_our_restart and ctx.previous_direction is not None:
-        results.append((5, keep_direction_during_free_kick(ctx, targets, _NO_RECEIVERS)))
-    o = ctx.origin.pos_array
-    cfg = ctx.config
-    away_x, away_y = x - o[0], y - o[1]
-    norm = np.hypot(away_x, away_y)
-    results.append((6, norm > cfg.min_distance_to_ball))
-    # CanBeReceivedOutsidePenArea: targets + away / norm' * m, per coordinate
-    m = cfg.receive_margin
-    safe = np.where(norm > 1e-9, norm, 1.0)
-    qx = x + away_x / safe * m
-    qy = y + away_y / safe * m
-    results.append((7, ~_in_rect(qx, qy, np.abs(qx), np.abs(qy), receive_area)))
+    k = targets.shape[0]
+    extra = np.ones((3, k), dtype=np.bool_)
+    use = np.zeros(3, dtype=np.bool_)
+    state = ctx.world.game_state
+    if state.is_kickoff:
+        extra[0], use[0] = kick_off_rules(ctx, targets, _NO_RECEIVERS), True
+    if state.is_our_restart and ctx.previous_direction is not None:
+        extra[1], use[1] = keep_direction_during_free_kick(ctx, targets, _NO_RECEIVERS), True
     if ctx.inaccessible.shape[0]:
-        results.append((8, is_target_approach_angle_accessible(ctx, targets, _NO_RECEIVERS)))
-    limit = ctx.world.field.half_length - cfg.safety_distance_to_goal_line
-    results.append((9, x < limit))
-    return results
+        extra[2] = is_target_approach_angle_accessible(ctx, targets, _NO_RECEIVERS)
+        use[2] = True
+    codes = np.empty(k, dtype=np.int8)
+    cheap_codes_kernel(
+        np.ascontiguousarray(targets, dtype=np.float64),
+        np.ascontiguousarray(ctx.origin.pos_array, dtype=np.float64),
+        ctx._point_bounds,
+        ctx._point_params,
+        extra,
+        use,
+        codes,
+    )
+    return codes
 
 
 _NO_RECEIVERS = np.zeros(0, dtype=np.int64)  # (the cheap checks do not read the receivers)
@@ -728,10 +724,8 @@ def passes_cheap_checks(ctx: FilterContext, targets: ArrayLike, receivers: Array
     """(k,) True where a target passes every point check except ``IsReachable`` (the cheap
     ones; used to refill rejected random targets, paper §2)."""
     tgt, _ = _targets_and_receivers(ctx.world, targets, receivers)
-    ok = np.ones(tgt.shape[0], dtype=bool)
-    for _, passed in _cheap_check_results(ctx, tgt):
-        ok &= passed
-    return ok
+    result: BoolArray = _cheap_codes(ctx, tgt) == PASSED
+    return result
 
 
 @dataclass(frozen=True, eq=False)
@@ -767,12 +761,8 @@ def run_point_checks(
     """All point checks (spec §8.1) with the receivers' times to their reception spots."""
     tgt, recv = _targets_and_receivers(ctx.world, targets, receivers)
     k = tgt.shape[0]
-    results = _cheap_check_results(ctx, tgt)
-    # the first failed check per target: argmin of the (checks, k) table finds its first False
-    table = np.array([ok for _, ok in results])
-    alive = np.logical_and.reduce(table, axis=0)
-    index = np.array([i for i, _ in results], dtype=np.int8)
-    codes = np.where(alive, np.int8(PASSED), index[table.argmin(axis=0)])
+    codes = _cheap_codes(ctx, tgt)
+    alive = codes == PASSED
     times = np.full(k, np.nan)
     idx = np.flatnonzero(alive)
     if idx.size:
@@ -832,29 +822,28 @@ def not_reaching_our_penalty_area_soon(
     if n == 0:
         return np.zeros(0, dtype=bool)
     fld = world.field
-    b = world.ball_pos
-    direction = batch.target - b
-    norm = np.hypot(direction[:, 0], direction[:, 1])
+    p = _ball_params(ball)
     reach = 2.0 * float(np.hypot(fld.length, fld.width)) + 1.0
-    far = b + direction / np.where(norm > 1e-9, norm, 1.0)[:, None] * reach
-    segs = fld.our_penalty_area.perimeter_segments  # (3, 2, 2)
-    s, _, hit = segment_intersections(b, far[:, None, :], segs[None, :, 0], segs[None, :, 1])
-    hit &= (norm > 1e-9)[:, None]
-    result: BoolArray = np.ones(n, dtype=bool)
-    # only the crossings decide, and every step below is elementwise: time those alone
-    row, edge = np.nonzero(hit)
-    if row.size == 0:
-        return result
-    crossing = b + s[row, edge, None] * (far[row] - b)  # (h, 2)
-    src = batch.source[row]
-    dist = np.hypot(crossing[:, 0] - src[:, 0], crossing[:, 1] - src[:, 1])
-    speed = batch.kick_speed[row]
-    t, _ = flat_travel(dist, speed, ball)
-    chip = batch.is_chip[row]
-    if cfg.chip_model_for_pen_area_timing and chip.any():
-        t_chip, _ = chip_travel(dist, speed, ball, chip_angle)
-        t = np.where(chip, t_chip, t)
-    result[row[t < cfg.min_pass_duration_until_reaching_penalty_area]] = False
+    chip = batch.is_chip if cfg.chip_model_for_pen_area_timing else np.zeros(n, dtype=np.bool_)
+    v_thr, cum_t, cum_d, hop_v = _chip_tables_of(p, float(chip_angle))
+    result = np.empty(n, dtype=np.bool_)
+    # per pass: the crossings of the half-line with the area's edges, timed (compiled loop)
+    pen_area_soon_kernel(
+        np.ascontiguousarray(world.ball_pos, dtype=np.float64),
+        np.ascontiguousarray(batch.source, dtype=np.float64),
+        np.ascontiguousarray(batch.target, dtype=np.float64),
+        np.ascontiguousarray(batch.kick_speed, dtype=np.float64),
+        np.ascontiguousarray(chip, dtype=np.bool_),
+        fld.our_penalty_area.perimeter_segments,
+        reach,
+        float(cfg.min_pass_duration_until_reaching_penalty_area),
+        np.array([p.acc_slide, p.acc_roll, p.inertia_distribution]),
+        v_thr,
+        cum_t,
+        cum_d,
+        hop_v,
+        result,
+    )
     return result
 
 

@@ -1,13 +1,17 @@
-"""Numpy reference formulation of ``IsReachable`` (the code before its compiled kernel)."""
+"""Numpy reference formulations of ``IsReachable`` and ``NotReachingOurPenAreaSoon`` (the
+code before their compiled kernels)."""
 
 from __future__ import annotations
 
 import numpy as np
 from numpy.typing import NDArray
 
+from heuristics.ball import BallParams
 from heuristics.bang_bang import _sync_paths_trusted
-from heuristics.filters import FilterContext, _shared_ball_trajectory, reception_spots
-from heuristics.world import GameState
+from heuristics.filters import FilterConfig, FilterContext, _shared_ball_trajectory, reception_spots
+from heuristics.geometry import segment_intersections
+from heuristics.passes import PassBatch, chip_travel, flat_travel
+from heuristics.world import GameState, WorldState
 
 FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
@@ -117,3 +121,49 @@ def _path_in_allowed_area(ctx: FilterContext, px: FloatArray, py: FloatArray) ->
             inside &= (py >= area.y_min) & (py <= area.y_max)
         ok &= ~inside
     return ok
+
+
+def not_reaching_our_penalty_area_soon_reference(
+    world: WorldState,
+    batch: PassBatch,
+    config: FilterConfig | None = None,
+    *,
+    ball: BallParams | None = None,
+    chip_angle: float = float(np.pi / 4),
+) -> BoolArray:
+    """Spec §8.3: keep a pass unless the ball reaches our penalty area in under
+    ``min_pass_duration_until_reaching_penalty_area``, (n,) bool.
+
+    The half-line from the current ball position through the target is intersected with the
+    three field-side edges of our penalty area; the kick's travel time to each crossing decides.
+    Quirk fix: chip passes are timed with the chip model (``chip_model_for_pen_area_timing``).
+    """
+    cfg = config or FilterConfig()
+    n = len(batch)
+    if n == 0:
+        return np.zeros(0, dtype=bool)
+    fld = world.field
+    b = world.ball_pos
+    direction = batch.target - b
+    norm = np.hypot(direction[:, 0], direction[:, 1])
+    reach = 2.0 * float(np.hypot(fld.length, fld.width)) + 1.0
+    far = b + direction / np.where(norm > 1e-9, norm, 1.0)[:, None] * reach
+    segs = fld.our_penalty_area.perimeter_segments  # (3, 2, 2)
+    s, _, hit = segment_intersections(b, far[:, None, :], segs[None, :, 0], segs[None, :, 1])
+    hit &= (norm > 1e-9)[:, None]
+    result: BoolArray = np.ones(n, dtype=bool)
+    # only the crossings decide, and every step below is elementwise: time those alone
+    row, edge = np.nonzero(hit)
+    if row.size == 0:
+        return result
+    crossing = b + s[row, edge, None] * (far[row] - b)  # (h, 2)
+    src = batch.source[row]
+    dist = np.hypot(crossing[:, 0] - src[:, 0], crossing[:, 1] - src[:, 1])
+    speed = batch.kick_speed[row]
+    t, _ = flat_travel(dist, speed, ball)
+    chip = batch.is_chip[row]
+    if cfg.chip_model_for_pen_area_timing and chip.any():
+        t_chip, _ = chip_travel(dist, speed, ball, chip_angle)
+        t = np.where(chip, t_chip, t)
+    result[row[t < cfg.min_pass_duration_until_reaching_penalty_area]] = False
+    return result

@@ -1,6 +1,9 @@
-"""The compiled ``IsReachable`` kernel against its numpy reference formulation."""
+"""The compiled filter kernels (IsReachable, NotReachingOurPenAreaSoon) against their numpy
+reference formulations."""
 
 from __future__ import annotations
+
+import dataclasses
 
 import numpy as np
 import pytest
@@ -47,3 +50,27 @@ def test_reachable_kernel_without_targets_or_other_robots() -> None:
     got, _ = is_reachable(ctx, targets, receivers)
     ref, _ = is_reachable_reference(ctx, targets, receivers)
     np.testing.assert_array_equal(got, ref)
+
+
+@pytest.mark.parametrize("chip_model", [True, False])
+def test_pen_area_kernel_matches_numpy_reference(chip_model: bool) -> None:
+    from heuristics.filters import FilterConfig, not_reaching_our_penalty_area_soon
+    from tests.heuristics._filter_reference import not_reaching_our_penalty_area_soon_reference
+    from tests.heuristics.test_rating_support import random_passes
+
+    rng = np.random.default_rng(11)
+    cfg = FilterConfig(chip_model_for_pen_area_timing=chip_model)
+    n_rejected = 0
+    for fld in (Field.div_a(), Field.div_b()):
+        for _ in range(10):
+            world, batch = random_passes(rng, 60, 6, 6, fld)
+            # targets behind the ball towards our area too (crossings of all three edges)
+            flip = rng.random(len(batch)) < 0.5
+            target = np.where(flip[:, None], -np.abs(batch.target), batch.target)
+            target[::7] = world.ball_pos  # degenerate direction: never rejected
+            b = dataclasses.replace(batch, target=target)
+            got = not_reaching_our_penalty_area_soon(world, b, cfg)
+            ref = not_reaching_our_penalty_area_soon_reference(world, b, cfg)
+            np.testing.assert_array_equal(got, ref)
+            n_rejected += int(np.count_nonzero(~got))
+    assert n_rejected > 0

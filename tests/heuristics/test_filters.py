@@ -576,9 +576,9 @@ def test_pen_area_timing_on_the_crossings_alone_equals_all_edges() -> None:
 
 @pytest.mark.parametrize("state", list(GameState))
 def test_fused_cheap_checks_equal_the_check_functions(state: GameState) -> None:
-    """run_point_checks / passes_cheap_checks evaluate the cheap checks in one fused pass; each
-    result equals its POINT_CHECKS function, and the left-out checks pass everything."""
-    from heuristics.filters import POINT_CHECKS, _cheap_check_results, check_targets
+    """run_point_checks / passes_cheap_checks evaluate the cheap checks in one compiled pass;
+    its first failure per target equals the plain loop over the POINT_CHECKS functions."""
+    from heuristics.filters import POINT_CHECKS, _cheap_codes, check_targets, passes_cheap_checks
     from heuristics.scenes import random_world
 
     rng = np.random.default_rng(21)
@@ -605,11 +605,6 @@ def test_fused_cheap_checks_equal_the_check_functions(state: GameState) -> None:
                 (n, 2),
             )
             receivers = rng.integers(2, 6, n)
-            fused = dict(_cheap_check_results(ctx, targets))
-            for i, (name, check) in enumerate(POINT_CHECKS):
-                expected = check(ctx, targets, receivers)
-                got = fused.get(i, np.ones(n, dtype=bool))
-                assert np.array_equal(got, expected), name
             # first failure by the plain loop over the checks
             codes = np.full(n, -1)
             alive = np.ones(n, dtype=bool)
@@ -617,6 +612,9 @@ def test_fused_cheap_checks_equal_the_check_functions(state: GameState) -> None:
                 ok = check(ctx, targets, receivers)
                 codes[alive & ~ok] = i
                 alive &= ok
+            np.testing.assert_array_equal(_cheap_codes(ctx, targets), codes)
+            np.testing.assert_array_equal(passes_cheap_checks(ctx, targets, receivers), codes == -1)
+            assert len(set(codes.tolist())) > 3  # several checks fail somewhere
             got_codes = check_targets(ctx, targets, receivers)
             cheap_failed = codes >= 0
             assert np.array_equal(got_codes[cheap_failed], codes[cheap_failed])
