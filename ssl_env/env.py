@@ -1013,8 +1013,9 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
         getter = next((i for i, t in enumerate(self._tasks) if t.kind is TaskKind.INTERCEPT), None)
         handler = carrier if carrier is not None else getter
         world = self._observed_world()
-        if handler is not None:
-            world = world.replace(ball_handler=handler)
+        if handler is not None and handler != world.ball_handler:
+            # a valid index of ours into a valid snapshot: no re-validation (WorldState.replace)
+            world = _trusted_world({**world.__dict__, "ball_handler": int(handler)})
         stats = self.pass_statistics if cfg.dynamic_scoring else None
         output = self._pipeline.run(world, previous=self._previous, rng=self._rng, stats=stats)
         self._previous = output

@@ -329,3 +329,96 @@ def test_fast_world_snapshots_equal_the_simulators() -> None:
                 assert np.array_equal(a, b) and not b.flags.writeable, key
             else:
                 assert a == b, key
+
+
+def _assert_same_world(
+    reference: WorldState, candidate: WorldState, skip: tuple[str, ...] = ()
+) -> None:
+    for key in WorldState.__dataclass_fields__:
+        if key in skip:
+            continue
+        a, b = getattr(reference, key), getattr(candidate, key)
+        if isinstance(a, np.ndarray):
+            assert np.array_equal(a, b), key
+        else:
+            assert a == b, key
+
+
+def test_team_arrays_equal_the_per_team_read_outs() -> None:
+    from ssl_env.physics import Simulation
+
+    sim = Simulation(Field.div_b(), 3, 2)
+    sim.reset([0.5, 0.2], [[0.0, 0.0], [1.0, 1.0], [-1.0, 2.0]], [[2.0, 0.0], [3.0, -1.0]])
+    rng = np.random.default_rng(1)
+    for _ in range(4):
+        sim.step(rng)
+    for team, arrays in zip(("blue", "yellow"), sim.team_arrays(), strict=True):
+        expected = (
+            sim.robot_pos(team),
+            sim.robot_vel(team),
+            sim.robot_orientation(team),
+            sim.robot_angular_vel(team),
+        )
+        for got, want in zip(arrays, expected, strict=True):
+            assert np.array_equal(got, want) and got.flags.c_contiguous
+    assert np.array_equal(
+        sim.robot_positions(), np.concatenate([sim.robot_pos("blue"), sim.robot_pos("yellow")])
+    )
+
+
+def test_noisy_blue_world_is_the_simulators_noisy_snapshot_from_the_same_rng() -> None:
+    import sys
+
+    from ssl_env.physics import PhysicsConfig, Simulation
+
+    module = sys.modules["ssl_env.env"]
+    cfg = PhysicsConfig(obs_pos_noise=0.05, obs_vel_noise=0.1, obs_orientation_noise=0.02)
+    sim = Simulation(Field.div_b(), 3, 2, cfg)
+    sim.reset([0.5, 0.2], [[0.0, 0.0], [1.0, 1.0], [-1.0, 2.0]], [[2.0, 0.0], [3.0, -1.0]])
+    with pytest.raises(ValueError, match="rng"):
+        module.blue_world(sim, GameState.RUNNING, None, 0)
+    a = module.blue_world(sim, GameState.RUNNING, None, 0, rng=np.random.default_rng(9))
+    b = sim.world_state("blue", our_keeper=None, their_keeper=0, rng=np.random.default_rng(9))
+    _assert_same_world(b, a)
+    assert not np.array_equal(a.our_pos, sim.robot_pos("blue"))
+
+
+def test_pipeline_input_is_the_validated_snapshot_with_the_ball_handler() -> None:
+    import ssl_env
+
+    env = ssl_env.parallel_env("pass_3v2", decision="fixed")
+    _, infos = env.reset(seed=11)
+    seen_handler = False
+    for _ in range(30):
+        _, _, _, _, infos = env.step({a: infos[a]["heuristic_action"] for a in env.agents})
+        if not env.agents:
+            _, infos = env.reset()
+            continue
+        world = env._decision["world"]
+        reference = env._sim.world_state(
+            "blue", env._referee.game_state("blue"), our_keeper=None, their_keeper=0
+        )
+        _assert_same_world(reference, world, skip=("ball_handler",))
+        carrier = env._decision["carrier"]
+        if carrier is not None:
+            assert world.ball_handler == carrier
+            seen_handler = True
+    assert seen_handler
+
+
+def test_profile_has_every_stage_and_a_selectable_clock() -> None:
+    import time
+
+    import ssl_env
+    from ssl_env.env import STAGES
+
+    env = ssl_env.parallel_env("pass_3v2", decision="fixed")
+    env.clock = time.process_time
+    _, infos = env.reset(seed=0)
+    env.profile = dict.fromkeys(STAGES, 0.0)
+    for _ in range(3):
+        _, _, _, _, infos = env.step({a: infos[a]["heuristic_action"] for a in env.agents})
+    assert {"physics", "opponents", "behaviour", "tracking", "pipeline", "observation"} <= set(
+        env.profile
+    )
+    assert all(env.profile[s] > 0 for s in ("physics", "tracking", "pipeline", "observation"))
