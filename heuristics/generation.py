@@ -59,6 +59,8 @@ from heuristics.passes import (
     Pass,
     PassBatch,
     PassCreationConfig,
+    _ball_params,
+    _kick_speeds_compiled,
     create_passes_to_targets,
     flat_travel,
     straight_kick_speed,
@@ -369,8 +371,15 @@ def generation_circles(
     pos = world.our_pos[recv]
     d = np.hypot(pos[:, 0] - o[0], pos[:, 1] - o[1])
     cap = min(ccfg.max_kick_speed, world.our_limits.max_straight_kick)
-    v = straight_kick_speed(d, np.zeros(k), cap, ccfg, ball)
-    t_pass, v_recv = flat_travel(d, v, ball)
+    p = _ball_params(ball)
+    if ccfg.kick_speed_search == "vectorised" and p.acc_roll > p.acc_slide:
+        # the closed forms of straight_kick_speed + flat_travel, compiled (same values)
+        t_pass, v_recv, no_chip = np.empty(k), np.empty(k), np.zeros(k, dtype=np.bool_)
+        v = np.empty(k)
+        _kick_speeds_compiled(d, no_chip, np.zeros(k), cap, cap, ccfg, p, v, t_pass, v_recv)
+    else:
+        v = straight_kick_speed(d, np.zeros(k), cap, ccfg, ball)
+        t_pass, v_recv = flat_travel(d, v, ball)
     rejected = (v_recv < ccfg.min_receiving_speed) | (d < 1e-6)
     t_pass = np.where(rejected, np.inf, t_pass)
     horizon = np.minimum(cfg.max_bot_horizon, t_pass + origin.impact_time - cfg.min_slack_time)

@@ -1177,19 +1177,12 @@ def _kick_speeds_compiled(
     """Kick speeds, travel times and arrival speeds (n,) into the last three arrays, by
     :func:`heuristics._passes_kernels.kick_speeds_kernel`: the values of
     :func:`straight_kick_speed` + :func:`flat_travel` and :func:`_chip_kick` (closed forms)."""
-    v_thr, cum_t, cum_d, hop_v = _chip_tables_of(ball, float(cfg.chip_angle))
-    n_td = cfg.touchdowns_for_passes
-    i = np.arange(n_td + 1, dtype=np.float64)
-    damp_xy = np.ones(n_td + 1)
-    damp_xy[1:] = ball.chip_damping_xy_first_hop * ball.chip_damping_xy_other_hops ** i[:-1]
-    f = float(np.sum(damp_xy * ball.chip_damping_z**i))
-    # (chip_speed_for_touchdown's denominator, in its order of operations)
-    factor = f * np.cos(cfg.chip_angle) * np.sin(cfg.chip_angle)
+    flat, factor, (v_thr, cum_t, cum_d, hop_v) = _kick_constants(cfg, ball)
     kick_speeds_kernel(
         np.ascontiguousarray(dist, dtype=np.float64),
         np.ascontiguousarray(chip, dtype=np.bool_),
         np.ascontiguousarray(min_dur, dtype=np.float64),
-        np.array([ball.acc_slide, ball.acc_roll, ball.inertia_distribution]),
+        flat,
         np.array([cfg.receiving_speed_straight, cap_straight]),
         np.array([factor, ball.gravity, cfg.receiving_speed_chip, cap_chip]),
         v_thr,
@@ -1200,6 +1193,33 @@ def _kick_speeds_compiled(
         duration,
         recv_speed,
     )
+
+
+_LAST_KICK_CONSTANTS: list[
+    tuple[PassCreationConfig, BallParams, tuple[FloatArray, float, tuple[FloatArray, ...]]]
+] = []
+
+
+def _kick_constants(
+    cfg: PassCreationConfig, ball: BallParams
+) -> tuple[FloatArray, float, tuple[FloatArray, ...]]:
+    """The kick-speed kernel's constants: the flat model (acc_slide, acc_roll, inertia), the
+    denominator of :func:`chip_speed_for_touchdown` (in its order of operations) and the chip
+    tables; behind a one-entry identity cache (both arguments are frozen)."""
+    if _LAST_KICK_CONSTANTS:
+        last_cfg, last_ball, constants = _LAST_KICK_CONSTANTS[0]
+        if last_cfg is cfg and last_ball is ball:
+            return constants
+    n_td = cfg.touchdowns_for_passes
+    i = np.arange(n_td + 1, dtype=np.float64)
+    damp_xy = np.ones(n_td + 1)
+    damp_xy[1:] = ball.chip_damping_xy_first_hop * ball.chip_damping_xy_other_hops ** i[:-1]
+    f = float(np.sum(damp_xy * ball.chip_damping_z**i))
+    factor = float(f * np.cos(cfg.chip_angle) * np.sin(cfg.chip_angle))
+    flat = np.array([ball.acc_slide, ball.acc_roll, ball.inertia_distribution])
+    constants = (flat, factor, _chip_tables_of(ball, float(cfg.chip_angle)))
+    _LAST_KICK_CONSTANTS[:] = [(cfg, ball, constants)]
+    return constants
 
 
 def create_pass(

@@ -80,3 +80,17 @@ def test_kick_speeds_kernel_without_passes_or_without_chips() -> None:
         if n and chip.all():
             v_c, _, _ = _chip_kick(d, np.full(n, 1.0), 5.0, cfg, ball)
             np.testing.assert_allclose(out[0], v_c, rtol=0, atol=1e-12)
+
+
+def test_generation_circles_speeds_equal_the_numpy_closed_forms() -> None:
+    # generation_circles times straight passes without a minimum duration through the kernel
+    ball, cfg = BallParams(), PassCreationConfig()
+    d = np.concatenate([[0.0, 1e-7], np.linspace(0.01, 15.0, 200)])
+    n = d.size
+    v, t, s = np.empty(n), np.empty(n), np.empty(n)
+    _kick_speeds_compiled(d, np.zeros(n, bool), np.zeros(n), 6.2, 6.2, cfg, ball, v, t, s)
+    v_ref = straight_kick_speed(d, np.zeros(n), 6.2, cfg, ball)
+    t_ref, s_ref = flat_travel(d, v_ref, ball)
+    np.testing.assert_array_equal(v, v_ref)
+    np.testing.assert_array_equal(t, t_ref)
+    np.testing.assert_array_equal(s, s_ref)
