@@ -414,3 +414,46 @@ def finisher_samples_kernel(
         rows[n_rows] = i
         n_rows += 1
     return n_rows, n_pts
+
+
+@njit
+def redirect_kernel(
+    src_best: FloatArray,
+    score: FloatArray,
+    valid: BoolArray,
+    goal: FloatArray,
+    source: FloatArray,
+    target: FloatArray,
+    params: FloatArray,
+    out: FloatArray,
+) -> None:
+    """REDIRECT_GOAL_KICK (spec §9.6) per pass into ``out`` (n,).
+
+    ``src_best`` (n,) the source's best range score; ``score``, ``valid`` (n, m) and ``goal``
+    (n, m, 2) the target's uncovered ranges and their goal points; ``source``, ``target``
+    (n, 2); ``params``: best improvement, min and max critical angle [rad]. The best over the
+    valid ranges of ``min(relative(s − src_best, 0, best_improvement), s) · (1 −
+    relative(angle, min, max))`` (0 if none).
+    """
+    best_imp = params[0]
+    lo = params[1]
+    hi = params[2]
+    for i in range(score.shape[0]):
+        ax = source[i, 0] - target[i, 0]
+        ay = source[i, 1] - target[i, 1]
+        na = math.sqrt(ax * ax + ay * ay)
+        top = 0.0
+        for g in range(score.shape[1]):
+            if not valid[i, g]:
+                continue
+            s = score[i, g]
+            gain = min((min(max(s - src_best[i], 0.0), best_imp) - 0.0) / (best_imp - 0.0), s)
+            bx = goal[i, g, 0] - target[i, 0]
+            by = goal[i, g, 1] - target[i, 1]
+            nb = math.sqrt(bx * bx + by * by)
+            angle = math.pi
+            if na > 1e-9 and nb > 1e-9:
+                angle = abs(math.atan2(ax * by - ay * bx, ax * bx + ay * by))
+            reflect = 1.0 - (min(max(angle, lo), hi) - lo) / (hi - lo)
+            top = max(top, reflect * gain)
+        out[i] = top

@@ -53,6 +53,7 @@ from heuristics.passes import PassBatch
 from heuristics.rating._angle_kernels import (
     finisher_samples_kernel,
     obstacle_circles_kernel,
+    redirect_kernel,
     uncovered_kernel,
 )
 
@@ -650,12 +651,19 @@ class RedirectGoalKickRater:
             return np.zeros(0)
         cfg = ctx.config.redirect
         src, tgt = _source_target_ranges(batch, ctx)
-        s_src = src.best[:, None]
-        gain = np.minimum(relative(tgt.score - s_src, 0.0, cfg.best_improvement), tgt.score)
-        angle = redirect_angle(batch.source[:, None, :], batch.target[:, None, :], tgt.target)
-        reflect = 1.0 - relative(angle, cfg.min_critical_angle, cfg.max_critical_angle)
-        value = np.where(tgt.valid, reflect * gain, 0.0)
-        result: FloatArray = value.max(axis=1, initial=0.0)
+        # per pass and target range (compiled; the formula of the class docstring, with
+        # redirect_angle's angle)
+        result = np.empty(len(batch))
+        redirect_kernel(
+            np.ascontiguousarray(src.best, dtype=np.float64),
+            np.ascontiguousarray(tgt.score),
+            np.ascontiguousarray(tgt.valid),
+            np.ascontiguousarray(tgt.target),
+            np.ascontiguousarray(batch.source, dtype=np.float64),
+            np.ascontiguousarray(batch.target, dtype=np.float64),
+            np.array([cfg.best_improvement, cfg.min_critical_angle, cfg.max_critical_angle]),
+            result,
+        )
         return result
 
 

@@ -258,3 +258,18 @@ def finisher_samples_reference(batch: PassBatch, ctx: RatingContext) -> _Finishe
     )
     i_row, i_sample = np.nonzero(near)
     return _FinisherSamples(rows, i_row, pts[i_row, i_sample])
+
+
+def redirect_reference(batch: PassBatch, ctx: RatingContext) -> FloatArray:
+    """REDIRECT_GOAL_KICK as the numpy formulation computed it."""
+    from heuristics.rating.angle_range import _source_target_ranges, redirect_angle
+
+    cfg = ctx.config.redirect
+    src, tgt = _source_target_ranges(batch, ctx)
+    s_src = src.best[:, None]
+    gain = np.minimum(relative(tgt.score - s_src, 0.0, cfg.best_improvement), tgt.score)
+    angle = redirect_angle(batch.source[:, None, :], batch.target[:, None, :], tgt.target)
+    reflect = 1.0 - relative(angle, cfg.min_critical_angle, cfg.max_critical_angle)
+    value = np.where(tgt.valid, reflect * gain, 0.0)
+    result: FloatArray = value.max(axis=1, initial=0.0)
+    return result

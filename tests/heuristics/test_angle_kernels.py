@@ -139,3 +139,26 @@ def test_finisher_kernel_matches_numpy_reference() -> None:
         np.testing.assert_allclose(got.points, ref.points, rtol=0, atol=ATOL)
     empty = ar._finisher_samples(batch.take(np.zeros(len(batch), bool)), ctx)
     assert empty.rows.size == 0 and empty.points.shape == (0, 2)
+
+
+def test_redirect_kernel_matches_numpy_reference() -> None:
+    from heuristics.rating import RATERS, PassRating, RedirectConfig
+    from tests.heuristics._angle_reference import redirect_reference
+
+    rng = np.random.default_rng(6)
+    n_positive = 0
+    for cfg in (RatingConfig(), RatingConfig(redirect=RedirectConfig(0.2, 2.5, 0.3))):
+        for fld in (Field.div_a(), Field.div_b()):
+            world, batch = random_passes(rng, 60, 6, 6, fld)
+            hl = fld.half_length
+            # targets in front of their goal, so that redirects have something to score
+            targets = np.column_stack(
+                [rng.uniform(hl - 3.0, hl - 0.3, len(batch)), rng.uniform(-2.0, 2.0, len(batch))]
+            )
+            batch = dataclasses.replace(batch, target=targets)
+            ctx = RatingContext.build(world, cfg)
+            got = RATERS[PassRating.REDIRECT_GOAL_KICK].rate(batch, ctx)
+            ref = redirect_reference(batch, ctx)
+            np.testing.assert_allclose(got, ref, rtol=0, atol=ATOL)
+            n_positive += int(np.count_nonzero(ref > 0))
+    assert n_positive > 0
