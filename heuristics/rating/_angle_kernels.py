@@ -32,8 +32,14 @@ _T1B, _H1B, _T12B, _H3B, _T3B = 14, 15, 16, 17, 18
 
 @njit
 def _wrap(a: float) -> float:
-    # Python/numpy float modulo (result has the divisor's sign), as np.remainder
-    return (a + math.pi) % (2.0 * math.pi) - math.pi
+    # ``(a + π) mod 2π − π`` with numpy's float modulo (the divisor's sign); on [0, 2π) the
+    # modulo is the identity, so the (slow) fmod only runs outside it: the same bits
+    x = a + math.pi
+    two_pi = 2.0 * math.pi
+    if 0.0 <= x < two_pi:
+        return x - math.pi
+    wrapped: float = x % two_pi - math.pi
+    return wrapped
 
 
 @njit
