@@ -98,8 +98,12 @@ Timing
 the ball, the carrier's hold (``hold_time``) or a kick attempt expired, or the episode ends
 (cap ``max_step_time``). ``decision="fixed"``: a step lasts ``control_period`` (default 0.1 s).
 The physics runs at 60 frames/s (with ``PhysicsConfig.substeps`` pymunk steps each); the
-pipeline runs once per decision step. Our robots' ball work (kick, receive, intercept, hold) is
-commanded every frame, their positioning at 20 Hz.
+pipeline runs once per decision step (its output also gives the other robots' slots and the
+heuristic action). Our robots' ball work (kick, receive, intercept, hold) is commanded every
+frame, their positioning at 20 Hz. Every frame the simulator is observed once (one
+``WorldState`` after the frame's physics and rules, with the observation noise and latency
+below); our skills, the opponents (mirrored), the pass tracker and the next decision's
+pipeline run all read that snapshot.
 
 Arguments
 ---------

@@ -21,8 +21,11 @@ Model
   down), cruise at ``v_max``, brake with ``acc_max`` so as to stop on the target; orientation
   likewise with ``vel_max_w`` / ``acc_max_w``. It is the closed-loop form of the time-optimal
   trajectory (re-planned every frame along the line to the target, vectorised over all robots),
-  so collisions and new targets need no separate re-planning. The arrival time matches
-  :class:`heuristics.bang_bang.BangBang2D` within a few per cent (from rest within 5 %; with an
+  so collisions and new targets need no separate re-planning (evaluated for all robots in one
+  compiled call, :func:`ssl_env._kernels.control_into`, which repeats
+  :func:`bang_bang_velocity_command` / :func:`bang_bang_angular_command` bit for bit). The
+  arrival time matches :class:`heuristics.bang_bang.BangBang2D` within a few per cent (from
+  rest within 5 %; with an
   initial velocity 0–5 % earlier, as shedding velocity may use ``brk_max``); the path of a
   moving robot can differ mid-way from the synchronised 2-D solution. (Planning
   ``BangBang2DBatch`` per command would cost ~2 ms per frame for 22 robots, and skills change
@@ -948,10 +951,11 @@ class Simulation:
         if len(commands) != n:
             raise ValueError(f"expected {n} commands for team {t}, got {len(commands)}")
         mirror = team_frame and t == "yellow"
+        first = 0 if t == "blue" else self.n_blue
         for i, cmd in enumerate(commands):
             if not isinstance(cmd, RobotCommand):
                 raise ValueError(f"commands[{i}] must be a RobotCommand, got {cmd!r}")
-            self._set(self._index(t, i), cmd.mirrored() if mirror else cmd)
+            self._set(first + i, cmd.mirrored() if mirror else cmd)
 
     def command(self, team: str, index: int) -> RobotCommand:
         """The current command of a robot (field frame)."""
