@@ -32,13 +32,20 @@ def test_rule_from_the_observation_agrees_with_the_env() -> None:
 
 
 def _play(env: object, agent: object, seeds: range) -> list[dict[str, float]]:
+    """Per-episode ``info["stats"]`` plus ``return`` and ``unfinished_passes``: a pass still
+    rolling when the episode is truncated by the time limit (kicked, never ended: it is not in
+    any step's ``info["pass_events"]``), whose outcome is unknown (right-censored)."""
     out = []
     for seed in seeds:
         if isinstance(agent, RandomAgent):
             agent.reseed(seed)
         result = run_episode(env, Team(agent), seed=seed)
-        stats = dict(next(iter(result.infos[-1].values()))["stats"])
+        last = next(iter(result.infos[-1].values()))
+        stats = dict(last["stats"])
         stats["return"] = float(np.mean(list(result.returns.values())))
+        ended = sum(len(next(iter(i.values()))["pass_events"]) for i in result.infos if i)
+        truncated = last["end_reason"] == "time_limit"
+        stats["unfinished_passes"] = stats["passes_attempted"] - ended if truncated else 0.0
         out.append(stats)
     return out
 
@@ -59,23 +66,37 @@ def test_heuristic_beats_random_on_return() -> None:
     assert sum(x["goals"] for x in h) > sum(x["goals"] for x in r)
 
 
-@pytest.mark.slow
+@pytest.mark.slow  # 400 episodes: ~45 s of CPU
 @pytest.mark.xfail(
     strict=True,
     reason=(
-        "measured: the pipeline's candidate passes are all vetted, so a uniformly random choice "
-        "among them completes as often (0.84-0.90 over 60-100 seeds) as the phase selector's "
-        "(0.78-0.88), which prefers goal-threatening passes; strict, so it flags when it changes"
+        "measured 2026-12-13 (bench/pass_failures.py counts the same way), passes still rolling "
+        "at the time limit left out: seeds 5000-5199 heuristic 0.836 (356/426) vs random 0.853 "
+        "(541/634); seeds 5000-5299 0.843 [0.813, 0.869] vs 0.848 [0.824, 0.870]. Diagnosis "
+        "(5000-5299): 84 % of the heuristic's failed passes are interceptions by the field "
+        "defender (the keeper: 1 of 1,590 passes of both agents); their INTERCEPTION score is "
+        "0.79 when the pass is chosen and 0.29 re-rated at the kick 0.1-0.3 s later. The "
+        "scripted opponents react during our preparation, which the rater of spec 9.3 assumes "
+        "only for classified man-to-man markers, and the env classifies none (their_markers "
+        "all False); the selector, picking the best-rated passes, suffers most from that "
+        "optimism (mean score drop decision -> kick 0.13 vs random's 0.09; same share of "
+        "forward passes). With every field opponent flagged as reacting (bench --markers all) "
+        "0.926 vs 0.871 on seeds 5000-5199, which passes (by 0.5 points); strict, so it flags that"
     ),
 )
 def test_heuristic_beats_random_on_pass_success() -> None:
     env = ssl_env.parallel_env("pass_3v2")
     n_actions = int(env.action_space(env.possible_agents[0]).n)
-    seeds = range(500, 600)
+    seeds = range(5000, 5200)
     h = _play(env, HeuristicAgent.for_env(env), seeds)
     r = _play(env, RandomAgent(n_actions=n_actions), seeds)
-    h_ok, h_n = (int(sum(x[k] for x in h)) for k in ("passes_completed", "passes_attempted"))
-    r_ok, r_n = (int(sum(x[k] for x in r)) for k in ("passes_completed", "passes_attempted"))
+
+    def rate(stats: list[dict[str, float]]) -> tuple[int, int]:
+        ok = int(sum(x["passes_completed"] for x in stats))
+        finished = int(sum(x["passes_attempted"] - x["unfinished_passes"] for x in stats))
+        return ok, finished
+
+    (h_ok, h_n), (r_ok, r_n) = rate(h), rate(r)
     # The issue's requirement, with a margin: the heuristic's Wilson interval lies above the
     # random agent's point estimate and its rate is at least 5 points higher.
     assert h_ok / h_n >= r_ok / r_n + 0.05, (h_ok, h_n, r_ok, r_n)
