@@ -42,6 +42,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from heuristics._selection_kernels import select_kernel
 from heuristics.passes import Pass, PassBatch
 from heuristics.rating import PassRating
 from heuristics.world import GameState
@@ -497,26 +498,74 @@ def _pick(
     return int(index[order[-1]])
 
 
-_ACTIVE: list[tuple[SelectionConfig, GameState, tuple[SelectionPhase, ...], list[PassRating]]] = []
+@dataclass(frozen=True, eq=False)
+class _Encoded:
+    """The active phases of one (config, game state) as arrays for
+    :func:`heuristics._selection_kernels.select_kernel` (see there for the layout)."""
+
+    phases: tuple[SelectionPhase, ...]
+    needed: list[PassRating]
+    flags: NDArray[np.int64]
+    mins: FloatArray
+    min_start: NDArray[np.int64]
+    anys: FloatArray
+    any_start: NDArray[np.int64]
+    picks: NDArray[np.int64]
+    pick_start: NDArray[np.int64]
 
 
-def _active_phases(
-    config: SelectionConfig, game_state: GameState
-) -> tuple[tuple[SelectionPhase, ...], list[PassRating]]:
-    """The phases active in ``game_state`` and every rating they read (sorted by name), behind
-    a one-entry identity cache (the pipeline asks with the same config every frame; the
-    config is frozen)."""
+def _encode_phases(phases: tuple[SelectionPhase, ...], needed: list[PassRating]) -> _Encoded:
+    col = {r: i for i, r in enumerate(needed)}
+    flags: list[list[int]] = []
+    mins: list[list[float]] = []
+    anys: list[list[float]] = []
+    picks: list[int] = []
+    min_start, any_start, pick_start = [0], [0], [0]
+    for phase in phases:
+        score_col = -1 if phase.phase_score is None else col[phase.phase_score]
+        flags.append([int(phase.chip_only), int(phase.grouping), score_col])
+        relaxed = phase.relaxed_scores or {}
+        for rating, threshold in phase.min_scores.items():
+            if rating in relaxed:
+                mins.append([float(col[rating]), threshold, relaxed[rating], 1.0])
+            else:
+                mins.append([float(col[rating]), threshold, threshold, 0.0])
+        anys.extend([float(col[r]), t] for r, t in phase.any_min_scores.items())
+        picks.extend(col[r] for r in phase.pick_order)
+        min_start.append(len(mins))
+        any_start.append(len(anys))
+        pick_start.append(len(picks))
+    return _Encoded(
+        phases,
+        needed,
+        np.array(flags, dtype=np.int64).reshape(-1, 3),
+        np.array(mins, dtype=np.float64).reshape(-1, 4),
+        np.array(min_start, dtype=np.int64),
+        np.array(anys, dtype=np.float64).reshape(-1, 2),
+        np.array(any_start, dtype=np.int64),
+        np.array(picks, dtype=np.int64),
+        np.array(pick_start, dtype=np.int64),
+    )
+
+
+_ACTIVE: list[tuple[SelectionConfig, GameState, _Encoded]] = []
+
+
+def _active_phases(config: SelectionConfig, game_state: GameState) -> _Encoded:
+    """The phases active in ``game_state``, every rating they read (sorted by name) and their
+    array encoding, behind a one-entry identity cache (the pipeline asks with the same config
+    every frame; the config is frozen)."""
     if _ACTIVE:
-        cfg, state, phases, needed = _ACTIVE[0]
+        cfg, state, encoded = _ACTIVE[0]
         if cfg is config and state is game_state:
-            return phases, needed
+            return encoded
     phases = tuple(p for p in config.phases if p.runs_in(game_state))
     used: set[PassRating] = set()
     for phase in phases:
         used |= phase.ratings
-    needed = sorted(used, key=lambda r: r.value)
-    _ACTIVE[:] = [(config, game_state, phases, needed)]
-    return phases, needed
+    encoded = _encode_phases(phases, sorted(used, key=lambda r: r.value))
+    _ACTIVE[:] = [(config, game_state, encoded)]
+    return encoded
 
 
 def select(
@@ -545,10 +594,34 @@ def select(
     n = len(batch)
     if n == 0:
         return None, None
-    phases, needed = _active_phases(config, game_state)
-    arrays = _score_arrays(scores, needed, n)
+    enc = _active_phases(config, game_state)
+    phases = enc.phases
+    arrays = _score_arrays(scores, enc.needed, n)
     continues = hysteresis_mask(batch, previous_selected, config)
     is_chip = batch.is_chip
+    if phases:
+        # the phase loop below, compiled (same comparisons and tie rules)
+        table = np.empty((n, max(len(enc.needed), 1)))
+        for j, rating in enumerate(enc.needed):
+            table[:, j] = arrays[rating]
+        p, index = select_kernel(
+            table,
+            np.ascontiguousarray(continues, dtype=np.bool_),
+            np.ascontiguousarray(is_chip, dtype=np.bool_),
+            enc.flags,
+            enc.mins,
+            enc.min_start,
+            enc.anys,
+            enc.any_start,
+            enc.picks,
+            enc.pick_start,
+            float(config.grouping_factor),
+            np.empty(n, dtype=np.bool_),
+        )
+        if p < 0:
+            return None, None
+        if index >= 0:
+            return index, phases[p].name
     for phase in phases:
         mask = phase.admissible(arrays, continues, is_chip)
         if mask.any():

@@ -312,3 +312,52 @@ def test_admissible_counts_explain_the_choice() -> None:
     assert admissible_counts(PassBatch.empty(), {}, RUNNING) == dict.fromkeys(
         phase_names(PAPER_PHASES), 0
     )
+
+
+def _select_loop(
+    batch: PassBatch,
+    scores: dict[PassRating, np.ndarray],
+    state: GameState,
+    previous: Pass | None,
+    config: SelectionConfig,
+) -> tuple[int | None, str | None]:
+    """The phase loop in Python (admissible + _pick), the reference of the compiled one."""
+    from heuristics.selection import _pick, hysteresis_mask
+
+    continues = hysteresis_mask(batch, previous, config)
+    for phase in config.phases:
+        if phase.runs_in(state):
+            mask = phase.admissible(scores, continues, batch.is_chip)
+            if mask.any():
+                return _pick(phase, scores, mask, config.grouping_factor), phase.name
+    return None, None
+
+
+@pytest.mark.parametrize("preset", ["paper", "release"])
+def test_compiled_selection_equals_the_python_loop(preset: str) -> None:
+    from heuristics.geometry import Field
+    from tests.heuristics.test_rating_support import random_passes
+
+    rng = np.random.default_rng(31 if preset == "paper" else 32)
+    config = SelectionConfig.release() if preset == "release" else SelectionConfig()
+    levels = np.array([0.0, 0.05, 0.2, 0.35, 0.5, 0.8, 1.0, 1.2])
+    outcomes = set()
+    for trial in range(300):
+        _, batch = random_passes(rng, int(rng.integers(1, 40)), 6, 6, Field.div_b())
+        n = len(batch)
+        scores = {}
+        for r in PassRating:
+            # coarse levels give exact ties; some continuous values; rare infinities and NaN
+            s = np.where(
+                rng.random(n) < 0.6, levels[rng.integers(0, levels.size, n)], rng.random(n)
+            )
+            s[rng.random(n) < 0.02] = np.inf
+            s[rng.random(n) < 0.02] = -np.inf
+            s[rng.random(n) < 0.02] = np.nan  # never passes a threshold
+            scores[r] = s
+        state = list(GameState)[trial % len(GameState)]
+        previous = batch.get(int(rng.integers(0, n))) if trial % 3 else None
+        got = select(batch, scores, state, previous, config)
+        assert got == _select_loop(batch, scores, state, previous, config)
+        outcomes.add(got[1])
+    assert len(outcomes) >= 3  # several phases (and "none") occur
