@@ -313,3 +313,112 @@ def kick_speeds_kernel(
             speed[i] = v_c[q]
             duration[i] = t_c[q]
             recv_speed[i] = s_c[q]
+
+
+@njit
+def passes_to_targets_kernel(
+    origin: FloatArray,
+    targets: FloatArray,
+    receivers: NDArray[np.int64],
+    min_dur: FloatArray,
+    prep: FloatArray,
+    redirect: BoolArray,
+    shooter: int,
+    impact: float,
+    flat: FloatArray,
+    straight_params: FloatArray,
+    chip_params: FloatArray,
+    v_thr: FloatArray,
+    cum_t: FloatArray,
+    cum_d: FloatArray,
+    hop_v: FloatArray,
+    creation: FloatArray,
+    out_src: FloatArray,
+    out_tgt: FloatArray,
+    out_kv: FloatArray,
+    out_s: FloatArray,
+    out_i: NDArray[np.int64],
+    out_b: BoolArray,
+    reasons: NDArray[np.int8],
+) -> int:
+    """A straight and a chip pass from ``origin`` (2,) per target (k, 2), as
+    ``create_passes_to_targets`` builds them (requests ordered target 0 straight, target 0
+    chip, target 1 straight, ...), with the default closed-form kick speeds.
+
+    ``receivers``, ``min_dur``, ``prep``, ``redirect`` (k,) per target; ``creation``:
+    min_receiving_speed, straight_duration_slack, cos and sin of the chip angle. Writes the
+    (2k,) ``reasons`` (0 accepted, else the rejection code) and, for the m accepted passes in
+    order, ``out_src``, ``out_tgt`` (2k, 2), ``out_kv`` (2k, 3) the kick velocity, ``out_s``
+    (5, 2k) rows kick speed, duration, receiving speed, preparation time, impact time,
+    ``out_i`` (2, 2k) rows shooter, receiver and ``out_b`` (2k,) redirect. Returns m.
+    """
+    k = targets.shape[0]
+    n = 2 * k
+    dist = np.empty(n)
+    chip = np.empty(n, dtype=np.bool_)
+    t_min = np.empty(n)
+    for i in range(n):
+        j = i // 2
+        dx = targets[j, 0] - origin[0]
+        dy = targets[j, 1] - origin[1]
+        dist[i] = math.hypot(dx, dy)
+        chip[i] = i % 2 == 1
+        t_min[i] = min_dur[j]
+    speed = np.zeros(n)
+    duration = np.zeros(n)
+    recv_speed = np.zeros(n)
+    kick_speeds_kernel(
+        dist,
+        chip,
+        t_min,
+        flat,
+        straight_params,
+        chip_params,
+        v_thr,
+        cum_t,
+        cum_d,
+        hop_v,
+        speed,
+        duration,
+        recv_speed,
+    )
+    min_recv = creation[0]
+    slack_straight = creation[1]
+    cos_a = creation[2]
+    sin_a = creation[3]
+    m = 0
+    for i in range(n):
+        j = i // 2
+        slack = 0.0 if chip[i] else slack_straight
+        code = 0
+        if recv_speed[i] < min_recv:
+            code = 2
+        if duration[i] + slack < t_min[i]:
+            code = 1
+        if dist[i] < 1e-6:
+            code = 3
+        reasons[i] = code
+        if code != 0:
+            continue
+        dx = targets[j, 0] - origin[0]
+        dy = targets[j, 1] - origin[1]
+        safe = dist[i] if dist[i] > 0 else 1.0
+        v = speed[i]
+        horizontal = (cos_a if chip[i] else 1.0) * v
+        out_src[m, 0] = origin[0]
+        out_src[m, 1] = origin[1]
+        out_tgt[m, 0] = targets[j, 0]
+        out_tgt[m, 1] = targets[j, 1]
+        out_kv[m, 0] = dx / safe * horizontal
+        out_kv[m, 1] = dy / safe * horizontal
+        out_kv[m, 2] = sin_a * v if chip[i] else 0.0
+        out_s[0, m] = v
+        out_s[1, m] = duration[i]
+        out_s[2, m] = recv_speed[i]
+        out_s[3, m] = prep[j]
+        out_s[4, m] = impact
+        out_i[0, m] = shooter
+        out_i[1, m] = receivers[j]
+        out_b[m] = redirect[j]
+        m += 1
+    return m

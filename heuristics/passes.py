@@ -34,7 +34,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from heuristics._passes_kernels import kick_speeds_kernel
+from heuristics._passes_kernels import kick_speeds_kernel, passes_to_targets_kernel
 from heuristics.ball import BallParams
 from heuristics.bang_bang import _rotation_time_trusted, bang_bang_2d_time
 from heuristics.geometry import BALL_RADIUS
@@ -1357,6 +1357,11 @@ def create_passes_to_targets(
         world.our_angular_vel[s], world.our_orientation[s], direction, lim.vel_max_w, lim.acc_max_w
     )
     redirect = redirect_angle(world.ball_pos, o, tgt) < cfg.max_redirect_angle
+    p = _ball_params(ball)
+    if cfg.kick_speed_search == "vectorised" and p.acc_roll > p.acc_slide:
+        return _passes_to_targets_compiled(
+            world, o, tgt, recv, min_dur, prep, redirect, s, origin, cfg, p
+        )
     # (the arrays create_passes would check and convert: all finite, rows valid, kicks 0/1)
     return _create_passes_trusted(
         world,
@@ -1372,3 +1377,75 @@ def create_passes_to_targets(
         cfg,
         ball,
     )
+
+
+def _passes_to_targets_compiled(
+    world: WorldState,
+    o: FloatArray,
+    tgt: FloatArray,
+    recv: IntArray,
+    min_dur: FloatArray,
+    prep: FloatArray,
+    redirect: BoolArray,
+    shooter: int,
+    origin: KickOrigin,
+    cfg: PassCreationConfig,
+    ball: BallParams,
+) -> tuple[PassBatch, NDArray[np.int8]]:
+    """:func:`create_passes_to_targets`' straight and chip pass per target by
+    :func:`heuristics._passes_kernels.passes_to_targets_kernel` (the values of
+    :func:`_create_passes_trusted` on the interleaved requests, in one compiled pass)."""
+    k = tgt.shape[0]
+    n = 2 * k
+    flat, factor, (v_thr, cum_t, cum_d, hop_v) = _kick_constants(cfg, ball)
+    cap_straight = min(cfg.max_kick_speed, world.our_limits.max_straight_kick)
+    cap_chip = min(cfg.max_kick_speed, world.our_limits.max_chip_kick)
+    src, dst, kv = np.empty((n, 2)), np.empty((n, 2)), np.empty((n, 3))
+    scalars, ints = np.empty((5, n)), np.empty((2, n), dtype=np.int64)
+    flags, reasons = np.empty(n, dtype=np.bool_), np.empty(n, dtype=np.int8)
+    m = passes_to_targets_kernel(
+        np.ascontiguousarray(o, dtype=np.float64),
+        np.ascontiguousarray(tgt, dtype=np.float64),
+        np.ascontiguousarray(recv, dtype=np.int64),
+        np.ascontiguousarray(min_dur, dtype=np.float64),
+        np.ascontiguousarray(prep, dtype=np.float64),
+        np.ascontiguousarray(redirect, dtype=np.bool_),
+        int(shooter),
+        float(origin.impact_time),
+        flat,
+        np.array([cfg.receiving_speed_straight, cap_straight]),
+        np.array([factor, ball.gravity, cfg.receiving_speed_chip, cap_chip]),
+        v_thr,
+        cum_t,
+        cum_d,
+        hop_v,
+        np.array(
+            [
+                cfg.min_receiving_speed,
+                cfg.straight_duration_slack,
+                np.cos(cfg.chip_angle),
+                np.sin(cfg.chip_angle),
+            ]
+        ),
+        src,
+        dst,
+        kv,
+        scalars,
+        ints,
+        flags,
+        reasons,
+    )
+    batch = PassBatch(
+        source=src[:m],
+        target=dst[:m],
+        kick_vel=kv[:m],
+        kick_speed=scalars[0, :m],
+        duration=scalars[1, :m],
+        receiving_speed=scalars[2, :m],
+        shooter=ints[0, :m],
+        receiver=ints[1, :m],
+        redirect=flags[:m],
+        preparation_time=scalars[3, :m],
+        impact_time=scalars[4, :m],
+    )
+    return batch, reasons

@@ -2,20 +2,29 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
 from heuristics import _passes_kernels as pk
 from heuristics.ball import BallParams
+from heuristics.bang_bang import _rotation_time_trusted
+from heuristics.geometry import Field
 from heuristics.passes import (
+    KickOrigin,
     PassCreationConfig,
     _chip_kick,
     _chip_tables_of,
+    _create_passes_trusted,
     _kick_speeds_compiled,
     chip_travel,
+    create_passes_to_targets,
     flat_travel,
+    redirect_angle,
     straight_kick_speed,
 )
+from heuristics.scenes import random_world
 
 BALLS = [BallParams(), BallParams(acc_slide=-3.6, acc_roll=-0.4, inertia_distribution=0.61)]
 
@@ -94,3 +103,47 @@ def test_generation_circles_speeds_equal_the_numpy_closed_forms() -> None:
     np.testing.assert_array_equal(v, v_ref)
     np.testing.assert_array_equal(t, t_ref)
     np.testing.assert_array_equal(s, s_ref)
+
+
+@pytest.mark.parametrize("ball", BALLS)
+def test_passes_to_targets_kernel_equals_the_array_path(ball: BallParams) -> None:
+    rng = np.random.default_rng(9)
+    cfg = PassCreationConfig()
+    for trial in range(20):
+        w = random_world(rng, Field.div_a(), 6, 6, max_ball_speed=2.0 * (trial % 2))
+        o = KickOrigin(pos=tuple(w.ball_pos), shooter=1, impact_time=0.3 * (trial % 3))
+        k = 40
+        targets = rng.uniform([-6.0, -4.5], [6.0, 4.5], (k, 2))
+        targets[0] = w.ball_pos  # degenerate
+        targets[1] = w.ball_pos + 1e-8
+        receivers = rng.integers(2, 6, k)
+        times = rng.uniform(0.0, 3.0, k)
+        got, got_reasons = create_passes_to_targets(
+            w, o, targets, receivers, cfg, ball=ball, receiver_times=times
+        )
+        # the array path on the same interleaved requests
+        slow_cfg = dataclasses.replace(cfg)  # same values, a different object
+        src = np.repeat(o.pos_array[None, :], 2 * k, axis=0)
+        min_dur = np.maximum(
+            times - o.impact_time + cfg.receiver_preparation_time, cfg.min_pass_duration
+        )
+        direction = np.arctan2(targets[:, 1] - o.pos[1], targets[:, 0] - o.pos[0])
+        lim = w.our_limits
+        assert w.our_angular_vel is not None and w.our_orientation is not None
+        prep = _rotation_time_trusted(
+            w.our_angular_vel[1], w.our_orientation[1], direction, lim.vel_max_w, lim.acc_max_w
+        )
+        redirect = redirect_angle(w.ball_pos, o.pos_array, targets) < cfg.max_redirect_angle
+        want, want_reasons = _create_passes_trusted(
+            w, src, np.repeat(targets, 2, axis=0), np.full(2 * k, 1, dtype=np.int64),
+            np.repeat(receivers, 2), np.tile(np.array([False, True]), k),
+            np.repeat(min_dur, 2), np.repeat(prep, 2), np.full(2 * k, float(o.impact_time)),
+            np.repeat(redirect, 2), slow_cfg, ball,
+        )  # fmt: skip
+        np.testing.assert_array_equal(got_reasons, want_reasons)
+        assert len(got) == len(want) > 0
+        for f in dataclasses.fields(got):
+            a, b = getattr(got, f.name), getattr(want, f.name)
+            assert a.dtype == b.dtype and a.shape == b.shape, f.name
+            np.testing.assert_array_equal(a, b, err_msg=f.name)
+        assert got_reasons[0] == got_reasons[1] == 3  # degenerate, both kicks
