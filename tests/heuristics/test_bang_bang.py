@@ -613,7 +613,7 @@ def test_batch_bad_input() -> None:
 
 
 # --------------------------------------------------------------------------------------------
-# The fast α bisection (look-ahead tree, shrinking working set) against the plain loop
+# The compiled α bisection (node tables, then evaluated cos/sin) against the plain loop
 # --------------------------------------------------------------------------------------------
 
 
