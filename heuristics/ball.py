@@ -591,10 +591,12 @@ class FlatBallTrajectory:
     def _phase_times(self, t: ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray]:
         """(t, time spent sliding, time spent rolling), each ``broadcast(t, B)``."""
         tt = _as_times(t)
-        shape = np.broadcast_shapes(tt.shape, self._shape)
-        tt = np.broadcast_to(tt, shape)
-        s = np.clip(tt, 0.0, self._t_switch)
-        tau = np.clip(tt, self._t_switch, self._t_rest) - self._t_switch
+        if self._shape:  # (one ball: t already has the broadcast shape)
+            shape = np.broadcast_shapes(tt.shape, self._shape)
+            tt = np.broadcast_to(tt, shape)
+        # np.clip's values (t is never NaN here, and t_switch <= t_rest), without its dispatch
+        s = np.minimum(np.maximum(tt, 0.0), self._t_switch)
+        tau = np.minimum(np.maximum(tt, self._t_switch), self._t_rest) - self._t_switch
         return tt, s, tau
 
     def pos_at(self, t: ArrayLike) -> FloatArray:

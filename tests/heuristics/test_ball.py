@@ -1028,3 +1028,8 @@ def test_single_ball_fast_path_equals_the_array_code() -> None:
             np.testing.assert_array_equal(a, b, err_msg=name)
         t = np.array([0.0, 0.05, 0.3, 1.0, 4.0, 30.0])
         np.testing.assert_array_equal(one.pos_at(t), batch.pos_at(t[:, None])[:, 0])
+        np.testing.assert_array_equal(one.vel_at(t), batch.vel_at(t[:, None])[:, 0])
+        np.testing.assert_array_equal(one.spin_at(t), batch.spin_at(t[:, None])[:, 0])
+        np.testing.assert_array_equal(one.pos_at(0.7), batch.pos_at(0.7)[0])
+        assert np.shape(one.abs_vel_at(0.7)) == ()
+        assert one.pos_at(t.reshape(2, 3)).shape == (2, 3, 2)
