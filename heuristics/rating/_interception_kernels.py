@@ -293,6 +293,7 @@ def rate(
     sub_hi = np.zeros((n, n_rng * n_seg))
     sub_rng = np.zeros((n, n_rng * n_seg), dtype=np.int64)
     sub_seg = np.zeros((n, n_rng * n_seg), dtype=np.int64)
+    sub_ball = np.zeros((n, n_rng * n_seg, 4))
     n_sub = np.zeros(n, dtype=np.int64)
     collected = np.zeros(n, dtype=np.bool_)
     n_jobs_max = 0
@@ -315,6 +316,15 @@ def rate(
                     sub_hi[i, c] = hi
                     sub_rng[i, c] = r
                     sub_seg[i, c] = j
+                    if skip:  # the ball at both ends of the piece (for the skip bound)
+                        d_lo = _profile_dist(t0[i], s0[i], v0[i], acc[i], t_rest[i], lo)
+                        d_hi = _profile_dist(t0[i], s0[i], v0[i], acc[i], t_rest[i], hi)
+                        ball_ax = src[i, 0] + d_lo * direction[i, 0]
+                        ball_ay = src[i, 1] + d_lo * direction[i, 1]
+                        sub_ball[i, c, 0] = ball_ax
+                        sub_ball[i, c, 1] = ball_ay
+                        sub_ball[i, c, 2] = (src[i, 0] + d_hi * direction[i, 0]) - ball_ax
+                        sub_ball[i, c, 3] = (src[i, 1] + d_hi * direction[i, 1]) - ball_ay
                     c += 1
         n_sub[i] = c
         n_cand = 0
@@ -359,10 +369,8 @@ def rate(
                 if skip:
                     # ball piece farther than κ·r_fast(end) from the bounding circle of the
                     # centre path (centre offset in [0, v·t]): the score stays >= the cut-off
-                    d_lo = _profile_dist(t0[i], s0[i], v0[i], acc[i], t_rest[i], lo)
-                    d_hi = _profile_dist(t0[i], s0[i], v0[i], acc[i], t_rest[i], hi)
-                    ax, ay = sx + d_lo * ux, sy + d_lo * uy
-                    ex, ey = (sx + d_hi * ux) - ax, (sy + d_hi * uy) - ay
+                    ax, ay = sub_ball[i, c, 0], sub_ball[i, c, 1]
+                    ex, ey = sub_ball[i, c, 2], sub_ball[i, c, 3]
                     th = hi + shift
                     half = 0.5 * row[SPEED] * th
                     mx = row[PX] + row[DX] * half
