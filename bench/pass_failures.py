@@ -1,27 +1,36 @@
-"""Why do passes fail? Play a team on a scenario and classify every pass it kicks.
+"""Why do passes fail? Play a team on pass_3v2 and classify every pass it kicks.
 
 For each agent (``heuristic``, ``random``) the script plays the given seeds and records, for
 every pass kicked (a ``kick`` event of a robot executing a pass task), the decision that chose it
 (phase, whether it was the selector's pass, its six scores, kick type, receive mode, planned
-duration / speeds) and what the ball and robots did until the pass ended: who touched the ball
-first and when, where, how fast the ball was, where the receiver was when the ball arrived and
-how it faced, when it reached its target. Every pass gets one *class*:
+duration / speeds / preparation time), its INTERCEPTION score re-rated on the world of the frame
+before the kick (``interception_at_kick``, no preparation left), and what the ball and robots did
+until the pass ended: who touched the ball first, when, where and with which profile, how fast
+the ball was, where the receiver was when the ball arrived and how it faced, when it reached its
+target. Every pass gets one *class*:
 
-* ``success`` / ``completed_off_plan`` (received by the intended receiver but off the spec §11
-  target / time window; the stats still count it completed) / ``wrong_receiver``;
-* ``redirect`` (one-touch redirect by the receiver: completed);
-* ``intercepted_keeper`` / ``intercepted_defender`` (first opponent touch), split by whether the
-  ball had touched the receiver before (``..._after_receiver_touch``: a bounce);
-* ``goal`` (the pass went into their goal), ``out`` / ``left_region``, ``timeout`` (the ball
-  stopped with nobody on it), ``episode_end`` (still rolling at the time limit).
+* completed (as ``info["stats"]`` counts them: a teammate other than the kicker gets the ball):
+  ``success`` (the intended receiver), ``wrong_receiver``, ``redirect`` (one-touch by the
+  receiver), ``completed_then_lost``;
+* failed: ``intercepted_keeper`` / ``intercepted_defender`` (first opponent touch; suffix
+  ``_after_receiver_touch`` when the ball bounced off the receiver first), ``goal``, ``out``
+  (ball out of the field or the region), ``timeout`` / ``timeout_after_receiver_touch`` (the
+  ball stopped with nobody on it), ``episode_end`` (still rolling at the time limit: its
+  outcome is unknown, yet the env counts it as a failed attempt).
 
-Only passes the env counts as *completed* (a teammate other than the kicker gets the ball) are
-successes for the pass success rate, exactly as ``info["stats"]`` counts them.
+    .venv/bin/python bench/pass_failures.py --seeds 5000 --episodes 300 --out out/pass_failures.json
 
-    .venv/bin/python bench/pass_failures.py --seeds 5000 --episodes 100 --out out/pass_failures.json
+Prints a table per agent and the rate with a Wilson interval; the raw records go to ``--out``.
+``--markers {none,roles,all}`` flags opponents as reacting during our preparation (see
+:func:`flag_markers`); ``--skill KEY=VALUE`` sets our robots' default ``SkillConfig`` fields
+(A/B of a skill change).
 
-Prints a table per agent (counts and share of attempts) and the rate with a Wilson interval.
-The raw records go to ``--out`` (JSON) for further digging.
+Findings (2026-12-13, seeds 5000-5299): heuristic 0.826 [0.795, 0.853] of 661 passes, random
+0.842 [0.817, 0.864] of 929. 84 % of the heuristic's 115 failures are interceptions by the
+field defender, none by the keeper; the intercepted passes were rated 0.79 when chosen and 0.29
+at the kick 0.1-0.3 s later, because the scripted opponents react during our preparation and
+the rater assumes that only of man-to-man markers, of which the env flags none. With
+``--markers all``: heuristic 0.898 [0.878, 0.916], random 0.859 [0.836, 0.879].
 """
 
 from __future__ import annotations
