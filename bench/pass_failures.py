@@ -384,7 +384,7 @@ def play(
     env = ssl_env.parallel_env("pass_3v2", **overrides)
     flag_markers(env, markers)
     recorder = PassRecorder(env)
-    n_actions = int(env.action_space(env.possible_agents[0]).n)
+    n_actions = int(env.config.n_actions)
     agent: Any = (
         HeuristicAgent.for_env(env) if agent_name == "heuristic" else RandomAgent(n_actions)
     )
