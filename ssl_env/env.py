@@ -977,7 +977,7 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
         sim, _ = self._require()
         region = self.config.region
         assert region is not None
-        x, y = sim.ball_pos
+        x, y = sim.ball_xy()
         m = BALL_RADIUS
         return bool(
             x < region[0] - m or x > region[1] + m or y < region[2] - m or y > region[3] + m
@@ -1328,6 +1328,21 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
 
 
 _WORLD_FIELDS = frozenset(WorldState.__dataclass_fields__)
+_WORLD_ARRAYS = (
+    "ball_pos",
+    "ball_vel",
+    "our_pos",
+    "our_vel",
+    "their_pos",
+    "their_vel",
+    "our_orientation",
+    "their_orientation",
+    "our_angular_vel",
+    "their_angular_vel",
+    "their_markers",
+    "ball_spin",
+)
+"""The ``WorldState`` fields that hold arrays (or ``None``); frozen read-only."""
 
 
 def _trusted_world(values: dict[str, Any]) -> WorldState:
@@ -1339,8 +1354,9 @@ def _trusted_world(values: dict[str, Any]) -> WorldState:
     """
     assert values.keys() == _WORLD_FIELDS
     world = object.__new__(WorldState)
-    for value in values.values():
-        if isinstance(value, np.ndarray):
+    for key in _WORLD_ARRAYS:
+        value = values[key]
+        if value is not None:
             value.setflags(write=False)
     # a frozen dataclass without slots keeps its fields in __dict__
     world.__dict__.update(values)

@@ -1538,6 +1538,11 @@ class Simulation:
         x, y = self._ball.position
         return np.array([x, y])
 
+    def ball_xy(self) -> tuple[float, float]:
+        """The ball position on the ground plane (x, y) [m] as floats (no array)."""
+        x, y = self._ball.position
+        return float(x), float(y)
+
     @property
     def ball_vel(self) -> FloatArray:
         """(2,) horizontal ball velocity [m/s]."""
