@@ -490,7 +490,8 @@ def test_shared_ball_trajectory_is_built_once_per_world() -> None:
 
 @pytest.mark.parametrize("state", [GameState.RUNNING, GameState.STOP, GameState.FREE_KICK_US])
 def test_reachable_area_rules_equal_the_field_predicates(state: GameState) -> None:
-    from heuristics.filters import _path_in_allowed_area
+    # the compiled IsReachable on one-sample paths without robots or ball: the area rules
+    from heuristics._filter_kernels import reachable_kernel
     from heuristics.scenes import random_world
 
     rng = np.random.default_rng(5)
@@ -519,8 +520,15 @@ def test_reachable_area_rules_equal_the_field_predicates(state: GameState) -> No
         expected = fld.rect_with_boundary.with_margin(cfg.reachable_border_margin).contains(pts)
         expected &= ~fld.in_our_penalty_area(pts, cfg.reachable_our_area_margin)
         expected &= ~fld.in_their_penalty_area(pts, margin)
-        got = _path_in_allowed_area(ctx, pts[:, 0].reshape(-1, 1), pts[:, 1].reshape(-1, 1))
-        assert np.array_equal(got[:, 0], expected)
+        k = pts.shape[0]
+        got = np.empty(k, dtype=bool)
+        reachable_kernel(
+            pts[:, :1].copy(), pts[:, 1:].copy(), np.zeros((k, 1)), np.zeros(1), np.zeros(k),
+            np.zeros(k, dtype=np.int64), np.zeros((0, 2)), np.zeros((0, 2)),
+            np.zeros(0, dtype=bool), np.zeros(0, dtype=np.int64), ctx._reachable_bounds,
+            np.array([1e9]), np.array([1e9]), False, np.array([0.18, 1.0, 0.0]), got,
+        )  # fmt: skip
+        assert np.array_equal(got, expected)
 
 
 def test_pen_area_timing_on_the_crossings_alone_equals_all_edges() -> None:
