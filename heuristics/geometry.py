@@ -8,6 +8,7 @@ array of shape ``(...)``. Rectangles are closed (points on the edge are inside).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Any
 
 import numpy as np
@@ -226,22 +227,24 @@ class Field:
         raise ValueError(f"unknown field {name!r}; accepted: 'div_a', 'div_b'")
 
     # ----------------------------------------------------------------- derived shapes
-    @property
+    # (the immutable ones are computed once per field: the pipeline reads them many times per
+    # frame; the array-valued ones stay fresh copies, their callers may write to them)
+    @cached_property
     def half_length(self) -> float:
         """L/2 [m]."""
         return self.length / 2
 
-    @property
+    @cached_property
     def half_width(self) -> float:
         """W/2 [m]."""
         return self.width / 2
 
-    @property
+    @cached_property
     def rect(self) -> Rect:
         """The field (inside the field lines)."""
         return Rect(-self.half_length, self.half_length, -self.half_width, self.half_width)
 
-    @property
+    @cached_property
     def rect_with_boundary(self) -> Rect:
         """The field grown by the boundary width (up to the walls)."""
         return self.rect.with_margin(self.boundary_width)
@@ -268,22 +271,22 @@ class Field:
         hw = self.goal_width / 2
         return np.array([[-self.half_length, -hw], [-self.half_length, hw]])
 
-    @property
+    @cached_property
     def their_penalty_area(self) -> PenaltyArea:
         """Their penalty area (at +x)."""
         return PenaltyArea(self.half_length, self.penalty_area_depth, self.penalty_area_width)
 
-    @property
+    @cached_property
     def our_penalty_area(self) -> PenaltyArea:
         """Our penalty area (at -x)."""
         return PenaltyArea(-self.half_length, self.penalty_area_depth, self.penalty_area_width)
 
-    @property
+    @cached_property
     def our_half(self) -> Rect:
         """x in [-L/2, 0]."""
         return Rect(-self.half_length, 0.0, -self.half_width, self.half_width)
 
-    @property
+    @cached_property
     def their_half(self) -> Rect:
         """x in [0, L/2]."""
         return Rect(0.0, self.half_length, -self.half_width, self.half_width)

@@ -1,5 +1,8 @@
 """Field geometry: dimensions, penalty areas, vectorised membership tests."""
 
+import dataclasses
+import pickle
+
 import numpy as np
 import pytest
 
@@ -97,3 +100,16 @@ def test_bad_input() -> None:
         Field.from_name("div_c")
     with pytest.raises(ValueError, match="shape"):
         Field.div_a().is_inside([1.0, 2.0, 3.0])
+
+
+def test_field_shapes_are_computed_once_and_follow_the_field() -> None:
+    f = Field.div_b()
+    assert f.rect is f.rect and f.their_penalty_area is f.their_penalty_area
+    assert f.rect == Rect(-f.half_length, f.half_length, -f.half_width, f.half_width)
+    g = dataclasses.replace(f, length=f.length + 2.0)
+    assert g.half_length == f.half_length + 1.0 and g.rect.x_max == f.rect.x_max + 1.0
+    assert g.our_penalty_area.goal_x == -g.half_length
+    # the cached values take no part in equality, hashing or pickling
+    assert f == Field.div_b() and hash(f) == hash(Field.div_b())
+    h = pickle.loads(pickle.dumps(f))
+    assert h == f and h.rect_with_boundary == Field.div_b().rect_with_boundary
