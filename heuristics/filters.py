@@ -1,6 +1,6 @@
 """Pass filters (paper §2.2, spec §8): every rejection has a name.
 
-Three kinds of checks, all vectorised:
+Three kinds of checks, each over all targets or passes at once:
 
 * **Point checks** on candidate targets before any pass is built (spec §8.1, in this order; the
   first failing check is recorded): ``inField``, ``NotInPenArea``, ``outsideTheirPenArea``,
@@ -22,6 +22,10 @@ Quirk fixes (spec [QUIRK] markers), each covered by a test:
   misses ranges that cross ±π (option ``FilterConfig.wrap_accessibility_angles``).
 * ``NotReachingOurPenAreaSoon`` uses the chip model for chip passes (the reference times every
   pass with the straight model; option ``FilterConfig.chip_model_for_pen_area_timing``).
+
+Speed: the cheap point checks, ``IsReachable`` and ``NotReachingOurPenAreaSoon`` run as
+compiled per-target loops (:mod:`heuristics._filter_kernels`, numba); the check functions of
+:data:`POINT_CHECKS` stay the plain numpy definitions the kernels are tested against.
 """
 
 from __future__ import annotations

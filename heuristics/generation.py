@@ -24,6 +24,9 @@ variant (random targets failing the cheap point checks are replaced by further d
 
 Quirk fix (spec §7.3 [QUIRK]): the generation-circle horizon ``t`` is clamped at 0 (the
 reference lets it go negative for receivers very close to the kick origin).
+
+Speed: the candidate lists and the kick-origin interception search run as compiled loops
+(:mod:`heuristics._generation_kernels`, numba), tested against the numpy formulations.
 """
 
 from __future__ import annotations

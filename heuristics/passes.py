@@ -22,6 +22,10 @@ of the reference's Brent minimisation; results agree with the spec §6.5 table t
 never undercut the minimum duration. Brent stops a hair below it in two cells of that table,
 which rejects those chips (no slack); ``PassCreationConfig(kick_speed_search="brent")``
 reproduces the table exactly, including those rejections.
+
+Speed: with the closed forms (the default) the batch creators evaluate them per pass in
+compiled loops (:mod:`heuristics._passes_kernels`, numba; same formulas and order of
+operations as the array functions here, which the tests compare them with).
 """
 
 from __future__ import annotations

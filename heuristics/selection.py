@@ -29,6 +29,10 @@ kick origins compare by value (position, shooter, impact time), so the lookup al
 and selection hysteresis is effectively off. Here the previous selected pass is matched by its
 kick origin: it counts as "the old pass" only if its source lies within
 ``kick_origin_match_distance`` of the pass's current source (:func:`hysteresis_mask`).
+
+Speed: :func:`select` runs the phase loop as a compiled kernel over the table encoded as arrays
+once per (config, game state) (:mod:`heuristics._selection_kernels`); the Python loop
+(:meth:`SelectionPhase.admissible` and the pick) is its tested reference.
 """
 
 from __future__ import annotations

@@ -37,7 +37,10 @@ Raters, with ``rate(o)`` the best uncovered-range score from ``o`` (0 if none):
 * FINISHER (§9.7): see :class:`FinisherRater` (an approximation of the release's dribbling
   shape).
 
-Everything is vectorised over passes (origins × robots).
+Everything runs over all passes at once: the obstacles, the uncovered ranges, the finisher
+samples and the redirect scores in compiled per-origin loops
+(:mod:`heuristics.rating._angle_kernels`, numba; the tests compare them with the numpy
+formulation they replaced).
 """
 
 from __future__ import annotations
@@ -567,9 +570,9 @@ def _finisher_samples(batch: PassBatch, ctx: RatingContext) -> _FinisherSamples:
 def _shared_ranges(batch: PassBatch, ctx: RatingContext) -> _SharedRanges:
     """Sources, targets and finisher samples rated in one batched call (cached per batch).
 
-    One :func:`rate_multiple` over all origins instead of one per rater: at tens of passes the
-    cost is the number of numpy calls, not the data. Each origin's row is computed
-    independently, so the results equal separate calls.
+    One :func:`rate_multiple` over all origins instead of one per rater (fewer kernel calls and
+    one obstacle set-up). Each origin's row is computed independently, so the results equal
+    separate calls.
     """
     cache = ctx.cache
     hit = cache.get("goal_ranges")
