@@ -164,13 +164,19 @@ def other_carrier(world: WorldState, tolerance: float = 0.05) -> int | None:
     assert ori is not None
     offset = world.their_limits.center_to_dribbler + BALL_RADIUS
     bx, by = world.ball_pos.tolist()
-    for (px, py), c, s in zip(
-        world.their_pos.tolist(), np.cos(ori).tolist(), np.sin(ori).tolist(), strict=True
+    near: list[tuple[int, float, float]] = []
+    for j, ((px, py), c, s) in enumerate(
+        zip(world.their_pos.tolist(), np.cos(ori).tolist(), np.sin(ori).tolist(), strict=True)
     ):
-        if abs(px + offset * c - bx) < tolerance and abs(py + offset * s - by) < tolerance:
-            break
-    else:
+        # the same operations as kicker_pos(...) - ball_pos, element by element
+        dx, dy = px + offset * c - bx, py + offset * s - by
+        if abs(dx) < tolerance and abs(dy) < tolerance:
+            near.append((j, dx, dy))
+    if not near:
         return None
+    if len(near) == 1:  # every other dribbler is at least ``tolerance`` away: j is the argmin
+        j, dx, dy = near[0]
+        return j if float(np.hypot(dx, dy)) < tolerance else None
     gap = world.kicker_pos(False, BALL_RADIUS) - world.ball_pos
     d = np.hypot(gap[:, 0], gap[:, 1])
     i = int(np.argmin(d))

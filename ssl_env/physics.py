@@ -790,6 +790,15 @@ class Simulation:
         self._col_vel = layout[pymunk.batch.BodyFields.VELOCITY][0]
         self._col_ang = layout[pymunk.batch.BodyFields.ANGLE][0]
         self._col_w = layout[pymunk.batch.BodyFields.ANGULAR_VELOCITY][0]
+        base = self._robot_rows * self._read_stride
+        self._gather = (
+            base[:, None] + (self._col_pos + np.arange(2)),
+            base[:, None] + (self._col_vel + np.arange(2)),
+            base + self._col_ang,
+            base + self._col_w,
+        )
+        """Flat indices into the read-out of robot positions (n, 2), velocities (n, 2),
+        angles (n,) and angular velocities (n,)."""
         wl = pymunk.batch.get_body_layout(_WRITE_FIELDS)
         self._write = np.zeros((self._n_bodies, wl.float_stride))
         self._w_col_vel = wl[pymunk.batch.BodyFields.VELOCITY][0]
@@ -1590,13 +1599,14 @@ class Simulation:
         [rad] in [-pi, pi), angular_vel (n,) [rad/s])``: fresh arrays equal to
         :meth:`robot_pos`, :meth:`robot_vel`, :meth:`robot_orientation` and
         :meth:`robot_angular_vel`, from one read-out (the per-frame snapshot's fast path)."""
-        rows = self._read()[self._robot_rows]
-        p, v = self._col_pos, self._col_vel
-        # contiguous copies, as the per-team read-outs give (compiled kernels downstream)
-        pos = np.ascontiguousarray(rows[:, p : p + 2])
-        vel = np.ascontiguousarray(rows[:, v : v + 2])
-        ang = _wrap(rows[:, self._col_ang])
-        w = np.ascontiguousarray(rows[:, self._col_w])
+        # one gather per quantity from the flat read-out: fresh C-contiguous arrays, like the
+        # per-team read-outs (compiled kernels downstream prefer them)
+        flat = self._read().reshape(-1)
+        pos_at, vel_at, ang_at, w_at = self._gather
+        pos = flat.take(pos_at)
+        vel = flat.take(vel_at)
+        ang = _wrap(flat.take(ang_at))
+        w = flat.take(w_at)
         nb = self.n_blue
         return (
             (pos[:nb], vel[:nb], ang[:nb], w[:nb]),

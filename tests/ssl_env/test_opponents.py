@@ -228,3 +228,43 @@ def test_scripted_teams_play_a_short_game() -> None:
 def test_scripted_teams_play_a_long_game(division: str, n: int) -> None:
     counts = scripted_game(Field.from_name(division), n, 7200, 1)
     assert counts.get("kick", 0) > 10
+
+
+def test_other_carrier_equals_the_array_rule_on_random_worlds() -> None:
+    from heuristics.geometry import BALL_RADIUS
+    from heuristics.world import WorldState
+
+    def reference(world: WorldState, tolerance: float = 0.05) -> int | None:
+        if world.n_theirs == 0 or world.ball_z > 0.05:
+            return None
+        touching = world.kicker_pos(False, BALL_RADIUS)
+        d = np.hypot(*(touching - world.ball_pos).T)
+        i = int(np.argmin(d))
+        return i if d[i] < tolerance else None
+
+    gen = np.random.default_rng(5)
+    field = Field.div_b()
+    hits = 0
+    for trial in range(400):
+        m = int(gen.integers(1, 7))
+        their = gen.uniform(-2.0, 2.0, (m, 2))
+        ori = gen.uniform(-np.pi, np.pi, m)
+        ball = gen.uniform(-2.0, 2.0, 2)
+        if trial % 2:  # put the ball at (or near) one or two dribblers
+            for j in gen.choice(m, size=min(m, 1 + trial % 3 // 2), replace=False):
+                front = 0.0715 + BALL_RADIUS + gen.normal(0.0, 0.03)
+                ball = their[j] + front * np.array([np.cos(ori[j]), np.sin(ori[j])])
+        world = WorldState(
+            field=field,
+            ball_pos=ball,
+            ball_vel=np.zeros(2),
+            our_pos=np.zeros((1, 2)),
+            our_vel=np.zeros((1, 2)),
+            their_pos=their,
+            their_vel=np.zeros((m, 2)),
+            their_orientation=ori,
+        )
+        expected = reference(world)
+        assert other_carrier(world) == expected, trial
+        hits += expected is not None
+    assert hits > 50
