@@ -24,7 +24,8 @@ Quirk fixes (spec [QUIRK] markers), each covered by a test:
   pass with the straight model; option ``FilterConfig.chip_model_for_pen_area_timing``).
 
 Speed: the cheap point checks, ``IsReachable`` and ``NotReachingOurPenAreaSoon`` run as
-compiled per-target loops (:mod:`heuristics._filter_kernels`, numba); the check functions of
+compiled per-target loops (:mod:`heuristics._filter_kernels`, the last one in
+:mod:`heuristics._passes_kernels`; numba); the check functions of
 :data:`POINT_CHECKS` stay the plain numpy definitions the kernels are tested against.
 """
 
@@ -38,7 +39,8 @@ from functools import cached_property
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from heuristics._filter_kernels import cheap_codes_kernel, pen_area_soon_kernel, reachable_kernel
+from heuristics._filter_kernels import cheap_codes_kernel, reachable_kernel
+from heuristics._passes_kernels import pen_area_soon_kernel
 from heuristics.ball import BallParams, ChipBallTrajectory, FlatBallTrajectory
 from heuristics.bang_bang import _rotation_time_trusted, _sync_paths_trusted
 from heuristics.geometry import (
