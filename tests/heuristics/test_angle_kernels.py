@@ -162,3 +162,15 @@ def test_redirect_kernel_matches_numpy_reference() -> None:
             np.testing.assert_allclose(got, ref, rtol=0, atol=ATOL)
             n_positive += int(np.count_nonzero(ref > 0))
     assert n_positive > 0
+
+
+def test_kernel_table_columns_are_the_interception_tables() -> None:
+    # the obstacle kernel reads the fast-robot table of heuristics.rating.interception by
+    # column number; its copies of the column indices must be that module's
+    from heuristics.rating import _angle_kernels as ak
+    from heuristics.rating import interception as ri
+
+    for name in ("_SPEED", "_R_FAST", "_V0", "_VF", "_VB", "_DX", "_DY", "_T1F", "_H1F", "_T12F"):
+        assert getattr(ak, name) == getattr(ri, name), name
+    for name in ("_H3F", "_T3F", "_T1B", "_H1B", "_T12B", "_H3B", "_T3B"):
+        assert getattr(ak, name) == getattr(ri, name), name
