@@ -113,7 +113,15 @@ Arguments
 ``"human"``; ``**overrides``: any :class:`~ssl_env.scenarios.ScenarioConfig` field (e.g.
 ``decision="fixed"``, ``max_episode_time=5.0``, ``n_candidates=6``,
 ``reward={"time_held": 0.1}``, ``pipeline="release"``, ``dynamic_scoring=False``,
-``persist_statistics=True``). Unknown names raise ``ValueError`` listing the accepted ones.
+``persist_statistics=True``, ``opponent_markers="none"``). Unknown names raise ``ValueError``
+listing the accepted ones.
+
+``opponent_markers`` (``"reacting"`` default, ``"none"``, ``"all"``) says which opponents the
+pipeline's interception rater treats as man-to-man markers, i.e. as moving during the preparation
+time before our kick (spec §9.3). By default these are the opponents playing a profile that
+re-plans every frame (interceptor, marker, zone; not passive, not the keeper), standing in for the
+TIGERs opponent classifier that the spec leaves out; ``"none"`` is the spec's rater with an empty
+classifier, which over-rates passes against reacting defenders.
 
 Observation noise and latency (overrides; default 0 = the exact, current state):
 
@@ -184,6 +192,10 @@ Version history
 * v0 (vision): observation noise and latency overrides ``obs_noise_position``,
   ``obs_noise_velocity``, ``obs_noise_angle``, ``obs_latency`` (default 0: unchanged); the
   stage ``tracking`` in ``env.profile``; ``env.clock`` selects the profile's clock.
+* v0 (markers): ``opponent_markers`` override, default ``"reacting"``: interceptor, marker and
+  zone opponents are man-to-man markers for the interception rating (before: nobody). On
+  pass_3v2 the heuristic's passes lost 0.13 of their interception score between decision and
+  kick; with the markers they do not (``bench/pass_failures.py``).
 """
 
 from __future__ import annotations
@@ -235,7 +247,7 @@ from ssl_env.opponents import OpponentTeam
 from ssl_env.physics import Event, PhysicsConfig, Simulation
 from ssl_env.rewards import StepTally, reward_from_tally
 from ssl_env.rules import Referee, RulesConfig, Stage
-from ssl_env.scenarios import ScenarioConfig, make_config, sample_start
+from ssl_env.scenarios import REACTING_PROFILES, ScenarioConfig, make_config, sample_start
 
 if TYPE_CHECKING:
     from heuristics.pipeline import PipelineOutput
@@ -387,6 +399,16 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
             yellow_keeper=self._yellow_keeper,
         )
         self._opponents = OpponentTeam(start.roles, keeper=self._yellow_keeper)
+        mode = cfg.opponent_markers
+        markers = np.array(
+            [
+                mode == "all" or (mode == "reacting" and r in REACTING_PROFILES)
+                for r in self._opponents.roles
+            ],
+            dtype=bool,
+        )
+        markers.setflags(write=False)
+        self._their_markers = markers
         self._sim.reset(
             start.ball_pos,
             start.blue_pos,
@@ -655,6 +677,7 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
                 self._blue_keeper,
                 self._yellow_keeper,
                 rng=self._rng,
+                their_markers=self._their_markers,
             )
         return self._observed
 
@@ -1369,10 +1392,12 @@ def blue_world(
     our_keeper: int | None,
     their_keeper: int | None,
     rng: np.random.Generator | None = None,
+    their_markers: NDArray[np.bool_] | None = None,
 ) -> WorldState:
     """``sim.world_state("blue", ..., rng=rng)``; without observation noise and latency
     (``PhysicsConfig.obs_*``) the same snapshot built without re-validation. ``rng`` draws the
-    noise (required with noise)."""
+    noise (required with noise); ``their_markers`` (m,) flags the opponents the pipeline treats
+    as man-to-man markers (default none)."""
     cfg = sim.config
     if (
         cfg.obs_pos_noise
@@ -1380,9 +1405,12 @@ def blue_world(
         or cfg.obs_orientation_noise
         or (cfg.obs_latency_frames)
     ):
-        return sim.world_state(
+        noisy = sim.world_state(
             "blue", game_state, our_keeper=our_keeper, their_keeper=their_keeper, rng=rng
         )
+        if their_markers is not None:
+            noisy.__dict__["their_markers"] = their_markers  # validated shape: set in reset
+        return noisy
     ball3, vel3 = sim.ball_pos3, sim.ball_vel3
     holder = sim.possession
     (our_pos, our_vel, our_ori, our_w), (their_pos, their_vel, their_ori, their_w) = (
@@ -1411,7 +1439,9 @@ def blue_world(
             "our_limits": cfg.blue_limits,
             "their_limits": cfg.yellow_limits,
             "ball_handler": holder[1] if holder is not None and holder[0] == "blue" else None,
-            "their_markers": np.zeros(n_yellow, dtype=bool),
+            "their_markers": (
+                np.zeros(n_yellow, dtype=bool) if their_markers is None else their_markers
+            ),
             "ball_spin": sim.ball_spin / cfg.ball.radius,
         }
     )

@@ -41,6 +41,14 @@ pass_3v2); with it holding for a whole episode costs -1 as well."""
 
 STATISTICS_SOURCES = ("tracker", "ground_truth")
 
+OPPONENT_MARKER_MODES = ("reacting", "none", "all")
+"""Accepted values of :attr:`ScenarioConfig.opponent_markers`."""
+
+REACTING_PROFILES = frozenset({"interceptor", "marker", "zone"})
+"""Scripted profiles that re-plan every frame from the ball and our robots, so they also move
+during the preparation time before our kick (a passive opponent and the keeper on its arc do
+not chase our receivers)."""
+
 MAX_OBS_NOISE_POSITION = 0.5
 """Largest accepted ``obs_noise_position`` [m] (SSL vision errs by millimetres to centimetres)."""
 MAX_OBS_NOISE_VELOCITY = 5.0
@@ -154,6 +162,15 @@ class ScenarioConfig:
             phases), ``"release"`` (the release's phase table), a
             ``heuristics.pipeline.PipelineConfig`` or a mapping of overrides for
             ``PipelineConfig.from_dict``.
+        opponent_markers: which opponents the pipeline's interception rater treats as
+            man-to-man markers (spec §9.3: a marker reacts during our preparation time, other
+            opponents are assumed to keep their velocity until the kick). ``"reacting"``
+            (default): the opponents whose profile is in :data:`REACTING_PROFILES`, a stand-in
+            for the TIGERs opponent classifier (which the spec leaves unspecified) that knows
+            the scripted profiles; ``"none"``: nobody (the spec's rater with an empty
+            classifier); ``"all"``: every opponent. Measured on pass_3v2 (300 seeds,
+            ``bench/pass_failures.py``): with ``"none"`` the rating of the passes the
+            defender intercepts fell from 0.79 at the decision to 0.29 at the kick.
         obs_noise_position: standard deviation [m] of the Gaussian noise on every observed
             robot and ball position (x and y independently; 0 = exact), at most
             :data:`MAX_OBS_NOISE_POSITION`.
@@ -196,6 +213,7 @@ class ScenarioConfig:
     dynamic_scoring: bool = True
     persist_statistics: bool = False
     statistics_source: str = "tracker"
+    opponent_markers: str = "reacting"
     pipeline: Any = "paper"
     obs_noise_position: float = 0.0
     obs_noise_velocity: float = 0.0
@@ -257,6 +275,11 @@ class ScenarioConfig:
             raise ValueError(
                 f"statistics_source must be one of {STATISTICS_SOURCES}, "
                 f"got {self.statistics_source!r}"
+            )
+        if self.opponent_markers not in OPPONENT_MARKER_MODES:
+            raise ValueError(
+                f"opponent_markers must be one of {OPPONENT_MARKER_MODES}, "
+                f"got {self.opponent_markers!r}"
             )
         for key, high, unit in (
             ("obs_noise_position", MAX_OBS_NOISE_POSITION, "m"),
@@ -708,7 +731,9 @@ __all__ = [
     "MAX_OBS_NOISE_ANGLE",
     "MAX_OBS_NOISE_POSITION",
     "MAX_OBS_NOISE_VELOCITY",
+    "OPPONENT_MARKER_MODES",
     "OPPONENT_PROFILES",
+    "REACTING_PROFILES",
     "SCENARIOS",
     "RewardWeights",
     "ScenarioConfig",
