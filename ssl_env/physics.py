@@ -611,6 +611,11 @@ class Simulation:
         self._alpha = np.array([x.acc_max_w for x in lim], dtype=np.float64)
         self._front = np.array([x.center_to_dribbler for x in lim], dtype=np.float64)
         self._half_chord = np.sqrt(np.maximum(cfg.robot_radius**2 - self._front**2, 0.0))
+        reach = self._front + cfg.ball.radius + cfg.dribbler_width
+        # (with a relative margin far above rounding, so the bound never cuts off a real case)
+        self._dribbler_reach2 = float(np.max(reach**2 + self._half_chord**2, initial=0.0)) * (
+            1.0 + 1e-6
+        )
         for team_limits in (cfg.blue_limits, cfg.yellow_limits):
             if not 0 < team_limits.center_to_dribbler < cfg.robot_radius:
                 raise ValueError("center_to_dribbler must be in (0, robot_radius)")
@@ -1442,6 +1447,14 @@ class Simulation:
         if not wants.any():
             return
         bx, by = self._ball.position
+        # A ball at a dribbler is within sqrt(reach² + half chord²) of the robot's centre; most
+        # frames no robot is that close, which a scalar pass settles before the array test.
+        near_any = self._dribbler_reach2
+        for px, py in pos.tolist():
+            if (bx - px) * (bx - px) + (by - py) * (by - py) <= near_any:
+                break
+        else:
+            return
         dx, dy = bx - pos[:, 0], by - pos[:, 1]
         c, s = np.cos(ang), np.sin(ang)
         lx = dx * c + dy * s
