@@ -19,13 +19,18 @@ name                           definition                                       
 =============================  ========================================================  ========
 ``goals_per_episode``          goals we scored per episode                                t
 ``pass_attempts_per_episode``  passes we kicked per episode                               t
-``pass_success_rate``          completed passes / attempted passes, pooled over episodes  Wilson
+``pass_success_rate``          completed passes / finished passes, pooled over episodes   Wilson
 ``interceptions_per_episode``  our passes the opponents intercepted, per episode          t
 ``ball_out_rate``              fraction of episodes in which the ball went out            Wilson
 ``possession_time``            time [s] our team held the ball per episode                t
 ``return``                     episode return (team reward, mean over our agents)         t
 ``episode_length``             episode duration [s] (or decision steps without a clock)   t
 =============================  ========================================================  ========
+
+A finished pass is an attempted one whose outcome is known: a pass still rolling when an episode
+is truncated at its time limit (``pass_unfinished`` in the episode record) is neither completed
+nor failed, so it is left out of the success rate (before this, it counted as a failure, which
+cost the heuristic about 2 points on pass_3v2).
 
 Comparisons: per-episode metrics by a paired t interval of the per-episode differences; the
 pass success rate by a paired bootstrap of the pooled ratio (episodes resampled jointly, drawn
@@ -138,7 +143,22 @@ def episode_record(result: Any, seed: int | None, dt: float | None = None) -> di
     for name, key in STATS_FIELDS.items():
         value = _num(counters.get(key, 0.0))
         record[name] = value if name == "possession_time" else round(value)
+    record["pass_unfinished"] = 0
+    if record["truncated"]:
+        # every pass that ended is one ground-truth pass event; the rest were still rolling
+        ended = sum(
+            len(info.get("pass_events", ()))
+            for step_infos in result.infos
+            if step_infos
+            for info in (next(iter(step_infos.values())),)
+        )
+        record["pass_unfinished"] = max(0, record["pass_attempts"] - ended)
     return record
+
+
+def _finished(record: Mapping[str, Any]) -> int:
+    """Passes of an episode with a known outcome (attempted minus still rolling at truncation)."""
+    return int(record["pass_attempts"]) - int(record.get("pass_unfinished", 0))
 
 
 def aggregate(records: Sequence[Mapping[str, Any]], confidence: float = 0.95) -> dict[str, Any]:
@@ -146,7 +166,7 @@ def aggregate(records: Sequence[Mapping[str, Any]], confidence: float = 0.95) ->
     out: dict[str, stats.Summary] = {}
     for name, key in _PER_EPISODE.items():
         out[name] = stats.t_interval([float(r[key]) for r in records], confidence)
-    attempts = sum(int(r["pass_attempts"]) for r in records)
+    attempts = sum(_finished(r) for r in records)
     completions = sum(int(r["pass_completions"]) for r in records)
     out["pass_success_rate"] = stats.wilson_interval(
         min(completions, attempts), attempts, confidence
@@ -176,9 +196,9 @@ def compare(
         if metric == "pass_success_rate":
             cmp = stats.paired_ratio_difference(
                 [r["pass_completions"] for r in rec_a],
-                [r["pass_attempts"] for r in rec_a],
+                [_finished(r) for r in rec_a],
                 [r["pass_completions"] for r in rec_b],
-                [r["pass_attempts"] for r in rec_b],
+                [_finished(r) for r in rec_b],
                 rng,
                 metric=metric,
                 a=name_a,

@@ -62,6 +62,31 @@ def test_episode_record_reads_the_env_counters() -> None:
     assert rec["return"] == 1.0 and rec["terminated"] and not rec["truncated"]
 
 
+def test_a_pass_still_rolling_at_the_time_limit_is_unfinished_not_failed() -> None:
+    stats = {"passes_attempted": 3.0, "passes_completed": 1.0}
+    events = [{"outcome": "completed"}]
+    infos = [
+        {"blue_0": {"stats": dict.fromkeys(stats, 0.0), "time": 0.0, "pass_events": []}},
+        {"blue_0": {"stats": stats, "time": 9.0, "pass_events": events}},
+        {
+            "blue_0": {
+                "stats": stats,
+                "time": 20.0,
+                "end_reason": "time_limit",
+                "pass_events": events,
+            }
+        },
+    ]
+    truncated = evaluate.episode_record(EpisodeResult({"blue_0": 0.0}, 2, False, True, infos), 1)
+    # 3 kicked, 2 ended (one per step above): 1 still rolling
+    assert truncated["pass_unfinished"] == 1
+    m = evaluate.aggregate([truncated])
+    assert m["pass_success_rate"].n == 2 and m["pass_success_rate"].mean == pytest.approx(0.5)
+    ended = evaluate.episode_record(EpisodeResult({"blue_0": 0.0}, 2, True, False, infos), 1)
+    assert ended["pass_unfinished"] == 0  # a terminated episode leaves no pass open
+    assert evaluate.aggregate([ended])["pass_success_rate"].n == 3
+
+
 def test_aggregate_and_compare() -> None:
     rng = np.random.default_rng(0)
     a = _records(rng, 60, 0.9, 1.0)
