@@ -611,6 +611,8 @@ class Simulation:
         self._alpha = np.array([x.acc_max_w for x in lim], dtype=np.float64)
         self._front = np.array([x.center_to_dribbler for x in lim], dtype=np.float64)
         self._half_chord = np.sqrt(np.maximum(cfg.robot_radius**2 - self._front**2, 0.0))
+        self._hold_offset = [float(f) + cfg.ball.radius + _HOLD_GAP for f in self._front]
+        """Distance robot centre -> centre of the held ball [m], per robot."""
         reach = self._front + cfg.ball.radius + cfg.dribbler_width
         # (with a relative margin far above rounding, so the bound never cuts off a real case)
         self._dribbler_reach2 = float(np.max(reach**2 + self._half_chord**2, initial=0.0)) * (
@@ -1228,14 +1230,18 @@ class Simulation:
 
     def _hold(self, g: int) -> bool:
         """Put the ball at robot ``g``'s dribbler, moving with it; False if that is in a wall."""
-        bx, by, c, s = self._dribbler_point(g, _HOLD_GAP)
+        # (every substep while the ball is held: _dribbler_point inlined, the offset cached)
+        body = self._robots[g]
+        px, py = body.position
+        a = body.angle
+        c, s = math.cos(a), math.sin(a)
+        off = self._hold_offset[g]
+        bx, by = px + c * off, py + s * off
         # other robots are checked once a frame: a held ball pushes them away like the robot
         if not self._room_for_ball(bx, by, robots=self._substep_time == self._time):
             return False
-        body = self._robots[g]
         vx, vy = body.velocity
         w = body.angular_velocity
-        off = float(self._front[g]) + self.config.ball.radius + _HOLD_GAP
         v = (vx - w * off * s, vy + w * off * c)
         self._ball.position = (bx, by)
         self._ball.velocity = v
