@@ -82,7 +82,6 @@ worlds); the first call of a process loads them from numba's on-disk cache.
 from __future__ import annotations
 
 import enum
-from collections.abc import Mapping
 from dataclasses import dataclass
 from functools import cached_property, lru_cache
 from typing import TYPE_CHECKING
@@ -112,10 +111,6 @@ _ROLLING_TOL = 1e-5
 _PRUNE_MIN_JOBS = 400
 """Jobs from which on the kernel prunes by the pass upper bound (changes no result; with fewer
 jobs it cost the former numpy version more than it saved, and it keeps the results identical)."""
-_ONE_TAKE_MAX = 2048
-"""No longer used here (the compiled kernel gathers per job); kept, with :func:`_fast_radius_rows`
-and :attr:`InterceptionBots.table_t`, because ``tests/heuristics/test_rating_small_batch.py``
-(not this module's file) still patches it. Remove together with those tests."""
 _COUNT_BROADCAST_MAX = 8192
 """Up to this many (time, segment) pairs :func:`_count_reached` compares in one broadcast."""
 
@@ -353,12 +348,6 @@ class InterceptionBots:
         )
 
     @cached_property
-    def table_t(self) -> FloatArray:
-        """``table`` transposed, (22, k) contiguous rows (the job tables are built by rows)."""
-        result: FloatArray = np.ascontiguousarray(self.table.T)
-        return result
-
-    @cached_property
     def min_cruise_end(self) -> float:
         """Earliest time [s] at which a fast robot's final braking phase starts."""
         if len(self) == 0:
@@ -410,20 +399,6 @@ def _fast_radius(table: FloatArray, rows: IntArray, t_h: FloatArray) -> FloatArr
     f = tau * (v0 + col(_H1F) * tau) + vf * np.maximum(tm - t1f, 0.0)
     tau = np.minimum(tm, t1b)
     b = tau * (v0 + col(_H1B) * tau) - vb * np.maximum(tm - t1b, 0.0)
-    result: FloatArray = 0.5 * (f - b)
-    return result
-
-
-def _fast_radius_rows(q: Mapping[int, FloatArray] | FloatArray, t_h: FloatArray) -> FloatArray:
-    """:func:`_fast_radius` on gathered rows ``q`` (C, E) of the transposed table, or a mapping
-    of the rows used (same values)."""
-    tm = np.maximum(t_h - q[_R_FAST], 0.0)
-    v0, vf, vb = q[_V0], q[_VF], q[_VB]
-    t1f, t1b = q[_T1F], q[_T1B]
-    tau = np.minimum(tm, t1f)
-    f = tau * (v0 + q[_H1F] * tau) + vf * np.maximum(tm - t1f, 0.0)
-    tau = np.minimum(tm, t1b)
-    b = tau * (v0 + q[_H1B] * tau) - vb * np.maximum(tm - t1b, 0.0)
     result: FloatArray = 0.5 * (f - b)
     return result
 

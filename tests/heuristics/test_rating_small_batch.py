@@ -22,17 +22,6 @@ def _bots(rng: np.random.Generator, k: int) -> itc.InterceptionBots:
     )
 
 
-def test_fast_radius_on_gathered_rows_equals_fast_radius() -> None:
-    rng = np.random.default_rng(3)
-    bots = _bots(rng, 9)
-    rows = rng.integers(0, 9, 40)
-    th = rng.uniform(0.0, 1.5, 40)
-    q = np.take(bots.table_t, rows, axis=1)
-    expected = itc._fast_radius(bots.table, rows, th)
-    assert np.any(expected > 0)
-    np.testing.assert_array_equal(itc._fast_radius_rows(q, th), expected)
-
-
 @pytest.mark.parametrize("shape", [(5, 7), (3, 1), (4, 30), (0, 4)])
 def test_count_reached_broadcast_equals_the_segment_loop(
     shape: tuple[int, ...], monkeypatch: pytest.MonkeyPatch
@@ -116,19 +105,3 @@ def test_rate_all_names_the_bad_field_of_a_batch(key: str, value: float, col: in
     bad = dataclasses.replace(batch, **{key: arr})
     with pytest.raises(ValueError, match=f"batch.{key}"):
         rate_all(bad, ctx)
-
-
-@pytest.mark.parametrize("seed", [7, 8])
-def test_small_and_large_batch_gathers_give_the_same_scores(
-    seed: int, monkeypatch: pytest.MonkeyPatch
-) -> None:
-    from heuristics.rating import RatingContext
-    from tests.heuristics.test_rating_support import random_passes
-
-    world, batch = random_passes(np.random.default_rng(seed), 40)
-    ctx = RatingContext.build(world)
-    small = itc.interception_scores(batch, ctx)
-    assert np.any((small > 0) & (small < 1))
-    monkeypatch.setattr(itc, "_ONE_TAKE_MAX", -1)
-    monkeypatch.setattr(itc, "_COUNT_BROADCAST_MAX", -1)
-    np.testing.assert_array_equal(itc.interception_scores(batch, ctx), small)
