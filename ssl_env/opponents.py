@@ -244,24 +244,28 @@ def zone(world: WorldState, robot: int, ctx: TeamContext, rng: np.random.Generat
     """Stands on the line from its own goal centre to the ball, at its zone's distance from the
     goal (never beyond the ball); intercepts a rolling ball passing close by."""
     cfg = ctx.config
-    own_goal = world.field.our_goal_center
-    ball = world.ball_pos
+    # (every frame: plain floats, the same operations as on the 2-vectors)
+    goal_x = -world.field.half_length  # our goal centre (goal_x, 0)
+    bx, by = world.ball_pos.tolist()
     k = ctx.zone_index.get(robot, 0)
     distances = cfg.zone_distances
     dist = distances[k % len(distances)]
-    to_ball = ball - own_goal
-    span = float(np.hypot(*to_ball))
+    tx, ty = bx - goal_x, by - 0.0
+    span = float(np.hypot(tx, ty))
     dist = min(dist, max(span - 0.5, 0.0))
-    spot = own_goal + _unit(to_ball) * dist
+    ux, uy = (tx / span, ty / span) if span > 1e-9 else (1.0, 0.0)
+    sx, sy = goal_x + ux * dist, 0.0 + uy * dist
     lap = k // len(distances)
     if lap:
-        side = np.array([-to_ball[1], to_ball[0]]) / max(span, 1e-9)
-        spot = spot + side * 0.4 * (lap if lap % 2 else -lap)
+        scale = max(span, 1e-9)
+        turns = lap if lap % 2 else -lap
+        sx, sy = sx + -ty / scale * 0.4 * turns, sy + tx / scale * 0.4 * turns
     if _rolling(world, ctx) and _ball_passes_near(
         world, world.our_pos[robot], cfg.zone_lane_radius
     ):
         return skills.intercept_ball(world, robot, config=cfg.skills)
-    return skills.move_to(world, robot, spot, _angle(ball - spot), config=cfg.skills)
+    angle = math.atan2(by - sy, bx - sx)
+    return skills.move_to(world, robot, (sx, sy), angle, config=cfg.skills)
 
 
 def keeper(
@@ -272,24 +276,31 @@ def keeper(
     inside its own penalty area."""
     cfg = ctx.config
     f = world.field
-    goal = f.our_goal_center
+    # (every frame: plain floats, the same operations as on the 2-vectors)
+    goal_x = -f.half_length  # our goal centre (goal_x, 0)
     ball = world.ball_pos
-    x_line = goal[0] + ROBOT_RADIUS + 0.05
-    if _rolling(world, ctx) and world.ball_vel[0] < 0:
-        t = (x_line - ball[0]) / world.ball_vel[0]
-        y = ball[1] + world.ball_vel[1] * t
-        if t > 0 and abs(y) < f.goal_width / 2 + 0.3:
+    bx, by = ball.tolist()
+    vx, vy = world.ball_vel.tolist()
+    x_line = goal_x + ROBOT_RADIUS + 0.05
+    rolling = _rolling(world, ctx)
+    if rolling and vx < 0:
+        t = (x_line - bx) / vx
+        y = by + vy * t
+        half_goal = f.goal_width / 2
+        if t > 0 and abs(y) < half_goal + 0.3:
             heading = _unit(world.ball_vel)
-            spot = np.array([x_line, float(np.clip(y, -f.goal_width / 2, f.goal_width / 2))])
+            spot = (x_line, min(max(y, -half_goal), half_goal))
             return skills.move_to(
                 world, robot, spot, _angle(-heading), dribble=True, config=cfg.skills
             )
-    if not _rolling(world, ctx) and ctx.carrier is None and f.in_our_penalty_area(ball).item():
+    if not rolling and ctx.carrier is None and f.in_our_penalty_area(ball).item():
         return skills.intercept_ball(world, robot, config=cfg.skills)
-    direction = _unit(ball - goal)
-    spot = goal + direction * cfg.keeper_radius
-    spot[0] = max(spot[0], x_line)
-    return skills.move_to(world, robot, spot, _angle(ball - spot), config=cfg.skills)
+    dx, dy = bx - goal_x, by - 0.0
+    norm = float(np.hypot(dx, dy))
+    ux, uy = (dx / norm, dy / norm) if norm > 1e-9 else (1.0, 0.0)
+    sx, sy = goal_x + ux * cfg.keeper_radius, 0.0 + uy * cfg.keeper_radius
+    sx = max(sx, x_line)
+    return skills.move_to(world, robot, (sx, sy), math.atan2(by - sy, bx - sx), config=cfg.skills)
 
 
 PROFILE_FUNCTIONS: Mapping[str, Profile] = {
