@@ -1411,7 +1411,7 @@ def blue_world(
         if their_markers is not None:
             noisy.__dict__["their_markers"] = their_markers  # validated shape: set in reset
         return noisy
-    ball3, vel3 = sim.ball_pos3, sim.ball_vel3
+    ball_pos, ball_vel, ball_z, ball_vel_z, spin = sim.ball_arrays()
     holder = sim.possession
     (our_pos, our_vel, our_ori, our_w), (their_pos, their_vel, their_ori, their_w) = (
         sim.team_arrays()
@@ -1420,8 +1420,8 @@ def blue_world(
     return _trusted_world(
         {
             "field": sim.field,
-            "ball_pos": ball3[:2].copy(),
-            "ball_vel": vel3[:2].copy(),
+            "ball_pos": ball_pos,
+            "ball_vel": ball_vel,
             "our_pos": our_pos,
             "our_vel": our_vel,
             "their_pos": their_pos,
@@ -1431,8 +1431,8 @@ def blue_world(
             "our_keeper": our_keeper if n_blue else None,
             "their_keeper": their_keeper if n_yellow else None,
             "game_state": game_state,
-            "ball_z": float(ball3[2]),
-            "ball_vel_z": float(vel3[2]),
+            "ball_z": ball_z,
+            "ball_vel_z": ball_vel_z,
             "time": float(sim.time),
             "our_angular_vel": our_w,
             "their_angular_vel": their_w,
@@ -1442,7 +1442,7 @@ def blue_world(
             "their_markers": (
                 np.zeros(n_yellow, dtype=bool) if their_markers is None else their_markers
             ),
-            "ball_spin": sim.ball_spin / cfg.ball.radius,
+            "ball_spin": spin / cfg.ball.radius,
         }
     )
 
@@ -1453,11 +1453,11 @@ def mirrored_world(
     """``world`` seen by the other team (``WorldState.mirrored``) without re-validation: point
     reflection, orientation + π."""
 
-    def turned(a: NDArray[np.float64] | None) -> NDArray[np.float64]:
-        assert a is not None
-        out: NDArray[np.float64] = np.mod(a + 2 * np.pi, 2 * np.pi) - np.pi
-        return out
-
+    assert world.our_orientation is not None and world.their_orientation is not None
+    # both teams' orientations + π in one pass (elementwise, the same values)
+    both = np.concatenate([world.their_orientation, world.our_orientation])
+    turned: NDArray[np.float64] = np.mod(both + 2 * np.pi, 2 * np.pi) - np.pi
+    m = world.n_theirs
     return _trusted_world(
         {
             "field": world.field,
@@ -1467,8 +1467,8 @@ def mirrored_world(
             "our_vel": -world.their_vel,
             "their_pos": -world.our_pos,
             "their_vel": -world.our_vel,
-            "our_orientation": turned(world.their_orientation),
-            "their_orientation": turned(world.our_orientation),
+            "our_orientation": turned[:m],
+            "their_orientation": turned[m:],
             "our_keeper": world.their_keeper,
             "their_keeper": world.our_keeper,
             "game_state": game_state,

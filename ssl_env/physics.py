@@ -1566,6 +1566,20 @@ class Simulation:
         x, y = self._ball.position
         return np.array([x, y])
 
+    def ball_arrays(self) -> tuple[FloatArray, FloatArray, float, float, FloatArray]:
+        """``(pos (2,) [m], vel (2,) [m/s], z [m], vz [m/s], spin (2,) [m/s])``: the ball's
+        ground-plane position, velocity, height, vertical speed and rolling-equivalent spin
+        (fresh arrays, equal to ``ball_pos``, ``ball_vel``, ``ball_pos3[2]``,
+        ``ball_vel3[2]``, ``ball_spin``)."""
+        x, y = self._ball.position
+        return (
+            np.array([x, y]),
+            np.array(self._bv),
+            float(self._z),
+            float(self._vz),
+            np.array(self._spin),
+        )
+
     def ball_xy(self) -> tuple[float, float]:
         """The ball position on the ground plane (x, y) [m] as floats (no array)."""
         x, y = self._ball.position
