@@ -37,6 +37,7 @@ SCORE_HIGH = 2.0
 """Upper bound of a rating score (hysteresis may push scores above 1, spec §9.8)."""
 
 GAME_STATES = tuple(GameState)
+GAME_STATE_INDEX = {state: i for i, state in enumerate(GAME_STATES)}
 N_RATINGS = 6
 
 
@@ -149,6 +150,13 @@ class ObservationLayout:
         n = self.n_blue
         return np.array([[j for j in range(n) if j != i] for i in range(n)], dtype=np.int64)
 
+    @cached_property
+    def teammate_columns(self) -> NDArray[np.int64]:
+        """(6,) columns of the ``self`` block a teammate entry repeats: x, y, vx, vy, has ball,
+        is keeper."""
+        a = self.offsets["self"].start
+        return np.array([a, a + 1, a + 2, a + 3, a + 6, a + 7], dtype=np.int64)
+
     def slot_view(self, vector: NDArray[np.float32]) -> NDArray[np.float32]:
         """(K, 15) view of the slot block of a single observation vector."""
         return vector[self.offsets["slots"]].reshape(self.k, self.SLOT_WIDTH)
@@ -158,11 +166,13 @@ class ObservationLayout:
         low, high = self.bounds
         return spaces.Box(low=low, high=high, dtype=np.float32)
 
-    @property
+    @cached_property
     def position_scale(self) -> FloatArray:
-        """(2,) half extents up to the walls [m]."""
+        """(2,) half extents up to the walls [m] (read-only)."""
         rect = self.field.rect_with_boundary
-        return np.array([rect.x_max, rect.y_max])
+        scale = np.array([rect.x_max, rect.y_max])
+        scale.setflags(write=False)
+        return scale
 
 
 @dataclass(frozen=True, eq=False)
@@ -240,69 +250,54 @@ def build_observations(
     """
     n, m = layout.n_blue, layout.n_yellow
     scale = layout.position_scale
+    off = layout.offsets
     obs = np.zeros((n, layout.size), dtype=np.float64)
-
-    pos = view.our_pos / scale
-    vel = view.our_vel / SPEED_SCALE
-    keeper = np.zeros(n)
+    # written block by block into the one array (the values of the per-block stacks before)
+    a = off["self"].start
+    obs[:, a : a + 2] = view.our_pos / scale
+    obs[:, a + 2 : a + 4] = view.our_vel / SPEED_SCALE
+    obs[:, a + 4] = np.cos(view.our_orientation)
+    obs[:, a + 5] = np.sin(view.our_orientation)
+    obs[:, a + 6] = view.our_has_ball
     if view.our_keeper >= 0:
-        keeper[view.our_keeper] = 1.0
-    receiver = np.zeros(n)
+        obs[view.our_keeper, a + 7] = 1.0
     if view.receiver >= 0:
-        receiver[view.receiver] = 1.0
-    has_ball = view.our_has_ball.astype(np.float64)
-    per_robot = np.column_stack(
-        [
-            pos,
-            vel,
-            np.cos(view.our_orientation),
-            np.sin(view.our_orientation),
-            has_ball,
-            keeper,
-            receiver,
-        ]
-    )  # (n, 9)
-    obs[:, layout.offsets["self"]] = per_robot
+        obs[view.receiver, a + 8] = 1.0
 
-    ball = np.concatenate(
-        [
-            view.ball_pos / scale,
-            view.ball_vel / SPEED_SCALE,
-            [view.ball_z / HEIGHT_SCALE, view.ball_vel_z / SPEED_SCALE],
-        ]
-    )
-    obs[:, layout.offsets["ball"]] = ball
+    b = off["ball"].start
+    obs[:, b : b + 2] = view.ball_pos / scale
+    obs[:, b + 2 : b + 4] = view.ball_vel / SPEED_SCALE
+    obs[:, b + 4] = view.ball_z / HEIGHT_SCALE
+    obs[:, b + 5] = view.ball_vel_z / SPEED_SCALE
 
     if n > 1:
-        mate_rows = np.column_stack([pos, vel, has_ball, keeper])  # (n, 6)
-        obs[:, layout.offsets["teammates"]] = mate_rows[layout.teammate_index].reshape(n, -1)
+        mate_rows = obs[:, layout.teammate_columns]  # x, y, vx, vy, has ball, keeper (n, 6)
+        obs[:, off["teammates"]] = mate_rows[layout.teammate_index].reshape(n, -1)
 
     if m > 0:
-        their_keeper = np.zeros(m)
+        opp = np.zeros((m, 5))
+        opp[:, :2] = view.their_pos / scale
+        opp[:, 2:4] = view.their_vel / SPEED_SCALE
         if view.their_keeper >= 0:
-            their_keeper[view.their_keeper] = 1.0
-        opp = np.column_stack(
-            [view.their_pos / scale, view.their_vel / SPEED_SCALE, their_keeper]
-        ).reshape(-1)
-        obs[:, layout.offsets["opponents"]] = opp
+            opp[view.their_keeper, 4] = 1.0
+        obs[:, off["opponents"]] = opp.reshape(-1)
 
-    game = np.zeros(len(GAME_STATES) + 4)
-    game[GAME_STATES.index(view.game_state)] = 1.0
-    game[len(GAME_STATES) + view.possession] = 1.0
-    game[-1] = view.time_left
-    obs[:, layout.offsets["game"]] = game
+    g = off["game"].start
+    obs[:, g + GAME_STATE_INDEX[view.game_state]] = 1.0
+    obs[:, g + len(GAME_STATES) + view.possession] = 1.0
+    obs[:, g + len(GAME_STATES) + 3] = view.time_left
 
-    shoot_sl = layout.offsets["shoot"]
-    shoot_valid = np.array([float(s.shoot_valid) for s in slots])
-    obs[:, shoot_sl.start] = shoot_valid
-    obs[:, shoot_sl.start + 1] = view.shoot_score
-    obs[:, shoot_sl.start + 2] = view.shoot_target_y / scale[1]
+    shoot = off["shoot"].start
+    obs[:, shoot] = [float(s.shoot_valid) for s in slots]
+    obs[:, shoot + 1] = view.shoot_score
+    obs[:, shoot + 2] = view.shoot_target_y / scale[1]
 
     obs[:, layout.offsets["slots"]] = _slot_features(layout, slots, passes).reshape(n, -1)
 
     low, high = layout.bounds
     np.nan_to_num(obs, copy=False, nan=0.0, posinf=0.0, neginf=0.0)
-    out: NDArray[np.float32] = np.clip(obs, low, high).astype(np.float32)
+    np.clip(obs, low, high, out=obs)
+    out: NDArray[np.float32] = obs.astype(np.float32)
     return out
 
 
