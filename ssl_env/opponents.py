@@ -349,6 +349,8 @@ class OpponentTeam:
                 raise ValueError(f"keeper {keeper} out of range for {len(names)} robots")
             names[keeper] = "keeper"
         self._roles = tuple(names)
+        self._marker_rows = [i for i, r in enumerate(names) if r == "marker"]
+        self._zone_rows = [i for i, r in enumerate(names) if r in ("zone", "marker")]
         self.config = OpponentConfig() if config is None else config
         self.keeper = keeper
         self._home: FloatArray | None = None
@@ -369,7 +371,7 @@ class OpponentTeam:
         self._recent = None
 
     def _assign_marks(self, world: WorldState, carrier: int | None) -> dict[int, int]:
-        markers = [i for i, r in enumerate(self._roles) if r == "marker"]
+        markers = self._marker_rows
         if not markers:
             return {}
         excluded = set() if carrier is None else {carrier}
@@ -398,7 +400,7 @@ class OpponentTeam:
             self._home = world.our_pos.copy()
         carrier = other_carrier(world)
         self._marks = self._assign_marks(world, carrier)
-        zones = [i for i, r in enumerate(self._roles) if r in ("zone", "marker")]
+        zones = self._zone_rows
         ctx = TeamContext(
             config=self.config,
             marks=dict(self._marks),
