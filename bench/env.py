@@ -4,6 +4,7 @@ Usage::
 
     python bench/env.py                       # pass_3v2, fixed 0.1 s steps, 600 steps
     python bench/env.py --scenario game_6v6 --decision event --steps 200
+    python bench/env.py --cpu --set opponent_markers=none   # stage CPU times; an override
 
 Plays the heuristic team (``info["heuristic_action"]``), resetting when an episode ends, and
 prints decision steps/s (per second of this process's CPU time, the one-core figure that other
@@ -19,6 +20,7 @@ masks, heuristic action), other (the env's bookkeeping, resets). Stage times are
 from __future__ import annotations
 
 import argparse
+import ast
 import json
 import time
 from typing import Any
@@ -27,10 +29,18 @@ import ssl_env
 from ssl_env.env import STAGES
 
 
-def run(scenario: str, decision: str, steps: int, seed: int, cpu: bool = False) -> dict[str, Any]:
+def run(
+    scenario: str,
+    decision: str,
+    steps: int,
+    seed: int,
+    cpu: bool = False,
+    overrides: dict[str, Any] | None = None,
+) -> dict[str, Any]:
     """Play ``steps`` decision steps; returns the figures (rates, seconds per stage; with
-    ``cpu`` the stages are timed with the process CPU clock)."""
-    env = ssl_env.parallel_env(scenario, decision=decision)
+    ``cpu`` the stages are timed with the process CPU clock). ``overrides`` go to
+    ``ssl_env.parallel_env``."""
+    env = ssl_env.parallel_env(scenario, decision=decision, **(overrides or {}))
     if cpu:
         env.clock = time.process_time
     _, infos = env.reset(seed=seed)
@@ -55,6 +65,7 @@ def run(scenario: str, decision: str, steps: int, seed: int, cpu: bool = False) 
     return {
         "scenario": scenario,
         "decision": decision,
+        "overrides": dict(overrides or {}),
         "steps": steps,
         "episodes_finished": episodes,
         "wall_s": wall,
@@ -76,9 +87,27 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--steps", type=int, default=600)
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--cpu", action="store_true", help="time the stages in CPU time")
+    parser.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="scenario override (VALUE a Python literal, else a string); repeatable",
+    )
     parser.add_argument("--json", action="store_true", help="print the figures as JSON")
     args = parser.parse_args(argv)
-    result = run(args.scenario, args.decision, args.steps, args.seed, cpu=args.cpu)
+    overrides: dict[str, Any] = {}
+    for item in args.set:
+        key, sep, value = item.partition("=")
+        if not sep:
+            parser.error(f"--set needs KEY=VALUE, got {item!r}")
+        try:
+            overrides[key] = ast.literal_eval(value)
+        except (ValueError, SyntaxError):
+            overrides[key] = value
+    result = run(
+        args.scenario, args.decision, args.steps, args.seed, cpu=args.cpu, overrides=overrides
+    )
     if args.json:
         print(json.dumps(result, indent=2))
         return
