@@ -9,7 +9,11 @@ array calls per frame; compiled it is a few loops over the jobs.
 The arithmetic is written operation for operation as the formulas of
 :func:`heuristics.rating.interception._fast` / ``_slow`` and the former numpy minimiser (IEEE,
 no fast-math), so results are the same to the last bit; the tests compare :func:`evaluate`
-with the plain formulas and the rater with a dense time grid.
+with the plain formulas and the rater with a dense time grid. One deliberate difference: a
+piece entirely inside a tolerance band (no scored part) is gridded over itself, penetration
+only; the numpy minimiser gridded it from its start back to start − 1 s and counted the scores
+there (the ball of the piece's segment extrapolated to before the piece, at times down to
+below 0), which could rate an opponent the ball flies over as intercepting.
 
 Job parameters are rows of ``params`` (J, N_PARAMS): the robot-table columns of
 ``interception._PX .. _VB`` (0–22), then the columns below.
@@ -342,6 +346,7 @@ def rate(
     j_hi = np.empty(n_jobs_max)
     j_lo_s = np.empty(n_jobs_max)
     j_hi_s = np.empty(n_jobs_max)
+    j_pen = np.empty(n_jobs_max, dtype=np.bool_)
     j_gap = np.empty(n_jobs_max)
     skipped = np.full(n, inf)
     n_jobs = 0
@@ -395,8 +400,9 @@ def rate(
                 if rh - rl <= tl + tr:  # shorter than both tolerances: its middle only
                     mid = min(max(0.5 * (rl + rh), lo), hi)
                     sc_lo = sc_hi = mid
-                if sc_hi < sc_lo:  # entirely inside a tolerance band: penetration only
-                    sc_lo, sc_hi = lo, lo - 1.0
+                # a piece entirely inside a tolerance band has no scored part (sc_hi < sc_lo):
+                # only its penetration counts (the grid then spans the piece itself)
+                pen_only = sc_hi < sc_lo
                 q = params[n_jobs]
                 q[:N_BOT_COLS] = row
                 q[WX] = row[PX] - sx
@@ -415,6 +421,7 @@ def rate(
                 j_group[n_jobs] = b * n_rng + r
                 j_lo[n_jobs], j_hi[n_jobs] = lo, hi
                 j_lo_s[n_jobs], j_hi_s[n_jobs] = sc_lo, sc_hi
+                j_pen[n_jobs] = pen_only
                 j_gap[n_jobs] = gap
                 n_jobs += 1
 
@@ -473,10 +480,18 @@ def rate(
             continue
         q = params[e]
         lo, hi, lo_s, hi_s = j_lo[e], j_hi[e], j_lo_s[e], j_hi_s[e]
+        pen_only = j_pen[e]
+        # The grid spans the scored part; a piece without one spans the piece itself and its
+        # scores do not count. (Fix: the former code gridded such a piece from lo back to
+        # lo - 1 s and counted the scores there: the ball of this piece's segment extrapolated
+        # to before the piece, e.g. on the ground under a chip's flight, at times down to < 0.)
+        g_lo, g_hi = lo_s, hi_s
+        if pen_only:
+            g_lo, g_hi = lo, hi
         tt = times[e]
         tt[0] = lo
         for x in range(g):
-            tt[1 + x] = (hi_s - lo_s) * grid[x] + lo_s
+            tt[1 + x] = (g_hi - g_lo) * grid[x] + g_lo
         tt[g + 1] = hi
         tt[g + 2] = _start_time(q, lo, hi)
         for x in range(n_t):
@@ -485,6 +500,9 @@ def rate(
             )
         sc[0] = inf
         sc[g + 1] = inf
+        if pen_only:
+            for x in range(1, g + 1):
+                sc[x] = inf
         if not (tt[g + 2] >= lo_s and tt[g + 2] <= hi_s):
             sc[g + 2] = inf
         i_s[e] = _argmin(sc, 0, n_t)
@@ -516,7 +534,8 @@ def rate(
         i_b[e] = _argmin(bound, 0, n_t - 2)
         i_sb[e] = _argmin(sbound, 0, n_t - 2)
         bound_min[e] = _min(bound, 0, n_t - 2)
-        sbound_min[e] = _min(sbound, 0, n_t - 2)
+        # (no score to bound without a scored part)
+        sbound_min[e] = inf if pen_only else _min(sbound, 0, n_t - 2)
 
     # ---- which jobs to refine: near their pass's best, or where a bound lets the score dip
     # below it, or the penetration bound reaches 0
@@ -537,7 +556,9 @@ def rate(
         i = j_pass[e]
         if intercepted[i]:
             continue
-        if combination == SMALLEST:
+        if j_pen[e]:
+            need = False  # no score to refine: only its penetration bound can call for it
+        elif combination == SMALLEST:
             cut = min(pass_best[i], 1.0 + chip_penalty)
             need = best[e] <= pass_best[i] + conf[C_REFINE_MARGIN] or sbound_min[e] < cut
         else:
@@ -547,6 +568,7 @@ def rate(
         counts[3] += 1
         q = params[e]
         lo, hi, lo_s, hi_s = j_lo[e], j_hi[e], j_lo_s[e], j_hi_s[e]
+        pen_only = j_pen[e]
         ts = times[e]
         # two score brackets: around the grid minimum (half-width one grid step) and around
         # the closest approach in the interval with the smallest score bound (half-width:
@@ -564,10 +586,13 @@ def rate(
         h_p = pb - pa
         v_p = inf
         sub_best = best[e]
+        # (a piece without a scored part: the penetration bracket only)
+        x_first = 2 * n_pts if pen_only else 0
         for step in range(refine_steps):
-            for x in range(n_pts):
-                tr[x] = min(max(h_s0 * offsets[x] + c_s0, lo_s), hi_s)
-                tr[n_pts + x] = min(max(h_s1 * offsets[x] + c_s1, lo_s), hi_s)
+            if not pen_only:
+                for x in range(n_pts):
+                    tr[x] = min(max(h_s0 * offsets[x] + c_s0, lo_s), hi_s)
+                    tr[n_pts + x] = min(max(h_s1 * offsets[x] + c_s1, lo_s), hi_s)
             if step == 0:
                 tr[2 * n_pts] = c_p
                 for x in range(n_pts - 1):
@@ -581,7 +606,7 @@ def rate(
             j1, v1_new = -1, inf
             jp, vp_new = -1, inf
             step_min = inf
-            for x in range(n_tr):
+            for x in range(x_first, n_tr):
                 s, pn = evaluate(q, tr[x], factor, radius, al, slow_vel, brk)[:2]
                 if not (tr[x] >= lo_s and tr[x] <= hi_s):
                     s = inf

@@ -63,10 +63,13 @@ roll; chip: each hop, the roll). Steps:
 The score minimum is taken over each range shrunk by a Brent-like time tolerance at its ends
 (``InterceptionConfig.time_tolerance``; the release's Brent search never evaluates closer to a
 range end, and the spec's reference values depend on that), the penetration over the whole
-range. A penetration <= 0 anywhere means the ball enters the slow circle: score 0. The minimum
-found is a global one over the piece (Brent finds a local one), and is never above a 1 ms grid's
-by more than ~1e-3 in the random worlds of the tests, which also check that every interception
-such a grid finds is found.
+range. A penetration <= 0 anywhere means the ball enters the slow circle: score 0. A piece
+entirely inside a tolerance band (e.g. a chip touching down a few ms before the end of its
+range) has no scored part: it is gridded and refined over itself for its penetration only.
+Every evaluated time lies inside its piece (spec §9.3: inside the range being minimised; the
+tests record every evaluation). The minimum found is a global one over the piece (Brent finds a
+local one), and is never above a 1 ms grid's by more than ~1e-3 in the random worlds of the
+tests, which also check that every interception such a grid finds is found.
 
 The ball model is evaluated here through a per-pass piecewise-quadratic *distance profile* along
 the (straight, in xy) travel line, built from the same :class:`~heuristics.ball.BallParams`
@@ -76,7 +79,9 @@ evaluated from a per-robot table of the bang-bang and stopping-model constants (
 evaluation against :func:`_fast` / :func:`_slow`). The profiles, time ranges, candidate robots
 and the minimisation all run compiled (numba, IEEE arithmetic in the numpy formulas' operation
 order, so the same values as the former numpy implementation to the last bit on the benchmark
-worlds); the first call of a process loads them from numba's on-disk cache.
+worlds, except where the former code scored pieces inside a tolerance band outside their range:
+see :func:`heuristics.rating._interception_kernels.rate`); the first call of a process loads
+them from numba's on-disk cache.
 """
 
 from __future__ import annotations

@@ -14,7 +14,8 @@ import pytest
 from heuristics import bang_bang as bb
 from heuristics.geometry import Field
 from heuristics.passes import PassBatch
-from heuristics.rating import RatingContext
+from heuristics.rating import InterceptionConfig, RatingConfig, RatingContext
+from heuristics.rating import _interception_kernels as kernels
 from heuristics.rating import interception as itc
 from tests.heuristics._interception_reference import (
     reference_bot_table,
@@ -22,6 +23,7 @@ from tests.heuristics._interception_reference import (
     reference_profiles,
     reference_time_ranges,
 )
+from tests.heuristics.test_rating_interception import chip_landing_at_the_end
 from tests.heuristics.test_rating_support import random_passes, spec_pass, spec_world
 
 
@@ -160,6 +162,84 @@ def test_rating_kernel_agrees_with_a_dense_grid_both_ways(seed: int) -> None:
     assert np.array_equal(mine == 0, dense == 0)
     np.testing.assert_allclose(mine, dense, atol=0.03)
     assert np.any((mine > 0) & (mine < 1))
+
+
+_RATE_SOURCE = kernels.rate.py_func  # type: ignore[attr-defined]
+"""The rating kernel as plain Python (numba keeps the source function)."""
+
+
+def _times_outside_their_piece(
+    b: PassBatch, ctx: RatingContext, monkeypatch: pytest.MonkeyPatch
+) -> tuple[list[tuple[int, float, float]], int]:
+    """Run the rating kernel's Python source (``rate.py_func``) pass by pass with a recording
+    ``evaluate``: the (pass, ball-segment start, time) of every evaluation outside the job's
+    piece (spec §9.3: inside a valid range, and inside the ball segment whose quadratic the job
+    evaluates), and the number of evaluations."""
+    real = kernels.evaluate
+    log: list[tuple[float, float]] = []
+
+    def recording(p: np.ndarray, t: float, *rest: float) -> tuple[float, ...]:
+        log.append((float(p[kernels.TK]), float(t)))
+        return real(p, t, *rest)
+
+    monkeypatch.setattr(kernels, "evaluate", recording)
+    monkeypatch.setattr(kernels, "rate", _RATE_SOURCE)
+    cfg = ctx.config.interception
+    outside, n_eval = [], 0
+    for i in range(len(b)):
+        one = b.take([i])
+        log.clear()
+        itc.interception_scores(one, ctx)
+        n_eval += len(log)
+        prof = itc.BallProfiles.build(one, ctx.ball)
+        ranges, valid = itc.time_ranges(one, prof, ctx.world.field, cfg)
+        starts = prof.t0[0]
+        for tk, t in log:
+            seg = int(np.flatnonzero(starts == tk)[-1])
+            nxt = starts[seg + 1] if seg + 1 < starts.size else np.inf
+            seg_end = nxt if np.isfinite(nxt) else prof.t_rest[0]
+            in_range = any(lo - 1e-9 <= t <= hi + 1e-9 for lo, hi in ranges[0][valid[0]])
+            if not (in_range and tk - 1e-9 <= t <= seg_end + 1e-9):
+                outside.append((i, tk, t))
+    return outside, n_eval
+
+
+@pytest.mark.parametrize("skip", [True, False])
+def test_every_evaluated_time_lies_inside_its_piece(
+    skip: bool, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # Regression: a piece entirely inside a tolerance band (here: the chip touches down 5 ms
+    # before its end) was gridded from its start back to start − 1 s, down to negative times.
+    cfg = RatingConfig(interception=InterceptionConfig(skip_by_bound=skip))
+    band = chip_landing_at_the_end()
+    touchdown = float(
+        itc.BallProfiles.build(band, RatingContext.build(spec_world([])).ball).t0[0, 1]
+    )
+    for x in (1.0, 1.3, 1.6):
+        ctx = RatingContext.build(spec_world([(x, 0.0)]), cfg)
+        outside, n_eval = _times_outside_their_piece(band, ctx, monkeypatch)
+        assert n_eval > 0
+        assert outside == [], (x, outside[:5])
+    # ... and where it matters (the opponent near the touchdown): the piece was evaluated
+    ctx = RatingContext.build(spec_world([(1.6, 0.0)]), cfg)
+    real = kernels.evaluate
+    seen: list[float] = []
+
+    def recording(p: np.ndarray, t: float, *rest: float) -> tuple[float, ...]:
+        if p[kernels.TK] == touchdown:
+            seen.append(float(t))
+        return real(p, t, *rest)
+
+    monkeypatch.setattr(kernels, "evaluate", recording)
+    monkeypatch.setattr(kernels, "rate", _RATE_SOURCE)
+    itc.interception_scores(band, ctx)
+    assert seen and min(seen) >= touchdown
+    # random worlds with preparation times and markers, and the edge-case kicks
+    ctx, b = _cases(3)[0]
+    ctx = RatingContext.build(ctx.world, cfg)
+    outside, n_eval = _times_outside_their_piece(b.take(np.arange(0, len(b), 3)), ctx, monkeypatch)
+    assert n_eval > 100
+    assert outside == [], outside[:5]
 
 
 # ------------------------------------------------------------------ bang-bang α bisection

@@ -259,6 +259,50 @@ def test_never_misses_an_interception_of_a_dense_grid_many(seed: int) -> None:
     test_never_misses_an_interception_of_a_dense_grid(seed)
 
 
+def chip_landing_at_the_end() -> PassBatch:
+    """The spec chip (0, 0) → (3, 0) with its duration cut 5 ms after the first touchdown.
+
+    Its second range [fall below 150 mm, end] then splits at the touchdown into two pieces
+    (hop 0, hop 1), and the second piece lies entirely inside the range's end tolerance band:
+    it has no scored part, only its penetration counts.
+    """
+    b = spec_pass(chip=True)
+    touchdown = float(BallProfiles.build(b, RatingContext.build(spec_world([])).ball).t0[0, 1])
+    return dataclasses.replace(b, duration=np.array([touchdown + 0.005]))
+
+
+@pytest.mark.parametrize("skip", [True, False])
+@pytest.mark.parametrize("x", [1.1, 1.2, 1.3])
+def test_a_piece_inside_a_tolerance_band_is_not_scored_outside_its_range(
+    x: float, skip: bool
+) -> None:
+    # Regression: such a piece was gridded from its start back to start − 1 s, and the scores
+    # there counted: the ball of the piece's hop extrapolated backwards, i.e. on the ground
+    # under the first hop's flight (and at negative times). An opponent standing under the
+    # flight path, whom the chip clears, was rated as intercepting it (0 instead of ~0.2–0.7).
+    b = chip_landing_at_the_end()
+    cfg = RatingConfig(interception=InterceptionConfig(skip_by_bound=skip))
+    ctx = RatingContext.build(spec_world([(x, 0.0)]), cfg)
+    icfg = ctx.config.interception
+    prof = BallProfiles.build(b, ctx.ball)
+    ranges, valid = time_ranges(b, prof, ctx.world.field, icfg)
+    _, (lo, hi) = ranges[valid]
+    touchdown = prof.t0[0, 1]
+    tol_lo = icfg.time_tolerance + icfg.relative_time_tolerance * lo
+    tol_hi = icfg.time_tolerance + icfg.relative_time_tolerance * hi
+    # the construction: a scored part exists, and the piece after the touchdown lies in the
+    # end band
+    assert lo < touchdown < hi and hi - lo > tol_lo + tol_hi
+    assert hi - touchdown < tol_hi
+    mine = interception_scores(b, ctx)[0]
+    pen_min, score_min = _dense(ctx, b, 0)
+    assert pen_min > 0
+    dense = score_min - icfg.chip_kick_penalty
+    assert 0.1 < dense < 0.9
+    # (the minimiser's minimum is a global one, a little below the 1 ms grid's)
+    assert mine == pytest.approx(dense, abs=0.01)
+
+
 # ------------------------------------------------------------------ behaviour
 
 
