@@ -22,7 +22,6 @@ import dataclasses
 import functools
 import itertools
 import math
-from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -32,6 +31,7 @@ from heuristics.ball import BallParams, ChipBallTrajectory
 from heuristics.geometry import BALL_RADIUS, ROBOT_RADIUS, Field
 from heuristics.passes import KickType
 from heuristics.world import WorldState
+from ssl_env import _skills_kernels as _k
 from ssl_env.physics import KickCommand, RobotCommand
 
 FloatArray = NDArray[np.float64]
@@ -106,6 +106,53 @@ def _point(value: ArrayLike, name: str) -> FloatArray:
     return arr
 
 
+def _xy(value: ArrayLike, name: str) -> tuple[float, float]:
+    """:func:`_point` as two Python floats (the same values); the common inputs (a float64
+    (2,) array, a pair of Python numbers) skip the numpy round trip."""
+    if (type(value) is np.ndarray and value.shape == (2,) and value.dtype == np.float64) or (
+        isinstance(value, (tuple, list))
+        and len(value) == 2
+        and isinstance(value[0], (float, int))
+        and isinstance(value[1], (float, int))
+    ):
+        x, y = float(value[0]), float(value[1])
+    else:
+        arr = _point(value, name)
+        return float(arr[0]), float(arr[1])
+    if not (math.isfinite(x) and math.isfinite(y)):
+        raise ValueError(f"{name} must be a finite (x, y) point [m], got {value!r}")
+    return x, y
+
+
+# Plain-float replacements of numpy expressions on 2-vectors. ``math.hypot`` (Python >= 3.10)
+# and the C library's ``hypot`` that ``np.hypot`` calls are different algorithms, both with an
+# error below 1 ulp, so they differ in the last bit for ~0.6 % of inputs; ``np.cos`` may use
+# SIMD code that differs from ``math.cos`` likewise, and a dot product may be evaluated with
+# or without fused multiply-adds. Where such a value only enters a comparison, it is decided
+# with the cheap form unless it is within a guard band (far wider than those last-bit
+# differences) of the threshold, and by the former numpy expression otherwise; where the value
+# itself is used, it is computed by the same C ``hypot`` (``_k.hypot``).
+_GUARD = 1e-9
+
+
+def _norm_vs(x: float, y: float, limit: float) -> float:
+    """``np.hypot(x, y)`` as far as a comparison with ``limit`` goes: ``math.hypot`` when it is
+    clearly on one side of ``limit``, else the C ``hypot`` (``np.hypot``'s exact value)."""
+    n = math.hypot(x, y)
+    if abs(n - limit) > _GUARD * (1.0 + n):
+        return n
+    return _k.hypot(x, y)
+
+
+def _dot_vs(ax: float, ay: float, bx: float, by: float, limit: float) -> float:
+    """``np.array([ax, ay]) @ np.array([bx, by])`` as far as a comparison with ``limit`` goes
+    (the float expression when clearly on one side of ``limit``, else numpy's value)."""
+    dot = ax * bx + ay * by
+    if abs(dot - limit) > _GUARD * (abs(ax * bx) + abs(ay * by)):
+        return dot
+    return float(np.array([ax, ay]) @ np.array([bx, by]))
+
+
 def _robot(world: WorldState, robot: int) -> int:
     if isinstance(robot, bool) or not isinstance(robot, (int, np.integer)):
         raise ValueError(f"robot must be an int index, got {robot!r}")
@@ -121,6 +168,26 @@ def _angle(vec: FloatArray) -> float:
 def _unit(vec: FloatArray) -> FloatArray:
     n = float(np.hypot(vec[0], vec[1]))
     return vec / n if n > 1e-9 else np.array([1.0, 0.0])
+
+
+def _dot_exact(ax: float, ay: float, bx: float, by: float) -> float:
+    """``np.array([ax, ay]) @ np.array([bx, by])`` (its value is used: numpy computes it; BLAS
+    may fuse the multiply-add)."""
+    return float(np.array([ax, ay]) @ np.array([bx, by]))
+
+
+def _unit_xy(x: float, y: float) -> tuple[float, float, float]:
+    """:func:`_unit` of (x, y) in floats, and the norm: ``(ux, uy, |(x, y)|)``."""
+    n = _k.hypot(x, y)
+    if n > 1e-9:
+        return x / n, y / n, n
+    return 1.0, 0.0, n
+
+
+def _moving(world: WorldState, limit: float) -> bool:
+    """``world.ball_speed > limit``."""
+    vel = world.ball_vel
+    return _norm_vs(float(vel[0]), float(vel[1]), limit) > limit
 
 
 def keep_out_of_penalty_areas(
@@ -159,11 +226,29 @@ def keep_out_of_penalty_areas(
 
 
 @functools.lru_cache(maxsize=32)
-def _area_bounds(field: Field, margin: float) -> tuple[float, float, float, float]:
-    """(x of the grown +x area's front edge, its half width, wall x / y limits for centres)."""
+def _area_bounds_of(field: Field, margin: float) -> tuple[float, float, float, float]:
     grown = field.their_penalty_area.with_margin(ROBOT_RADIUS + margin)
     walls = field.rect_with_boundary.with_margin(-ROBOT_RADIUS)
     return grown.front_x, grown.width / 2, walls.x_max, walls.y_max
+
+
+_BOUNDS: dict[tuple[int, float], tuple[Field, tuple[float, float, float, float]]] = {}
+
+
+def _area_bounds(field: Field, margin: float) -> tuple[float, float, float, float]:
+    """(x of the grown +x area's front edge, its half width, wall x / y limits for centres).
+
+    Looked up by the field's identity first: hashing the frozen ``Field`` (eleven fields)
+    for the ``lru_cache`` costs more than the rest of :func:`legal_target`."""
+    key = (id(field), margin)
+    hit = _BOUNDS.get(key)
+    if hit is not None and hit[0] is field:
+        return hit[1]
+    bounds = _area_bounds_of(field, margin)
+    if len(_BOUNDS) > 64:
+        _BOUNDS.clear()
+    _BOUNDS[key] = (field, bounds)
+    return bounds
 
 
 def legal_target(
@@ -189,6 +274,16 @@ def _segment_hits_box(
     p: tuple[float, float], q: tuple[float, float], box: tuple[float, float, float, float]
 ) -> bool:
     """Whether the segment p→q meets the box (x_min, x_max, y_min, y_max) (Liang–Barsky)."""
+    # Both ends beyond one side by more than rounding: Liang–Barsky says no (t0 > 1 or t1 < 0
+    # on that axis, or the parallel case's range test fails), so skip it.
+    g = _GUARD
+    if (
+        (p[0] < box[0] - g and q[0] < box[0] - g)
+        or (p[0] > box[1] + g and q[0] > box[1] + g)
+        or (p[1] < box[2] - g and q[1] < box[2] - g)
+        or (p[1] > box[3] + g and q[1] > box[3] + g)
+    ):
+        return False
     t0, t1 = 0.0, 1.0
     dx, dy = q[0] - p[0], q[1] - p[1]
     for step, low, high, start in ((dx, box[0], box[1], p[0]), (dy, box[2], box[3], p[1])):
@@ -243,14 +338,15 @@ def route_around_penalty_areas(
     return target
 
 
-def _legal(world: WorldState, robot: int, target: FloatArray, config: SkillConfig) -> FloatArray:
+def _legal(
+    world: WorldState, robot: int, x: float, y: float, config: SkillConfig
+) -> tuple[float, float]:
     keeper = world.our_keeper is not None and robot == world.our_keeper
-    x, y = legal_target(world.field, float(target[0]), float(target[1]), keeper, config.area_margin)
+    x, y = legal_target(world.field, x, y, keeper, config.area_margin)
     pos = world.our_pos[robot]
-    wx, wy = route_around_penalty_areas(
+    return route_around_penalty_areas(
         world.field, (float(pos[0]), float(pos[1])), (x, y), keeper, config.area_margin
     )
-    return np.array([wx, wy])
 
 
 def _front(world: WorldState) -> float:
@@ -262,10 +358,25 @@ def ball_at_dribbler(world: WorldState, robot: int, tolerance: float = 0.03) -> 
     within ``tolerance`` [m] of where a ball touching its dribbler would be."""
     r = _robot(world, robot)
     if world.ball_handler == r and world.ball_z == 0.0:
-        touching = world.kicker_pos(True, _DRIBBLER_REACH)[r]
-        return bool(np.hypot(*(world.ball_pos - touching)) < max(tolerance, 0.05))
+        limit = max(tolerance, 0.05)
+    elif world.ball_z < 0.05:
+        limit = tolerance
+    else:
+        return False
+    # WorldState.kicker_pos for robot r alone, with math.cos / math.sin: np.cos / np.sin may
+    # differ in the last bits, so within the guard band the numpy expression decides
+    ori = world.our_orientation
+    assert ori is not None
+    pos, ball = world.our_pos[r], world.ball_pos
+    angle = float(ori[r])
+    offset = world.our_limits.center_to_dribbler + _DRIBBLER_REACH
+    dx = float(ball[0]) - (float(pos[0]) + offset * math.cos(angle))
+    dy = float(ball[1]) - (float(pos[1]) + offset * math.sin(angle))
+    n = math.hypot(dx, dy)
+    if abs(n - limit) > _GUARD * (1.0 + n):
+        return n < limit
     touching = world.kicker_pos(True, _DRIBBLER_REACH)[r]
-    return bool(np.hypot(*(world.ball_pos - touching)) < tolerance) and world.ball_z < 0.05
+    return bool(np.hypot(*(ball - touching)) < limit)
 
 
 def move_to(
@@ -282,17 +393,16 @@ def move_to(
     out of forbidden penalty areas and inside the walls."""
     cfg = _cfg(config)
     r = _robot(world, robot)
-    goal = _legal(world, r, _point(target, "target"), cfg)
+    tx, ty = _xy(target, "target")
+    goal = _legal(world, r, tx, ty, cfg)
     if orientation is None:
-        orientation = _angle(world.ball_pos - world.our_pos[r])
-    cap = area_speed_cap(world, r, goal)
+        ball, pos = world.ball_pos, world.our_pos[r]
+        orientation = math.atan2(float(ball[1]) - float(pos[1]), float(ball[0]) - float(pos[0]))
+    cap = _area_speed_cap(world, r, goal[0], goal[1])
     if cap is not None:
         max_speed = cap if max_speed is None else min(max_speed, cap)
     return RobotCommand(
-        (float(goal[0]), float(goal[1])),
-        float(orientation),
-        dribble=dribble,
-        max_speed=max_speed,
+        (float(goal[0]), float(goal[1])), float(orientation), dribble=dribble, max_speed=max_speed
     )
 
 
@@ -302,21 +412,33 @@ def area_speed_cap(world: WorldState, robot: int, goal: FloatArray) -> float | N
 
     Targets are kept outside, but a fast robot whose target jumps along an area's edge would
     otherwise overshoot into it."""
+    gx, gy = _xy(goal, "goal")
+    return _area_speed_cap(world, robot, gx, gy)
+
+
+def _area_speed_cap(world: WorldState, robot: int, gx: float, gy: float) -> float | None:
     pos, vel = world.our_pos[robot], world.our_vel[robot]
+    px, py = float(pos[0]), float(pos[1])
     f = world.field
     front = f.half_length - f.penalty_area_depth - ROBOT_RADIUS
     half_w = f.penalty_area_width / 2 + ROBOT_RADIUS
     keeper = world.our_keeper is not None and robot == world.our_keeper
     cap: float | None = None
     for sign in (1.0, -1.0) if not keeper else (1.0,):
-        x = sign * float(pos[0])
-        nearest = np.array([sign * max(x, front), min(max(float(pos[1]), -half_w), half_w)])
-        gap = pos - nearest
-        dist = float(np.hypot(gap[0], gap[1]))
+        x = sign * px
+        gap_x = px - sign * max(x, front)
+        gap_y = py - min(max(py, -half_w), half_w)
+        if math.hypot(gap_x, gap_y) > 1.0 + _GUARD:  # np.hypot(gap) > 1 for sure
+            continue
+        dist = _k.hypot(gap_x, gap_y)
         if dist > 1.0 or dist < 1e-9:
             continue
-        towards = -gap / dist
-        if float(towards @ vel) <= 0 and float(towards @ (goal - pos)) <= 0:
+        to_x, to_y = -gap_x / dist, -gap_y / dist
+        vx, vy = float(vel[0]), float(vel[1])
+        if (
+            _dot_vs(to_x, to_y, vx, vy, 0.0) <= 0
+            and _dot_vs(to_x, to_y, gx - px, gy - py, 0.0) <= 0
+        ):
             continue
         room = max(dist - 0.06, 0.0)
         limit = max(math.sqrt(2.0 * world.our_limits.brk_max * room), 0.3)
@@ -342,29 +464,30 @@ def kick_to(
     """
     cfg = _cfg(config)
     r = _robot(world, robot)
-    goal = _point(target, "target")
+    gx, gy = _xy(target, "target")
     if not isinstance(kick, KickType):
         raise ValueError(f"kick must be a KickType, got {kick!r}")
     armed = KickCommand(kick, float(speed))
     ball, pos = world.ball_pos, world.our_pos[r]
+    bx, by, px, py = float(ball[0]), float(ball[1]), float(pos[0]), float(pos[1])
     if ball_at_dribbler(world, r):
         # aim from the ball (it leaves the dribbler along the heading), unless it is too close
-        aim_from = ball if float(np.hypot(*(goal - ball))) > 0.3 else pos
-        facing = _angle(goal - aim_from)
-        return RobotCommand((float(pos[0]), float(pos[1])), facing, dribble=True, kick=armed)
-    if world.ball_speed > cfg.moving_ball_speed:
+        ax, ay = (bx, by) if _norm_vs(gx - bx, gy - by, 0.3) > 0.3 else (px, py)
+        facing = math.atan2(gy - ay, gx - ax)
+        return RobotCommand((px, py), facing, dribble=True, kick=armed)
+    if _moving(world, cfg.moving_ball_speed):
         cmd = intercept_ball(world, r, config=cfg)
         return RobotCommand(cmd.target_pos, cmd.target_orientation, dribble=True)
-    direction = _unit(goal - ball)
-    facing = _angle(direction)
+    dx, dy, _ = _unit_xy(gx - bx, gy - by)
+    facing = math.atan2(dy, dx)
     front = _front(world) + _DRIBBLER_REACH
-    rel = pos - ball
-    along = float(rel @ direction)
-    lateral = float(abs(rel[0] * direction[1] - rel[1] * direction[0]))
-    behind = ball - direction * (front + cfg.approach_distance)
+    rel_x, rel_y = px - bx, py - by
+    lateral = abs(rel_x * dy - rel_y * dx)
+    back = front + cfg.approach_distance
+    behind_x, behind_y = bx - dx * back, by - dy * back
     keeper = world.our_keeper is not None and r == world.our_keeper
-    reachable = legal_target(world.field, float(behind[0]), float(behind[1]), keeper, 0.0)
-    if float(np.hypot(reachable[0] - behind[0], reachable[1] - behind[1])) > 0.02:
+    reachable = legal_target(world.field, behind_x, behind_y, keeper, 0.0)
+    if _norm_vs(reachable[0] - behind_x, reachable[1] - behind_y, 0.02) > 0.02:
         # no room behind the ball (a wall or an area): take it front first, then turn with it
         cmd = intercept_ball(world, r, config=cfg)
         return RobotCommand(
@@ -374,26 +497,29 @@ def kick_to(
         math.remainder(float(world.our_orientation[r]) - facing, 2 * math.pi)  # type: ignore[index]
     )
     if (
-        along < -front + 0.02
+        _dot_vs(rel_x, rel_y, dx, dy, -front + 0.02) < -front + 0.02
         and lateral < cfg.align_tolerance
         and angle_error < cfg.align_tolerance
     ):
-        onto = ball - direction * (front - 0.02)
+        onto = front - 0.02
         return RobotCommand(
-            (float(onto[0]), float(onto[1])),
+            (bx - dx * onto, by - dy * onto),
             facing,
             dribble=True,
             kick=armed,
             max_speed=cfg.ball_approach_speed,
         )
-    if along > -front and lateral < ROBOT_RADIUS + BALL_RADIUS + 0.05:
+    if (
+        _dot_vs(rel_x, rel_y, dx, dy, -front) > -front
+        and lateral < ROBOT_RADIUS + BALL_RADIUS + 0.05
+    ):
         # on the wrong side of the ball: go around it, not through it
-        side = np.array([-direction[1], direction[0]])
-        if float(rel @ side) < 0:
-            side = -side
-        around = ball + side * (ROBOT_RADIUS + cfg.approach_distance)
-        return move_to(world, r, around, facing, config=cfg)
-    return move_to(world, r, behind, facing, config=cfg)
+        side_x, side_y = -dy, dx
+        if _dot_vs(rel_x, rel_y, side_x, side_y, 0.0) < 0:
+            side_x, side_y = -side_x, -side_y
+        out = ROBOT_RADIUS + cfg.approach_distance
+        return move_to(world, r, (bx + side_x * out, by + side_y * out), facing, config=cfg)
+    return move_to(world, r, (behind_x, behind_y), facing, config=cfg)
 
 
 def receive_at(
@@ -404,18 +530,21 @@ def receive_at(
     dribbler meets it. The opponent's penalty area is kept at ``receive_area_margin``."""
     cfg = _cfg(config)
     r = _robot(world, robot)
-    spot = _point(target, "target")
+    sx, sy = _xy(target, "target")
     ball = world.ball_pos
-    facing = _angle(ball - spot)
-    if world.ball_speed > cfg.moving_ball_speed:
-        heading = _unit(world.ball_vel)
-        along = float((spot - ball) @ heading)
+    bx, by = float(ball[0]), float(ball[1])
+    facing = math.atan2(by - sy, bx - sx)
+    if _moving(world, cfg.moving_ball_speed):
+        vel = world.ball_vel
+        hx, hy, _ = _unit_xy(float(vel[0]), float(vel[1]))
+        along = _dot_exact(sx - bx, sy - by, hx, hy)
         if along > 0:
-            on_path = ball + heading * along
-            if float(np.hypot(*(on_path - spot))) < 1.0:
-                facing = _angle(-heading)
-                spot = on_path + heading * (_front(world) + _DRIBBLER_REACH)
-    return move_to(world, r, spot, facing, dribble=True, config=_receiving(cfg))
+            on_x, on_y = bx + hx * along, by + hy * along
+            if _norm_vs(on_x - sx, on_y - sy, 1.0) < 1.0:
+                facing = math.atan2(-hy, -hx)
+                ahead = _front(world) + _DRIBBLER_REACH
+                sx, sy = on_x + hx * ahead, on_y + hy * ahead
+    return move_to(world, r, (sx, sy), facing, dribble=True, config=_receiving(cfg))
 
 
 def redirect_at(
@@ -432,55 +561,59 @@ def redirect_at(
     area is kept at ``receive_area_margin``."""
     cfg = _cfg(config)
     r = _robot(world, robot)
-    spot = _point(target, "target")
-    out = _unit(_point(next_target, "next_target") - spot)
-    if world.ball_speed > cfg.moving_ball_speed:
-        heading = _unit(world.ball_vel)
-        along = float((spot - world.ball_pos) @ heading)
+    sx, sy = _xy(target, "target")
+    nx, ny = _xy(next_target, "next_target")
+    ox, oy, _ = _unit_xy(nx - sx, ny - sy)
+    if _moving(world, cfg.moving_ball_speed):
+        ball, vel = world.ball_pos, world.ball_vel
+        bx, by = float(ball[0]), float(ball[1])
+        hx, hy, _ = _unit_xy(float(vel[0]), float(vel[1]))
+        along = _dot_exact(sx - bx, sy - by, hx, hy)
         if along > 0:
-            on_path = world.ball_pos + heading * along
-            if float(np.hypot(*(on_path - spot))) < 0.5:
-                spot = on_path
-    centre = spot - out * (_front(world) + _DRIBBLER_REACH)
-    goal = _legal(world, r, centre, _receiving(cfg))
+            on_x, on_y = bx + hx * along, by + hy * along
+            if _norm_vs(on_x - sx, on_y - sy, 0.5) < 0.5:
+                sx, sy = on_x, on_y
+    back = _front(world) + _DRIBBLER_REACH
+    goal = _legal(world, r, sx - ox * back, sy - oy * back, _receiving(cfg))
     return RobotCommand(
         (float(goal[0]), float(goal[1])),
-        _angle(out),
+        math.atan2(oy, ox),
         kick=KickCommand(kick, float(speed)),
         redirect=True,
     )
 
 
-def _flat_path(
-    pos: FloatArray, vel: FloatArray, spin_r: FloatArray, params: BallParams
-) -> tuple[Callable[[FloatArray], FloatArray], float]:
+def _flat_coeffs(
+    pos: tuple[float, float],
+    vel: tuple[float, float],
+    spin_r: tuple[float, float],
+    params: BallParams,
+) -> tuple[FloatArray, float]:
     """The flat two-phase model (spec §2.2) of a ball at ``pos`` with ``vel`` and spin ``spin_r``
-    (ω·r, [m/s]), as a cheap function of times (m,) -> (m, 2), and its time at rest [s].
+    (ω·r, [m/s]) as the coefficients of :func:`ssl_env._skills_kernels.flat_path`, and its time
+    at rest [s].
 
     Same equations as :class:`heuristics.ball.FlatBallTrajectory` without its batch machinery
     (skills call this every frame for one ball)."""
-    slip = vel - spin_r
-    slip_n = float(np.hypot(slip[0], slip[1]))
+    (px, py), (vx, vy) = pos, vel
+    slip_x, slip_y = vx - spin_r[0], vy - spin_r[1]
+    slip_n = _k.hypot(slip_x, slip_y)
     if slip_n > 1e-5:
         t_s = slip_n / (-params.acc_slide * (1.0 + 1.0 / params.inertia_distribution))
-        acc = slip / slip_n * params.acc_slide
+        ax, ay = slip_x / slip_n * params.acc_slide, slip_y / slip_n * params.acc_slide
     else:
-        t_s, acc = 0.0, np.zeros(2)
-    v_s = vel + acc * t_s
-    p_s = pos + vel * t_s + 0.5 * acc * t_s * t_s
-    speed = float(np.hypot(v_s[0], v_s[1]))
-    heading = v_s / speed if speed > 0 else np.zeros(2)
+        t_s, ax, ay = 0.0, 0.0, 0.0
+    vsx, vsy = vx + ax * t_s, vy + ay * t_s
+    psx = px + vx * t_s + 0.5 * ax * t_s * t_s
+    psy = py + vy * t_s + 0.5 * ay * t_s * t_s
+    speed = _k.hypot(vsx, vsy)
+    hx, hy = (vsx / speed, vsy / speed) if speed > 0 else (0.0, 0.0)
     t_rest = t_s + speed / -params.acc_roll
-
-    def path(t: FloatArray) -> FloatArray:
-        ts = np.minimum(t, t_s)[:, None]
-        tau = (np.clip(t, t_s, t_rest) - t_s)[:, None]
-        sliding = pos + vel * ts + 0.5 * acc * ts * ts
-        rolling = p_s + heading * (speed * tau + 0.5 * params.acc_roll * tau * tau)
-        result: FloatArray = np.where((t < t_s)[:, None], sliding, rolling)
-        return result
-
-    return path, t_rest
+    coeffs = np.array(
+        [px, py, vx, vy, ax, ay, t_s, psx, psy, hx, hy, speed, t_rest, params.acc_roll],
+        dtype=np.float64,
+    )
+    return coeffs, t_rest
 
 
 def reach_times(
@@ -537,9 +670,10 @@ def intercept_points(
     ``WorldState.ball_spin``), and only points below ``max_interceptable_height`` count.
     Returns ``(points (k, 2), times (k,))`` (``times``: when the ball gets there).
     """
-    bp, bv = _point(ball_pos, "ball_pos"), _point(ball_vel, "ball_vel")
-    rp = np.asarray(robot_pos, dtype=np.float64).reshape(-1, 2)
-    rv = np.asarray(robot_vel, dtype=np.float64).reshape(-1, 2)
+    bp, bv = _xy(ball_pos, "ball_pos"), _xy(ball_vel, "ball_vel")
+    # copies: contiguous, writable float64 (one compiled signature of the kernels)
+    rp = np.array(robot_pos, dtype=np.float64).reshape(-1, 2)
+    rv = np.array(robot_vel, dtype=np.float64).reshape(-1, 2)
     if rv.shape != rp.shape:
         raise ValueError(f"robot_vel must have shape {rp.shape}, got {rv.shape}")
     flying = ball_z > 0.0 or ball_vel_z > 0.0
@@ -554,27 +688,25 @@ def intercept_points(
         t_rest = float(traj.time_at_rest)
         times = np.minimum(np.arange(0.0, min(horizon, t_rest) + dt, dt), min(horizon, t_rest))
         path3 = traj.pos_at(times)
-        path = path3[:, :2]
+        path = np.ascontiguousarray(path3[:, :2], dtype=np.float64)
+        low = np.ascontiguousarray(path3[:, 2] < params.max_interceptable_height)
     else:
-        spin_r = (
-            bv if ball_spin is None else np.asarray(ball_spin, dtype=np.float64) * params.radius
-        )
-        path_fn, t_rest = _flat_path(bp, bv, spin_r, params)
+        if ball_spin is None:
+            spin_r = bv
+        else:
+            spin_xy = np.asarray(ball_spin, dtype=np.float64)
+            spin_r = (float(spin_xy[0]) * params.radius, float(spin_xy[1]) * params.radius)
+        coeffs, t_rest = _flat_coeffs(bp, bv, spin_r, params)
         times = np.minimum(np.arange(0.0, min(horizon, t_rest) + dt, dt), min(horizon, t_rest))
-        path = path_fn(times)
+        path = _k.flat_path(times, coeffs)
+        low = np.ones(len(times), dtype=bool)
     if field is not None:
         walls = field.rect_with_boundary
-        inside = (np.abs(path[:, 0]) <= walls.x_max - BALL_RADIUS) & (
-            np.abs(path[:, 1]) <= walls.y_max - BALL_RADIUS
-        )
-        last = int(np.argmin(inside)) if not inside.all() else len(times)
-        times, path = times[: max(last, 1)], path[: max(last, 1)]
-    robot_t = reach_times(rp, rv, path, v_max, acc_max) + reaction_time
-    ok = robot_t <= times[None, :]
-    if flying:
-        ok &= (path3[: len(times), 2] < params.max_interceptable_height)[None, :]
-    first = np.where(ok.any(axis=1), np.argmax(ok, axis=1), len(times) - 1)
-    return path[first], times[first]
+        x_lim, y_lim = walls.x_max - BALL_RADIUS, walls.y_max - BALL_RADIUS
+    else:
+        x_lim = y_lim = math.inf
+    limits = np.array([v_max, acc_max, reaction_time, x_lim, y_lim], dtype=np.float64)
+    return _k.first_reachable(path, times, low, rp, rv, limits)
 
 
 def intercept_ball(
@@ -590,16 +722,16 @@ def intercept_ball(
     r = _robot(world, robot)
     pos, ball = world.our_pos[r], world.ball_pos
     front = _front(world) + _DRIBBLER_REACH
-    if world.ball_speed <= cfg.moving_ball_speed:
-        direction = _unit(ball - pos)
-        dist = float(np.hypot(*(ball - pos)))
-        onto = ball - direction * (front - 0.02)
+    if not _moving(world, cfg.moving_ball_speed):
+        bx, by = float(ball[0]), float(ball[1])
+        dx, dy, dist = _unit_xy(bx - float(pos[0]), by - float(pos[1]))
+        onto = front - 0.02
         near = dist < front + 0.5
         return move_to(
             world,
             r,
-            onto,
-            _angle(direction),
+            (bx - dx * onto, by - dy * onto),
+            math.atan2(dy, dx),
             dribble=True,
             max_speed=cfg.ball_approach_speed if near else None,
             config=cfg,
@@ -621,9 +753,10 @@ def intercept_ball(
         world.ball_vel_z,
         world.ball_spin,
     )
-    heading = _unit(world.ball_vel)
-    centre = point[0] + heading * front
-    return move_to(world, r, centre, _angle(-heading), dribble=True, config=cfg)
+    vel = world.ball_vel
+    hx, hy, _ = _unit_xy(float(vel[0]), float(vel[1]))
+    centre = (float(point[0, 0]) + hx * front, float(point[0, 1]) + hy * front)
+    return move_to(world, r, centre, math.atan2(-hy, -hx), dribble=True, config=cfg)
 
 
 __all__ = [

@@ -1,0 +1,103 @@
+"""Compiled kernels of the robot skills (:mod:`ssl_env.skills`).
+
+:func:`hypot` is the platform ``hypot`` that ``np.hypot`` calls (``math.hypot`` of Python >= 3.10
+is a different algorithm and differs in the last bit for about 0.6 % of inputs), a third of the
+cost of ``np.hypot`` on two Python floats. :func:`flat_path` and :func:`first_reachable` are the
+sampled flat ball path and the earliest-reachable search of :func:`ssl_env.skills.intercept_points`,
+repeating the former numpy formulation (``tests/ssl_env/_skills_reference.py``) operation by
+operation (same order, IEEE arithmetic, no fast-math), so the results are the same bits;
+``tests/ssl_env/test_skills_fast.py`` checks that on random inputs.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numpy.typing import NDArray
+
+from heuristics._jit import njit
+
+FloatArray = NDArray[np.float64]
+BoolArray = NDArray[np.bool_]
+
+
+@njit
+def hypot(x: float, y: float) -> float:
+    """The C library's ``hypot(x, y)`` (what ``np.hypot`` computes for float64)."""
+    return math.hypot(x, y)
+
+
+@njit
+def flat_path(times: FloatArray, coeffs: FloatArray) -> FloatArray:
+    """Ball positions (m, 2) [m] at ``times`` (m,) [s] of the two-phase flat model.
+
+    ``coeffs`` (14,): pos x, y; vel x, y; sliding acceleration x, y; t_s (end of sliding);
+    p_s x, y (position then); rolling heading x, y; rolling speed; t_rest; acc_roll."""
+    px, py, vx, vy, ax, ay = coeffs[0], coeffs[1], coeffs[2], coeffs[3], coeffs[4], coeffs[5]
+    t_s, sx, sy, hx, hy = coeffs[6], coeffs[7], coeffs[8], coeffs[9], coeffs[10]
+    speed, t_rest, acc_roll = coeffs[11], coeffs[12], coeffs[13]
+    half_ax, half_ay, half_roll = 0.5 * ax, 0.5 * ay, 0.5 * acc_roll
+    out = np.empty((times.shape[0], 2))
+    for i in range(times.shape[0]):
+        t = times[i]
+        if t < t_s:
+            ts = min(t, t_s)
+            out[i, 0] = px + vx * ts + half_ax * ts * ts
+            out[i, 1] = py + vy * ts + half_ay * ts * ts
+        else:
+            tau = min(max(t, t_s), t_rest) - t_s
+            along = speed * tau + half_roll * tau * tau
+            out[i, 0] = sx + hx * along
+            out[i, 1] = sy + hy * along
+    return out
+
+
+@njit
+def first_reachable(
+    path: FloatArray,
+    times: FloatArray,
+    low: BoolArray,
+    robot_pos: FloatArray,
+    robot_vel: FloatArray,
+    limits: FloatArray,
+) -> tuple[FloatArray, FloatArray]:
+    """Per robot the first path sample it can reach in time, as ``(points (k, 2), times (k,))``.
+
+    ``path`` (m, 2) [m] at ``times`` (m,) [s]; ``low`` (m,): the ball is low enough there;
+    ``robot_pos``, ``robot_vel`` (k, 2); ``limits`` (5,): v_max, acc_max, reaction time, and
+    the |x| / |y| limits of the ball centre (samples from the first one beyond them on are
+    dropped, keeping at least one). No reachable sample: the last one kept."""
+    v_max, acc_max, reaction = limits[0], limits[1], limits[2]
+    x_lim, y_lim = limits[3], limits[4]
+    m = times.shape[0]
+    last = m
+    for j in range(m):
+        if not (abs(path[j, 0]) <= x_lim and abs(path[j, 1]) <= y_lim):
+            last = j
+            break
+    m = max(last, 1)
+    k = robot_pos.shape[0]
+    points = np.empty((k, 2))
+    when = np.empty(k)
+    for i in range(k):
+        rx, ry = robot_pos[i, 0], robot_pos[i, 1]
+        wx, wy = robot_vel[i, 0], robot_vel[i, 1]
+        first = m - 1
+        for j in range(m):
+            dx, dy = path[j, 0] - rx, path[j, 1] - ry
+            dist = math.hypot(dx, dy)
+            safe = max(dist, 1e-9)
+            v0 = min((dx * wx + dy * wy) / safe, v_max)
+            t_acc = (v_max - v0) / acc_max
+            d_acc = (v0 + v_max) / 2 * t_acc
+            if dist <= d_acc:
+                reach = (math.sqrt(max(v0 * v0 + 2 * acc_max * dist, 0.0)) - v0) / acc_max
+            else:
+                reach = t_acc + (dist - d_acc) / v_max
+            if reach + reaction <= times[j] and low[j]:
+                first = j
+                break
+        points[i, 0], points[i, 1] = path[first, 0], path[first, 1]
+        when[i] = times[first]
+    return points, when
