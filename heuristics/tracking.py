@@ -45,6 +45,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from heuristics._tracking_kernels import N_FLAT_COLUMNS, N_ROLL_COLUMNS, position_ratio_kernel
 from heuristics.ball import BallParams, ChipBallTrajectory, FlatBallTrajectory
 from heuristics.geometry import BALL_RADIUS, ROBOT_RADIUS, Field, normalize_angle, relative
 from heuristics.passes import Pass, ReceiveMode
@@ -342,19 +343,125 @@ class _Ongoing:
     line_reached: bool = False
 
 
-def _predicted_xy(passes: list[Pass], age: FloatArray, params: BallParams) -> FloatArray:
-    """Ball xy of each plan at the given ages after its kick: (len(passes), len(age), 2)."""
-    out = np.empty((len(passes), age.shape[0], 2))
-    for i, p in enumerate(passes):
-        if p.kick_vel[2] > 0:
-            chip = ChipBallTrajectory.from_kick(np.array(p.source), np.array(p.kick_vel), params)
-            out[i] = chip.pos_at(age)[..., :2]
-        else:
-            flat = FlatBallTrajectory.from_kick(
-                np.array(p.source), np.array(p.kick_vel[:2]), params
+class _PositionFit:
+    """Per-kick cache of the position score (spec §11 matching, our position addition).
+
+    For the candidate plans of one kick it keeps the plans' ball models as tables (built once
+    per kick from batched :class:`FlatBallTrajectory` / :class:`ChipBallTrajectory`) and the
+    matrix ``ratio`` (P, n) of prediction error over tolerance for every observed sample since
+    the kick. A new frame adds one column (:func:`position_ratio_kernel`); the older columns
+    never change, since a sample's age, the plan's model and the tolerance do not. The mean
+    over the columns is taken as the former per-frame recomputation took it (``np.mean`` along
+    contiguous rows), so the scores are bit-identical to rebuilding every plan's trajectory and
+    re-scoring every sample each frame (``tests/heuristics/_tracking_reference.py``).
+    """
+
+    def __init__(self, passes: list[Pass], kick: KickEvent, params: BallParams) -> None:
+        self.passes = list(passes)
+        self.kick = kick
+        self.kick_pos = np.array(kick.pos)
+        n = len(passes)
+        self.plan_dir: FloatArray = np.array(
+            [np.arctan2(p.kick_vel[1], p.kick_vel[0]) for p in passes]
+        )
+        is_chip = np.array([p.kick_vel[2] > 0 for p in passes], dtype=bool)
+        source = np.array([p.source for p in passes], dtype=np.float64).reshape(n, 2)
+        kick_vel = np.array([p.kick_vel for p in passes], dtype=np.float64).reshape(n, 3)
+        self.chip: IntArray = is_chip.astype(np.int64)
+        self.flat: FloatArray = np.zeros((n, N_FLAT_COLUMNS))
+        rows = np.flatnonzero(~is_chip)
+        if rows.size:
+            f = FlatBallTrajectory.from_kick(source[rows], kick_vel[rows, :2], params)
+            self.flat[rows] = np.column_stack(
+                [
+                    f._p0,
+                    f._v0,
+                    f._a_slide,
+                    f._t_switch,
+                    f._t_rest,
+                    f._v_switch,
+                    f._a_roll,
+                ]
             )
-            out[i] = flat.pos_at(age)
-    return out
+        rows = np.flatnonzero(is_chip)
+        n_hops = 0
+        ch: ChipBallTrajectory | None = None
+        if rows.size:
+            ch = ChipBallTrajectory.from_kick(source[rows], kick_vel[rows], params)
+            n_hops = ch._n_hops
+        self.hop_t_land: FloatArray = np.full((n, n_hops), np.inf)
+        self.hop_t_launch: FloatArray = np.zeros((n, n_hops))
+        self.hop_t_fly: FloatArray = np.zeros((n, n_hops))
+        self.hop_pos: FloatArray = np.zeros((n, n_hops, 2))
+        self.hop_vel: FloatArray = np.zeros((n, n_hops, 2))
+        self.hop_count: IntArray = np.zeros(n, dtype=np.int64)
+        self.roll: FloatArray = np.zeros((n, N_ROLL_COLUMNS))
+        self.init_pos: FloatArray = np.zeros((n, 2))
+        if ch is not None:
+            self.hop_t_land[rows] = ch._hop_t_land
+            self.hop_t_launch[rows] = ch._hop_t_launch
+            self.hop_t_fly[rows] = ch._hop_t_fly
+            self.hop_pos[rows] = ch._hop_pos
+            self.hop_vel[rows] = ch._hop_vel_xy
+            self.hop_count[rows] = ch._hop_count
+            self.roll[rows] = np.column_stack(
+                [ch._roll_pos, ch._roll_dir, ch._roll_speed, ch._roll_t0, ch._roll_dur]
+            )
+            self.init_pos[rows] = ch._init_pos[:, :2]
+        self.acc_roll = params.acc_roll
+        self.ratio: FloatArray = np.empty((n, 64))
+        self.n_samples = 0
+
+    def matches(self, passes: list[Pass], kick: KickEvent) -> bool:
+        """Whether this cache is for exactly these plans (same objects, same order) and kick."""
+        return (
+            kick is self.kick
+            and len(passes) == len(self.passes)
+            and all(a is b for a, b in zip(passes, self.passes, strict=True))
+        )
+
+    def extend(self, samples: list[tuple[float, float, float]], config: TrackingConfig) -> None:
+        """Score the samples not seen yet (the tail of ``samples``, (time, x, y) each)."""
+        new = samples[self.n_samples :]
+        if not new:
+            return
+        end = self.n_samples + len(new)
+        if end > self.ratio.shape[1]:
+            grown = np.empty((self.ratio.shape[0], max(2 * self.ratio.shape[1], end)))
+            grown[:, : self.n_samples] = self.ratio[:, : self.n_samples]
+            self.ratio = grown
+        params = np.array(
+            [
+                self.kick.time,
+                self.kick_pos[0],
+                self.kick_pos[1],
+                config.position_tolerance,
+                config.position_tolerance_per_metre,
+                self.acc_roll,
+            ]
+        )
+        position_ratio_kernel(
+            self.chip,
+            self.flat,
+            self.hop_t_land,
+            self.hop_t_launch,
+            self.hop_t_fly,
+            self.hop_pos,
+            self.hop_vel,
+            self.hop_count,
+            self.roll,
+            self.init_pos,
+            np.array(new, dtype=np.float64).reshape(-1, 3),
+            params,
+            self.ratio,
+            self.n_samples,
+        )
+        self.n_samples = end
+
+    def mean_ratio(self) -> FloatArray:
+        """(P,) mean error / tolerance over all scored samples."""
+        out: FloatArray = np.mean(self.ratio[:, : self.n_samples], axis=1)
+        return out
 
 
 class PassTracker:
@@ -387,6 +494,7 @@ class PassTracker:
         self._kick_buffer: list[Pass] = []
         self._kick: KickEvent | None = None
         self._samples: list[tuple[float, float, float]] = []
+        self._position_fit: _PositionFit | None = None
         self._ongoing: _Ongoing | None = None
         self._prev_ball: tuple[float, float, float, float, float] | None = None
 
@@ -496,28 +604,29 @@ class PassTracker:
         self._samples = [(kick.time, kick.pos[0], kick.pos[1])]
         # the plans made before the kick are the candidates; later plans are irrelevant to it
         self._kick_buffer = [p for _, p in self._buffer]
+        self._position_fit = None
         self._ongoing = None
 
     def _fit_scores(self, passes: list[Pass], world: WorldState) -> FloatArray:
-        """Spec §11 step 4 angle score, combined with the position score of the plan's model."""
+        """Spec §11 step 4 angle score, combined with the position score of the plan's model.
+
+        Incremental: the plans' models and the scores of earlier samples are cached per kick
+        (:class:`_PositionFit`), so a frame costs one model evaluation per kick type.
+        """
         assert self._kick is not None
         c = self.config
-        kick_pos = np.array(self._kick.pos)
-        obs = np.array(self._samples)
-        travelled = world.ball_pos - kick_pos
+        fit_cache = self._position_fit
+        if fit_cache is None or not fit_cache.matches(passes, self._kick):
+            fit_cache = self._position_fit = _PositionFit(passes, self._kick, self.ball_params)
+        fit_cache.extend(self._samples, c)
+        travelled = world.ball_pos - fit_cache.kick_pos
         if np.hypot(*travelled) > 0.05:
             direction = float(np.arctan2(travelled[1], travelled[0]))
         else:
             direction = float(np.arctan2(self._kick.vel[1], self._kick.vel[0]))
-        plan_dir = np.array([np.arctan2(p.kick_vel[1], p.kick_vel[0]) for p in passes])
-        angle = np.abs(normalize_angle(plan_dir - direction))
+        angle = np.abs(normalize_angle(fit_cache.plan_dir - direction))
         angle_fit = relative(angle, c.max_kick_angle_change, 0.0)
-        age = obs[:, 0] - self._kick.time
-        pred = _predicted_xy(passes, age, self.ball_params)
-        err = np.linalg.norm(pred - obs[None, :, 1:], axis=-1)
-        dist = np.linalg.norm(obs[:, 1:] - kick_pos, axis=1)
-        tol = c.position_tolerance + c.position_tolerance_per_metre * dist
-        pos_fit = 1.0 - relative(np.mean(err / tol, axis=1), 0.0, 1.0)
+        pos_fit = 1.0 - relative(fit_cache.mean_ratio(), 0.0, 1.0)
         fit: FloatArray = np.minimum(angle_fit, pos_fit)
         return fit
 
