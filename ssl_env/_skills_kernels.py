@@ -101,3 +101,38 @@ def first_reachable(
         points[i, 0], points[i, 1] = path[first, 0], path[first, 1]
         when[i] = times[first]
     return points, when
+
+
+@njit
+def chip_path(times: FloatArray, hops: FloatArray, roll: FloatArray) -> FloatArray:
+    """Ball positions (m, 3) [m] at ``times`` (m,) [s] of one chip
+    (:meth:`heuristics.ball.ChipBallTrajectory.pos_at`).
+
+    ``hops`` (n, 7), one row per real hop: launch time, flight time, launch x, y, xy velocity
+    x, y, vertical launch speed; ``roll`` (12,): rolling start time, rolling duration, rolling
+    start x, y, direction x, y, speed, acc_roll, gravity, position at t < 0 x, y, z."""
+    t0, dur, rpx, rpy, dx, dy = roll[0], roll[1], roll[2], roll[3], roll[4], roll[5]
+    speed, half_roll, half_g = roll[6], 0.5 * roll[7], 0.5 * roll[8]
+    n = hops.shape[0]
+    out = np.empty((times.shape[0], 3))
+    for i in range(times.shape[0]):
+        t = times[i]
+        if t < 0:
+            out[i, 0], out[i, 1], out[i, 2] = roll[9], roll[10], roll[11]
+            continue
+        tau_r = min(max(t - t0, 0.0), dur)
+        along = speed * tau_r + half_roll * tau_r * tau_r
+        out[i, 0], out[i, 1], out[i, 2] = rpx + dx * along, rpy + dy * along, 0.0
+        if n == 0:
+            continue
+        idx = 0
+        for h in range(n):
+            if hops[h, 0] + hops[h, 1] <= t:
+                idx += 1
+        if idx < n:
+            tau = min(max(t - hops[idx, 0], 0.0), hops[idx, 1])
+            vz = hops[idx, 6]
+            out[i, 0] = hops[idx, 2] + hops[idx, 4] * tau
+            out[i, 1] = hops[idx, 3] + hops[idx, 5] * tau
+            out[i, 2] = max(vz * tau - half_g * tau * tau, 0.0)
+    return out

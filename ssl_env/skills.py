@@ -27,7 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from heuristics.ball import BallParams, ChipBallTrajectory
+from heuristics.ball import BallParams
 from heuristics.geometry import BALL_RADIUS, ROBOT_RADIUS, Field
 from heuristics.passes import KickType
 from heuristics.world import WorldState
@@ -616,6 +616,47 @@ def _flat_coeffs(
     return coeffs, t_rest
 
 
+def _chip_tables(
+    pos: tuple[float, float],
+    vel: tuple[float, float],
+    z: float,
+    vel_z: float,
+    spinning: bool,
+    params: BallParams,
+) -> tuple[FloatArray, FloatArray, float]:
+    """The hop table and rolling phase of a ball at ``pos``, height ``z`` moving with ``vel``,
+    ``vel_z`` for :func:`ssl_env._skills_kernels.chip_path`, and its time at rest [s].
+
+    :meth:`heuristics.ball.ChipBallTrajectory.from_state` for one ball in floats (the current
+    hop's launch reconstructed, then the touchdowns damped until the hops get too low;
+    ``spinning``: the ball spins, so the first touchdown uses the later hops' xy damping)."""
+    g = params.gravity
+    z = max(z, 0.0)
+    vz = math.sqrt(vel_z * vel_z + 2.0 * g * z)
+    t_air = (vz - vel_z) / g
+    (bx, by), (wx, wy) = pos, vel
+    px, py = bx - wx * t_air, by - wy * t_air
+    t_now = -t_air
+    rows: list[tuple[float, float, float, float, float, float, float]] = []
+    while vz * vz / (2.0 * g) > params.min_hop_height:
+        t_fly = 2.0 * vz / g
+        rows.append((t_now, t_fly, px, py, wx, wy, vz))
+        px, py = px + wx * t_fly, py + wy * t_fly
+        t_now = t_now + t_fly
+        first = len(rows) == 1 and not spinning
+        damp = params.chip_damping_xy_first_hop if first else params.chip_damping_xy_other_hops
+        wx, wy = wx * damp, wy * damp
+        vz = vz * params.chip_damping_z
+    speed = math.sqrt(wx * wx + wy * wy)
+    dx, dy = (wx / speed, wy / speed) if speed > 0 else (0.0, 0.0)
+    duration = speed / -params.acc_roll
+    roll = np.array(
+        [t_now, duration, px, py, dx, dy, speed, params.acc_roll, g, bx, by, z], dtype=np.float64
+    )
+    hops = np.array(rows, dtype=np.float64).reshape(-1, 7)
+    return hops, roll, t_now + duration
+
+
 def reach_times(
     robot_pos: FloatArray,
     robot_vel: FloatArray,
@@ -678,17 +719,11 @@ def intercept_points(
         raise ValueError(f"robot_vel must have shape {rp.shape}, got {rv.shape}")
     flying = ball_z > 0.0 or ball_vel_z > 0.0
     if flying:
-        spin = None if ball_spin is None else np.asarray(ball_spin, dtype=np.float64)
-        traj = ChipBallTrajectory.from_state(
-            np.array([bp[0], bp[1], max(ball_z, 0.0)]),
-            np.array([bv[0], bv[1], ball_vel_z]),
-            params,
-            spin=spin if spin is not None and np.any(spin) else None,
-        )
-        t_rest = float(traj.time_at_rest)
+        spinning = ball_spin is not None and bool(np.any(np.asarray(ball_spin, dtype=np.float64)))
+        hops, roll, t_rest = _chip_tables(bp, bv, ball_z, ball_vel_z, spinning, params)
         times = np.minimum(np.arange(0.0, min(horizon, t_rest) + dt, dt), min(horizon, t_rest))
-        path3 = traj.pos_at(times)
-        path = np.ascontiguousarray(path3[:, :2], dtype=np.float64)
+        path3 = _k.chip_path(times, hops, roll)
+        path = np.ascontiguousarray(path3[:, :2])
         low = np.ascontiguousarray(path3[:, 2] < params.max_interceptable_height)
     else:
         if ball_spin is None:

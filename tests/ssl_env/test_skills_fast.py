@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 import ssl_env
-from heuristics.ball import BallParams
+from heuristics.ball import BallParams, ChipBallTrajectory
 from heuristics.geometry import Field
 from heuristics.passes import KickType
 from heuristics.world import WorldState
@@ -166,8 +166,38 @@ def test_intercept_points_match_the_numpy_formulation() -> None:
         params,
         field=field,
     )
-    for kernel in (kernels.flat_path, kernels.first_reachable):
+    for kernel in (kernels.flat_path, kernels.chip_path, kernels.first_reachable):
         assert len(kernel.signatures) == 1  # type: ignore[attr-defined]
+
+
+def test_chip_path_matches_the_chip_trajectory() -> None:
+    """The compiled chip path equals ``ChipBallTrajectory.from_state(...).pos_at`` bit for bit
+    (hops, falling balls, balls too low to hop, spin), and so does its time at rest."""
+    gen = np.random.default_rng(11)
+    params = BallParams()
+    times = np.concatenate([[-0.1], np.linspace(0.0, 6.0, 301), gen.uniform(0.0, 6.0, 50)])
+    for i in range(400):
+        pos, vel = gen.uniform(-4.0, 4.0, 2), gen.normal(size=2) * gen.choice([0.0, 1.0, 4.0])
+        z = float(gen.choice([0.0, 0.001, gen.uniform(0.0, 1.0)]))
+        vz = float(gen.choice([0.0, 0.1, gen.uniform(-3.0, 5.0)]))
+        if z == 0.0 and vz < 0:
+            vz = -vz
+        spin = gen.normal(size=2) * 20.0 if i % 2 else None
+        traj = ChipBallTrajectory.from_state(
+            np.array([pos[0], pos[1], z]), np.array([vel[0], vel[1], vz]), params, spin=spin
+        )
+        hops, roll, t_rest = skills._chip_tables(
+            (float(pos[0]), float(pos[1])),
+            (float(vel[0]), float(vel[1])),
+            z,
+            vz,
+            spin is not None,
+            params,
+        )
+        assert t_rest == float(traj.time_at_rest)
+        assert len(hops) == traj.n_hops
+        got = kernels.chip_path(times, hops, roll)
+        assert got.tobytes() == traj.pos_at(times).tobytes()
 
 
 def test_guarded_comparisons_at_their_thresholds() -> None:
