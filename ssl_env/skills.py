@@ -309,6 +309,12 @@ def route_around_penalty_areas(
     itself, or, when the straight way crosses a forbidden penalty area (grown by robot radius
     + ``margin``), the nearer front corner of that area (so robots go around, not through)."""
     front, half_w, _, _ = _area_bounds(field, margin)
+    # Both ends clearly on the field side of the areas' cores (the x tests of the quick reject
+    # in _segment_hits_box, same expressions): the straight way is free, no boxes to build.
+    x_lo = min(pos[0], target[0])
+    x_hi = max(pos[0], target[0])
+    if x_hi < front + 0.01 - _GUARD and (is_keeper or x_lo > (-front) - 0.01 + _GUARD):
+        return target
     far = field.half_length + field.boundary_width + 1.0
     boxes = [(1.0, (front, far, -half_w, half_w))]
     if not is_keeper:

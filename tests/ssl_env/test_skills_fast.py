@@ -230,7 +230,7 @@ def test_guarded_comparisons_at_their_thresholds() -> None:
     )  # the C hypot numpy calls
 
 
-def test_segment_quick_reject_agrees_with_liang_barsky() -> None:
+def test_segment_and_route_quick_rejects_agree_with_liang_barsky() -> None:
     gen = np.random.default_rng(7)
     box = (4.0, 7.0, -1.5, 1.5)
     for _ in range(20000):
@@ -238,6 +238,17 @@ def test_segment_quick_reject_agrees_with_liang_barsky() -> None:
         q = tuple(gen.uniform(-8.0, 8.0, 2) if gen.random() < 0.5 else gen.normal(4.0, 0.3, 2))
         got = skills._segment_hits_box(p, q, box)  # type: ignore[arg-type]
         assert got == ref._segment_hits_box(p, q, box)  # type: ignore[arg-type]
+    for field in FIELDS:
+        front = field.half_length - field.penalty_area_depth
+        for _ in range(5000):
+            a, b = gen.normal(0.0, 1.0, (2, 2)) * (1.5, 1.5) + (
+                front * gen.choice([-1.0, 1.0], 2),
+                gen.choice([-1.0, 0.0, 1.0], 2) * field.penalty_area_width / 2,
+            )
+            p, q = (float(a[0]), float(b[0])), (float(a[1]), float(b[1]))
+            for keeper in (False, True):
+                got = skills.route_around_penalty_areas(field, p, q, keeper, 0.05)
+                assert got == ref.route_around_penalty_areas(field, p, q, keeper, 0.05)
 
 
 @pytest.mark.parametrize("scenario", ["pass_3v2", "keepaway_3v2", "attack_4v3"])
