@@ -24,6 +24,12 @@ ball positions through the ball model's prediction of *that* plan (flight and to
 chip, slide-then-roll for a straight kick); the fit score is the smaller of the angle score and
 the position score, so a straight and a chip plan to the same target are told apart by speed.
 
+The matching runs every frame after a kick, so it is incremental: the candidate plans of a kick
+and their ball models are set up once (:class:`_PositionFit`), each frame scores only the new
+ball sample against them (a numba kernel, :mod:`heuristics._tracking_kernels`), and the scores
+equal those of rebuilding every plan's trajectory and re-scoring all samples each frame (the
+former formulation, kept in ``tests/heuristics/_tracking_reference.py``) bit for bit.
+
 Deliberate deviations from the Sumatra release, each covered by a test:
 
 * ``kick_start_time`` is the detected kick time, not the frame at which the match was accepted
@@ -411,6 +417,7 @@ class _PositionFit:
         self.acc_roll = params.acc_roll
         self.ratio: FloatArray = np.empty((n, 64))
         self.n_samples = 0
+        self.params: FloatArray | None = None  # the kernel's scalars, set on the first extend
 
     def matches(self, passes: list[Pass], kick: KickEvent) -> bool:
         """Whether this cache is for exactly these plans (same objects, same order) and kick."""
@@ -430,16 +437,17 @@ class _PositionFit:
             grown = np.empty((self.ratio.shape[0], max(2 * self.ratio.shape[1], end)))
             grown[:, : self.n_samples] = self.ratio[:, : self.n_samples]
             self.ratio = grown
-        params = np.array(
-            [
-                self.kick.time,
-                self.kick_pos[0],
-                self.kick_pos[1],
-                config.position_tolerance,
-                config.position_tolerance_per_metre,
-                self.acc_roll,
-            ]
-        )
+        if self.params is None:
+            self.params = np.array(
+                [
+                    self.kick.time,
+                    self.kick_pos[0],
+                    self.kick_pos[1],
+                    config.position_tolerance,
+                    config.position_tolerance_per_metre,
+                    self.acc_roll,
+                ]
+            )
         position_ratio_kernel(
             self.chip,
             self.flat,
@@ -452,7 +460,7 @@ class _PositionFit:
             self.roll,
             self.init_pos,
             np.array(new, dtype=np.float64).reshape(-1, 3),
-            params,
+            self.params,
             self.ratio,
             self.n_samples,
         )
@@ -495,6 +503,9 @@ class PassTracker:
         self._kick: KickEvent | None = None
         self._samples: list[tuple[float, float, float]] = []
         self._position_fit: _PositionFit | None = None
+        # (kick buffer, current plan, n_ours) -> (considered plans, which of them is current)
+        self._considered: tuple[list[Pass], Pass | None, int, list[Pass], list[bool]] | None = None
+        self._kickers: tuple[WorldState, FloatArray] | None = None
         self._ongoing: _Ongoing | None = None
         self._prev_ball: tuple[float, float, float, float, float] | None = None
 
@@ -562,7 +573,9 @@ class PassTracker:
         error = abs(float(normalize_angle(direction - world.our_orientation[planned.shooter])))
         if error >= c.max_shooter_orientation_error:
             return
-        self._buffer = [(t, p) for t, p in self._buffer if p != planned]
+        # (``is`` first: a plan usually stays the same object from frame to frame, and the
+        # dataclass comparison of two passes costs more than the rest of this method)
+        self._buffer = [(t, p) for t, p in self._buffer if p is not planned and p != planned]
         self._buffer.append((now, planned))
         self._buffer = self._buffer[-c.max_passes_to_remember :]
 
@@ -633,16 +646,29 @@ class PassTracker:
     def _match(self, world: WorldState) -> None:
         assert self._kick is not None
         c = self.config
-        considered = list(self._kick_buffer)
         current = self._ongoing.pass_ if self._ongoing else None
-        if current is not None and current not in considered:
-            considered.append(current)
-        considered = [p for p in considered if 0 <= p.receiver < world.n_ours]
+        cached = self._considered
+        if (
+            cached is not None
+            and cached[0] is self._kick_buffer
+            and cached[1] is current
+            and cached[2] == world.n_ours
+        ):
+            # same candidates as last frame (the usual case during a pass): the same list
+            # object, which also lets _fit_scores reuse its per-kick cache
+            considered, is_current = cached[3], cached[4]
+        else:
+            considered = list(self._kick_buffer)
+            if current is not None and current not in considered:
+                considered.append(current)
+            considered = [p for p in considered if 0 <= p.receiver < world.n_ours]
+            is_current = [p == current for p in considered] if current is not None else []
+            self._considered = (self._kick_buffer, current, world.n_ours, considered, is_current)
         if not considered:
             return
         fit = self._fit_scores(considered, world)
         if current is not None:
-            fit = np.where([p == current for p in considered], fit + c.keep_current_pass_hyst, fit)
+            fit = np.where(is_current, fit + c.keep_current_pass_hyst, fit)
         fit = np.minimum(fit, 1.0)
         age = world.time - self._kick.time
         if age > c.min_kick_fit_age:
@@ -688,7 +714,7 @@ class PassTracker:
         if og.line_reached:
             return
         r = og.pass_.receiver
-        kicker = world.kicker_pos(ours=True)[r]
+        kicker = self._our_kickers(world)[r]
         ball = world.ball_pos
         v = world.ball_vel
         speed = float(np.hypot(v[0], v[1]))
@@ -709,12 +735,18 @@ class PassTracker:
         ):
             og.line_reached = True
 
+    def _our_kickers(self, world: WorldState) -> FloatArray:
+        """``world.kicker_pos(ours=True)`` (n, 2), computed once per frame (read-only)."""
+        if self._kickers is None or self._kickers[0] is not world:
+            self._kickers = (world, world.kicker_pos(ours=True))
+        return self._kickers[1]
+
     # ------------------------------------------------------------------ end of a pass
     def _contact(self, world: WorldState, exclude_shooter: int | None) -> tuple[str, int] | None:
         c = self.config
         if world.ball_z > c.max_contact_height:
             return None
-        d_ours = np.linalg.norm(world.kicker_pos(ours=True) - world.ball_pos, axis=1)
+        d_ours = np.linalg.norm(self._our_kickers(world) - world.ball_pos, axis=1)
         if exclude_shooter is not None and 0 <= exclude_shooter < d_ours.shape[0]:
             d_ours[exclude_shooter] = np.inf
         d_theirs = (
