@@ -9,6 +9,11 @@ may not enter (every robot out of the opponent's, everybody but the keeper out o
 detour over its front corners, and the speed towards one is capped so the robot can brake
 before it (:func:`area_speed_cap`).
 
+Skills run several times per robot and frame on single 2-vectors, so they use plain float math
+(and small numba kernels, :mod:`ssl_env._skills_kernels`, for the interception search) instead of
+numpy on 2-vectors; the results are the same bits as the former numpy formulation (kept in
+``tests/ssl_env/_skills_reference.py`` and compared in ``tests/ssl_env/test_skills_fast.py``).
+
 Skills: :func:`move_to`, :func:`kick_to` (approach from behind on the target line, going around
 the ball if needed; push onto it slowly with the kicker armed; turn with the ball and kick),
 :func:`receive_at`, :func:`redirect_at`, :func:`intercept_ball`; vectorised helpers
@@ -428,6 +433,8 @@ def _area_speed_cap(world: WorldState, robot: int, gx: float, gy: float) -> floa
     f = world.field
     front = f.half_length - f.penalty_area_depth - ROBOT_RADIUS
     half_w = f.penalty_area_width / 2 + ROBOT_RADIUS
+    if abs(px) < front - 1.0 - 1e-6:  # over 1 m (+ rounding) from both areas: no cap
+        return None
     keeper = world.our_keeper is not None and robot == world.our_keeper
     cap: float | None = None
     for sign in (1.0, -1.0) if not keeper else (1.0,):
