@@ -1,14 +1,25 @@
-"""Compiled kernel of the pass tracker's position score (:mod:`heuristics.tracking`).
+"""Compiled kernel of the pass tracker's fit score (:mod:`heuristics.tracking`).
 
 Every frame after a kick the tracker compares the observed ball with each candidate plan's
-predicted ball (flat or chip model of :mod:`heuristics.ball`). As numpy this is one batched
-``pos_at`` per kick type per frame, some forty tiny array calls for a chip; the kernel evaluates
-the same closed forms per plan and sample: for a flat plan the slide-then-roll polynomial of
-``FlatBallTrajectory.pos_at``, for a chip the hop-table lookup of
-``ChipBallTrajectory._model_pos`` (hop index = number of touchdowns at or before the age, the
-hop's straight xy flight, else the rolling phase). Same IEEE operations in the same order (no
-fastmath), so the ratios equal the numpy formulation bit for bit;
-``tests/heuristics/test_tracking_kernels.py`` checks that on random plans and ages.
+predicted ball (flat or chip model of :mod:`heuristics.ball`) and combines the mean error with
+the kick-direction angle. As numpy this is one batched ``pos_at`` per kick type per frame (some
+forty tiny array calls for a chip) plus a dozen array calls on a handful of plans; the kernel
+does the same per plan:
+
+* the prediction at the new samples' ages: for a flat plan the slide-then-roll polynomial of
+  ``FlatBallTrajectory.pos_at``, for a chip the hop-table lookup of
+  ``ChipBallTrajectory._model_pos`` (hop index = number of touchdowns at or before the age, the
+  hop's straight xy flight, else the rolling phase), error over tolerance appended to ``ratio``;
+* the mean of a plan's ratios with numpy's pairwise summation (:func:`pairwise_sum`, the
+  algorithm of ``np.add.reduce`` along a contiguous row), so it equals ``np.mean``;
+* the angle score ``relative(|normalize_angle(plan - observed direction)|, max change, 0)``
+  (``np.round`` there is ``np.rint``) and ``np.minimum`` with the position score (ties give the
+  second operand, NaN propagates, as numpy does).
+
+Same IEEE operations in the same order (no fastmath), so the fit scores equal the numpy
+formulation bit for bit; ``tests/heuristics/test_tracking_kernels.py`` checks that on random
+plans and ages. The plans' models travel in one table: numba's dispatch costs about 0.3 µs per
+argument, as much as the arithmetic of a frame.
 """
 
 from __future__ import annotations
@@ -21,83 +32,178 @@ from numpy.typing import NDArray
 from heuristics._jit import njit
 
 FloatArray = NDArray[np.float64]
-IntArray = NDArray[np.int64]
 
-N_FLAT_COLUMNS = 12
-"""Columns of the flat table: p0 (2), v0 (2), a_slide (2), t_switch, t_rest, v_switch (2),
+# Columns of the model table, one row per plan.
+COL_CHIP = 0
+"""1.0 for a chip, 0.0 for a flat kick."""
+COL_HOP_COUNT = 1
+"""Chip: number of real hops (as a float)."""
+COL_DIR = 2
+"""Kick direction of the plan [rad]."""
+COL_FLAT = 3
+"""Flat model, 12 columns: p0 (2), v0 (2), a_slide (2), t_switch, t_rest, v_switch (2),
 a_roll (2)."""
-N_ROLL_COLUMNS = 7
-"""Columns of the chip rolling table: roll start xy (2), roll direction (2), roll speed, roll
-start time, roll duration."""
+COL_ROLL = 15
+"""Chip rolling phase, 7 columns: start xy (2), direction (2), speed, start time, duration."""
+COL_INIT = 22
+"""Chip: xy reported before the kick (2 columns)."""
+COL_HOPS = 24
+"""Chip hop table from here, 7 columns per hop: touchdown time (+inf on padding), launch
+time, flight time, launch xy (2), xy velocity (2)."""
+HOP_COLUMNS = 7
+
+# Entries of the parameter vector.
+PARAM_KICK_TIME, PARAM_KICK_X, PARAM_KICK_Y = 0, 1, 2
+PARAM_TOL, PARAM_TOL_PER_M, PARAM_ACC_ROLL = 3, 4, 5
+PARAM_DIRECTION, PARAM_MAX_ANGLE = 6, 7
+N_PARAMS = 8
+
+_PW_BLOCKSIZE = 128
 
 
 @njit
-def position_ratio_kernel(
-    chip: IntArray,
-    flat: FloatArray,
-    hop_t_land: FloatArray,
-    hop_t_launch: FloatArray,
-    hop_t_fly: FloatArray,
-    hop_pos: FloatArray,
-    hop_vel: FloatArray,
-    hop_count: IntArray,
-    roll: FloatArray,
-    init_pos: FloatArray,
+def _block_sum(a: FloatArray, lo: int, n: int) -> float:
+    """numpy's pairwise sum of ``a[lo : lo + n]`` for ``n <= 128`` (one block)."""
+    if n < 8:
+        res: float = 0.0
+        for i in range(lo, lo + n):
+            res += a[i]
+        return res
+    r0, r1, r2, r3 = a[lo], a[lo + 1], a[lo + 2], a[lo + 3]
+    r4, r5, r6, r7 = a[lo + 4], a[lo + 5], a[lo + 6], a[lo + 7]
+    i = 8
+    while i < n - (n % 8):
+        b = lo + i
+        r0 += a[b]
+        r1 += a[b + 1]
+        r2 += a[b + 2]
+        r3 += a[b + 3]
+        r4 += a[b + 4]
+        r5 += a[b + 5]
+        r6 += a[b + 6]
+        r7 += a[b + 7]
+        i += 8
+    res = ((r0 + r1) + (r2 + r3)) + ((r4 + r5) + (r6 + r7))
+    while i < n:
+        res += a[lo + i]
+        i += 1
+    return res
+
+
+@njit
+def _left_part(n: int) -> int:
+    """Size of the first half when numpy splits ``n > 128`` values (a multiple of 8)."""
+    n2 = n // 2
+    return n2 - n2 % 8
+
+
+@njit
+def pairwise_sum(a: FloatArray, lo: int, n: int) -> float:
+    """Sum of ``a[lo : lo + n]`` in numpy's pairwise order (``np.add.reduce`` of a contiguous
+    float64 row: 8 interleaved partial sums per block of up to 128 values, above that the sum
+    of the two halves). The halving is evaluated with an explicit stack, not by recursion
+    (numba's disk cache of a recursive function crashes when loaded)."""
+    if n <= _PW_BLOCKSIZE:
+        return _block_sum(a, lo, n)
+    depth = 64  # halving n > 128 down to blocks takes < 64 levels for any int64 n
+    st_lo = np.empty(depth, np.int64)
+    st_n = np.empty(depth, np.int64)
+    st_right = np.zeros(depth, np.bool_)  # the frame's left half is summed, right pending
+    st_left = np.empty(depth)
+    sp = 0
+    st_lo[0], st_n[0], st_right[0] = lo, n, False
+    while True:
+        if st_n[sp] > _PW_BLOCKSIZE:
+            n2 = _left_part(st_n[sp])
+            sp += 1
+            st_lo[sp], st_n[sp], st_right[sp] = st_lo[sp - 1], n2, False
+            continue
+        v = _block_sum(a, st_lo[sp], st_n[sp])
+        while True:  # hand the value to the parents
+            if sp == 0:
+                return v
+            sp -= 1
+            if not st_right[sp]:
+                st_left[sp] = v
+                st_right[sp] = True
+                n2 = _left_part(st_n[sp])
+                sp += 1
+                st_lo[sp], st_n[sp], st_right[sp] = st_lo[sp - 1] + n2, st_n[sp - 1] - n2, False
+                break
+            v = st_left[sp] + v
+
+
+@njit
+def position_fit_kernel(
+    model: FloatArray,
     obs: FloatArray,
     params: FloatArray,
-    out: FloatArray,
+    ratio: FloatArray,
     col0: int,
+    out: FloatArray,
 ) -> None:
-    """``out[i, col0 + j]``: plan ``i``'s prediction error at sample ``j`` over the tolerance.
+    """Score new samples and return every plan's fit.
 
-    Plans (P rows): ``chip`` (P,) 1 for a chip, 0 for a flat kick; ``flat`` (P, 12) the flat
-    model (see ``N_FLAT_COLUMNS``; unused on chip rows); the chip model padded to H hops:
-    ``hop_t_land`` (P, H) touchdown times (+inf on padding), ``hop_t_launch``, ``hop_t_fly``
-    (P, H), ``hop_pos``, ``hop_vel`` (P, H, 2) launch xy and xy velocity, ``hop_count`` (P,),
-    ``roll`` (P, 7) the rolling phase (see ``N_ROLL_COLUMNS``), ``init_pos`` (P, 2) the xy
-    reported before the kick. ``obs`` (k, 3): sample time [s], ball x, y [m]. ``params``: kick
-    time [s], kick x, y [m], position tolerance [m], tolerance per metre travelled, the chip
-    model's acc_roll [m/s²]. ``out`` (P, >= col0 + k) is written in place.
+    ``model`` (P, 24 + 7·H): the plans' ball models and directions (column layout above).
+    ``obs`` (k, 3): the new samples, time [s], ball x, y [m]. ``params`` (8,): kick time [s],
+    kick x, y [m], position tolerance [m], tolerance per metre travelled, the chip model's
+    acc_roll [m/s²], observed kick direction [rad], maximum kick angle change [rad].
+    ``ratio`` (P, >= col0 + k): columns ``col0 .. col0 + k - 1`` get the samples' error over
+    tolerance (the earlier columns are the earlier samples). ``out`` (P,): the fit scores,
+    ``min(angle score, 1 - relative(mean ratio, 0, 1))``.
     """
-    n_plans = chip.shape[0]
-    n_hops = hop_t_land.shape[1]
-    kick_time, kick_x, kick_y = params[0], params[1], params[2]
-    tol0, tol_per_m, acc_roll = params[3], params[4], params[5]
+    n_plans = model.shape[0]
+    n_hops = (model.shape[1] - COL_HOPS) // HOP_COLUMNS
+    kick_time, kick_x, kick_y = params[PARAM_KICK_TIME], params[PARAM_KICK_X], params[PARAM_KICK_Y]
+    tol0, tol_per_m = params[PARAM_TOL], params[PARAM_TOL_PER_M]
+    acc_roll = params[PARAM_ACC_ROLL]
     for j in range(obs.shape[0]):
         t = obs[j, 0] - kick_time
         ox, oy = obs[j, 1], obs[j, 2]
         dx, dy = ox - kick_x, oy - kick_y
         tol = tol0 + tol_per_m * math.sqrt(dx * dx + dy * dy)
         for i in range(n_plans):
-            if chip[i] == 0:
-                t_switch, t_rest = flat[i, 6], flat[i, 7]
+            m = model[i]
+            if m[COL_CHIP] == 0.0:
+                f = COL_FLAT
+                t_switch, t_rest = m[f + 6], m[f + 7]
                 s = min(max(t, 0.0), t_switch)
                 tau = min(max(t, t_switch), t_rest) - t_switch
-                px = (
-                    flat[i, 0]
-                    + s * (flat[i, 2] + 0.5 * flat[i, 4] * s)
-                    + tau * (flat[i, 8] + 0.5 * flat[i, 10] * tau)
-                )
-                py = (
-                    flat[i, 1]
-                    + s * (flat[i, 3] + 0.5 * flat[i, 5] * s)
-                    + tau * (flat[i, 9] + 0.5 * flat[i, 11] * tau)
-                )
+                px = m[f] + s * (m[f + 2] + 0.5 * m[f + 4] * s)
+                px = px + tau * (m[f + 8] + 0.5 * m[f + 10] * tau)
+                py = m[f + 1] + s * (m[f + 3] + 0.5 * m[f + 5] * s)
+                py = py + tau * (m[f + 9] + 0.5 * m[f + 11] * tau)
             elif t < 0:
-                px, py = init_pos[i, 0], init_pos[i, 1]
+                px, py = m[COL_INIT], m[COL_INIT + 1]
             else:
                 idx = 0
                 for h in range(n_hops):
-                    if hop_t_land[i, h] <= t:
+                    if m[COL_HOPS + HOP_COLUMNS * h] <= t:
                         idx += 1
-                if idx < hop_count[i]:
-                    tau = min(max(t - hop_t_launch[i, idx], 0.0), hop_t_fly[i, idx])
-                    px = hop_pos[i, idx, 0] + hop_vel[i, idx, 0] * tau
-                    py = hop_pos[i, idx, 1] + hop_vel[i, idx, 1] * tau
+                if idx < m[COL_HOP_COUNT]:
+                    b = COL_HOPS + HOP_COLUMNS * idx
+                    tau = min(max(t - m[b + 1], 0.0), m[b + 2])
+                    px = m[b + 3] + m[b + 5] * tau
+                    py = m[b + 4] + m[b + 6] * tau
                 else:
-                    tau_r = min(max(t - roll[i, 5], 0.0), roll[i, 6])
-                    along = roll[i, 4] * tau_r + 0.5 * acc_roll * tau_r * tau_r
-                    px = roll[i, 0] + roll[i, 2] * along
-                    py = roll[i, 1] + roll[i, 3] * along
+                    r = COL_ROLL
+                    tau_r = min(max(t - m[r + 5], 0.0), m[r + 6])
+                    along = m[r + 4] * tau_r + 0.5 * acc_roll * tau_r * tau_r
+                    px = m[r] + m[r + 2] * along
+                    py = m[r + 1] + m[r + 3] * along
             ex, ey = px - ox, py - oy
-            out[i, col0 + j] = math.sqrt(ex * ex + ey * ey) / tol
+            ratio[i, col0 + j] = math.sqrt(ex * ex + ey * ey) / tol
+    n = col0 + obs.shape[0]
+    direction, max_angle = params[PARAM_DIRECTION], params[PARAM_MAX_ANGLE]
+    lo, hi = min(max_angle, 0.0), max(max_angle, 0.0)
+    for i in range(n_plans):
+        pos_fit = 1.0 - (min(max(pairwise_sum(ratio[i], 0, n) / n, 0.0), 1.0) - 0.0) / 1.0
+        a = model[i, COL_DIR] - direction
+        angle = abs(a - np.rint(a / (2 * np.pi) - 1e-6) * 2 * np.pi)
+        den = 0.0 - max_angle
+        # (max_angle 0: numpy's 0 / 0, NaN)
+        angle_fit = (min(max(angle, lo), hi) - max_angle) / den if den != 0.0 else math.nan
+        if angle_fit != angle_fit or angle_fit < pos_fit:
+            out[i] = angle_fit
+        else:
+            out[i] = pos_fit

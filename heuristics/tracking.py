@@ -51,15 +51,28 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from heuristics._tracking_kernels import N_FLAT_COLUMNS, N_ROLL_COLUMNS, position_ratio_kernel
+from heuristics._tracking_kernels import (
+    COL_CHIP,
+    COL_DIR,
+    COL_FLAT,
+    COL_HOP_COUNT,
+    COL_HOPS,
+    COL_INIT,
+    COL_ROLL,
+    HOP_COLUMNS,
+    N_PARAMS,
+    PARAM_DIRECTION,
+    position_fit_kernel,
+)
 from heuristics.ball import BallParams, ChipBallTrajectory, FlatBallTrajectory
-from heuristics.geometry import BALL_RADIUS, ROBOT_RADIUS, Field, normalize_angle, relative
+from heuristics.geometry import BALL_RADIUS, ROBOT_RADIUS, Field, relative
 from heuristics.passes import Pass, ReceiveMode
 from heuristics.world import WorldState
 from heuristics.zones import N_ZONES, NO_ZONE, ZoneGrid
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
+BoolArray = NDArray[np.bool_]
 
 
 class PassOutcome(enum.Enum):
@@ -349,17 +362,25 @@ class _Ongoing:
     line_reached: bool = False
 
 
-class _PositionFit:
-    """Per-kick cache of the position score (spec §11 matching, our position addition).
+def _abs_angle(angle: float) -> float:
+    """``abs(float(normalize_angle(angle)))`` of one angle [rad], the same bits: that
+    function's ``np.round`` (decimals 0) is ``np.rint`` behind a Python-level dispatch that
+    cost more than the rest of a frame's angle tests (checked against it in the tests)."""
+    return abs(float(angle - np.rint(angle / (2 * np.pi) - 1e-6) * 2 * np.pi))
 
-    For the candidate plans of one kick it keeps the plans' ball models as tables (built once
-    per kick from batched :class:`FlatBallTrajectory` / :class:`ChipBallTrajectory`) and the
-    matrix ``ratio`` (P, n) of prediction error over tolerance for every observed sample since
-    the kick. A new frame adds one column (:func:`position_ratio_kernel`); the older columns
-    never change, since a sample's age, the plan's model and the tolerance do not. The mean
-    over the columns is taken as the former per-frame recomputation took it (``np.mean`` along
-    contiguous rows), so the scores are bit-identical to rebuilding every plan's trajectory and
-    re-scoring every sample each frame (``tests/heuristics/_tracking_reference.py``).
+
+class _PositionFit:
+    """Per-kick cache of the fit scores (spec §11 matching with our position addition).
+
+    For the candidate plans of one kick it keeps the plans' ball models and kick directions as
+    one table (``model``, built once per kick from batched :class:`FlatBallTrajectory` /
+    :class:`ChipBallTrajectory`; layout in :mod:`heuristics._tracking_kernels`) and the matrix
+    ``ratio`` (P, n) of prediction error over tolerance for every observed sample since the
+    kick. A frame adds one column; the older columns never change, since a sample's age, the
+    plan's model and the tolerance do not. :func:`position_fit_kernel` then takes the row means
+    exactly as ``np.mean`` does and combines them with the angle score, so the scores are
+    bit-identical to rebuilding every plan's trajectory and re-scoring every sample each frame
+    (the former formulation, ``tests/heuristics/_tracking_reference.py``).
     """
 
     def __init__(self, passes: list[Pass], kick: KickEvent, params: BallParams) -> None:
@@ -367,53 +388,43 @@ class _PositionFit:
         self.kick = kick
         self.kick_pos = np.array(kick.pos)
         n = len(passes)
-        self.plan_dir: FloatArray = np.array(
-            [np.arctan2(p.kick_vel[1], p.kick_vel[0]) for p in passes]
-        )
         is_chip = np.array([p.kick_vel[2] > 0 for p in passes], dtype=bool)
         source = np.array([p.source for p in passes], dtype=np.float64).reshape(n, 2)
         kick_vel = np.array([p.kick_vel for p in passes], dtype=np.float64).reshape(n, 3)
-        self.chip: IntArray = is_chip.astype(np.int64)
-        self.flat: FloatArray = np.zeros((n, N_FLAT_COLUMNS))
-        rows = np.flatnonzero(~is_chip)
-        if rows.size:
-            f = FlatBallTrajectory.from_kick(source[rows], kick_vel[rows, :2], params)
-            self.flat[rows] = np.column_stack(
-                [
-                    f._p0,
-                    f._v0,
-                    f._a_slide,
-                    f._t_switch,
-                    f._t_rest,
-                    f._v_switch,
-                    f._a_roll,
-                ]
-            )
         rows = np.flatnonzero(is_chip)
         n_hops = 0
         ch: ChipBallTrajectory | None = None
         if rows.size:
             ch = ChipBallTrajectory.from_kick(source[rows], kick_vel[rows], params)
             n_hops = ch._n_hops
-        self.hop_t_land: FloatArray = np.full((n, n_hops), np.inf)
-        self.hop_t_launch: FloatArray = np.zeros((n, n_hops))
-        self.hop_t_fly: FloatArray = np.zeros((n, n_hops))
-        self.hop_pos: FloatArray = np.zeros((n, n_hops, 2))
-        self.hop_vel: FloatArray = np.zeros((n, n_hops, 2))
-        self.hop_count: IntArray = np.zeros(n, dtype=np.int64)
-        self.roll: FloatArray = np.zeros((n, N_ROLL_COLUMNS))
-        self.init_pos: FloatArray = np.zeros((n, 2))
+        model = np.zeros((n, COL_HOPS + HOP_COLUMNS * n_hops))
+        model[:, COL_CHIP] = is_chip
+        model[:, COL_DIR] = [np.arctan2(p.kick_vel[1], p.kick_vel[0]) for p in passes]
+        hops = model[:, COL_HOPS:].reshape(n, n_hops, HOP_COLUMNS)
+        hops[:, :, 0] = np.inf
         if ch is not None:
-            self.hop_t_land[rows] = ch._hop_t_land
-            self.hop_t_launch[rows] = ch._hop_t_launch
-            self.hop_t_fly[rows] = ch._hop_t_fly
-            self.hop_pos[rows] = ch._hop_pos
-            self.hop_vel[rows] = ch._hop_vel_xy
-            self.hop_count[rows] = ch._hop_count
-            self.roll[rows] = np.column_stack(
+            model[rows, COL_HOP_COUNT] = ch._hop_count
+            model[rows, COL_ROLL : COL_ROLL + 7] = np.column_stack(
                 [ch._roll_pos, ch._roll_dir, ch._roll_speed, ch._roll_t0, ch._roll_dur]
             )
-            self.init_pos[rows] = ch._init_pos[:, :2]
+            model[rows, COL_INIT : COL_INIT + 2] = ch._init_pos[:, :2]
+            hops[rows] = np.concatenate(
+                [
+                    ch._hop_t_land[..., None],
+                    ch._hop_t_launch[..., None],
+                    ch._hop_t_fly[..., None],
+                    ch._hop_pos,
+                    ch._hop_vel_xy,
+                ],
+                axis=-1,
+            )
+        rows = np.flatnonzero(~is_chip)
+        if rows.size:
+            f = FlatBallTrajectory.from_kick(source[rows], kick_vel[rows, :2], params)
+            model[rows, COL_FLAT : COL_FLAT + 12] = np.column_stack(
+                [f._p0, f._v0, f._a_slide, f._t_switch, f._t_rest, f._v_switch, f._a_roll]
+            )
+        self.model: FloatArray = model
         self.acc_roll = params.acc_roll
         self.ratio: FloatArray = np.empty((n, 64))
         self.n_samples = 0
@@ -427,11 +438,13 @@ class _PositionFit:
             and all(a is b for a, b in zip(passes, self.passes, strict=True))
         )
 
-    def extend(self, samples: list[tuple[float, float, float]], config: TrackingConfig) -> None:
-        """Score the samples not seen yet (the tail of ``samples``, (time, x, y) each)."""
+    def scores(
+        self, samples: list[tuple[float, float, float]], direction: float, config: TrackingConfig
+    ) -> FloatArray:
+        """(P,) fit scores: ``min(angle score, position score)`` (spec §11 step 4 and our
+        position addition) given all ``samples`` since the kick ((time, x, y) each; the ones
+        not seen yet are scored now) and the observed kick ``direction`` [rad]."""
         new = samples[self.n_samples :]
-        if not new:
-            return
         end = self.n_samples + len(new)
         if end > self.ratio.shape[1]:
             grown = np.empty((self.ratio.shape[0], max(2 * self.ratio.shape[1], end)))
@@ -446,29 +459,22 @@ class _PositionFit:
                     config.position_tolerance,
                     config.position_tolerance_per_metre,
                     self.acc_roll,
+                    0.0,
+                    config.max_kick_angle_change,
                 ]
             )
-        position_ratio_kernel(
-            self.chip,
-            self.flat,
-            self.hop_t_land,
-            self.hop_t_launch,
-            self.hop_t_fly,
-            self.hop_pos,
-            self.hop_vel,
-            self.hop_count,
-            self.roll,
-            self.init_pos,
+            assert self.params.shape == (N_PARAMS,)
+        self.params[PARAM_DIRECTION] = direction
+        out = np.empty(self.model.shape[0])
+        position_fit_kernel(
+            self.model,
             np.array(new, dtype=np.float64).reshape(-1, 3),
             self.params,
             self.ratio,
             self.n_samples,
+            out,
         )
         self.n_samples = end
-
-    def mean_ratio(self) -> FloatArray:
-        """(P,) mean error / tolerance over all scored samples."""
-        out: FloatArray = np.mean(self.ratio[:, : self.n_samples], axis=1)
         return out
 
 
@@ -504,7 +510,7 @@ class PassTracker:
         self._samples: list[tuple[float, float, float]] = []
         self._position_fit: _PositionFit | None = None
         # (kick buffer, current plan, n_ours) -> (considered plans, which of them is current)
-        self._considered: tuple[list[Pass], Pass | None, int, list[Pass], list[bool]] | None = None
+        self._considered: tuple[list[Pass], Pass | None, int, list[Pass], BoolArray] | None = None
         self._kickers: tuple[WorldState, FloatArray] | None = None
         self._ongoing: _Ongoing | None = None
         self._prev_ball: tuple[float, float, float, float, float] | None = None
@@ -570,7 +576,7 @@ class PassTracker:
             return
         assert world.our_orientation is not None
         direction = np.arctan2(planned.kick_vel[1], planned.kick_vel[0])
-        error = abs(float(normalize_angle(direction - world.our_orientation[planned.shooter])))
+        error = _abs_angle(direction - world.our_orientation[planned.shooter])
         if error >= c.max_shooter_orientation_error:
             return
         # (``is`` first: a plan usually stays the same object from frame to frame, and the
@@ -591,7 +597,7 @@ class PassTracker:
         prev_speed = float(np.hypot(pv[0], pv[1]))
         jumped = speed - prev_speed >= c.kick_speed_jump
         if not jumped and prev_speed > 1e-6:
-            turn = abs(float(normalize_angle(np.arctan2(v[1], v[0]) - np.arctan2(pv[1], pv[0]))))
+            turn = _abs_angle(np.arctan2(v[1], v[0]) - np.arctan2(pv[1], pv[0]))
             jumped = turn >= c.kick_direction_jump
         if not jumped:
             return None
@@ -624,24 +630,19 @@ class PassTracker:
         """Spec §11 step 4 angle score, combined with the position score of the plan's model.
 
         Incremental: the plans' models and the scores of earlier samples are cached per kick
-        (:class:`_PositionFit`), so a frame costs one model evaluation per kick type.
+        (:class:`_PositionFit`), so a frame scores only its new sample (one kernel call).
         """
         assert self._kick is not None
         c = self.config
         fit_cache = self._position_fit
         if fit_cache is None or not fit_cache.matches(passes, self._kick):
             fit_cache = self._position_fit = _PositionFit(passes, self._kick, self.ball_params)
-        fit_cache.extend(self._samples, c)
         travelled = world.ball_pos - fit_cache.kick_pos
         if np.hypot(*travelled) > 0.05:
             direction = float(np.arctan2(travelled[1], travelled[0]))
         else:
             direction = float(np.arctan2(self._kick.vel[1], self._kick.vel[0]))
-        angle = np.abs(normalize_angle(fit_cache.plan_dir - direction))
-        angle_fit = relative(angle, c.max_kick_angle_change, 0.0)
-        pos_fit = 1.0 - relative(fit_cache.mean_ratio(), 0.0, 1.0)
-        fit: FloatArray = np.minimum(angle_fit, pos_fit)
-        return fit
+        return fit_cache.scores(self._samples, direction, c)
 
     def _match(self, world: WorldState) -> None:
         assert self._kick is not None
@@ -662,7 +663,7 @@ class PassTracker:
             if current is not None and current not in considered:
                 considered.append(current)
             considered = [p for p in considered if 0 <= p.receiver < world.n_ours]
-            is_current = [p == current for p in considered] if current is not None else []
+            is_current = np.array([p == current for p in considered], dtype=bool)
             self._considered = (self._kick_buffer, current, world.n_ours, considered, is_current)
         if not considered:
             return
@@ -777,7 +778,7 @@ class PassTracker:
             return True
         if speed < (1.0 - c.touch_speed_drop) * prev_speed:
             return True
-        turn = abs(float(normalize_angle(np.arctan2(v[1], v[0]) - np.arctan2(pv[1], pv[0]))))
+        turn = _abs_angle(np.arctan2(v[1], v[0]) - np.arctan2(pv[1], pv[0]))
         return turn > c.touch_direction_change
 
     def _check_end(self, world: WorldState, new_kick: KickEvent | None) -> TrackedPass | None:

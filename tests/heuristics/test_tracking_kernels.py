@@ -1,14 +1,16 @@
-"""The tracker's compiled position score equals the numpy ball models bit for bit."""
+"""The tracker's compiled fit score equals the numpy formulation (ball models, np.mean, angle
+score) bit for bit."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from heuristics._tracking_kernels import position_ratio_kernel
+from heuristics._tracking_kernels import pairwise_sum, position_fit_kernel
 from heuristics.ball import BallParams
+from heuristics.geometry import normalize_angle, relative
 from heuristics.passes import KickType, Pass, ReceiveMode
-from heuristics.tracking import KickEvent, TrackingConfig, _PositionFit
+from heuristics.tracking import KickEvent, TrackingConfig, _abs_angle, _PositionFit
 from tests.heuristics._tracking_reference import predicted_xy
 
 
@@ -41,31 +43,56 @@ def random_plans(rng: np.random.Generator, n: int) -> list[Pass]:
 
 @pytest.mark.parametrize("seed", range(6))
 @pytest.mark.parametrize("n_plans", [1, 3, 10])
-def test_position_ratios_equal_numpy_models(seed: int, n_plans: int) -> None:
+def test_fit_scores_equal_numpy_formulation(seed: int, n_plans: int) -> None:
     rng = np.random.default_rng(seed)
     params = BallParams() if seed % 2 else BallParams.code_defaults()
+    config = TrackingConfig(max_kick_angle_change=float(rng.uniform(0.3, 1.5)))
     plans = random_plans(rng, n_plans)
     kick = KickEvent(time=float(rng.uniform(0, 100)), kicker=0, pos=(0.3, -0.2), vel=(3.0, 0.0))
-    # ages: the kick itself, frame steps, touchdown and rest regions, and a few before the kick
+    # ages: the kick itself, touchdown and rest regions, and one before the kick
     ages = np.concatenate([[0.0, -0.01], np.sort(rng.uniform(0.0, 12.0, 300))])
     obs_xy = rng.uniform(-5.0, 5.0, (ages.size, 2))
     samples = [(kick.time + a, float(x), float(y)) for a, (x, y) in zip(ages, obs_xy, strict=True)]
-    config = TrackingConfig()
     fit = _PositionFit(plans, kick, params)
-    # one sample at a time (the frame update), then a block, as the tracker may do
-    for j in range(1, 41):
-        fit.extend(samples[:j], config)
-    fit.extend(samples, config)
-    assert fit.n_samples == len(samples)
-    obs = np.array(samples)
-    age = obs[:, 0] - kick.time
-    pred = predicted_xy(plans, age, params)
-    err = np.linalg.norm(pred - obs[None, :, 1:], axis=-1)
-    dist = np.linalg.norm(obs[:, 1:] - np.array(kick.pos), axis=1)
-    tol = config.position_tolerance + config.position_tolerance_per_metre * dist
-    ref = err / tol
-    np.testing.assert_array_equal(fit.ratio[:, : fit.n_samples], ref)
-    np.testing.assert_array_equal(fit.mean_ratio(), np.mean(ref, axis=1))
+    plan_dir = np.array([np.arctan2(p.kick_vel[1], p.kick_vel[0]) for p in plans])
+    # one sample per frame (past the 8- and 128-sample blocks of the pairwise sum), then a block
+    steps = [*range(1, 140), len(samples)]
+    for j in steps:
+        direction = float(rng.uniform(-4.0, 4.0))
+        if j % 7 == 0:  # exactly a plan's direction: angle 0 and the +-0 ties of the minimum
+            direction = float(plan_dir[0])
+        got = fit.scores(samples[:j], direction, config)
+        assert fit.n_samples == j
+        obs = np.array(samples[:j])
+        pred = predicted_xy(plans, obs[:, 0] - kick.time, params)
+        err = np.linalg.norm(pred - obs[None, :, 1:], axis=-1)
+        dist = np.linalg.norm(obs[:, 1:] - np.array(kick.pos), axis=1)
+        ratio = err / (config.position_tolerance + config.position_tolerance_per_metre * dist)
+        np.testing.assert_array_equal(fit.ratio[:, :j], ratio)
+        angle = np.abs(normalize_angle(plan_dir - direction))
+        angle_fit = relative(angle, config.max_kick_angle_change, 0.0)
+        ref = np.minimum(angle_fit, 1.0 - relative(np.mean(ratio, axis=1), 0.0, 1.0))
+        np.testing.assert_array_equal(got, ref)
+        assert np.array_equal(np.signbit(got), np.signbit(ref))
+
+
+@pytest.mark.parametrize("n", [*range(0, 40), 127, 128, 129, 255, 256, 257, 1000, 4099])
+def test_pairwise_sum_is_numpys(n: int) -> None:
+    rng = np.random.default_rng(n)
+    row = np.zeros(n + 5)
+    row[:n] = rng.standard_normal(n) * 10.0 ** rng.uniform(-3, 3, n)
+    assert pairwise_sum(row, 0, n) == np.add.reduce(row[:n])
+    if n > 3:
+        assert pairwise_sum(row, 3, n - 3) == np.add.reduce(row[3:n])
+
+
+def test_scalar_angle_equals_normalize_angle() -> None:
+    rng = np.random.default_rng(3)
+    values = np.concatenate(
+        [rng.uniform(-20, 20, 2000), np.arange(-9, 10) * np.pi, [0.0, -0.0, 1e-12, np.pi]]
+    )
+    for v in values:
+        assert _abs_angle(np.float64(v)) == abs(float(normalize_angle(v)))
 
 
 def test_kernel_has_one_signature() -> None:
@@ -74,5 +101,5 @@ def test_kernel_has_one_signature() -> None:
         fit = _PositionFit(
             random_plans(rng, n), KickEvent(0.0, 0, (0.0, 0.0), (1.0, 0.0)), BallParams()
         )
-        fit.extend([(0.0, 0.0, 0.0), (0.1, 0.2, 0.0)], TrackingConfig())
-    assert len(position_ratio_kernel.signatures) == 1  # type: ignore[attr-defined]
+        fit.scores([(0.0, 0.0, 0.0), (0.1, 0.2, 0.0)], 0.3, TrackingConfig())
+    assert len(position_fit_kernel.signatures) == 1  # type: ignore[attr-defined]
