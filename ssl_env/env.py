@@ -1322,9 +1322,13 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
             raise ValueError("call reset() before using the environment")
         return self._sim, self._referee
 
-    # Pickling (subprocess vector envs): the renderer is dropped, and the pass pipeline travels
-    # as its config's plain data because the selection phase table holds mapping proxies, which
-    # do not pickle; the pipeline keeps no state of its own, so rebuilding it loses nothing.
+    # Pickling (subprocess vector envs, branching episodes): a pickled or deep-copied env
+    # continues bit-identically to the original for the same actions. Everything else is
+    # copied as is (rng, tasks, pass bookkeeping, tracker, previous pipeline output); the
+    # simulator carries its pymunk solver state along (Simulation.__getstate__). The renderer
+    # is dropped, and the pass pipeline travels as its config's plain data because the
+    # selection phase table holds mapping proxies, which do not pickle; the pipeline keeps no
+    # state of its own, so rebuilding it loses nothing.
     def __getstate__(self) -> dict[str, Any]:
         state = self.__dict__.copy()
         state["_renderer"] = None

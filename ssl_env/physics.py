@@ -54,6 +54,7 @@ Events (:class:`Event`) of kind ``"kick"``, ``"capture"``, ``"pass_received"``,
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 import math
 from collections import deque
@@ -65,6 +66,7 @@ import numpy as np
 import pymunk
 import pymunk.batch
 from numpy.typing import ArrayLike, NDArray
+from pymunk._chipmunk_cffi import ffi as _ffi
 
 from heuristics.ball import BallParams
 from heuristics.geometry import BALL_RADIUS, ROBOT_HEIGHT, ROBOT_RADIUS, Field
@@ -572,7 +574,9 @@ class Simulation:
 
     A new simulation starts with the ball at the centre, blue robots on a line in the −x half
     and yellow in the +x half; call :meth:`reset` to place things.
-    Pickling keeps the state and the commands (the pymunk space is rebuilt on unpickling).
+    A pickled or deep-copied simulation continues bit-identically to the original (pymunk's
+    solver caches included; copying re-bases the original's collision index, see
+    ``__getstate__``); :meth:`set_state` rebuilds the space and so starts cold.
     """
 
     def __init__(
@@ -783,7 +787,15 @@ class Simulation:
             self._controls.append(control)
             self._shape_robot[shape] = g
         space.on_collision(_CT_BALL, _CT_ROBOT, begin=self._on_begin, pre_solve=self._on_pre_solve)
+        self._space = space
+        self._ball = ball
+        self._ball_shape = ball_shape
+        self._index_bodies()
 
+    def _index_bodies(self) -> None:
+        """The batch read-out rows of the robots and control bodies of ``self._space`` and the
+        batch buffers (again after unpickling: a copied pymunk body gets a new id)."""
+        space = self._space
         buf = pymunk.batch.Buffer()
         pymunk.batch.get_space_bodies(space, pymunk.batch.BodyFields.BODY_ID, buf)
         ids = list(memoryview(buf.int_buf()).cast("P"))
@@ -812,10 +824,6 @@ class Simulation:
         self._w_col_w = wl[pymunk.batch.BodyFields.ANGULAR_VELOCITY][0]
         self._write_buf = pymunk.batch.Buffer()
         self._read_buf = pymunk.batch.Buffer()
-
-        self._space = space
-        self._ball = ball
-        self._ball_shape = ball_shape
 
     def get_state(self) -> SimState:
         """Snapshot of the complete state (copies)."""
@@ -1764,23 +1772,109 @@ class Simulation:
         return world
 
     # ------------------------------------------------------------------ pickling
+    # A copy continues bit-identically to the original. It carries everything a step reads:
+    # the pymunk space pickled by pymunk itself (bodies with their unwrapped angles, shapes with
+    # their hash ids, the cached contact arbiters with their accumulated impulses, the time
+    # stamp and the previous step length, which scale the solver's warm start), the joints'
+    # accumulated impulses, which pymunk leaves out (see _joint_impulses), and every Python-side
+    # field (commands, capture timers, ghost / height band, latency history). Rebuilding the
+    # space from a SimState instead lost the warm start, and the copy drifted apart within a
+    # few frames of contact.
+    #
+    # One thing no copy can carry is pymunk's bounding-box tree: it grows with the motion
+    # history, a restored space gets a fresh one, and the solver visits the contacts in the
+    # order the tree reports them (robots pressing on each other, game_6v6: apart from the
+    # second frame after the copy). So copying re-bases the original too: it swaps its own
+    # space for a restored one (same bodies, contacts and impulses), and original and copies
+    # then continue from identical trees. The price: an env that was copied continues at
+    # rounding level differently from one that never was (same physics, other summation order).
+    _TRANSIENT = ("_write_buf", "_read_buf", "_cache", "_world_cache")
+
+    def _plain_state(self) -> dict[str, Any]:
+        state = {k: v for k, v in self.__dict__.items() if k not in self._TRANSIENT}
+        state["_joint_impulses"] = _joint_impulses(self._space)
+        return state
+
     def __getstate__(self) -> dict[str, Any]:
-        return {
-            "field": self.field,
-            "n_blue": self.n_blue,
-            "n_yellow": self.n_yellow,
-            "config": self.config,
-            "state": self.get_state(),
-            "commands": list(self._commands),
-            "no_capture_until": self._no_capture_until.copy(),
-        }
+        # the collision handlers are bound methods of self: the memo keeps them bound to self
+        self.__setstate__(copy.deepcopy(self._plain_state(), {id(self): self}))
+        return self._plain_state()
 
     def __setstate__(self, data: dict[str, Any]) -> None:
-        self.__init__(data["field"], data["n_blue"], data["n_yellow"], data["config"])  # type: ignore[misc]
-        self.set_state(data["state"])
-        for g, cmd in enumerate(data["commands"]):
-            self._set(g, cmd)
-        self._no_capture_until = np.array(data["no_capture_until"], dtype=np.float64)
+        state = dict(data)
+        impulses = state.pop("_joint_impulses")
+        self.__dict__.update(state)
+        self._cache = None
+        self._world_cache = {}
+        self._index_bodies()
+        _set_joint_impulses(self._space, impulses)
+
+
+# The accumulated impulse of a pivot / gear joint (its solver warm start) lives in the C struct
+# only: pymunk exposes its length (Constraint.impulse) but neither reads nor pickles the value.
+# It is read and written as doubles at fixed offsets into the struct (Munk2D's cpPivotJoint:
+# header, anchorA, anchorB, r1, r2, k, jAcc; cpGearJoint: header, phase, ratio, ratio_inv,
+# iSum, bias, jAcc). _joint_layout_ok checks these offsets against the public accessors of a
+# probe, so a pymunk with another layout restores no impulses instead of corrupting memory.
+_PIVOT_IMPULSE = (25, 26)
+_GEAR_IMPULSE = (18,)
+_JOINT_LAYOUT: list[bool] = []
+"""Memo of :func:`_joint_layout_ok` (empty until the first check)."""
+
+
+def _impulse_slots(joint: pymunk.Constraint) -> tuple[Any, tuple[int, ...]]:
+    doubles = _ffi.cast("double *", joint._constraint)
+    return doubles, (_PIVOT_IMPULSE if isinstance(joint, pymunk.PivotJoint) else _GEAR_IMPULSE)
+
+
+def _joint_layout_ok() -> bool:
+    """Whether the struct offsets above match this pymunk: a probe pivot and gear joint, after
+    a few steps, must show their anchors / phase and ratio, max force and impulse there."""
+    if not _JOINT_LAYOUT:
+        space = pymunk.Space()
+        control = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
+        body = pymunk.Body(1.0, 1.0)
+        pivot = pymunk.PivotJoint(control, body, (1.25, -0.5), (0.375, 2.0))
+        gear = pymunk.GearJoint(control, body, 0.625, 1.5)
+        for joint in (pivot, gear):
+            joint.max_force, joint.max_bias = 75.0, 0.0
+        space.add(control, body, pivot, gear)
+        control.velocity, control.angular_velocity = (1.0, -2.0), 3.0
+        for _ in range(3):
+            space.step(1.0 / 480.0)
+        p, p_at = _impulse_slots(pivot)
+        g, g_at = _impulse_slots(gear)
+        _JOINT_LAYOUT.append(
+            [p[i] for i in range(13, 17)] == [1.25, -0.5, 0.375, 2.0]
+            and [g[13], g[14]] == [0.625, 1.5]
+            and p[6] == g[6] == 75.0
+            and pivot.impulse > 0.0
+            and math.sqrt(p[p_at[0]] ** 2 + p[p_at[1]] ** 2) == pivot.impulse
+            and gear.impulse > 0.0
+            and abs(g[g_at[0]]) == gear.impulse
+        )
+    return _JOINT_LAYOUT[0]
+
+
+def _joint_impulses(space: pymunk.Space) -> list[tuple[float, ...]] | None:
+    """The accumulated impulses of the space's joints in order (``None`` if unreadable)."""
+    if not _joint_layout_ok():
+        return None
+    out = []
+    for joint in space.constraints:
+        doubles, at = _impulse_slots(joint)
+        out.append(tuple(float(doubles[i]) for i in at))
+    return out
+
+
+def _set_joint_impulses(space: pymunk.Space, impulses: list[tuple[float, ...]] | None) -> None:
+    joints = space.constraints
+    if impulses is None or not _joint_layout_ok() or len(impulses) != len(joints):
+        return
+    for joint, values in zip(joints, impulses, strict=True):
+        doubles, at = _impulse_slots(joint)
+        for i, value in zip(at, values, strict=True):
+            doubles[i] = value
 
 
 __all__ = [
