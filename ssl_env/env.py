@@ -66,7 +66,7 @@ components.
 ==================================  ====  ========  =========  ====  ========  =========  ========
 scenario                            goal  conceded  pass_comp  lost  ball_out  time_held  time_ela
 ==================================  ====  ========  =========  ====  ========  =========  ========
-pass_3v2, attack_4v3, freekick_4v4  1     -1        0.1        -1    -1        0          -0.05
+pass_3v2, attack_4v3, freekick_4v4  1     -1        0.02       -1    -1        0          -0.05
 keepaway_3v2                        0     0         0          0     0         1          0
 game_6v6, game_11v11                1     -1        0.02       -0.1  -0.1      0          0
 ==================================  ====  ========  =========  ====  ========  =========  ========
@@ -77,7 +77,9 @@ game_6v6, game_11v11                1     -1        0.02       -0.1  -0.1      0
 The ``time_elapsed`` weight of the attack scenarios (v0, issue: the reward could be gamed) makes
 running out the clock cost as much as losing the ball: always-hold used to score 0 on
 pass_3v2 (every episode truncated) and beat the heuristic team (-0.48 on 20 seeds); now it
-scores -1.0 and the heuristic -0.61.
+scores -1.0 and the heuristic -0.61. The ``pass_completed`` weight of the attack scenarios was
+0.1 until a learned policy farmed it (passing safely around for 20 s earned +0.8, about a goal):
+now 0.02 (see :data:`~ssl_env.scenarios.ATTACK_PASS_WEIGHT`).
 
 Starting state
 --------------
@@ -192,6 +194,8 @@ Version history
 * v0 (vision): observation noise and latency overrides ``obs_noise_position``,
   ``obs_noise_velocity``, ``obs_noise_angle``, ``obs_latency`` (default 0: unchanged); the
   stage ``tracking`` in ``env.profile``; ``env.clock`` selects the profile's clock.
+* v0 (reward): ``pass_completed`` weight 0.1 -> 0.02 in pass_3v2, attack_4v3, freekick_4v4 (the
+  pass bonus could be farmed).
 * v0 (markers): ``opponent_markers`` override, default ``"reacting"``: interceptor, marker and
   zone opponents are man-to-man markers for the interception rating (before: nobody). On
   pass_3v2 the heuristic's passes lost 0.13 of their interception score between decision and

@@ -39,6 +39,13 @@ without it a team that always holds the ball scores 0 (the clock runs out) and b
 play, whose possession losses cost -1 (measured: hold 0.0, heuristic -0.48 on 20 seeds of
 pass_3v2); with it holding for a whole episode costs -1 as well."""
 
+ATTACK_PASS_WEIGHT = 0.02
+"""Reward per completed pass in the attack scenarios: a small shaping term. At 0.1 it could be
+farmed: a learned pass_3v2 policy passed safely around for the whole episode (18 of 19 passes,
++1.8 from passes, -1.0 from time = +0.8, about a goal's worth), scoring fewer goals than the
+heuristic (0.19 vs 0.28 per episode on seeds 5000-5099) but a higher return. At 0.02 passing out
+the clock earns about -0.6, between losing the ball (-1) and scoring (+1 minus the time)."""
+
 STATISTICS_SOURCES = ("tracker", "ground_truth")
 
 OPPONENT_MARKER_MODES = ("reacting", "none", "all")
@@ -427,7 +434,7 @@ _PRESETS: dict[str, ScenarioConfig] = {
         start_region=(0.3, 3.2, -2.6, 2.6),
         region=(0.0, 4.5, -3.0, 3.0),
         max_episode_time=20.0,
-        reward=RewardWeights(pass_completed=0.1, time_elapsed=ATTACK_TIME_WEIGHT),
+        reward=RewardWeights(pass_completed=ATTACK_PASS_WEIGHT, time_elapsed=ATTACK_TIME_WEIGHT),
     ),
     "keepaway_3v2": ScenarioConfig(
         name="keepaway_3v2",
@@ -459,7 +466,7 @@ _PRESETS: dict[str, ScenarioConfig] = {
         start_region=(0.3, 4.0, -4.0, 4.0),
         region=(0.0, 6.0, -4.5, 4.5),
         max_episode_time=25.0,
-        reward=RewardWeights(pass_completed=0.1, time_elapsed=ATTACK_TIME_WEIGHT),
+        reward=RewardWeights(pass_completed=ATTACK_PASS_WEIGHT, time_elapsed=ATTACK_TIME_WEIGHT),
     ),
     "freekick_4v4": ScenarioConfig(
         name="freekick_4v4",
@@ -473,7 +480,7 @@ _PRESETS: dict[str, ScenarioConfig] = {
         start_region=(0.5, 4.0, -4.0, 4.0),
         region=(0.0, 6.0, -4.5, 4.5),
         max_episode_time=20.0,
-        reward=RewardWeights(pass_completed=0.1, time_elapsed=ATTACK_TIME_WEIGHT),
+        reward=RewardWeights(pass_completed=ATTACK_PASS_WEIGHT, time_elapsed=ATTACK_TIME_WEIGHT),
     ),
     "game_6v6": ScenarioConfig(
         name="game_6v6",
