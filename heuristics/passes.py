@@ -1181,18 +1181,11 @@ def _kick_speeds_compiled(
     """Kick speeds, travel times and arrival speeds (n,) into the last three arrays, by
     :func:`heuristics._passes_kernels.kick_speeds_kernel`: the values of
     :func:`straight_kick_speed` + :func:`flat_travel` and :func:`_chip_kick` (closed forms)."""
-    flat, factor, (v_thr, cum_t, cum_d, hop_v) = _kick_constants(cfg, ball)
     kick_speeds_kernel(
         np.ascontiguousarray(dist, dtype=np.float64),
         np.ascontiguousarray(chip, dtype=np.bool_),
         np.ascontiguousarray(min_dur, dtype=np.float64),
-        flat,
-        np.array([cfg.receiving_speed_straight, cap_straight]),
-        np.array([factor, ball.gravity, cfg.receiving_speed_chip, cap_chip]),
-        v_thr,
-        cum_t,
-        cum_d,
-        hop_v,
+        *_kick_model_args(cfg, ball, cap_straight, cap_chip),
         speed,
         duration,
         recv_speed,
@@ -1202,6 +1195,24 @@ def _kick_speeds_compiled(
 _LAST_KICK_CONSTANTS: list[
     tuple[PassCreationConfig, BallParams, tuple[FloatArray, float, tuple[FloatArray, ...]]]
 ] = []
+
+
+def _kick_model_args(
+    cfg: PassCreationConfig, ball: BallParams, cap_straight: float, cap_chip: float
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
+    """The kick-model arguments the compiled kernels share, in their order: flat model, straight
+    (receiving speed, cap), chip (factor, gravity, receiving speed, cap) and the chip tables
+    (threshold, cumulative times, cumulative distances, hop speeds)."""
+    flat, factor, (v_thr, cum_t, cum_d, hop_v) = _kick_constants(cfg, ball)
+    return (
+        flat,
+        np.array([cfg.receiving_speed_straight, cap_straight]),
+        np.array([factor, ball.gravity, cfg.receiving_speed_chip, cap_chip]),
+        v_thr,
+        cum_t,
+        cum_d,
+        hop_v,
+    )
 
 
 def _kick_constants(
@@ -1401,7 +1412,6 @@ def _passes_to_targets_compiled(
     :func:`_create_passes_trusted` on the interleaved requests, in one compiled pass)."""
     k = tgt.shape[0]
     n = 2 * k
-    flat, factor, (v_thr, cum_t, cum_d, hop_v) = _kick_constants(cfg, ball)
     cap_straight = min(cfg.max_kick_speed, world.our_limits.max_straight_kick)
     cap_chip = min(cfg.max_kick_speed, world.our_limits.max_chip_kick)
     src, dst, kv = np.empty((n, 2)), np.empty((n, 2)), np.empty((n, 3))
@@ -1416,13 +1426,7 @@ def _passes_to_targets_compiled(
         np.ascontiguousarray(redirect, dtype=np.bool_),
         int(shooter),
         float(origin.impact_time),
-        flat,
-        np.array([cfg.receiving_speed_straight, cap_straight]),
-        np.array([factor, ball.gravity, cfg.receiving_speed_chip, cap_chip]),
-        v_thr,
-        cum_t,
-        cum_d,
-        hop_v,
+        *_kick_model_args(cfg, ball, cap_straight, cap_chip),
         np.array(
             [
                 cfg.min_receiving_speed,

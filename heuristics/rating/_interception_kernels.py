@@ -199,9 +199,10 @@ def _start_time(p: FloatArray, lo: float, hi: float) -> float:
 
 
 @njit
-def _fast_radius(row: FloatArray, t_h: float) -> float:
-    """Dynamic radius of the fast robot ``row`` (robot table) at horizon ``t_h`` [s]."""
-    tm = _max0(t_h - row[R_FAST])
+def _forward_backward(row: FloatArray, tm: float) -> tuple[float, float]:
+    """Distances [m] the fast robot ``row`` covers in ``tm`` [s] after its reaction time when
+    accelerating forwards along / backwards against its velocity (spec §5.3; the operations
+    in the order of the former numpy code, so the results are the same bits)."""
     v0 = row[V0]
     tau = min(tm, row[T1F])
     f = tau * (v0 + row[H1F] * tau) + row[VF] * _max0(tm - row[T1F])
@@ -215,6 +216,14 @@ def _fast_radius(row: FloatArray, t_h: float) -> float:
         over = tm - row[T12B]
         tau3 = min(over, row[T3B])
         b = b + (row[H3B] * tau3 * tau3 - -1.0 * row[VB] * (over - tau3))
+    return f, b
+
+
+@njit
+def _fast_radius(row: FloatArray, t_h: float) -> float:
+    """Dynamic radius of the fast robot ``row`` (robot table) at horizon ``t_h`` [s]."""
+    tm = _max0(t_h - row[R_FAST])
+    f, b = _forward_backward(row, tm)
     result: float = 0.5 * (f - b)
     return result
 
@@ -942,19 +951,7 @@ def _fast_circle(row: FloatArray, t_h: float, r_react: float) -> tuple[float, fl
     along its direction, dynamic radius) [m], as ``interception._fast``."""
     tm = _max0(t_h - r_react)
     d_react = row[SPEED] * (t_h - tm)
-    v0 = row[V0]
-    tau = min(tm, row[T1F])
-    f = tau * (v0 + row[H1F] * tau) + row[VF] * _max0(tm - row[T1F])
-    tau = min(tm, row[T1B])
-    b = tau * (v0 + row[H1B] * tau) - row[VB] * _max0(tm - row[T1B])
-    if tm > row[T12F]:
-        over = tm - row[T12F]
-        tau3 = min(over, row[T3F])
-        f = f + (row[H3F] * tau3 * tau3 - row[VF] * (over - tau3))
-    if tm > row[T12B]:
-        over = tm - row[T12B]
-        tau3 = min(over, row[T3B])
-        b = b + (row[H3B] * tau3 * tau3 - -1.0 * row[VB] * (over - tau3))
+    f, b = _forward_backward(row, tm)
     return d_react + 0.5 * (f + b), 0.5 * (f - b)
 
 
