@@ -1800,6 +1800,10 @@ class Simulation:
         self.__setstate__(copy.deepcopy(self._plain_state(), {id(self): self}))
         return self._plain_state()
 
+    def __copy__(self) -> Simulation:
+        # a simulation owns its pymunk space; a shallow copy sharing it would step both
+        return copy.deepcopy(self)
+
     def __setstate__(self, data: dict[str, Any]) -> None:
         state = dict(data)
         impulses = state.pop("_joint_impulses")

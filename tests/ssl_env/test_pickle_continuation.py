@@ -183,7 +183,8 @@ def test_simulation_copies_keep_the_solver_state() -> None:
     )
     _push_and_pass(sim, 120, 0)
     assert sim._space._get_arbiters(), "the scenario must have live contacts at the copy"
-    copies = [pickle.loads(pickle.dumps(sim)), copy.deepcopy(sim)]
+    copies = [pickle.loads(pickle.dumps(sim)), copy.deepcopy(sim), copy.copy(sim)]
+    assert all(twin._space is not sim._space for twin in copies)
     for phase in range(120, 420, 60):
         _push_and_pass(sim, 60, phase)
         for twin in copies:
