@@ -9,7 +9,6 @@ import functools
 import itertools
 import math
 from collections.abc import Callable
-from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -19,54 +18,12 @@ from heuristics.geometry import BALL_RADIUS, ROBOT_RADIUS, Field
 from heuristics.passes import KickType
 from heuristics.world import WorldState
 from ssl_env.physics import KickCommand, RobotCommand
+from ssl_env.skills import SkillConfig
 
 FloatArray = NDArray[np.float64]
 
 
-@dataclass(frozen=True)
-class SkillConfig:
-    """Skill parameters (SI units).
-
-    Attributes:
-        approach_distance: behind-the-ball waypoint distance from the ball centre before the
-            final push onto it [m].
-        align_tolerance: lateral / angular tolerance for the final approach [m] / [rad].
-        area_margin: extra distance kept from forbidden penalty areas [m].
-        intercept_horizon: latest ball time considered for an interception [s].
-        intercept_dt: time step of the interception search [s].
-        reaction_time: delay assumed before a robot reacts when estimating reach times [s].
-        ball_approach_speed: speed cap for the final push onto the ball [m/s] (slow enough to
-            capture it instead of bouncing it away).
-        moving_ball_speed: a ball faster than this [m/s] is intercepted before it is kicked.
-        receive_area_margin: the margin kept from the opponent's penalty area by a robot
-            receiving or redirecting a pass at its target [m] (instead of ``area_margin``).
-            The pipeline plans receptions up to the area (CanBeReceivedOutsidePenArea: the
-            receiver's body behind the target outside their area grown by a robot radius) and
-            the referee fouls only a robot reaching in by more than 2 cm, so 0 lets the receiver
-            stand where the pass was planned; with ``area_margin`` (0.1) a target in that
-            0.1 m band was unreachable, the receiver was held off the ball's line and the ball
-            hit the side of its body (``bench/pass_failures.py``, pass_3v2 seed 5039).
-    """
-
-    approach_distance: float = 0.2
-    align_tolerance: float = 0.1
-    area_margin: float = 0.1
-    intercept_horizon: float = 4.0
-    intercept_dt: float = 0.05
-    reaction_time: float = 0.0
-    ball_approach_speed: float = 1.0
-    moving_ball_speed: float = 0.5
-    receive_area_margin: float = 0.0
-
-    def __post_init__(self) -> None:
-        for key in self.__dataclass_fields__:
-            value = getattr(self, key)
-            if not np.isfinite(value) or value < 0:
-                raise ValueError(f"SkillConfig.{key} must be >= 0 and finite, got {value!r}")
-        if self.intercept_dt <= 0 or self.ball_approach_speed <= 0:
-            raise ValueError("SkillConfig.intercept_dt and ball_approach_speed must be positive")
-
-
+# The parameters are the package's own (same fields and defaults as at ba4fcfd).
 _DEFAULT = SkillConfig()
 _BALL = BallParams()
 _DRIBBLER_REACH = BALL_RADIUS
