@@ -32,10 +32,21 @@ from train.evaluate import env_overrides
 from train.stats import t_interval, wilson_interval
 
 
-def run(scenario: str, profile: str, dynamic: bool, episodes: int, seed: int) -> dict[str, Any]:
+def run(
+    scenario: str,
+    profile: str,
+    dynamic: bool,
+    episodes: int,
+    seed: int,
+    opponent_speed: float = 1.0,
+) -> dict[str, Any]:
     """Play the heuristic team; return per-pass series and totals."""
     overrides = env_overrides(
-        scenario, opponent_profile=profile, dynamic_scoring=dynamic, persist_statistics=True
+        scenario,
+        opponent_profile=profile,
+        dynamic_scoring=dynamic,
+        persist_statistics=True,
+        extra={"opponent_speed": opponent_speed} if opponent_speed != 1.0 else None,
     )
     env = ssl_env.parallel_env(scenario=scenario, **overrides)
     cfg = DynamicInterceptionConfig()
@@ -160,6 +171,12 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--episodes", type=int, default=40)
     parser.add_argument("--seed", type=int, default=7000)
     parser.add_argument("--out", default="out/adaptation")
+    parser.add_argument(
+        "--opponent-speed",
+        type=float,
+        default=1.0,
+        help="scale of the opponents' speed and acceleration limits (stronger interceptors > 1)",
+    )
     args = parser.parse_args(argv)
     if args.episodes < 1:
         parser.error("--episodes must be >= 1")
@@ -168,7 +185,7 @@ def main(argv: list[str] | None = None) -> None:
     results = []
     for profile in args.profiles:
         for dynamic in (True, False):
-            r = run(args.scenario, profile, dynamic, args.episodes, args.seed)
+            r = run(args.scenario, profile, dynamic, args.episodes, args.seed, args.opponent_speed)
             results.append(r)
             s = summarise(r)
             lo, hi = s["success_ci"]
