@@ -1,10 +1,10 @@
 """The numpy formulation of :mod:`ssl_env.skills` before the plain-float / compiled rewrite
-(commit ba4fcfd), kept verbatim as the reference the tests compare the fast skills with bit
-for bit (``tests/ssl_env/test_skills_fast.py``). Not used by the package."""
+(commit ba4fcfd): the functions the rewrite changed, kept as they were, as the reference the tests
+compare the fast skills with bit for bit (``tests/ssl_env/test_skills_fast.py``); the helpers it
+left unchanged are imported from the package. Not used by the package."""
 
 from __future__ import annotations
 
-import dataclasses
 import functools
 import itertools
 import math
@@ -18,7 +18,18 @@ from heuristics.geometry import BALL_RADIUS, ROBOT_RADIUS, Field
 from heuristics.passes import KickType
 from heuristics.world import WorldState
 from ssl_env.physics import KickCommand, RobotCommand
-from ssl_env.skills import SkillConfig
+from ssl_env.skills import (  # unchanged by the rewrite: shared, not copied
+    SkillConfig,
+    _angle,
+    _cfg,
+    _front,
+    _point,
+    _receiving,
+    _robot,
+    _unit,
+    keep_out_of_penalty_areas,
+    reach_times,
+)
 
 FloatArray = NDArray[np.float64]
 
@@ -28,77 +39,6 @@ _DEFAULT = SkillConfig()
 _BALL = BallParams()
 _DRIBBLER_REACH = BALL_RADIUS
 """Centre of a ball touching the dribbler is this far in front of the flat face [m]."""
-
-
-def _cfg(config: SkillConfig | None) -> SkillConfig:
-    return _DEFAULT if config is None else config
-
-
-@functools.lru_cache(maxsize=16)
-def _receiving(config: SkillConfig) -> SkillConfig:
-    """``config`` with ``area_margin = receive_area_margin`` (receive / redirect at a target)."""
-    if config.area_margin == config.receive_area_margin:
-        return config
-    return dataclasses.replace(config, area_margin=config.receive_area_margin)
-
-
-def _point(value: ArrayLike, name: str) -> FloatArray:
-    arr = np.asarray(value, dtype=np.float64).reshape(-1)
-    if arr.shape != (2,) or not np.all(np.isfinite(arr)):
-        raise ValueError(f"{name} must be a finite (x, y) point [m], got {value!r}")
-    return arr
-
-
-def _robot(world: WorldState, robot: int) -> int:
-    if isinstance(robot, bool) or not isinstance(robot, (int, np.integer)):
-        raise ValueError(f"robot must be an int index, got {robot!r}")
-    if not 0 <= robot < world.n_ours:
-        raise ValueError(f"robot {robot} out of range (team has {world.n_ours} robots)")
-    return int(robot)
-
-
-def _angle(vec: FloatArray) -> float:
-    return math.atan2(float(vec[1]), float(vec[0]))
-
-
-def _unit(vec: FloatArray) -> FloatArray:
-    n = float(np.hypot(vec[0], vec[1]))
-    return vec / n if n > 1e-9 else np.array([1.0, 0.0])
-
-
-def keep_out_of_penalty_areas(
-    field: Field, points: ArrayLike, is_keeper: ArrayLike, margin: float
-) -> FloatArray:
-    """Move target points (k, 2) out of the penalty areas their robots may not enter and inside
-    the field walls.
-
-    ``is_keeper`` (k,) bool: keepers may be in their own (−x) area, never in the opponent's.
-    A point inside a forbidden area grown by robot radius + ``margin`` is pushed to the nearest
-    field-side edge of that grown area. Returns a new (k, 2) array.
-    """
-    pts = np.array(points, dtype=np.float64).reshape(-1, 2)
-    keeper = np.broadcast_to(np.asarray(is_keeper, dtype=bool), (len(pts),))
-    grow = ROBOT_RADIUS + margin
-    for area, applies in (
-        (field.their_penalty_area, np.ones(len(pts), dtype=bool)),
-        (field.our_penalty_area, ~keeper),
-    ):
-        grown = area.with_margin(grow)
-        inside = applies & grown.contains_or_behind(pts)
-        if not inside.any():
-            continue
-        p = pts[inside]
-        to_front = np.abs(p[:, 0] - grown.front_x)
-        to_side = grown.width / 2 - np.abs(p[:, 1])
-        front = to_front <= to_side
-        p[front, 0] = grown.front_x
-        side = ~front
-        p[side, 1] = np.where(p[side, 1] >= 0, 1.0, -1.0) * grown.width / 2
-        pts[inside] = p
-    walls = field.rect_with_boundary.with_margin(-ROBOT_RADIUS)
-    pts[:, 0] = np.clip(pts[:, 0], walls.x_min, walls.x_max)
-    pts[:, 1] = np.clip(pts[:, 1], walls.y_min, walls.y_max)
-    return pts
 
 
 @functools.lru_cache(maxsize=32)
@@ -194,10 +134,6 @@ def _legal(world: WorldState, robot: int, target: FloatArray, config: SkillConfi
         world.field, (float(pos[0]), float(pos[1])), (x, y), keeper, config.area_margin
     )
     return np.array([wx, wy])
-
-
-def _front(world: WorldState) -> float:
-    return world.our_limits.center_to_dribbler
 
 
 def ball_at_dribbler(world: WorldState, robot: int, tolerance: float = 0.03) -> bool:
@@ -424,31 +360,6 @@ def _flat_path(
         return result
 
     return path, t_rest
-
-
-def reach_times(
-    robot_pos: FloatArray,
-    robot_vel: FloatArray,
-    points: FloatArray,
-    v_max: float,
-    acc_max: float,
-) -> FloatArray:
-    """Optimistic time [s] for robots to *reach* points (no stop): full acceleration along the
-    straight line from their current velocity component, capped at ``v_max``.
-
-    ``robot_pos``, ``robot_vel`` (k, 2); ``points`` (k, m, 2) or (m, 2) -> (k, m).
-    """
-    delta = points - robot_pos[:, None, :]
-    dist = np.hypot(delta[..., 0], delta[..., 1])
-    safe = np.maximum(dist, 1e-9)
-    v0 = (delta[..., 0] * robot_vel[:, None, 0] + delta[..., 1] * robot_vel[:, None, 1]) / safe
-    v0 = np.minimum(v0, v_max)
-    t_acc = (v_max - v0) / acc_max
-    d_acc = (v0 + v_max) / 2 * t_acc
-    short = (np.sqrt(np.maximum(v0 * v0 + 2 * acc_max * dist, 0.0)) - v0) / acc_max
-    long = t_acc + (dist - d_acc) / v_max
-    result: FloatArray = np.where(dist <= d_acc, short, long)
-    return result
 
 
 def intercept_points(
