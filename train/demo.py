@@ -3,7 +3,7 @@ write the report.
 
 Usage::
 
-    python -m train.demo                      # default scenario, a few minutes on 2 cores
+    python -m train.demo                      # default scenario, about 2 minutes on 2 cores
     python -m train.demo --timesteps 2000 --episodes 10 --out out/demo_quick
 
 Steps (each is also a command of its own):
@@ -36,11 +36,11 @@ class Args:
 
     scenario: str = "pass_3v2"
     """scenario preset name"""
-    timesteps: int = 6_000
+    timesteps: int = 24_000
     """PPO training steps (robot decisions) after the behaviour-cloning warm start"""
-    bc_steps: int = 1_500
+    bc_steps: int = 4_096
     """robot decisions of heuristic play for behaviour cloning"""
-    episodes: int = 30
+    episodes: int = 50
     """evaluation episodes per agent"""
     seed: int = 0
     """training seed"""
