@@ -167,27 +167,3 @@ def not_reaching_our_penalty_area_soon_reference(
         t = np.where(chip, t_chip, t)
     result[row[t < cfg.min_pass_duration_until_reaching_penalty_area]] = False
     return result
-
-
-def _path_in_allowed_area(ctx: FilterContext, px: FloatArray, py: FloatArray) -> BoolArray:
-    """IsReachable's area rules for sampled points (x, y arrays of one shape): inside the field
-    plus boundary grown by ``reachable_border_margin``, outside our penalty area grown by
-    ``reachable_our_area_margin`` and theirs grown by the game-state margin.
-
-    The same comparisons as ``Rect.contains``; the field rectangle and the areas' y ranges are
-    symmetric about 0 (``[-h, h]`` exactly), where ``-h <= v <= h`` is ``|v| <= h``."""
-    border, ours, theirs = ctx._reachable_rects
-    ay = np.abs(py)
-    if border.x_min == -border.x_max and border.y_min == -border.y_max:
-        ok = (np.abs(px) <= border.x_max) & (ay <= border.y_max)
-    else:  # (every Field is centred; kept for safety)
-        ok = (px >= border.x_min) & (px <= border.x_max)
-        ok &= (py >= border.y_min) & (py <= border.y_max)
-    for area in (ours, theirs):
-        if area.y_min == -area.y_max:
-            inside = (px >= area.x_min) & (px <= area.x_max) & (ay <= area.y_max)
-        else:
-            inside = (px >= area.x_min) & (px <= area.x_max)
-            inside &= (py >= area.y_min) & (py <= area.y_max)
-        ok &= ~inside
-    return ok
