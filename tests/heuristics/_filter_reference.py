@@ -20,18 +20,8 @@ BoolArray = NDArray[np.bool_]
 def is_reachable_reference(
     ctx: FilterContext, targets: FloatArray, receivers: NDArray[np.int64]
 ) -> tuple[BoolArray, FloatArray]:
-    """IsReachable (spec §8.1.1, approximated as the spec allows): the receiver's direct
-    bang-bang path to its reception spot, sampled every ``reachable_time_step`` from
-    ``reachable_start_time``, must stay inside the field (plus boundary, minus a robot radius),
-    outside both penalty areas (with margins) and clear of the other robots (constant velocity;
-    opponents up to ``reachable_opponent_horizon``) and of the predicted ball (by the stop
-    radius during stop and the opponents' restarts).
-
-    Deviation: the path is planned to the reception spot behind the target (the one the
-    receiver really drives, and the one the pass creator times) rather than to the target.
-
-    Returns ``(reachable (k,), time to the spot (k,) [s])``.
-    """
+    """The former numpy formulation of :func:`heuristics.filters.is_reachable` (same contract
+    and result; see its docstring)."""
     w, cfg = ctx.world, ctx.config
     k = targets.shape[0]
     if k == 0:

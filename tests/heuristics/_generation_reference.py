@@ -22,19 +22,8 @@ def interception_reference(
     *,
     ball: BallParams | None = None,
 ) -> tuple[int, float, FloatArray]:
-    """Earliest interception of the moving ball by one of ``robots`` (design of this project;
-    the reference takes interceptions from elsewhere, spec §7.1 / §14).
-
-    The ball trajectory is sampled every ``interception_time_step`` up to
-    ``max_interception_time`` (and its rest time) where it is low enough to intercept. A robot
-    can intercept at sample ``t`` when its bang-bang time to the spot in front of the ball
-    (its dribbler touching the ball, on the robot's side) is at most ``t``; the first such time
-    is refined by linear interpolation of the slack ``t - t_robot`` to the previous sample.
-    All robots and samples are solved in one batch. Without any feasible sample the robot that
-    gets to the last sample first is chosen, with that arrival time.
-
-    Returns ``(robot row, impact time [s], interception point (2,) [m])``.
-    """
+    """The former numpy formulation of :func:`heuristics.generation.interception` (same
+    contract and result; see its docstring)."""
     cfg = config or _DEFAULT_GENERATION
     traj = _shared_ball_trajectory(world, ball)
     t_rest = float(np.asarray(traj.time_at_rest))
