@@ -1413,12 +1413,14 @@ def blue_world(
         or cfg.obs_orientation_noise
         or (cfg.obs_latency_frames)
     ):
-        noisy = sim.world_state(
-            "blue", game_state, our_keeper=our_keeper, their_keeper=their_keeper, rng=rng
+        return sim.world_state(
+            "blue",
+            game_state,
+            our_keeper=our_keeper,
+            their_keeper=their_keeper,
+            rng=rng,
+            their_markers=their_markers,
         )
-        if their_markers is not None:
-            noisy.__dict__["their_markers"] = their_markers  # validated shape: set in reset
-        return noisy
     ball_pos, ball_vel, ball_z, ball_vel_z, spin = sim.ball_arrays()
     holder = sim.possession
     (our_pos, our_vel, our_ori, our_w), (their_pos, their_vel, their_ori, their_w) = (

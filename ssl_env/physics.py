@@ -1710,17 +1710,20 @@ class Simulation:
         our_keeper: int | None = 0,
         their_keeper: int | None = 0,
         rng: np.random.Generator | None = None,
+        their_markers: NDArray[np.bool_] | None = None,
     ) -> WorldState:
         """The world in ``team``'s attacking frame (blue as is, yellow point-mirrored).
 
         ``game_state`` is as seen by ``team``. With observation noise configured, ``rng`` is
         required; with latency, the state of ``obs_latency_frames`` frames ago is used.
-        ``ball_handler`` is set to the holding robot when ``team`` has the ball.
+        ``ball_handler`` is set to the holding robot when ``team`` has the ball;
+        ``their_markers`` (m,) flags the opponents to treat as man-to-man markers (default none).
         """
         t = check_team(team)
         cfg = self.config
         noisy = cfg.obs_pos_noise > 0 or cfg.obs_vel_noise > 0 or cfg.obs_orientation_noise > 0
-        key = (t, game_state, our_keeper, their_keeper, self._frame, self.possession)
+        marks = None if their_markers is None else tuple(bool(m) for m in their_markers)
+        key = (t, game_state, our_keeper, their_keeper, self._frame, self.possession, marks)
         cached = None if noisy else self._world_cache.get(key)
         if cached is not None:
             return cached  # frozen, so the same snapshot can be handed out again
@@ -1765,6 +1768,7 @@ class Simulation:
             our_limits=cfg.limits(t),
             their_limits=cfg.limits(other_team(t)),
             ball_handler=holder[1] if holder is not None and holder[0] == t else None,
+            their_markers=their_markers,
             ball_spin=sign * spin / cfg.ball.radius,
         )
         if not noisy:
