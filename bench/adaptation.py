@@ -46,7 +46,7 @@ def run(
         opponent_profile=profile,
         dynamic_scoring=dynamic,
         persist_statistics=True,
-        extra={"opponent_speed": opponent_speed} if opponent_speed != 1.0 else None,
+        extra={"opponent_speed": opponent_speed},
     )
     env = ssl_env.parallel_env(scenario=scenario, **overrides)
     cfg = DynamicInterceptionConfig()
