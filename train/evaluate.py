@@ -147,10 +147,9 @@ def episode_record(result: Any, seed: int | None, dt: float | None = None) -> di
     if record["truncated"]:
         # every pass that ended is one ground-truth pass event; the rest were still rolling
         ended = sum(
-            len(info.get("pass_events", ()))
+            len(next(iter(step_infos.values())).get("pass_events", ()))
             for step_infos in result.infos
             if step_infos
-            for info in (next(iter(step_infos.values())),)
         )
         record["pass_unfinished"] = max(0, record["pass_attempts"] - ended)
     return record
