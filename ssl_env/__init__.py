@@ -3,8 +3,10 @@
 ``import ssl_env`` registers ``ssl_env/PassSelect-v0`` (one agent: whichever of our robots has
 the ball; teammates heuristic; Dict observation with action mask) and
 ``ssl_env/PassSelectFlat-v0`` (the same with one flat Box observation, for stable-baselines3).
-Pass ``scenario=...`` and overrides to ``gymnasium.make``. Importing does not import pygame or
-torch (rendering imports pygame on first use).
+Pass ``scenario=...`` and overrides to ``gymnasium.make`` (``infos="numeric"`` for clients that
+stack infos into arrays, :mod:`ssl_env.infos`); an unknown keyword raises
+:class:`UnknownOverrideError`, both a ``ValueError`` and a ``TypeError``. Importing does not
+import pygame or torch (rendering imports pygame on first use).
 
 Note: ``ssl_env.env`` is the AEC factory function (contract), not the ``ssl_env/env.py`` module;
 the module is ``sys.modules["ssl_env.env"]``.
@@ -14,8 +16,16 @@ from __future__ import annotations
 
 import gymnasium
 
+from ssl_env.aec import DoneAgentActionError, SslAecEnv
 from ssl_env.env import SslParallelEnv, env, parallel_env
-from ssl_env.scenarios import SCENARIOS, RewardWeights, ScenarioConfig, make_config
+from ssl_env.infos import INFO_MODES
+from ssl_env.scenarios import (
+    SCENARIOS,
+    RewardWeights,
+    ScenarioConfig,
+    UnknownOverrideError,
+    make_config,
+)
 
 __version__ = "0.1.0"
 
@@ -34,10 +44,14 @@ _register()
 
 __all__ = [
     "GYM_IDS",
+    "INFO_MODES",
     "SCENARIOS",
+    "DoneAgentActionError",
     "RewardWeights",
     "ScenarioConfig",
+    "SslAecEnv",
     "SslParallelEnv",
+    "UnknownOverrideError",
     "env",
     "make_config",
     "parallel_env",

@@ -189,9 +189,19 @@ def receiver_slots(
 def validate_action(action: Any, n_actions: int, agent: str) -> int:
     """The action as an ``int`` in ``[0, n_actions)``; anything else raises ``ValueError``.
 
-    Accepted: a Python ``int`` or a numpy integer scalar / 0-d or 1-element integer array.
+    Accepted: a Python ``int`` or a numpy integer scalar / 0-d or 1-element integer array, or
+    any array-like of those (an object with ``__array__``, e.g. a 0-d torch tensor; duck typed,
+    so torch is never imported here).
     """
     value = action
+    if not isinstance(value, (int, np.integer, np.ndarray)) and hasattr(value, "__array__"):
+        try:
+            value = np.asarray(value)
+        except Exception as exc:  # e.g. a tensor on a GPU or one that requires grad
+            raise ValueError(
+                f"action for {agent!r} must be a single integer in [0, {n_actions - 1}], got "
+                f"{type(action).__name__} that does not convert to a numpy array: {exc}"
+            ) from exc
     if isinstance(value, np.ndarray):
         if value.size != 1:
             raise ValueError(

@@ -214,7 +214,6 @@ import numpy as np
 from gymnasium import spaces
 from numpy.typing import NDArray
 from pettingzoo import ParallelEnv  # type: ignore[import-untyped]
-from pettingzoo.utils import parallel_to_aec  # type: ignore[import-untyped]
 from pettingzoo.utils.env import AECEnv  # type: ignore[import-untyped]
 
 from heuristics.geometry import BALL_RADIUS, ROBOT_RADIUS
@@ -240,6 +239,7 @@ from ssl_env.actions import (
     validate_action,
 )
 from ssl_env.behaviours import BehaviourConfig, Task, TaskKind
+from ssl_env.infos import STATS, NumericInfos, check_infos_mode, state_space
 from ssl_env.observations import (
     N_RATINGS,
     ObservationLayout,
@@ -271,16 +271,7 @@ _BALL_WORK = (
 )
 _RECEIVING = (TaskKind.RECEIVE, TaskKind.REDIRECT)
 _KICKING = (TaskKind.PASS, TaskKind.SHOOT)
-_STATS = (
-    "passes_attempted",
-    "passes_completed",
-    "shots",
-    "interceptions",
-    "goals",
-    "conceded",
-    "ball_out",
-    "possession_time",
-)
+_STATS = STATS
 
 
 REGION_CANDIDATE_MARGIN = 0.3
@@ -313,6 +304,7 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
         self,
         scenario: str | ScenarioConfig = "pass_3v2",
         render_mode: str | None = None,
+        infos: str = "full",
         **overrides: Any,
     ) -> None:
         if render_mode is not None and render_mode not in RENDER_MODES:
@@ -320,6 +312,9 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
                 f"render_mode must be None or one of {RENDER_MODES}, got {render_mode!r}"
             )
         self.config = make_config(scenario, **overrides)
+        self.infos_mode = check_infos_mode(infos)
+        """``"full"`` or ``"numeric"`` (:mod:`ssl_env.infos`); no effect on the episodes."""
+        self._numeric_infos = NumericInfos()
         self.render_mode = render_mode
         cfg = self.config
         self.field = cfg.field_geometry
@@ -327,6 +322,7 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
         self.agents: list[str] = []
         self.layout = ObservationLayout(cfg.n_blue, cfg.n_yellow, cfg.n_candidates, self.field)
         self.observation_spaces = {a: self._make_observation_space() for a in self.possible_agents}
+        self.state_space = state_space(self.layout.space())
         self.action_spaces = {a: spaces.Discrete(cfg.n_actions) for a in self.possible_agents}
         self._behaviour = BehaviourConfig(shoot_threshold=cfg.shoot_threshold)
         self._physics = PhysicsConfig(
@@ -1199,6 +1195,25 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
     def _infos(self) -> dict[str, dict[str, Any]]:
         d = self._decision
         carrier = d["carrier"]
+        if self.infos_mode == "numeric":
+            infos = self._numeric_infos.build(
+                self.possible_agents,
+                self.agents,
+                carrier=carrier,
+                heuristic=d["heuristic"],
+                shoot_score=d["shoot_score"],
+                time=self._sim_time - self._start_time,
+                decision_steps=self._steps,
+                end_reason=self._end_reason,
+                weighted=self._last_weighted,
+                tally=self._last_tally.as_dict(),
+                stats=self._stats,
+                events=self._last_events,
+                passes_ended=len(self._pass_events),
+                passes_tracked=len(self._tracked),
+            )
+            self._last_events, self._pass_events, self._tracked = [], [], []
+            return infos
         common = {
             "carrier": None if carrier is None else self.possible_agents[carrier],
             "selected_phase": d["output"].selected_phase if d["output"] is not None else None,
@@ -1313,7 +1328,10 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
         return self.possible_agents[first]
 
     def state(self) -> NDArray[np.float64]:
-        """Global state: the blue robot 0 observation vector without masks (float64)."""
+        """Global state: the blue robot 0 observation vector without masks (float64), in
+        :attr:`state_space`; ``ValueError`` before the first ``reset()``."""
+        if self._sim is None:
+            raise ValueError("reset() was not called; call reset() first")
         return np.asarray(self._decision["observations"][0], dtype=np.float64)
 
     @property
@@ -1528,8 +1546,12 @@ def parallel_env(
 def env(
     scenario: str | ScenarioConfig = "pass_3v2", render_mode: str | None = None, **overrides: Any
 ) -> AECEnv:
-    """The AEC version of :func:`parallel_env` (PettingZoo's ``parallel_to_aec``)."""
-    return parallel_to_aec(parallel_env(scenario, render_mode=render_mode, **overrides))
+    """The AEC version of :func:`parallel_env` (:class:`ssl_env.aec.SslAecEnv`: PettingZoo's
+    ``parallel_to_aec`` that validates each action at the step that receives it)."""
+    from ssl_env.aec import SslAecEnv  # imports this module
+
+    aec: AECEnv = SslAecEnv(parallel_env(scenario, render_mode=render_mode, **overrides))
+    return aec
 
 
 __all__ = ["RENDER_MODES", "STAGES", "SslParallelEnv", "env", "parallel_env"]

@@ -29,6 +29,16 @@ Region = tuple[float, float, float, float]
 DecisionMode = Literal["event", "fixed"]
 StartKind = Literal["attack", "keepaway", "free_kick", "kickoff"]
 
+
+class UnknownOverrideError(ValueError, TypeError):
+    """An unknown override key (keyword argument) for a scenario.
+
+    Both a ``ValueError`` (as documented) and a ``TypeError`` (what Python raises for an unexpected
+    keyword argument, and what clients such as TorchRL's ``GymEnv`` catch to retry without the
+    keywords the env does not take).
+    """
+
+
 OPPONENT_PROFILES = ("interceptor", "passive", "marker", "zone", "keeper")
 """Scripted opponent profiles an opponent slot may draw from (see :mod:`ssl_env.opponents`)."""
 
@@ -385,11 +395,12 @@ class ScenarioConfig:
         return tuple(f"blue_{i}" for i in range(self.n_blue))
 
     def replace(self, **overrides: Any) -> ScenarioConfig:
-        """A copy with ``overrides`` applied; unknown keys raise ``ValueError``."""
+        """A copy with ``overrides`` applied; unknown keys raise :class:`UnknownOverrideError`
+        (a ``ValueError`` and a ``TypeError``)."""
         accepted = [f.name for f in dataclasses.fields(self)]
         unknown = sorted(set(overrides) - set(accepted))
         if unknown:
-            raise ValueError(
+            raise UnknownOverrideError(
                 f"unknown override key(s) {unknown} for scenario {self.name!r}; "
                 f"accepted: {accepted}"
             )
@@ -548,8 +559,10 @@ def make_config(
     but the keeper play profile ``NAME`` (``interceptor``, ``passive``, ``marker``, ``zone``).
 
     Raises:
-        ValueError: unknown scenario name or override key (the message lists the accepted ones),
-            or an override value the config rejects.
+        UnknownOverrideError: an unknown override key (a ``ValueError`` and a ``TypeError``;
+            the message lists the accepted keys).
+        ValueError: unknown scenario name (the message lists the accepted ones), or an override
+            value the config rejects.
     """
     if isinstance(scenario, ScenarioConfig):
         base = scenario
@@ -572,6 +585,8 @@ def make_config(
         )
     try:
         return base.replace(**overrides)
+    except UnknownOverrideError:
+        raise
     except TypeError as exc:  # e.g. a wrongly typed nested value caught by dataclasses
         raise ValueError(f"invalid override for scenario {base.name!r}: {exc}") from exc
 
@@ -745,6 +760,7 @@ __all__ = [
     "RewardWeights",
     "ScenarioConfig",
     "StartState",
+    "UnknownOverrideError",
     "make_config",
     "sample_start",
 ]

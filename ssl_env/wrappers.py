@@ -29,8 +29,15 @@ class PassSelectEnv(gymnasium.Env[ObsDict, int]):
 
     Args:
         scenario: scenario name or config; ``render_mode``; ``**overrides`` as for
-            :func:`ssl_env.parallel_env`.
+            :func:`ssl_env.parallel_env` (including ``infos="numeric"``).
+
+    The info is the deciding robot's env info plus ``"agent"``: its id (with
+    ``infos="numeric"``: its index in ``possible_agents``, an ``int``).
     """
+
+    # class level, so gymnasium.make sees the modes before building (and wraps for
+    # "rgb_array_list" with its RenderCollection)
+    metadata: dict[str, Any] = dict(SslParallelEnv.metadata)
 
     def __init__(
         self,
@@ -40,12 +47,13 @@ class PassSelectEnv(gymnasium.Env[ObsDict, int]):
     ) -> None:
         self.parallel = SslParallelEnv(scenario, render_mode=render_mode, **overrides)
         self.render_mode = render_mode
-        self.metadata = dict(self.parallel.metadata)
+        self._numeric = self.parallel.infos_mode == "numeric"
         first = self.parallel.possible_agents[0]
         self.observation_space = self.parallel.observation_space(first)
         self.action_space = self.parallel.action_space(first)
         self._agent: str | None = None
         self._infos: dict[str, dict[str, Any]] = {}
+        self._mask: NDArray[np.int8] | None = None
 
     @property
     def config(self) -> ScenarioConfig:
@@ -71,7 +79,8 @@ class PassSelectEnv(gymnasium.Env[ObsDict, int]):
         self._infos = infos
         self._agent = self.parallel.active_agent()
         assert self._agent is not None
-        return observations[self._agent], {**infos[self._agent], "agent": self._agent}
+        self._mask = observations[self._agent]["action_mask"]
+        return observations[self._agent], self._info(infos, self._agent)
 
     def step(self, action: Any) -> tuple[ObsDict, SupportsFloat, bool, bool, dict[str, Any]]:
         """Our action for the deciding robot, the heuristic for the others."""
@@ -88,13 +97,18 @@ class PassSelectEnv(gymnasium.Env[ObsDict, int]):
             agent = next_agent
         self._infos = infos
         self._agent = next_agent
+        self._mask = observations[agent]["action_mask"]
         return (
             observations[agent],
             rewards[agent],
             terms[agent],
             truncs[agent],
-            {**infos[agent], "agent": agent},
+            self._info(infos, agent),
         )
+
+    def _info(self, infos: dict[str, dict[str, Any]], agent: str) -> dict[str, Any]:
+        who: str | int = self.parallel.possible_agents.index(agent) if self._numeric else agent
+        return {**infos[agent], "agent": who}
 
     def render(self) -> NDArray[np.uint8] | None:
         """See :meth:`SslParallelEnv.render`."""
@@ -106,9 +120,9 @@ class PassSelectEnv(gymnasium.Env[ObsDict, int]):
 
     def action_masks(self) -> NDArray[np.bool_]:
         """The current action mask as bools (for sb3-contrib ``MaskablePPO``)."""
-        if self._agent is None:
+        if self._agent is None or self._mask is None:
             return np.ones(self.config.n_actions, dtype=np.bool_)
-        mask: NDArray[np.bool_] = np.asarray(self._infos[self._agent]["action_mask"], dtype=bool)
+        mask: NDArray[np.bool_] = np.asarray(self._mask, dtype=bool)
         return mask
 
 
@@ -157,6 +171,8 @@ class PassSelectFlatEnv(gymnasium.Env[NDArray[np.float32], int]):
     observation ``[observation, action_mask]`` (a plain env, not a wrapper, so the checkers and
     SB3 see it unwrapped)."""
 
+    metadata: dict[str, Any] = dict(SslParallelEnv.metadata)
+
     def __init__(
         self,
         scenario: str | ScenarioConfig = "pass_3v2",
@@ -165,7 +181,6 @@ class PassSelectFlatEnv(gymnasium.Env[NDArray[np.float32], int]):
     ) -> None:
         self.inner = PassSelectEnv(scenario, render_mode=render_mode, **overrides)
         self.render_mode = render_mode
-        self.metadata = self.inner.metadata
         self.action_space = self.inner.action_space
         self.observation_space = flat_space(self.inner.observation_space)
 
