@@ -1,10 +1,8 @@
 """Compiled kernels of the point checks (:mod:`heuristics.filters`).
 
 ``IsReachable`` (:func:`reachable_kernel`) and the cheap point checks
-(:func:`cheap_codes_kernel`). The pass check ``NotReachingOurPenAreaSoon`` times the ball with
-the kick models and lives beside them (:func:`heuristics._passes_kernels.pen_area_soon_kernel`:
-numba's disk cache does not notice changes of a compiled callee in another module, so kernels
-call only kernels of their own module).
+(:func:`cheap_codes_kernel`), and the pass check ``NotReachingOurPenAreaSoon``
+(:func:`pen_area_soon_kernel`, timing the ball with the core's flat and chip models).
 
 The numpy formulations ran some tens of array calls per frame on a few dozen targets (the
 ``IsReachable`` one sampled every receiver path on a (targets, samples) grid against the area
@@ -21,6 +19,8 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
+from heuristics._core.chip import travel as chip_travel
+from heuristics._core.flat import travel as flat_travel
 from heuristics._jit import njit
 
 FloatArray = NDArray[np.float64]
@@ -205,3 +205,67 @@ def cheap_codes_kernel(
             elif not x < limit:
                 code = 9
         codes[i] = code
+
+
+@njit
+def pen_area_soon_kernel(
+    ball: FloatArray,
+    sources: FloatArray,
+    targets: FloatArray,
+    kick_speed: FloatArray,
+    chip: BoolArray,
+    segments: FloatArray,
+    reach: float,
+    min_duration: float,
+    flat: FloatArray,
+    v_thr: FloatArray,
+    cum_t: FloatArray,
+    cum_d: FloatArray,
+    hop_v: FloatArray,
+    out: BoolArray,
+) -> None:
+    """``NotReachingOurPenAreaSoon`` (spec §8.3) per pass into ``out`` (n,).
+
+    The half-line from ``ball`` (2,) through each target (cut at ``reach`` m) is intersected
+    with the ``segments`` (3, 2, 2) of our penalty area; a pass fails when the ball, kicked
+    from its source at its speed, reaches a crossing in less than ``min_duration``. ``chip``
+    (n,) passes are timed with the chip model (the hop tables ``v_thr``, ``cum_t``, ``cum_d``,
+    ``hop_v`` of :func:`heuristics.passes._chip_tables`), the others with the flat model
+    (``flat``: acc_slide, acc_roll, inertia).
+    """
+    bx = ball[0]
+    by = ball[1]
+    for i in range(targets.shape[0]):
+        out[i] = True
+        dx = targets[i, 0] - bx
+        dy = targets[i, 1] - by
+        norm = math.hypot(dx, dy)
+        if not norm > 1e-9:
+            continue
+        fx = bx + dx / norm * reach
+        fy = by + dy / norm * reach
+        d0 = fx - bx
+        d1 = fy - by
+        for e in range(segments.shape[0]):
+            q0x = segments[e, 0, 0]
+            q0y = segments[e, 0, 1]
+            e0 = segments[e, 1, 0] - q0x
+            e1 = segments[e, 1, 1] - q0y
+            w0 = q0x - bx
+            w1 = q0y - by
+            den = d0 * e1 - d1 * e0
+            if abs(den) < 1e-12:
+                continue
+            s = (w0 * e1 - w1 * e0) / den
+            u = (w0 * d1 - w1 * d0) / den
+            if not (s >= 0 and s <= 1 and u >= 0 and u <= 1):
+                continue
+            cx = bx + s * (fx - bx)
+            cy = by + s * (fy - by)
+            dist = math.hypot(cx - sources[i, 0], cy - sources[i, 1])
+            if chip[i]:
+                t, _ = chip_travel(dist, kick_speed[i], flat[1], v_thr, cum_t, cum_d, hop_v)
+            else:
+                t, _ = flat_travel(dist, kick_speed[i], flat)
+            if t < min_duration:
+                out[i] = False

@@ -1,9 +1,9 @@
 """Compiled kernel of :mod:`heuristics.moving_robot`: the stopping robots' horizon circles.
 
 The pass-target generation asks for the circles of every receiver once per frame; as numpy
-that was ~60 small array calls. The loop here repeats ``MovingRobots.offsets``,
-``StoppingRobot.forward_backward`` and ``MovingRobots.horizon`` operation for operation (IEEE,
-no fast-math), so the values are the same bit for bit (the tests compare).
+that was ~60 small array calls. :func:`stopping_horizon` is ``MovingRobots.horizon`` of
+stopping robots in one loop, :func:`stopping_reach_many` the (forward, backward) reach behind
+``StoppingRobot.forward_backward``; both evaluate :func:`heuristics._core.robots.stopping_reach`.
 """
 
 from __future__ import annotations
@@ -13,26 +13,10 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
+from heuristics._core import robots
 from heuristics._jit import njit
 
 FloatArray = NDArray[np.float64]
-
-
-@njit
-def _stop_distance(v: float, t: float, v_limit: float, a: float, brk: float) -> float:
-    """Largest forward distance [m] from speed ``v`` ending at rest at ``t`` (spec §5.3;
-    ``moving_robot._stop_distance``)."""
-    t_brake = v / brk
-    if t_brake > t:
-        dv = brk * t
-        result: float = (v - dv) * t + 0.5 * dv * t
-        return result
-    t_rem = max(t - t_brake, 0.0)
-    t_acc = max(v_limit - v, 0.0) / a
-    t_ab = min(t_rem, 2 * t_acc)
-    t_const = t_rem - t_ab
-    v_peak = v + 0.5 * t_ab * a
-    return 0.5 * v * t_brake + (v * t_ab + (v_peak - v) * t_ab * 0.5) + v_peak * t_const
 
 
 @njit
@@ -58,21 +42,27 @@ def stopping_horizon(
         t_react = min(reaction + 0.0, th)
         t_model = max(th - t_react, 0.0)
         d_react = speed * t_react
-        # StoppingRobot.forward_backward
-        t_brake = speed / bl
-        if t_brake > t_model:
-            braking = (speed - bl * t_model) * t_model + 0.5 * bl * t_model * t_model
-            forward = d_react + braking
-            backward = d_react + braking
-        else:
-            forward = d_react + _stop_distance(speed, t_model, vl, al, bl)
-            back = 0.5 * speed * t_brake - _stop_distance(
-                0.0, max(t_model - t_brake, 0.0), vl, al, bl
-            )
-            backward = d_react + back
+        forward, backward = robots.stopping_reach(speed, t_model, vl, al, bl)
+        forward += d_react
+        backward += d_react
         # MovingRobots.horizon
         r_dyn = 0.5 * abs(forward - backward)
         center[i, 0] = pos[i, 0] + dx * (backward + r_dyn)
         center[i, 1] = pos[i, 1] + dy * (backward + r_dyn)
         out[i] = r_dyn + radius
     return center, out
+
+
+@njit
+def stopping_reach_many(
+    v: FloatArray,
+    t: FloatArray,
+    v_limit: FloatArray,
+    a: FloatArray,
+    brk: FloatArray,
+    forward: FloatArray,
+    backward: FloatArray,
+) -> None:
+    """:func:`heuristics._core.robots.stopping_reach` per element of the (n,) arrays."""
+    for i in range(v.shape[0]):
+        forward[i], backward[i] = robots.stopping_reach(v[i], t[i], v_limit[i], a[i], brk[i])

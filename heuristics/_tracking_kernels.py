@@ -16,9 +16,8 @@ does the same per plan:
   (``np.round`` there is ``np.rint``) and ``np.minimum`` with the position score (ties give the
   second operand, NaN propagates, as numpy does).
 
-Same IEEE operations in the same order (no fastmath), so the fit scores equal the numpy
-formulation bit for bit; ``tests/heuristics/test_tracking_kernels.py`` checks that on random
-plans and ages. The plans' models travel in one table: numba's dispatch costs about 0.3 µs per
+The ball models are the core's (:mod:`heuristics._core`); ``tests/heuristics/test_tracking_kernels.py``
+compares the fit scores with the trajectory classes on random plans and ages. The plans' models travel in one table: numba's dispatch costs about 0.3 µs per
 argument, as much as the arithmetic of a frame.
 """
 
@@ -29,6 +28,8 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
+from heuristics._core import flat
+from heuristics._core.numeric import pairwise_sum
 from heuristics._jit import njit
 
 FloatArray = NDArray[np.float64]
@@ -57,80 +58,6 @@ PARAM_KICK_TIME, PARAM_KICK_X, PARAM_KICK_Y = 0, 1, 2
 PARAM_TOL, PARAM_TOL_PER_M, PARAM_ACC_ROLL = 3, 4, 5
 PARAM_DIRECTION, PARAM_MAX_ANGLE = 6, 7
 N_PARAMS = 8
-
-_PW_BLOCKSIZE = 128
-
-
-@njit
-def _block_sum(a: FloatArray, lo: int, n: int) -> float:
-    """numpy's pairwise sum of ``a[lo : lo + n]`` for ``n <= 128`` (one block)."""
-    if n < 8:
-        res: float = 0.0
-        for i in range(lo, lo + n):
-            res += a[i]
-        return res
-    r0, r1, r2, r3 = a[lo], a[lo + 1], a[lo + 2], a[lo + 3]
-    r4, r5, r6, r7 = a[lo + 4], a[lo + 5], a[lo + 6], a[lo + 7]
-    i = 8
-    while i < n - (n % 8):
-        b = lo + i
-        r0 += a[b]
-        r1 += a[b + 1]
-        r2 += a[b + 2]
-        r3 += a[b + 3]
-        r4 += a[b + 4]
-        r5 += a[b + 5]
-        r6 += a[b + 6]
-        r7 += a[b + 7]
-        i += 8
-    res = ((r0 + r1) + (r2 + r3)) + ((r4 + r5) + (r6 + r7))
-    while i < n:
-        res += a[lo + i]
-        i += 1
-    return res
-
-
-@njit
-def _left_part(n: int) -> int:
-    """Size of the first half when numpy splits ``n > 128`` values (a multiple of 8)."""
-    n2 = n // 2
-    return n2 - n2 % 8
-
-
-@njit
-def pairwise_sum(a: FloatArray, lo: int, n: int) -> float:
-    """Sum of ``a[lo : lo + n]`` in numpy's pairwise order (``np.add.reduce`` of a contiguous
-    float64 row: 8 interleaved partial sums per block of up to 128 values, above that the sum
-    of the two halves). The halving is evaluated with an explicit stack, not by recursion
-    (numba's disk cache of a recursive function crashes when loaded)."""
-    if n <= _PW_BLOCKSIZE:
-        return _block_sum(a, lo, n)
-    depth = 64  # halving n > 128 down to blocks takes < 64 levels for any int64 n
-    st_lo = np.empty(depth, np.int64)
-    st_n = np.empty(depth, np.int64)
-    st_right = np.zeros(depth, np.bool_)  # the frame's left half is summed, right pending
-    st_left = np.empty(depth)
-    sp = 0
-    st_lo[0], st_n[0], st_right[0] = lo, n, False
-    while True:
-        if st_n[sp] > _PW_BLOCKSIZE:
-            n2 = _left_part(st_n[sp])
-            sp += 1
-            st_lo[sp], st_n[sp], st_right[sp] = st_lo[sp - 1], n2, False
-            continue
-        v = _block_sum(a, st_lo[sp], st_n[sp])
-        while True:  # hand the value to the parents
-            if sp == 0:
-                return v
-            sp -= 1
-            if not st_right[sp]:
-                st_left[sp] = v
-                st_right[sp] = True
-                n2 = _left_part(st_n[sp])
-                sp += 1
-                st_lo[sp], st_n[sp], st_right[sp] = st_lo[sp - 1] + n2, st_n[sp - 1] - n2, False
-                break
-            v = st_left[sp] + v
 
 
 @njit
@@ -169,10 +96,10 @@ def position_fit_kernel(
                 t_switch, t_rest = m[f + 6], m[f + 7]
                 s = min(max(t, 0.0), t_switch)
                 tau = min(max(t, t_switch), t_rest) - t_switch
-                px = m[f] + s * (m[f + 2] + 0.5 * m[f + 4] * s)
-                px = px + tau * (m[f + 8] + 0.5 * m[f + 10] * tau)
-                py = m[f + 1] + s * (m[f + 3] + 0.5 * m[f + 5] * s)
-                py = py + tau * (m[f + 9] + 0.5 * m[f + 11] * tau)
+                px = m[f] + flat.along(m[f + 2], m[f + 4], s)
+                px = px + flat.along(m[f + 8], m[f + 10], tau)
+                py = m[f + 1] + flat.along(m[f + 3], m[f + 5], s)
+                py = py + flat.along(m[f + 9], m[f + 11], tau)
             elif t < 0:
                 px, py = m[COL_INIT], m[COL_INIT + 1]
             else:
@@ -188,7 +115,7 @@ def position_fit_kernel(
                 else:
                     r = COL_ROLL
                     tau_r = min(max(t - m[r + 5], 0.0), m[r + 6])
-                    along = m[r + 4] * tau_r + 0.5 * acc_roll * tau_r * tau_r
+                    along = flat.along(m[r + 4], acc_roll, tau_r)
                     px = m[r] + m[r + 2] * along
                     py = m[r + 1] + m[r + 3] * along
             ex, ey = px - ox, py - oy

@@ -24,8 +24,7 @@ Quirk fixes (spec [QUIRK] markers), each covered by a test:
   pass with the straight model; option ``FilterConfig.chip_model_for_pen_area_timing``).
 
 Speed: the cheap point checks, ``IsReachable`` and ``NotReachingOurPenAreaSoon`` run as
-compiled per-target loops (:mod:`heuristics._filter_kernels`, the last one in
-:mod:`heuristics._passes_kernels`; numba); the check functions of
+compiled per-target loops (:mod:`heuristics._filter_kernels`; numba); the check functions of
 :data:`POINT_CHECKS` stay the plain numpy definitions the kernels are tested against.
 """
 
@@ -39,8 +38,7 @@ from functools import cached_property
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from heuristics._filter_kernels import cheap_codes_kernel, reachable_kernel
-from heuristics._passes_kernels import pen_area_soon_kernel
+from heuristics._filter_kernels import cheap_codes_kernel, pen_area_soon_kernel, reachable_kernel
 from heuristics.ball import BallParams, ChipBallTrajectory, FlatBallTrajectory
 from heuristics.bang_bang import _rotation_time_trusted, _sync_paths_trusted
 from heuristics.geometry import (
@@ -59,6 +57,7 @@ from heuristics.passes import (
     _ball_params,
     _chip_tables_of,
 )
+from heuristics.validation import check_numbers
 from heuristics.world import GameState, WorldState
 
 FloatArray = NDArray[np.float64]
@@ -171,14 +170,9 @@ class FilterConfig:
                 if not isinstance(value, bool):
                     raise ValueError(f"FilterConfig.{f.name} must be a bool, got {value!r}")
                 continue
-            if isinstance(value, bool) or not np.isfinite(value):
-                raise ValueError(f"FilterConfig.{f.name} must be a finite number, got {value!r}")
-            if f.name not in ("field_margin", "reachable_border_margin") and value < 0:
-                raise ValueError(f"FilterConfig.{f.name} must be >= 0, got {value!r}")
-        if self.reachable_time_step <= 0:
-            raise ValueError(
-                f"FilterConfig.reachable_time_step must be > 0, got {self.reachable_time_step!r}"
-            )
+            signed = f.name in ("field_margin", "reachable_border_margin")
+            check_numbers(self, "finite" if signed else ">= 0", (f.name,))
+        check_numbers(self, "> 0", ("reachable_time_step",))
         if self.free_kick_tolerance_far <= self.free_kick_tolerance_near:
             raise ValueError(
                 "FilterConfig.free_kick_tolerance_far must exceed free_kick_tolerance_near"

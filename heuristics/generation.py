@@ -68,6 +68,7 @@ from heuristics.passes import (
     flat_travel,
     straight_kick_speed,
 )
+from heuristics.validation import check_numbers
 from heuristics.world import WorldState
 
 FloatArray = NDArray[np.float64]
@@ -133,29 +134,14 @@ class GenerationConfig:
                 "GenerationConfig.refill_rejected_targets must be a bool, "
                 f"got {self.refill_rejected_targets!r}"
             )
-        for key in ("max_new_targets_per_bot", "max_old_targets", "max_random_draws"):
-            value = getattr(self, key)
-            if isinstance(value, bool) or not isinstance(value, int) or value < 0:
-                raise ValueError(f"GenerationConfig.{key} must be an int >= 0, got {value!r}")
-        for key in (
-            "max_bot_horizon",
-            "relative_bot_horizon",
-            "min_slack_time",
-            "min_distance_between_targets",
-            "ball_moving_threshold",
-            "max_interception_time",
-            "kickable_our_area_margin",
-            "kickable_their_area_margin",
-            "same_target_tolerance",
-        ):
-            value = getattr(self, key)
-            if isinstance(value, bool) or not np.isfinite(value) or value < 0:
-                raise ValueError(f"GenerationConfig.{key} must be finite and >= 0, got {value!r}")
-        if not self.interception_time_step > 0:
-            raise ValueError(
-                "GenerationConfig.interception_time_step must be > 0, "
-                f"got {self.interception_time_step!r}"
-            )
+        counts = ("max_new_targets_per_bot", "max_old_targets", "max_random_draws")
+        check_numbers(self, "int >= 0", counts)
+        check_numbers(
+            self,
+            ">= 0",
+            exclude=(*counts, "refill_rejected_targets", "interception_time_step"),
+        )
+        check_numbers(self, "> 0", ("interception_time_step",))
 
 
 _DEFAULT_GENERATION = GenerationConfig()

@@ -14,6 +14,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from heuristics.validation import check_numbers
+
 ROBOT_RADIUS = 0.09
 """Maximum SSL robot radius [m]."""
 BALL_RADIUS = 0.0215
@@ -177,21 +179,8 @@ class Field:
     name: str = "custom"
 
     def __post_init__(self) -> None:
-        for key in (
-            "length",
-            "width",
-            "goal_width",
-            "goal_depth",
-            "penalty_area_depth",
-            "penalty_area_width",
-            "center_circle_radius",
-            "goal_height",
-        ):
-            value = getattr(self, key)
-            if not np.isfinite(value) or value <= 0:
-                raise ValueError(f"Field.{key} must be a positive finite number, got {value!r}")
-        if not np.isfinite(self.boundary_width) or self.boundary_width < 0:
-            raise ValueError(f"Field.boundary_width must be >= 0, got {self.boundary_width!r}")
+        check_numbers(self, "> 0", exclude=("boundary_width", "line_thickness", "name"))
+        check_numbers(self, ">= 0", ("boundary_width",))
         if self.penalty_area_depth >= self.length / 2 or self.penalty_area_width >= self.width:
             raise ValueError("the penalty area must fit inside a half field")
         if self.goal_width >= self.width:

@@ -233,23 +233,6 @@ class AcceleratingRobot(MovingRobots):
         return _evaluate(self._forward, t, 0), _evaluate(self._backward, t, 0)
 
 
-def _stop_distance(
-    v: FloatArray, t: FloatArray, v_limit: FloatArray, a: FloatArray, brk: FloatArray
-) -> FloatArray:
-    """Largest forward distance [m] from speed ``v`` ending at rest at ``t`` (spec §5.3 dist)."""
-    t_brake = v / brk
-    dv = brk * t
-    cannot_stop = (v - dv) * t + 0.5 * dv * t
-    t_rem = np.maximum(t - t_brake, 0.0)
-    t_acc = np.maximum(v_limit - v, 0.0) / a
-    t_ab = np.minimum(t_rem, 2 * t_acc)
-    t_const = t_rem - t_ab
-    v_peak = v + 0.5 * t_ab * a
-    reach = 0.5 * v * t_brake + (v * t_ab + (v_peak - v) * t_ab * 0.5) + v_peak * t_const
-    result: FloatArray = np.where(t_brake > t, cannot_stop, reach)
-    return result
-
-
 @dataclass(frozen=True, eq=False)
 class StoppingRobot(MovingRobots):
     """Robots that must be at rest at the horizon (spec §5.3).
@@ -262,17 +245,14 @@ class StoppingRobot(MovingRobots):
     brk_limit: FloatArray
 
     def forward_backward(self, t: FloatArray) -> tuple[FloatArray, FloatArray]:
-        """Forward: keep going and stop at ``t``; backward: brake, then go back and stop."""
-        v, vl, al, bl = self._speed, self.v_limit, self.a_limit, self.brk_limit
-        t_brake = v / bl
-        braking = (v - bl * t) * t + 0.5 * bl * t * t
-        forward = _stop_distance(v, t, vl, al, bl)
-        zero = np.zeros_like(v)
-        backward = 0.5 * v * t_brake - _stop_distance(
-            zero, np.maximum(t - t_brake, 0.0), vl, al, bl
-        )
-        cannot_stop = t_brake > t
-        return np.where(cannot_stop, braking, forward), np.where(cannot_stop, braking, backward)
+        """Forward: keep going and stop at ``t``; backward: brake, then go back and stop
+        (:func:`heuristics._core.robots.stopping_reach` per element)."""
+        args = np.broadcast_arrays(self._speed, t, self.v_limit, self.a_limit, self.brk_limit)
+        shape = args[0].shape
+        flat = [np.ascontiguousarray(x, dtype=np.float64).reshape(-1) for x in args]
+        forward, backward = np.empty(flat[0].shape), np.empty(flat[0].shape)
+        _kernels.stopping_reach_many(*flat, forward, backward)
+        return forward.reshape(shape), backward.reshape(shape)
 
 
 def accelerating_robot(

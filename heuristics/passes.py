@@ -42,6 +42,7 @@ from heuristics._passes_kernels import kick_speeds_kernel, passes_to_targets_ker
 from heuristics.ball import BallParams
 from heuristics.bang_bang import _rotation_time_trusted, bang_bang_2d_time
 from heuristics.geometry import BALL_RADIUS
+from heuristics.validation import check_numbers
 from heuristics.world import WorldState
 
 FloatArray = NDArray[np.float64]
@@ -298,42 +299,27 @@ class PassCreationConfig:
                 "PassCreationConfig.kick_speed_search must be 'vectorised' or 'brent', "
                 f"got {self.kick_speed_search!r}"
             )
-        for key in self.__dataclass_fields__:
-            value = getattr(self, key)
-            if key == "kick_speed_search":
-                continue
-            if isinstance(value, bool) or not np.isfinite(value):
-                raise ValueError(f"PassCreationConfig.{key} must be a finite number, got {value!r}")
-        if not isinstance(self.touchdowns_for_passes, int) or self.touchdowns_for_passes < 0:
-            raise ValueError(
-                "PassCreationConfig.touchdowns_for_passes must be an int >= 0, "
-                f"got {self.touchdowns_for_passes!r}"
-            )
+        check_numbers(self, exclude=("kick_speed_search",))
+        check_numbers(self, "int >= 0", ("touchdowns_for_passes",))
         if not 0.0 < self.chip_angle < np.pi / 2:
             raise ValueError(
                 f"PassCreationConfig.chip_angle must be in (0, pi/2) rad, got {self.chip_angle!r}"
             )
-        for key in (
+        positive = (
             "receiving_speed_straight",
             "receiving_speed_chip",
             "max_kick_speed",
             "speed_tolerance",
             "max_redirect_angle",
-        ):
-            if getattr(self, key) <= 0:
-                raise ValueError(
-                    f"PassCreationConfig.{key} must be > 0, got {getattr(self, key)!r}"
-                )
-        for key in (
+        )
+        check_numbers(self, "> 0", positive)
+        non_negative = (
             "min_receiving_speed",
             "min_pass_duration",
             "receiver_preparation_time",
             "straight_duration_slack",
-        ):
-            if getattr(self, key) < 0:
-                raise ValueError(
-                    f"PassCreationConfig.{key} must be >= 0, got {getattr(self, key)!r}"
-                )
+        )
+        check_numbers(self, ">= 0", non_negative)
 
 
 _DEFAULT_CREATION = PassCreationConfig()

@@ -74,6 +74,7 @@ from heuristics.passes import (
     create_passes_to_targets,
 )
 from heuristics.rating import (
+    RATING_ORDER,
     PassRating,
     PassStatsView,
     RatingConfig,
@@ -82,6 +83,7 @@ from heuristics.rating import (
     rate_all,
 )
 from heuristics.selection import SelectionConfig, select
+from heuristics.validation import check_numbers
 from heuristics.world import WorldState
 
 FloatArray = NDArray[np.float64]
@@ -96,8 +98,6 @@ ORIENTATION = "CanTargetOrientationBeReachedInTime"
 _CODE_NAMES = np.array([*FILTER_NAMES, None], dtype=object)
 """Point-check code -> name (``PASSED`` = -1 indexes the trailing ``None``)."""
 
-RATING_ORDER: tuple[PassRating, ...] = tuple(PassRating)
-"""Column order of :attr:`PipelineOutput.score_array`."""
 
 STAGES: tuple[str, ...] = ("generation", "filters", "creation", "rating", "selection")
 """Keys of :attr:`PipelineOutput.timings`, in pipeline order."""
@@ -122,10 +122,7 @@ class RetryConfig:
     max_retries: int = 2
 
     def __post_init__(self) -> None:
-        for key in ("min_viable_passes", "max_retries"):
-            value = getattr(self, key)
-            if isinstance(value, bool) or not isinstance(value, int) or value < 0:
-                raise ValueError(f"RetryConfig.{key} must be an int >= 0, got {value!r}")
+        check_numbers(self, "int >= 0", ("min_viable_passes", "max_retries"))
 
 
 @dataclass(frozen=True)

@@ -67,6 +67,7 @@ from heuristics._tracking_kernels import (
 from heuristics.ball import BallParams, ChipBallTrajectory, FlatBallTrajectory
 from heuristics.geometry import BALL_RADIUS, ROBOT_RADIUS, Field, relative
 from heuristics.passes import Pass, ReceiveMode
+from heuristics.validation import check_numbers
 from heuristics.world import WorldState
 from heuristics.zones import N_ZONES, NO_ZONE, ZoneGrid
 
@@ -126,12 +127,8 @@ class TrackingConfig:
     touch_min_speed: float = 0.3
 
     def __post_init__(self) -> None:
-        for key in self.__dataclass_fields__:
-            value = getattr(self, key)
-            if not np.isfinite(value) or value < 0:
-                raise ValueError(f"TrackingConfig.{key} must be finite and >= 0, got {value!r}")
-        if self.max_passes_to_remember < 1:
-            raise ValueError("TrackingConfig.max_passes_to_remember must be >= 1")
+        check_numbers(self, ">= 0", exclude=("max_passes_to_remember",))
+        check_numbers(self, "int > 0", ("max_passes_to_remember",))
 
 
 @dataclass(frozen=True)

@@ -15,6 +15,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from heuristics.geometry import CENTER_TO_DRIBBLER, Field
+from heuristics.validation import check_numbers
 
 FloatArray = NDArray[np.float64]
 
@@ -78,12 +79,7 @@ class RobotLimits:
     max_chip_kick: float = 5.5
 
     def __post_init__(self) -> None:
-        for key in self.__dataclass_fields__:
-            value = getattr(self, key)
-            if not np.isfinite(value) or value <= 0:
-                raise ValueError(
-                    f"RobotLimits.{key} must be a positive finite number, got {value!r}"
-                )
+        check_numbers(self, "> 0")
 
     @classmethod
     def ours(cls) -> RobotLimits:

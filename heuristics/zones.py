@@ -21,6 +21,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from heuristics.geometry import Field, Rect, as_points
+from heuristics.validation import check_numbers
 
 IntArray = NDArray[np.int64]
 FloatArray = NDArray[np.float64]
@@ -58,10 +59,7 @@ class ZoneGridConfig:
     midfield_length: float = 3.0
 
     def __post_init__(self) -> None:
-        for key in self.__dataclass_fields__:
-            value = getattr(self, key)
-            if not np.isfinite(value) or value <= 0:
-                raise ValueError(f"ZoneGridConfig.{key} must be positive and finite, got {value!r}")
+        check_numbers(self, "> 0")
 
 
 @dataclass(frozen=True)

@@ -16,6 +16,7 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
+from heuristics._core import flat, robots
 from heuristics._jit import njit
 
 FloatArray = NDArray[np.float64]
@@ -37,17 +38,15 @@ def flat_path(times: FloatArray, coeffs: FloatArray) -> FloatArray:
     px, py, vx, vy, ax, ay = coeffs[0], coeffs[1], coeffs[2], coeffs[3], coeffs[4], coeffs[5]
     t_s, sx, sy, hx, hy = coeffs[6], coeffs[7], coeffs[8], coeffs[9], coeffs[10]
     speed, t_rest, acc_roll = coeffs[11], coeffs[12], coeffs[13]
-    half_ax, half_ay, half_roll = 0.5 * ax, 0.5 * ay, 0.5 * acc_roll
     out = np.empty((times.shape[0], 2))
     for i in range(times.shape[0]):
         t = times[i]
         if t < t_s:
             ts = min(t, t_s)
-            out[i, 0] = px + vx * ts + half_ax * ts * ts
-            out[i, 1] = py + vy * ts + half_ay * ts * ts
+            out[i, 0] = px + flat.along(vx, ax, ts)
+            out[i, 1] = py + flat.along(vy, ay, ts)
         else:
-            tau = min(max(t, t_s), t_rest) - t_s
-            along = speed * tau + half_roll * tau * tau
+            along = flat.along(speed, acc_roll, min(max(t, t_s), t_rest) - t_s)
             out[i, 0] = sx + hx * along
             out[i, 1] = sy + hy * along
     return out
@@ -88,13 +87,8 @@ def first_reachable(
             dx, dy = path[j, 0] - rx, path[j, 1] - ry
             dist = math.hypot(dx, dy)
             safe = max(dist, 1e-9)
-            v0 = min((dx * wx + dy * wy) / safe, v_max)
-            t_acc = (v_max - v0) / acc_max
-            d_acc = (v0 + v_max) / 2 * t_acc
-            if dist <= d_acc:
-                reach = (math.sqrt(max(v0 * v0 + 2 * acc_max * dist, 0.0)) - v0) / acc_max
-            else:
-                reach = t_acc + (dist - d_acc) / v_max
+            v0 = (dx * wx + dy * wy) / safe
+            reach = robots.accelerating_time(dist, v0, v_max, acc_max)
             if reach + reaction <= times[j] and low[j]:
                 first = j
                 break
@@ -112,7 +106,7 @@ def chip_path(times: FloatArray, hops: FloatArray, roll: FloatArray) -> FloatArr
     x, y, vertical launch speed; ``roll`` (12,): rolling start time, rolling duration, rolling
     start x, y, direction x, y, speed, acc_roll, gravity, position at t < 0 x, y, z."""
     t0, dur, rpx, rpy, dx, dy = roll[0], roll[1], roll[2], roll[3], roll[4], roll[5]
-    speed, half_roll, half_g = roll[6], 0.5 * roll[7], 0.5 * roll[8]
+    speed, half_g = roll[6], 0.5 * roll[8]
     n = hops.shape[0]
     out = np.empty((times.shape[0], 3))
     for i in range(times.shape[0]):
@@ -120,8 +114,7 @@ def chip_path(times: FloatArray, hops: FloatArray, roll: FloatArray) -> FloatArr
         if t < 0:
             out[i, 0], out[i, 1], out[i, 2] = roll[9], roll[10], roll[11]
             continue
-        tau_r = min(max(t - t0, 0.0), dur)
-        along = speed * tau_r + half_roll * tau_r * tau_r
+        along = flat.along(speed, roll[7], min(max(t - t0, 0.0), dur))
         out[i, 0], out[i, 1], out[i, 2] = rpx + dx * along, rpy + dy * along, 0.0
         if n == 0:
             continue

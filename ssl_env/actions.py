@@ -36,14 +36,13 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from heuristics.rating import PassRating
+from heuristics.rating import RATING_ORDER, PassRating
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
 BoolArray = NDArray[np.bool_]
 
-_RATING_ORDER = tuple(PassRating)
-INTERCEPTION_COLUMN = _RATING_ORDER.index(PassRating.INTERCEPTION)
+INTERCEPTION_COLUMN = RATING_ORDER.index(PassRating.INTERCEPTION)
 """Column of INTERCEPTION in ``PipelineOutput.score_array`` (PassRating declaration order)."""
 
 SAME_TARGET_DISTANCE = 0.005

@@ -21,6 +21,7 @@ from gymnasium import spaces
 from numpy.typing import NDArray
 
 from heuristics.geometry import Field
+from heuristics.rating import RATING_ORDER
 from heuristics.world import GameState
 from ssl_env.actions import SlotTable
 
@@ -38,7 +39,7 @@ SCORE_HIGH = 2.0
 
 GAME_STATES = tuple(GameState)
 GAME_STATE_INDEX = {state: i for i, state in enumerate(GAME_STATES)}
-N_RATINGS = 6
+N_RATINGS = len(RATING_ORDER)
 
 
 @dataclass(frozen=True)

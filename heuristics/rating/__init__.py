@@ -27,41 +27,28 @@ exceed 1. The dynamic interception adaptation reads the session's pass statistic
 
 from __future__ import annotations
 
-import enum
-
-
-class PassRating(enum.Enum):
-    """The independent scores every pass gets (paper §2.3, spec §9)."""
-
-    PASSABILITY = "passability"
-    PRESSURE = "pressure"
-    INTERCEPTION = "interception"
-    GOAL_KICK = "goal_kick"
-    REDIRECT_GOAL_KICK = "redirect_goal_kick"
-    FINISHER = "finisher"
-
-
-# The rest of the package imports PassRating from here, so it must be defined first.
-from heuristics.rating.angle_range import (  # noqa: E402
+from heuristics.rating.angle_range import (
     AngleRangeConfig,
     FinisherConfig,
     GoalKickConfig,
     RedirectConfig,
 )
-from heuristics.rating.context import (  # noqa: E402
+from heuristics.rating.context import (
     BallModel,
     RatingConfig,
     RatingContext,
 )
-from heuristics.rating.dynamic import DynamicInterceptionConfig, PassStatsView  # noqa: E402
-from heuristics.rating.hysteresis import HysteresisConfig, apply_hysteresis  # noqa: E402
-from heuristics.rating.interception import InterceptionConfig, RateCombination  # noqa: E402
-from heuristics.rating.passability import PassabilityConfig  # noqa: E402
-from heuristics.rating.pressure import PressureConfig  # noqa: E402
-from heuristics.rating.registry import RATERS, Rater, rate_all, validate_batch  # noqa: E402
+from heuristics.rating.dynamic import DynamicInterceptionConfig, PassStatsView
+from heuristics.rating.hysteresis import HysteresisConfig, apply_hysteresis
+from heuristics.rating.interception import InterceptionConfig, RateCombination
+from heuristics.rating.passability import PassabilityConfig
+from heuristics.rating.pressure import PressureConfig
+from heuristics.rating.ratings import RATING_ORDER, PassRating
+from heuristics.rating.registry import RATERS, Rater, rate_all, validate_batch
 
 __all__ = [
     "RATERS",
+    "RATING_ORDER",
     "AngleRangeConfig",
     "BallModel",
     "DynamicInterceptionConfig",

@@ -26,6 +26,9 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
+from heuristics._core import flat
+from heuristics._core.numeric import max0 as _max0
+from heuristics._core.numeric import pairwise_sum
 from heuristics._jit import njit
 
 FloatArray = NDArray[np.float64]
@@ -81,12 +84,6 @@ N_CONF = 10
 
 SMALLEST, RECIPROCAL_SUM, COUNTER_PROBABILITY = 0, 1, 2
 """Combination codes of :func:`rate`."""
-
-
-@njit
-def _max0(x: float) -> float:
-    """``np.maximum(x, 0.0)`` (NaN stays NaN)."""
-    return 0.0 if x < 0.0 else x
 
 
 @njit
@@ -181,8 +178,7 @@ def _profile_dist(
     for j in range(1, t0.shape[0]):
         if tc >= t0[j]:
             idx += 1
-    tau = tc - t0[idx]
-    result: float = s0[idx] + tau * (v0[idx] + 0.5 * a[idx] * tau)
+    result: float = s0[idx] + flat.along(v0[idx], a[idx], tc - t0[idx])
     return result
 
 
@@ -695,31 +691,6 @@ def rate(
 
 
 @njit
-def _pairwise_sum(x: FloatArray, n: int) -> float:
-    """``x[:n].sum()`` as numpy adds a contiguous row (8 partial sums from 8 elements on;
-    n <= 128, numpy's block size, which hop counts never reach)."""
-    if n < 8:
-        res = 0.0
-        for i in range(n):
-            res += x[i]
-        return res
-    r = np.empty(8)
-    for k in range(8):
-        r[k] = x[k]
-    i = 8
-    while i + 8 <= n:
-        for k in range(8):
-            r[k] += x[i + k]
-        i += 8
-    res = ((r[0] + r[1]) + (r[2] + r[3])) + ((r[4] + r[5]) + (r[6] + r[7]))
-    while i < n:
-        res += x[i]
-        i += 1
-    result: float = res
-    return result
-
-
-@njit
 def profiles(
     src: FloatArray,
     tgt: FloatArray,
@@ -774,10 +745,10 @@ def profiles(
             direction[i, 0], direction[i, 1] = 1.0, 0.0
         chip = kz > 0
         # flat: slide then roll (zero spin: switch speed v0 / (1 + I))
-        rolling = vxy < rolling_tol
-        t_sw = 0.0 if rolling else vxy * inertia / ((1.0 + inertia) * -a_s)
-        v_sw = vxy if rolling else vxy / (1.0 + inertia)
-        d_sw = 0.5 * (vxy + v_sw) * t_sw
+        if vxy < rolling_tol:
+            t_sw, v_sw, d_sw = 0.0, vxy, 0.0
+        else:
+            t_sw, v_sw, d_sw = flat.switch(vxy, a_s, inertia)
         # chip: hops with constant xy speed, then rolling
         vz = kz if chip else 0.0
         n_hops = 0
@@ -799,8 +770,8 @@ def profiles(
                 if vz_j[j] * vz_j[j] / (2 * g) > h_int:
                     n_high += 1
         if chip:
-            t_roll0 = _pairwise_sum(fly, n_max)
-            s_roll0 = _pairwise_sum(run, n_max)
+            t_roll0 = pairwise_sum(fly, 0, n_max)
+            s_roll0 = pairwise_sum(run, 0, n_max)
             v_roll0 = vxy * damp[n_hops]
         else:
             t_roll0, s_roll0, v_roll0 = t_sw, d_sw, v_sw
@@ -858,10 +829,7 @@ def _time_by_dist(
     for j in range(1, t0.shape[0]):
         if math.isfinite(t0[j]) and d >= s0[j]:
             idx += 1
-    x = _max0(d - s0[idx])
-    disc = _max0(v0[idx] * v0[idx] + 2 * a[idx] * x)
-    denom = v0[idx] + math.sqrt(disc)
-    tau = 2 * x / denom if denom > 0 else 0.0
+    tau = flat.segment_time(_max0(d - s0[idx]), v0[idx], a[idx])
     if d > s_rest + 1e-9:
         return math.inf
     result: float = min(t0[idx] + tau, t_rest)

@@ -59,6 +59,7 @@ from heuristics.rating._angle_kernels import (
     redirect_kernel,
     uncovered_kernel,
 )
+from heuristics.validation import check_numbers
 
 if TYPE_CHECKING:
     from heuristics.rating.context import RatingContext
@@ -89,15 +90,8 @@ def relative(value: FloatArray, start: float, end: float) -> FloatArray:
 
 
 def _check(obj: object, positive: tuple[str, ...], non_negative: tuple[str, ...]) -> None:
-    name = type(obj).__name__
-    for key in positive:
-        value = getattr(obj, key)
-        if not np.isfinite(value) or value <= 0:
-            raise ValueError(f"{name}.{key} must be > 0 and finite, got {value!r}")
-    for key in non_negative:
-        value = getattr(obj, key)
-        if not np.isfinite(value) or value < 0:
-            raise ValueError(f"{name}.{key} must be >= 0 and finite, got {value!r}")
+    check_numbers(obj, "> 0", positive)
+    check_numbers(obj, ">= 0", non_negative)
 
 
 @dataclass(frozen=True)

@@ -14,7 +14,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from heuristics.passes import Pass, PassBatch
-from heuristics.rating import PassRating
+from heuristics.rating.ratings import PassRating
 
 FloatArray = NDArray[np.float64]
 

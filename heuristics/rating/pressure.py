@@ -20,6 +20,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from heuristics.passes import PassBatch
+from heuristics.validation import check_numbers
 
 if TYPE_CHECKING:
     from heuristics.rating.context import RatingContext
@@ -40,9 +41,7 @@ class PressureConfig:
     forward_bonus: float = 0.5
 
     def __post_init__(self) -> None:
-        for key in self.__dataclass_fields__:
-            if not np.isfinite(getattr(self, key)):
-                raise ValueError(f"PressureConfig.{key} must be finite")
+        check_numbers(self)
         if self.max_x_fraction <= 0 or self.lane_width_divisor <= 0 or self.y_falloff_divisor <= 0:
             raise ValueError(
                 "PressureConfig: max_x_fraction, lane_width_divisor and y_falloff_divisor "

@@ -10,11 +10,11 @@ import numpy as np
 from numpy.typing import NDArray
 
 from heuristics.passes import PassBatch
-from heuristics.rating import PassRating
 from heuristics.rating.angle_range import FinisherRater, GoalKickRater, RedirectGoalKickRater
 from heuristics.rating.interception import InterceptionRater
 from heuristics.rating.passability import PassabilityRater
 from heuristics.rating.pressure import PressureRater
+from heuristics.rating.ratings import PassRating
 
 if TYPE_CHECKING:
     from heuristics.rating.context import RatingContext
