@@ -16,9 +16,9 @@ does the same per plan:
   (``np.round`` there is ``np.rint``) and ``np.minimum`` with the position score (ties give the
   second operand, NaN propagates, as numpy does).
 
-The ball models are the core's (:mod:`heuristics._core`); ``tests/heuristics/test_tracking_kernels.py``
-compares the fit scores with the trajectory classes on random plans and ages. The plans' models travel in one table: numba's dispatch costs about 0.3 µs per
-argument, as much as the arithmetic of a frame.
+The ball models are the core's (:mod:`heuristics._core`); the tests compare the fit scores
+with the trajectory classes on random plans and ages. The plans' models travel in one table:
+numba's dispatch costs about 0.3 µs per argument, as much as the arithmetic of a frame.
 """
 
 from __future__ import annotations
