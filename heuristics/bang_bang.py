@@ -13,12 +13,13 @@ that both axes arrive together (spec §4.2). The asynchronous variant (§4.3) so
 rotated onto a *primary direction* and hands more of the limits to the perpendicular axis, so the
 robot first gets onto the line through the target.
 
-Everything is array-based: :func:`_generate_1d` solves any number of 1-D problems at once, and the
-scalar classes (:class:`BangBang1D`, :class:`BangBang2D`) are batches of shape ``()``, so the
-scalar and the batched solvers share one code path. The 2-D α bisection (:func:`_bisect_alpha`)
-is a compiled loop per problem (:mod:`heuristics._bang_bang_kernels`) with the same α bit for
-bit as the plain numpy loop; :func:`bang_bang_2d_time` returns the times without building the
-parts (the pass pipeline calls it every frame).
+The model is stated once, in the core (:mod:`heuristics._core.bang_bang`: one 1-D solution,
+one α bisection); this module is its typed, batched front. :func:`_generate_1d` solves any
+number of 1-D problems in one compiled call, the 2-D α bisection (:func:`_bisect_alpha`) is a
+compiled loop per problem (:mod:`heuristics._bang_bang_kernels`), and the scalar classes
+(:class:`BangBang1D`, :class:`BangBang2D`) are batches of shape ``()``, so the scalar and the
+batched solvers share one code path. :func:`bang_bang_2d_time` returns the times without
+building the parts (the pass pipeline calls it every frame).
 
 Time arguments. ``t`` [s] is clamped at 0 (negative times evaluate the initial state); after
 ``total_time`` a trajectory is at rest at its target. Batch classes take ``t`` as a scalar or as an
@@ -40,14 +41,13 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from heuristics import _bang_bang_kernels as _kernels
+from heuristics._core.bang_bang import ADAPT_VEL_MARGIN
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
 
 SYNC_ACCURACY = 1e-3
 """|Tx - Ty| [s] at which the 2-D bisection on α stops (spec §4.2)."""
-ADAPT_VEL_MARGIN = 0.2
-"""An initial speed in (v_max, v_max + 0.2) [m/s] is snapped to v_max before solving (adaptVel)."""
 _BISECTION_START_INC = math.pi / 8
 _BISECTION_MIN_INC = 1e-7
 
@@ -115,90 +115,28 @@ def _generate_1d(
 ) -> _Parts:
     """Solve broadcast-compatible 1-D problems (spec §4.1 ``generate``); no adaptVel here.
 
-    The reference treats "go forward" and "go backward" as two mirrored code paths. Here the
-    backward problems are mirrored (s, v -> -s, -v), solved by the forward path and mirrored back,
-    which is exact in floating point. (It also avoids a sign slip of the reference's
-    ``velTriToZero`` when ``v0 == -v_max`` exactly.)
+    One compiled call over the flattened batch
+    (:func:`heuristics._core.bang_bang.parts_1d` per problem, see there for the mirroring of
+    backward problems).
     """
     s0, s1, v0, v_max, a_max = np.broadcast_arrays(s0, s1, v0, v_max, a_max)
-    a = a_max
-    # Where would we stop with full braking? velChangeToZero.
-    s_stop = s0 + 0.5 * v0 * np.abs(v0) / a
-    d = np.where(s_stop <= s1, 1.0, -1.0)
-    x0, xt, u0 = d * s0, d * s1, d * v0
-
-    # Forward: distance covered by going to +v_max and braking straight away (velTriToZero).
-    t_up = np.abs(v_max - u0) / a
-    s_up = x0 + 0.5 * (u0 + v_max) * t_up
-    t_brake = v_max / a
-    s_tri_end = s_up + 0.5 * v_max * t_brake
-    is_tri = s_tri_end >= xt
-
-    # Triangular: accelerate with +a to the peak v1, brake with -a to rest at the target.
-    sq = (a * (xt - x0) + 0.5 * u0 * u0) / (a * a)
-    tri_t2 = np.sqrt(np.maximum(sq, 0.0))
-    tri_v1 = a * tri_t2
-    tri_t1 = np.maximum((tri_v1 - u0) / a, 0.0)
-    tri_s1 = x0 + 0.5 * (u0 + tri_v1) * tri_t1
-    tri_end = tri_s1 + 0.5 * tri_v1 * tri_t2
-
-    # Trapezoidal: reach +v_max (accelerating, or braking if above it), cruise, brake.
-    trap_a1 = np.where(u0 > v_max, -a, a)
-    trap_t1 = t_up
-    trap_s1 = s_up
-    trap_s2 = xt - 0.5 * v_max * t_brake
-    trap_t2 = np.maximum((trap_s2 - trap_s1) / v_max, 0.0)
-
-    zeros = np.zeros_like(x0)
-    t1 = np.where(is_tri, tri_t1, trap_t1)
-    t2 = np.where(is_tri, tri_t1 + tri_t2, trap_t1 + trap_t2)
-    t3 = np.where(is_tri, t2, t2 + t_brake)
-    acc = np.stack(
-        [np.where(is_tri, a, trap_a1), np.where(is_tri, -a, zeros), np.where(is_tri, zeros, -a)],
-        axis=-1,
-    )
-    vel = np.stack(
-        [u0, np.where(is_tri, tri_v1, v_max), np.where(is_tri, zeros, v_max)],
-        axis=-1,
-    )
-    pos = np.stack(
-        [x0, np.where(is_tri, tri_s1, trap_s1), np.where(is_tri, tri_end, trap_s2)],
-        axis=-1,
-    )
-    dd = d[..., None]
-    # Arrival is exact: the last part ends at the target up to rounding (~1e-16), and a
-    # trajectory at rest reports the target itself. (+ 0.0 turns -0.0 into 0.0.)
+    shape = s0.shape
+    flat = [
+        np.ascontiguousarray(x, dtype=np.float64).reshape(-1) for x in (s0, s1, v0, v_max, a_max)
+    ]
+    n = flat[0].shape[0]
+    parts = np.empty((4, n, 3))
+    s_end = np.empty(n)
+    n_parts = np.empty(n, dtype=np.int64)
+    _kernels.generate_1d(*flat, parts, s_end, n_parts)
     return _Parts(
-        t_end=np.stack([t1, t2, t3], axis=-1),
-        acc=dd * acc + 0.0,
-        v0=dd * vel + 0.0,
-        s0=dd * pos + 0.0,
-        s_end=s1 + 0.0,
-        n_parts=np.where(is_tri, 2, 3).astype(np.int64),
+        t_end=parts[0].reshape((*shape, 3)),
+        acc=parts[1].reshape((*shape, 3)),
+        v0=parts[2].reshape((*shape, 3)),
+        s0=parts[3].reshape((*shape, 3)),
+        s_end=s_end.reshape(shape),
+        n_parts=n_parts.reshape(shape),
     )
-
-
-def _total_time_1d(
-    s0: FloatArray, s1: FloatArray, v0: FloatArray, v_max: FloatArray, a_max: FloatArray
-) -> FloatArray:
-    """Total time of :func:`_generate_1d`'s trajectories, bit-identical, without the parts.
-
-    The α bisection only compares total times, so it runs on this lean version (about a third of
-    the array operations) and builds the parts once at the end.
-    """
-    a = a_max
-    s_stop = s0 + 0.5 * v0 * np.abs(v0) / a
-    d = np.where(s_stop <= s1, 1.0, -1.0)
-    x0, xt, u0 = d * s0, d * s1, d * v0
-    t_up = np.abs(v_max - u0) / a
-    s_up = x0 + 0.5 * (u0 + v_max) * t_up
-    t_brake = v_max / a
-    is_tri = s_up + 0.5 * v_max * t_brake >= xt
-    tri_t2 = np.sqrt(np.maximum((a * (xt - x0) + 0.5 * u0 * u0) / (a * a), 0.0))
-    tri_t1 = np.maximum((a * tri_t2 - u0) / a, 0.0)
-    trap_t2 = np.maximum((xt - 0.5 * v_max * t_brake - s_up) / v_max, 0.0)
-    result: FloatArray = np.where(is_tri, tri_t1 + tri_t2, (t_up + trap_t2) + t_brake)
-    return result
 
 
 def _evaluate(parts: _Parts, t: FloatArray, order: int) -> FloatArray:
@@ -322,8 +260,7 @@ def _bisect_alpha(
 
     A compiled loop per problem (:func:`heuristics._bang_bang_kernels.bisect_alpha`): each
     problem runs the reference steps until ``|Tx - Ty| < SYNC_ACCURACY`` or the 22 steps are
-    done, with the operations of :func:`_total_time_1d` (same α and times bit for bit, the
-    tests compare against the plain all-problems loop). For the first ``_TABLE_DEPTH`` steps
+    done (:func:`heuristics._core.bang_bang.bisect_one`). For the first ``_TABLE_DEPTH`` steps
     cos α and sin α are looked up in :func:`_alpha_tables`, deeper steps evaluate them.
     """
     # contiguous float64 copies: one compiled specialisation, whatever views come in

@@ -3,10 +3,8 @@
 Each physics frame evaluates the bang-bang control law of every robot (about 30 tiny numpy
 operations for a handful of robots, ~1 µs of dispatch each) and writes the control bodies'
 velocities into pymunk's batch buffer. :func:`control_into` does all of it in one compiled call.
-It repeats the numpy reference functions :func:`ssl_env.physics.bang_bang_velocity_command` and
-:func:`ssl_env.physics.bang_bang_angular_command` operation by operation (same order, IEEE
-arithmetic, no fast-math), so the results are the same bits; ``tests/ssl_env/test_physics.py``
-checks that on random states.
+The braking curve is the core's :func:`heuristics._core.bang_bang.frame_speed`;
+``tests/ssl_env/test_physics.py`` checks the law's properties on random states.
 """
 
 from __future__ import annotations
@@ -16,6 +14,7 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
+from heuristics._core.bang_bang import frame_speed
 from heuristics._jit import njit
 
 FloatArray = NDArray[np.float64]
@@ -62,13 +61,12 @@ def control_into(
         row = robot_rows[g]
         px, py = data[row, col_pos], data[row, col_pos + 1]
         vx, vy = data[row, col_vel], data[row, col_vel + 1]
-        # translation: bang_bang_velocity_command
+        # translation: towards the target on the discrete braking curve, change limited by
+        # acc (brk when slowing down)
         ex, ey = target[g, 0] - px, target[g, 1] - py
         dist = math.hypot(ex, ey)
         a = acc[g]
-        half = 0.5 * dt * a
-        speed = math.sqrt(half * half + 2.0 * a * dist)
-        speed -= half
+        speed = frame_speed(dist, a, dt)
         speed = min(speed, v_cap[g])
         speed = min(speed, dist / dt)
         scale = speed / max(dist, 1e-12)
@@ -78,14 +76,12 @@ def control_into(
         crow = control_rows[g]
         out[crow, w_col_vel] = vx + cx * factor
         out[crow, w_col_vel + 1] = vy + cy * factor
-        # rotation: bang_bang_angular_command
+        # rotation: the same law on the wrapped angle error
         angle, w = data[row, col_ang], data[row, col_w]
         err = (target_ori[g] - angle + math.pi) % _TWO_PI - math.pi
         mag = abs(err)
         al = alpha[g]
-        half_w = 0.5 * al * dt
-        spin = math.sqrt(half_w * half_w + 2.0 * al * mag) - half_w
-        spin = min(min(spin, w_max[g]), mag / dt)
+        spin = min(min(frame_speed(mag, al, dt), w_max[g]), mag / dt)
         sign = 1.0 if err > 0.0 else (-1.0 if err < 0.0 else 0.0)
         step = al * dt
         change = min(max(sign * spin - w, -step), step)

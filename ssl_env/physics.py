@@ -22,8 +22,7 @@ Model
   likewise with ``vel_max_w`` / ``acc_max_w``. It is the closed-loop form of the time-optimal
   trajectory (re-planned every frame along the line to the target, vectorised over all robots),
   so collisions and new targets need no separate re-planning (evaluated for all robots in one
-  compiled call, :func:`ssl_env._kernels.control_into`, which repeats
-  :func:`bang_bang_velocity_command` / :func:`bang_bang_angular_command` bit for bit). The
+  compiled call, :func:`ssl_env._kernels.control_into`). The
   arrival time matches :class:`heuristics.bang_bang.BangBang2D` within a few per cent (from
   rest within 5 %; with an
   initial velocity 0–5 % earlier, as shedding velocity may use ``brk_max``); the path of a
@@ -437,61 +436,6 @@ def _wrap(angle: FloatArray) -> FloatArray:
 
 def _wrap_scalar(angle: float) -> float:
     return (angle + math.pi) % (2 * math.pi) - math.pi
-
-
-def bang_bang_velocity_command(
-    pos: FloatArray,
-    vel: FloatArray,
-    target: FloatArray,
-    v_max: FloatArray,
-    acc_max: FloatArray,
-    brk_max: FloatArray,
-    dt: float,
-) -> FloatArray:
-    """Velocity [m/s] to command for the next ``dt`` [s] so each robot moves time-optimally
-    to its target: accelerate with ``acc_max``, cruise at ``v_max``, brake with ``acc_max``
-    to stop on the target (the bang-bang profile, re-planned every frame so disturbances and
-    target changes are absorbed); velocity changes that slow the robot down may use
-    ``brk_max``. All vectorised: ``pos``, ``vel``, ``target`` (n, 2); limits (n,).
-
-    The braking curve is the discrete one, ``v² / (2a) + v dt / 2 = d``, so robots stop on the
-    target without overshoot at the frame rate.
-    """
-    err = target - pos
-    dist = np.hypot(err[:, 0], err[:, 1])
-    half = 0.5 * dt * acc_max
-    speed = np.sqrt(half * half + 2.0 * acc_max * dist)
-    speed -= half
-    np.minimum(speed, v_max, out=speed)
-    np.minimum(speed, dist / dt, out=speed)
-    change = err * (speed / np.maximum(dist, 1e-12))[:, None]
-    change -= vel
-    limit = np.where(speed < np.hypot(vel[:, 0], vel[:, 1]), brk_max, acc_max) * dt
-    factor = np.minimum(1.0, limit / np.maximum(np.hypot(change[:, 0], change[:, 1]), 1e-12))
-    change *= factor[:, None]
-    result: FloatArray = vel + change
-    return result
-
-
-def bang_bang_angular_command(
-    angle: FloatArray,
-    angular_vel: FloatArray,
-    target: FloatArray,
-    w_max: FloatArray,
-    alpha_max: FloatArray,
-    dt: float,
-) -> FloatArray:
-    """Angular velocity [rad/s] to command for the next ``dt``: the 1-D bang-bang law of
-    :func:`bang_bang_velocity_command` on the wrapped angle error. Shapes (n,)."""
-    err = _wrap(target - angle)
-    mag = np.abs(err)
-    half = 0.5 * alpha_max * dt
-    speed = np.sqrt(half * half + 2.0 * alpha_max * mag) - half
-    speed = np.minimum(np.minimum(speed, w_max), mag / dt)
-    desired = np.sign(err) * speed
-    change = np.clip(desired - angular_vel, -alpha_max * dt, alpha_max * dt)
-    result: FloatArray = angular_vel + change
-    return result
 
 
 def ball_ground_motion(
@@ -1000,8 +944,7 @@ class Simulation:
             rows = data[self._robot_rows]
             pos = rows[:, self._col_pos : self._col_pos + 2]
             out = self._write
-            # the bang-bang law of bang_bang_velocity_command / bang_bang_angular_command for
-            # every control body, compiled (same bits)
+            # the bang-bang law for every control body, compiled
             control_into(
                 data,
                 self._robot_rows,
@@ -1896,8 +1839,6 @@ __all__ = [
     "Simulation",
     "TeamName",
     "ball_ground_motion",
-    "bang_bang_angular_command",
-    "bang_bang_velocity_command",
     "check_team",
     "other_team",
 ]

@@ -620,8 +620,8 @@ def test_batch_bad_input() -> None:
 def _reference_alpha(
     s0: np.ndarray, s1: np.ndarray, v0: np.ndarray, vm: np.ndarray, am: np.ndarray, asyn: bool
 ) -> np.ndarray:
-    """The spec §4.2 loop, all problems stepped together (the implementation before the
-    speed-up): (n, 2) inputs (v0 after adaptVel), (n,) limits -> the final α, (n,)."""
+    """The spec §4.2 loop, all problems stepped together, on the 1-D solver's total times:
+    (n, 2) inputs (v0 after adaptVel), (n,) limits -> the final α, (n,)."""
     s0_xy, s1_xy, v0_xy = (np.moveaxis(x, -1, 0) for x in (s0, s1, v0))
     alpha = np.full(vm.shape, math.pi / 4)
     alpha_used = alpha
@@ -630,7 +630,7 @@ def _reference_alpha(
         alpha_used = alpha
         angle = alpha + (math.pi / 2 - alpha) * 0.5 if asyn else alpha
         share = np.stack([np.cos(angle), np.sin(angle)])
-        tx, ty = bb._total_time_1d(s0_xy, s1_xy, v0_xy, vm * share, am * share)
+        tx, ty = bb._generate_1d(s0_xy, s1_xy, v0_xy, vm * share, am * share).total_time
         done = done | (np.abs(tx - ty) < bb.SYNC_ACCURACY)
         if done.all():
             break

@@ -254,7 +254,9 @@ def _loop_alpha(
     for k, inc in enumerate(bb._INCREMENTS):
         angle = alpha + (math.pi / 2 - alpha) * 0.5 if asyn else alpha
         c, s = math.cos(angle), math.sin(angle)
-        t = bb._total_time_1d(s0, s1, v0, np.array([vm * c, vm * s]), np.array([am * c, am * s]))
+        t = bb._generate_1d(
+            s0, s1, v0, np.array([vm * c, vm * s]), np.array([am * c, am * s])
+        ).total_time
         tx, ty = float(t[0]), float(t[1])
         if abs(tx - ty) < bb.SYNC_ACCURACY or k == len(bb._INCREMENTS) - 1:
             break

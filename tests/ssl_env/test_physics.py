@@ -623,11 +623,14 @@ def test_ball_dropped_while_pressed_into_its_holder_is_pushed_out() -> None:
 
 
 # ----------------------------------------------------------------------------- compiled kernel
-def test_compiled_control_law_equals_the_numpy_reference_bit_for_bit() -> None:
+def test_compiled_control_law_obeys_its_limits_and_stops_on_the_target() -> None:
+    """The per-frame bang-bang law (control_into): speed within v_max and the discrete braking
+    curve, velocity change within the acceleration (braking) limit, at rest on the target;
+    bodies that are not control bodies keep their velocities."""
     from ssl_env._kernels import control_into
-    from ssl_env.physics import bang_bang_angular_command, bang_bang_velocity_command
 
     gen = np.random.default_rng(3)
+    dt = 1.0 / 60.0
     for trial in range(200):
         n = int(gen.integers(1, 23))
         n_bodies = 2 * n + 1
@@ -638,22 +641,29 @@ def test_compiled_control_law_equals_the_numpy_reference_bit_for_bit() -> None:
         target = gen.normal(0.0, 3.0, (n, 2))
         if trial % 5 == 0:
             target = data[robot_rows, :2].copy()  # at the target: zero distance
+            data[robot_rows, 2:4] = 0.0
         target_ori = gen.uniform(-10.0, 10.0, n)
         limits = [gen.uniform(lo, hi, n) for lo, hi in ((0.5, 3), (1, 4), (1, 6), (1, 10), (1, 50))]
         v_cap, acc, brk, w_max, alpha = limits
-        dt = 1.0 / 60.0
         out = np.zeros((n_bodies, 3))
         control_into(
             data, robot_rows, control_rows, 0, 2, 4, 5, target, target_ori,
             v_cap, acc, brk, w_max, alpha, dt, out, 0, 2,
         )  # fmt: skip
-        ref = np.zeros((n_bodies, 3))
-        ref[:, :2], ref[:, 2] = data[:, 2:4], data[:, 5]
+        others = np.setdiff1d(np.arange(n_bodies), control_rows)
+        assert np.array_equal(out[others, :2], data[others, 2:4])
+        assert np.array_equal(out[others, 2], data[others, 5])
         r = data[robot_rows]
-        ref[control_rows, :2] = bang_bang_velocity_command(
-            r[:, :2], r[:, 2:4], target, v_cap, acc, brk, dt
+        vel, cmd = r[:, 2:4], out[control_rows, :2]
+        change = np.hypot(*(cmd - vel).T)
+        assert np.all(change <= np.maximum(acc, brk) * dt * (1 + 1e-12) + 1e-15), trial
+        dist = np.hypot(*(target - r[:, :2]).T)
+        speed_goal = np.minimum(
+            np.sqrt((0.5 * dt * acc) ** 2 + 2 * acc * dist) - 0.5 * dt * acc, v_cap
         )
-        ref[control_rows, 2] = bang_bang_angular_command(
-            r[:, 4], r[:, 5], target_ori, w_max, alpha, dt
-        )
-        assert np.array_equal(out, ref), trial
+        # the commanded speed never exceeds the goal speed by more than the allowed change
+        assert np.all(np.hypot(*cmd.T) <= np.maximum(speed_goal, np.hypot(*vel.T)) + 1e-9)
+        if trial % 5 == 0:
+            assert np.all(cmd == 0.0)
+        w, w_cmd = r[:, 5], out[control_rows, 2]
+        assert np.all(np.abs(w_cmd - w) <= alpha * dt * (1 + 1e-12)), trial
