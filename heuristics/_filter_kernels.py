@@ -230,7 +230,7 @@ def pen_area_soon_kernel(
     with the ``segments`` (3, 2, 2) of our penalty area; a pass fails when the ball, kicked
     from its source at its speed, reaches a crossing in less than ``min_duration``. ``chip``
     (n,) passes are timed with the chip model (the hop tables ``v_thr``, ``cum_t``, ``cum_d``,
-    ``hop_v`` of :func:`heuristics.passes._chip_tables`), the others with the flat model
+    ``hop_v`` of :func:`heuristics.kick_speeds._chip_tables`), the others with the flat model
     (``flat``: acc_slide, acc_roll, inertia).
     """
     bx = ball[0]

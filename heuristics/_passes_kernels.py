@@ -6,7 +6,7 @@ spec §6.5) one pass at a time, with the ball models of the core (:mod:`heuristi
 travel time and arrival speed, :func:`passes_to_targets_kernel` whole passes to targets.
 
 ``flat`` parameter vector: acc_slide, acc_roll, inertia_distribution. ``chip`` tables: the
-per-unit-speed hop tables of :func:`heuristics.passes._chip_tables` (thresholds, cumulative
+per-unit-speed hop tables of :func:`heuristics.kick_speeds._chip_tables` (thresholds, cumulative
 times, cumulative distances, hop speeds), each ``(_MAX_HOPS + 1,)``.
 """
 
@@ -212,3 +212,40 @@ def passes_to_targets_kernel(
         out_b[m] = redirect[j]
         m += 1
     return m
+
+
+@njit
+def flat_travel_many(
+    d: FloatArray, v: FloatArray, flat: FloatArray, t_out: FloatArray, s_out: FloatArray
+) -> None:
+    """:func:`heuristics._core.flat.travel` per element of ``d``, ``v`` (n,) into ``t_out``,
+    ``s_out`` (n,)."""
+    for i in range(d.shape[0]):
+        t_out[i], s_out[i] = flat_travel(d[i], v[i], flat)
+
+
+@njit
+def chip_travel_many(
+    d: FloatArray,
+    v: FloatArray,
+    a_r: float,
+    v_thr: FloatArray,
+    cum_t: FloatArray,
+    cum_d: FloatArray,
+    hop_v: FloatArray,
+    t_out: FloatArray,
+    s_out: FloatArray,
+) -> None:
+    """:func:`heuristics._core.chip.travel` per element of ``d``, ``v`` (n,) into ``t_out``,
+    ``s_out`` (n,)."""
+    for i in range(d.shape[0]):
+        t_out[i], s_out[i] = chip_travel(d[i], v[i], a_r, v_thr, cum_t, cum_d, hop_v)
+
+
+@njit
+def flat_speed_for_distance_many(
+    d: FloatArray, ve: FloatArray, flat: FloatArray, out: FloatArray
+) -> None:
+    """:func:`heuristics._core.flat.speed_for_distance` per element (n,) into ``out``."""
+    for i in range(d.shape[0]):
+        out[i] = flat_speed_for_distance(d[i], ve[i], flat)

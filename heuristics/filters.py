@@ -49,14 +49,8 @@ from heuristics.geometry import (
     normalize_angle,
     relative,
 )
-from heuristics.passes import (
-    CREATION_REJECTION_NAMES,
-    KickOrigin,
-    Pass,
-    PassBatch,
-    _ball_params,
-    _chip_tables_of,
-)
+from heuristics.kick_speeds import _ball_params, _chip_tables_of
+from heuristics.pass_types import CREATION_REJECTION_NAMES, KickOrigin, Pass, PassBatch
 from heuristics.validation import check_numbers
 from heuristics.world import GameState, WorldState
 

@@ -55,19 +55,21 @@ from heuristics.filters import (
     run_point_checks,
 )
 from heuristics.geometry import BALL_RADIUS, ROBOT_RADIUS
+from heuristics.kick_speeds import (
+    _ball_params,
+    _kick_speeds_compiled,
+    flat_travel,
+    straight_kick_speed,
+)
 from heuristics.moving_robot import _stopping_horizon_trusted
-from heuristics.passes import (
+from heuristics.pass_types import (
     CREATION_REJECTION_NAMES,
     KickOrigin,
     Pass,
     PassBatch,
     PassCreationConfig,
-    _ball_params,
-    _kick_speeds_compiled,
-    create_passes_to_targets,
-    flat_travel,
-    straight_kick_speed,
 )
+from heuristics.passes import create_passes_to_targets
 from heuristics.validation import check_numbers
 from heuristics.world import WorldState
 

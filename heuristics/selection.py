@@ -47,7 +47,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from heuristics._selection_kernels import select_kernel
-from heuristics.passes import Pass, PassBatch
+from heuristics.pass_types import Pass, PassBatch
 from heuristics.rating import PassRating
 from heuristics.world import GameState
 

@@ -66,7 +66,7 @@ from heuristics._tracking_kernels import (
 )
 from heuristics.ball import BallParams, ChipBallTrajectory, FlatBallTrajectory
 from heuristics.geometry import BALL_RADIUS, ROBOT_RADIUS, Field, relative
-from heuristics.passes import Pass, ReceiveMode
+from heuristics.pass_types import Pass, ReceiveMode
 from heuristics.validation import check_numbers
 from heuristics.world import WorldState
 from heuristics.zones import N_ZONES, NO_ZONE, ZoneGrid

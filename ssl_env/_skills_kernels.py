@@ -1,12 +1,10 @@
 """Compiled kernels of the robot skills (:mod:`ssl_env.skills`).
 
-:func:`hypot` is the platform ``hypot`` that ``np.hypot`` calls (``math.hypot`` of Python >= 3.10
-is a different algorithm and differs in the last bit for about 0.6 % of inputs), a third of the
-cost of ``np.hypot`` on two Python floats. :func:`flat_path` and :func:`first_reachable` are the
-sampled flat ball path and the earliest-reachable search of :func:`ssl_env.skills.intercept_points`,
-repeating the former numpy formulation (``tests/ssl_env/_skills_reference.py``) operation by
-operation (same order, IEEE arithmetic, no fast-math), so the results are the same bits;
-``tests/ssl_env/test_skills_fast.py`` checks that on random inputs.
+:func:`flat_path` and :func:`chip_path` sample the ball's path (the core's flat model,
+:mod:`heuristics._core.flat`; the chip hop table of ``ChipBallTrajectory``) and
+:func:`first_reachable` finds, per robot, the first sample it can reach in time
+(:func:`heuristics._core.robots.accelerating_time`), for :func:`ssl_env.skills.intercept_points`.
+``tests/ssl_env/test_skills_fast.py`` checks them against the trajectory classes.
 """
 
 from __future__ import annotations
@@ -21,12 +19,6 @@ from heuristics._jit import njit
 
 FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
-
-
-@njit
-def hypot(x: float, y: float) -> float:
-    """The C library's ``hypot(x, y)`` (what ``np.hypot`` computes for float64)."""
-    return math.hypot(x, y)
 
 
 @njit

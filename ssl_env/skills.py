@@ -129,33 +129,8 @@ def _xy(value: ArrayLike, name: str) -> tuple[float, float]:
     return x, y
 
 
-# Plain-float replacements of numpy expressions on 2-vectors. ``math.hypot`` (Python >= 3.10)
-# and the C library's ``hypot`` that ``np.hypot`` calls are different algorithms, both with an
-# error below 1 ulp, so they differ in the last bit for ~0.6 % of inputs; ``np.cos`` may use
-# SIMD code that differs from ``math.cos`` likewise, and a dot product may be evaluated with
-# or without fused multiply-adds. Where such a value only enters a comparison, it is decided
-# with the cheap form unless it is within a guard band (far wider than those last-bit
-# differences) of the threshold, and by the former numpy expression otherwise; where the value
-# itself is used, it is computed by the same C ``hypot`` (``_k.hypot``).
 _GUARD = 1e-9
-
-
-def _norm_vs(x: float, y: float, limit: float) -> float:
-    """``np.hypot(x, y)`` as far as a comparison with ``limit`` goes: ``math.hypot`` when it is
-    clearly on one side of ``limit``, else the C ``hypot`` (``np.hypot``'s exact value)."""
-    n = math.hypot(x, y)
-    if abs(n - limit) > _GUARD * (1.0 + n):
-        return n
-    return _k.hypot(x, y)
-
-
-def _dot_vs(ax: float, ay: float, bx: float, by: float, limit: float) -> float:
-    """``np.array([ax, ay]) @ np.array([bx, by])`` as far as a comparison with ``limit`` goes
-    (the float expression when clearly on one side of ``limit``, else numpy's value)."""
-    dot = ax * bx + ay * by
-    if abs(dot - limit) > _GUARD * (abs(ax * bx) + abs(ay * by)):
-        return dot
-    return float(np.array([ax, ay]) @ np.array([bx, by]))
+"""Rounding band [m] of the quick rejects before the exact segment-box test."""
 
 
 def _robot(world: WorldState, robot: int) -> int:
@@ -175,15 +150,9 @@ def _unit(vec: FloatArray) -> FloatArray:
     return vec / n if n > 1e-9 else np.array([1.0, 0.0])
 
 
-def _dot_exact(ax: float, ay: float, bx: float, by: float) -> float:
-    """``np.array([ax, ay]) @ np.array([bx, by])`` (its value is used: numpy computes it; BLAS
-    may fuse the multiply-add)."""
-    return float(np.array([ax, ay]) @ np.array([bx, by]))
-
-
 def _unit_xy(x: float, y: float) -> tuple[float, float, float]:
     """:func:`_unit` of (x, y) in floats, and the norm: ``(ux, uy, |(x, y)|)``."""
-    n = _k.hypot(x, y)
+    n = math.hypot(x, y)
     if n > 1e-9:
         return x / n, y / n, n
     return 1.0, 0.0, n
@@ -192,7 +161,7 @@ def _unit_xy(x: float, y: float) -> tuple[float, float, float]:
 def _moving(world: WorldState, limit: float) -> bool:
     """``world.ball_speed > limit``."""
     vel = world.ball_vel
-    return _norm_vs(float(vel[0]), float(vel[1]), limit) > limit
+    return math.hypot(float(vel[0]), float(vel[1])) > limit
 
 
 def keep_out_of_penalty_areas(
@@ -383,11 +352,7 @@ def ball_at_dribbler(world: WorldState, robot: int, tolerance: float = 0.03) -> 
     offset = world.our_limits.center_to_dribbler + _DRIBBLER_REACH
     dx = float(ball[0]) - (float(pos[0]) + offset * math.cos(angle))
     dy = float(ball[1]) - (float(pos[1]) + offset * math.sin(angle))
-    n = math.hypot(dx, dy)
-    if abs(n - limit) > _GUARD * (1.0 + n):
-        return n < limit
-    touching = world.kicker_pos(True, _DRIBBLER_REACH)[r]
-    return bool(np.hypot(*(ball - touching)) < limit)
+    return math.hypot(dx, dy) < limit
 
 
 def move_to(
@@ -441,17 +406,12 @@ def _area_speed_cap(world: WorldState, robot: int, gx: float, gy: float) -> floa
         x = sign * px
         gap_x = px - sign * max(x, front)
         gap_y = py - min(max(py, -half_w), half_w)
-        if math.hypot(gap_x, gap_y) > 1.0 + _GUARD:  # np.hypot(gap) > 1 for sure
-            continue
-        dist = _k.hypot(gap_x, gap_y)
+        dist = math.hypot(gap_x, gap_y)
         if dist > 1.0 or dist < 1e-9:
             continue
         to_x, to_y = -gap_x / dist, -gap_y / dist
         vx, vy = float(vel[0]), float(vel[1])
-        if (
-            _dot_vs(to_x, to_y, vx, vy, 0.0) <= 0
-            and _dot_vs(to_x, to_y, gx - px, gy - py, 0.0) <= 0
-        ):
+        if (to_x * vx + to_y * vy) <= 0 and (to_x * (gx - px) + to_y * (gy - py)) <= 0:
             continue
         room = max(dist - 0.06, 0.0)
         limit = max(math.sqrt(2.0 * world.our_limits.brk_max * room), 0.3)
@@ -485,7 +445,7 @@ def kick_to(
     bx, by, px, py = float(ball[0]), float(ball[1]), float(pos[0]), float(pos[1])
     if ball_at_dribbler(world, r):
         # aim from the ball (it leaves the dribbler along the heading), unless it is too close
-        ax, ay = (bx, by) if _norm_vs(gx - bx, gy - by, 0.3) > 0.3 else (px, py)
+        ax, ay = (bx, by) if math.hypot(gx - bx, gy - by) > 0.3 else (px, py)
         facing = math.atan2(gy - ay, gx - ax)
         return RobotCommand((px, py), facing, dribble=True, kick=armed)
     if _moving(world, cfg.moving_ball_speed):
@@ -500,7 +460,7 @@ def kick_to(
     behind_x, behind_y = bx - dx * back, by - dy * back
     keeper = world.our_keeper is not None and r == world.our_keeper
     reachable = legal_target(world.field, behind_x, behind_y, keeper, 0.0)
-    if _norm_vs(reachable[0] - behind_x, reachable[1] - behind_y, 0.02) > 0.02:
+    if math.hypot(reachable[0] - behind_x, reachable[1] - behind_y) > 0.02:
         # no room behind the ball (a wall or an area): take it front first, then turn with it
         cmd = intercept_ball(world, r, config=cfg)
         return RobotCommand(
@@ -510,7 +470,7 @@ def kick_to(
         math.remainder(float(world.our_orientation[r]) - facing, 2 * math.pi)  # type: ignore[index]
     )
     if (
-        _dot_vs(rel_x, rel_y, dx, dy, -front + 0.02) < -front + 0.02
+        (rel_x * dx + rel_y * dy) < -front + 0.02
         and lateral < cfg.align_tolerance
         and angle_error < cfg.align_tolerance
     ):
@@ -522,13 +482,10 @@ def kick_to(
             kick=armed,
             max_speed=cfg.ball_approach_speed,
         )
-    if (
-        _dot_vs(rel_x, rel_y, dx, dy, -front) > -front
-        and lateral < ROBOT_RADIUS + BALL_RADIUS + 0.05
-    ):
+    if (rel_x * dx + rel_y * dy) > -front and lateral < ROBOT_RADIUS + BALL_RADIUS + 0.05:
         # on the wrong side of the ball: go around it, not through it
         side_x, side_y = -dy, dx
-        if _dot_vs(rel_x, rel_y, side_x, side_y, 0.0) < 0:
+        if (rel_x * side_x + rel_y * side_y) < 0:
             side_x, side_y = -side_x, -side_y
         out = ROBOT_RADIUS + cfg.approach_distance
         return move_to(world, r, (bx + side_x * out, by + side_y * out), facing, config=cfg)
@@ -550,10 +507,10 @@ def receive_at(
     if _moving(world, cfg.moving_ball_speed):
         vel = world.ball_vel
         hx, hy, _ = _unit_xy(float(vel[0]), float(vel[1]))
-        along = _dot_exact(sx - bx, sy - by, hx, hy)
+        along = (sx - bx) * hx + (sy - by) * hy
         if along > 0:
             on_x, on_y = bx + hx * along, by + hy * along
-            if _norm_vs(on_x - sx, on_y - sy, 1.0) < 1.0:
+            if math.hypot(on_x - sx, on_y - sy) < 1.0:
                 facing = math.atan2(-hy, -hx)
                 ahead = _front(world) + _DRIBBLER_REACH
                 sx, sy = on_x + hx * ahead, on_y + hy * ahead
@@ -581,10 +538,10 @@ def redirect_at(
         ball, vel = world.ball_pos, world.ball_vel
         bx, by = float(ball[0]), float(ball[1])
         hx, hy, _ = _unit_xy(float(vel[0]), float(vel[1]))
-        along = _dot_exact(sx - bx, sy - by, hx, hy)
+        along = (sx - bx) * hx + (sy - by) * hy
         if along > 0:
             on_x, on_y = bx + hx * along, by + hy * along
-            if _norm_vs(on_x - sx, on_y - sy, 0.5) < 0.5:
+            if math.hypot(on_x - sx, on_y - sy) < 0.5:
                 sx, sy = on_x, on_y
     back = _front(world) + _DRIBBLER_REACH
     goal = _legal(world, r, sx - ox * back, sy - oy * back, _receiving(cfg))
@@ -610,7 +567,7 @@ def _flat_coeffs(
     (skills call this every frame for one ball)."""
     (px, py), (vx, vy) = pos, vel
     slip_x, slip_y = vx - spin_r[0], vy - spin_r[1]
-    slip_n = _k.hypot(slip_x, slip_y)
+    slip_n = math.hypot(slip_x, slip_y)
     if slip_n > 1e-5:
         t_s = slip_n / (-params.acc_slide * (1.0 + 1.0 / params.inertia_distribution))
         ax, ay = slip_x / slip_n * params.acc_slide, slip_y / slip_n * params.acc_slide
@@ -619,7 +576,7 @@ def _flat_coeffs(
     vsx, vsy = vx + ax * t_s, vy + ay * t_s
     psx = px + vx * t_s + 0.5 * ax * t_s * t_s
     psy = py + vy * t_s + 0.5 * ay * t_s * t_s
-    speed = _k.hypot(vsx, vsy)
+    speed = math.hypot(vsx, vsy)
     hx, hy = (vsx / speed, vsy / speed) if speed > 0 else (0.0, 0.0)
     t_rest = t_s + speed / -params.acc_roll
     coeffs = np.array(

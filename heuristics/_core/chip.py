@@ -2,8 +2,8 @@
 
 A chip kicked at speed ``v`` (elevation fixed) flies ``n`` hops whose times and distances scale
 with ``v`` and ``v²``: the tables (built once per ball and chip angle by
-``heuristics.passes._chip_tables``), each ``(max_hops + 1,)``, are ``v_thr`` (kick speeds at which
-one more hop appears), ``cum_t`` / ``cum_d`` (start time / distance of hop ``j`` per unit speed
+``heuristics.kick_speeds._chip_tables``), each ``(max_hops + 1,)``, are ``v_thr`` (kick speeds
+at which one more hop appears), ``cum_t`` / ``cum_d`` (start time / distance of hop ``j`` per unit speed
 and squared speed) and ``hop_v`` (horizontal speed factor during hop ``j``); after the last hop
 the ball rolls with ``acc_roll`` (``a_r`` < 0).
 """

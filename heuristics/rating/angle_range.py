@@ -52,7 +52,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from heuristics.geometry import BALL_RADIUS, ROBOT_RADIUS, Field
-from heuristics.passes import PassBatch
+from heuristics.pass_types import PassBatch
 from heuristics.rating._angle_kernels import (
     finisher_samples_kernel,
     obstacle_circles_kernel,

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from heuristics.passes import Pass, PassBatch
+from heuristics.pass_types import Pass, PassBatch
 from heuristics.rating.ratings import PassRating
 
 FloatArray = NDArray[np.float64]

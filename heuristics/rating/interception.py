@@ -96,7 +96,7 @@ from numpy.typing import NDArray
 
 from heuristics.ball import BallParams
 from heuristics.geometry import BALL_RADIUS, ROBOT_RADIUS, Field
-from heuristics.passes import PassBatch
+from heuristics.pass_types import PassBatch
 from heuristics.rating import _interception_kernels as _kernels
 from heuristics.rating.dynamic import apply_zone_bonus
 

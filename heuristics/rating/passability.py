@@ -14,7 +14,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from heuristics.geometry import relative
-from heuristics.passes import PassBatch
+from heuristics.pass_types import PassBatch
 
 if TYPE_CHECKING:
     from heuristics.rating.context import RatingContext

@@ -19,7 +19,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import NDArray
 
-from heuristics.passes import PassBatch
+from heuristics.pass_types import PassBatch
 from heuristics.validation import check_numbers
 
 if TYPE_CHECKING:

@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING, Protocol
 import numpy as np
 from numpy.typing import NDArray
 
-from heuristics.passes import PassBatch
+from heuristics.pass_types import PassBatch
 from heuristics.rating.angle_range import FinisherRater, GoalKickRater, RedirectGoalKickRater
 from heuristics.rating.interception import InterceptionRater
 from heuristics.rating.passability import PassabilityRater

@@ -27,6 +27,7 @@ from heuristics.passes import (
     flat_speed_for_distance,
     flat_travel,
     redirect_angle,
+    straight_kick_speed,
 )
 from heuristics.world import RobotLimits, WorldState
 
@@ -344,14 +345,14 @@ def test_bad_input_raises() -> None:
 
 
 def test_closed_form_straight_search_equals_bisection() -> None:
-    from heuristics.passes import _flat_min_travel, _min_travel
+    from heuristics.kick_speeds import _min_travel
 
     rng = np.random.default_rng(5)
     d = rng.uniform(0.2, 9.0, 500)
     t_min = rng.uniform(0.0, 4.0, 500)
     desired = flat_speed_for_distance(d, np.full(500, 3.2))
     params = BallParams()
-    closed = _flat_min_travel(d, desired, t_min, params)
+    closed = straight_kick_speed(d, t_min, math.inf, ball=params)
     bisected = _min_travel(d, desired, t_min, lambda dd, v: flat_travel(dd, v, params), 1e-7)
     t_closed, _ = flat_travel(d, closed)
     feasible = t_closed >= t_min
@@ -363,7 +364,7 @@ def test_closed_form_straight_search_equals_bisection() -> None:
 
 
 def test_chip_closed_form_search_matches_bracketing() -> None:
-    from heuristics.passes import _chip_search, _max_end, _min_travel
+    from heuristics.kick_speeds import _chip_kick, _max_end, _min_travel
 
     rng = np.random.default_rng(9)
     n = 2000
@@ -375,15 +376,14 @@ def test_chip_closed_form_search_matches_bracketing() -> None:
         return chip_travel(dd, vv, params)
 
     v6 = chip_speed_for_touchdown(d, 6)
-    t6, s6 = chip_travel(d, v6)
-    angle = cfg.chip_angle
-    closed, t1, s1 = _chip_search(d, v6, t6, s6, np.full(n, 2.5), params, angle, "speed")
+    # maxEnd alone (no minimum duration)
+    closed, t1, s1 = _chip_kick(d, np.zeros(n), math.inf, cfg, params)
     np.testing.assert_allclose(closed, _max_end(d, v6, 2.5, travel, 1e-8), atol=1e-6)
     t_chk, s_chk = chip_travel(d, closed)
     np.testing.assert_array_equal(t1, t_chk)
     np.testing.assert_array_equal(s1, s_chk)
     assert np.all(s1 <= 2.5)
-    fast, t_fast, _ = _chip_search(d, closed, t1, s1, t_min, params, angle, "time")
+    fast, t_fast, _ = _chip_kick(d, t_min, math.inf, cfg, params)
     grid = _min_travel(d, closed, t_min, travel, 1e-8)
     np.testing.assert_array_equal(t_fast, chip_travel(d, fast)[0])
     t_grid, s_grid = chip_travel(d, grid)
@@ -472,7 +472,7 @@ def test_pass_creator_equals_the_checked_create_passes(moving: bool) -> None:
 
 
 def test_chip_tables_identity_cache_follows_the_ball() -> None:
-    from heuristics.passes import _chip_tables, _chip_tables_of
+    from heuristics.kick_speeds import _chip_tables, _chip_tables_of
 
     a = BallParams()
     b = BallParams(chip_damping_z=0.5 * a.chip_damping_z + 0.2)

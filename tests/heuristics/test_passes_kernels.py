@@ -1,4 +1,6 @@
-"""The compiled kick-speed kernel against the numpy closed forms of :mod:`heuristics.passes`."""
+"""The compiled kick maths (core flat/chip models, kick-speed searches) against the trajectory
+classes and the pass requirements of spec §6.2/§6.3, and the pass creator's compiled path
+against its array path."""
 
 from __future__ import annotations
 
@@ -7,22 +9,23 @@ import dataclasses
 import numpy as np
 import pytest
 
-from heuristics import _passes_kernels as pk
-from heuristics.ball import BallParams
+from heuristics.ball import BallParams, ChipBallTrajectory, FlatBallTrajectory
 from heuristics.bang_bang import _rotation_time_trusted
 from heuristics.geometry import Field
+from heuristics.kick_speeds import (
+    _chip_kick,
+    _kick_speeds_compiled,
+    chip_travel,
+    flat_speed_for_distance,
+    flat_travel,
+    straight_kick_speed,
+)
 from heuristics.passes import (
     KickOrigin,
     PassCreationConfig,
-    _chip_kick,
-    _chip_tables_of,
     _create_passes_trusted,
-    _kick_speeds_compiled,
-    chip_travel,
     create_passes_to_targets,
-    flat_travel,
     redirect_angle,
-    straight_kick_speed,
 )
 from heuristics.scenes import random_world
 
@@ -36,24 +39,31 @@ def _distances(rng: np.random.Generator, n: int) -> np.ndarray:
 
 
 @pytest.mark.parametrize("ball", BALLS)
-def test_flat_and_chip_travel_of_one_pass_match_numpy(ball: BallParams) -> None:
+def test_kick_travel_agrees_with_the_trajectory_classes(ball: BallParams) -> None:
+    """The core's flat and chip travel (through flat_travel / chip_travel) against the
+    trajectory classes' inverses (time by distance, speed by distance) on the same kicks."""
     rng = np.random.default_rng(2)
     d = _distances(rng, 300)
-    v = rng.uniform(0.0, 7.0, 300)
-    v[4:6] = [0.0, 1e-13]
-    flat = np.array([ball.acc_slide, ball.acc_roll, ball.inertia_distribution])
-    tables = _chip_tables_of(ball, float(np.pi / 4))
+    v = rng.uniform(0.05, 7.0, 300)
     t_f, s_f = flat_travel(d, v, ball)
-    t_c, s_c = chip_travel(d, v, ball)
-    for i in range(d.size):
-        assert pk.flat_travel_1(d[i], v[i], flat) == pytest.approx((t_f[i], s_f[i]), abs=1e-12)
-        got = pk.chip_travel_1(d[i], v[i], ball.acc_roll, *tables)
-        assert got == pytest.approx((t_c[i], s_c[i]), abs=1e-12)
+    vel = np.stack([v, np.zeros_like(v)], axis=-1)
+    traj = FlatBallTrajectory.from_kick(np.zeros((300, 2)), vel, ball)
+    np.testing.assert_allclose(t_f, traj.time_by_dist(d), rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(s_f, traj.abs_vel_by_dist(d), rtol=1e-9, atol=1e-9)
+    angle = float(np.pi / 4)
+    t_c, s_c = chip_travel(d, v, ball, angle)
+    vel3 = np.stack([v * np.cos(angle), np.zeros_like(v), v * np.sin(angle)], axis=-1)
+    chip = ChipBallTrajectory.from_kick(np.zeros((300, 2)), vel3, ball)
+    np.testing.assert_allclose(t_c, chip.time_by_dist(d), rtol=1e-9, atol=1e-9)
+    np.testing.assert_allclose(s_c, chip.abs_vel_by_dist(d), rtol=1e-9, atol=1e-9)
 
 
 @pytest.mark.parametrize("ball", BALLS)
 @pytest.mark.parametrize("angle", [np.pi / 4, 0.3])
-def test_kick_speeds_kernel_matches_numpy_closed_forms(ball: BallParams, angle: float) -> None:
+def test_kick_speeds_meet_the_pass_requirements(ball: BallParams, angle: float) -> None:
+    """Every kick speed is within its cap; with a usable result the ball needs at least the
+    minimum duration (straight: 1e-9 s rounding), arrives no faster than the receiving speed
+    when the cap did not bite, and the returned time and speed are the model's."""
     rng = np.random.default_rng(5)
     cfg = PassCreationConfig(chip_angle=float(angle))
     n = 400
@@ -64,14 +74,21 @@ def test_kick_speeds_kernel_matches_numpy_closed_forms(ball: BallParams, angle: 
     speed, duration, recv = np.zeros(n), np.zeros(n), np.zeros(n)
     _kick_speeds_compiled(d, chip, min_dur, cap_s, cap_c, cfg, ball, speed, duration, recv)
     st, ch = np.flatnonzero(~chip), np.flatnonzero(chip)
-    v_s = straight_kick_speed(d[st], min_dur[st], cap_s, cfg, ball)
-    t_s, r_s = flat_travel(d[st], v_s, ball)
-    v_c, t_c, r_c = _chip_kick(d[ch], min_dur[ch], cap_c, cfg, ball)
-    for rows, ref in ((st, (v_s, t_s, r_s)), (ch, (v_c, t_c, r_c))):
-        for got, want in zip((speed[rows], duration[rows], recv[rows]), ref, strict=True):
-            np.testing.assert_array_equal(np.isinf(got), np.isinf(want))
-            fin = np.isfinite(want)
-            np.testing.assert_allclose(got[fin], want[fin], rtol=0, atol=1e-9)
+    assert np.all(speed[st] <= cap_s) and np.all(speed[ch] <= cap_c)
+    t_s, r_s = flat_travel(d[st], speed[st], ball)
+    t_c, r_c = chip_travel(d[ch], speed[ch], ball, float(angle))
+    np.testing.assert_array_equal(duration[st], t_s)
+    np.testing.assert_array_equal(recv[st], r_s)
+    np.testing.assert_array_equal(duration[ch], t_c)
+    np.testing.assert_array_equal(recv[ch], r_c)
+    usable = np.isfinite(duration) & (recv >= cfg.min_receiving_speed)
+    first = np.zeros(n)
+    first[st] = flat_speed_for_distance(d[st], np.full(st.size, 3.2), ball)
+    lowered = usable & (speed < np.where(chip, cap_c, cap_s)) & (speed < first) & ~chip
+    assert lowered.any()
+    assert np.all(duration[lowered] >= min_dur[lowered] - 1e-9)
+    slow_enough = usable & chip & (speed < cap_c)
+    assert np.all(recv[slow_enough] <= cfg.receiving_speed_chip + 1e-6)
     # the searches ran (some speeds were lowered below the first guess) and some were capped
     assert np.any(speed[ch] == cap_c) and np.any(speed[st] < cap_s)
 
@@ -85,24 +102,10 @@ def test_kick_speeds_kernel_without_passes_or_without_chips() -> None:
         _kick_speeds_compiled(d, chip, np.full(n, 1.0), 6.2, 5.0, cfg, ball, *out)
         if n and not chip.any():
             v = straight_kick_speed(d, np.full(n, 1.0), 6.2, cfg, ball)
-            np.testing.assert_allclose(out[0], v, rtol=0, atol=1e-12)
+            np.testing.assert_array_equal(out[0], v)
         if n and chip.all():
             v_c, _, _ = _chip_kick(d, np.full(n, 1.0), 5.0, cfg, ball)
-            np.testing.assert_allclose(out[0], v_c, rtol=0, atol=1e-12)
-
-
-def test_generation_circles_speeds_equal_the_numpy_closed_forms() -> None:
-    # generation_circles times straight passes without a minimum duration through the kernel
-    ball, cfg = BallParams(), PassCreationConfig()
-    d = np.concatenate([[0.0, 1e-7], np.linspace(0.01, 15.0, 200)])
-    n = d.size
-    v, t, s = np.empty(n), np.empty(n), np.empty(n)
-    _kick_speeds_compiled(d, np.zeros(n, bool), np.zeros(n), 6.2, 6.2, cfg, ball, v, t, s)
-    v_ref = straight_kick_speed(d, np.zeros(n), 6.2, cfg, ball)
-    t_ref, s_ref = flat_travel(d, v_ref, ball)
-    np.testing.assert_array_equal(v, v_ref)
-    np.testing.assert_array_equal(t, t_ref)
-    np.testing.assert_array_equal(s, s_ref)
+            np.testing.assert_array_equal(out[0], v_c)
 
 
 @pytest.mark.parametrize("ball", BALLS)
