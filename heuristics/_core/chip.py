@@ -1,11 +1,11 @@
 """Chip ball model (spec §3.2) as per-unit-speed hop tables, and the chip kick-speed searches.
 
-A chip kicked at speed ``v`` (elevation fixed) flies ``n`` hops whose times and distances scale
-with ``v`` and ``v²``: the tables (built once per ball and chip angle by
-``heuristics.kick_speeds._chip_tables``), each ``(max_hops + 1,)``, are ``v_thr`` (kick speeds
-at which one more hop appears), ``cum_t`` / ``cum_d`` (start time / distance of hop ``j`` per unit speed
-and squared speed) and ``hop_v`` (horizontal speed factor during hop ``j``); after the last hop
-the ball rolls with ``acc_roll`` (``a_r`` < 0).
+A chip kicked at speed ``v`` (elevation fixed) flies ``n`` hops whose times and distances
+scale with ``v`` and ``v²``. The tables (built once per ball and chip angle by
+``heuristics.kick_speeds._chip_tables``), each ``(max_hops + 1,)``: ``v_thr`` (kick speeds at
+which one more hop appears), ``cum_t`` / ``cum_d`` (start time / distance of hop ``j`` per unit
+speed and squared speed) and ``hop_v`` (horizontal speed factor during hop ``j``); after the
+last hop the ball rolls with ``acc_roll`` (``a_r`` < 0).
 """
 
 from __future__ import annotations

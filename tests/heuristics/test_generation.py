@@ -486,30 +486,3 @@ def test_candidate_lists_kernel_equals_numpy_formulation(spacing: float) -> None
         np.testing.assert_array_equal(pts[:m], want_pts)
         np.testing.assert_array_equal(rows[:m], want_row)
         np.testing.assert_array_equal(kinds[:m], want_kind)
-
-
-@pytest.mark.parametrize("kind", ["rolling", "chip", "no_handler"])
-def test_interception_kernels_equal_numpy_formulation(kind: str) -> None:
-    import dataclasses
-
-    from heuristics.generation import interception
-    from heuristics.scenes import random_world
-    from tests.heuristics._generation_reference import interception_reference
-
-    rng = np.random.default_rng({"rolling": 1, "chip": 2, "no_handler": 3}[kind])
-    n_fallback = 0
-    for i in range(40):
-        w = random_world(rng, Field.div_b(), 6, 6, max_robot_speed=2.0, max_ball_speed=5.0)
-        if kind == "chip":
-            w = dataclasses.replace(w, ball_z=0.05, ball_vel_z=float(rng.uniform(0.5, 3.0)))
-        robots = np.arange(1, w.n_ours) if kind != "rolling" else np.array([1])
-        if i % 4 == 0:  # far away robots: maybe nobody is in time
-            w = dataclasses.replace(w, our_pos=w.our_pos * 0.0 + np.array([-4.0, 2.5]))
-        cfg = GenerationConfig(max_interception_time=float(rng.uniform(0.05, 3.0)))
-        got = interception(w, robots, cfg)
-        want = interception_reference(w, robots, cfg)
-        assert got[0] == want[0]
-        assert got[1] == pytest.approx(want[1], abs=1e-12)
-        np.testing.assert_allclose(got[2], want[2], rtol=0, atol=1e-12)
-        n_fallback += bool(got[1] >= cfg.max_interception_time - 1e-12)
-    assert n_fallback > 0

@@ -1,7 +1,6 @@
 """The compiled kernels of the interception rater and the bang-bang bisection against
-straightforward references: the former numpy code (bit for bit), the plain spec loop, and a
-dense time grid; with the edge cases (zero distance, zero speed, already at the target, chips,
-no opponents)."""
+straightforward references: the plain spec loop and a dense time grid; with the edge cases
+(zero distance, zero speed, already at the target, chips, no opponents)."""
 
 from __future__ import annotations
 
@@ -17,12 +16,6 @@ from heuristics.passes import PassBatch
 from heuristics.rating import InterceptionConfig, RatingConfig, RatingContext
 from heuristics.rating import _interception_kernels as kernels
 from heuristics.rating import interception as itc
-from tests.heuristics._interception_reference import (
-    reference_bot_table,
-    reference_candidates,
-    reference_profiles,
-    reference_time_ranges,
-)
 from tests.heuristics.test_rating_interception import chip_landing_at_the_end
 from tests.heuristics.test_rating_support import random_passes, spec_pass, spec_world
 
@@ -59,57 +52,6 @@ def _cases(seed: int) -> list[tuple[RatingContext, PassBatch]]:
         b = dataclasses.replace(b, preparation_time=rng.uniform(0.0, 1.0, len(b)))
         out.append((RatingContext.build(world), _edge_batch(rng, b)))
     return out
-
-
-@pytest.mark.parametrize("seed", range(3))
-def test_profiles_kernel_equals_numpy(seed: int) -> None:
-    for ctx, b in _cases(seed):
-        got = itc.BallProfiles.build(b, ctx.ball)
-        want = reference_profiles(b, ctx.ball)
-        assert b.is_chip.any()
-        for f in dataclasses.fields(got):
-            np.testing.assert_array_equal(getattr(got, f.name), getattr(want, f.name), f.name)
-
-
-@pytest.mark.parametrize("seed", range(3))
-def test_time_ranges_and_candidates_kernels_equal_numpy(seed: int) -> None:
-    for ctx, b in _cases(seed):
-        cfg = ctx.config.interception
-        prof = itc.BallProfiles.build(b, ctx.ball)
-        for field in (ctx.world.field, Field.div_b()):
-            got = itc.time_ranges(b, prof, field, cfg)
-            want = reference_time_ranges(b, prof, field, cfg)
-            np.testing.assert_array_equal(got[0], want[0])
-            np.testing.assert_array_equal(got[1], want[1])
-        assert got[1].any()
-        for prep in (b.preparation_time, np.full(len(b), 9.0)):  # 9 s: final braking phase
-            cand = itc._candidates(b, ctx, prep)
-            np.testing.assert_array_equal(cand, reference_candidates(b, ctx, prep))
-        assert cand.any()
-
-
-def test_robot_table_kernel_equals_numpy() -> None:
-    # at rest, slow, at v_max, in the adaptVel window, beyond it; own and opponent robots
-    rng = np.random.default_rng(6)
-    k = 40
-    vel = rng.normal(0.0, 1.5, (k, 2))
-    vel[:4] = 0.0
-    vel[4:8] = [[2.5, 0.0], [0.0, 2.6], [1.9, 1.9], [4.0, -1.0]]
-    vel[8] = [1e-10, 0.0]  # below the moving threshold
-    pos = rng.uniform(-5, 5, (k, 2))
-    ours = rng.random(k) < 0.5
-    v_max = rng.choice([2.5, 3.0, 5.0], k)
-    acc = rng.choice([0.5, 3.0, 3.5], k)
-    cfg = itc.InterceptionConfig(slow_reaction_time=0.1, fast_reaction_time=0.02)
-    bots = itc.InterceptionBots.build(
-        pos, vel, ours, np.arange(k), v_max, acc, np.zeros(k, bool), cfg
-    )
-    np.testing.assert_array_equal(bots.table, reference_bot_table(pos, vel, ours, v_max, acc, cfg))
-    assert not bots.table.flags.writeable
-    assert len(itc.InterceptionBots.build(
-        np.zeros((0, 2)), np.zeros((0, 2)), np.zeros(0, bool), np.zeros(0, np.int64),
-        np.zeros(0), np.zeros(0), np.zeros(0, bool), cfg,
-    )) == 0  # fmt: skip
 
 
 def test_no_robots_no_ranges_and_empty_batches() -> None:

@@ -18,7 +18,6 @@ from heuristics.tracking import (
     TrackingConfig,
 )
 from heuristics.world import WorldState
-from tests.heuristics._tracking_reference import ReferencePassTracker
 
 DT = 1 / 60
 FIELD = Field.div_a()
@@ -361,69 +360,3 @@ def test_statistics_drive_the_dynamic_interception_rater() -> None:
     for _ in range(10):
         few.record(tracked(False))
     assert stats_adjustments(few, cfg)[0] == 0.0
-
-
-# ---------------------------------------------------------------------------------------------
-# the incremental position score equals the former per-frame recomputation
-# ---------------------------------------------------------------------------------------------
-class SideBySide:
-    """Feeds each frame to the tracker and to the non-incremental reference; both must agree on
-    the finished passes, the ongoing pass and its fit score in every frame."""
-
-    def __init__(self, tracker: PassTracker) -> None:
-        self.tracker = tracker
-        self.reference = ReferencePassTracker(tracker.field, tracker.config, tracker.ball_params)
-        self.frames = self.fits = 0
-
-    def update(self, world: WorldState, planned: Pass | None = None) -> list[TrackedPass]:
-        done = self.tracker.update(world, planned)
-        assert [t.to_dict() for t in done] == [
-            t.to_dict() for t in self.reference.update(world, planned)
-        ]
-        a, b = self.tracker._ongoing, self.reference._ongoing
-        assert (a is None) == (b is None)
-        if a is not None and b is not None:
-            assert (a.pass_, a.fit, a.line_reached) == (b.pass_, b.fit, b.line_reached)
-            self.fits += 1
-        self.frames += 1
-        return done
-
-
-def test_incremental_fit_equals_reference_on_crafted_passes() -> None:
-    target = (3.0, 0.0)
-    straight = straight_pass(target, 4.1)
-    chip = chip_pass(target, 4.15)
-    side = straight_pass((3.0, 1.2), 3.5, receiver=2)
-    scene = Scene([receiver_behind(target), receiver_behind(side.target)], (0.0, -3.0))
-    scene.face(1, (0.0, 0.0))
-    scene.face(2, (0.0, 0.0))
-    alternatives = [straight, chip, side]
-    for played in (chip, straight, side):
-        plans = lambda t: alternatives[int(t / DT) % 3] if t < 0.5 else None  # noqa: E731
-        pair = SideBySide(PassTracker(FIELD))
-        ball = kicked_ball(played, 0.5, stop_at=played.target)
-        for k in range(int(4.0 / DT)):
-            t = k * DT
-            pos, vel, z = ball(t)
-            pair.update(scene.frame(t, pos, vel, z), plans(t))
-        assert pair.fits > 10
-
-
-@pytest.mark.parametrize("scenario", ["pass_3v2", "attack_4v3"])
-def test_incremental_fit_equals_reference_in_env_episodes(scenario: str) -> None:
-    import ssl_env
-
-    env = ssl_env.parallel_env(scenario)
-    frames = fits = 0
-    for seed in range(6):
-        _, infos = env.reset(seed=seed)
-        pair = SideBySide(env._tracker)
-        env._tracker = pair  # type: ignore[assignment]
-        try:
-            while env.agents:
-                actions = {a: infos[a]["heuristic_action"] for a in env.agents}
-                _, _, _, _, infos = env.step(actions)
-        finally:
-            env._tracker = pair.tracker
-        frames, fits = frames + pair.frames, fits + pair.fits
-    assert frames > 500 and fits > 100

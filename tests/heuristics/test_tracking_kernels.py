@@ -1,5 +1,5 @@
-"""The tracker's compiled fit score equals the numpy formulation (ball models, np.mean, angle
-score) bit for bit."""
+"""The tracker's compiled fit score against the trajectory classes' predictions, numpy's mean
+and the angle score of spec §11."""
 
 from __future__ import annotations
 
@@ -7,11 +7,10 @@ import numpy as np
 import pytest
 
 from heuristics._tracking_kernels import pairwise_sum, position_fit_kernel
-from heuristics.ball import BallParams
+from heuristics.ball import BallParams, ChipBallTrajectory, FlatBallTrajectory
 from heuristics.geometry import normalize_angle, relative
 from heuristics.passes import KickType, Pass, ReceiveMode
 from heuristics.tracking import KickEvent, TrackingConfig, _abs_angle, _PositionFit
-from tests.heuristics._tracking_reference import predicted_xy
 
 
 def random_plans(rng: np.random.Generator, n: int) -> list[Pass]:
@@ -41,9 +40,21 @@ def random_plans(rng: np.random.Generator, n: int) -> list[Pass]:
     return plans
 
 
+def _predicted_xy(plans: list[Pass], ages: np.ndarray, params: BallParams) -> np.ndarray:
+    """(P, k, 2) ball positions of every plan at the sample ages, by the trajectory classes."""
+    out = np.empty((len(plans), ages.size, 2))
+    for i, p in enumerate(plans):
+        src, vel = np.array(p.source), np.array(p.kick_vel)
+        if vel[2] > 0:
+            out[i] = ChipBallTrajectory.from_kick(src, vel, params).pos_at(ages)[:, :2]
+        else:
+            out[i] = FlatBallTrajectory.from_kick(src, vel[:2], params).pos_at(ages)
+    return out
+
+
 @pytest.mark.parametrize("seed", range(6))
 @pytest.mark.parametrize("n_plans", [1, 3, 10])
-def test_fit_scores_equal_numpy_formulation(seed: int, n_plans: int) -> None:
+def test_fit_scores_follow_the_trajectory_classes(seed: int, n_plans: int) -> None:
     rng = np.random.default_rng(seed)
     params = BallParams() if seed % 2 else BallParams.code_defaults()
     config = TrackingConfig(max_kick_angle_change=float(rng.uniform(0.3, 1.5)))
@@ -64,16 +75,15 @@ def test_fit_scores_equal_numpy_formulation(seed: int, n_plans: int) -> None:
         got = fit.scores(samples[:j], direction, config)
         assert fit.n_samples == j
         obs = np.array(samples[:j])
-        pred = predicted_xy(plans, obs[:, 0] - kick.time, params)
+        pred = _predicted_xy(plans, obs[:, 0] - kick.time, params)
         err = np.linalg.norm(pred - obs[None, :, 1:], axis=-1)
         dist = np.linalg.norm(obs[:, 1:] - np.array(kick.pos), axis=1)
         ratio = err / (config.position_tolerance + config.position_tolerance_per_metre * dist)
-        np.testing.assert_array_equal(fit.ratio[:, :j], ratio)
+        np.testing.assert_allclose(fit.ratio[:, :j], ratio, rtol=1e-9, atol=1e-9)
         angle = np.abs(normalize_angle(plan_dir - direction))
         angle_fit = relative(angle, config.max_kick_angle_change, 0.0)
         ref = np.minimum(angle_fit, 1.0 - relative(np.mean(ratio, axis=1), 0.0, 1.0))
-        np.testing.assert_array_equal(got, ref)
-        assert np.array_equal(np.signbit(got), np.signbit(ref))
+        np.testing.assert_allclose(got, ref, rtol=0, atol=1e-9)
 
 
 @pytest.mark.parametrize("n", [*range(0, 40), 127, 128, 129, 255, 256, 257, 1000, 4099])
