@@ -39,7 +39,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from heuristics import _moving_robot_kernels as _kernels
-from heuristics.bang_bang import _adapt_vel_1d, _evaluate, _generate_1d, _Parts
+from heuristics._bang_bang_solver import _adapt_vel_1d, _evaluate, _generate_1d, _Parts
 
 FloatArray = NDArray[np.float64]
 

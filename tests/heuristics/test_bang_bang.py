@@ -10,6 +10,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from heuristics import _bang_bang_solver as bbs
 from heuristics import bang_bang as bb
 from heuristics.bang_bang import (
     BangBang1D,
@@ -626,11 +627,11 @@ def _reference_alpha(
     alpha = np.full(vm.shape, math.pi / 4)
     alpha_used = alpha
     done = np.zeros(vm.shape, dtype=bool)
-    for inc in bb._INCREMENTS:
+    for inc in bbs._INCREMENTS:
         alpha_used = alpha
         angle = alpha + (math.pi / 2 - alpha) * 0.5 if asyn else alpha
         share = np.stack([np.cos(angle), np.sin(angle)])
-        tx, ty = bb._generate_1d(s0_xy, s1_xy, v0_xy, vm * share, am * share).total_time
+        tx, ty = bbs._generate_1d(s0_xy, s1_xy, v0_xy, vm * share, am * share).total_time
         done = done | (np.abs(tx - ty) < bb.SYNC_ACCURACY)
         if done.all():
             break
@@ -656,8 +657,8 @@ def _random_problems(
 def test_fast_bisection_equals_reference_loop(n: int, asyn: bool) -> None:
     rng = np.random.default_rng(n + 1000 * asyn)
     s0, s1, v0_raw, vm, am = _random_problems(rng, n)
-    v0 = bb._adapt_vel_2d(v0_raw, vm)
-    alpha, total = bb._bisect_alpha(
+    v0 = bbs._adapt_vel_2d(v0_raw, vm)
+    alpha, total = bbs._bisect_alpha(
         np.moveaxis(s0, -1, 0).copy(), np.moveaxis(s1, -1, 0).copy(),
         np.moveaxis(v0, -1, 0).copy(), vm, am, asyn,
     )  # fmt: skip
@@ -686,12 +687,12 @@ def test_bisection_leaving_the_node_tables_equals_reference_loop(
 ) -> None:
     # Steps past _TABLE_DEPTH compute α, cos and sin themselves; the hand-over must keep the
     # loop's α bit for bit (a shallow table forces it for every problem).
-    monkeypatch.setattr(bb, "_TABLE_DEPTH", depth)
+    monkeypatch.setattr(bbs, "_TABLE_DEPTH", depth)
     rng = np.random.default_rng(depth + 10 * asyn)
     for n in (1, 7, 60, 300):
         s0, s1, v0_raw, vm, am = _random_problems(rng, n)
-        v0 = bb._adapt_vel_2d(v0_raw, vm)
-        alpha, _ = bb._bisect_alpha(
+        v0 = bbs._adapt_vel_2d(v0_raw, vm)
+        alpha, _ = bbs._bisect_alpha(
             np.moveaxis(s0, -1, 0).copy(), np.moveaxis(s1, -1, 0).copy(),
             np.moveaxis(v0, -1, 0).copy(), vm, am, asyn,
         )  # fmt: skip
@@ -700,13 +701,13 @@ def test_bisection_leaving_the_node_tables_equals_reference_loop(
 
 @pytest.mark.parametrize("asyn", [False, True])
 def test_alpha_tables_hold_the_loop_values(asyn: bool) -> None:
-    alpha, share = bb._alpha_tables(asyn)
+    alpha, share = bbs._alpha_tables(asyn)
     # node 2g+1 is α_g - inc, 2g+2 is α_g + inc, inc of the parent's depth
     rng = np.random.default_rng(3)
     for g in rng.integers(0, (alpha.size - 1) // 2, 50):
         depth = int(math.log2(g + 1))
-        assert alpha[2 * g + 1] == alpha[g] - bb._INCREMENTS[depth]
-        assert alpha[2 * g + 2] == alpha[g] + bb._INCREMENTS[depth]
+        assert alpha[2 * g + 1] == alpha[g] - bbs._INCREMENTS[depth]
+        assert alpha[2 * g + 2] == alpha[g] + bbs._INCREMENTS[depth]
     angle = alpha + (math.pi / 2 - alpha) * 0.5 if asyn else alpha
     assert np.array_equal(share, np.stack([np.cos(angle), np.sin(angle)]))
     assert not share.flags.writeable

@@ -10,6 +10,7 @@ import math
 import numpy as np
 import pytest
 
+from heuristics import _bang_bang_solver as bbs
 from heuristics import bang_bang as bb
 from heuristics.geometry import Field
 from heuristics.passes import PassBatch
@@ -193,14 +194,14 @@ def _loop_alpha(
     """The spec §4.2 loop for one problem in plain Python floats (math.cos/sin)."""
     alpha = math.pi / 4
     tx = ty = 0.0
-    for k, inc in enumerate(bb._INCREMENTS):
+    for k, inc in enumerate(bbs._INCREMENTS):
         angle = alpha + (math.pi / 2 - alpha) * 0.5 if asyn else alpha
         c, s = math.cos(angle), math.sin(angle)
-        t = bb._generate_1d(
+        t = bbs._generate_1d(
             s0, s1, v0, np.array([vm * c, vm * s]), np.array([am * c, am * s])
         ).total_time
         tx, ty = float(t[0]), float(t[1])
-        if abs(tx - ty) < bb.SYNC_ACCURACY or k == len(bb._INCREMENTS) - 1:
+        if abs(tx - ty) < bb.SYNC_ACCURACY or k == len(bbs._INCREMENTS) - 1:
             break
         alpha = alpha - inc if tx > ty else alpha + inc
     return alpha, max(tx, ty)
@@ -218,8 +219,8 @@ def test_bisection_kernel_equals_the_plain_loop_with_edge_cases(asyn: bool) -> N
     s1[6:9, 0] = s0[6:9, 0]  # zero distance on one axis
     v0[9:12] = [[3.2, 0.0], [0.0, -3.1], [2.0, 2.0]]  # at / above v_max
     vm, am = 2.5, 3.0
-    v0 = bb._adapt_vel_2d(v0, np.full(n, vm))
-    alpha, total = bb._bisect_alpha(s0.T, s1.T, v0.T, np.full(n, vm), np.full(n, am), asyn)
+    v0 = bbs._adapt_vel_2d(v0, np.full(n, vm))
+    alpha, total = bbs._bisect_alpha(s0.T, s1.T, v0.T, np.full(n, vm), np.full(n, am), asyn)
     for i in range(n):
         a, t = _loop_alpha(s0[i], s1[i], v0[i], vm, am, asyn)
         assert alpha[i] == a, i

@@ -19,7 +19,6 @@ ROOT = Path(__file__).resolve().parents[2]
 DATA = Path(__file__).resolve().parent / "data" / "pipeline_baseline.pkl.gz"
 
 
-@pytest.mark.slow
 def test_pipeline_outputs_match_the_stored_baseline(capsys: pytest.CaptureFixture[str]) -> None:
     sys.path.insert(0, str(ROOT / "bench"))
     try:
