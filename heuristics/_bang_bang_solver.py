@@ -99,7 +99,7 @@ def _generate_1d(
     parts = np.empty((4, n, 3))
     s_end = np.empty(n)
     n_parts = np.empty(n, dtype=np.int64)
-    _kernels.generate_1d(*flat, parts, s_end, n_parts)
+    _kernels.generate_1d(flat[0], flat[1], flat[2], flat[3], flat[4], parts, s_end, n_parts)
     return _Parts(
         t_end=parts[0].reshape((*shape, 3)),
         acc=parts[1].reshape((*shape, 3)),

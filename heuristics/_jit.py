@@ -86,7 +86,8 @@ def _root_of(py_file: str) -> Path | None:
 
 
 class _StampMixin:
-    """Replaces numba's per-file source stamp by the kernel layer's stamp."""
+    """Replaces numba's per-file source stamp by the kernel layer's stamp, and declines
+    functions outside the kernel layer (numba's own locators then take them)."""
 
     _py_file: str
 
@@ -94,29 +95,23 @@ class _StampMixin:
         root = _root_of(self._py_file)
         return kernel_stamp(root) if root is not None else None
 
-
-class _InTreeLocator(_StampMixin, caching.InTreeCacheLocator):  # type: ignore[misc]
     @classmethod
     def from_function(cls, py_func: Any, py_file: str) -> Any:
         if _root_of(py_file) is None:
             return None
-        return super().from_function(py_func, py_file)
+        return super().from_function(py_func, py_file)  # type: ignore[misc]
 
 
-class _UserWideLocator(_StampMixin, caching.UserWideCacheLocator):  # type: ignore[misc]
-    @classmethod
-    def from_function(cls, py_func: Any, py_file: str) -> Any:
-        if _root_of(py_file) is None:
-            return None
-        return super().from_function(py_func, py_file)
+class _InTreeLocator(_StampMixin, caching.InTreeCacheLocator):
+    pass
 
 
-class _UserProvidedLocator(_StampMixin, caching.UserProvidedCacheLocator):  # type: ignore[misc]
-    @classmethod
-    def from_function(cls, py_func: Any, py_file: str) -> Any:
-        if _root_of(py_file) is None:
-            return None
-        return super().from_function(py_func, py_file)
+class _UserWideLocator(_StampMixin, caching.UserWideCacheLocator):
+    pass
+
+
+class _UserProvidedLocator(_StampMixin, caching.UserProvidedCacheLocator):
+    pass
 
 
 def _install_locators() -> None:

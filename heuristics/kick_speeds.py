@@ -73,7 +73,8 @@ def _travel(
     if chip_angle is None:
         _kernels.flat_travel_many(d, v, _flat_vector(p), t, s)
     else:
-        _kernels.chip_travel_many(d, v, p.acc_roll, *_chip_tables_of(p, chip_angle), t, s)
+        v_thr, cum_t, cum_d, hop_v = _chip_tables_of(p, chip_angle)
+        _kernels.chip_travel_many(d, v, p.acc_roll, v_thr, cum_t, cum_d, hop_v, t, s)
     return t.reshape(shape), s.reshape(shape)
 
 
@@ -219,15 +220,19 @@ def chip_speed_for_touchdown(
     """Chip kick speed [m/s] whose touchdown number ``touchdown`` (0 = first) is at
     ``distance`` (spec §3.4; ignores the minimum hop height like the original)."""
     p = _ball_params(ball)
+    d = np.asarray(distance, dtype=np.float64)
+    result: FloatArray = np.sqrt(d * p.gravity / 2.0 / _touchdown_factor(p, touchdown, chip_angle))
+    return result
+
+
+def _touchdown_factor(ball: BallParams, touchdown: int, chip_angle: float) -> float:
+    """``f · cos α · sin α`` of the touchdown kick speed ``sqrt(d g / 2 / (f cos α sin α))``,
+    ``f = Σ_{i<=touchdown} dxy_i dz^i`` (``dxy_0 = 1``, then first · other^(i-1))."""
     i = np.arange(touchdown + 1, dtype=np.float64)
     damp_xy = np.ones(touchdown + 1)
-    damp_xy[1:] = p.chip_damping_xy_first_hop * p.chip_damping_xy_other_hops ** i[:-1]
-    f = float(np.sum(damp_xy * p.chip_damping_z**i))
-    d = np.asarray(distance, dtype=np.float64)
-    result: FloatArray = np.sqrt(
-        d * p.gravity / 2.0 / (f * np.cos(chip_angle) * np.sin(chip_angle))
-    )
-    return result
+    damp_xy[1:] = ball.chip_damping_xy_first_hop * ball.chip_damping_xy_other_hops ** i[:-1]
+    f = float(np.sum(damp_xy * ball.chip_damping_z**i))
+    return float(f * np.cos(chip_angle) * np.sin(chip_angle))
 
 
 _GRID_POINTS = 32
@@ -568,13 +573,8 @@ def _kick_constants(
         last_cfg, last_ball, constants = _LAST_KICK_CONSTANTS[0]
         if last_cfg is cfg and last_ball is ball:
             return constants
-    n_td = cfg.touchdowns_for_passes
-    i = np.arange(n_td + 1, dtype=np.float64)
-    damp_xy = np.ones(n_td + 1)
-    damp_xy[1:] = ball.chip_damping_xy_first_hop * ball.chip_damping_xy_other_hops ** i[:-1]
-    f = float(np.sum(damp_xy * ball.chip_damping_z**i))
-    factor = float(f * np.cos(cfg.chip_angle) * np.sin(cfg.chip_angle))
-    flat = np.array([ball.acc_slide, ball.acc_roll, ball.inertia_distribution])
+    factor = _touchdown_factor(ball, cfg.touchdowns_for_passes, cfg.chip_angle)
+    flat = _flat_vector(ball)
     constants = (flat, factor, _chip_tables_of(ball, float(cfg.chip_angle)))
     _LAST_KICK_CONSTANTS[:] = [(cfg, ball, constants)]
     return constants

@@ -251,7 +251,7 @@ class StoppingRobot(MovingRobots):
         shape = args[0].shape
         flat = [np.ascontiguousarray(x, dtype=np.float64).reshape(-1) for x in args]
         forward, backward = np.empty(flat[0].shape), np.empty(flat[0].shape)
-        _kernels.stopping_reach_many(*flat, forward, backward)
+        _kernels.stopping_reach_many(flat[0], flat[1], flat[2], flat[3], flat[4], forward, backward)
         return forward.reshape(shape), backward.reshape(shape)
 
 
