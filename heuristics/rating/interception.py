@@ -98,6 +98,7 @@ from heuristics.ball import BallParams
 from heuristics.geometry import BALL_RADIUS, ROBOT_RADIUS, Field
 from heuristics.pass_types import PassBatch
 from heuristics.rating import _interception_kernels as _kernels
+from heuristics.rating import _interception_prep_kernels as _prep
 from heuristics.rating.dynamic import apply_zone_bonus
 
 if TYPE_CHECKING:
@@ -315,7 +316,7 @@ class InterceptionBots:
                 _ADAPT_VEL_MARGIN,
             ]
         )
-        t = _kernels.bot_table(
+        t = _prep.bot_table(
             np.array(pos),
             np.array(vel),
             np.array(v_max),
@@ -467,7 +468,7 @@ class BallProfiles:
         constant xy speed, then rolling (no sliding phase); closed form per hop j: vz_j =
         vz·dz^j, the xy speed damped at every touchdown (the first touchdown of a kick without
         spin with the first-hop factor). The loops run compiled
-        (:func:`heuristics.rating._interception_kernels.profiles`); the powers of the damping
+        (:func:`heuristics.rating._interception_prep_kernels.profiles`); the powers of the damping
         factors stay numpy's (libm's pow may differ in the last bit).
         """
         kv = np.array(batch.kick_vel, dtype=np.float64)
@@ -497,7 +498,7 @@ class BallProfiles:
                 _ROLLING_TOL,
             ]
         )
-        t0, s0, v0, a, t_rest, s_rest, direction, segs, seg_ok = _kernels.profiles(
+        t0, s0, v0, a, t_rest, s_rest, direction, segs, seg_ok = _prep.profiles(
             np.array(batch.source, dtype=np.float64),
             np.array(batch.target, dtype=np.float64),
             kv,
@@ -580,7 +581,7 @@ def time_ranges(
 
     Returns ``ranges`` (n, r, 2) [s] and ``valid`` (n, r): every interceptable segment split
     into the parts before and after their penalty area, clipped to the field (compiled:
-    :func:`heuristics.rating._interception_kernels.time_ranges`).
+    :func:`heuristics.rating._interception_prep_kernels.time_ranges`).
     """
     rect = field.rect
     pa = field.their_penalty_area.rect
@@ -590,7 +591,7 @@ def time_ranges(
             [pa.x_min, pa.x_max, pa.y_min, pa.y_max],
         ]
     )
-    return _kernels.time_ranges(
+    return _prep.time_ranges(
         np.array(batch.source, dtype=np.float64),
         np.array(batch.duration, dtype=np.float64),
         np.array(batch.receiving_speed, dtype=np.float64),
@@ -629,7 +630,7 @@ def _candidates(batch: PassBatch, ctx: RatingContext, prep: FloatArray) -> BoolA
     shooter and receiver."""
     bots = ctx.intercept
     cfg = ctx.config.interception
-    return _kernels.candidates(
+    return _prep.candidates(
         np.array(batch.source, dtype=np.float64),
         np.array(batch.target, dtype=np.float64),
         np.array(batch.duration + prep, dtype=np.float64),
