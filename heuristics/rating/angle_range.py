@@ -52,13 +52,14 @@ import numpy as np
 from numpy.typing import NDArray
 
 from heuristics.geometry import BALL_RADIUS, ROBOT_RADIUS, Field
-from heuristics.passes import PassBatch
+from heuristics.pass_types import PassBatch
 from heuristics.rating._angle_kernels import (
     finisher_samples_kernel,
     obstacle_circles_kernel,
     redirect_kernel,
     uncovered_kernel,
 )
+from heuristics.validation import check_numbers
 
 if TYPE_CHECKING:
     from heuristics.rating.context import RatingContext
@@ -89,15 +90,8 @@ def relative(value: FloatArray, start: float, end: float) -> FloatArray:
 
 
 def _check(obj: object, positive: tuple[str, ...], non_negative: tuple[str, ...]) -> None:
-    name = type(obj).__name__
-    for key in positive:
-        value = getattr(obj, key)
-        if not np.isfinite(value) or value <= 0:
-            raise ValueError(f"{name}.{key} must be > 0 and finite, got {value!r}")
-    for key in non_negative:
-        value = getattr(obj, key)
-        if not np.isfinite(value) or value < 0:
-            raise ValueError(f"{name}.{key} must be >= 0 and finite, got {value!r}")
+    check_numbers(obj, "> 0", positive)
+    check_numbers(obj, ">= 0", non_negative)
 
 
 @dataclass(frozen=True)
