@@ -387,10 +387,11 @@ def inaccessible_ball_angles(
 ) -> FloatArray:
     """Approach-angle ranges from the ball that the shooter cannot use (spec §8.1).
 
-    Blocking: other own robots closer than ``accessibility_robot_distance`` to the ball; the
-    same for opponents while the shooter's kicker is farther than a robot radius from the ball;
-    both penalty areas (ours grown by a robot radius) when the ball is within a robot radius of
-    them, one range per rectangle edge. Returns (r, 2) ``[right, left]`` with ``right <= left``
+    Blocking: other own robots and opponents closer than ``accessibility_robot_distance`` to the
+    ball (one shared obstacle list, Decision 6: the release ignores opponents once our shooter's
+    kicker is within a robot radius of the ball, so a pressing opponent never removed a
+    direction of a shooter already at the ball); both penalty areas (ours grown by a robot
+    radius) when the ball is within a robot radius of them, one range per rectangle edge. Returns (r, 2) ``[right, left]`` with ``right <= left``
     [rad] (angles of the direction from the ball; ``left`` may exceed π). Empty when the ball is
     faster than ``ball_rolling_threshold``.
     """
@@ -414,9 +415,7 @@ def inaccessible_ball_angles(
     if 0 <= shooter < world.n_ours:
         others[shooter] = False
     robots(world.our_pos[others])
-    kicker = world.kicker_pos(ours=True)[shooter] if 0 <= shooter < world.n_ours else b
-    if np.hypot(kicker[0] - b[0], kicker[1] - b[1]) > ROBOT_RADIUS:
-        robots(world.their_pos)
+    robots(world.their_pos)
     fld = world.field
     for area in (fld.their_penalty_area, fld.our_penalty_area.with_margin(ROBOT_RADIUS)):
         rect = area.rect

@@ -74,10 +74,12 @@ from heuristics.passes import (
     create_passes_to_targets,
 )
 from heuristics.rating import (
+    GoalKickConfig,
     PassRating,
     PassStatsView,
     RatingConfig,
     RatingContext,
+    RedirectConfig,
     apply_hysteresis,
     rate_all,
 )
@@ -171,9 +173,18 @@ class PipelineConfig:
 
     @classmethod
     def release(cls, **overrides: Any) -> PipelineConfig:
-        """The release's variant: its selection table (finisher, free-kick chip phase) and a
-        single target draw per frame (no retries)."""
+        """The release's variant: its selection table (finisher, free-kick chip phase), a
+        single target draw per frame (no retries), its GOAL_KICK formula (improvement over the
+        source) and its redirect angles 0.9 / 1.2 rad. A ``rating=`` override replaces the
+        whole rating tree, release rating values included."""
         overrides.setdefault("selection", SelectionConfig.release())
+        overrides.setdefault(
+            "rating",
+            RatingConfig(
+                goal_kick=GoalKickConfig(improvement_over_source=True),
+                redirect=RedirectConfig.release(),
+            ),
+        )
         overrides.setdefault("retry", RetryConfig(min_viable_passes=0, max_retries=0))
         return cls(**overrides)
 

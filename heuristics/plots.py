@@ -36,7 +36,7 @@ from heuristics.geometry import BALL_RADIUS, ROBOT_RADIUS, Field
 from heuristics.moving_robot import accelerating_robot, stopping_robot
 from heuristics.passes import PassBatch, create_passes
 from heuristics.pipeline import PassPipeline, PipelineOutput
-from heuristics.rating import RATERS, PassRating, RatingConfig, RatingContext
+from heuristics.rating import RATERS, GoalKickConfig, PassRating, RatingConfig, RatingContext
 from heuristics.scenes import random_world
 from heuristics.selection import SelectionConfig, admissible_counts
 from heuristics.world import WorldState
@@ -535,6 +535,69 @@ def pipeline_output_figure(out: PipelineOutput, selection: SelectionConfig | Non
     return fig
 
 
+def goal_kick_figure(coarse: bool = False) -> Figure:
+    """GOAL_KICK of straight passes from the ball to every position, in the style of Fig. 6:
+    the paper's meaning (the chance to score from the target, Decision 5) next to the release's
+    formula (the improvement over shooting from the source), both with the pass's own shooter
+    and receiver excluded as obstacles. The ball lies in their half with a fairly open view of
+    the goal, so the release formula rates most targets near 0 although they are good shooting
+    positions."""
+    world = WorldState(
+        field=Field.div_a(),
+        ball_pos=np.array([2.6, -0.6]),
+        ball_vel=np.zeros(2),
+        our_pos=np.array([[-5.5, 0.0], [2.5, 2.0], [2.51, -0.6]]),
+        our_vel=np.zeros((3, 2)),
+        their_pos=np.array([[5.7, 0.1], [4.1, 1.4], [3.3, -2.2], [1.8, 1.2]]),
+        their_vel=np.zeros((4, 2)),
+        our_orientation=np.array([0.0, 0.0, 0.0]),
+        our_keeper=0,
+        their_keeper=0,
+        ball_handler=2,
+    )
+    field = world.field
+    xs, ys, points = _grid(field, 0.3 if coarse else 0.06)
+    keep = points[:, 0] > 0.0  # their half: where a goal kick means something
+    xs = xs[xs > 0.0]
+    n = int(keep.sum())
+    batch, reasons = create_passes(
+        world,
+        np.broadcast_to(world.ball_pos, (n, 2)),
+        points[keep],
+        np.full(n, 2),
+        np.full(n, 1),
+        np.zeros(n, dtype=np.int64),
+        np.zeros(n),
+        np.zeros(n),
+    )
+    fig = Figure(figsize=(10, 5.6), layout="constrained")
+    axes = fig.subplots(1, 2)
+    for ax, improvement, title in (
+        (axes[0], False, "paper (default): chance to score from the target"),
+        (axes[1], True, "release formula: min(relative(s_tgt - s_src, 0, 0.5), s_tgt)"),
+    ):
+        cfg = RatingConfig(goal_kick=GoalKickConfig(improvement_over_source=improvement))
+        score = np.full(n, np.nan)
+        score[reasons == 0] = RATERS[PassRating.GOAL_KICK].rate(
+            batch, RatingContext.build(world, cfg)
+        )
+        draw_field(ax, field)
+        image = ax.pcolormesh(
+            xs,
+            ys,
+            score.reshape(len(ys), len(xs)),
+            cmap=SCORE_CMAP,
+            vmin=0,
+            vmax=1,
+            zorder=0,
+        )
+        draw_robots(ax, world)
+        ax.set_xlim(-0.2, field.half_length + field.boundary_width)
+        ax.set_title(f"GOAL_KICK, {title}", fontsize=9)
+    fig.colorbar(image, ax=axes, label="GOAL_KICK score", shrink=0.8)
+    return fig
+
+
 FIGURES: dict[str, Callable[[bool], Figure]] = {
     "flat_ball": flat_ball_figure,
     "chip_ball": chip_ball_figure,
@@ -542,6 +605,7 @@ FIGURES: dict[str, Callable[[bool], Figure]] = {
     "moving_robot": moving_robot_figure,
     "pressure": pressure_figure,
     "interception": interception_figure,
+    "goal_kick": goal_kick_figure,
     "pipeline_view": pipeline_view_figure,
 }
 """Figure name → builder (``coarse`` argument); the PNG file is ``<name>.png``."""

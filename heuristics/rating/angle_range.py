@@ -27,13 +27,17 @@ release).
 
 Raters, with ``rate(o)`` the best uncovered-range score from ``o`` (0 if none):
 
-* GOAL_KICK (§9.5): ``min(relative(rate(target) − rate(source), 0, 0.5), rate(target))`` – the
-  improvement of the shot by passing, full marks at +0.5.
+* GOAL_KICK (§9.5, Decision 5): ``rate(target)``, the chance to score from the target (paper:
+  "the chance to score from this position"). The release's ``min(relative(rate(target) −
+  rate(source), 0, 0.5), rate(target))`` is the option ``GoalKickConfig.improvement_over_source``
+  (on in ``PipelineConfig.release()``): with the shooter excluded it rates an *improvement* over
+  shooting now (an open goal at both ends gives ≈ 0.015), which the release never effectively
+  computed (its shooter covered the source, so ``rate(source)`` ≈ 0).
 * REDIRECT_GOAL_KICK (§9.6): over the uncovered ranges (score ``s_r``, goal point ``G``) from
   the target, the best ``min(relative(s_r − rate(source), 0, 0.5), s_r) · (1 − relative(angle,
-  0.9, 1.2))`` with ``angle`` the redirect angle ∠(source − target, G − target). The paper says
-  "1 below 50°, 0 above 70°"; the defaults are the release's 0.9 rad (51.6°) and 1.2 rad
-  (68.8°), options of :class:`RedirectConfig`.
+  lo, hi))`` with ``angle`` the redirect angle ∠(source − target, G − target). Defaults: the
+  paper's "1 below 50°, 0 above 70°" (Decision 6); the release preset uses its 0.9 rad (51.6°) /
+  1.2 rad (68.8°) (:class:`RedirectConfig`).
 * FINISHER (§9.7): see :class:`FinisherRater` (an approximation of the release's dribbling
   shape).
 
@@ -45,6 +49,7 @@ formulation they replaced).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
@@ -133,11 +138,21 @@ class AngleRangeConfig:
 
 @dataclass(frozen=True)
 class GoalKickConfig:
-    """GoalRater parameters (spec §9.5); see the module docstring for the quirk fix."""
+    """GoalRater parameters (spec §9.5); see the module docstring for the quirk fix.
+
+    Attributes:
+        best_improvement: improvement for full marks (only with ``improvement_over_source``).
+        time_to_kick_factor: share of the pass duration the obstacles may react in.
+        exclude_shooter_and_receiver: the pass's own shooter and receiver are no obstacles
+            (Decision 2; ``False`` reproduces the release's quirk).
+        improvement_over_source: the release's formula ``min(relative(s_tgt − s_src, 0,
+            best_improvement), s_tgt)``; ``False`` (paper, Decision 5) rates ``s_tgt``.
+    """
 
     best_improvement: float = 0.5
     time_to_kick_factor: float = 0.5
     exclude_shooter_and_receiver: bool = True
+    improvement_over_source: bool = False
 
     def __post_init__(self) -> None:
         _check(self, ("best_improvement",), ("time_to_kick_factor",))
@@ -148,13 +163,12 @@ class RedirectConfig:
     """ReflectorRater parameters (spec §9.6): angles [rad], improvement for full marks.
 
     The redirect-angle factor is 1 below ``min_critical_angle`` and 0 above
-    ``max_critical_angle``. The paper says 50° / 70°; the defaults are the release's code values
-    0.9 rad (51.6°) / 1.2 rad (68.8°). ``RedirectConfig(np.radians(50), np.radians(70))`` gives
-    the paper's.
+    ``max_critical_angle``. The defaults are the paper's 50° / 70° (Decision 6);
+    :meth:`release` gives the release's code values 0.9 rad (51.6°) / 1.2 rad (68.8°).
     """
 
-    min_critical_angle: float = 0.9
-    max_critical_angle: float = 1.2
+    min_critical_angle: float = math.radians(50.0)
+    max_critical_angle: float = math.radians(70.0)
     best_improvement: float = 0.5
 
     def __post_init__(self) -> None:
@@ -164,6 +178,11 @@ class RedirectConfig:
                 "RedirectConfig.min_critical_angle must be below max_critical_angle, got "
                 f"{self.min_critical_angle} >= {self.max_critical_angle}"
             )
+
+    @classmethod
+    def release(cls) -> RedirectConfig:
+        """The release's critical angles 0.9 / 1.2 rad."""
+        return cls(min_critical_angle=0.9, max_critical_angle=1.2)
 
 
 @dataclass(frozen=True)
@@ -620,15 +639,19 @@ def _take_rows(u: UncoveredRanges, rows: slice) -> UncoveredRanges:
 
 
 class GoalKickRater:
-    """GOAL_KICK (spec §9.5): improvement of the shot chance from source to target."""
+    """GOAL_KICK (spec §9.5, Decision 5): the chance to score from the target (or, as an
+    option, the improvement of the shot chance from source to target)."""
 
     def rate(self, batch: PassBatch, ctx: RatingContext) -> FloatArray:
         """(n,) scores in [0, 1]."""
         if len(batch) == 0:
             return np.zeros(0)
+        cfg = ctx.config.goal_kick
         src, tgt = _source_target_ranges(batch, ctx)
-        s_src, s_tgt = src.best, tgt.best
-        gain = relative(s_tgt - s_src, 0.0, ctx.config.goal_kick.best_improvement)
+        s_tgt = tgt.best
+        if not cfg.improvement_over_source:
+            return s_tgt.copy()
+        gain = relative(s_tgt - src.best, 0.0, cfg.best_improvement)
         result: FloatArray = np.minimum(gain, s_tgt)
         return result
 

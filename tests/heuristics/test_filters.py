@@ -181,6 +181,22 @@ def test_target_approach_angle_accessible() -> None:
     assert first_failure(mate, (0.2, -2.5)) == "IsTargetApproachAngleAccessible"
 
 
+def test_opponents_block_approach_angles_even_with_our_shooter_at_the_ball() -> None:
+    # Decision 6: one shared obstacle list. Shooter 1 stands at the ball (kicker touching it,
+    # facing +x) and an opponent presses from +x: passes towards -x need the +x side, which
+    # the opponent occupies, so they are removed. (The release ignored opponents here.)
+    at_ball = [[-5.8, 0.0], [-0.093, 0.0], [2.0, 2.0], [-3.0, -3.0]]
+    w = world(our_pos=at_ball, their_pos=[[0.13, 0.0], [-5.0, -4.0]])
+    w = w.replace(our_orientation=[0.0, 0.0, 0.0, 0.0])
+    kicker = w.kicker_pos(ours=True)[1]
+    assert np.hypot(*(kicker - w.ball_pos)) <= 0.09  # the case the release skipped
+    ranges = inaccessible_ball_angles(w, 1)
+    assert ranges.shape == (1, 2)
+    assert not angles_accessible([0.0], ranges)[0]  # approach from +x blocked
+    assert first_failure(w, (-2.0, 0.5)) == "IsTargetApproachAngleAccessible"
+    assert first_failure(w, (2.5, 1.0)) is None  # approach from -x, where the shooter is
+
+
 def test_approach_angle_quirk_fix_wraps_angles() -> None:
     # an opponent on the -x side blocks the range pi +- 1.28 rad, which crosses +-pi
     w = world(their_pos=[[-0.12, 0.0], [-5.0, -4.0]], our_pos=[[-5.8, 0], [0.2, 0], [2, 2], [3, 3]])

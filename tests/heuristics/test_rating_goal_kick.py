@@ -133,22 +133,50 @@ def test_quirk_fix_shooter_and_receiver_are_no_obstacles() -> None:
         src, tgt = _source_target_ranges(b, RatingContext.build(w, cfg))
         assert bool(tgt.best[0] == 0.0) is covered
         assert bool(src.best[0] == 0.0) is covered
-    # an open goal from both ends: no improvement, so GOAL_KICK is (almost) 0 after the fix
-    assert _rate(PassRating.GOAL_KICK, w, b) == pytest.approx(0.0148, abs=2e-3)
+    # Decision 5: GOAL_KICK is the chance to score from the target, so an open goal rates 1;
+    # the release's formula (an improvement over the source) rates the same pass ~0.015 once
+    # the shooter no longer covers the source
+    assert _rate(PassRating.GOAL_KICK, w, b) == 1.0
+    improvement = _rate(PassRating.GOAL_KICK, w, b, improvement_over_source=True)
+    assert improvement == pytest.approx(0.0148, abs=2e-3)
     # other own robots still are obstacles: one in front of the target covers it
     w2 = _world([(-5.5, 0.0), (-0.1, 0.0), (3.093, 0.0), (3.3, 0.0)], FAR)
     src, tgt = _source_target_ranges(b, RatingContext.build(w2))
     assert tgt.best[0] == 0.0
 
 
-def test_goal_kick_rewards_an_improvement() -> None:
-    # source view blocked by an opponent next to it, target with an open goal
+def test_goal_kick_is_the_chance_from_the_target() -> None:
+    # source view blocked by an opponent next to it, target with an open goal: both formulas
+    # give full marks
     w = _world([(-5.5, 0.0), (-0.1, 0.0), (3.1, 0.0)], [(0.3, 0.0), *FAR])
     b = straight_batch([(0.0, 0.0)], [(3.0, 1.0)])
-    assert _rate(PassRating.GOAL_KICK, w, b) == 1.0
+    for improvement in (False, True):
+        assert _rate(PassRating.GOAL_KICK, w, b, improvement_over_source=improvement) == 1.0
     # an opponent standing in front of the target's goal view takes it away
     w = _world([(-5.5, 0.0), (-0.1, 0.0), (3.1, 1.0)], [(0.3, 0.0), (3.285, 0.905), *FAR])
     assert _rate(PassRating.GOAL_KICK, w, b) == 0.0
+    # GOAL_KICK equals the target's best uncovered-range score, whatever the source sees
+    rng = np.random.default_rng(3)
+    for _ in range(20):
+        theirs = [tuple(p) for p in rng.uniform([0.0, -2.5], [5.5, 2.5], (3, 2))]
+        w = _world([(-5.5, 0.0), (-0.1, 0.0), (3.1, 0.0)], theirs)
+        b = straight_batch([(0.0, 0.0)], [tuple(rng.uniform([1.5, -2.0], [4.5, 2.0]))])
+        ctx = RatingContext.build(w)
+        _, tgt = _source_target_ranges(b, ctx)
+        assert RATERS[PassRating.GOAL_KICK].rate(b, ctx)[0] == tgt.best[0]
+
+
+def test_release_preset_keeps_its_goal_kick_formula_and_redirect_angles() -> None:
+    from heuristics.pipeline import PipelineConfig
+
+    paper, release = PipelineConfig.paper().rating, PipelineConfig.release().rating
+    assert not paper.goal_kick.improvement_over_source
+    assert release.goal_kick.improvement_over_source
+    assert paper.goal_kick.exclude_shooter_and_receiver  # the quirk fix holds in both
+    assert release.goal_kick.exclude_shooter_and_receiver
+    assert paper.redirect.min_critical_angle == pytest.approx(np.radians(50))
+    assert paper.redirect.max_critical_angle == pytest.approx(np.radians(70))
+    assert (release.redirect.min_critical_angle, release.redirect.max_critical_angle) == (0.9, 1.2)
 
 
 def test_moving_opponents_react_with_the_time_to_kick() -> None:
@@ -208,9 +236,10 @@ def test_redirect_angle() -> None:
     )
 
 
-def test_redirect_falls_past_the_angle_thresholds() -> None:
+def _redirect_sweep(cfg: RedirectConfig, phis: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """REDIRECT_GOAL_KICK of passes arriving at (2, 0) from the direction ``phi`` [rad], with the
+    source's own goal view covered (sSrc = 0), and the smallest redirect angle of each."""
     target = np.array([2.0, 0.0])
-    phis = np.array([0.6, 0.8, 0.85, 0.95, 1.05, 1.15, 1.25, 1.4])
     scores, angles = [], []
     for phi in phis:
         d = np.array([np.cos(phi), np.sin(phi)])
@@ -222,19 +251,45 @@ def test_redirect_falls_past_the_angle_thresholds() -> None:
             ball=(0.0, 0.0),
         )
         b = straight_batch([src], [target])
-        ctx = RatingContext.build(w)
+        ctx = RatingContext.build(w, RatingConfig(redirect=cfg))
         scores.append(RATERS[PassRating.REDIRECT_GOAL_KICK].rate(b, ctx)[0])
         _, tgt = _source_target_ranges(b, ctx)
         angles.append(redirect_angle(src, target, tgt.target[0][tgt.valid[0]]).min())
-    scores, angles = np.array(scores), np.array(angles)
+    return np.array(scores), np.array(angles)
+
+
+@pytest.mark.parametrize(
+    "cfg", [RedirectConfig(), RedirectConfig.release()], ids=["paper", "release"]
+)
+def test_redirect_falls_past_the_angle_thresholds(cfg: RedirectConfig) -> None:
+    lo, hi = cfg.min_critical_angle, cfg.max_critical_angle
+    phis = np.linspace(0.55, 1.5, 60)
+    scores, angles = _redirect_sweep(cfg, phis)
     assert np.all(np.diff(scores) <= 1e-12), scores
-    assert np.all(scores[angles <= 0.9] == 1.0)
-    assert np.all(scores[angles >= 1.2] == 0.0)
-    inside = (angles > 0.9) & (angles < 1.2)
+    assert np.all(scores[angles <= lo] == 1.0)
+    assert np.all(scores[angles >= hi] == 0.0)
+    inside = (angles > lo) & (angles < hi)
     assert inside.any() and np.all((scores[inside] > 0) & (scores[inside] < 1))
-    # the paper's 50° / 70° instead of the release's 0.9 / 1.2 rad
-    cfg = RatingConfig(redirect=RedirectConfig(np.radians(50), np.radians(70)))
-    assert cfg.redirect.min_critical_angle == pytest.approx(0.8727, abs=1e-4)
+    # the sweep scores redirects close to each threshold, on both sides
+    for edge in (lo, hi):
+        assert np.any((angles > edge - 0.03) & (angles <= edge))
+        assert np.any((angles > edge) & (angles < edge + 0.03))
+
+
+def test_paper_and_release_redirect_angles_differ_where_they_should() -> None:
+    # Decision 6: paper 50° / 70° (0.873 / 1.222 rad) by default, release 0.9 / 1.2 rad
+    assert RedirectConfig().min_critical_angle == pytest.approx(0.8727, abs=1e-4)
+    assert RedirectConfig().max_critical_angle == pytest.approx(1.2217, abs=1e-4)
+    phis = np.linspace(0.55, 1.5, 60)
+    paper, angles = _redirect_sweep(RedirectConfig(), phis)
+    release, _ = _redirect_sweep(RedirectConfig.release(), phis)
+    # between 50° and 0.9 rad only the release gives full marks; between 1.2 rad and 70° only
+    # the paper still gives some
+    low = (angles > np.radians(50)) & (angles < 0.9)
+    high = (angles > 1.2) & (angles < np.radians(70))
+    assert low.any() and high.any()
+    assert np.all(release[low] == 1.0) and np.all(paper[low] < 1.0)
+    assert np.all(release[high] == 0.0) and np.all(paper[high] > 0.0)
 
 
 # ------------------------------------------------------------------ FINISHER
