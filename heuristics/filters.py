@@ -391,9 +391,10 @@ def inaccessible_ball_angles(
     ball (one shared obstacle list, Decision 6: the release ignores opponents once our shooter's
     kicker is within a robot radius of the ball, so a pressing opponent never removed a
     direction of a shooter already at the ball); both penalty areas (ours grown by a robot
-    radius) when the ball is within a robot radius of them, one range per rectangle edge. Returns (r, 2) ``[right, left]`` with ``right <= left``
-    [rad] (angles of the direction from the ball; ``left`` may exceed π). Empty when the ball is
-    faster than ``ball_rolling_threshold``.
+    radius) when the ball is within a robot radius of them, one range per rectangle edge.
+    Returns (r, 2) ``[right, left]`` with ``right <= left`` [rad] (angles of the direction from
+    the ball; ``left`` may exceed π). Empty when the ball is faster than
+    ``ball_rolling_threshold``.
     """
     cfg = config or _DEFAULT_FILTERS
     if world.ball_speed > cfg.ball_rolling_threshold:
