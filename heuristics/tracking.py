@@ -37,6 +37,25 @@ Deliberate deviations from the Sumatra release, each covered by a test:
 * Identical consecutive plans are stored once in the buffer (the release stores one copy per
   frame, so a steady plan fills all ten slots and pushes out the alternatives that the
   last-moment target switches need).
+* A matched pass whose source or target has no zone is tracked when there is no ongoing pass
+  to keep (spec §11 step 7 keeps the previous one, i.e. none, so by the spec it is never tracked):
+  the paper's tracker "observes all passes played", so it counts in the global totals (which
+  drive the success-ratio offset) and in no zone cell. With an ongoing pass, a zone-less
+  candidate keeps that pass, as the spec says.
+
+Approximations of the spec, not pinned by a test:
+
+* In the early match (spec §11 step 5) a plan takes part in the average target when its fit
+  score is > 0, i.e. within 45° of the kick direction *and* with a position score > 0 (plans
+  whose predicted positions already miss the ball by more than the tolerance do not pull the
+  average), and the current ongoing pass always does, through its 0.2 hysteresis bonus. This
+  can change the candidate only while the kick is younger than 0.2 s.
+* The pass-line flag's "ball still needs > 0.1 s" is remaining distance / current ball speed,
+  not the ball trajectory's time by distance: for a decelerating ball it is a little shorter
+  (0.100 s against 0.106 s for 0.3 m at 3 m/s sliding, default ball), so the flag can come a
+  frame later.
+
+``tests/heuristics/test_tracking_spec.py`` pins the spec §11–§12.1 rules one crafted world each.
 """
 
 from __future__ import annotations

@@ -103,7 +103,7 @@ class Scene:
             our_pos=our,
             our_vel=our_vel,
             their_pos=np.array(self.opponents, dtype=np.float64).reshape(-1, 2),
-            their_vel=None,
+            their_vel=np.zeros((len(self.opponents), 2)),
             our_orientation=orientation,
             our_keeper=None,
             their_keeper=None,
@@ -161,7 +161,7 @@ def run(
     """Feed the frames ``0, DT, ... < t_end`` to ``tracker``; the frames after the kick."""
     tracker = tracker or PassTracker(FIELD)
     out: list[Frame] = []
-    for k in range(int(round(t_end / DT))):
+    for k in range(round(t_end / DT)):
         t = k * DT
         pos, vel = ball(t)
         done = tracker.update(scene.frame(t, pos, vel), plans(t))
@@ -178,7 +178,7 @@ def before_kick(*cycle: Pass) -> Callable[[float], Pass | None]:
     """Plans cycling through ``cycle`` frame by frame until the kick, none after it."""
 
     def plans(t: float) -> Pass | None:
-        return cycle[int(round(t / DT)) % len(cycle)] if t < T_KICK else None
+        return cycle[round(t / DT) % len(cycle)] if t < T_KICK else None
 
     return plans
 
@@ -327,7 +327,10 @@ def test_line_not_reached_by_a_fast_receiver_on_the_line() -> None:
     home = facing_origin(p.target)
     for speed, expected in ((0.4, False), (0.25, True)):
         # (a crafted report: the position stays put, only the velocity counts here)
-        scene = Scene([home], motions={1: lambda t, s=speed: (home, (s, 0.0))})
+        def motion(t: float, s: float = speed) -> tuple[tuple[float, float], tuple[float, float]]:
+            return (home, (s, 0.0))
+
+        scene = Scene([home], motions={1: motion})
         tracked = line_flag(scene, p, stop_after=3.0)
         assert tracked.line_reached_on_time is expected, speed
 
@@ -451,8 +454,9 @@ def timing_error(tracked: TrackedPass) -> float:
 
 
 def test_missed_target_receiver_takes_the_ball_far_from_the_target_in_time() -> None:
-    """MISSED_TARGET: the planned receiver takes the ball on time, but 0.6 m (>= 0.5 m) short of
-    the target. Break tried: the target-distance test dropped (it becomes SUCCESS)."""
+    """MISSED_TARGET: the planned receiver takes the ball on time, but with its dribbler 0.6 m
+    short of the target (its centre 0.53 m >= 0.5 m from it). Break tried: the target-distance
+    test dropped (it becomes SUCCESS)."""
     p = flat_pass((3.0, 0.0), 4.0, receiver=1)
     scene = Scene([facing_origin((2.4, 0.0))])
     tracked, stats, _ = single_pass(p, scene, stop_after=2.4, t_end=T_KICK + 2.0)
@@ -498,8 +502,7 @@ def test_stopped_ball_rests_with_nobody_at_it() -> None:
 def test_timeout_ball_still_rolls_long_after_the_planned_time() -> None:
     """TIMEOUT: a pass to (0.5, 0) at 2 m/s (planned 0.32 s) whose receiver never comes: the
     ball rolls on past the target, still faster than 0.05 m/s in the field, and the pass ends
-    1.5 s after its planned duration. Break tried: the timeout 3 s (nothing ends in the run,
-    and later it is STOPPED)."""
+    1.5 s after its planned duration. Break tried: the timeout 3 s (nothing ends in the run)."""
     p = flat_pass((0.5, 0.0), 2.0, receiver=1)
     scene = Scene([(-3.0, 3.0)])
     tracked, _, end = single_pass(p, scene, stop_after=None, t_end=T_KICK + 2.5)
