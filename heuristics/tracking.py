@@ -48,8 +48,9 @@ Approximations of the spec, not pinned by a test:
 * In the early match (spec §11 step 5) a plan takes part in the average target when its fit
   score is > 0, i.e. within 45° of the kick direction *and* with a position score > 0 (plans
   whose predicted positions already miss the ball by more than the tolerance do not pull the
-  average), and the current ongoing pass always does, through its 0.2 hysteresis bonus. This
-  can change the candidate only while the kick is younger than 0.2 s.
+  average); the current ongoing pass's 0.2 hysteresis bonus does not count here (it would
+  let a misaligned current pass always pull the average). This can change the candidate only
+  while the kick is younger than 0.2 s.
 * The pass-line flag's "ball still needs > 0.1 s" is remaining distance / current ball speed,
   not the ball trajectory's time by distance: for a decelerating ball it is a little shorter
   (0.100 s against 0.106 s for 0.3 m at 3 m/s sliding, default ball), so the flag can come a
@@ -686,7 +687,7 @@ class PassTracker:
             self._considered = (self._kick_buffer, current, world.n_ours, considered, is_current)
         if not considered:
             return
-        fit = self._fit_scores(considered, world)
+        fit = raw_fit = self._fit_scores(considered, world)
         if current is not None:
             fit = np.where(is_current, fit + c.keep_current_pass_hyst, fit)
         fit = np.minimum(fit, 1.0)
@@ -695,11 +696,8 @@ class PassTracker:
             best = int(np.argmax(fit))
             accept = fit[best] > c.min_fit_score
         else:
-            aligned = [
-                p
-                for p, f in zip(considered, fit, strict=True)
-                if f > 0.0  # within the maximum angle change
-            ]
+            # within the maximum angle change: the fit without the current pass's bonus
+            aligned = [p for p, f in zip(considered, raw_fit, strict=True) if f > 0.0]
             avg = np.mean([p.target for p in aligned], axis=0) if aligned else np.zeros(2)
             dists = np.array(
                 [np.hypot(p.target[0] - avg[0], p.target[1] - avg[1]) for p in considered]

@@ -226,6 +226,35 @@ def test_early_candidate_is_the_plan_closest_to_the_average_of_the_aligned_targe
     assert len(done) == 1 and done[0].pass_ == b and done[0].outcome is PassOutcome.SUCCESS
 
 
+def test_the_current_pass_bonus_does_not_pull_the_early_average(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """Rule (step 5): the average target takes the plans within 45° of the kick; the current
+    ongoing pass's +0.2 hysteresis (step 4) is no alignment. The fit scores are scripted: in
+    the first kick frame only D is aligned (so D becomes the ongoing pass), in the next ones
+    A, B, C are and D is not (raw fit 0, 0.2 with its bonus). The mean of A, B, C is C's
+    target; were D's bonus counted as alignment the mean would be (2.84, 0.46), i.e. A.
+    Break tried: the aligned test on the fit with the bonus (A in the second frame)."""
+    a = flat_pass((3.0, 0.5), 3.0, receiver=1)
+    b = flat_pass((3.0, -0.5), 3.0, receiver=2)
+    c = flat_pass((3.0, 0.0), 3.0, receiver=3)
+    d_target = (3 * float(np.cos(np.deg2rad(38))), 3 * float(np.sin(np.deg2rad(38))))
+    d = flat_pass(d_target, 3.0, receiver=4)
+    scene = Scene([facing_origin(p.target) for p in (a, b, c, d)], shooter_orientation=0.175)
+    ball = kicked_ball(b.kick_vel[:2], stop_after=float(np.hypot(*b.target)))
+    calls: list[int] = []
+
+    def scripted(self: PassTracker, considered: list[Pass], world: WorldState) -> np.ndarray:
+        calls.append(1)
+        aligned = {d} if len(calls) == 1 else {a, b, c}
+        return np.array([0.6 if p in aligned else 0.0 for p in considered])
+
+    monkeypatch.setattr(PassTracker, "_fit_scores", scripted)
+    frames = run(scene, before_kick(a, b, c, d), ball, T_KICK + 2 * DT)
+    kicked = [f for f in frames if f.ongoing is not None]
+    assert [f.ongoing for f in kicked[:2]] == [d, c]
+
+
 @pytest.mark.parametrize(
     ("off_deg", "accepted_frames"),
     [
