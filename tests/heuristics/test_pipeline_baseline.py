@@ -1,9 +1,16 @@
-"""The pipeline against outputs stored before the model core was introduced (issue 11 §2).
+"""The pipeline against stored outputs (issue 11 §2).
 
-``data/pipeline_baseline.pkl.gz`` holds ``bench/pipeline_diff.py --save --worlds 3`` of commit
-8339880 (18 frames: 3 worlds of each benchmark set-up, two frames each, the second with the
-first as ``previous``). Pass sets, selections and rejection counts must be identical, scores
-and pass arrays within 1e-9 (``pipeline_diff.SCORE_TOLERANCE``).
+``data/pipeline_baseline.pkl.gz`` holds ``bench/pipeline_diff.py --save --worlds 3`` (18 frames:
+3 worlds of each benchmark set-up, two frames each, the second with the first as ``previous``).
+Pass sets, selections and rejection counts must be identical, scores and pass arrays within 1e-9
+(``pipeline_diff.SCORE_TOLERANCE``). History of the stored outputs:
+
+* commit 8339880, before the model core; the core (merge a30360e) reproduced it (identical pass
+  sets, selections, rejections on all 600 frames of ``--worlds 100``, scores within 3e-12);
+* re-saved at merge bbcdbbd for the intended rule changes of issue 13 (docs/decisions.md:
+  GOAL_KICK = chance from the target, opponents always block approach angles, 50° / 70°
+  redirect angles), which changed 1 of 18 pass sets, 3 of 18 selections and scores by up to 0.47
+  against the 8339880 outputs (each rule has its own crafted-world tests).
 """
 
 from __future__ import annotations
