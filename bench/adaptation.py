@@ -1,14 +1,27 @@
-"""Dynamic interception scoring on and off against two opponent profiles (issue 6 proof).
+"""Dynamic interception scoring on and off against strong and weak opponents (issues 6, 14 §3).
 
-The heuristic team (the TIGERs phase selector, ``info["heuristic_action"]``) plays ``--episodes``
-episodes per configuration on the same seeds, with the pass statistics persisting across episodes
-(``persist_statistics=True``), against every non-keeper opponent playing ``interceptor`` or
-``passive``, once with dynamic scoring and once without. It prints, per configuration, the pass
-success ratio (Wilson 95 % interval), goals per episode (t interval) and the final scoring-factor
-offset, and writes ``adaptation.json``, ``adaptation.png`` (success ratio and offset over passes
-played) and ``zones.png`` (origin zone x target zone success rates).
+The paper's claim (§3.3) in both directions: against opponents that intercept more than the
+30 % the target ratio allows, dynamic scoring should make the phase selector's passes safer
+(success up towards 70 %); against opponents that intercept nothing, riskier (success down
+towards 70 %, more goals or territory).
 
-Run: ``python bench/adaptation.py --episodes 150 --out docs/img``.
+For every opponent arm (``--opponents``: a preset of ``ssl_env.scenarios.OPPONENT_PRESETS``
+such as ``strong``, or a profile name such as ``passive`` that every non-keeper opponent
+plays) the heuristic team (the TIGERs phase selector, ``info["heuristic_action"]``) plays two
+envs side by side, one with dynamic scoring and one without, episode ``k`` of both on seed
+``SEED + k`` (paired seeds), the pass statistics persisting across the episodes of each env
+(``persist_statistics=True``, one long "game" per env). Episodes are played until both envs
+have tracked at least ``--min-passes`` passes (or ``--max-episodes``).
+
+Printed and written (``adaptation_<arm>.json`` after every ``--save-every`` episodes, so a run
+cut short still leaves its data; ``adaptation_<arm>.png``: success ratio of both envs and the
+dynamic env's global offset over passes played): per env the pass success ratio (Wilson 95 %
+interval), goals per episode (t interval) and the final offset; per arm the paired differences
+(dynamic − static) of the per-episode success ratio (paired bootstrap of the ratio of sums over
+episodes) and of goals per episode (paired t).
+
+Run: ``python bench/adaptation.py --scenario attack_4v3 --opponents strong passive
+--min-passes 300 --out docs/img/adaptation_4v3``.
 """
 
 from __future__ import annotations
@@ -27,36 +40,46 @@ import numpy as np
 
 import ssl_env
 from heuristics.rating.dynamic import DynamicInterceptionConfig, scoring_factor_offset
-from heuristics.zones import OffensiveZone
+from ssl_env.scenarios import OPPONENT_PRESETS
 from train.evaluate import env_overrides
-from train.stats import t_interval, wilson_interval
+from train.stats import paired_difference, paired_ratio_difference, t_interval, wilson_interval
 
 
-def run(
-    scenario: str,
-    profile: str,
-    dynamic: bool,
-    episodes: int,
-    seed: int,
-    opponent_speed: float = 1.0,
-) -> dict[str, Any]:
-    """Play the heuristic team; return per-pass series and totals."""
-    overrides = env_overrides(
+def arm_overrides(scenario: str, opponent: str, dynamic: bool, speed: float | None) -> Any:
+    """Env overrides for one env of an arm: ``opponent`` is a preset name or a profile name."""
+    extra: dict[str, Any] = {} if speed is None else {"opponent_speed": speed}
+    preset = opponent if opponent in OPPONENT_PRESETS else None
+    return env_overrides(
         scenario,
-        opponent_profile=profile,
+        opponent_profile=None if preset else opponent,
         dynamic_scoring=dynamic,
         persist_statistics=True,
-        extra={"opponent_speed": opponent_speed},
+        extra=extra,
+        opponent_preset=preset,
     )
-    env = ssl_env.parallel_env(scenario=scenario, **overrides)
-    cfg = DynamicInterceptionConfig()
-    ratio_series: list[float] = []
-    offset_series: list[float] = []
-    goals: list[float] = []
-    seen = 0
-    for k in range(episodes):
-        _, infos = env.reset(seed=seed + k)
+
+
+class _Run:
+    """One env of an arm and the series it records."""
+
+    def __init__(self, scenario: str, opponent: str, dynamic: bool, speed: float | None) -> None:
+        self.dynamic = dynamic
+        self.env = ssl_env.parallel_env(
+            scenario=scenario, **arm_overrides(scenario, opponent, dynamic, speed)
+        )
+        self.cfg = DynamicInterceptionConfig()
+        self.ratio_series: list[float] = []
+        self.offset_series: list[float] = []
+        self.goals: list[float] = []
+        self.passes: list[int] = []
+        self.successes: list[int] = []
+
+    def play(self, seed: int) -> None:
+        env = self.env
+        _, infos = env.reset(seed=seed)
+        before = (env.pass_statistics.n_passes, env.pass_statistics.n_successful)
         episode_goals = 0.0
+        seen = before[0]
         while env.agents:
             actions = {a: infos[a]["heuristic_action"] for a in env.agents}
             _, _, _, _, infos = env.step(actions)
@@ -66,139 +89,213 @@ def run(
             stats = env.pass_statistics
             while seen < stats.n_passes:
                 seen += 1
-                ratio_series.append(stats.n_successful / stats.n_passes)
-                offset_series.append(
-                    scoring_factor_offset(stats.n_passes, stats.n_successful, cfg)
-                    if dynamic
+                self.ratio_series.append(stats.n_successful / stats.n_passes)
+                self.offset_series.append(
+                    scoring_factor_offset(stats.n_passes, stats.n_successful, self.cfg)
+                    if self.dynamic
                     else 0.0
                 )
-        goals.append(episode_goals)
-    stats = env.pass_statistics
-    env.close()
-    return {
-        "scenario": scenario,
-        "profile": profile,
-        "dynamic_scoring": dynamic,
-        "episodes": episodes,
-        "seed": seed,
-        "n_passes": stats.n_passes,
-        "n_successful": stats.n_successful,
-        "ratio_series": ratio_series,
-        "offset_series": offset_series,
-        "goals": goals,
-        "zone_total": stats.zone_total.tolist(),
-        "zone_successful": stats.zone_successful.tolist(),
-        "outcomes": dict(stats.outcomes),
-    }
+        stats = env.pass_statistics
+        self.goals.append(episode_goals)
+        self.passes.append(stats.n_passes - before[0])
+        self.successes.append(stats.n_successful - before[1])
+
+    def result(self) -> dict[str, Any]:
+        stats = self.env.pass_statistics
+        return {
+            "dynamic_scoring": self.dynamic,
+            "episodes": len(self.goals),
+            "n_passes": stats.n_passes,
+            "n_successful": stats.n_successful,
+            "ratio_series": self.ratio_series,
+            "offset_series": self.offset_series,
+            "goals": self.goals,
+            "passes_per_episode": self.passes,
+            "successes_per_episode": self.successes,
+            "zone_total": stats.zone_total.tolist(),
+            "zone_successful": stats.zone_successful.tolist(),
+            "outcomes": dict(stats.outcomes),
+        }
 
 
-def summarise(result: dict[str, Any]) -> dict[str, Any]:
+def summarise(run: dict[str, Any]) -> dict[str, Any]:
     """Success ratio with its Wilson interval, goals per episode with a t interval."""
-    w = wilson_interval(result["n_successful"], result["n_passes"])
-    t = t_interval(np.array(result["goals"], dtype=float))
-    lo, hi = w.ci_low, w.ci_high
-    g = (t.mean, t.ci_low, t.ci_high)
+    w = wilson_interval(run["n_successful"], run["n_passes"])
+    t = t_interval(np.array(run["goals"], dtype=float))
     return {
-        "profile": result["profile"],
-        "dynamic_scoring": result["dynamic_scoring"],
-        "passes": result["n_passes"],
-        "success_ratio": result["n_successful"] / max(result["n_passes"], 1),
-        "success_ci": (lo, hi),
-        "goals_per_episode": g,
-        "final_offset": result["offset_series"][-1] if result["offset_series"] else 0.0,
+        "dynamic_scoring": run["dynamic_scoring"],
+        "episodes": run["episodes"],
+        "passes": run["n_passes"],
+        "success_ratio": run["n_successful"] / max(run["n_passes"], 1),
+        "success_ci": (w.ci_low, w.ci_high),
+        "goals_per_episode": (t.mean, t.ci_low, t.ci_high),
+        "final_offset": run["offset_series"][-1] if run["offset_series"] else 0.0,
     }
 
 
-def plot(results: list[dict[str, Any]], out: Path) -> None:
-    """Success ratio and offset over passes played; zone heat maps."""
+def compare(dyn: dict[str, Any], static: dict[str, Any], seed: int = 0) -> dict[str, Any]:
+    """Paired (same seeds) differences dynamic − static: success ratio and goals per episode."""
+    n = min(len(dyn["goals"]), len(static["goals"]))
+    success = paired_ratio_difference(
+        np.array(dyn["successes_per_episode"][:n], dtype=float),
+        np.array(dyn["passes_per_episode"][:n], dtype=float),
+        np.array(static["successes_per_episode"][:n], dtype=float),
+        np.array(static["passes_per_episode"][:n], dtype=float),
+        np.random.default_rng(seed),
+        metric="pass_success_ratio",
+        a="dynamic",
+        b="static",
+    )
+    goals = paired_difference(
+        np.array(dyn["goals"][:n], dtype=float),
+        np.array(static["goals"][:n], dtype=float),
+        metric="goals_per_episode",
+        a="dynamic",
+        b="static",
+    )
+    return {
+        "episodes": n,
+        "success_difference": (
+            success.difference.mean,
+            success.difference.ci_low,
+            success.difference.ci_high,
+        ),
+        "success_verdict": success.verdict,
+        "goals_difference": (
+            goals.difference.mean,
+            goals.difference.ci_low,
+            goals.difference.ci_high,
+        ),
+        "goals_verdict": goals.verdict,
+    }
+
+
+def plot(arm: dict[str, Any], out: Path) -> Path:
+    """Success ratio (both envs) and the dynamic env's global offset over passes played."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     fig, axes = plt.subplots(1, 2, figsize=(12, 4.2))
-    for r in results:
-        style = "-" if r["dynamic_scoring"] else "--"
-        label = f"{r['profile']}, dynamic {'on' if r['dynamic_scoring'] else 'off'}"
+    for r in arm["runs"]:
+        on = r["dynamic_scoring"]
+        label = f"dynamic scoring {'on' if on else 'off'} ({r['n_passes']} passes)"
         x = np.arange(1, len(r["ratio_series"]) + 1)
-        axes[0].plot(x, r["ratio_series"], style, label=label)
-        if r["dynamic_scoring"]:
-            axes[1].plot(x, r["offset_series"], style, label=label)
+        axes[0].plot(x, r["ratio_series"], "-" if on else "--", label=label)
+        if on:
+            axes[1].plot(x, r["offset_series"], "-", label=label)
     axes[0].axhline(0.7, color="grey", lw=0.8)
     axes[0].set(xlabel="passes played", ylabel="success ratio (cumulative)", ylim=(0, 1))
-    axes[0].set_title("pass success ratio (target 0.7, grey)")
+    axes[0].set_title(f"{arm['scenario']} vs {arm['opponent']}: pass success (target 0.7, grey)")
     axes[0].legend(fontsize=8)
+    axes[1].axhline(0.0, color="grey", lw=0.8)
     axes[1].set(xlabel="passes played", ylabel="scoring-factor offset", ylim=(-0.32, 0.32))
-    axes[1].set_title("dynamic interception offset (spec §9.4)")
+    axes[1].set_title("global interception offset (spec §9.4)")
     axes[1].legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(out / "adaptation.png", dpi=110)
+    path = out / f"adaptation_{arm['opponent']}.png"
+    fig.savefig(path, dpi=110)
     plt.close(fig)
+    return path
 
-    dyn = [r for r in results if r["dynamic_scoring"]]
-    fig, axes = plt.subplots(1, len(dyn), figsize=(6.5 * len(dyn), 5.5), squeeze=False)
-    names = [z.name.lower().replace("_", " ") for z in OffensiveZone]
-    for ax, r in zip(axes[0], dyn, strict=True):
-        total = np.array(r["zone_total"], dtype=float)
-        succ = np.array(r["zone_successful"], dtype=float)
-        rate = np.where(total > 0, succ / np.maximum(total, 1), np.nan)
-        im = ax.imshow(rate, vmin=0, vmax=1, cmap="RdYlGn")
-        for i in range(total.shape[0]):
-            for j in range(total.shape[1]):
-                if total[i, j] > 0:
-                    ax.text(
-                        j,
-                        i,
-                        f"{int(succ[i, j])}/{int(total[i, j])}",
-                        ha="center",
-                        va="center",
-                        fontsize=6,
-                    )
-        ax.set_xticks(range(len(names)), names, rotation=70, fontsize=7)
-        ax.set_yticks(range(len(names)), names, fontsize=7)
-        ax.set(xlabel="target zone", ylabel="origin zone")
-        ax.set_title(f"pass success by zone pair vs {r['profile']} ({r['n_passes']} passes)")
-        fig.colorbar(im, ax=ax, fraction=0.046)
-    fig.tight_layout()
-    fig.savefig(out / "zones.png", dpi=110)
-    plt.close(fig)
+
+def run_arm(
+    scenario: str,
+    opponent: str,
+    seed: int,
+    min_passes: int,
+    max_episodes: int,
+    out: Path,
+    save_every: int = 25,
+    speed: float | None = None,
+) -> dict[str, Any]:
+    """Play the dynamic and the static env of one arm on paired seeds; write JSON and PNG."""
+    runs = [_Run(scenario, opponent, d, speed) for d in (True, False)]
+    arm: dict[str, Any] = {"scenario": scenario, "opponent": opponent, "seed": seed}
+    if speed is not None:
+        arm["opponent_speed"] = speed
+    path = out / f"adaptation_{opponent}.json"
+    k = 0
+    while k < max_episodes and min(r.env.pass_statistics.n_passes for r in runs) < min_passes:
+        for r in runs:
+            r.play(seed + k)
+        k += 1
+        if k % save_every == 0:
+            arm["runs"] = [r.result() for r in runs]
+            path.write_text(json.dumps(arm))
+            n = [r.env.pass_statistics.n_passes for r in runs]
+            print(f"{opponent}: {k} episodes, passes (dynamic, static) = {n}", flush=True)
+    arm["runs"] = [r.result() for r in runs]
+    for r in runs:
+        r.env.close()
+    arm["summary"] = [summarise(r) for r in arm["runs"]]
+    arm["comparison"] = compare(arm["runs"][0], arm["runs"][1])
+    path.write_text(json.dumps(arm))
+    plot(arm, out)
+    return arm
+
+
+def report(arm: dict[str, Any]) -> None:
+    """Print one arm's summary lines."""
+    for s in arm["summary"]:
+        lo, hi = s["success_ci"]
+        g = s["goals_per_episode"]
+        print(
+            f"{arm['opponent']:12s} dynamic {'on ' if s['dynamic_scoring'] else 'off'}: "
+            f"{s['episodes']} episodes, {s['passes']:5d} passes, success {s['success_ratio']:.3f} "
+            f"[{lo:.3f}, {hi:.3f}], goals/episode {g[0]:.3f} [{g[1]:.3f}, {g[2]:.3f}], "
+            f"final offset {s['final_offset']:+.3f}",
+            flush=True,
+        )
+    c = arm["comparison"]
+    sd, gd = c["success_difference"], c["goals_difference"]
+    print(
+        f"{arm['opponent']:12s} dynamic - static ({c['episodes']} paired episodes): success "
+        f"{sd[0]:+.3f} [{sd[1]:+.3f}, {sd[2]:+.3f}] ({c['success_verdict']}), goals/episode "
+        f"{gd[0]:+.3f} [{gd[1]:+.3f}, {gd[2]:+.3f}] ({c['goals_verdict']})",
+        flush=True,
+    )
 
 
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--scenario", default="keepaway_3v2")
-    parser.add_argument("--profiles", nargs="+", default=["interceptor", "passive"])
-    parser.add_argument("--episodes", type=int, default=40)
+    parser.add_argument("--scenario", default="attack_4v3")
+    parser.add_argument(
+        "--opponents",
+        nargs="+",
+        default=["strong", "passive"],
+        help="arms: opponent presets (e.g. strong) or profiles every non-keeper plays",
+    )
+    parser.add_argument("--min-passes", type=int, default=300)
+    parser.add_argument("--max-episodes", type=int, default=5000)
     parser.add_argument("--seed", type=int, default=7000)
+    parser.add_argument("--save-every", type=int, default=25)
     parser.add_argument("--out", default="out/adaptation")
     parser.add_argument(
         "--opponent-speed",
         type=float,
-        default=1.0,
-        help="scale of the opponents' speed and acceleration limits (stronger interceptors > 1)",
+        default=None,
+        help="scale of the opponents' speed and acceleration limits (default: the arm's own)",
     )
     args = parser.parse_args(argv)
-    if args.episodes < 1:
-        parser.error("--episodes must be >= 1")
+    if args.min_passes < 1 or args.max_episodes < 1 or args.save_every < 1:
+        parser.error("--min-passes, --max-episodes and --save-every must be >= 1")
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    results = []
-    for profile in args.profiles:
-        for dynamic in (True, False):
-            r = run(args.scenario, profile, dynamic, args.episodes, args.seed, args.opponent_speed)
-            results.append(r)
-            s = summarise(r)
-            lo, hi = s["success_ci"]
-            g = s["goals_per_episode"]
-            print(
-                f"{profile:12s} dynamic {'on ' if dynamic else 'off'}: {s['passes']:5d} passes, "
-                f"success {s['success_ratio']:.3f} [{lo:.3f}, {hi:.3f}], goals/episode "
-                f"{g[0]:.3f} [{g[1]:.3f}, {g[2]:.3f}], final offset {s['final_offset']:+.3f}",
-                flush=True,
-            )
-    (out / "adaptation.json").write_text(json.dumps(results))
-    plot(results, out)
-    print(f"wrote {out / 'adaptation.json'}, {out / 'adaptation.png'}, {out / 'zones.png'}")
+    for opponent in args.opponents:
+        arm = run_arm(
+            args.scenario,
+            opponent,
+            args.seed,
+            args.min_passes,
+            args.max_episodes,
+            out,
+            args.save_every,
+            args.opponent_speed,
+        )
+        report(arm)
+    print(f"wrote {out}/adaptation_<arm>.json and .png")
 
 
 if __name__ == "__main__":

@@ -15,6 +15,12 @@ robot's command. Profiles:
   (``zone_distances``); intercepts a rolling ball passing close by.
 * ``keeper``: on an arc in front of its goal between ball and goal centre; blocks the ball's
   path when it rolls towards the goal; clears a slow ball in its own penalty area.
+* ``anticipating`` (issue 14): reads the observed ball carrier (position, orientation, the ball
+  at its dribbler) and stands in the most likely pass lanes before the kick: the lanes to the
+  receivers the carrier faces within ``anticipation_cone``, most aligned first (one defender per
+  lane, nearest first; spare defenders cut the other lanes by alignment); after the kick it goes
+  for the ball at its earliest reachable interception point. It sees only the observed world and
+  moves within the same robot limits as every opponent (``opponent_speed`` scales them).
 
 Whoever has the ball shoots at the goal when within 5 m, else chips it forward (the keeper
 chips it to a side of the halfway line). At the team's own restart the nearest field player
@@ -45,7 +51,7 @@ from ssl_env.skills import SkillConfig
 
 FloatArray = NDArray[np.float64]
 
-PROFILES: tuple[str, ...] = ("interceptor", "passive", "marker", "zone", "keeper")
+PROFILES: tuple[str, ...] = ("interceptor", "passive", "marker", "zone", "keeper", "anticipating")
 """Names of the scripted profiles."""
 
 
@@ -64,6 +70,11 @@ class OpponentConfig:
         restart_distance: distance kept from the ball during the other team's restarts [m].
         shot_speed: kick speed of a shot at the goal by a ball-carrying opponent [m/s].
         clear_speed: chip speed of a clearance (keeper, or far from the goal) [m/s].
+        anticipation_cone: half-angle around the carrier's orientation within which a receiver
+            counts as a likely target (``anticipating``) [rad].
+        lane_passer_distance: an ``anticipating`` defender cuts a lane at least this far from
+            the carrier (at most half the lane) [m].
+        lane_receiver_distance: ... and at least this far before the receiver [m].
         skills: skill parameters.
     """
 
@@ -77,6 +88,9 @@ class OpponentConfig:
     restart_distance: float = 0.6
     shot_speed: float = 6.0
     clear_speed: float = 4.5
+    anticipation_cone: float = math.pi / 4
+    lane_passer_distance: float = 0.6
+    lane_receiver_distance: float = 0.4
     skills: SkillConfig = field(default_factory=SkillConfig)
 
     def __post_init__(self) -> None:
@@ -90,12 +104,19 @@ class OpponentConfig:
             "restart_distance",
             "shot_speed",
             "clear_speed",
+            "lane_passer_distance",
+            "lane_receiver_distance",
         ):
             value = getattr(self, key)
             if not np.isfinite(value) or value < 0:
                 raise ValueError(f"OpponentConfig.{key} must be >= 0 and finite, got {value!r}")
         if not self.zone_distances or min(self.zone_distances) <= 0:
             raise ValueError("OpponentConfig.zone_distances must be positive distances [m]")
+        if not 0.0 < self.anticipation_cone <= math.pi:
+            raise ValueError(
+                f"OpponentConfig.anticipation_cone must be in (0, pi] [rad], "
+                f"got {self.anticipation_cone!r}"
+            )
 
 
 @dataclass(frozen=True)
@@ -110,6 +131,9 @@ class TeamContext:
         carrier: index of the other team's robot that has the ball at its dribbler, or None.
         ball_speed: ``world.ball_speed`` of the frame [m/s] (computed once for all profiles),
             or ``None`` to compute it from the world.
+        lanes: ``anticipating`` robot → the (2,) point [m] where it cuts its pass lane this
+            frame (:func:`lane_cuts` for the whole team); a robot missing here computes its
+            own (as if it were the team's only anticipating defender).
     """
 
     config: OpponentConfig
@@ -118,6 +142,7 @@ class TeamContext:
     home: FloatArray
     carrier: int | None
     ball_speed: float | None = None
+    lanes: Mapping[int, FloatArray] = field(default_factory=dict)
 
 
 class Profile(Protocol):
@@ -181,6 +206,75 @@ def other_carrier(world: WorldState, tolerance: float = 0.05) -> int | None:
     d = np.hypot(gap[:, 0], gap[:, 1])
     i = int(np.argmin(d))
     return i if d[i] < tolerance else None
+
+
+def _wrap(angle: float) -> float:
+    return (angle + math.pi) % (2 * math.pi) - math.pi
+
+
+def likely_lanes(
+    world: WorldState, carrier: int, config: OpponentConfig
+) -> list[tuple[int, float]]:
+    """The other team's receivers in the order a defender should cut their lanes.
+
+    Returns ``(receiver, weight)`` pairs, most likely first: receivers within
+    ``anticipation_cone`` of the carrier's observed orientation get weight
+    ``(cos d - cos cone) / (1 - cos cone)`` in (0, 1] (d: angle between the carrier's heading and
+    the direction to the receiver), the others weight 0 and come after them by ``cos d``. The
+    carrier and the other team's keeper are no receivers.
+    """
+    ori = world.their_orientation
+    assert ori is not None
+    pos = world.their_pos
+    heading = float(ori[carrier])
+    cos_cone = math.cos(config.anticipation_cone)
+    ranked: list[tuple[float, float, int]] = []
+    for j in range(world.n_theirs):
+        if j == carrier or j == world.their_keeper:
+            continue
+        rel = pos[j] - pos[carrier]
+        c = math.cos(_wrap(_angle(rel) - heading))
+        weight = (c - cos_cone) / (1.0 - cos_cone) if c >= cos_cone and cos_cone < 1.0 else 0.0
+        ranked.append((-weight, -c, j))
+    ranked.sort()
+    return [(j, -w) for w, _, j in ranked]
+
+
+def _cut_point(
+    world: WorldState, robot: int, carrier: int, receiver: int, cfg: OpponentConfig
+) -> FloatArray:
+    """The point of the lane carrier → receiver nearest to ``robot``, kept
+    ``lane_passer_distance`` from the carrier and ``lane_receiver_distance`` from the receiver
+    (the lane's middle when it is too short for both)."""
+    start, end = world.their_pos[carrier], world.their_pos[receiver]
+    lane = end - start
+    length = float(np.hypot(lane[0], lane[1]))
+    if length < 1e-9:
+        return start.copy()
+    u = lane / length
+    lo = min(cfg.lane_passer_distance, length / 2)
+    hi = max(length - cfg.lane_receiver_distance, lo)
+    along = float((world.our_pos[robot] - start) @ u)
+    result: FloatArray = start + u * min(max(along, lo), hi)
+    return result
+
+
+def lane_cuts(
+    world: WorldState, carrier: int, robots: Sequence[int], config: OpponentConfig
+) -> dict[int, FloatArray]:
+    """Where each of ``robots`` cuts a pass lane of the carrier: the lanes of
+    :func:`likely_lanes` in order, each to the nearest free robot (distance to its cut point;
+    ties to the lower index). Robots beyond the number of receivers get no lane."""
+    free = list(robots)
+    out: dict[int, FloatArray] = {}
+    for receiver, _ in likely_lanes(world, carrier, config):
+        if not free:
+            break
+        points = [_cut_point(world, r, carrier, receiver, config) for r in free]
+        d = [float(np.hypot(*(p - world.our_pos[r]))) for p, r in zip(points, free, strict=True)]
+        k = int(np.argmin(d))
+        out[free.pop(k)] = points[k]
+    return out
 
 
 def _with_ball(world: WorldState, robot: int, ctx: TeamContext, keeper: bool) -> RobotCommand:
@@ -303,12 +397,33 @@ def keeper(
     return skills.move_to(world, robot, (sx, sy), math.atan2(by - sy, bx - sx), config=cfg.skills)
 
 
+def anticipating(
+    world: WorldState, robot: int, ctx: TeamContext, rng: np.random.Generator
+) -> RobotCommand:
+    """Before the kick, cuts the carrier's most likely pass lane (``ctx.lanes``, else
+    :func:`lane_cuts` for this robot alone) facing the ball; without a lane left for it, presses
+    the carrier like ``interceptor``. After the kick, and for a loose ball, goes for the ball at
+    its earliest reachable interception point."""
+    carrier = ctx.carrier
+    if carrier is None or _rolling(world, ctx):
+        return skills.intercept_ball(world, robot, config=ctx.config.skills)
+    spot = ctx.lanes.get(robot)
+    if spot is None:
+        spot = lane_cuts(world, carrier, (robot,), ctx.config).get(robot)
+    if spot is None:
+        return interceptor(world, robot, ctx, rng)
+    return skills.move_to(
+        world, robot, spot, _angle(world.ball_pos - spot), config=ctx.config.skills
+    )
+
+
 PROFILE_FUNCTIONS: Mapping[str, Profile] = {
     "interceptor": interceptor,
     "passive": passive,
     "marker": marker,
     "zone": zone,
     "keeper": keeper,
+    "anticipating": anticipating,
 }
 """Profile name → behaviour."""
 
@@ -351,6 +466,7 @@ class OpponentTeam:
         self._roles = tuple(names)
         self._marker_rows = [i for i, r in enumerate(names) if r == "marker"]
         self._zone_rows = [i for i, r in enumerate(names) if r in ("zone", "marker")]
+        self._anticipating_rows = [i for i, r in enumerate(names) if r == "anticipating"]
         self.config = OpponentConfig() if config is None else config
         self.keeper = keeper
         self._home: FloatArray | None = None
@@ -408,6 +524,11 @@ class OpponentTeam:
             home=self._home,
             carrier=carrier,
             ball_speed=world.ball_speed,
+            lanes=(
+                lane_cuts(world, carrier, self._anticipating_rows, self.config)
+                if carrier is not None and self._anticipating_rows
+                else {}
+            ),
         )
         restart = world.game_state
         kicker = self._restart_kicker(world) if restart.is_our_restart else None
@@ -487,8 +608,11 @@ __all__ = [
     "OpponentTeam",
     "Profile",
     "TeamContext",
+    "anticipating",
     "interceptor",
     "keeper",
+    "lane_cuts",
+    "likely_lanes",
     "marker",
     "other_carrier",
     "passive",

@@ -29,7 +29,7 @@ Region = tuple[float, float, float, float]
 DecisionMode = Literal["event", "fixed"]
 StartKind = Literal["attack", "keepaway", "free_kick", "kickoff"]
 
-OPPONENT_PROFILES = ("interceptor", "passive", "marker", "zone", "keeper")
+OPPONENT_PROFILES = ("interceptor", "passive", "marker", "zone", "keeper", "anticipating")
 """Scripted opponent profiles an opponent slot may draw from (see :mod:`ssl_env.opponents`)."""
 
 DECISION_MODES = ("event", "fixed")
@@ -54,7 +54,40 @@ OPPONENT_MARKER_MODES = ("reacting", "none", "all")
 REACTING_PROFILES = frozenset({"interceptor", "marker", "zone"})
 """Scripted profiles that re-plan every frame from the ball and our robots, so they also move
 during the preparation time before our kick (a passive opponent and the keeper on its arc do
-not chase our receivers)."""
+not chase our receivers). ``anticipating`` (issue 14) re-plans too but is left out on purpose:
+it is a lane cutter, not a man marker, so the rater's marker model does not describe it, and
+an opponent the pipeline under-rates is the case dynamic scoring exists for (``opponent_markers
+="all"`` models it as a marker; measured in docs/results.md §3)."""
+
+# --- opponent presets (issue 14 §2) ----------------------------------------------------------
+OPPONENT_PRESETS: Mapping[str, Mapping[str, Any]] = types.MappingProxyType(
+    {
+        # every field player cuts the carrier's likely pass lanes, same robot limits as ours
+        "strong": types.MappingProxyType(
+            {"opponent_profile": "anticipating", "opponent_speed": 1.0}
+        ),
+    }
+)
+"""``opponent_preset=NAME`` → the overrides it stands for (explicit overrides win). ``strong``:
+the static phase selector completes fewer than 70 % of its passes on ``attack_4v3`` against it
+(docs/results.md §3)."""
+
+
+def _apply_opponent_preset(overrides: dict[str, Any]) -> None:
+    """Replace ``overrides["opponent_preset"]`` by the overrides it stands for (in place)."""
+    name = overrides.pop("opponent_preset", None)
+    if name is None:
+        return
+    if not isinstance(name, str) or name not in OPPONENT_PRESETS:
+        raise ValueError(f"opponent_preset must be one of {sorted(OPPONENT_PRESETS)}, got {name!r}")
+    explicit_pools = "opponents" in overrides or "opponent_profile" in overrides
+    for key, value in OPPONENT_PRESETS[name].items():
+        if key == "opponent_profile" and explicit_pools:
+            continue
+        overrides.setdefault(key, value)
+
+
+# ----------------------------------------------------------------------------------------------
 
 MAX_OBS_NOISE_POSITION = 0.5
 """Largest accepted ``obs_noise_position`` [m] (SSL vision errs by millimetres to centimetres)."""
@@ -545,7 +578,9 @@ def make_config(
     """The preset ``scenario`` (a name in :data:`SCENARIOS` or a config) with ``overrides``.
 
     Besides the :class:`ScenarioConfig` fields, ``opponent_profile=NAME`` makes every opponent
-    but the keeper play profile ``NAME`` (``interceptor``, ``passive``, ``marker``, ``zone``).
+    but the keeper play profile ``NAME`` (``interceptor``, ``passive``, ``marker``, ``zone``,
+    ``anticipating``), and ``opponent_preset=NAME`` applies the overrides of
+    :data:`OPPONENT_PRESETS` (overrides given explicitly win over the preset's).
 
     Raises:
         ValueError: unknown scenario name or override key (the message lists the accepted ones),
@@ -559,6 +594,7 @@ def make_config(
         raise ValueError(f"unknown scenario {scenario!r}; accepted: {sorted(SCENARIOS)}")
     if not overrides:
         return base
+    _apply_opponent_preset(overrides)
     profile = overrides.pop("opponent_profile", None)
     if profile is not None:
         # every opponent except the keeper plays this profile (the scenario's role mix otherwise)

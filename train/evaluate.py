@@ -289,8 +289,12 @@ def env_overrides(
     dynamic_scoring: bool = True,
     persist_statistics: bool = False,
     extra: Mapping[str, Any] | None = None,
+    opponent_preset: str | None = None,
 ) -> dict[str, Any]:
     """Env overrides for the evaluation options.
+
+    ``opponent_preset``: the scenario override ``opponent_preset`` (e.g. ``"strong"``, see
+    ``ssl_env.scenarios.OPPONENT_PRESETS``); ``opponent_profile`` wins over its profile.
 
     ``opponent_profile``: every opponent that is not the keeper plays this profile (``opponents``
     override). ``dynamic_scoring=False`` / ``persist_statistics=True`` are passed as the env
@@ -299,6 +303,15 @@ def env_overrides(
     rejects it with a ``ValueError`` naming it).
     """
     out: dict[str, Any] = dict(extra or {})
+    if opponent_preset is not None:
+        from ssl_env.scenarios import OPPONENT_PRESETS
+
+        if opponent_preset not in OPPONENT_PRESETS:
+            raise ValueError(
+                f"--opponent-preset must be one of {sorted(OPPONENT_PRESETS)}, "
+                f"got {opponent_preset!r}"
+            )
+        out["opponent_preset"] = opponent_preset
     if opponent_profile is not None:
         from ssl_env.scenarios import OPPONENT_PROFILES, make_config
 
@@ -459,7 +472,11 @@ class Args:
     sample: bool = False
     """learned agents sample from their policy instead of acting greedily"""
     opponent_profile: str | None = None
-    """make every non-keeper opponent play this profile (interceptor, passive, marker, zone)"""
+    """make every non-keeper opponent play this profile (interceptor, passive, marker, zone,
+    anticipating)"""
+    opponent_preset: str | None = None
+    """opponent preset (scenario override opponent_preset): 'strong' = every non-keeper
+    anticipating; --opponent-profile wins over its profile"""
     dynamic_scoring: bool = True
     """the pipeline's dynamic success-ratio scoring (--no-dynamic-scoring turns it off)"""
     persist_statistics: bool = False
@@ -508,6 +525,7 @@ class Args:
                 self.dynamic_scoring,
                 self.persist_statistics,
                 parse_overrides(self.env_override),
+                self.opponent_preset,
             ),
         )
 
@@ -520,6 +538,7 @@ def evaluate(args: Args) -> dict[str, Any]:
         args.dynamic_scoring,
         args.persist_statistics,
         parse_overrides(args.env_override),
+        args.opponent_preset,
     )
     probe = make_env(args.scenario, args.env, **overrides)
     seeds = [args.seed + k for k in range(args.episodes)]
