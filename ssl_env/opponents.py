@@ -132,8 +132,9 @@ class TeamContext:
         ball_speed: ``world.ball_speed`` of the frame [m/s] (computed once for all profiles),
             or ``None`` to compute it from the world.
         lanes: ``anticipating`` robot → the (2,) point [m] where it cuts its pass lane this
-            frame (:func:`lane_cuts` for the whole team); a robot missing here computes its
-            own (as if it were the team's only anticipating defender).
+            frame (:func:`lane_cuts` for the whole team; a robot missing has no lane left), or
+            ``None`` (not computed: each robot computes its own as if it were the team's only
+            anticipating defender).
     """
 
     config: OpponentConfig
@@ -142,7 +143,7 @@ class TeamContext:
     home: FloatArray
     carrier: int | None
     ball_speed: float | None = None
-    lanes: Mapping[int, FloatArray] = field(default_factory=dict)
+    lanes: Mapping[int, FloatArray] | None = None
 
 
 class Profile(Protocol):
@@ -407,9 +408,8 @@ def anticipating(
     carrier = ctx.carrier
     if carrier is None or _rolling(world, ctx):
         return skills.intercept_ball(world, robot, config=ctx.config.skills)
-    spot = ctx.lanes.get(robot)
-    if spot is None:
-        spot = lane_cuts(world, carrier, (robot,), ctx.config).get(robot)
+    lanes = lane_cuts(world, carrier, (robot,), ctx.config) if ctx.lanes is None else ctx.lanes
+    spot = lanes.get(robot)
     if spot is None:
         return interceptor(world, robot, ctx, rng)
     return skills.move_to(
@@ -527,7 +527,7 @@ class OpponentTeam:
             lanes=(
                 lane_cuts(world, carrier, self._anticipating_rows, self.config)
                 if carrier is not None and self._anticipating_rows
-                else {}
+                else None
             ),
         )
         restart = world.game_state
