@@ -209,9 +209,13 @@ def run_arm(
     out: Path,
     save_every: int = 25,
     speed: float | None = None,
+    dynamic: tuple[bool, ...] = (True, False),
 ) -> dict[str, Any]:
-    """Play the dynamic and the static env of one arm on paired seeds; write JSON and PNG."""
-    runs = [_Run(scenario, opponent, d, speed) for d in (True, False)]
+    """Play the dynamic and the static env of one arm on paired seeds (or only those of
+    ``dynamic``); write JSON and PNG."""
+    if not dynamic:
+        raise ValueError("dynamic must name at least one of True (on) and False (off)")
+    runs = [_Run(scenario, opponent, d, speed) for d in dynamic]
     arm: dict[str, Any] = {"scenario": scenario, "opponent": opponent, "seed": seed}
     if speed is not None:
         arm["opponent_speed"] = speed
@@ -224,13 +228,14 @@ def run_arm(
         if k % save_every == 0:
             arm["runs"] = [r.result() for r in runs]
             path.write_text(json.dumps(arm))
-            n = [r.env.pass_statistics.n_passes for r in runs]
-            print(f"{opponent}: {k} episodes, passes (dynamic, static) = {n}", flush=True)
+            n = {r.dynamic: r.env.pass_statistics.n_passes for r in runs}
+            print(f"{opponent}: {k} episodes, passes (dynamic on: count) {n}", flush=True)
     arm["runs"] = [r.result() for r in runs]
     for r in runs:
         r.env.close()
     arm["summary"] = [summarise(r) for r in arm["runs"]]
-    arm["comparison"] = compare(arm["runs"][0], arm["runs"][1])
+    if len(runs) == 2:
+        arm["comparison"] = compare(arm["runs"][0], arm["runs"][1])
     path.write_text(json.dumps(arm))
     plot(arm, out)
     return arm
@@ -248,6 +253,8 @@ def report(arm: dict[str, Any]) -> None:
             f"final offset {s['final_offset']:+.3f}",
             flush=True,
         )
+    if "comparison" not in arm:
+        return
     c = arm["comparison"]
     sd, gd = c["success_difference"], c["goals_difference"]
     print(
@@ -268,6 +275,13 @@ def main(argv: list[str] | None = None) -> None:
         help="arms: opponent presets (e.g. strong) or profiles every non-keeper plays",
     )
     parser.add_argument("--min-passes", type=int, default=300)
+    parser.add_argument(
+        "--dynamic",
+        nargs="+",
+        choices=("on", "off"),
+        default=["on", "off"],
+        help="which envs an arm plays: dynamic scoring on, off or both (paired)",
+    )
     parser.add_argument("--max-episodes", type=int, default=5000)
     parser.add_argument("--seed", type=int, default=7000)
     parser.add_argument("--save-every", type=int, default=25)
@@ -293,6 +307,7 @@ def main(argv: list[str] | None = None) -> None:
             out,
             args.save_every,
             args.opponent_speed,
+            tuple(d == "on" for d in dict.fromkeys(args.dynamic)),
         )
         report(arm)
     print(f"wrote {out}/adaptation_<arm>.json and .png")
