@@ -200,6 +200,8 @@ Version history
   zone opponents are man-to-man markers for the interception rating (before: nobody). On
   pass_3v2 the heuristic's passes lost 0.13 of their interception score between decision and
   kick; with the markers they do not (``bench/pass_failures.py``).
+* v0 (opponents, issue 14): opponent profile ``anticipating`` and override
+  ``opponent_preset="strong"`` (new options; default episodes unchanged, bit for bit).
 """
 
 from __future__ import annotations

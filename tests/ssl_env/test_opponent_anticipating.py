@@ -8,6 +8,7 @@ for the command it gives, and in the simulator (field frame: blue attacks +x, ye
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -266,3 +267,32 @@ def test_static_selector_completes_fewer_than_70_percent_against_strong() -> Non
     w = wilson_interval(stats.n_successful, stats.n_passes)
     assert stats.n_passes >= 40
     assert w.ci_high < 0.75, (stats.n_successful, stats.n_passes)
+
+
+def test_adaptation_bench_arms_and_paired_comparison(tmp_path: Path) -> None:
+    """bench/adaptation.py: a preset arm and a profile arm get the right overrides; one short
+    paired arm writes its JSON and picture and compares dynamic with static."""
+    import sys
+
+    sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "bench"))
+    import adaptation
+
+    strong = adaptation.arm_overrides("attack_4v3", "strong", False, None)
+    assert strong == {
+        "opponent_preset": "strong",
+        "dynamic_scoring": False,
+        "persist_statistics": True,
+    }
+    passive = adaptation.arm_overrides("pass_3v2", "passive", True, 1.2)
+    assert passive["opponents"] == (("keeper",), ("passive",))
+    assert passive["opponent_speed"] == 1.2 and "dynamic_scoring" not in passive
+    arm = adaptation.run_arm("pass_3v2", "passive", 5, 1, 2, tmp_path, save_every=1)
+    assert (tmp_path / "adaptation_passive.json").is_file()
+    assert (tmp_path / "adaptation_passive.png").is_file()
+    on, off = arm["runs"]
+    assert on["dynamic_scoring"] and not off["dynamic_scoring"]
+    assert on["episodes"] == off["episodes"] >= 1
+    assert sum(off["passes_per_episode"]) == off["n_passes"] == len(off["ratio_series"])
+    assert arm["comparison"]["episodes"] == on["episodes"]
+    with pytest.raises(ValueError, match="dynamic"):
+        adaptation.run_arm("pass_3v2", "passive", 5, 1, 1, tmp_path, dynamic=())
