@@ -241,6 +241,28 @@ def run_arm(
     return arm
 
 
+def merge(paths: list[Path], out: Path) -> dict[str, Any]:
+    """One arm from single-env runs of it played in separate processes (``--dynamic on`` and
+    ``--dynamic off``: same scenario, opponent and seed, so episode ``k`` of both is seed
+    ``SEED + k``, as in a paired run). Each env is summarised over all its episodes; the paired
+    comparison uses the episodes both played. Writes ``adaptation_<arm>.json`` and ``.png``."""
+    parts = [json.loads(Path(p).read_text()) for p in paths]
+    keys = {(a["scenario"], a["opponent"], a["seed"], a.get("opponent_speed")) for a in parts}
+    if len(keys) != 1:
+        raise ValueError(f"--merge needs runs of one arm (scenario, opponent, seed), got {keys}")
+    runs = sorted((r for a in parts for r in a["runs"]), key=lambda r: not r["dynamic_scoring"])
+    if [r["dynamic_scoring"] for r in runs] != [True, False]:
+        raise ValueError("--merge needs exactly one dynamic-on and one dynamic-off run")
+    arm = {k: v for k, v in parts[0].items() if k not in ("runs", "summary", "comparison")}
+    arm["runs"] = runs
+    arm["summary"] = [summarise(r) for r in runs]
+    arm["comparison"] = compare(runs[0], runs[1])
+    out.mkdir(parents=True, exist_ok=True)
+    (out / f"adaptation_{arm['opponent']}.json").write_text(json.dumps(arm))
+    plot(arm, out)
+    return arm
+
+
 def report(arm: dict[str, Any]) -> None:
     """Print one arm's summary lines."""
     for s in arm["summary"]:
@@ -292,7 +314,16 @@ def main(argv: list[str] | None = None) -> None:
         default=None,
         help="scale of the opponents' speed and acceleration limits (default: the arm's own)",
     )
+    parser.add_argument(
+        "--merge",
+        nargs=2,
+        metavar="JSON",
+        help="instead of playing: merge a dynamic-on and a dynamic-off run of one arm into --out",
+    )
     args = parser.parse_args(argv)
+    if args.merge:
+        report(merge([Path(p) for p in args.merge], Path(args.out)))
+        return
     if args.min_passes < 1 or args.max_episodes < 1 or args.save_every < 1:
         parser.error("--min-passes, --max-episodes and --save-every must be >= 1")
     out = Path(args.out)

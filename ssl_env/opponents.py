@@ -251,7 +251,8 @@ def _cut_point(
     lane = end - start
     length = float(np.hypot(lane[0], lane[1]))
     if length < 1e-9:
-        return start.copy()
+        same: FloatArray = start.copy()
+        return same
     u = lane / length
     lo = min(cfg.lane_passer_distance, length / 2)
     hi = max(length - cfg.lane_receiver_distance, lo)
