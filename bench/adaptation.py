@@ -186,13 +186,14 @@ def plot(arm: dict[str, Any], out: Path) -> Path:
         if on:
             axes[1].plot(x, r["offset_series"], "-", label=label)
     axes[0].axhline(0.7, color="grey", lw=0.8)
-    axes[0].set(xlabel="passes played", ylabel="success ratio (cumulative)", ylim=(0, 1))
+    axes[0].set(xlabel="passes played", ylabel="success ratio (cumulative)", ylim=(0, 1.03))
     axes[0].set_title(f"{arm['scenario']} vs {arm['opponent']}: pass success (target 0.7, grey)")
     axes[0].legend(fontsize=8)
     axes[1].axhline(0.0, color="grey", lw=0.8)
     axes[1].set(xlabel="passes played", ylabel="scoring-factor offset", ylim=(-0.32, 0.32))
     axes[1].set_title("global interception offset (spec §9.4)")
-    axes[1].legend(fontsize=8)
+    if any(r["dynamic_scoring"] for r in arm["runs"]):
+        axes[1].legend(fontsize=8)
     fig.tight_layout()
     path = out / f"adaptation_{arm['opponent']}.png"
     fig.savefig(path, dpi=110)
@@ -292,6 +293,7 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--scenario", default="attack_4v3")
     parser.add_argument(
         "--opponents",
+        "--profiles",
         nargs="+",
         default=["strong", "passive"],
         help="arms: opponent presets (e.g. strong) or profiles every non-keeper plays",
@@ -305,6 +307,12 @@ def main(argv: list[str] | None = None) -> None:
         help="which envs an arm plays: dynamic scoring on, off or both (paired)",
     )
     parser.add_argument("--max-episodes", type=int, default=5000)
+    parser.add_argument(
+        "--episodes",
+        type=int,
+        default=None,
+        help="play exactly this many episodes per env instead (no --min-passes rule)",
+    )
     parser.add_argument("--seed", type=int, default=7000)
     parser.add_argument("--save-every", type=int, default=25)
     parser.add_argument("--out", default="out/adaptation")
@@ -324,6 +332,10 @@ def main(argv: list[str] | None = None) -> None:
     if args.merge:
         report(merge([Path(p) for p in args.merge], Path(args.out)))
         return
+    if args.episodes is not None:
+        if args.episodes < 1:
+            parser.error("--episodes must be >= 1")
+        args.max_episodes, args.min_passes = args.episodes, sys.maxsize
     if args.min_passes < 1 or args.max_episodes < 1 or args.save_every < 1:
         parser.error("--min-passes, --max-episodes and --save-every must be >= 1")
     out = Path(args.out)
