@@ -400,9 +400,11 @@ class ScenarioConfig:
         accepted = [f.name for f in dataclasses.fields(self)]
         unknown = sorted(set(overrides) - set(accepted))
         if unknown:
+            # Python's own wording first: clients match it to drop keywords an env does not take
+            names = ", ".join(repr(k) for k in unknown)
             raise UnknownOverrideError(
-                f"unknown override key(s) {unknown} for scenario {self.name!r}; "
-                f"accepted: {accepted}"
+                f"got an unexpected keyword argument {names}: unknown override key(s) {unknown} "
+                f"for scenario {self.name!r}; accepted: {accepted}"
             )
         return dataclasses.replace(self, **overrides)
 

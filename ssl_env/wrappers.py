@@ -37,7 +37,7 @@ class PassSelectEnv(gymnasium.Env[ObsDict, int]):
 
     # class level, so gymnasium.make sees the modes before building (and wraps for
     # "rgb_array_list" with its RenderCollection)
-    metadata: dict[str, Any] = dict(SslParallelEnv.metadata)
+    metadata: dict[str, Any] = dict(SslParallelEnv.metadata)  # noqa: RUF012 (gymnasium.Env types it so)
 
     def __init__(
         self,
@@ -171,7 +171,7 @@ class PassSelectFlatEnv(gymnasium.Env[NDArray[np.float32], int]):
     observation ``[observation, action_mask]`` (a plain env, not a wrapper, so the checkers and
     SB3 see it unwrapped)."""
 
-    metadata: dict[str, Any] = dict(SslParallelEnv.metadata)
+    metadata: dict[str, Any] = dict(SslParallelEnv.metadata)  # noqa: RUF012 (gymnasium.Env types it so)
 
     def __init__(
         self,
