@@ -118,6 +118,11 @@ Arguments
 ``persist_statistics=True``, ``opponent_markers="none"``). Unknown names raise ``ValueError``
 listing the accepted ones.
 
+``infos``: ``"full"`` (default, the Info section below) or ``"numeric"``: fixed numeric keys only,
+the same every step, no action mask copy (:mod:`ssl_env.infos`, for TorchRL, Tianshou and other
+clients that stack infos); it never changes the episode. Unknown keywords raise
+:class:`~ssl_env.scenarios.UnknownOverrideError` (a ``ValueError`` and a ``TypeError``).
+
 ``opponent_markers`` (``"reacting"`` default, ``"none"``, ``"all"``) says which opponents the
 pipeline's interception rater treats as man-to-man markers, i.e. as moving during the preparation
 time before our kick (spec §9.3). By default these are the opponents playing a profile that
@@ -200,6 +205,11 @@ Version history
   zone opponents are man-to-man markers for the interception rating (before: nobody). On
   pass_3v2 the heuristic's passes lost 0.13 of their interception score between decision and
   kick; with the markers they do not (``bench/pass_failures.py``).
+* v0 (RL stack, issue 10; episodes unchanged): ``infos="numeric"``; ``state_space``, and
+  ``state()`` before ``reset()`` raises ``ValueError``; unknown keywords raise
+  ``UnknownOverrideError`` (``ValueError`` and ``TypeError``); 0-d tensors are valid actions; the
+  AEC env (:mod:`ssl_env.aec`) rejects a bad action at the step that got it, naming the agent,
+  and an action for a done agent with ``DoneAgentActionError``.
 """
 
 from __future__ import annotations
