@@ -37,7 +37,6 @@ def multi_agent_rollout(scenario: str, steps: int, seed: int) -> None:
         env = PettingZooWrapper(
             ssl_env.parallel_env(scenario, infos="numeric"),
             categorical_actions=True,
-            use_mask=True,
             seed=seed,
         )
     check_env_specs(env)

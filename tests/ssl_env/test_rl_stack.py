@@ -334,7 +334,6 @@ def test_torchrl_pettingzoo_wrapper_specs_and_rollout() -> None:
         env = PettingZooWrapper(
             ssl_env.parallel_env("pass_3v2", infos="numeric", **SHORT),
             categorical_actions=True,
-            use_mask=True,
         )
     check_env_specs(env)
     # random actions end episodes quickly: go on through the resets
