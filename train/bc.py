@@ -43,7 +43,7 @@ def collect_heuristic(venv: Any, steps: int, seed: int | None = None) -> dict[st
     """
     from agents import HeuristicAgent
 
-    heuristic = HeuristicAgent.for_env(venv.envs[0])
+    heuristic = HeuristicAgent.for_env(venv.template_env)
     if seed is not None:
         venv.seed(seed)
     obs = venv.reset()

@@ -5,6 +5,7 @@ Usage::
     python -m train.ppo --scenario pass_3v2 --timesteps 20000 --out runs/pass_3v2 --seed 0 \
         --n-envs 2 --init-from heuristic
     python -m train.ppo --scenario pass_3v2 --timesteps 40000 --out runs/pass_3v2 --resume
+    python -m train.ppo --scenario pass_3v2 --n-envs 2 --vec subproc ...  # a process per copy
 
 One policy acts for every robot of our team: :class:`train.vec_env.ParallelVecEnv` turns ``E``
 env copies with ``n`` robots into ``E · n`` SB3 slots, so ``--timesteps`` counts *robot
@@ -63,7 +64,10 @@ class Args:
     seed: int = 0
     """seed of the policy initialisation, the env copies (copy i gets seed+i) and the BC data"""
     n_envs: int = 2
-    """number of env copies stepped in turn"""
+    """number of env copies"""
+    vec: Literal["dummy", "subproc"] = "dummy"
+    """'dummy': the env copies are stepped in turn in this process; 'subproc': one worker
+    process per copy (same seeds, same rollout bit for bit, ~n_envs x faster env stepping)"""
     resume: bool = False
     """continue from OUT/checkpoints/last.zip (the other arguments must match, except
     --timesteps, which may grow)"""
@@ -210,10 +214,13 @@ def env_factory(args: Args) -> Any:
 
 
 def make_vec_env(args: Args) -> Any:
-    from train.vec_env import ParallelVecEnv
+    from train.vec_env import ParallelVecEnv, SubprocParallelVecEnv
 
     make = env_factory(args)
-    return ParallelVecEnv([make for _ in range(args.n_envs)], heuristic_hint=args.heuristic_hint)
+    fns = [make for _ in range(args.n_envs)]
+    if args.vec == "subproc":
+        return SubprocParallelVecEnv(fns, heuristic_hint=args.heuristic_hint)
+    return ParallelVecEnv(fns, heuristic_hint=args.heuristic_hint)
 
 
 def make_model(args: Args, venv: Any, tb_dir: Path | None = None) -> Any:

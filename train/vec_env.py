@@ -24,6 +24,12 @@ learned as a real ending (no bootstrap of the value). Here:
 * :attr:`last_infos` / :attr:`last_masks` hold the current per-slot infos and masks, so the
   heuristic (``info["heuristic_action"]``) can act on the vectorised env (behaviour cloning,
   evaluation during training).
+
+:class:`SubprocParallelVecEnv` is the same vector env with the copies stepped in ``P`` worker
+processes (``train.ppo --vec subproc``): worker ``w`` runs a :class:`ParallelVecEnv` over its
+contiguous block of copies, so seeding (copy ``i`` gets ``seed + i``), truncation, padding and
+masks are the in-process code path and a seeded run gives the same slots bit for bit. A worker
+that dies raises :class:`EnvWorkerError` naming it.
 """
 
 from __future__ import annotations
@@ -31,11 +37,13 @@ from __future__ import annotations
 from collections.abc import Callable, Iterable, Sequence
 from typing import Any
 
+import multiprocessing as mp
+
 import numpy as np
 from gymnasium import spaces
 from stable_baselines3.common.vec_env.base_vec_env import VecEnv, VecEnvIndices, VecEnvStepReturn
 
-__all__ = ["GymAsParallel", "ParallelVecEnv"]
+__all__ = ["EnvWorkerError", "GymAsParallel", "ParallelVecEnv", "SubprocParallelVecEnv"]
 
 
 class ParallelVecEnv(VecEnv):
@@ -108,6 +116,11 @@ class ParallelVecEnv(VecEnv):
         self.last_infos: list[dict[str, Any]] = [{} for _ in range(self.num_envs)]
         self.last_masks = np.ones((self.num_envs, self._n_actions), dtype=bool)
         self._alive = np.zeros(self.num_envs, dtype=bool)
+
+    @property
+    def template_env(self) -> Any:
+        """One env copy to read the layout and config from (not to step)."""
+        return self.envs[0]
 
     # ------------------------------------------------------------------ helpers
     def _slot(self, copy: int, k: int) -> int:
@@ -267,6 +280,348 @@ class ParallelVecEnv(VecEnv):
         if isinstance(indices, int):
             return [indices]
         return indices
+
+
+class EnvWorkerError(RuntimeError):
+    """An env worker process of :class:`SubprocParallelVecEnv` died or raised."""
+
+
+def _worker_main(
+    conn: Any, fns: Any, agents: Sequence[str] | None, heuristic_hint: bool
+) -> None:  # pragma: no cover - runs in the child process
+    """Serve one :class:`ParallelVecEnv` over ``fns`` (a ``CloudpickleWrapper``) on ``conn``."""
+    import traceback
+
+    try:
+        venv = ParallelVecEnv(fns.var, agents=agents, heuristic_hint=heuristic_hint)
+    except BaseException:
+        conn.send(("error", traceback.format_exc()))
+        conn.close()
+        return
+    conn.send(("ok", None))
+
+    def state() -> tuple[Any, ...]:
+        return (venv.last_masks.copy(), venv.alive, list(venv.last_infos), list(venv.reset_infos))
+
+    while True:
+        try:
+            cmd, data = conn.recv()
+        except (EOFError, KeyboardInterrupt):
+            break
+        try:
+            if cmd == "reset":
+                seed, options = data
+                if seed is not None:
+                    venv.seed(seed)
+                if options is not None:
+                    venv.set_options(options)
+                out: Any = (venv.reset(), *state())
+            elif cmd == "step":
+                out = (*venv.step(data), *state())
+            elif cmd == "get_attr":
+                out = venv.get_attr(data[0], data[1])
+            elif cmd == "set_attr":
+                out = venv.set_attr(data[0], data[1], data[2])
+            elif cmd == "env_method":
+                out = venv.env_method(data[0], *data[1], indices=data[3], **data[2])
+            elif cmd == "render":
+                out = venv.get_images()
+            elif cmd == "close":
+                venv.close()
+                conn.send(("ok", None))
+                break
+            else:
+                raise ValueError(f"unknown command {cmd!r}")
+        except BaseException:
+            conn.send(("error", traceback.format_exc()))
+            continue
+        conn.send(("ok", out))
+    conn.close()
+
+
+class SubprocParallelVecEnv(VecEnv):
+    """:class:`ParallelVecEnv` with the env copies stepped in worker processes.
+
+    Slots, seeding, truncation, padding, masks and infos are those of :class:`ParallelVecEnv`
+    (each worker runs one over its block of copies), so the same seed gives the same rollout bit
+    for bit, whatever ``n_procs``. The main process keeps a one-copy ``ParallelVecEnv`` that is
+    never stepped, for the spaces and :attr:`template_env`.
+
+    Args:
+        env_fns: one constructor per copy (pickled with cloudpickle, so closures work).
+        agents: the agent ids to control (default: ``possible_agents``).
+        heuristic_hint: as in :class:`ParallelVecEnv`.
+        n_procs: worker processes, in ``[1, len(env_fns)]`` (default one per copy); copies are
+            split into contiguous blocks.
+        start_method: ``multiprocessing`` start method (default ``"forkserver"`` where available,
+            else ``"spawn"``; ``"fork"`` is unsafe once torch has started threads).
+
+    Raises:
+        EnvWorkerError: a worker failed to build its envs, raised in an env, or died.
+    """
+
+    def __init__(
+        self,
+        env_fns: Sequence[Callable[[], Any]],
+        agents: Sequence[str] | None = None,
+        heuristic_hint: bool = False,
+        n_procs: int | None = None,
+        start_method: str | None = None,
+    ) -> None:
+        from stable_baselines3.common.vec_env.base_vec_env import CloudpickleWrapper
+
+        if not env_fns:
+            raise ValueError("env_fns must hold at least one environment constructor")
+        n_copies = len(env_fns)
+        procs = n_copies if n_procs is None else int(n_procs)
+        if not 1 <= procs <= n_copies:
+            raise ValueError(
+                f"n_procs must be in [1, {n_copies}] (one per env copy at most), got {n_procs}"
+            )
+        methods = mp.get_all_start_methods()
+        method = start_method or ("forkserver" if "forkserver" in methods else "spawn")
+        if method not in methods:
+            raise ValueError(f"start_method {method!r} is not available; accepted: {methods}")
+        self._template = ParallelVecEnv([env_fns[0]], agents=agents, heuristic_hint=heuristic_hint)
+        t = self._template
+        self.agent_ids = t.agent_ids
+        self.n_agents = t.n_agents
+        self.n_copies = n_copies
+        self.full_observation_space = t.full_observation_space
+        self.dict_observations = t.dict_observations
+        self.heuristic_hint = heuristic_hint
+        self._n_actions = t._n_actions
+        self._obs_shape = t._obs_shape
+        self._obs_dtype = t._obs_dtype
+        super().__init__(n_copies * self.n_agents, t.observation_space, t.action_space)
+        blocks = [b.tolist() for b in np.array_split(np.arange(n_copies), procs)]
+        self._blocks: list[list[int]] = blocks
+        self._worker_of = np.zeros(n_copies, dtype=np.int64)
+        for w, block in enumerate(blocks):
+            self._worker_of[block] = w
+        ctx = mp.get_context(method)
+        if method == "forkserver":
+            # The server imports this module (numpy, torch via SB3) once; workers fork from it
+            # with it loaded instead of importing it each (seconds per worker on a busy machine).
+            ctx.set_forkserver_preload([__name__])
+        self._conns: list[Any] = []
+        self._procs: list[Any] = []
+        self._closed = False
+        for w, block in enumerate(blocks):
+            parent, child = ctx.Pipe()
+            fns = CloudpickleWrapper([env_fns[i] for i in block])
+            proc = ctx.Process(
+                target=_worker_main,
+                args=(child, fns, list(self.agent_ids), heuristic_hint),
+                daemon=True,
+                name=f"ssl-pass-env-worker-{w}",
+            )
+            proc.start()
+            child.close()
+            self._conns.append(parent)
+            self._procs.append(proc)
+        try:
+            for w in range(procs):
+                self._recv(w)
+        except BaseException:
+            self.close()
+            raise
+        self._env_seeds: list[int | None] = [None] * n_copies
+        self._actions = np.zeros(self.num_envs, dtype=np.int64)
+        self.last_infos: list[dict[str, Any]] = [{} for _ in range(self.num_envs)]
+        self.last_masks = np.ones((self.num_envs, self._n_actions), dtype=bool)
+        self._alive = np.zeros(self.num_envs, dtype=bool)
+
+    @property
+    def n_procs(self) -> int:
+        """Number of worker processes."""
+        return len(self._procs)
+
+    @property
+    def template_env(self) -> Any:
+        """An env copy in this process to read the layout and config from (never stepped)."""
+        return self._template.envs[0]
+
+    @property
+    def worker_pids(self) -> list[int]:
+        """Process ids of the workers."""
+        return [int(p.pid) for p in self._procs]
+
+    # ------------------------------------------------------------------ transport
+    def _dead(self, w: int, exc: BaseException | None) -> EnvWorkerError:
+        proc = self._procs[w]
+        proc.join(timeout=1.0)
+        return EnvWorkerError(
+            f"env worker {w} (pid {proc.pid}, env copies {self._blocks[w]}) died "
+            f"(exit code {proc.exitcode}); the last checkpoint written is kept"
+            + (f" [{type(exc).__name__}]" if exc is not None else "")
+        )
+
+    def _send(self, w: int, cmd: str, data: Any) -> None:
+        if self._closed:
+            raise EnvWorkerError("the vector env is closed")
+        try:
+            self._conns[w].send((cmd, data))
+        except (BrokenPipeError, ConnectionResetError, EOFError, OSError) as exc:
+            raise self._dead(w, exc) from exc
+
+    def _recv(self, w: int) -> Any:
+        try:
+            status, payload = self._conns[w].recv()
+        except (BrokenPipeError, ConnectionResetError, EOFError, OSError) as exc:
+            raise self._dead(w, exc) from exc
+        if status != "ok":
+            raise EnvWorkerError(
+                f"env worker {w} (env copies {self._blocks[w]}) raised:\n{payload}"
+            )
+        return payload
+
+    def _slots(self, w: int) -> slice:
+        block = self._blocks[w]
+        return slice(block[0] * self.n_agents, (block[-1] + 1) * self.n_agents)
+
+    def _store(self, w: int, masks: Any, alive: Any, infos: Any, reset_infos: Any) -> None:
+        sl = self._slots(w)
+        self.last_masks[sl] = masks
+        self._alive[sl] = alive
+        self.last_infos[sl] = infos
+        self.reset_infos[sl] = reset_infos
+
+    # ------------------------------------------------------------------ VecEnv API
+    def seed(self, seed: int | None = None) -> Sequence[int | None]:
+        """Seeds for the next :meth:`reset`: copy ``i`` gets ``seed + i``."""
+        if seed is None:
+            self._env_seeds = [None] * self.n_copies
+        else:
+            self._env_seeds = [int(seed) + i for i in range(self.n_copies)]
+        return list(self._env_seeds)
+
+    def reset(self) -> np.ndarray:
+        obs = np.zeros((self.num_envs, *self._obs_shape), dtype=self._obs_dtype)
+        for w, block in enumerate(self._blocks):
+            sl = self._slots(w)
+            options = list(self._options[sl]) if self._options else None
+            self._send(w, "reset", (self._env_seeds[block[0]], options))
+        for w in range(self.n_procs):
+            o, *rest = self._recv(w)
+            obs[self._slots(w)] = o
+            self._store(w, *rest)
+        self._env_seeds = [None] * self.n_copies
+        self._reset_options()
+        return obs
+
+    def step_async(self, actions: np.ndarray) -> None:
+        self._actions = np.asarray(actions).reshape(self.num_envs)
+        for w in range(self.n_procs):
+            self._send(w, "step", self._actions[self._slots(w)].copy())
+
+    def step_wait(self) -> VecEnvStepReturn:
+        obs = np.zeros((self.num_envs, *self._obs_shape), dtype=self._obs_dtype)
+        rewards = np.zeros(self.num_envs, dtype=np.float32)
+        dones = np.zeros(self.num_envs, dtype=bool)
+        infos: list[dict[str, Any]] = [{} for _ in range(self.num_envs)]
+        for w in range(self.n_procs):
+            sl = self._slots(w)
+            o, r, d, i, *rest = self._recv(w)
+            obs[sl], rewards[sl], dones[sl] = o, r, d
+            infos[sl] = i
+            self._store(w, *rest)
+        return obs, rewards, dones, infos
+
+    @property
+    def alive(self) -> np.ndarray:
+        """(num_envs,) bool: slots whose agent is currently playing (not padding)."""
+        return self._alive.copy()
+
+    def action_masks(self) -> np.ndarray:
+        """Current masks, shape ``(num_envs, n_actions)`` bool."""
+        return self.last_masks.copy()
+
+    def close(self) -> None:
+        if self._closed:
+            return
+        self._closed = True
+        for w, conn in enumerate(self._conns):
+            try:
+                conn.send(("close", None))
+            except (BrokenPipeError, ConnectionResetError, EOFError, OSError):
+                continue
+        for conn, proc in zip(self._conns, self._procs, strict=True):
+            try:
+                if conn.poll(5.0):
+                    conn.recv()
+            except (BrokenPipeError, ConnectionResetError, EOFError, OSError):
+                pass
+            proc.join(timeout=5.0)
+            if proc.is_alive():
+                proc.terminate()
+                proc.join(timeout=1.0)
+            conn.close()
+        self._template.close()
+
+    def _route(self, indices: VecEnvIndices) -> list[tuple[int, int]]:
+        """(worker, worker-local slot) for every global slot of ``indices``."""
+        out = []
+        for j in self._get_indices(indices):
+            w = int(self._worker_of[j // self.n_agents])
+            out.append((w, j - self._blocks[w][0] * self.n_agents))
+        return out
+
+    def has_attr(self, attr_name: str) -> bool:
+        if attr_name == "action_masks":
+            return True
+        return hasattr(self.template_env, attr_name)
+
+    def get_attr(self, attr_name: str, indices: VecEnvIndices = None) -> list[Any]:
+        if attr_name == "render_mode" or not hasattr(self, "_conns"):
+            # Asked by VecEnv.__init__ before the workers exist; the same for every copy.
+            return [getattr(self.template_env, attr_name) for _ in self._get_indices(indices)]
+        out = []
+        for w, local in self._route(indices):
+            self._send(w, "get_attr", (attr_name, [local]))
+            out.extend(self._recv(w))
+        return out
+
+    def set_attr(self, attr_name: str, value: Any, indices: VecEnvIndices = None) -> None:
+        for w, local in self._route(indices):
+            self._send(w, "set_attr", (attr_name, value, [local]))
+            self._recv(w)
+
+    def env_method(
+        self,
+        method_name: str,
+        *method_args: Any,
+        indices: VecEnvIndices = None,
+        **method_kwargs: Any,
+    ) -> list[Any]:
+        if method_name == "action_masks":
+            return [self.last_masks[j].copy() for j in self._get_indices(indices)]
+        out = []
+        for w, local in self._route(indices):
+            self._send(w, "env_method", (method_name, method_args, method_kwargs, [local]))
+            out.extend(self._recv(w))
+        return out
+
+    def env_is_wrapped(self, wrapper_class: type, indices: VecEnvIndices = None) -> list[bool]:
+        return [False for _ in self._get_indices(indices)]
+
+    def get_images(self) -> Sequence[np.ndarray | None]:
+        images: list[np.ndarray | None] = []
+        for w in range(self.n_procs):
+            self._send(w, "render", None)
+            images.extend(self._recv(w))
+        return images
+
+    def _get_indices(self, indices: VecEnvIndices) -> Iterable[int]:
+        if indices is None:
+            return range(self.num_envs)
+        if isinstance(indices, int):
+            return [indices]
+        return indices
+
+    def __del__(self) -> None:
+        if not getattr(self, "_closed", True):
+            self.close()
 
 
 class GymAsParallel:
