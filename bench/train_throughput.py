@@ -119,9 +119,11 @@ def main() -> None:
     tmp = Path(tempfile.mkdtemp(prefix="bench_train_"))
     # Logical CPUs for both RLlib algorithms at once (1 + 2 runners); they run in turn, never
     # together, so this does not oversubscribe the cores.
-    ray.init(num_cpus=3, include_dashboard=False, object_store_memory=256 * 1024**2,
-             logging_level="WARNING",
-             runtime_env={"env_vars": {"PYTHONPATH": str(Path(__file__).resolve().parent.parent)}})
+    from train import rllib
+
+    # train.rllib's local Ray (niceness 0 like the train.ppo workers), with logical CPUs for
+    # both RLlib algorithms at once (1 + 2 runners); they are timed in turn, never together.
+    rllib.init_ray(rllib.Args(num_cpus=3))
     print("building (with one warm-up update each) ...", file=sys.stderr)
     ppo1, venv1 = _ppo("dummy", opts.scenario, tmp / "p1")
     ppo2, venv2 = _ppo("subproc", opts.scenario, tmp / "p2")

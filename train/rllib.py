@@ -136,6 +136,9 @@ class Args:
     """CPUs of the local Ray (0: os.cpu_count()); ignored with --address"""
     object_store_mb: int = 256
     """object-store cap of the local Ray in MiB (Ray's default takes 30% of the RAM)"""
+    worker_niceness: int = 0
+    """nice value of the local Ray's worker processes (Ray's default, 15, makes the env runners
+    yield to every other process: slow on a shared machine; 15 is the polite choice there)"""
     resume: bool = False
     """continue from OUT/checkpoints/last (the problem-defining arguments must match; only
     --iterations, --num-env-runners, --envs-per-env-runner, --address, --num-cpus, Ray
@@ -214,6 +217,8 @@ class Args:
                 raise ValueError(
                     f"--{name.replace('_', '-')} must be >= 0, got {getattr(self, name)}"
                 )
+        if not 0 <= self.worker_niceness <= 19:
+            raise ValueError(f"--worker-niceness must be in [0, 19], got {self.worker_niceness}")
         if self.object_store_mb < 80:
             raise ValueError(f"--object-store-mb must be >= 80 (Ray's minimum), got {self.object_store_mb}")
         for name in ("learning_rate", "bc_lr", "clip_range", "sample_timeout_s"):
@@ -385,6 +390,8 @@ def init_ray(args: Args) -> None:
                 f"--num-env-runners {args.num_env_runners} exceeds the cluster's {cpus:g} CPUs"
             )
         return
+    # The raylet reads RAY_<setting> from its environment; it inherits this process's.
+    os.environ["RAY_worker_niceness"] = str(args.worker_niceness)
     ray.init(
         num_cpus=args.local_cpus(),
         include_dashboard=False,
@@ -623,10 +630,6 @@ def summarise(result: dict[str, Any], t0: float) -> dict[str, Any]:
         "policy_loss": learner.get("policy_loss"),
         "vf_loss": learner.get("vf_loss"),
         "entropy": learner.get("entropy"),
-        "num_healthy_env_runners": result.get("num_healthy_workers", runners.get("num_healthy_env_runners")),
-        "env_runner_restarts": _count(
-            result.get("num_remote_worker_restarts", runners.get("num_remote_env_runner_restarts"))
-        ),
         "time_s": time.time() - t0,
     }
 
@@ -711,6 +714,9 @@ def train(
                 ) from exc
             record = summarise(result, t0)
             record["iteration"] = it + 1
+            group = algo.env_runner_group
+            record["healthy_env_runners"] = int(group.num_healthy_remote_env_runners())
+            record["env_runner_restarts"] = int(group.num_remote_worker_restarts())
             history.append(record)
             with progress_file.open("a") as fh:
                 fh.write(json.dumps(record, default=str) + "\n")
