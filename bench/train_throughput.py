@@ -15,6 +15,11 @@ What is timed (wall clock, the figure a user waits for), per round and configura
   with 1 / 2 env runners (``--rllib-batch`` env steps, same PPO epochs and minibatch), plus RLlib's
   own split into sampling and learner-update time.
 
+Besides wall clock, the user + system CPU seconds of the processes doing the work (this process
+and the env-copy workers or env runners; Ray's own daemons are left out) are read from
+``/proc`` and reported as CPU ms per robot decision: the cost that does not depend on how busy
+the machine is, from which the estimate for a large cluster in docs/benchmarks.md is made.
+
 All four are built once (after one warm-up update each, so numba and torch are warm) and then
 timed in turn every round, so a change of the machine's load hits all of them alike; the medians
 over rounds and the per-round ratios (2 vs 1) are printed. On a machine shared with other jobs
@@ -34,6 +39,21 @@ from pathlib import Path
 from typing import Any
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+
+
+_TICK = os.sysconf("SC_CLK_TCK")
+
+
+def _cpu_seconds(pids: list[int]) -> float:
+    """User + system CPU seconds of these processes so far (Linux ``/proc``; NaN elsewhere)."""
+    total = 0.0
+    for pid in pids:
+        try:
+            fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            return float("nan")
+        total += (int(fields[11]) + int(fields[12])) / _TICK  # utime, stime
+    return total
 
 
 def _ppo(vec: str, scenario: str, out: Path) -> Any:
@@ -56,11 +76,14 @@ def _ppo(vec: str, scenario: str, out: Path) -> Any:
 
 
 def _time_ppo(model: Any, steps: int) -> dict[str, float]:
+    pids = [os.getpid(), *getattr(model.get_env(), "worker_pids", [])]
     n0 = model.num_timesteps
+    c0 = _cpu_seconds(pids)
     t0 = time.perf_counter()
     model.learn(total_timesteps=steps, reset_num_timesteps=False)
     dt = time.perf_counter() - t0
-    return {"decisions": float(model.num_timesteps - n0), "seconds": dt}
+    cpu = _cpu_seconds(pids) - c0
+    return {"decisions": float(model.num_timesteps - n0), "seconds": dt, "cpu_s": cpu}
 
 
 def _rllib(runners: int, scenario: str, batch: int, out: Path) -> Any:
@@ -86,18 +109,27 @@ def _time_rllib(algo: Any) -> dict[str, float]:
         return _count(result["env_runners"].get("num_agent_steps_sampled_lifetime"))
 
     before = getattr(algo, "_bench_steps", None)
+    runner_pids = algo.env_runner_group.foreach_env_runner(
+        lambda w: os.getpid(), local_env_runner=False
+    )
+    pids = [os.getpid(), *runner_pids]
+    c0 = _cpu_seconds(pids)
     t0 = time.perf_counter()
     result = algo.train()
     dt = time.perf_counter() - t0
+    cpu = _cpu_seconds(pids) - c0
     after = steps(result)
-    decisions = after - before if before is not None else _count(
-        result["env_runners"].get("num_agent_steps_sampled")
+    decisions = (
+        after - before
+        if before is not None
+        else _count(result["env_runners"].get("num_agent_steps_sampled"))
     )
     algo._bench_steps = after
     timers = result.get("timers", {})
     return {
         "decisions": float(decisions),
         "seconds": dt,
+        "cpu_s": cpu,
         "sample_s": float(timers.get("env_runner_sampling_timer", float("nan"))),
         "learn_s": float(timers.get("learner_update_timer", float("nan"))),
     }
@@ -131,8 +163,9 @@ def main() -> None:
     rl2 = _rllib(2, opts.scenario, opts.rllib_batch, tmp / "r2")
     for algo in (rl1, rl2):
         _time_rllib(algo)  # sets the step baseline
-    runs: dict[str, list[dict[str, float]]] = {k: [] for k in
-                                               ("ppo_1proc", "ppo_2proc", "rllib_1runner", "rllib_2runners")}
+    runs: dict[str, list[dict[str, float]]] = {
+        k: [] for k in ("ppo_1proc", "ppo_2proc", "rllib_1runner", "rllib_2runners")
+    }
     for r in range(opts.rounds):
         load = os.getloadavg()[0]
         runs["ppo_1proc"].append({**_time_ppo(ppo1, opts.ppo_steps), "load": load})
@@ -152,8 +185,14 @@ def main() -> None:
     summary: dict[str, Any] = {"scenario": opts.scenario, "rounds": opts.rounds, "configs": {}}
     for name, rows in runs.items():
         rates = [x["decisions"] / x["seconds"] for x in rows]
-        entry: dict[str, Any] = {"rates": rates, "median_rate": statistics.median(rates),
-                                 "load": [x["load"] for x in rows]}
+        entry: dict[str, Any] = {
+            "cpu_ms_per_decision": statistics.median(
+                1000 * x["cpu_s"] / x["decisions"] for x in rows
+            ),
+            "rates": rates,
+            "median_rate": statistics.median(rates),
+            "load": [x["load"] for x in rows],
+        }
         if "sample_s" in rows[0]:
             entry["sample_rate"] = statistics.median(x["decisions"] / x["sample_s"] for x in rows)
             entry["learn_s_per_decision"] = statistics.median(
@@ -166,11 +205,18 @@ def main() -> None:
             summary["configs"][two]["rates"][i] / summary["configs"][one]["rates"][i]
             for i in range(opts.rounds)
         ]
-        ratios[f"{two}/{one}"] = {"per_round": per_round, "median": statistics.median(per_round),
-                                  "efficiency": statistics.median(per_round) / 2}
-    ratios["rllib_1runner/ppo_1proc"] = {"median": statistics.median(
-        summary["configs"]["rllib_1runner"]["rates"][i] / summary["configs"]["ppo_1proc"]["rates"][i]
-        for i in range(opts.rounds))}
+        ratios[f"{two}/{one}"] = {
+            "per_round": per_round,
+            "median": statistics.median(per_round),
+            "efficiency": statistics.median(per_round) / 2,
+        }
+    ratios["rllib_1runner/ppo_1proc"] = {
+        "median": statistics.median(
+            summary["configs"]["rllib_1runner"]["rates"][i]
+            / summary["configs"]["ppo_1proc"]["rates"][i]
+            for i in range(opts.rounds)
+        )
+    }
     summary["ratios"] = ratios
     print(json.dumps(summary, indent=2))
     if opts.json is not None:

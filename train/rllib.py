@@ -220,7 +220,9 @@ class Args:
         if not 0 <= self.worker_niceness <= 19:
             raise ValueError(f"--worker-niceness must be in [0, 19], got {self.worker_niceness}")
         if self.object_store_mb < 80:
-            raise ValueError(f"--object-store-mb must be >= 80 (Ray's minimum), got {self.object_store_mb}")
+            raise ValueError(
+                f"--object-store-mb must be >= 80 (Ray's minimum), got {self.object_store_mb}"
+            )
         for name in ("learning_rate", "bc_lr", "clip_range", "sample_timeout_s"):
             if not getattr(self, name) > 0:
                 raise ValueError(
@@ -315,7 +317,9 @@ def read_marker(path: Path) -> dict[str, Any]:
     try:
         data = json.loads(marker.read_text())
     except (OSError, json.JSONDecodeError) as exc:
-        raise RLlibCheckpointError(f"checkpoint {path}: {CHECKPOINT_MARKER} is unreadable ({exc})") from exc
+        raise RLlibCheckpointError(
+            f"checkpoint {path}: {CHECKPOINT_MARKER} is unreadable ({exc})"
+        ) from exc
     if not isinstance(data, dict) or data.get("format") != _MARKER_FORMAT:
         raise RLlibCheckpointError(
             f"checkpoint {path} is not an {_MARKER_FORMAT!r} checkpoint "
@@ -328,7 +332,7 @@ def read_marker(path: Path) -> dict[str, Any]:
 
 
 def save_checkpoint_dir(algo: Any, out: Path, marker: dict[str, Any]) -> Path:
-    """Save the algorithm to ``checkpoints/last`` via a temp dir; the old one becomes ``previous``."""
+    """Save to ``checkpoints/last`` via a temp dir; the old ``last`` becomes ``previous``."""
     ckpts = out / "checkpoints"
     ckpts.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix=".tmp-", dir=ckpts))
@@ -360,7 +364,13 @@ def init_ray(args: Args) -> None:
 
     if ray.is_initialized():
         return
-    runtime_env = {"env_vars": {"PYTHONPATH": os.pathsep.join([str(_REPO), os.environ.get("PYTHONPATH", "")]).rstrip(os.pathsep)}}
+    runtime_env = {
+        "env_vars": {
+            "PYTHONPATH": os.pathsep.join([str(_REPO), os.environ.get("PYTHONPATH", "")]).rstrip(
+                os.pathsep
+            )
+        }
+    }
     common: dict[str, Any] = {
         "logging_level": logging.WARNING,
         "log_to_driver": True,
@@ -382,7 +392,9 @@ def init_ray(args: Args) -> None:
         try:
             ray.init(address=args.address, **common)
         except ConnectionError as exc:
-            raise RLlibRunError(f"--address {args.address}: cannot join the Ray cluster: {exc}") from exc
+            raise RLlibRunError(
+                f"--address {args.address}: cannot join the Ray cluster: {exc}"
+            ) from exc
         cpus = float(ray.cluster_resources().get("CPU", 0))
         if args.num_env_runners > cpus:
             ray.shutdown()
@@ -391,7 +403,7 @@ def init_ray(args: Args) -> None:
             )
         return
     # The raylet reads RAY_<setting> from its environment; it inherits this process's.
-    os.environ["RAY_worker_niceness"] = str(args.worker_niceness)
+    os.environ["RAY_worker_niceness"] = str(args.worker_niceness)  # noqa: SIM112 (Ray's name)
     ray.init(
         num_cpus=args.local_cpus(),
         include_dashboard=False,
@@ -522,7 +534,9 @@ def behaviour_clone_weights(args: Args) -> tuple[dict[str, Any], dict[str, float
         order = gen.permutation(m)
         for start in range(0, m, 256):
             idx = torch.as_tensor(order[start : start + 256])
-            ce = torch.nn.functional.cross_entropy(masked_logits(obs[idx], masks[idx]), actions[idx])
+            ce = torch.nn.functional.cross_entropy(
+                masked_logits(obs[idx], masks[idx]), actions[idx]
+            )
             value = torch.nn.functional.mse_loss(vf(obs[idx]).squeeze(-1), returns[idx])
             loss = ce + 0.5 * value
             optimiser.zero_grad()
@@ -644,7 +658,7 @@ def train(
     """
     if not ray_available():
         raise RLlibRunError(
-            "train.rllib needs Ray RLlib: pip install -e \".[rllib]\" (see the README)"
+            'train.rllib needs Ray RLlib: pip install -e ".[rllib]" (see the README)'
         )
     import ray
     import torch
@@ -680,7 +694,9 @@ def train(
         try:
             algo = build_config(args).build_algo()
         except Exception as exc:
-            raise RLlibRunError(f"building the RLlib algorithm failed: {type(exc).__name__}: {exc}") from exc
+            raise RLlibRunError(
+                f"building the RLlib algorithm failed: {type(exc).__name__}: {exc}"
+            ) from exc
         if restore_from is not None:
             try:
                 algo.restore_from_path(str(restore_from))

@@ -137,7 +137,10 @@ class MaskedMLPModule(TorchRLModule, ValueFunctionAPI):  # type: ignore[misc]
         from agents.learned import build_actor
 
         space = self.observation_space
-        if not isinstance(space, spaces.Dict) or set(space.spaces) != {"observation", "action_mask"}:
+        if not isinstance(space, spaces.Dict) or set(space.spaces) != {
+            "observation",
+            "action_mask",
+        }:
             raise ValueError(
                 f"MaskedMLPModule needs Dict(observation, action_mask) observations, got {space!r}"
             )
@@ -151,7 +154,9 @@ class MaskedMLPModule(TorchRLModule, ValueFunctionAPI):  # type: ignore[misc]
     def _forward(self, batch: dict[str, Any], **kwargs: Any) -> dict[str, Any]:
         obs = batch[Columns.OBS]
         logits = self.pi(obs["observation"])
-        masked = torch.where(obs["action_mask"] > 0.5, logits, torch.full_like(logits, MASKED_LOGIT))
+        masked = torch.where(
+            obs["action_mask"] > 0.5, logits, torch.full_like(logits, MASKED_LOGIT)
+        )
         return {Columns.ACTION_DIST_INPUTS: masked}
 
     def compute_values(self, batch: dict[str, Any], embeddings: Any = None) -> Any:

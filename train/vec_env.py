@@ -34,10 +34,9 @@ that dies raises :class:`EnvWorkerError` naming it.
 
 from __future__ import annotations
 
+import multiprocessing as mp
 from collections.abc import Callable, Iterable, Sequence
 from typing import Any
-
-import multiprocessing as mp
 
 import numpy as np
 from gymnasium import spaces
@@ -541,7 +540,7 @@ class SubprocParallelVecEnv(VecEnv):
         if self._closed:
             return
         self._closed = True
-        for w, conn in enumerate(self._conns):
+        for conn in self._conns:
             try:
                 conn.send(("close", None))
             except (BrokenPipeError, ConnectionResetError, EOFError, OSError):

@@ -43,7 +43,13 @@ def test_bad_arguments_are_named(tmp_path: Path) -> None:
 
 
 def _marker(args: rllib.Args, **kw: object) -> dict[str, object]:
-    return {"format": "ssl-pass-rllib", "iteration": 2, "agent_steps": 100, "args": args.to_json(), **kw}
+    return {
+        "format": "ssl-pass-rllib",
+        "iteration": 2,
+        "agent_steps": 100,
+        "args": args.to_json(),
+        **kw,
+    }
 
 
 def test_resume_checks_the_checkpoint(tmp_path: Path) -> None:
@@ -144,7 +150,9 @@ def test_masked_module_never_picks_a_masked_action_and_exports_as_a_learned_agen
     x = rng.normal(size=(64, d)).astype(np.float32)
     mask = (rng.random((64, n)) < 0.4).astype(np.float32)
     mask[:, n - 1] = 1.0  # hold is always allowed
-    batch = {Columns.OBS: {"observation": torch.from_numpy(x), "action_mask": torch.from_numpy(mask)}}
+    batch = {
+        Columns.OBS: {"observation": torch.from_numpy(x), "action_mask": torch.from_numpy(mask)}
+    }
     out = module.forward_exploration(batch)[Columns.ACTION_DIST_INPUTS]
     assert out.shape == (64, n)
     assert torch.all(out[torch.from_numpy(mask) < 0.5] == MASKED_LOGIT)

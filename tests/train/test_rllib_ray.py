@@ -1,5 +1,5 @@
-"""train.rllib on a real Ray (slow tier): training, export round trip through train.evaluate, resume,
-a corrupt checkpoint, env-runner fault tolerance and a two-node cluster on this machine.
+"""train.rllib on a real Ray (slow tier): training, the export round trip through train.evaluate,
+resume, a corrupt checkpoint, env-runner fault tolerance and a two-node cluster on this machine.
 
 Each test starts its own Ray (local, or a ``ray.cluster_utils.Cluster``) and shuts it down.
 Batches are tiny (64 env steps) so an iteration takes seconds; nothing here measures learning.
@@ -49,7 +49,9 @@ def _args(out: Path, **kw: Any) -> rllib.Args:
 
 
 def _runner_pids(algo: Any) -> list[int]:
-    return list(algo.env_runner_group.foreach_env_runner(lambda w: os.getpid(), local_env_runner=False))
+    return list(
+        algo.env_runner_group.foreach_env_runner(lambda w: os.getpid(), local_env_runner=False)
+    )
 
 
 def test_train_export_evaluate_resume_and_a_corrupt_checkpoint(tmp_path: Path) -> None:
@@ -82,10 +84,28 @@ def test_train_export_evaluate_resume_and_a_corrupt_checkpoint(tmp_path: Path) -
 
     # The exported file is what train.evaluate reads, paired with the heuristic on the same seeds.
     ev = subprocess.run(
-        [sys.executable, "-m", "train.evaluate", "--agent", str(out / "policy.pt"), "heuristic",
-         "--scenario", "pass_3v2", "--episodes", "2", "--seed", "5000", "--out",
-         str(tmp_path / "eval.json"), "--env-override", "max_episode_time=4.0"],
-        cwd=ROOT, capture_output=True, text=True, timeout=900,
+        [
+            sys.executable,
+            "-m",
+            "train.evaluate",
+            "--agent",
+            str(out / "policy.pt"),
+            "heuristic",
+            "--scenario",
+            "pass_3v2",
+            "--episodes",
+            "2",
+            "--seed",
+            "5000",
+            "--out",
+            str(tmp_path / "eval.json"),
+            "--env-override",
+            "max_episode_time=4.0",
+        ],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=900,
     )
     assert ev.returncode == 0, ev.stderr[-2000:]
     evaluation = json.loads((tmp_path / "eval.json").read_text())
@@ -93,8 +113,14 @@ def test_train_export_evaluate_resume_and_a_corrupt_checkpoint(tmp_path: Path) -
 
     # Resume: continues at iteration 2 from the checkpoint's weights.
     before = torch.load(out / "policy.pt", weights_only=True)["state_dict"]
-    resumed = _args(out, iterations=2, num_env_runners=1, resume=True, init_from="heuristic",
-                    heuristic_hint=True)
+    resumed = _args(
+        out,
+        iterations=2,
+        num_env_runners=1,
+        resume=True,
+        init_from="heuristic",
+        heuristic_hint=True,
+    )
     resumed.validate()
     result2 = rllib.train(resumed)
     assert result2["iteration"] == 2 and result2["agent_steps"] > result["agent_steps"]
@@ -106,14 +132,24 @@ def test_train_export_evaluate_resume_and_a_corrupt_checkpoint(tmp_path: Path) -
 
     # A corrupt checkpoint: a named error, and the checkpoint is left as it is.
     last = out / "checkpoints" / "last"
-    victims = sorted(p for p in last.rglob("*") if p.is_file() and p.name != rllib.CHECKPOINT_MARKER)
+    victims = sorted(
+        p for p in last.rglob("*") if p.is_file() and p.name != rllib.CHECKPOINT_MARKER
+    )
     assert victims
     for p in victims:
         p.write_bytes(b"garbage")
     snapshot = {p: p.read_bytes() for p in last.rglob("*") if p.is_file()}
     with pytest.raises(rllib.RLlibCheckpointError, match="is corrupt or does not fit"):
-        rllib.train(_args(out, iterations=3, num_env_runners=1, resume=True, init_from="heuristic",
-                          heuristic_hint=True))
+        rllib.train(
+            _args(
+                out,
+                iterations=3,
+                num_env_runners=1,
+                resume=True,
+                init_from="heuristic",
+                heuristic_hint=True,
+            )
+        )
     assert {p: p.read_bytes() for p in last.rglob("*") if p.is_file()} == snapshot
     assert rllib.read_marker(out / "checkpoints" / "previous")["iteration"] == 1
 
@@ -135,7 +171,9 @@ def test_a_dead_env_runner_is_restarted_and_the_run_goes_on(tmp_path: Path) -> N
         if record["iteration"] == 3:
             seen.append(_runner_pids(algo))
 
-    result = rllib.train(_args(tmp_path / "run", iterations=3, num_env_runners=1), on_iteration=watch)
+    result = rllib.train(
+        _args(tmp_path / "run", iterations=3, num_env_runners=1), on_iteration=watch
+    )
     assert killed and result["iteration"] == 3
     assert seen and killed[0] not in seen[0]  # a new env runner process took over
     assert rllib.read_marker(tmp_path / "run" / "checkpoints" / "last")["iteration"] == 3
@@ -150,8 +188,9 @@ def test_a_dead_env_runner_without_restarts_is_a_named_error_keeping_the_checkpo
             time.sleep(1.0)
 
     out = tmp_path / "run"
-    args = _args(out, iterations=3, num_env_runners=1, checkpoint_every=1,
-                 restart_env_runners=False)
+    args = _args(
+        out, iterations=3, num_env_runners=1, checkpoint_every=1, restart_env_runners=False
+    )
     with pytest.raises(rllib.RLlibRunError, match=r"iteration 2 failed .*last good checkpoint"):
         rllib.train(args, on_iteration=kill)
     assert rllib.read_marker(out / "checkpoints" / "last")["iteration"] == 1
@@ -166,8 +205,11 @@ def test_two_node_cluster_trains_with_env_runners_on_both_nodes(tmp_path: Path) 
 
     cluster = Cluster(
         initialize_head=True,
-        head_node_args={"num_cpus": 1, "object_store_memory": 100 * 1024**2,
-                        "include_dashboard": False},
+        head_node_args={
+            "num_cpus": 1,
+            "object_store_memory": 100 * 1024**2,
+            "include_dashboard": False,
+        },
     )
     try:
         cluster.add_node(num_cpus=1, object_store_memory=100 * 1024**2)
@@ -191,3 +233,16 @@ def test_two_node_cluster_trains_with_env_runners_on_both_nodes(tmp_path: Path) 
             ray.shutdown()
         cluster.shutdown()
     assert (tmp_path / "run" / "policy.pt").is_file()
+
+
+def test_the_rllib_example_runs() -> None:
+    run = subprocess.run(
+        [sys.executable, "examples/rllib_ppo.py", "--iterations", "1", "--batch", "128"],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=1200,
+    )
+    assert run.returncode == 0, run.stderr[-3000:]
+    assert "iteration 1: 128 env steps" in run.stdout
+    assert "greedy episode return:" in run.stdout
