@@ -76,14 +76,21 @@ def _ppo(vec: str, scenario: str, out: Path) -> Any:
 
 
 def _time_ppo(model: Any, steps: int) -> dict[str, float]:
-    pids = [os.getpid(), *getattr(model.get_env(), "worker_pids", [])]
+    workers = list(getattr(model.get_env(), "worker_pids", []))
     n0 = model.num_timesteps
-    c0 = _cpu_seconds(pids)
+    c0, w0 = _cpu_seconds([os.getpid()]), _cpu_seconds(workers)
     t0 = time.perf_counter()
     model.learn(total_timesteps=steps, reset_num_timesteps=False)
     dt = time.perf_counter() - t0
-    cpu = _cpu_seconds(pids) - c0
-    return {"decisions": float(model.num_timesteps - n0), "seconds": dt, "cpu_s": cpu}
+    main_cpu = _cpu_seconds([os.getpid()]) - c0
+    worker_cpu = _cpu_seconds(workers) - w0
+    return {
+        "decisions": float(model.num_timesteps - n0),
+        "seconds": dt,
+        "cpu_s": main_cpu + worker_cpu,
+        "main_cpu_s": main_cpu,
+        "worker_cpu_s": worker_cpu,
+    }
 
 
 def _rllib(runners: int, scenario: str, batch: int, out: Path) -> Any:
@@ -112,12 +119,12 @@ def _time_rllib(algo: Any) -> dict[str, float]:
     runner_pids = algo.env_runner_group.foreach_env_runner(
         lambda w: os.getpid(), local_env_runner=False
     )
-    pids = [os.getpid(), *runner_pids]
-    c0 = _cpu_seconds(pids)
+    c0, w0 = _cpu_seconds([os.getpid()]), _cpu_seconds(runner_pids)
     t0 = time.perf_counter()
     result = algo.train()
     dt = time.perf_counter() - t0
-    cpu = _cpu_seconds(pids) - c0
+    main_cpu = _cpu_seconds([os.getpid()]) - c0
+    worker_cpu = _cpu_seconds(runner_pids) - w0
     after = steps(result)
     decisions = (
         after - before
@@ -129,7 +136,9 @@ def _time_rllib(algo: Any) -> dict[str, float]:
     return {
         "decisions": float(decisions),
         "seconds": dt,
-        "cpu_s": cpu,
+        "cpu_s": main_cpu + worker_cpu,
+        "main_cpu_s": main_cpu,
+        "worker_cpu_s": worker_cpu,
         "sample_s": float(timers.get("env_runner_sampling_timer", float("nan"))),
         "learn_s": float(timers.get("learner_update_timer", float("nan"))),
     }
@@ -186,6 +195,12 @@ def main() -> None:
     for name, rows in runs.items():
         rates = [x["decisions"] / x["seconds"] for x in rows]
         entry: dict[str, Any] = {
+            "main_cpu_ms_per_decision": statistics.median(
+                1000 * x["main_cpu_s"] / x["decisions"] for x in rows
+            ),
+            "worker_cpu_ms_per_decision": statistics.median(
+                1000 * x["worker_cpu_s"] / x["decisions"] for x in rows
+            ),
             "cpu_ms_per_decision": statistics.median(
                 1000 * x["cpu_s"] / x["decisions"] for x in rows
             ),
