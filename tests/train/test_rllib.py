@@ -176,3 +176,13 @@ def test_masked_module_never_picks_a_masked_action_and_exports_as_a_learned_agen
     for i in range(8):
         a = learned.act({"observation": x[i], "action_mask": mask[i]})
         assert a == int(torch.argmax(out[i]))
+
+
+def test_train_rllib_imports_ray_lazily() -> None:
+    import subprocess
+    import sys
+
+    code = "import sys, train.rllib, train.ppo; print('ray' in sys.modules)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip() == "False"  # `python -m train.rllib --help` works without Ray
