@@ -135,7 +135,7 @@ class Args:
     num_cpus: int = 0
     """CPUs of the local Ray (0: os.cpu_count()); ignored with --address"""
     object_store_mb: int = 256
-    """object-store cap of the local Ray in MiB (Ray's default takes 30% of the RAM)"""
+    """object-store cap of the local Ray in MiB (Ray's default takes 30 per cent of the RAM)"""
     worker_niceness: int = 0
     """nice value of the local Ray's worker processes (Ray's default, 15, makes the env runners
     yield to every other process: slow on a shared machine; 15 is the polite choice there)"""

@@ -186,3 +186,12 @@ def test_train_rllib_imports_ray_lazily() -> None:
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
     assert out.returncode == 0, out.stderr
     assert out.stdout.strip() == "False"  # `python -m train.rllib --help` works without Ray
+
+
+def test_help_lists_the_arguments(capsys: pytest.CaptureFixture[str]) -> None:
+    with pytest.raises(SystemExit) as stop:
+        rllib.main(["--help"])
+    assert stop.value.code == 0
+    text = capsys.readouterr().out
+    for flag in ("--num-env-runners", "--address", "--resume", "--object-store-mb"):
+        assert flag in text
