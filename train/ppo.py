@@ -67,7 +67,7 @@ class Args:
     """number of env copies"""
     vec: Literal["dummy", "subproc"] = "dummy"
     """'dummy': the env copies are stepped in turn in this process; 'subproc': one worker
-    process per copy (same seeds, same rollout bit for bit, ~n_envs x faster env stepping)"""
+    process per copy, stepped in parallel (same seeds, same rollout bit for bit)"""
     resume: bool = False
     """continue from OUT/checkpoints/last.zip (the other arguments must match, except
     --timesteps, which may grow)"""
