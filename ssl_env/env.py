@@ -350,6 +350,9 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
         self._renderer: Any = None
         self._recording: list[NDArray[np.uint8]] | None = None
         self._record_every = 2
+        self.frame_listeners: list[Callable[[Simulation, Referee], None]] = []
+        """Called after every physics frame with the simulation and the referee (e.g. by
+        :func:`ssl_env.render.record_log`); they must not change either."""
         self.profile = dict.fromkeys(STAGES, 0.0)
         self.clock: Callable[[], float] = _time.perf_counter
         """Clock of :attr:`profile` [s] (``time.process_time`` for CPU time)."""
@@ -622,6 +625,8 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
         self._frames_total = self.physics_frames + 1
         if self._recording is not None and self._frames % self._record_every == 0:
             self._recording.append(self._draw())
+        for listener in self.frame_listeners:
+            listener(sim, referee)
         prof = self.profile
         prof["behaviour"] += t1 - t0
         prof["opponents"] += t2 - t1

@@ -286,4 +286,25 @@ def record_episode(
     return write_video(frames, path, fps=fps)
 
 
-__all__ = ["FRAME_WIDTH", "Renderer", "record_episode", "score_colour", "write_video"]
+def record_log(
+    env: Any,
+    policy: Callable[[str, Any, dict[str, Any]], int] | None,
+    path: str | Path,
+    **options: Any,
+) -> Any:
+    """Play one episode and write it as a league log (vision at 60 Hz, geometry every second,
+    referee messages): :func:`ssl_env.league.recorder.record_log`, which has the options.
+    Needs the ``ssl`` extra (protobuf), imported here only on use."""
+    from ssl_env.league.recorder import record_log as _record_log
+
+    return _record_log(env, policy, path, **options)
+
+
+__all__ = [
+    "FRAME_WIDTH",
+    "Renderer",
+    "record_episode",
+    "record_log",
+    "score_colour",
+    "write_video",
+]

@@ -1,0 +1,159 @@
+"""A constant-velocity Kalman filter per tracked object (robots, ball, robot orientations).
+
+Vision sends positions only; velocities are estimated here. Each object has the state
+``(p, v)`` per axis, moving with constant velocity between frames and disturbed by white
+acceleration noise of standard deviation ``q`` [m/s² or rad/s²] (the discrete white-noise
+acceleration model), observed with measurement noise of standard deviation ``r`` [m or rad].
+Over a time step ``dt``::
+
+    predict:  p += v dt                      P = F P Fᵀ + q² [[dt⁴/4, dt³/2], [dt³/2, dt²]]
+    update:   S = P₀₀ + r²,  K = (P₀₀, P₀₁) / S,  (p, v) += K (z − p),  P = (I − K H) P
+
+with ``F = [[1, dt], [0, 1]]``, ``H = [1, 0]``. The axes share one 2 × 2 covariance (same noise,
+same measurement times), so an object costs three numbers of covariance whatever its dimension;
+all objects of a bank are updated with one set of array operations.
+
+Why this filter: it is the smallest one that turns noisy positions at 60 Hz into a velocity
+with a known error, and it needs no model of the robots' or the ball's dynamics (a kick is a
+large acceleration: :attr:`ConstantVelocityBank.update` re-initialises an object whose
+measurement is further than ``gate`` from its prediction, so the ball's velocity catches up with
+a kick within a few frames instead of lagging for a second).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.intp]
+BoolArray = NDArray[np.bool_]
+
+
+def wrap_angle(angle: FloatArray) -> FloatArray:
+    """``angle`` [rad] wrapped to [−π, π)."""
+    wrapped: FloatArray = (angle + np.pi) % (2 * np.pi) - np.pi
+    return wrapped
+
+
+class ConstantVelocityBank:
+    """Constant-velocity Kalman filters for ``capacity`` objects of dimension ``dim``.
+
+    Args:
+        capacity: number of object slots (e.g. 16 robot ids of a team).
+        dim: dimension of a position (2 for x, y; 1 for an orientation).
+        measurement_noise: ``r``, standard deviation of a measured position [m or rad].
+        acceleration_noise: ``q``, standard deviation of the white acceleration [m/s²,
+            rad/s²].
+        initial_speed_std: standard deviation of the velocity of a new object [m/s, rad/s].
+        gate: a measurement further than this from the prediction re-initialises the object
+            [m, rad]; ``inf`` never.
+        angular: positions are angles: innovations are wrapped to [−π, π) and so are the
+            reported positions.
+
+    Attributes (shapes): ``pos (capacity, dim)``, ``vel (capacity, dim)``, ``cov (capacity, 3)``
+    = (P₀₀, P₀₁, P₁₁) per axis, ``time (capacity,)`` of the last update [s], ``alive
+    (capacity,)``.
+    """
+
+    def __init__(
+        self,
+        capacity: int,
+        dim: int,
+        measurement_noise: float,
+        acceleration_noise: float,
+        initial_speed_std: float = 3.0,
+        gate: float = float("inf"),
+        angular: bool = False,
+    ) -> None:
+        if capacity < 1 or dim < 1:
+            raise ValueError(f"capacity and dim must be >= 1, got {capacity}, {dim}")
+        for name, value in (
+            ("measurement_noise", measurement_noise),
+            ("acceleration_noise", acceleration_noise),
+            ("initial_speed_std", initial_speed_std),
+            ("gate", gate),
+        ):
+            if not value > 0:
+                raise ValueError(f"{name} must be > 0, got {value!r}")
+        self.r2 = float(measurement_noise) ** 2
+        self.q2 = float(acceleration_noise) ** 2
+        self.v2 = float(initial_speed_std) ** 2
+        self.gate = float(gate)
+        self.angular = angular
+        self.pos = np.zeros((capacity, dim))
+        self.vel = np.zeros((capacity, dim))
+        self.cov = np.zeros((capacity, 3))
+        self.time = np.full(capacity, -np.inf)
+        self.alive = np.zeros(capacity, dtype=bool)
+
+    def reset(self) -> None:
+        """Forget every object."""
+        self.alive[:] = False
+        self.time[:] = -np.inf
+
+    def update(self, slots: IntArray, t: float, z: FloatArray) -> int:
+        """Fold the measurements ``z (k, dim)`` taken at time ``t`` [s] into ``slots (k,)``.
+
+        New objects (and objects whose measurement fails the gate) start at the measurement with
+        zero velocity; measurements older than an object's last update are ignored (they arrive
+        late from another camera). Returns how many objects were (re-)initialised.
+        """
+        if slots.size == 0:
+            return 0
+        dt = t - self.time[slots]
+        fresh = ~self.alive[slots]
+        late = ~fresh & (dt < 0)
+        keep = ~late
+        slots, dt, z, fresh = slots[keep], dt[keep], z[keep], fresh[keep]
+        dt = np.where(fresh, 0.0, dt)
+        a, b, c = self.cov[slots, 0], self.cov[slots, 1], self.cov[slots, 2]
+        dt2 = dt * dt
+        a = a + 2 * dt * b + dt2 * c + self.q2 * dt2 * dt2 / 4
+        b = b + dt * c + self.q2 * dt2 * dt / 2
+        c = c + self.q2 * dt2
+        p = self.pos[slots] + self.vel[slots] * dt[:, None]
+        innovation = z - p
+        if self.angular:
+            innovation = wrap_angle(innovation)
+        far = np.any(np.abs(innovation) > self.gate, axis=1)
+        init = fresh | far
+        s = a + self.r2
+        k0, k1 = a / s, b / s
+        p = p + k0[:, None] * innovation
+        v = self.vel[slots] + k1[:, None] * innovation
+        a, b, c = a * self.r2 / s, b * self.r2 / s, c - b * b / s
+        # (re-)initialise: the measurement itself, velocity unknown
+        p = np.where(init[:, None], z, p)
+        v = np.where(init[:, None], 0.0, v)
+        a = np.where(init, self.r2, a)
+        b = np.where(init, 0.0, b)
+        c = np.where(init, self.v2, c)
+        if self.angular:
+            p = wrap_angle(p)
+        self.pos[slots], self.vel[slots] = p, v
+        self.cov[slots, 0], self.cov[slots, 1], self.cov[slots, 2] = a, b, c
+        self.time[slots] = t
+        self.alive[slots] = True
+        return int(np.count_nonzero(init))
+
+    def predict(self, slots: IntArray, t: float) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """Positions ``(k, dim)``, velocities ``(k, dim)`` and position standard deviations
+        ``(k,)`` of ``slots`` extrapolated to ``t`` [s] (the state is not changed)."""
+        dt = np.maximum(t - self.time[slots], 0.0)
+        p = self.pos[slots] + self.vel[slots] * dt[:, None]
+        if self.angular:
+            p = wrap_angle(p)
+        a, b, c = self.cov[slots, 0], self.cov[slots, 1], self.cov[slots, 2]
+        dt2 = dt * dt
+        var = a + 2 * dt * b + dt2 * c + self.q2 * dt2 * dt2 / 4
+        return p, self.vel[slots].copy(), np.sqrt(var)
+
+    def drop_stale(self, t: float, timeout: float) -> IntArray:
+        """Forget objects not updated within ``timeout`` [s] before ``t``; returns their slots."""
+        stale = np.flatnonzero(self.alive & (t - self.time > timeout))
+        self.alive[stale] = False
+        return stale
+
+
+__all__ = ["ConstantVelocityBank", "wrap_angle"]
