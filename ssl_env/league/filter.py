@@ -93,7 +93,8 @@ class ConstantVelocityBank:
         self.time[:] = -np.inf
 
     def update(self, slots: IntArray, t: float, z: FloatArray) -> int:
-        """Fold the measurements ``z (k, dim)`` taken at time ``t`` [s] into ``slots (k,)``.
+        """Fold the measurements ``z (k, dim)`` taken at time ``t`` [s] into ``slots (k,)``
+        (distinct slots).
 
         New objects (and objects whose measurement fails the gate) start at the measurement with
         zero velocity; measurements older than an object's last update are ignored (they arrive
@@ -101,38 +102,37 @@ class ConstantVelocityBank:
         """
         if slots.size == 0:
             return 0
+        alive = self.alive[slots]
         dt = t - self.time[slots]
-        fresh = ~self.alive[slots]
-        late = ~fresh & (dt < 0)
-        keep = ~late
-        slots, dt, z, fresh = slots[keep], dt[keep], z[keep], fresh[keep]
-        dt = np.where(fresh, 0.0, dt)
-        a, b, c = self.cov[slots, 0], self.cov[slots, 1], self.cov[slots, 2]
+        if np.any(alive & (dt < 0)):
+            keep = ~alive | (dt >= 0)
+            slots, dt, z, alive = slots[keep], dt[keep], z[keep], alive[keep]
+        dt = np.where(alive, dt, 0.0)
+        cov = self.cov[slots]
+        a, b, c = cov[:, 0], cov[:, 1], cov[:, 2]
         dt2 = dt * dt
-        a = a + 2 * dt * b + dt2 * c + self.q2 * dt2 * dt2 / 4
-        b = b + dt * c + self.q2 * dt2 * dt / 2
-        c = c + self.q2 * dt2
-        p = self.pos[slots] + self.vel[slots] * dt[:, None]
+        qdt2 = self.q2 * dt2
+        a = a + dt * (2 * b + dt * c) + qdt2 * dt2 / 4
+        b = b + dt * (c + qdt2 / 2)
+        c = c + qdt2
+        vel = self.vel[slots]
+        p = self.pos[slots] + vel * dt[:, None]
         innovation = z - p
         if self.angular:
             innovation = wrap_angle(innovation)
-        far = np.any(np.abs(innovation) > self.gate, axis=1)
-        init = fresh | far
+        init = ~alive | (np.abs(innovation).max(axis=1) > self.gate)
         s = a + self.r2
         k0, k1 = a / s, b / s
-        p = p + k0[:, None] * innovation
-        v = self.vel[slots] + k1[:, None] * innovation
-        a, b, c = a * self.r2 / s, b * self.r2 / s, c - b * b / s
-        # (re-)initialise: the measurement itself, velocity unknown
-        p = np.where(init[:, None], z, p)
-        v = np.where(init[:, None], 0.0, v)
-        a = np.where(init, self.r2, a)
-        b = np.where(init, 0.0, b)
-        c = np.where(init, self.v2, c)
+        p += k0[:, None] * innovation
+        vel = vel + k1[:, None] * innovation
+        new = np.column_stack((a * self.r2 / s, b * self.r2 / s, c - b * k1))
+        if np.any(init):
+            # (re-)initialise: the measurement itself, velocity unknown
+            p[init], vel[init] = z[init], 0.0
+            new[init] = (self.r2, 0.0, self.v2)
         if self.angular:
             p = wrap_angle(p)
-        self.pos[slots], self.vel[slots] = p, v
-        self.cov[slots, 0], self.cov[slots, 1], self.cov[slots, 2] = a, b, c
+        self.pos[slots], self.vel[slots], self.cov[slots] = p, vel, new
         self.time[slots] = t
         self.alive[slots] = True
         return int(np.count_nonzero(init))

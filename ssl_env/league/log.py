@@ -77,12 +77,14 @@ class LogRecord:
         return self.timestamp_ns * 1e-9
 
 
-def _open_binary(path: Path) -> BinaryIO:
-    with path.open("rb") as probe:
-        magic = probe.read(2)
+def _open_binary(path: Path) -> tuple[BinaryIO, BinaryIO]:
+    """(the stream to read records from, the raw file under it: its position is progress)."""
+    raw = path.open("rb")
+    magic = raw.read(2)
+    raw.seek(0)
     if magic == _GZIP_MAGIC:
-        return gzip.open(path, "rb")  # type: ignore[return-value]
-    return path.open("rb")
+        return gzip.GzipFile(fileobj=raw, mode="rb"), raw  # type: ignore[return-value]
+    return raw, raw
 
 
 class LogReader:
@@ -105,6 +107,16 @@ class LogReader:
         self.issues: Counter[str] = Counter()
         self.records = 0
         self._file: BinaryIO | None = None
+        self._raw: BinaryIO | None = None
+        self.size = self.path.stat().st_size
+        """Size of the file on disk [bytes] (compressed, for a gzip log)."""
+
+    @property
+    def position(self) -> int:
+        """Bytes of the file on disk consumed so far (for a progress bar against :attr:`size`)."""
+        if self._raw is None or self._raw.closed:
+            return self.size
+        return self._raw.tell()
 
     def __enter__(self) -> LogReader:
         return self
@@ -122,10 +134,14 @@ class LogReader:
         if self._file is not None:
             self._file.close()
             self._file = None
+        if self._raw is not None:
+            self._raw.close()
+            self._raw = None
 
     def __iter__(self) -> Iterator[LogRecord]:
         self.close()
-        self._file = f = _open_binary(self.path)
+        f, self._raw = _open_binary(self.path)
+        self._file = f
         try:
             self._check_header(f)
             while True:

@@ -144,25 +144,9 @@ class AdapterConfig:
             raise ValueError(f"ball_params must be BallParams, got {self.ball_params!r}")
 
 
-class _Team:
-    """The filters of one colour: positions and orientations per robot id."""
-
-    def __init__(self, cfg: FilterConfig) -> None:
-        self.pos = ConstantVelocityBank(
-            MAX_ROBOTS,
-            2,
-            cfg.robot_position_noise,
-            cfg.robot_acceleration_noise,
-            gate=cfg.robot_gate,
-        )
-        self.angle = ConstantVelocityBank(
-            MAX_ROBOTS,
-            1,
-            cfg.orientation_noise,
-            cfg.angular_acceleration_noise,
-            initial_speed_std=10.0,
-            angular=True,
-        )
+_OFFSET = {"blue": 0, "yellow": MAX_ROBOTS}
+"""Filter slot of robot ``id`` of a colour: ``_OFFSET[colour] + id`` (one bank for both teams:
+one set of array operations per frame)."""
 
 
 class VisionAdapter:
@@ -186,7 +170,21 @@ class VisionAdapter:
         self.ball_params = self.config.ball_params
         self.geometry_received = False
         self.referee = GameStateMapper(self.config.team, self.config.release_distance)
-        self._teams = {"blue": _Team(cfg), "yellow": _Team(cfg)}
+        self._robots_xy = ConstantVelocityBank(
+            2 * MAX_ROBOTS,
+            2,
+            cfg.robot_position_noise,
+            cfg.robot_acceleration_noise,
+            gate=cfg.robot_gate,
+        )
+        self._robots_angle = ConstantVelocityBank(
+            2 * MAX_ROBOTS,
+            1,
+            cfg.orientation_noise,
+            cfg.angular_acceleration_noise,
+            initial_speed_std=10.0,
+            angular=True,
+        )
         self._ball = ConstantVelocityBank(
             1, 2, cfg.ball_position_noise, cfg.ball_acceleration_noise, gate=cfg.ball_gate
         )
@@ -299,14 +297,31 @@ class VisionAdapter:
             self.start_time = t
         self.time = t if self.time is None else max(self.time, t)
         cfg = self.config.filter
+        slots: list[int] = []
+        xy: list[tuple[float, float]] = []
+        angle_slots: list[int] = []
+        angles: list[float] = []
         for colour, robots in (("yellow", frame.robots_yellow), ("blue", frame.robots_blue)):
-            self._robots(self._teams[colour], robots, t, cfg.min_confidence)
+            offset = _OFFSET[colour]
+            for rid, r in self._robots(robots, cfg.min_confidence).items():
+                slots.append(offset + rid)
+                xy.append((r.x * _MM, r.y * _MM))
+                if r.HasField("orientation") and math.isfinite(r.orientation):
+                    angle_slots.append(offset + rid)
+                    angles.append(r.orientation)
+                else:
+                    self.issues["robot_without_orientation"] += 1
+        if slots:
+            self._robots_xy.update(np.array(slots, dtype=np.intp), t, np.array(xy))
+        if angle_slots:
+            self._robots_angle.update(
+                np.array(angle_slots, dtype=np.intp), t, np.array(angles)[:, None]
+            )
         self._balls(frame.balls, t, cfg.min_confidence)
         return True
 
-    def _robots(
-        self, team: _Team, robots: Any, t: float, min_confidence: float
-    ) -> None:
+    def _robots(self, robots: Any, min_confidence: float) -> dict[int, Any]:
+        """The usable detections of one colour by robot id (the most confident of duplicates)."""
         best: dict[int, Any] = {}
         for r in robots:
             if not r.HasField("robot_id"):
@@ -316,7 +331,7 @@ class VisionAdapter:
             if rid >= MAX_ROBOTS:
                 self.issues["invalid_robot_id"] += 1
                 continue
-            if not (math.isfinite(r.x) and math.isfinite(r.y)) or not math.isfinite(r.confidence):
+            if not (math.isfinite(r.x) and math.isfinite(r.y) and math.isfinite(r.confidence)):
                 self.issues["invalid_value"] += 1
                 continue
             if r.confidence < min_confidence:
@@ -326,23 +341,7 @@ class VisionAdapter:
                 if r.confidence <= best[rid].confidence:
                     continue
             best[rid] = r
-        if not best:
-            return
-        ids = np.fromiter(best.keys(), dtype=np.intp, count=len(best))
-        xy = np.array([(r.x, r.y) for r in best.values()], dtype=np.float64) * _MM
-        team.pos.update(ids, t, xy)
-        with_angle = [
-            (rid, r.orientation)
-            for rid, r in best.items()
-            if r.HasField("orientation") and math.isfinite(r.orientation)
-        ]
-        missing = len(best) - len(with_angle)
-        if missing:
-            self.issues["robot_without_orientation"] += missing
-        if with_angle:
-            a_ids = np.array([a[0] for a in with_angle], dtype=np.intp)
-            angles = np.array([[a[1]] for a in with_angle], dtype=np.float64)
-            team.angle.update(a_ids, t, angles)
+        return best
 
     def _balls(self, balls: Any, t: float, min_confidence: float) -> None:
         candidates = []
@@ -413,8 +412,11 @@ class VisionAdapter:
         )
         ours = self.config.team
         theirs = "yellow" if ours == "blue" else "blue"
-        our = self._team_state(self._teams[ours], t, field_)
-        their = self._team_state(self._teams[theirs], t, field_)
+        timeout = cfg.robot_timeout
+        self._robots_xy.drop_stale(t, timeout)
+        self._robots_angle.drop_stale(t, timeout)
+        our = self._team_state(_OFFSET[ours], t, field_)
+        their = self._team_state(_OFFSET[theirs], t, field_)
         self.our_ids, self.their_ids = our[0], their[0]
         sign = -1.0 if self.defends_positive_half() else 1.0
         turn = math.pi if sign < 0 else 0.0
@@ -438,25 +440,24 @@ class VisionAdapter:
         )
 
     def _team_state(
-        self, team: _Team, t: float, field_: Field
+        self, offset: int, t: float, field_: Field
     ) -> tuple[IntArray, FloatArray, FloatArray, FloatArray, FloatArray]:
-        """(ids, pos (n, 2), vel (n, 2), orientation (n,), angular velocity (n,)) at ``t``."""
-        timeout = self.config.filter.robot_timeout
-        team.pos.drop_stale(t, timeout)
-        team.angle.drop_stale(t, timeout)
-        ids = np.flatnonzero(team.pos.alive)
-        pos, vel, _ = team.pos.predict(ids, t)
-        inside = field_.is_inside_walls(pos, margin=0.04) if ids.size else np.zeros(0, bool)
-        if not np.all(inside):
-            self.issues["robot_outside_field"] += int(np.count_nonzero(~inside))
-            ids, pos, vel = ids[inside], pos[inside], vel[inside]
-        angle = np.zeros(ids.size)
-        omega = np.zeros(ids.size)
-        known = team.angle.alive[ids]
+        """(ids, pos (n, 2), vel (n, 2), orientation (n,), angular velocity (n,)) at ``t`` of
+        the colour whose slots start at ``offset``."""
+        slots = offset + np.flatnonzero(self._robots_xy.alive[offset : offset + MAX_ROBOTS])
+        pos, vel, _ = self._robots_xy.predict(slots, t)
+        if slots.size:
+            inside = field_.is_inside_walls(pos, margin=0.04)
+            if not np.all(inside):
+                self.issues["robot_outside_field"] += int(np.count_nonzero(~inside))
+                slots, pos, vel = slots[inside], pos[inside], vel[inside]
+        angle = np.zeros(slots.size)
+        omega = np.zeros(slots.size)
+        known = self._robots_angle.alive[slots]
         if np.any(known):
-            a, w, _ = team.angle.predict(ids[known], t)
+            a, w, _ = self._robots_angle.predict(slots[known], t)
             angle[known], omega[known] = a[:, 0], w[:, 0]
-        return ids, pos, vel, angle, omega
+        return slots - offset, pos, vel, angle, omega
 
 
 def _turned(angle: FloatArray, turn: float) -> FloatArray:
