@@ -132,7 +132,11 @@ class ReplayResult:
         }
 
 
-def _row(world: WorldState, out: PipelineOutput, index: int, frame: int, ids: Any) -> dict[str, Any]:
+def pass_row(
+    world: WorldState, out: PipelineOutput, index: int, frame: int, ids: Any
+) -> dict[str, Any]:
+    """One output row for pass ``index`` of ``out`` (columns of ``passes.csv``); ``ids (n,)``
+    maps our rows to robot ids."""
     # the batch arrays, not out.passes: building every RatedPass costs more than the pipeline
     p = out.batch.get(index)
     row: dict[str, Any] = {
@@ -221,7 +225,7 @@ def replay(
             planned = None
             if index is not None:
                 result.selected += 1
-                row = _row(world, out, index, result.frames - 1, ids[0])
+                row = pass_row(world, out, index, result.frames - 1, ids[0])
                 result.rows.append(row)
                 result.targets.append((row["target_x"], row["target_y"]))
                 planned = out.batch.get(index)

@@ -42,10 +42,10 @@ import math
 from collections import Counter
 import dataclasses
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, TypeVar
 
 import numpy as np
-from google.protobuf.message import DecodeError
+from google.protobuf.message import DecodeError, Message
 from numpy.typing import NDArray
 
 from heuristics.ball import BallParams
@@ -149,6 +149,21 @@ _OFFSET = {"blue": 0, "yellow": MAX_ROBOTS}
 one set of array operations per frame)."""
 
 
+_Message = TypeVar("_Message", bound=Message)
+
+
+def parse_message(cls: type[_Message], payload: bytes) -> _Message | None:
+    """``payload`` parsed as ``cls``, or ``None`` when it does not parse or lacks a required
+    field (the protobuf runtime parses such bytes without complaint; proto2's ``required`` is
+    checked here)."""
+    msg = cls()
+    try:
+        msg.ParseFromString(payload)
+    except DecodeError:
+        return None
+    return msg if msg.IsInitialized() else None
+
+
 class VisionAdapter:
     """Vision and referee messages in, :class:`WorldState` of our team out (module docstring).
 
@@ -222,30 +237,20 @@ class VisionAdapter:
     def _guess(self, payload: bytes) -> bool:
         """Type 1 records: a ``Referee`` if it parses with all required fields, else a vision
         wrapper if it parses into a detection or geometry, else unknown."""
-        msg = ref_pb2.Referee()
-        try:
-            msg.ParseFromString(payload)
+        msg = parse_message(ref_pb2.Referee, payload)
+        if msg is not None:
             self._referee(msg)
             return False
-        except DecodeError:
-            pass
-        packet = wrapper_pb2.SSL_WrapperPacket()
-        try:
-            packet.ParseFromString(payload)
-        except DecodeError:
-            self.issues["unknown_message_type"] += 1
-            return False
-        if packet.HasField("detection") or packet.HasField("geometry"):
+        packet = parse_message(wrapper_pb2.SSL_WrapperPacket, payload)
+        if packet is not None and (packet.HasField("detection") or packet.HasField("geometry")):
             return self._wrapper(packet)
         self.issues["unknown_message_type"] += 1
         return False
 
     def feed_referee(self, payload: bytes) -> None:
         """One serialised ``Referee`` message."""
-        msg = ref_pb2.Referee()
-        try:
-            msg.ParseFromString(payload)
-        except DecodeError:
+        msg = parse_message(ref_pb2.Referee, payload)
+        if msg is None:
             self.issues["malformed_packet"] += 1
             return
         self._referee(msg)
@@ -256,10 +261,8 @@ class VisionAdapter:
 
     def feed_vision(self, payload: bytes) -> bool:
         """One serialised ``SSL_WrapperPacket``; returns whether it held a new detection frame."""
-        packet = wrapper_pb2.SSL_WrapperPacket()
-        try:
-            packet.ParseFromString(payload)
-        except DecodeError:
+        packet = parse_message(wrapper_pb2.SSL_WrapperPacket, payload)
+        if packet is None:
             self.issues["malformed_packet"] += 1
             return False
         return self._wrapper(packet)
@@ -474,4 +477,4 @@ def _row(ids: IntArray, robot_id: int | None) -> int | None:
     return int(rows[0]) if rows.size else None
 
 
-__all__ = ["MAX_ROBOTS", "AdapterConfig", "FilterConfig", "VisionAdapter"]
+__all__ = ["MAX_ROBOTS", "AdapterConfig", "FilterConfig", "VisionAdapter", "parse_message"]
