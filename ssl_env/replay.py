@@ -38,7 +38,7 @@ import numpy as np
 from heuristics.geometry import Field
 from heuristics.pipeline import PassPipeline, PipelineConfig, PipelineOutput
 from heuristics.rating import PassRating
-from heuristics.tracking import PassStatistics, PassTracker, TrackingConfig, summarise
+from heuristics.tracking import PassStatistics, PassTracker, TrackingConfig
 from heuristics.world import WorldState
 
 Chooser = Callable[[WorldState, PipelineOutput], int | None]
@@ -310,8 +310,9 @@ def _pictures(
     out: Path, result: ReplayResult, views: list[tuple[float, PipelineOutput]], field_: Field
 ) -> list[str]:
     try:
-        from heuristics.plots import draw_field, pipeline_output_figure
         from matplotlib.figure import Figure
+
+        from heuristics.plots import draw_field, pipeline_output_figure
     except ImportError as exc:  # pragma: no cover - depends on the install
         raise SystemExit("pictures need matplotlib (pip install 'ssl-pass[render]')") from exc
     written = []
@@ -379,7 +380,9 @@ def config_from_args(args: argparse.Namespace) -> ReplayConfig:
     try:
         views = tuple(float(v) for v in args.view_at.split(",") if v.strip())
     except ValueError as exc:
-        raise SystemExit(f"--view-at must be comma-separated numbers, got {args.view_at!r}") from exc
+        raise SystemExit(
+            f"--view-at must be comma-separated numbers, got {args.view_at!r}"
+        ) from exc
     return ReplayConfig(
         team=args.team,
         side=args.side,

@@ -85,7 +85,10 @@ def geometry_from_field(
 ) -> geo_pb2.SSL_GeometryData:
     """The geometry packet of ``field`` (and the ball models of ``ball``) as a simulator would
     send it: field size in mm, the outer lines, the ball models, one camera calibration."""
-    mm = lambda metres: round(metres * 1000.0)  # noqa: E731 - a unit conversion
+
+    def mm(metres: float) -> int:
+        return round(metres * 1000.0)
+
     data = geo_pb2.SSL_GeometryData()
     size = data.field
     size.field_length = mm(field.length)

@@ -96,8 +96,9 @@ class LogReader:
     Use as an iterable (``for record in LogReader(path)``) or a context manager. After the
     iteration, :attr:`issues` counts what was dropped: ``"truncated_record"`` (a last record cut
     short), ``"corrupt_record"`` (a negative or impossibly large size; reading stopped) and
-    ``"truncated_gzip"`` / ``"corrupt_gzip"`` (the compressed stream ended early / is damaged); :attr:`records` counts the records
-    read. Raises :class:`LogHeaderError` when iteration starts on a file that is not a log.
+    ``"truncated_gzip"`` / ``"corrupt_gzip"`` (the compressed stream ended early / is damaged);
+    :attr:`records` counts the records read. Raises :class:`LogHeaderError` when iteration
+    starts on a file that is not a log.
     """
 
     def __init__(self, path: str | Path) -> None:
@@ -185,8 +186,7 @@ class LogReader:
         (version,) = _VERSION.unpack(head[len(HEADER) :])
         if version != FORMAT_VERSION:
             raise LogHeaderError(
-                f"{self.path}: unsupported log format version {version}; accepted: "
-                f"{FORMAT_VERSION}"
+                f"{self.path}: unsupported log format version {version}; accepted: {FORMAT_VERSION}"
             )
 
 

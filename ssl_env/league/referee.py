@@ -7,13 +7,13 @@ Mapping (our team is blue or yellow, a parameter; "ours" = the command names our
 | HALT, STOP, BALL_PLACEMENT_*, TIMEOUT_*, GOAL_* (deprecated) | STOP |
 | PREPARE_KICKOFF_ours / theirs | KICKOFF_US / KICKOFF_THEM |
 | PREPARE_PENALTY_* | STOP (the project has no penalty state) |
-| NORMAL_START after PREPARE_KICKOFF_x | the kick-off state, until the ball moved ``release_distance`` |
-| NORMAL_START after PREPARE_PENALTY_x | FREE_KICK of that team, until the ball moved |
+| NORMAL_START after PREPARE_KICKOFF_x | that kick-off state, until the ball moved (1) |
+| NORMAL_START after PREPARE_PENALTY_x | FREE_KICK of that team, until the ball moved (1) |
 | NORMAL_START otherwise, FORCE_START | RUNNING |
-| DIRECT_FREE_ours / theirs (and the deprecated INDIRECT_FREE_*) | FREE_KICK_US / FREE_KICK_THEM, until the ball moved |
+| DIRECT_FREE_ours / theirs (also INDIRECT_FREE_*) | FREE_KICK_US / _THEM, until moved (1) |
 
-"Until the ball moved": the league's rule that a restart is taken once the ball moved 0.05 m from
-where it lay when the restart became active (the game controller sends no new command then).
+(1) "Until the ball moved": the league's rule that a restart is taken once the ball moved 0.05 m
+from where it lay when the restart became active (the game controller sends no new command then).
 Our keeper is ``TeamInfo.goalkeeper`` of our colour; the side comes from
 ``blue_team_on_positive_half`` (absent: unknown).
 """
@@ -93,7 +93,9 @@ class GameStateMapper:
         """Take one referee message (a new command when ``command_counter`` changed)."""
         self.received = True
         self.blue_on_positive_half = (
-            bool(msg.blue_team_on_positive_half) if msg.HasField("blue_team_on_positive_half") else None
+            bool(msg.blue_team_on_positive_half)
+            if msg.HasField("blue_team_on_positive_half")
+            else None
         )
         self.keeper_ids = {"blue": int(msg.blue.goalkeeper), "yellow": int(msg.yellow.goalkeeper)}
         if msg.command_counter == self.command_counter and msg.command == self.command:

@@ -98,7 +98,7 @@ def write_synthetic_log(
     pos[0, 1] = (-0.2, 0.0)
     hold_until = 1.0
     receiver: tuple[int, int] | None = None
-    frames = int(round(seconds * FPS))
+    frames = round(seconds * FPS)
     counter = 0
     command = _R.PREPARE_KICKOFF_BLUE
     command_time = DEFAULT_START_TIME
@@ -121,7 +121,9 @@ def write_synthetic_log(
             if new_command != command or f == 0:
                 command, counter, command_time = new_command, counter + 1, t
             if f % 6 == 0 or command_time == t:
-                msg = referee_message(t, command, counter, command_time, blue_keeper=0, yellow_keeper=0)
+                msg = referee_message(
+                    t, command, counter, command_time, blue_keeper=0, yellow_keeper=0
+                )
                 writer.write(stamp, MessageType.SSL_REFBOX_2013, msg.SerializeToString())
             if f % 60 == 0 and not flt.no_geometry:
                 geo = wrapper_pb2.SSL_WrapperPacket()
@@ -158,8 +160,8 @@ def write_synthetic_log(
                     holder, receiver = receiver, None
                 elif new_speed == 0.0:
                     d = np.linalg.norm(pos - ball, axis=2)
-                    team, i = np.unravel_index(int(np.argmin(d)), d.shape)
-                    holder, receiver = (int(team), int(i)), None
+                    nearest = np.unravel_index(int(np.argmin(d)), d.shape)
+                    holder, receiver = (int(nearest[0]), int(nearest[1])), None
                 if holder is not None:
                     hold_until = t_rel + rng.uniform(0.5, 2.0)
             heading_out = (heading + math.pi) % (2 * math.pi) - math.pi
@@ -184,7 +186,7 @@ def write_synthetic_log(
             if "unknown" in kinds:
                 writer.write(stamp, 99, b"\x01\x02\x03")
         if flt.truncated_end:
-            writer.write(DEFAULT_START_TIME * 1e9, MessageType.SSL_VISION_2014, b"\x00" * 64)
+            writer.write(round(DEFAULT_START_TIME * 1e9), MessageType.SSL_VISION_2014, bytes(64))
     if flt.truncated_end:
         p = Path(path)
         if p.name.endswith(".gz"):

@@ -38,9 +38,9 @@ without the information), ``skipped_tracker`` / ``skipped_index`` (log types 5 a
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections import Counter
-import dataclasses
 from dataclasses import dataclass
 from typing import Any, TypeVar
 

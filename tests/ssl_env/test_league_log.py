@@ -10,7 +10,7 @@ import pytest
 
 pytest.importorskip("google.protobuf")
 
-from ssl_env.league.log import (  # noqa: E402
+from ssl_env.league.log import (
     LogHeaderError,
     LogReader,
     LogWriter,
@@ -27,7 +27,11 @@ def hand_log(records: list[tuple[int, int, bytes]]) -> bytes:
     return out
 
 
-RECORDS = [(1_767_225_600_000_000_000, 4, b"\x01\x02"), (1_767_225_600_016_000_000, 3, b""), (-5, 99, b"abc")]
+RECORDS = [
+    (1_767_225_600_000_000_000, 4, b"\x01\x02"),
+    (1_767_225_600_016_000_000, 3, b""),
+    (-5, 99, b"abc"),
+]
 
 
 @pytest.mark.parametrize("name", ["game.log", "game.log.gz"])
@@ -61,7 +65,7 @@ def test_gzip_is_recognised_by_content_not_name(tmp_path: Path) -> None:
 def test_wrong_header_is_a_named_error(tmp_path: Path, head: bytes) -> None:
     path = tmp_path / "bad.log"
     path.write_bytes(head + b"\x00" * 3)
-    with pytest.raises(LogHeaderError, match="bad.log"):
+    with pytest.raises(LogHeaderError, match=r"bad\.log"):
         list(LogReader(path))
 
 

@@ -15,10 +15,10 @@ import pytest
 
 pytest.importorskip("google.protobuf")
 
-from ssl_env.league.log import LogReader, MessageType  # noqa: E402
-from ssl_env.league.synthetic import Faults, write_synthetic_log  # noqa: E402
-from ssl_env.live import open_socket, parse_address, run_live  # noqa: E402
-from ssl_env.replay import ReplayConfig, replay  # noqa: E402
+from ssl_env.league.log import LogReader, MessageType
+from ssl_env.league.synthetic import Faults, write_synthetic_log
+from ssl_env.live import open_socket, parse_address, run_live
+from ssl_env.replay import ReplayConfig, replay
 
 ROOT = Path(__file__).resolve().parents[2]
 FAULTS = Faults(
@@ -91,18 +91,48 @@ def test_yellow_team_with_geometry(tmp_path: Path) -> None:
 def test_cli_smoke(faulty_log: Path, tmp_path: Path) -> None:
     out = tmp_path / "cli"
     proc = subprocess.run(
-        [sys.executable, "-m", "ssl_env.replay", str(faulty_log), "--team", "blue", "--out",
-         str(out), "--field", "div_b", "--max-frames", "30", "--view-at", "0.2",
-         "--no-progress"],
-        capture_output=True, text=True, cwd=ROOT, timeout=600, check=False,
+        [
+            sys.executable,
+            "-m",
+            "ssl_env.replay",
+            str(faulty_log),
+            "--team",
+            "blue",
+            "--out",
+            str(out),
+            "--field",
+            "div_b",
+            "--max-frames",
+            "30",
+            "--view-at",
+            "0.2",
+            "--no-progress",
+        ],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+        timeout=600,
+        check=False,
     )
     assert proc.returncode == 0, proc.stderr
     assert "30 worlds" in proc.stdout
     assert (out / "view_0.2s.png").exists() and (out / "summary.json").exists()
     bad = subprocess.run(
-        [sys.executable, "-m", "ssl_env.replay", str(out / "summary.json"), "--team", "blue",
-         "--out", str(out)],
-        capture_output=True, text=True, cwd=ROOT, timeout=600, check=False,
+        [
+            sys.executable,
+            "-m",
+            "ssl_env.replay",
+            str(out / "summary.json"),
+            "--team",
+            "blue",
+            "--out",
+            str(out),
+        ],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+        timeout=600,
+        check=False,
     )
     assert bad.returncode != 0 and "not a league log" in bad.stderr
 

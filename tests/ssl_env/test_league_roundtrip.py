@@ -11,12 +11,12 @@ import pytest
 
 pytest.importorskip("google.protobuf")
 
-import ssl_env  # noqa: E402
-from heuristics.world import GameState  # noqa: E402
-from ssl_env.league.log import LogReader, MessageType  # noqa: E402
-from ssl_env.league.proto import ssl_vision_wrapper_pb2 as wrap_pb2  # noqa: E402
-from ssl_env.league.vision import AdapterConfig, VisionAdapter  # noqa: E402
-from ssl_env.render import record_log  # noqa: E402
+import ssl_env
+from heuristics.world import GameState
+from ssl_env.league.log import LogReader, MessageType
+from ssl_env.league.proto import ssl_vision_wrapper_pb2 as wrap_pb2
+from ssl_env.league.vision import AdapterConfig, VisionAdapter
+from ssl_env.render import record_log
 
 
 @pytest.fixture(scope="module")

@@ -9,21 +9,21 @@ import pytest
 
 pytest.importorskip("google.protobuf")
 
-from heuristics.ball import BallParams  # noqa: E402
-from heuristics.geometry import Field  # noqa: E402
-from heuristics.world import GameState  # noqa: E402
-from ssl_env.league.filter import ConstantVelocityBank  # noqa: E402
-from ssl_env.league.geometry import (  # noqa: E402
+from heuristics.ball import BallParams
+from heuristics.geometry import Field
+from heuristics.world import GameState
+from ssl_env.league.filter import ConstantVelocityBank
+from ssl_env.league.geometry import (
     ball_params_from_geometry,
     field_from_geometry,
     geometry_from_field,
     inertia_from_k_switch,
 )
-from ssl_env.league.log import LogRecord, MessageType  # noqa: E402
-from ssl_env.league.proto import ssl_gc_referee_message_pb2 as ref_pb2  # noqa: E402
-from ssl_env.league.proto import ssl_vision_wrapper_pb2 as wrap_pb2  # noqa: E402
-from ssl_env.league.referee import GameStateMapper, referee_message  # noqa: E402
-from ssl_env.league.vision import AdapterConfig, FilterConfig, VisionAdapter  # noqa: E402
+from ssl_env.league.log import LogRecord, MessageType
+from ssl_env.league.proto import ssl_gc_referee_message_pb2 as ref_pb2
+from ssl_env.league.proto import ssl_vision_wrapper_pb2 as wrap_pb2
+from ssl_env.league.referee import GameStateMapper, referee_message
+from ssl_env.league.vision import AdapterConfig, FilterConfig, VisionAdapter
 
 R = ref_pb2.Referee
 T0 = 1_767_225_600.0
@@ -129,14 +129,24 @@ def test_frame_units_ids_and_velocities() -> None:
 
 @pytest.mark.parametrize(
     ("team", "blue_positive", "mirrored"),
-    [("blue", True, True), ("blue", False, False), ("yellow", True, False), ("yellow", False, True)],
+    [
+        ("blue", True, True),
+        ("blue", False, False),
+        ("yellow", True, False),
+        ("yellow", False, True),
+    ],
 )
 def test_side_from_the_referee(team: str, blue_positive: bool, mirrored: bool) -> None:
     ad = VisionAdapter(AdapterConfig(team=team))
-    ad.feed_referee(
-        referee(R.FORCE_START, 1, blue_on_positive_half=blue_positive, blue_keeper=4)
+    ad.feed_referee(referee(R.FORCE_START, 1, blue_on_positive_half=blue_positive, blue_keeper=4))
+    ad.feed_vision(
+        frame(
+            0.0,
+            blue={4: (2000.0, 1000.0, 0.25)},
+            yellow={4: (-1000.0, 0.0, 0.0)},
+            ball=(500.0, -300.0),
+        )
     )
-    ad.feed_vision(frame(0.0, blue={4: (2000.0, 1000.0, 0.25)}, yellow={4: (-1000.0, 0.0, 0.0)}, ball=(500.0, -300.0)))
     w = ad.world()
     assert w is not None
     sign = -1.0 if mirrored else 1.0
@@ -166,7 +176,11 @@ def test_keeper_rows_from_team_info() -> None:
     ad = VisionAdapter(AdapterConfig(team="yellow"))
     ad.feed_referee(referee(R.STOP, 1, blue_keeper=9, yellow_keeper=7))
     ad.feed_vision(
-        frame(0.0, blue={9: (0, 0, 0.0)}, yellow={3: (0, 500, 0.0), 7: (0, 1000, 0.0), 9: (0, 2000, 0.0)})
+        frame(
+            0.0,
+            blue={9: (0, 0, 0.0)},
+            yellow={3: (0, 500, 0.0), 7: (0, 1000, 0.0), 9: (0, 2000, 0.0)},
+        )
     )
     w = ad.world()
     assert w is not None
@@ -272,8 +286,16 @@ def test_field_and_ball_models_from_geometry() -> None:
     assert geo.models.straight_two_phase.k_switch == pytest.approx(0.64)
     field = field_from_geometry(geo.field)
     ref = Field.div_b()
-    for key in ("length", "width", "goal_width", "goal_depth", "penalty_area_depth",
-                "penalty_area_width", "boundary_width", "center_circle_radius"):
+    for key in (
+        "length",
+        "width",
+        "goal_width",
+        "goal_depth",
+        "penalty_area_depth",
+        "penalty_area_width",
+        "boundary_width",
+        "center_circle_radius",
+    ):
         assert getattr(field, key) == pytest.approx(getattr(ref, key)), key
     back = ball_params_from_geometry(geo)
     assert back.inertia_distribution == pytest.approx(0.5625)

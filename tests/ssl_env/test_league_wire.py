@@ -15,12 +15,12 @@ import pytest
 
 pytest.importorskip("google.protobuf")
 
-from google.protobuf.descriptor import FieldDescriptor  # noqa: E402
+from google.protobuf.descriptor import FieldDescriptor
 
-from ssl_env.league.proto import ssl_gc_referee_message_pb2 as ref_pb2  # noqa: E402
-from ssl_env.league.proto import ssl_vision_detection_pb2 as det_pb2  # noqa: E402
-from ssl_env.league.proto import ssl_vision_geometry_pb2 as geo_pb2  # noqa: E402
-from ssl_env.league.proto import ssl_vision_wrapper_pb2 as wrap_pb2  # noqa: E402
+from ssl_env.league.proto import ssl_gc_referee_message_pb2 as ref_pb2
+from ssl_env.league.proto import ssl_vision_detection_pb2 as det_pb2
+from ssl_env.league.proto import ssl_vision_geometry_pb2 as geo_pb2
+from ssl_env.league.proto import ssl_vision_wrapper_pb2 as wrap_pb2
 
 # ---------------------------------------------------------------------------------------------
 # 1. the spec page's table
@@ -120,9 +120,9 @@ def test_fields_match_the_spec_table(cls: type) -> None:
         f = desc.fields_by_name[name]
         assert f.number == number, f"{desc.name}.{name}"
         assert f.type == kind, f"{desc.name}.{name}"
-        assert (
-            "rep" if f.is_repeated else "req" if f.is_required else "opt"
-        ) == label, f"{desc.name}.{name}"
+        assert ("rep" if f.is_repeated else "req" if f.is_required else "opt") == label, (
+            f"{desc.name}.{name}"
+        )
 
 
 def test_packed_and_reserved_fields() -> None:

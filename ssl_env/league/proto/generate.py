@@ -27,7 +27,7 @@ GENERATOR = "grpcio-tools==1.86.0"
 def generate(out_dir: Path) -> None:
     """Compile the protos into ``out_dir`` (mirrors the package path ``ssl_env/league/proto``)."""
     try:
-        from grpc_tools import protoc  # type: ignore[import-untyped]
+        from grpc_tools import protoc
     except ImportError as exc:  # pragma: no cover - depends on the install
         raise SystemExit(f"the generator is not installed: pip install {GENERATOR}") from exc
     out_dir.mkdir(parents=True, exist_ok=True)
