@@ -26,10 +26,10 @@ from pathlib import Path
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
-from ssl_env.league.log import LogReader  # noqa: E402
-from ssl_env.league.synthetic import write_synthetic_log  # noqa: E402
-from ssl_env.league.vision import VisionAdapter  # noqa: E402
-from ssl_env.replay import ReplayConfig, replay  # noqa: E402
+from ssl_env.league.log import LogReader
+from ssl_env.league.synthetic import write_synthetic_log
+from ssl_env.league.vision import VisionAdapter
+from ssl_env.replay import ReplayConfig, replay
 
 
 def main() -> None:

@@ -22,8 +22,12 @@ a kick within a few frames instead of lagging for a second).
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numpy.typing import NDArray
+
+from heuristics._jit import njit
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.intp]
@@ -102,58 +106,144 @@ class ConstantVelocityBank:
         """
         if slots.size == 0:
             return 0
-        alive = self.alive[slots]
-        dt = t - self.time[slots]
-        if np.any(alive & (dt < 0)):
-            keep = ~alive | (dt >= 0)
-            slots, dt, z, alive = slots[keep], dt[keep], z[keep], alive[keep]
-        dt = np.where(alive, dt, 0.0)
-        cov = self.cov[slots]
-        a, b, c = cov[:, 0], cov[:, 1], cov[:, 2]
-        dt2 = dt * dt
-        qdt2 = self.q2 * dt2
-        a = a + dt * (2 * b + dt * c) + qdt2 * dt2 / 4
-        b = b + dt * (c + qdt2 / 2)
-        c = c + qdt2
-        vel = self.vel[slots]
-        p = self.pos[slots] + vel * dt[:, None]
-        innovation = z - p
-        if self.angular:
-            innovation = wrap_angle(innovation)
-        init = ~alive | (np.abs(innovation).max(axis=1) > self.gate)
-        s = a + self.r2
-        k0, k1 = a / s, b / s
-        p += k0[:, None] * innovation
-        vel = vel + k1[:, None] * innovation
-        new = np.column_stack((a * self.r2 / s, b * self.r2 / s, c - b * k1))
-        if np.any(init):
-            # (re-)initialise: the measurement itself, velocity unknown
-            p[init], vel[init] = z[init], 0.0
-            new[init] = (self.r2, 0.0, self.v2)
-        if self.angular:
-            p = wrap_angle(p)
-        self.pos[slots], self.vel[slots], self.cov[slots] = p, vel, new
-        self.time[slots] = t
-        self.alive[slots] = True
-        return int(np.count_nonzero(init))
+        return int(
+            _update(
+                self.pos,
+                self.vel,
+                self.cov,
+                self.time,
+                self.alive,
+                np.ascontiguousarray(slots, dtype=np.intp),
+                float(t),
+                np.ascontiguousarray(z, dtype=np.float64),
+                self.r2,
+                self.q2,
+                self.v2,
+                self.gate,
+                self.angular,
+            )
+        )
 
     def predict(self, slots: IntArray, t: float) -> tuple[FloatArray, FloatArray, FloatArray]:
         """Positions ``(k, dim)``, velocities ``(k, dim)`` and position standard deviations
         ``(k,)`` of ``slots`` extrapolated to ``t`` [s] (the state is not changed)."""
-        dt = np.maximum(t - self.time[slots], 0.0)
-        p = self.pos[slots] + self.vel[slots] * dt[:, None]
-        if self.angular:
-            p = wrap_angle(p)
-        a, b, c = self.cov[slots, 0], self.cov[slots, 1], self.cov[slots, 2]
-        dt2 = dt * dt
-        var = a + 2 * dt * b + dt2 * c + self.q2 * dt2 * dt2 / 4
-        return p, self.vel[slots].copy(), np.sqrt(var)
+        k, dim = slots.shape[0], self.pos.shape[1]
+        p, v, std = np.empty((k, dim)), np.empty((k, dim)), np.empty(k)
+        _predict(
+            self.pos,
+            self.vel,
+            self.cov,
+            self.time,
+            np.ascontiguousarray(slots, dtype=np.intp),
+            float(t),
+            self.q2,
+            self.angular,
+            p,
+            v,
+            std,
+        )
+        return p, v, std
 
     def drop_stale(self, t: float, timeout: float) -> IntArray:
         """Forget objects not updated within ``timeout`` [s] before ``t``; returns their slots."""
         stale = np.flatnonzero(self.alive & (t - self.time > timeout))
         self.alive[stale] = False
         return stale
+
+
+def _wrap(x: float) -> float:
+    """:func:`wrap_angle` for one float, for the kernels."""
+    return (x + math.pi) % (2 * math.pi) - math.pi
+
+
+_wrap_jit = njit(_wrap)
+
+
+@njit
+def _update(
+    pos: FloatArray,
+    vel: FloatArray,
+    cov: FloatArray,
+    time: FloatArray,
+    alive: BoolArray,
+    slots: IntArray,
+    t: float,
+    z: FloatArray,
+    r2: float,
+    q2: float,
+    v2: float,
+    gate: float,
+    angular: bool,
+) -> int:
+    """The predict and update step of the module docstring for each slot, in place."""
+    dim = pos.shape[1]
+    restarted = 0
+    innovation = np.empty(dim)
+    for j in range(slots.shape[0]):
+        i = slots[j]
+        fresh = not alive[i]
+        dt = 0.0 if fresh else t - time[i]
+        if dt < 0.0:
+            continue  # late measurement
+        a, b, c = cov[i, 0], cov[i, 1], cov[i, 2]
+        dt2 = dt * dt
+        qdt2 = q2 * dt2
+        a = a + dt * (2.0 * b + dt * c) + qdt2 * dt2 / 4.0
+        b = b + dt * (c + qdt2 / 2.0)
+        c = c + qdt2
+        far = False
+        for d in range(dim):
+            e = z[j, d] - (pos[i, d] + vel[i, d] * dt)
+            if angular:
+                e = _wrap_jit(e)
+            innovation[d] = e
+            if abs(e) > gate:
+                far = True
+        if fresh or far:
+            for d in range(dim):
+                pos[i, d] = z[j, d]
+                vel[i, d] = 0.0
+            cov[i, 0], cov[i, 1], cov[i, 2] = r2, 0.0, v2
+            restarted += 1
+        else:
+            s = a + r2
+            k0, k1 = a / s, b / s
+            for d in range(dim):
+                p = pos[i, d] + vel[i, d] * dt + k0 * innovation[d]
+                pos[i, d] = _wrap_jit(p) if angular else p
+                vel[i, d] = vel[i, d] + k1 * innovation[d]
+            cov[i, 0], cov[i, 1], cov[i, 2] = a * r2 / s, b * r2 / s, c - b * k1
+        time[i] = t
+        alive[i] = True
+    return restarted
+
+
+@njit
+def _predict(
+    pos: FloatArray,
+    vel: FloatArray,
+    cov: FloatArray,
+    time: FloatArray,
+    slots: IntArray,
+    t: float,
+    q2: float,
+    angular: bool,
+    out_p: FloatArray,
+    out_v: FloatArray,
+    out_std: FloatArray,
+) -> None:
+    """Extrapolation of each slot to ``t`` into the ``out_*`` arrays."""
+    dim = pos.shape[1]
+    for j in range(slots.shape[0]):
+        i = slots[j]
+        dt = max(t - time[i], 0.0)
+        for d in range(dim):
+            p = pos[i, d] + vel[i, d] * dt
+            out_p[j, d] = _wrap_jit(p) if angular else p
+            out_v[j, d] = vel[i, d]
+        a, b, c = cov[i, 0], cov[i, 1], cov[i, 2]
+        dt2 = dt * dt
+        out_std[j] = math.sqrt(a + 2.0 * dt * b + dt2 * c + q2 * dt2 * dt2 / 4.0)
 
 
 __all__ = ["ConstantVelocityBank", "wrap_angle"]

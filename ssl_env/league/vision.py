@@ -51,7 +51,7 @@ from numpy.typing import NDArray
 from heuristics.ball import BallParams
 from heuristics.geometry import Field
 from heuristics.world import GameState, WorldState
-from ssl_env.league.filter import ConstantVelocityBank
+from ssl_env.league.filter import ConstantVelocityBank, wrap_angle
 from ssl_env.league.geometry import ball_params_from_geometry, field_from_geometry
 from ssl_env.league.log import REFEREE_TYPES, VISION_TYPES, LogRecord, MessageType
 from ssl_env.league.proto import ssl_gc_referee_message_pb2 as ref_pb2
@@ -464,10 +464,7 @@ class VisionAdapter:
 
 
 def _turned(angle: FloatArray, turn: float) -> FloatArray:
-    if turn == 0.0:
-        return angle
-    out: FloatArray = (angle + turn + math.pi) % (2 * math.pi) - math.pi
-    return out
+    return angle if turn == 0.0 else wrap_angle(angle + turn)
 
 
 def _row(ids: IntArray, robot_id: int | None) -> int | None:

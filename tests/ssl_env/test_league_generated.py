@@ -8,7 +8,7 @@ import pytest
 
 pytest.importorskip("grpc_tools", reason="the pinned generator (dev extra: grpcio-tools)")
 
-from ssl_env.league.proto import generate  # noqa: E402
+from ssl_env.league.proto import generate
 
 
 def test_generated_code_is_up_to_date(tmp_path: Path) -> None:
