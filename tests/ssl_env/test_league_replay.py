@@ -191,3 +191,20 @@ def test_address_parsing() -> None:
     for bad in ("224.5.23.2", ":10006", "host:port", "h:99999"):
         with pytest.raises(ValueError, match="HOST:PORT"):
             parse_address(bad)
+
+
+def test_tracker_statistics_on_a_recorded_env_episode(tmp_path: Path) -> None:
+    """An env episode with passes, recorded and replayed: the tracker sees them (seed 2 of
+    pass_3v2 played four tracked passes when this test was written)."""
+    import ssl_env
+    from ssl_env.render import record_log
+
+    log = tmp_path / "episode.log"
+    record_log(ssl_env.parallel_env("pass_3v2"), None, log, seed=2, max_steps=7)
+    result = replay(log, ReplayConfig(field="pass_3v2", pictures=False, progress=False), tmp_path)
+    assert len(result.tracked) >= 1
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    assert summary["tracked_passes"] == len(result.tracked)
+    assert sum(summary["tracked_outcomes"].values()) == len(result.tracked)
+    for t in result.tracked:
+        assert t["shooter_id"] in range(3) and t["receiver_id"] in range(3)
