@@ -255,7 +255,7 @@ def replay(
         "penalty_area_width": f.penalty_area_width,
     }
     if out_dir is not None:
-        _write(Path(out_dir), result, view_outputs, adapter.field, cfg.pictures)
+        _write(Path(out_dir), result, view_outputs, adapter.field, cfg.pictures, cfg.team)
     return result
 
 
@@ -273,6 +273,7 @@ def _write(
     views: list[tuple[float, PipelineOutput]],
     field_: Field,
     pictures: bool,
+    team: str,
 ) -> None:
     out.mkdir(parents=True, exist_ok=True)
     columns = list(_row_columns())
@@ -283,7 +284,7 @@ def _write(
     (out / "passes.json").write_text(json.dumps(result.rows))
     (out / "tracked_passes.json").write_text(json.dumps(result.tracked, indent=1))
     if pictures:
-        result.pictures = _pictures(out, result, views, field_)
+        result.pictures = _pictures(out, result, views, field_, team)
     (out / "summary.json").write_text(json.dumps(result.summary(), indent=2))
 
 
@@ -307,7 +308,11 @@ def _row_columns() -> tuple[str, ...]:
 
 
 def _pictures(
-    out: Path, result: ReplayResult, views: list[tuple[float, PipelineOutput]], field_: Field
+    out: Path,
+    result: ReplayResult,
+    views: list[tuple[float, PipelineOutput]],
+    field_: Field,
+    team: str,
 ) -> list[str]:
     try:
         from matplotlib.figure import Figure
@@ -318,7 +323,10 @@ def _pictures(
     written = []
     for t, output in views:
         fig = pipeline_output_figure(output)
-        fig.suptitle(f"pipeline view at t = {output.world.time:.2f} s (asked {t:g} s)")
+        fig.suptitle(
+            f"pipeline view at t = {output.world.time:.2f} s (asked {t:g} s); our team ({team}) "
+            "is drawn yellow and attacks +x"
+        )
         name = f"view_{t:g}s.png"
         fig.savefig(out / name, dpi=80)
         written.append(name)
