@@ -121,3 +121,16 @@ def test_reader_streams(tmp_path: Path) -> None:
 def test_message_type_numbers_match_the_spec() -> None:
     assert [m.value for m in MessageType] == [0, 1, 2, 3, 4, 5, 6]
     assert MessageType.SSL_VISION_2014 == 4 and MessageType.SSL_REFBOX_2013 == 3
+
+
+def test_import_ssl_env_needs_no_protobuf() -> None:
+    """The league code is imported on use only: users without the ssl extra keep ssl_env."""
+    import subprocess
+    import sys
+
+    code = (
+        "import sys, ssl_env, ssl_env.render, ssl_env.replay, ssl_env.live; "
+        "print(any(m.startswith('google.protobuf') for m in sys.modules))"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "False"
