@@ -31,15 +31,9 @@ from typing import Any
 import numpy as np
 
 from agents.base import action_mask_of, features_of
+from ssl_env.observations import SelfColumn, ShootColumn, SlotColumn
 
 __all__ = ["HeuristicAgent"]
-
-# Feature positions inside the observation blocks (ssl_env.observations.ObservationLayout).
-_SELF_HAS_BALL = 6
-_SHOOT_AVAILABLE = 0
-_SHOOT_SCORE = 1
-_SLOT_VALID = 0
-_SLOT_SELECTED = 14
 
 
 class HeuristicAgent:
@@ -102,18 +96,19 @@ class HeuristicAgent:
             )
         k = int(layout.k)
         offsets = layout.offsets
-        slots = vec[offsets["slots"]].reshape(k, -1)
-        valid = slots[:, _SLOT_VALID] > 0.5
+        slots = layout.slot_view(vec)
+        valid = slots[:, SlotColumn.VALID] > 0.5
         mask = action_mask_of(observation, info)
         if mask is not None:
             valid &= mask[:k]
-        selected = np.flatnonzero(valid & (slots[:, _SLOT_SELECTED] > 0.5))
+        selected = np.flatnonzero(valid & (slots[:, SlotColumn.SELECTED] > 0.5))
         shoot_idx, hold_idx = k, k + 1
-        carrier = vec[offsets["self"]][_SELF_HAS_BALL] > 0.5
+        carrier = vec[offsets["self"]][SelfColumn.HAS_BALL] > 0.5
         if carrier:
             shoot = vec[offsets["shoot"]]
-            shoot_ok = shoot[_SHOOT_AVAILABLE] > 0.5 and (mask is None or bool(mask[shoot_idx]))
-            if shoot_ok and shoot[_SHOOT_SCORE] >= self.shoot_threshold:
+            available = shoot[ShootColumn.AVAILABLE] > 0.5
+            shoot_ok = available and (mask is None or bool(mask[shoot_idx]))
+            if shoot_ok and shoot[ShootColumn.SCORE] >= self.shoot_threshold:
                 return shoot_idx
             return int(selected[0]) if selected.size else hold_idx
         if selected.size:

@@ -92,12 +92,12 @@ class PassRecorder:
         """Before ``env.step(actions)``: remember the pass each carrier chose (with its scores)."""
         env = self.env
         d = env._decision
-        output = d["output"]
+        output = d.output
         for agent, action in actions.items():
             i = env.possible_agents.index(agent)
-            if d["carrier"] != i or not d["free"][i]:
+            if d.carrier != i or not d.free[i]:
                 continue
-            intent = decode_action(int(action), d["slots"][i])
+            intent = decode_action(int(action), d.slots[i])
             if intent.kind is not IntentKind.PASS or output is None:
                 continue
             p = int(intent.pass_index)
@@ -141,13 +141,13 @@ class PassRecorder:
         env = self.env
         for ev in events:
             if ev.kind == "kick" and ev.team == "blue" and ev.robot is not None:
-                task = env._tasks[ev.robot]
+                task = env._ep.tasks[ev.robot]
                 if task.kind is TaskKind.PASS:
                     self._open(ev, task)
 
     def _open(self, ev: Any, task: Any) -> None:
         env = self.env
-        plan = env._planned.get(ev.robot)
+        plan = env._ep.ledger.plans.get(ev.robot)
         decision = self.decisions.pop(ev.robot, {})
         rec: dict[str, Any] = {
             "seed": self.seed,
@@ -177,7 +177,7 @@ class PassRecorder:
             got = float(ev.details.get("direction", want))
             rec["kick_direction_error"] = math.remainder(got - want, 2 * math.pi)
             rec["interception_at_kick"] = self._rerate(plan, int(ev.robot))
-        rec["roles"] = list(env._opponents.roles)
+        rec["roles"] = list(env._ep.opponents.roles)
         sim = env._sim
         rec["receiver_start"] = [float(v) for v in sim.robot_pos("blue")[task.receiver]]
         rec["yellow_start"] = sim.robot_pos("yellow").tolist()
@@ -216,7 +216,7 @@ class PassRecorder:
                 "yellow": sim.robot_pos("yellow").tolist(),
             }
         )
-        if env._pass is None or env._terminal:
+        if env._ep.ledger.ongoing is None or env._ep.ledger.terminal:
             self._close()
 
     def _close(self) -> None:
@@ -225,7 +225,7 @@ class PassRecorder:
             return
         env = self.env
         rec["end_time"] = float(env._sim.time)
-        rec["end_reason"] = env._end_reason
+        rec["end_reason"] = env._ep.ledger.end_reason
         self.passes.append(rec)
 
     def finish_episode(self) -> None:

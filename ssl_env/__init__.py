@@ -1,8 +1,9 @@
 """SSL pass selection environment: PettingZoo parallel / AEC envs and Gymnasium ids.
 
-``import ssl_env`` registers ``ssl_env/PassSelect-v0`` (one agent: whichever of our robots has
+``import ssl_env`` registers ``ssl_env/PassSelect-v1`` (one agent: whichever of our robots has
 the ball; teammates heuristic; Dict observation with action mask) and
-``ssl_env/PassSelectFlat-v0`` (the same with one flat Box observation, for stable-baselines3).
+``ssl_env/PassSelectFlat-v1`` (the same with one flat Box observation, for stable-baselines3).
+The version is :data:`ssl_env.version.ENV_VERSION`; the ids derive from it.
 Pass ``scenario=...`` and overrides to ``gymnasium.make``. Importing does not import pygame or
 torch (rendering imports pygame on first use).
 
@@ -16,10 +17,11 @@ import gymnasium
 
 from ssl_env.env import SslParallelEnv, env, parallel_env
 from ssl_env.scenarios import SCENARIOS, RewardWeights, ScenarioConfig, make_config
+from ssl_env.version import ENV_NAME, ENV_VERSION, GYM_FLAT_ID, GYM_ID
 
 __version__ = "0.1.0"
 
-GYM_IDS = ("ssl_env/PassSelect-v0", "ssl_env/PassSelectFlat-v0")
+GYM_IDS = (GYM_ID, GYM_FLAT_ID)
 
 
 def _register() -> None:
@@ -33,6 +35,10 @@ def _register() -> None:
 _register()
 
 __all__ = [
+    "ENV_NAME",
+    "ENV_VERSION",
+    "GYM_FLAT_ID",
+    "GYM_ID",
     "GYM_IDS",
     "SCENARIOS",
     "RewardWeights",

@@ -13,6 +13,7 @@ height by :data:`HEIGHT_SCALE`; pass durations by :data:`DURATION_SCALE`. Angles
 
 from __future__ import annotations
 
+import enum
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -39,6 +40,88 @@ SCORE_HIGH = 2.0
 GAME_STATES = tuple(GameState)
 GAME_STATE_INDEX = {state: i for i, state in enumerate(GAME_STATES)}
 N_RATINGS = 6
+
+
+class SelfColumn(enum.IntEnum):
+    """Columns of the ``self`` block (``vector[layout.offsets["self"]][SelfColumn.HAS_BALL]``)."""
+
+    X = 0
+    Y = 1
+    VX = 2
+    VY = 3
+    COS = 4
+    SIN = 5
+    HAS_BALL = 6
+    KEEPER = 7
+    RECEIVER = 8
+
+
+class BallColumn(enum.IntEnum):
+    """Columns of the ``ball`` block."""
+
+    X = 0
+    Y = 1
+    VX = 2
+    VY = 3
+    Z = 4
+    VZ = 5
+
+
+class MateColumn(enum.IntEnum):
+    """Columns of one teammate's entry of the ``teammates`` block (``MATE_WIDTH`` wide)."""
+
+    X = 0
+    Y = 1
+    VX = 2
+    VY = 3
+    HAS_BALL = 4
+    KEEPER = 5
+
+
+class OpponentColumn(enum.IntEnum):
+    """Columns of one opponent's entry of the ``opponents`` block (``OPPONENT_WIDTH`` wide)."""
+
+    X = 0
+    Y = 1
+    VX = 2
+    VY = 3
+    KEEPER = 4
+
+
+class ShootColumn(enum.IntEnum):
+    """Columns of the ``shoot`` block."""
+
+    AVAILABLE = 0
+    SCORE = 1
+    TARGET_Y = 2
+
+
+class SlotColumn(enum.IntEnum):
+    """Columns of one slot of the ``slots`` block (:meth:`ObservationLayout.slot_view` rows);
+    the scores ``SCORES`` between, in ``PassRating`` order."""
+
+    VALID = 0
+    FIRST_SCORE = 1
+    CHIP = 1 + N_RATINGS
+    DURATION = 2 + N_RATINGS
+    KICK_SPEED = 3 + N_RATINGS
+    RECEIVING_SPEED = 4 + N_RATINGS
+    TARGET_X = 5 + N_RATINGS
+    TARGET_Y = 6 + N_RATINGS
+    RECEIVER = 7 + N_RATINGS
+    SELECTED = 8 + N_RATINGS
+
+
+SLOT_SCORES = slice(SlotColumn.FIRST_SCORE, SlotColumn.FIRST_SCORE + N_RATINGS)
+"""The rating scores of a slot."""
+SLOT_TARGET = slice(SlotColumn.TARGET_X, SlotColumn.TARGET_Y + 1)
+"""The target (x, y) of a slot."""
+SELF_WIDTH = len(SelfColumn)
+BALL_WIDTH = len(BallColumn)
+MATE_WIDTH = len(MateColumn)
+OPPONENT_WIDTH = len(OpponentColumn)
+SHOOT_WIDTH = len(ShootColumn)
+SLOT_WIDTH = SlotColumn.SELECTED + 1
 
 
 @dataclass(frozen=True)
@@ -82,19 +165,20 @@ class ObservationLayout:
     k: int
     field: Field
 
-    SLOT_WIDTH = 15
+    SLOT_WIDTH = SLOT_WIDTH
 
     @cached_property
     def blocks(self) -> tuple[Block, ...]:
         """The blocks in order."""
+        n_mates = self.n_blue - 1
         return (
-            Block("self", 9, -1.0, 1.0, "x, y, vx, vy, cos θ, sin θ, has_ball, keeper, receiver"),
-            Block("ball", 6, -1.0, 1.0, "x, y, vx, vy, z, vz"),
-            Block("teammates", 6 * (self.n_blue - 1), -1.0, 1.0, "x, y, vx, vy, has_ball, keeper"),
-            Block("opponents", 5 * self.n_yellow, -1.0, 1.0, "x, y, vx, vy, keeper"),
+            Block("self", SELF_WIDTH, -1.0, 1.0, _names(SelfColumn)),
+            Block("ball", BALL_WIDTH, -1.0, 1.0, _names(BallColumn)),
+            Block("teammates", MATE_WIDTH * n_mates, -1.0, 1.0, _names(MateColumn)),
+            Block("opponents", OPPONENT_WIDTH * self.n_yellow, -1.0, 1.0, _names(OpponentColumn)),
             Block("game", len(GAME_STATES) + 4, 0.0, 1.0, "game state, possession, time left"),
-            Block("shoot", 3, -1.0, 1.0, "available, score, target y"),
-            Block("slots", self.SLOT_WIDTH * self.k, -1.0, SCORE_HIGH, "per-slot pass features"),
+            Block("shoot", SHOOT_WIDTH, -1.0, 1.0, _names(ShootColumn)),
+            Block("slots", SLOT_WIDTH * self.k, -1.0, SCORE_HIGH, "per-slot pass features"),
         )
 
     @cached_property
@@ -124,24 +208,23 @@ class ObservationLayout:
         # Slot columns are tighter than the block default: flags and scores are >= 0.
         slots = self.slot_view(low)
         slots[:] = 0.0
-        slots[:, 11:13] = -1.0  # target x, y
+        slots[:, SLOT_TARGET] = -1.0
         slots_high = self.slot_view(high)
         slots_high[:] = 1.0
-        slots_high[:, 1:7] = SCORE_HIGH
-        shoot = self.offsets["shoot"]
-        low[shoot.start : shoot.start + 2] = 0.0
+        slots_high[:, SLOT_SCORES] = SCORE_HIGH
+        shoot = self.offsets["shoot"].start
+        low[shoot + ShootColumn.AVAILABLE] = low[shoot + ShootColumn.SCORE] = 0.0
         self_sl = self.offsets["self"]
-        low[self_sl.start + 6 : self_sl.stop] = 0.0
+        low[self_sl.start + SelfColumn.HAS_BALL : self_sl.stop] = 0.0  # the flags
         mates = self.offsets["teammates"]
-        mate_low = low[mates].reshape(-1, 6)
-        mate_low[:, 4:] = 0.0
+        mate_low = low[mates].reshape(-1, MATE_WIDTH)
+        mate_low[:, MateColumn.HAS_BALL :] = 0.0  # the flags
         low[mates] = mate_low.reshape(-1)
         opp = self.offsets["opponents"]
-        opp_low = low[opp].reshape(-1, 5)
-        opp_low[:, 4] = 0.0
+        opp_low = low[opp].reshape(-1, OPPONENT_WIDTH)
+        opp_low[:, OpponentColumn.KEEPER] = 0.0
         low[opp] = opp_low.reshape(-1)
-        ball = self.offsets["ball"]
-        low[ball.start + 4] = 0.0  # height >= 0
+        low[self.offsets["ball"].start + BallColumn.Z] = 0.0  # height >= 0
         return low, high
 
     @cached_property
@@ -152,14 +235,18 @@ class ObservationLayout:
 
     @cached_property
     def teammate_columns(self) -> NDArray[np.int64]:
-        """(6,) columns of the ``self`` block a teammate entry repeats: x, y, vx, vy, has ball,
-        is keeper."""
+        """(MATE_WIDTH,) columns of the ``self`` block a teammate entry repeats (the
+        :class:`MateColumn` names)."""
         a = self.offsets["self"].start
-        return np.array([a, a + 1, a + 2, a + 3, a + 6, a + 7], dtype=np.int64)
+        columns: NDArray[np.int64] = a + np.array(
+            [SelfColumn[c.name] for c in MateColumn], dtype=np.int64
+        )
+        return columns
 
     def slot_view(self, vector: NDArray[np.float32]) -> NDArray[np.float32]:
-        """(K, 15) view of the slot block of a single observation vector."""
-        return vector[self.offsets["slots"]].reshape(self.k, self.SLOT_WIDTH)
+        """(K, SLOT_WIDTH) view of the slot block of a single observation vector (columns:
+        :class:`SlotColumn`)."""
+        return vector[self.offsets["slots"]].reshape(self.k, SLOT_WIDTH)
 
     def space(self) -> spaces.Box:
         """The observation Box (float32)."""
@@ -253,33 +340,33 @@ def build_observations(
     off = layout.offsets
     obs = np.zeros((n, layout.size), dtype=np.float64)
     # written block by block into the one array (the values of the per-block stacks before)
-    a = off["self"].start
-    obs[:, a : a + 2] = view.our_pos / scale
-    obs[:, a + 2 : a + 4] = view.our_vel / SPEED_SCALE
-    obs[:, a + 4] = np.cos(view.our_orientation)
-    obs[:, a + 5] = np.sin(view.our_orientation)
-    obs[:, a + 6] = view.our_has_ball
+    me = obs[:, off["self"]]  # views into obs
+    me[:, SelfColumn.X : SelfColumn.Y + 1] = view.our_pos / scale
+    me[:, SelfColumn.VX : SelfColumn.VY + 1] = view.our_vel / SPEED_SCALE
+    me[:, SelfColumn.COS] = np.cos(view.our_orientation)
+    me[:, SelfColumn.SIN] = np.sin(view.our_orientation)
+    me[:, SelfColumn.HAS_BALL] = view.our_has_ball
     if view.our_keeper >= 0:
-        obs[view.our_keeper, a + 7] = 1.0
+        me[view.our_keeper, SelfColumn.KEEPER] = 1.0
     if view.receiver >= 0:
-        obs[view.receiver, a + 8] = 1.0
+        me[view.receiver, SelfColumn.RECEIVER] = 1.0
 
-    b = off["ball"].start
-    obs[:, b : b + 2] = view.ball_pos / scale
-    obs[:, b + 2 : b + 4] = view.ball_vel / SPEED_SCALE
-    obs[:, b + 4] = view.ball_z / HEIGHT_SCALE
-    obs[:, b + 5] = view.ball_vel_z / SPEED_SCALE
+    ball = obs[:, off["ball"]]
+    ball[:, BallColumn.X : BallColumn.Y + 1] = view.ball_pos / scale
+    ball[:, BallColumn.VX : BallColumn.VY + 1] = view.ball_vel / SPEED_SCALE
+    ball[:, BallColumn.Z] = view.ball_z / HEIGHT_SCALE
+    ball[:, BallColumn.VZ] = view.ball_vel_z / SPEED_SCALE
 
     if n > 1:
-        mate_rows = obs[:, layout.teammate_columns]  # x, y, vx, vy, has ball, keeper (n, 6)
+        mate_rows = obs[:, layout.teammate_columns]  # (n, MATE_WIDTH)
         obs[:, off["teammates"]] = mate_rows[layout.teammate_index].reshape(n, -1)
 
     if m > 0:
-        opp = np.zeros((m, 5))
-        opp[:, :2] = view.their_pos / scale
-        opp[:, 2:4] = view.their_vel / SPEED_SCALE
+        opp = np.zeros((m, OPPONENT_WIDTH))
+        opp[:, OpponentColumn.X : OpponentColumn.Y + 1] = view.their_pos / scale
+        opp[:, OpponentColumn.VX : OpponentColumn.VY + 1] = view.their_vel / SPEED_SCALE
         if view.their_keeper >= 0:
-            opp[view.their_keeper, 4] = 1.0
+            opp[view.their_keeper, OpponentColumn.KEEPER] = 1.0
         obs[:, off["opponents"]] = opp.reshape(-1)
 
     g = off["game"].start
@@ -287,10 +374,10 @@ def build_observations(
     obs[:, g + len(GAME_STATES) + view.possession] = 1.0
     obs[:, g + len(GAME_STATES) + 3] = view.time_left
 
-    shoot = off["shoot"].start
-    obs[:, shoot] = [float(s.shoot_valid) for s in slots]
-    obs[:, shoot + 1] = view.shoot_score
-    obs[:, shoot + 2] = view.shoot_target_y / scale[1]
+    shoot = obs[:, off["shoot"]]
+    shoot[:, ShootColumn.AVAILABLE] = [float(s.shoot_valid) for s in slots]
+    shoot[:, ShootColumn.SCORE] = view.shoot_score
+    shoot[:, ShootColumn.TARGET_Y] = view.shoot_target_y / scale[1]
 
     obs[:, layout.offsets["slots"]] = _slot_features(layout, slots, passes).reshape(n, -1)
 
@@ -304,37 +391,54 @@ def build_observations(
 def _slot_features(
     layout: ObservationLayout, slots: list[SlotTable], passes: PassFeatures
 ) -> FloatArray:
-    """(n, K, 15) slot features."""
+    """(n, K, SLOT_WIDTH) slot features (columns :class:`SlotColumn`)."""
     n, k = len(slots), layout.k
     scale = layout.position_scale
     valid = np.stack([s.valid for s in slots]).astype(np.float64)  # (n, K)
     idx = np.stack([s.pass_index for s in slots])  # (n, K)
     target = np.stack([s.target for s in slots])  # (n, K, 2)
     has_pass = idx >= 0
-    feats = np.zeros((n, k, ObservationLayout.SLOT_WIDTH))
-    feats[..., 0] = valid
+    feats = np.zeros((n, k, SLOT_WIDTH))
+    c = SlotColumn
+    feats[..., c.VALID] = valid
     if passes.scores.shape[0] > 0:
         safe = np.where(has_pass, idx, 0)
         hp = has_pass[..., None]
-        feats[..., 1:7] = np.where(hp, passes.scores[safe], 0.0)
-        feats[..., 7] = np.where(has_pass, passes.is_chip[safe], 0.0)
-        feats[..., 8] = np.where(has_pass, passes.duration[safe] / DURATION_SCALE, 0.0)
-        feats[..., 9] = np.where(has_pass, passes.kick_speed[safe] / SPEED_SCALE, 0.0)
-        feats[..., 10] = np.where(has_pass, passes.receiving_speed[safe] / SPEED_SCALE, 0.0)
+        feats[..., SLOT_SCORES] = np.where(hp, passes.scores[safe], 0.0)
+        feats[..., c.CHIP] = np.where(has_pass, passes.is_chip[safe], 0.0)
+        feats[..., c.DURATION] = np.where(has_pass, passes.duration[safe] / DURATION_SCALE, 0.0)
+        feats[..., c.KICK_SPEED] = np.where(has_pass, passes.kick_speed[safe] / SPEED_SCALE, 0.0)
+        feats[..., c.RECEIVING_SPEED] = np.where(
+            has_pass, passes.receiving_speed[safe] / SPEED_SCALE, 0.0
+        )
         receivers = passes.receiver[safe]
-        feats[..., 13] = np.where(has_pass, receivers / max(layout.n_blue - 1, 1), 0.0)
-        feats[..., 14] = np.where(has_pass & (idx == passes.selected), 1.0, 0.0)
-    feats[..., 11:13] = np.where(valid[..., None] > 0, target / scale, 0.0)
+        feats[..., c.RECEIVER] = np.where(has_pass, receivers / max(layout.n_blue - 1, 1), 0.0)
+        feats[..., c.SELECTED] = np.where(has_pass & (idx == passes.selected), 1.0, 0.0)
+    feats[..., SLOT_TARGET] = np.where(valid[..., None] > 0, target / scale, 0.0)
     return feats
+
+
+def _names(columns: type[enum.IntEnum]) -> str:
+    """A block's description: its column names in order."""
+    return ", ".join(c.name.lower() for c in columns)
 
 
 __all__ = [
     "DURATION_SCALE",
     "HEIGHT_SCALE",
+    "SLOT_SCORES",
+    "SLOT_TARGET",
+    "SLOT_WIDTH",
     "SPEED_SCALE",
+    "BallColumn",
     "Block",
+    "MateColumn",
     "ObservationLayout",
+    "OpponentColumn",
     "PassFeatures",
+    "SelfColumn",
+    "ShootColumn",
+    "SlotColumn",
     "TeamView",
     "build_observations",
 ]

@@ -421,27 +421,54 @@ def _keepaway_region() -> Region:
     return (-1.8, 1.8, -1.8, 1.8)
 
 
-_PRESETS: dict[str, ScenarioConfig] = {
-    "pass_3v2": ScenarioConfig(
-        name="pass_3v2",
-        field="div_b",
-        n_blue=3,
-        n_yellow=2,
-        blue_keeper=False,
-        yellow_keeper=True,
-        opponents=(("keeper",), ("interceptor", "marker", "zone")),
-        start="attack",
-        start_region=(0.3, 3.2, -2.6, 2.6),
-        region=(0.0, 4.5, -3.0, 3.0),
-        max_episode_time=20.0,
-        reward=RewardWeights(pass_completed=ATTACK_PASS_WEIGHT, time_elapsed=ATTACK_TIME_WEIGHT),
+_ATTACK_REWARD = RewardWeights(pass_completed=ATTACK_PASS_WEIGHT, time_elapsed=ATTACK_TIME_WEIGHT)
+_GAME_REWARD = RewardWeights(possession_lost=-0.1, ball_out=-0.1, pass_completed=0.02)
+
+# Every preset is the base (pass_3v2: the default attack on a Division B half) with the fields
+# it changes; the class defaults hold the rest.
+_PASS_3V2 = ScenarioConfig(
+    name="pass_3v2",
+    start_region=(0.3, 3.2, -2.6, 2.6),
+    region=(0.0, 4.5, -3.0, 3.0),
+    reward=_ATTACK_REWARD,
+)
+_ATTACK_4V3 = dataclasses.replace(
+    _PASS_3V2,
+    name="attack_4v3",
+    field="div_a",
+    n_blue=4,
+    n_yellow=3,
+    opponents=(("keeper",), ("interceptor", "marker"), ("zone", "marker", "passive")),
+    start_region=(0.3, 4.0, -4.0, 4.0),
+    region=(0.0, 6.0, -4.5, 4.5),
+    max_episode_time=25.0,
+)
+_GAME_6V6 = dataclasses.replace(
+    _PASS_3V2,
+    name="game_6v6",
+    n_blue=6,
+    n_yellow=6,
+    blue_keeper=True,
+    opponents=(
+        ("keeper",),
+        ("interceptor",),
+        ("marker", "zone"),
+        ("marker", "zone"),
+        ("zone", "passive", "interceptor"),
+        ("marker", "interceptor"),
     ),
-    "keepaway_3v2": ScenarioConfig(
+    start="kickoff",
+    start_region=(-4.5, 4.5, -3.0, 3.0),
+    region=None,
+    game=True,
+    max_episode_time=120.0,
+    reward=_GAME_REWARD,
+)
+_PRESETS: dict[str, ScenarioConfig] = {
+    "pass_3v2": _PASS_3V2,
+    "keepaway_3v2": dataclasses.replace(
+        _PASS_3V2,
         name="keepaway_3v2",
-        field="div_b",
-        n_blue=3,
-        n_yellow=2,
-        blue_keeper=False,
         yellow_keeper=False,
         opponents=(("interceptor",), ("interceptor", "marker", "zone")),
         start="keepaway",
@@ -454,63 +481,23 @@ _PRESETS: dict[str, ScenarioConfig] = {
             goal=0.0, conceded=0.0, possession_lost=0.0, ball_out=0.0, time_held=1.0
         ),
     ),
-    "attack_4v3": ScenarioConfig(
-        name="attack_4v3",
-        field="div_a",
-        n_blue=4,
-        n_yellow=3,
-        blue_keeper=False,
-        yellow_keeper=True,
-        opponents=(("keeper",), ("interceptor", "marker"), ("zone", "marker", "passive")),
-        start="attack",
-        start_region=(0.3, 4.0, -4.0, 4.0),
-        region=(0.0, 6.0, -4.5, 4.5),
-        max_episode_time=25.0,
-        reward=RewardWeights(pass_completed=ATTACK_PASS_WEIGHT, time_elapsed=ATTACK_TIME_WEIGHT),
-    ),
-    "freekick_4v4": ScenarioConfig(
+    "attack_4v3": _ATTACK_4V3,
+    "freekick_4v4": dataclasses.replace(
+        _ATTACK_4V3,
         name="freekick_4v4",
-        field="div_a",
-        n_blue=4,
         n_yellow=4,
-        blue_keeper=False,
-        yellow_keeper=True,
         opponents=(("keeper",), ("marker",), ("zone", "marker"), ("interceptor", "zone")),
         start="free_kick",
         start_region=(0.5, 4.0, -4.0, 4.0),
-        region=(0.0, 6.0, -4.5, 4.5),
         max_episode_time=20.0,
-        reward=RewardWeights(pass_completed=ATTACK_PASS_WEIGHT, time_elapsed=ATTACK_TIME_WEIGHT),
     ),
-    "game_6v6": ScenarioConfig(
-        name="game_6v6",
-        field="div_b",
-        n_blue=6,
-        n_yellow=6,
-        blue_keeper=True,
-        yellow_keeper=True,
-        opponents=(
-            ("keeper",),
-            ("interceptor",),
-            ("marker", "zone"),
-            ("marker", "zone"),
-            ("zone", "passive", "interceptor"),
-            ("marker", "interceptor"),
-        ),
-        start="kickoff",
-        start_region=(-4.5, 4.5, -3.0, 3.0),
-        region=None,
-        game=True,
-        max_episode_time=120.0,
-        reward=RewardWeights(possession_lost=-0.1, ball_out=-0.1, pass_completed=0.02),
-    ),
-    "game_11v11": ScenarioConfig(
+    "game_6v6": _GAME_6V6,
+    "game_11v11": dataclasses.replace(
+        _GAME_6V6,
         name="game_11v11",
         field="div_a",
         n_blue=11,
         n_yellow=11,
-        blue_keeper=True,
-        yellow_keeper=True,
         opponents=(
             ("keeper",),
             ("interceptor",),
@@ -524,12 +511,7 @@ _PRESETS: dict[str, ScenarioConfig] = {
             ("passive", "marker"),
             ("interceptor", "zone"),
         ),
-        start="kickoff",
         start_region=(-6.0, 6.0, -4.5, 4.5),
-        region=None,
-        game=True,
-        max_episode_time=120.0,
-        reward=RewardWeights(possession_lost=-0.1, ball_out=-0.1, pass_completed=0.02),
     ),
 }
 

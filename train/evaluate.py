@@ -276,9 +276,7 @@ def make_env(scenario: str, kind: EnvKind = "parallel", **overrides: Any) -> Any
         from train.vec_env import GymAsParallel
 
         # The env's own tests run Gymnasium's checker; here it would only re-check every step.
-        inner = gym.make(
-            "ssl_env/PassSelect-v0", scenario=scenario, disable_env_checker=True, **overrides
-        )
+        inner = gym.make(ssl_env.GYM_ID, scenario=scenario, disable_env_checker=True, **overrides)
         return GymAsParallel(inner)
     raise ValueError(f"env kind must be 'parallel' or 'pass_select', got {kind!r}")
 
@@ -455,7 +453,7 @@ class Args:
     """result JSON file"""
     env: Literal["parallel", "pass_select"] = "parallel"
     """'parallel': the agent acts for every robot of our team; 'pass_select': only the ball
-    carrier (ssl_env/PassSelect-v0), teammates heuristic"""
+    carrier (ssl_env/PassSelect-v1), teammates heuristic"""
     sample: bool = False
     """learned agents sample from their policy instead of acting greedily"""
     opponent_profile: str | None = None

@@ -302,11 +302,9 @@ def test_reward_weights_reject_non_numbers() -> None:
 
 
 def test_fast_world_snapshots_equal_the_simulators() -> None:
-    import sys
-
+    import ssl_env.vision as module
     from ssl_env.physics import Simulation
 
-    module = sys.modules["ssl_env.env"]
     sim = Simulation(Field.div_b(), 3, 2)
     sim.reset(
         [0.5, 0.2],
@@ -367,11 +365,9 @@ def test_team_arrays_equal_the_per_team_read_outs() -> None:
 
 
 def test_noisy_blue_world_is_the_simulators_noisy_snapshot_from_the_same_rng() -> None:
-    import sys
-
+    import ssl_env.vision as module
     from ssl_env.physics import PhysicsConfig, Simulation
 
-    module = sys.modules["ssl_env.env"]
     cfg = PhysicsConfig(obs_pos_noise=0.05, obs_vel_noise=0.1, obs_orientation_noise=0.02)
     sim = Simulation(Field.div_b(), 3, 2, cfg)
     sim.reset([0.5, 0.2], [[0.0, 0.0], [1.0, 1.0], [-1.0, 2.0]], [[2.0, 0.0], [3.0, -1.0]])
@@ -394,14 +390,14 @@ def test_pipeline_input_is_the_validated_snapshot_with_the_ball_handler() -> Non
         if not env.agents:
             _, infos = env.reset()
             continue
-        world = env._decision["world"]
+        world = env._decision.world
         reference = env._sim.world_state(
             "blue", env._referee.game_state("blue"), our_keeper=None, their_keeper=0
         )
         # (their_markers: the scenario's opponent_markers flags, set by the env)
         _assert_same_world(reference, world, skip=("ball_handler", "their_markers"))
         assert world.their_markers.shape == (env.config.n_yellow,)
-        carrier = env._decision["carrier"]
+        carrier = env._decision.carrier
         if carrier is not None:
             assert world.ball_handler == carrier
             seen_handler = True

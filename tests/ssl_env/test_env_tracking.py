@@ -63,9 +63,9 @@ def test_statistics_source_is_validated() -> None:
 def _force_redirect(env: Any) -> None:
     """Mark every candidate of the current decision as planned with receive mode REDIRECT."""
     d = env._decision
-    out = d["output"]
+    out = d.output
     batch = dataclasses.replace(out.batch, redirect=np.ones(len(out.batch), dtype=bool))
-    d["output"] = dataclasses.replace(out, batch=batch)
+    env._decision = dataclasses.replace(d, output=dataclasses.replace(out, batch=batch))
 
 
 def test_redirect_pass_is_redirected_not_stopped() -> None:
@@ -74,14 +74,14 @@ def test_redirect_pass_is_redirected_not_stopped() -> None:
     for seed in range(8):
         _, infos = env.reset(seed=seed)
         carrier = next(iter(infos.values()))["carrier"]
-        slots = env._decision["slots"][env.possible_agents.index(carrier)]
+        slots = env._decision.slots[env.possible_agents.index(carrier)]
         if not slots.valid[0]:
             continue
         _force_redirect(env)
-        receiver = int(env._decision["output"].batch.receiver[slots.pass_index[0]])
+        receiver = int(env._decision.output.batch.receiver[slots.pass_index[0]])
         _, _, _, _, infos = env.step({carrier: 0})
-        assert env._tasks[receiver].kind is TaskKind.REDIRECT
-        assert env._tasks[receiver].aim[0] == pytest.approx(env.field.half_length)  # their goal
+        assert env._ep.tasks[receiver].kind is TaskKind.REDIRECT
+        assert env._ep.tasks[receiver].aim[0] == pytest.approx(env.field.half_length)  # their goal
         events: list[str] = []
         while env.agents and not any(
             e["receiver"] == receiver for e in next(iter(infos.values()))["pass_events"]
@@ -91,7 +91,7 @@ def test_redirect_pass_is_redirected_not_stopped() -> None:
         if "pass_received" in events:
             # kicked on at once: counted as a shot, nobody holds the ball afterwards
             assert events[events.index("pass_received") + 1] == "kick"
-            assert env._stats["shots"] == 1
-            assert env._stats["passes_completed"] == 1
+            assert env._ep.ledger.stats["shots"] == 1
+            assert env._ep.ledger.stats["passes_completed"] == 1
             redirected += 1
     assert redirected >= 2

@@ -3,7 +3,7 @@
 import numpy as np
 
 import ssl_env
-from ssl_env.env import REGION_CANDIDATE_MARGIN
+from ssl_env.decision import REGION_CANDIDATE_MARGIN
 
 
 def test_keepaway_candidates_stay_in_the_region_and_the_heuristic_keeps_the_ball() -> None:
@@ -18,7 +18,7 @@ def test_keepaway_candidates_stay_in_the_region_and_the_heuristic_keeps_the_ball
                 info = infos[a]
                 if info["is_carrier"]:
                     assert info["action_mask"][k] == 0  # no shoot in keepaway
-                    slots = env._decision["slots"][env.agents.index(a)]
+                    slots = env._decision.slots[env.agents.index(a)]
                     t = slots.target[slots.valid]
                     m = REGION_CANDIDATE_MARGIN - 1e-9
                     assert np.all((t[:, 0] >= x0 + m) & (t[:, 0] <= x1 - m))

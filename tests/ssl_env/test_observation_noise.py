@@ -55,7 +55,7 @@ def test_zero_noise_is_todays_behaviour_bit_for_bit() -> None:
         if not default.agents:
             break
         truth = default._sim.robot_pos("blue")
-        assert np.array_equal(default._decision["world"].our_pos, truth)
+        assert np.array_equal(default._decision.world.our_pos, truth)
         np.testing.assert_allclose(_positions(default, obs), truth, atol=1e-6)
 
 
@@ -81,7 +81,7 @@ def test_noise_has_the_configured_spread_and_reaches_the_pipeline() -> None:
             obs, infos = env.reset()
             continue
         truth = env._sim.robot_pos("blue")
-        seen = env._decision["world"].our_pos  # the pipeline's input
+        seen = env._decision.world.our_pos  # the pipeline's input
         # the agents observe exactly what the pipeline got (float32 rounding aside)
         np.testing.assert_allclose(_positions(env, obs), seen, atol=1e-5)
         residuals.append(seen - truth)
@@ -110,7 +110,7 @@ def test_latency_delays_the_observation_by_whole_frames(frames: int) -> None:
         truth_ball.append(env._sim.ball_pos)
         if k < frames:
             continue
-        world = env._decision["world"]
+        world = env._decision.world
         assert np.array_equal(world.our_pos, truth_pos[k - frames])
         assert np.array_equal(world.ball_pos, truth_ball[k - frames])
         assert not np.array_equal(world.our_pos, truth_pos[k]) or np.array_equal(

@@ -62,7 +62,7 @@ def _ball_held(env: ssl_env.SslParallelEnv) -> bool:
 
 def _mid_pass(env: ssl_env.SslParallelEnv) -> bool:
     sim, _ = env._require()
-    return env._pass is not None and sim.possession is None
+    return env._ep.ledger.ongoing is not None and sim.possession is None
 
 
 POINTS: dict[str, Callable[[ssl_env.SslParallelEnv], bool]] = {
