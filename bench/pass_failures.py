@@ -355,7 +355,7 @@ def flag_markers(env: Any, which: str) -> None:
     original = pipeline.run
 
     def run(world: Any, *args: Any, **kwargs: Any) -> Any:
-        roles = env._opponents.roles
+        roles = env._ep.opponents.roles
         if which == "roles":
             mask = np.array([r == "marker" for r in roles])
         else:

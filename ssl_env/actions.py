@@ -30,6 +30,7 @@ not an error); an out-of-range, NaN, boolean or non-integer action raises ``Valu
 from __future__ import annotations
 
 import enum
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -233,6 +234,25 @@ def decode_action(action: int, slots: SlotTable) -> Intent:
     return Intent(IntentKind.HOLD)
 
 
+def decode_actions(
+    actions: Any, possible_agents: Sequence[str], n_actions: int, slots: Sequence[SlotTable]
+) -> dict[int, Intent]:
+    """Validate every action of ``actions`` (agent id → action; before anything is decoded, so
+    a bad one changes nothing) and decode it with the agent's ``slots``; robot index → intent.
+    Agents left out hold. Not a mapping, an unknown agent or a malformed action raise
+    ``ValueError``."""
+    if not isinstance(actions, Mapping):
+        raise ValueError(
+            f"actions must be a mapping agent id → action, got {type(actions).__name__}"
+        )
+    chosen: dict[int, int] = {}
+    for agent, action in actions.items():
+        if agent not in possible_agents:
+            raise ValueError(f"unknown agent {agent!r}; accepted: {list(possible_agents)}")
+        chosen[possible_agents.index(agent)] = validate_action(action, n_actions, agent)
+    return {i: decode_action(a, slots[i]) for i, a in chosen.items()}
+
+
 __all__ = [
     "INTERCEPTION_COLUMN",
     "Intent",
@@ -240,6 +260,7 @@ __all__ = [
     "SlotTable",
     "carrier_slots",
     "decode_action",
+    "decode_actions",
     "receiver_slots",
     "validate_action",
 ]

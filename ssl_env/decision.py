@@ -19,7 +19,7 @@ from heuristics.world import WorldState
 from ssl_env import behaviours as bh
 from ssl_env.actions import SlotTable, carrier_slots, receiver_slots
 from ssl_env.assignment import is_free
-from ssl_env.behaviours import BehaviourConfig, Task
+from ssl_env.behaviours import BehaviourConfig, Task, TaskKind
 from ssl_env.observations import (
     N_RATINGS,
     ObservationLayout,
@@ -280,9 +280,22 @@ def agent_infos(
     }
 
 
+def active_robot(decision: Decision, tasks: Sequence[Task], keeper: int | None) -> int:
+    """The robot that decides in single-agent use: the ball carrier, else the robot fetching
+    the ball or receiving a pass, else the first field player."""
+    if decision.carrier is not None:
+        return decision.carrier
+    for kind in (TaskKind.INTERCEPT, TaskKind.RECEIVE, TaskKind.REDIRECT):
+        for i, task in enumerate(tasks):
+            if task.kind is kind:
+                return i
+    return 1 if (keeper is not None and len(tasks) > 1) else 0
+
+
 __all__ = [
     "REGION_CANDIDATE_MARGIN",
     "Decision",
+    "active_robot",
     "agent_infos",
     "agent_observations",
     "decide",

@@ -214,10 +214,9 @@ change bumps it.
 from __future__ import annotations
 
 import copy
-import dataclasses
 import time as _time
 from collections.abc import Callable, Mapping
-from typing import TYPE_CHECKING, Any, ClassVar
+from typing import Any, ClassVar
 
 import numpy as np
 from gymnasium import spaces
@@ -226,7 +225,7 @@ from pettingzoo import ParallelEnv  # type: ignore[import-untyped]
 from pettingzoo.utils import parallel_to_aec  # type: ignore[import-untyped]
 from pettingzoo.utils.env import AECEnv  # type: ignore[import-untyped]
 
-from heuristics.geometry import BALL_RADIUS, ROBOT_RADIUS
+from heuristics.geometry import BALL_RADIUS
 from heuristics.passes import Pass
 from heuristics.tracking import PassStatistics, PassTracker, TrackingConfig
 from heuristics.world import WorldState
@@ -234,69 +233,30 @@ from heuristics.zones import ZoneGrid
 from ssl_env import assignment as assign
 from ssl_env import behaviours as bh
 from ssl_env.accounting import FRAME_DT, EpisodeLedger, Reaction
-from ssl_env.actions import INTERCEPTION_COLUMN, Intent, decode_action, validate_action
+from ssl_env.actions import INTERCEPTION_COLUMN, Intent, decode_actions
 from ssl_env.behaviours import BehaviourConfig, Task, TaskKind
 from ssl_env.decision import (
     REGION_CANDIDATE_MARGIN,
     Decision,
+    active_robot,
     agent_infos,
     agent_observations,
     decide,
 )
+from ssl_env.episode import Episode, marker_flags
 from ssl_env.observations import ObservationLayout
 from ssl_env.opponents import OpponentTeam
-from ssl_env.physics import PhysicsConfig, Simulation
+from ssl_env.physics import Simulation
+from ssl_env.restarts import clear_restart_spot, kickoff_placement
 from ssl_env.rewards import StepTally, reward_from_tally
 from ssl_env.rules import Referee, RulesConfig, Stage
-from ssl_env.scenarios import REACTING_PROFILES, ScenarioConfig, make_config, sample_start
+from ssl_env.scenarios import ScenarioConfig, make_config, sample_start
 from ssl_env.version import ENV_NAME
 from ssl_env.vision import blue_world, mirrored_world, with_ball_handler
-
-if TYPE_CHECKING:
-    from heuristics.pipeline import PipelineOutput
 
 RENDER_MODES = ("human", "rgb_array")
 STAGES = ("decide", "behaviour", "opponents", "physics", "tracking", "pipeline", "observation")
 """Profiled stages (``env.profile`` accumulates seconds per stage of ``env.clock``)."""
-
-
-@dataclasses.dataclass
-class Episode:
-    """Everything one episode changes (``reset`` builds a fresh one), n = our robots.
-
-    Attributes:
-        opponents: the scripted opponent team of the episode.
-        their_markers: (m,) the opponents the pipeline treats as man-to-man markers.
-        ledger: events, counters, passes and the episode end (:mod:`ssl_env.accounting`).
-        anchors: (n, 2) [m] our robots' home positions (the start formation).
-        tasks: our robots' tasks.
-        positions: (n, 2) [m] current positioning targets.
-        commanded: the task each robot's current skill command was made for.
-        start_time: simulation time of the episode start [s].
-        held_since: when our last reception happened [s].
-        selected_pass: the last decision's selected pass (selector hysteresis, tracker plan).
-        previous: the last pipeline output (``previous=`` of the next run).
-        tracked: the pass tracker's records not reported yet (``info["tracked_passes"]``).
-        frames: physics frames of the episode; steps: decision steps.
-        last_tally, last_weighted: the last step's raw and weighted reward components.
-    """
-
-    opponents: OpponentTeam
-    their_markers: NDArray[np.bool_]
-    ledger: EpisodeLedger
-    anchors: NDArray[np.float64]
-    tasks: list[Task]
-    positions: NDArray[np.float64]
-    commanded: list[Task | None]
-    start_time: float
-    held_since: float
-    selected_pass: Pass | None = None
-    previous: PipelineOutput | None = None
-    tracked: list[dict[str, Any]] = dataclasses.field(default_factory=list)
-    frames: int = 0
-    steps: int = 0
-    last_tally: StepTally = dataclasses.field(default_factory=StepTally)
-    last_weighted: dict[str, float] = dataclasses.field(default_factory=dict)
 
 
 class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
@@ -329,14 +289,7 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
         self.observation_spaces = {a: self._make_observation_space() for a in self.possible_agents}
         self.action_spaces = {a: spaces.Discrete(cfg.n_actions) for a in self.possible_agents}
         self._behaviour = BehaviourConfig(shoot_threshold=cfg.shoot_threshold)
-        self._physics = PhysicsConfig(
-            kick_speed_noise=cfg.kick_noise,
-            kick_direction_noise=cfg.kick_noise,
-            obs_pos_noise=cfg.obs_noise_position,
-            obs_vel_noise=cfg.obs_noise_velocity,
-            obs_orientation_noise=cfg.obs_noise_angle,
-            obs_latency_frames=cfg.obs_latency_frames,
-        ).replace(yellow_limits=_scaled_limits(PhysicsConfig().yellow_limits, cfg.opponent_speed))
+        self._physics = cfg.physics_config
         self._blue_keeper = 0 if cfg.blue_keeper else None
         self._yellow_keeper = 0 if (cfg.yellow_keeper and cfg.n_yellow) else None
         # Imported here so that importing ssl_env (e.g. only for ssl_env.physics) does not need
@@ -430,7 +383,7 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
         stats_source = cfg.statistics_source
         self._ep = Episode(
             opponents=opponents,
-            their_markers=_marker_flags(opponents.roles, cfg.opponent_markers),
+            their_markers=marker_flags(opponents.roles, cfg.opponent_markers),
             ledger=EpisodeLedger(
                 game=cfg.game,
                 tracking=self._tracking,
@@ -496,21 +449,10 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
         )
 
     def _decode(self, actions: Mapping[str, Any]) -> dict[int, Intent]:
-        """Validate every action (before any state change) and decode it; missing agents hold."""
         if not self.agents:
             raise ValueError("the episode is over (or reset() was not called); call reset() first")
-        if not isinstance(actions, Mapping):
-            raise ValueError(
-                f"actions must be a mapping agent id → action, got {type(actions).__name__}"
-            )
-        n_actions = self.config.n_actions
-        chosen: dict[int, int] = {}
-        for agent, action in actions.items():
-            if agent not in self.action_spaces:
-                raise ValueError(f"unknown agent {agent!r}; accepted: {self.possible_agents}")
-            chosen[self.possible_agents.index(agent)] = validate_action(action, n_actions, agent)
         slots = self._current_decision().slots
-        return {i: decode_action(a, slots[i]) for i, a in chosen.items()}
+        return decode_actions(actions, self.possible_agents, self.config.n_actions, slots)
 
     # ------------------------------------------------------------------ frames
     def _run_frames(self, tally: StepTally) -> None:
@@ -698,58 +640,12 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
             if reaction.kickoff_for is not None:
                 self._kickoff("yellow" if reaction.kickoff_for == "blue" else "blue")
             else:
-                self._clear_restart_spot()
-
-    def _clear_restart_spot(self, distance: float = 0.5) -> None:
-        """Move robots off the spot where the referee just placed the ball (games only).
-
-        The referee puts the ball on the restart position regardless of robots standing there;
-        a real team would make room, so a robot within reach of the ball is moved to the first
-        free place (clear of every other robot) on rings of ``distance`` [m] and more around the
-        ball, starting straight away from it, before play goes on.
-        """
-        sim, _ = self._require()
-        state = sim.get_state()
-        ball = state.ball_pos3[:2]
-        n_blue = state.blue_pos.shape[0]
-        pos = np.concatenate([state.blue_pos, state.yellow_pos])
-        near = np.linalg.norm(pos - ball, axis=1) < ROBOT_RADIUS + BALL_RADIUS + 0.05
-        if not near.any():
-            return
-        inside = self.field.rect_with_boundary.with_margin(-2 * ROBOT_RADIUS)
-        for g in np.flatnonzero(near):
-            away = pos[g] - ball
-            base = float(np.arctan2(away[1], away[0])) if np.hypot(*away) > 1e-6 else np.pi
-            angles = base + np.deg2rad(np.array([0, 30, -30, 60, -60, 90, -90, 135, -135, 180]))
-            others = np.delete(pos, g, axis=0)
-            for radius in (distance, distance + 0.25, distance + 0.5):
-                spots = ball + radius * np.column_stack([np.cos(angles), np.sin(angles)])
-                ok = inside.contains(spots)
-                gaps = np.linalg.norm(spots[:, None] - others[None], axis=2).min(axis=1)
-                ok &= gaps > 2 * ROBOT_RADIUS + 0.05
-                if ok.any():
-                    pos[g] = spots[int(np.argmax(ok))]
-                    break
-        sim.set_state(
-            dataclasses.replace(state, blue_pos=pos[:n_blue], yellow_pos=pos[n_blue:]),
-            keep_commands=True,
-        )
+                clear_restart_spot(self._require()[0])
 
     def _kickoff(self, team: str) -> None:
         """Re-place everybody for a kick-off of ``team`` (games only)."""
         sim, referee = self._require()
-        start = sample_start(self.config, self._rng)
-        blue, yellow = start.blue_pos, start.yellow_pos
-        if team == "yellow":  # mirror the formation: they kick off, we stand in our half
-            blue, yellow = _mirror_formation(blue, yellow, self.config.n_blue, self.config.n_yellow)
-        sim.reset(
-            np.zeros(2),
-            blue,
-            yellow,
-            blue_orientation=np.zeros(self.config.n_blue),
-            yellow_orientation=np.full(self.config.n_yellow, np.pi),
-            time=sim.time,
-        )
+        kickoff_placement(sim, sample_start(self.config, self._rng), team)
         referee.start(Stage.KICKOFF, team)
 
     def _ball_left_region(self) -> bool:
@@ -905,21 +801,12 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
         return self._frames_total
 
     def active_agent(self) -> str | None:
-        """The agent that has to decide in single-agent use: the ball carrier, else the robot
-        fetching the ball or receiving a pass, else the first field player; ``None`` after the
-        episode ended."""
+        """The agent that has to decide in single-agent use (:func:`~ssl_env.decision.
+        active_robot`); ``None`` after the episode ended."""
         if not self.agents:
             return None
-        carrier = self._current_decision().carrier
-        if carrier is not None:
-            return str(self.possible_agents[carrier])
-        tasks = self._episode().tasks
-        for kind in (TaskKind.INTERCEPT, TaskKind.RECEIVE, TaskKind.REDIRECT):
-            for i, task in enumerate(tasks):
-                if task.kind is kind:
-                    return self.possible_agents[i]
-        first = 1 if (self._blue_keeper is not None and self.config.n_blue > 1) else 0
-        return self.possible_agents[first]
+        robot = active_robot(self._current_decision(), self._episode().tasks, self._blue_keeper)
+        return self.possible_agents[robot]
 
     def state(self) -> NDArray[np.float64]:
         """Global state: the blue robot 0 observation vector without masks (float64)."""
@@ -975,39 +862,6 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
                 value = copy.deepcopy(value, memo)
             setattr(clone, key, value)
         return clone
-
-
-def _marker_flags(roles: Any, mode: str) -> NDArray[np.bool_]:
-    """(m,) read-only: the opponents the interception rater treats as man-to-man markers
-    (``opponent_markers``: ``"all"``, ``"reacting"`` profiles, or ``"none"``)."""
-    markers = np.array(
-        [mode == "all" or (mode == "reacting" and r in REACTING_PROFILES) for r in roles],
-        dtype=bool,
-    )
-    markers.setflags(write=False)
-    return markers
-
-
-def _scaled_limits(limits: Any, factor: float) -> Any:
-    return dataclasses.replace(
-        limits,
-        v_max=limits.v_max * factor,
-        acc_max=limits.acc_max * factor,
-        brk_max=limits.brk_max * factor,
-    )
-
-
-def _mirror_formation(
-    blue_kicking: NDArray[np.float64],
-    yellow_waiting: NDArray[np.float64],
-    n_blue: int,
-    n_yellow: int,
-) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """Swap roles for a yellow kick-off: blue takes the waiting formation and yellow the kicking
-    one, each point-mirrored (robot 0, the keeper, stays robot 0). Returns (blue, yellow)."""
-    blue = -np.resize(yellow_waiting, (n_blue, 2))
-    yellow = -np.resize(blue_kicking, (n_yellow, 2))
-    return blue, yellow
 
 
 def parallel_env(

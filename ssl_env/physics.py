@@ -55,388 +55,43 @@ Events (:class:`Event`) of kind ``"kick"``, ``"capture"``, ``"pass_received"``,
 from __future__ import annotations
 
 import copy
-import dataclasses
 import math
 from collections import deque
 from collections.abc import Sequence
-from dataclasses import dataclass, field
-from typing import Any, Literal
+from typing import Any
 
 import numpy as np
 import pymunk
 import pymunk.batch
 from numpy.typing import ArrayLike, NDArray
-from pymunk._chipmunk_cffi import ffi as _ffi
 
-from heuristics.ball import BallParams
-from heuristics.geometry import BALL_RADIUS, ROBOT_HEIGHT, ROBOT_RADIUS, Field
-from heuristics.passes import KickType
+from heuristics.geometry import BALL_RADIUS, Field
 from heuristics.world import GameState, RobotLimits, WorldState
 from ssl_env._kernels import control_into
-
-FloatArray = NDArray[np.float64]
-
-TeamName = Literal["blue", "yellow"]
-TEAMS: tuple[TeamName, TeamName] = ("blue", "yellow")
-
-
-def check_team(team: str) -> TeamName:
-    """Return ``team`` if it is ``"blue"`` or ``"yellow"``; raise ``ValueError`` otherwise."""
-    if team == "blue":
-        return "blue"
-    if team == "yellow":
-        return "yellow"
-    raise ValueError(f"team must be 'blue' or 'yellow', got {team!r}")
-
-
-def other_team(team: str) -> TeamName:
-    """The opposing team's name."""
-    return "yellow" if check_team(team) == "blue" else "blue"
-
-
-@dataclass(frozen=True)
-class PhysicsConfig:
-    """Simulator parameters (SI units). Independent of the pipeline's config on purpose.
-
-    ``ball`` equals the pipeline's default :class:`BallParams`, but is a separate value so
-    users can study model mismatch (simulate one ball, plan with another).
-
-    Attributes:
-        frame_dt: one simulation frame [s] (the env's decision rate is a multiple of it).
-        substeps: pymunk steps per frame (>= 4 so the physics runs at >= 240 Hz; default 8).
-        ball: ball model parameters the simulator uses.
-        ball_mass: [kg].
-        robot_mass: [kg].
-        robot_radius: [m].
-        robot_height: [m]; informational (a ball touches robots while below
-            ``ball.max_interceptable_height``, 0.15 m by default, the SSL robot height).
-        blue_limits, yellow_limits: movement / kicker limits per team.
-        ball_robot_restitution: coefficient of restitution ball ↔ robot body.
-        ball_wall_restitution: ball ↔ field boundary walls.
-        ball_goal_restitution: ball ↔ goal walls (the net absorbs most of the energy).
-        robot_max_force_factor: joint force limit as a multiple of ``robot_mass * brk_max``
-            (> 1 so a robot tracks its commanded velocity within a substep or two).
-        max_kick_speed: kick speeds are clipped to this [m/s] before noise.
-        chip_angle: elevation of chip kicks [rad].
-        kick_speed_noise: std of multiplicative kick speed noise (fraction of the speed).
-        kick_direction_noise: std of the kick direction noise [rad].
-        kick_orientation_tolerance: a kick fires only with |orientation - target orientation|
-            below this [rad].
-        capture_speed: balls arriving at a dribbling robot's dribbler with a relative normal
-            speed below this are captured [m/s]; faster ones bounce. Above the pipeline's
-            3.2 m/s target receiving speed, so planned passes can be received.
-        dribbler_width: tolerance around the flat front's chord for "at the dribbler" [m].
-        obs_pos_noise: std of observation noise on positions [m] (``world_state`` only).
-        obs_vel_noise: std of observation noise on velocities [m/s].
-        obs_orientation_noise: std of orientation noise [rad].
-        obs_latency_frames: ``world_state`` reports the state this many frames ago.
-    """
-
-    frame_dt: float = 1.0 / 60.0
-    substeps: int = 8
-    ball: BallParams = field(default_factory=BallParams)
-    ball_mass: float = 0.046
-    robot_mass: float = 2.5
-    robot_radius: float = ROBOT_RADIUS
-    robot_height: float = ROBOT_HEIGHT
-    blue_limits: RobotLimits = field(default_factory=RobotLimits.ours)
-    yellow_limits: RobotLimits = field(default_factory=RobotLimits.theirs)
-    ball_robot_restitution: float = 0.5
-    ball_wall_restitution: float = 0.6
-    ball_goal_restitution: float = 0.0
-    robot_max_force_factor: float = 2.0
-    max_kick_speed: float = 6.5
-    chip_angle: float = math.pi / 4
-    kick_speed_noise: float = 0.0
-    kick_direction_noise: float = 0.0
-    kick_orientation_tolerance: float = 0.02
-    capture_speed: float = 4.0
-    dribbler_width: float = 0.01
-    obs_pos_noise: float = 0.0
-    obs_vel_noise: float = 0.0
-    obs_orientation_noise: float = 0.0
-    obs_latency_frames: int = 0
-
-    def __post_init__(self) -> None:
-        if not isinstance(self.ball, BallParams):
-            raise ValueError(f"ball must be a BallParams, got {type(self.ball).__name__}")
-        for key in ("blue_limits", "yellow_limits"):
-            if not isinstance(getattr(self, key), RobotLimits):
-                raise ValueError(f"{key} must be a RobotLimits, got {getattr(self, key)!r}")
-        if not isinstance(self.substeps, int) or self.substeps < 4:
-            raise ValueError(f"substeps must be an int >= 4 (>= 240 Hz), got {self.substeps!r}")
-        if not isinstance(self.obs_latency_frames, int) or self.obs_latency_frames < 0:
-            raise ValueError(
-                f"obs_latency_frames must be an int >= 0, got {self.obs_latency_frames!r}"
-            )
-        positive = (
-            "frame_dt",
-            "ball_mass",
-            "robot_mass",
-            "robot_radius",
-            "robot_height",
-            "max_kick_speed",
-            "robot_max_force_factor",
-            "kick_orientation_tolerance",
-            "capture_speed",
-        )
-        for key in positive:
-            value = getattr(self, key)
-            if not np.isfinite(value) or value <= 0:
-                raise ValueError(f"PhysicsConfig.{key} must be positive and finite, got {value!r}")
-        non_negative = (
-            "kick_speed_noise",
-            "kick_direction_noise",
-            "dribbler_width",
-            "obs_pos_noise",
-            "obs_vel_noise",
-            "obs_orientation_noise",
-        )
-        for key in non_negative:
-            value = getattr(self, key)
-            if not np.isfinite(value) or value < 0:
-                raise ValueError(f"PhysicsConfig.{key} must be >= 0 and finite, got {value!r}")
-        for key in ("ball_robot_restitution", "ball_wall_restitution", "ball_goal_restitution"):
-            value = getattr(self, key)
-            if not 0.0 <= value <= 1.0:
-                raise ValueError(f"PhysicsConfig.{key} must be in [0, 1], got {value!r}")
-        if not 0.0 < self.chip_angle < math.pi / 2:
-            raise ValueError(f"chip_angle must be in (0, pi/2) rad, got {self.chip_angle!r}")
-
-    @property
-    def substep_dt(self) -> float:
-        """Duration of one pymunk step [s]."""
-        return self.frame_dt / self.substeps
-
-    def limits(self, team: str) -> RobotLimits:
-        """The limits of ``team`` ("blue" or "yellow")."""
-        return self.blue_limits if check_team(team) == "blue" else self.yellow_limits
-
-    def replace(self, **changes: Any) -> PhysicsConfig:
-        """A copy with some fields replaced; unknown keys raise ``TypeError`` naming them."""
-        unknown = set(changes) - set(self.__dataclass_fields__)
-        if unknown:
-            raise TypeError(f"unknown PhysicsConfig field(s): {sorted(unknown)}")
-        return dataclasses.replace(self, **changes)
-
-
-@dataclass(frozen=True)
-class KickCommand:
-    """Arm the kicker: fires when the ball is at the dribbler and the robot faces its target.
-
-    Attributes:
-        kick: straight or chip (chip at ``PhysicsConfig.chip_angle``).
-        speed: initial ball speed [m/s] (3-D speed for a chip), clipped to ``max_kick_speed``.
-    """
-
-    kick: KickType
-    speed: float
-
-    def __post_init__(self) -> None:
-        if not isinstance(self.kick, KickType):
-            raise ValueError(f"kick must be a KickType, got {self.kick!r}")
-        if not np.isfinite(self.speed) or self.speed <= 0:
-            raise ValueError(f"kick speed must be positive and finite [m/s], got {self.speed!r}")
-
-
-@dataclass(frozen=True)
-class RobotCommand:
-    """What one robot should do this frame, in the **field frame** (blue attacks +x).
-
-    Attributes:
-        target_pos: (2,) position to drive to [m].
-        target_orientation: orientation to turn to [rad]; the kick direction.
-        dribble: switch the dribbler on (capture slow balls, hold the ball).
-        kick: arm the kicker (fires with the ball at the dribbler, facing target_orientation).
-        redirect: one-touch: kick the ball on contact (needs ``kick``) instead of capturing it.
-        max_speed: optional speed cap below the team's ``v_max`` [m/s].
-    """
-
-    target_pos: tuple[float, float]
-    target_orientation: float = 0.0
-    dribble: bool = False
-    kick: KickCommand | None = None
-    redirect: bool = False
-    max_speed: float | None = None
-
-    def __post_init__(self) -> None:
-        # Skills build several commands per robot and frame: plain float checks (no numpy
-        # round trip) keep this cheap; the values stored are the same floats.
-        target = self.target_pos
-        try:
-            if len(target) != 2:
-                raise TypeError
-            x, y = float(target[0]), float(target[1])
-            angle = float(self.target_orientation)
-        except (TypeError, ValueError):
-            x = y = angle = math.nan
-            if not isinstance(self.target_orientation, (int, float, np.number)):
-                raise ValueError(
-                    f"target_orientation must be finite [rad], got {self.target_orientation!r}"
-                ) from None
-        if not (math.isfinite(x) and math.isfinite(y)):
-            raise ValueError(
-                f"target_pos must be a finite (x, y) pair [m], got {self.target_pos!r}"
-            )
-        if not math.isfinite(angle):
-            raise ValueError(
-                f"target_orientation must be finite [rad], got {self.target_orientation!r}"
-            )
-        set_ = object.__setattr__
-        set_(self, "target_pos", (x, y))
-        set_(self, "target_orientation", angle)
-        if self.redirect and self.kick is None:
-            raise ValueError("redirect=True needs a kick command (the one-touch kick)")
-        cap = self.max_speed
-        if cap is not None and (not math.isfinite(cap) or cap <= 0):
-            raise ValueError(
-                f"max_speed must be positive and finite or None, got {self.max_speed!r}"
-            )
-
-    def mirrored(self) -> RobotCommand:
-        """The same command expressed in the point-mirrored frame (yellow's attacking frame)."""
-        angle = (self.target_orientation + 2 * math.pi) % (2 * math.pi) - math.pi
-        # the fields are valid already: a copy without __post_init__ (every opponent command
-        # is mirrored every frame)
-        out = object.__new__(RobotCommand)
-        fields = out.__dict__
-        fields.update(self.__dict__)
-        fields["target_pos"] = (-self.target_pos[0], -self.target_pos[1])
-        fields["target_orientation"] = angle
-        return out
-
-    @classmethod
-    def stop_at(cls, pos: ArrayLike, orientation: float) -> RobotCommand:
-        """Hold position ``pos`` (2,) facing ``orientation``."""
-        p = np.asarray(pos, dtype=np.float64)
-        return cls(target_pos=(float(p[0]), float(p[1])), target_orientation=float(orientation))
-
-
-@dataclass(frozen=True)
-class Event:
-    """Something that happened during a frame.
-
-    Attributes:
-        kind: ``"kick"``, ``"capture"``, ``"pass_received"``, ``"interception"``, ``"touch"``
-            (physics) or ``"out"``, ``"goal"``, ``"foul"``, ``"game_state"`` (rules).
-        team: the team that acted (kicker, receiver, scorer, offender; ``None`` if nobody).
-        robot: its row index, or ``None``.
-        time: simulation time [s].
-        position: (x, y) where it happened, field frame [m].
-        details: kind-specific data:
-
-            * ``kick``: ``kick`` (KickType), ``speed`` [m/s] (after noise), ``direction``
-              [rad], ``redirect`` (bool), ``vel3`` (initial ball velocity, 3 floats);
-            * ``pass_received``: ``kicker_team``, ``kicker``, ``redirect`` (received by a
-              team-mate of the last kicker: captured, or redirected on);
-            * ``interception``: ``kicker_team``, ``kicker`` (first touch by the other team
-              while the kick was live);
-            * ``capture``: empty, or ``kicker_team`` / ``kicker`` of a live kick;
-            * ``touch``: empty (every new ball–robot contact);
-            * rules: ``goal``: ``own_goal``; ``out``: ``line``, ``restart_team``,
-              ``placement``; ``foul``: ``foul`` (:class:`ssl_env.rules.Foul` value);
-              ``game_state``: ``stage``.
-    """
-
-    kind: str
-    team: TeamName | None
-    robot: int | None
-    time: float
-    position: tuple[float, float]
-    details: dict[str, Any] = field(default_factory=dict)
-
-
-@dataclass(frozen=True, eq=False)
-class SimState:
-    """Complete simulator state (field frame); enough to rebuild a :class:`Simulation`.
-
-    Attributes:
-        time: [s]; frame: frame counter.
-        ball_pos3: (3,) [m]; ball_vel3: (3,) [m/s]; ball_spin: (2,) rolling-equivalent surface
-            speed ω·r [m/s]; ball_first_hop: a chip that has not touched down yet.
-        blue_pos / yellow_pos: (n, 2) [m]; *_vel: (n, 2) [m/s]; *_orientation: (n,) [rad];
-        *_angular_vel: (n,) [rad/s].
-        holder: ``(team, index)`` of the robot holding the ball, or ``None``.
-        last_touch: ``(team, index)`` of the last robot that touched the ball, or ``None``.
-        last_kick: ``(team, index)`` of the last kicker, or ``None``.
-        kick_live: the last kick has not been captured or touched by the other team yet.
-    """
-
-    time: float
-    frame: int
-    ball_pos3: FloatArray
-    ball_vel3: FloatArray
-    ball_spin: FloatArray
-    ball_first_hop: bool
-    blue_pos: FloatArray
-    blue_vel: FloatArray
-    blue_orientation: FloatArray
-    blue_angular_vel: FloatArray
-    yellow_pos: FloatArray
-    yellow_vel: FloatArray
-    yellow_orientation: FloatArray
-    yellow_angular_vel: FloatArray
-    holder: tuple[TeamName, int] | None = None
-    last_touch: tuple[TeamName, int] | None = None
-    last_kick: tuple[TeamName, int] | None = None
-    kick_live: bool = False
-
-
-_CAT_WALL = 0b0001
-_CAT_GOAL = 0b0010
-_CAT_ROBOT = 0b0100
-_CAT_BALL = 0b1000
-_CT_BALL = 1
-_CT_ROBOT = 2
-_WALL_THICKNESS = 0.05
-_KICK_GAP = 0.002
-"""The kicked ball starts this far in front of the dribbler [m] (no immediate re-contact)."""
-_KICK_NO_CAPTURE = 0.1
-"""A kicker cannot capture the ball again for this long after its kick [s]."""
-_HOLD_GAP = 0.0005
-_DROP_NO_CAPTURE = 0.25
-_ROBOT_SPEED_BOUND = 5.0
-"""No robot moves faster than this [m/s] (v_max 3 plus being pushed), for contact look-ahead."""
-_cp_space_step = pymunk.space.lib.cpSpaceStep  # type: ignore[attr-defined]
-"""Chipmunk's step. Called directly (pymunk's ``Space.step`` only adds bookkeeping for
-objects added or removed in callbacks, which this simulation never does)."""
-_CONTACT_STEP = 0.007
-"""Deepest a ball-robot contact may start [m] (closing speed x step); with the 3 mm the solver
-leaves, under the 1 cm overlap budget."""
-_AWAY_SPEED = 0.1
-"""A ball leaving the dribbler faster than this [m/s] (e.g. after a bounce) is not captured."""
-"""A robot that lost the ball against a wall cannot capture it again for this long [s]."""
-
-# ball height bands: 0 = touches robots, 1 = above robots (below the crossbar), 2 = above the goal
-_BALL_FILTERS = (
-    pymunk.ShapeFilter(categories=_CAT_BALL, mask=_CAT_WALL | _CAT_GOAL | _CAT_ROBOT),
-    pymunk.ShapeFilter(categories=_CAT_BALL, mask=_CAT_WALL | _CAT_GOAL),
-    pymunk.ShapeFilter(categories=_CAT_BALL, mask=_CAT_WALL),
+from ssl_env.ball_motion import BallDynamics, ball_ground_motion
+from ssl_env.sim_pickle import joint_impulses, set_joint_impulses
+from ssl_env.sim_space import build_space
+from ssl_env.sim_types import (
+    _CT_BALL,
+    _CT_ROBOT,
+    _HOLD_GAP,
+    _READ_FIELDS,
+    _WRITE_FIELDS,
+    TEAMS,
+    Event,
+    FloatArray,
+    KickCommand,
+    PhysicsConfig,
+    RobotCommand,
+    SimState,
+    TeamName,
+    check_team,
+    other_team,
+    wrap_angle,
 )
-_ROBOT_FILTER = pymunk.ShapeFilter(
-    categories=_CAT_ROBOT, mask=_CAT_WALL | _CAT_GOAL | _CAT_ROBOT | _CAT_BALL
-)
-_WALL_FILTER = pymunk.ShapeFilter(categories=_CAT_WALL)
-_ROBOT_QUERY = pymunk.ShapeFilter(mask=_CAT_ROBOT)
-_GOAL_QUERY = pymunk.ShapeFilter(mask=_CAT_GOAL)
-_GOAL_FILTER = pymunk.ShapeFilter(categories=_CAT_GOAL)
+from ssl_env.vision import noisy_snapshot, observed_world
 
-_READ_FIELDS = (
-    pymunk.batch.BodyFields.POSITION
-    | pymunk.batch.BodyFields.VELOCITY
-    | pymunk.batch.BodyFields.ANGLE
-    | pymunk.batch.BodyFields.ANGULAR_VELOCITY
-)
-_WRITE_FIELDS = pymunk.batch.BodyFields.VELOCITY | pymunk.batch.BodyFields.ANGULAR_VELOCITY
-
-
-def _wrap(angle: FloatArray) -> FloatArray:
-    wrapped: FloatArray = np.mod(angle + np.pi, 2 * np.pi) - np.pi
-    return wrapped
-
-
-def _wrap_scalar(angle: float) -> float:
-    return (angle + math.pi) % (2 * math.pi) - math.pi
+_wrap = wrap_angle
 
 
 def bang_bang_velocity_command(
@@ -494,63 +149,6 @@ def bang_bang_angular_command(
     return result
 
 
-def ball_ground_motion(
-    vel: tuple[float, float],
-    spin: tuple[float, float],
-    h: float,
-    params: BallParams,
-) -> tuple[float, float, float, float, float, float]:
-    """Exact flat two-phase ball motion over ``h`` seconds (spec §2.2) from velocity ``vel`` and
-    rolling-equivalent spin ``spin`` = ω·r [m/s].
-
-    Sliding: the contact slip ``c = v - ω r`` decays, the ball decelerating with ``acc_slide``
-    against the slip; then rolling with ``acc_roll`` until rest. Returns
-    ``(dx, dy, vx, vy, wx, wy)``: displacement [m] and the end velocity and spin.
-    """
-    vx, vy = vel
-    wx, wy = spin
-    dx = dy = 0.0
-    rest = h
-    cx, cy = vx - wx, vy - wy
-    slip = math.hypot(cx, cy)
-    if slip > 1e-6:
-        a_s = params.acc_slide
-        t_slide = slip / (-a_s * (1.0 + 1.0 / params.inertia_distribution))
-        t = min(rest, t_slide)
-        ax, ay = cx / slip * a_s, cy / slip * a_s
-        dx += vx * t + 0.5 * ax * t * t
-        dy += vy * t + 0.5 * ay * t * t
-        vx += ax * t
-        vy += ay * t
-        if t < t_slide:
-            inv = t / params.inertia_distribution
-            return dx, dy, vx, vy, wx - ax * inv, wy - ay * inv
-        rest -= t
-    speed = math.hypot(vx, vy)
-    if speed > 0.0 and rest > 0.0:
-        a_r = params.acc_roll
-        t_stop = speed / -a_r
-        t = min(rest, t_stop)
-        ax, ay = vx / speed * a_r, vy / speed * a_r
-        dx += vx * t + 0.5 * ax * t * t
-        dy += vy * t + 0.5 * ay * t * t
-        if t >= t_stop:
-            vx = vy = 0.0
-        else:
-            vx += ax * t
-            vy += ay * t
-    return dx, dy, vx, vy, vx, vy
-
-
-def _robot_vertices(radius: float, front: float, n_arc: int = 15) -> list[tuple[float, float]]:
-    """Convex outline of a robot: a circle of ``radius`` cut flat at ``x = front``."""
-    phi0 = math.acos(front / radius)
-    return [
-        (radius * math.cos(phi), radius * math.sin(phi))
-        for phi in np.linspace(phi0, 2 * math.pi - phi0, n_arc)
-    ]
-
-
 def _as_array(value: ArrayLike, shape: tuple[int, ...], name: str) -> FloatArray:
     arr = np.array(value, dtype=np.float64)
     if arr.size == 0 and shape[0] == 0:
@@ -562,7 +160,7 @@ def _as_array(value: ArrayLike, shape: tuple[int, ...], name: str) -> FloatArray
     return arr
 
 
-class Simulation:
+class Simulation(BallDynamics):
     """The pymunk world. Build once per episode layout, :meth:`reset`, then per frame
     :meth:`set_command` for each robot and :meth:`step`.
 
@@ -707,89 +305,19 @@ class Simulation:
         self.set_state(state)
 
     def _build_space(self) -> None:
-        cfg = self.config
-        space = pymunk.Space()
-        space.iterations = 40
-        space.collision_slop = 0.0005
-        # pymunk's default pushes overlaps apart by ~10 % per 1/60 s; resolve 30 % per step
-        space.collision_bias = 0.7 ** (1.0 / cfg.substep_dt)
-        space.sleep_time_threshold = float("inf")
-        static = space.static_body
-        walls = self.field.rect_with_boundary
-        t = _WALL_THICKNESS
-        x0, x1, y0, y1 = walls.x_min - t, walls.x_max + t, walls.y_min - t, walls.y_max + t
-        shapes: list[pymunk.Shape] = []
-        for a, b in (
-            ((x0, y0), (x1, y0)),
-            ((x1, y0), (x1, y1)),
-            ((x1, y1), (x0, y1)),
-            ((x0, y1), (x0, y0)),
-        ):
-            seg = pymunk.Segment(static, a, b, t)
-            seg.elasticity = cfg.ball_wall_restitution
-            seg.friction = 0.0
-            seg.filter = _WALL_FILTER
-            shapes.append(seg)
-        gw, gd, hl, gt = (
-            self.field.goal_width / 2,
-            self.field.goal_depth,
-            self.field.half_length,
-            0.01,
+        built = build_space(
+            self.field,
+            self.config,
+            self._front,
+            float(np.max(self._brk, initial=1.0)),
+            float(np.max(self._alpha, initial=1.0)),
         )
-        for s in (1.0, -1.0):
-            xg0, xg1 = s * hl, s * (hl + gd + gt)
-            for a, b in (
-                ((xg0, gw + gt), (xg1, gw + gt)),
-                ((xg0, -gw - gt), (xg1, -gw - gt)),
-                ((xg1, gw + gt), (xg1, -gw - gt)),
-            ):
-                seg = pymunk.Segment(static, a, b, gt)
-                seg.elasticity = cfg.ball_goal_restitution
-                seg.friction = 0.0
-                seg.filter = _GOAL_FILTER
-                shapes.append(seg)
-        space.add(*shapes)
-
-        r = cfg.ball.radius
-        ball = pymunk.Body(cfg.ball_mass, float("inf"))
-        ball_shape = pymunk.Circle(ball, r)
-        ball_shape.elasticity = 1.0
-        ball_shape.friction = 0.0
-        ball_shape.collision_type = _CT_BALL
-        ball_shape.filter = _BALL_FILTERS[0]
-        space.add(ball, ball_shape)
-
-        moment = pymunk.moment_for_circle(cfg.robot_mass, 0.0, cfg.robot_radius)
-        force = cfg.robot_mass * float(np.max(self._brk, initial=1.0)) * cfg.robot_max_force_factor
-        torque = moment * float(np.max(self._alpha, initial=1.0)) * cfg.robot_max_force_factor
-        self._robots: list[pymunk.Body] = []
-        self._controls: list[pymunk.Body] = []
-        self._shape_robot: dict[pymunk.Shape, int] = {}
-        verts = {
-            front: _robot_vertices(cfg.robot_radius, front) for front in set(self._front.tolist())
-        }
-        for g in range(self._n):
-            body = pymunk.Body(cfg.robot_mass, moment)
-            shape = pymunk.Poly(body, verts[float(self._front[g])])
-            shape.elasticity = cfg.ball_robot_restitution
-            shape.friction = 0.2
-            shape.collision_type = _CT_ROBOT
-            shape.filter = _ROBOT_FILTER
-            control = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
-            pivot = pymunk.PivotJoint(control, body, (0.0, 0.0), (0.0, 0.0))
-            pivot.max_bias = 0.0
-            pivot.max_force = force
-            gear = pymunk.GearJoint(control, body, 0.0, 1.0)
-            gear.max_bias = 0.0
-            gear.max_force = torque
-            space.add(body, shape, control, pivot, gear)
-            self._robots.append(body)
-            self._controls.append(control)
-            self._shape_robot[shape] = g
-        space.on_collision(_CT_BALL, _CT_ROBOT, begin=self._on_begin, pre_solve=self._on_pre_solve)
-        self._space = space
-        self._ball = ball
-        self._ball_shape = ball_shape
+        built.space.on_collision(
+            _CT_BALL, _CT_ROBOT, begin=self._on_begin, pre_solve=self._on_pre_solve
+        )
+        self._space, self._ball, self._ball_shape = built.space, built.ball, built.ball_shape
+        self._robots, self._controls = built.robots, built.controls
+        self._shape_robot = built.shape_robot
         self._index_bodies()
 
     def _index_bodies(self) -> None:
@@ -943,9 +471,6 @@ class Simulation:
     def _global(self, ti: tuple[TeamName, int] | None) -> int | None:
         return None if ti is None else self._index(ti[0], ti[1])
 
-    def _team_index(self, g: int | None) -> tuple[TeamName, int] | None:
-        return None if g is None else (self._teams[g], self._local[g])
-
     def _team_slice(self, team: str) -> slice:
         return slice(0, self.n_blue) if check_team(team) == "blue" else slice(self.n_blue, None)
 
@@ -956,14 +481,6 @@ class Simulation:
         if not isinstance(command, RobotCommand):
             raise ValueError(f"command must be a RobotCommand, got {type(command).__name__}")
         self._set(g, command)
-
-    def _set(self, g: int, command: RobotCommand) -> None:
-        self._commands[g] = command
-        self._wants_ball[g] = command.dribble or command.kick is not None
-        self._target[g] = command.target_pos
-        self._target_ori[g] = command.target_orientation
-        cap = self._v_max[g]
-        self._v_cap[g] = cap if command.max_speed is None else min(cap, command.max_speed)
 
     def set_commands(
         self, team: str, commands: Sequence[RobotCommand], team_frame: bool = False
@@ -1053,473 +570,6 @@ class Simulation:
         self._keep_ball_inside()
         self._remember()
         return self._events
-
-    def _ball_untouchable(self, robot_pos: FloatArray | None) -> bool:
-        """Whether nothing can touch the ball during this frame: free on the ground, and
-        farther from every robot, wall and goal than both can travel in a frame."""
-        if self._holder is not None or self._pending is not None or self._band or self._ghost:
-            return False
-        if self._z > 0.0 or self._vz > 0.0:
-            return False
-        cfg = self.config
-        r = cfg.ball.radius
-        travel = math.hypot(self._bv[0], self._bv[1]) * cfg.frame_dt + 0.01
-        bx, by = self._ball.position
-        f = self.field
-        if abs(bx) > f.half_length - r - travel or abs(by) > f.half_width + f.boundary_width - (
-            r + travel
-        ):
-            return False
-        if robot_pos is None:
-            return True
-        reach = cfg.robot_radius + r + travel + _ROBOT_SPEED_BOUND * cfg.frame_dt
-        dx = robot_pos[:, 0] - bx
-        dy = robot_pos[:, 1] - by
-        return bool(np.min(dx * dx + dy * dy) > reach * reach)
-
-    def _contact_refinement(self, robot_pos: FloatArray | None) -> int:
-        """How many steps per substep this frame needs (1 if no free ball can reach a robot
-        during the frame): enough that a contact starts at most ``_CONTACT_STEP`` deep, from
-        the ball's speed plus a robot's closing speed."""
-        if robot_pos is None or self._holder is not None or self._band:
-            return 1
-        cfg = self.config
-        closing = math.hypot(self._bv[0], self._bv[1]) + _ROBOT_SPEED_BOUND * 0.7
-        factor = math.ceil(closing * cfg.substep_dt / _CONTACT_STEP)
-        if factor <= 1:
-            return 1
-        bx, by = self._ball.position
-        reach = cfg.robot_radius + cfg.ball.radius + closing * cfg.frame_dt
-        dx = robot_pos[:, 0] - bx
-        dy = robot_pos[:, 1] - by
-        return factor if bool(np.min(dx * dx + dy * dy) < reach * reach) else 1
-
-    def _free_ball_frame(self, h: float) -> None:
-        """A frame in which nothing can touch the ball: its exact flat-model motion over the
-        whole frame, the substeps stepped without per-substep Python work."""
-        dt = self.config.frame_dt
-        dx, dy, vx, vy, wx, wy = ball_ground_motion(self._bv, self._spin, dt, self.config.ball)
-        self._ball.velocity = (dx / dt, dy / dt)
-        self._substep_time = self._time
-        step, space = _cp_space_step, self._space._space
-        for _ in range(self.config.substeps):
-            step(space, h)
-        self._bv = (vx, vy)
-        self._spin = (wx, wy)
-        self._ball.velocity = self._bv
-
-    def _refine_after_kick(
-        self, robot_pos: FloatArray | None, factor: int, h: float, elapsed: float
-    ) -> tuple[int, float]:
-        """``(factor, h)`` for the rest of a frame after a kick fired in it (from a held ball,
-        or a contact / pending capture turned kick), ``elapsed`` [s] into it: the fast ball
-        the kick made needs the finer steps at once, or it enters a robot in front by up to
-        6.5 m/s x 1/480 s (the soak's 1.1-1.5 cm; the step count is otherwise chosen at the
-        start of the frame, when the ball was still held or slow)."""
-        finer = self._contact_refinement(robot_pos)
-        if finer <= factor:
-            return factor, h
-        rest = self.config.frame_dt - elapsed
-        return finer, rest / max(1, math.ceil(rest * finer / self.config.substep_dt - 1e-9))
-
-    def _holder_substep(self, rng: np.random.Generator) -> None:
-        """At the start of a substep: the holder kicks, lets go, or keeps the ball at its
-        dribbler (a kick here happens before the substep's pymunk step, which ``step`` then
-        makes with the finer steps the kicked ball needs)."""
-        if self._holder is None:
-            return
-        g = self._holder
-        cmd = self._commands[g]
-        if cmd.kick is not None and self._aligned(g):
-            self._kick(g, rng)
-        elif not cmd.dribble and cmd.kick is None:
-            self._release()
-        elif not self._hold(g):
-            self._drop(g)
-
-    def _substep(self, h: float, rng: np.random.Generator) -> None:
-        """One pymunk step of ``h`` [s] (after :meth:`_holder_substep`)."""
-        ball = self._ball
-        if self._holder is not None:
-            _cp_space_step(self._space._space, h)
-            self._resolve_pending(rng)
-            return
-        if self._z > 0.0 or self._vz > 0.0:
-            dx, dy = self._air_motion(h)
-        else:
-            dx, dy, vx, vy, wx, wy = ball_ground_motion(self._bv, self._spin, h, self.config.ball)
-            self._bv = (vx, vy)
-            self._spin = (wx, wy)
-        ax, ay = dx / h, dy / h
-        ball.velocity = (ax, ay)
-        _cp_space_step(self._space._space, h)
-        if self._pending is not None:
-            self._resolve_pending(rng)
-            return
-        vx_after, vy_after = ball.velocity
-        if vx_after != ax or vy_after != ay:
-            # a contact: the impulse changes velocity and (through contact friction) the spin
-            # alike, so a ball that rolled keeps rolling after a bounce
-            dvx, dvy = vx_after - ax, vy_after - ay
-            self._bv = (self._bv[0] + dvx, self._bv[1] + dvy)
-            if self._z == 0.0:
-                self._spin = (self._spin[0] + dvx, self._spin[1] + dvy)
-        if self._band or self._ghost or self._z > 0.0:
-            self._update_band()
-
-    def _air_motion(self, h: float) -> tuple[float, float]:
-        """Advance a flying ball by ``h``: constant xy velocity, ballistic z, damped hops at
-        touchdown (spec §3.2); the remainder of a substep after the last hop rolls."""
-        p = self.config.ball
-        g = p.gravity
-        vx, vy = self._bv
-        z, vz = self._z, self._vz
-        dx = dy = 0.0
-        rest = h
-        while rest > 0.0:
-            if z <= 0.0 and vz <= 0.0:
-                ddx, ddy, vx, vy, wx, wy = ball_ground_motion((vx, vy), self._spin, rest, p)
-                self._spin = (wx, wy)
-                dx += ddx
-                dy += ddy
-                z = vz = 0.0
-                break
-            t_td = (vz + math.sqrt(vz * vz + 2.0 * g * max(z, 0.0))) / g
-            if t_td > rest:
-                dx += vx * rest
-                dy += vy * rest
-                z += vz * rest - 0.5 * g * rest * rest
-                vz -= g * rest
-                break
-            dx += vx * t_td
-            dy += vy * t_td
-            rest -= t_td
-            damp = p.chip_damping_xy_first_hop if self._first_hop else p.chip_damping_xy_other_hops
-            self._first_hop = False
-            vx *= damp
-            vy *= damp
-            vz = (g * t_td - vz) * p.chip_damping_z
-            z = 0.0
-            self._spin = (vx, vy)
-            if vz * vz / (2.0 * g) <= p.min_hop_height:
-                vz = 0.0
-        self._bv = (vx, vy)
-        self._z = max(z, 0.0)
-        self._vz = vz if self._z > 0.0 or vz > 0.0 else 0.0
-        return dx, dy
-
-    def _dribbler_point(self, g: int, gap: float) -> tuple[float, float, float, float]:
-        body = self._robots[g]
-        px, py = body.position
-        a = body.angle
-        c, s = math.cos(a), math.sin(a)
-        off = float(self._front[g]) + self.config.ball.radius + gap
-        return px + c * off, py + s * off, c, s
-
-    def _ball_xy(self) -> tuple[float, float]:
-        x, y = self._ball.position
-        return (float(x), float(y))
-
-    def _room_for_ball(self, x: float, y: float, robots: bool = True) -> bool:
-        """Whether a ball centred at (x, y) overlaps no wall, goal wall, or (``robots``) robot
-        by more than a few mm (the holder's own front is ``_HOLD_GAP`` away)."""
-        if not self._inside_walls(x, y):
-            return False
-        r = self.config.ball.radius
-        if robots and self._space.point_query_nearest((x, y), r - 0.003, _ROBOT_QUERY):
-            return False
-        if abs(x) < self.field.half_length - 0.05:
-            return True
-        return self._space.point_query_nearest((x, y), r, _GOAL_QUERY) is None
-
-    def _inside_walls(self, x: float, y: float) -> bool:
-        x_lo, x_hi, y_lo, y_hi = self._ball_box
-        return x_lo <= x <= x_hi and y_lo <= y <= y_hi
-
-    def _hold(self, g: int) -> bool:
-        """Put the ball at robot ``g``'s dribbler, moving with it; False if that is in a wall."""
-        # (every substep while the ball is held: _dribbler_point inlined, the offset cached)
-        body = self._robots[g]
-        px, py = body.position
-        a = body.angle
-        c, s = math.cos(a), math.sin(a)
-        off = self._hold_offset[g]
-        bx, by = px + c * off, py + s * off
-        # other robots are checked once a frame: a held ball pushes them away like the robot
-        if not self._room_for_ball(bx, by, robots=self._substep_time == self._time):
-            return False
-        vx, vy = body.velocity
-        w = body.angular_velocity
-        v = (vx - w * off * s, vy + w * off * c)
-        self._ball.position = (bx, by)
-        self._ball.velocity = v
-        self._bv = v
-        self._spin = v
-        self._z = self._vz = 0.0
-        return True
-
-    def _set_holder(self, g: int | None) -> None:
-        """Who holds the ball. A held ball is re-placed at the dribbler every substep, so it
-        must also *act* as part of the holder in contacts: it gets the robot's mass, and another
-        robot pressing on it is stopped instead of overlapping it (no stealing by pushing)."""
-        self._holder = g
-        mass = self.config.ball_mass if g is None else self.config.robot_mass
-        if self._ball.mass != mass:
-            self._ball.mass = mass
-
-    def _release(self) -> None:
-        self._set_holder(None)
-        self._spin = self._bv
-
-    def _aligned(self, g: int) -> bool:
-        err = _wrap_scalar(self._robots[g].angle - float(self._target_ori[g]))
-        return abs(err) < self.config.kick_orientation_tolerance
-
-    def _emit(self, kind: str, g: int | None, pos: tuple[float, float], **details: Any) -> None:
-        team, robot = (None, None) if g is None else (self._teams[g], self._local[g])
-        self._events.append(
-            Event(kind, team, robot, self._substep_time, (float(pos[0]), float(pos[1])), details)
-        )
-
-    def _kicker_details(self) -> dict[str, Any]:
-        ti = self._team_index(self._last_kick)
-        return {
-            "kicker_team": None if ti is None else ti[0],
-            "kicker": None if ti is None else ti[1],
-        }
-
-    def _kick(self, g: int, rng: np.random.Generator) -> None:
-        cfg = self.config
-        cmd = self._commands[g]
-        kick = cmd.kick
-        assert kick is not None
-        pos = self._ball_xy()
-        if (
-            self._kick_live
-            and self._last_kick is not None
-            and self._last_kick != g
-            and self._teams[self._last_kick] == self._teams[g]
-        ):
-            self._emit("pass_received", g, pos, redirect=True, **self._kicker_details())
-        speed = min(kick.speed, cfg.max_kick_speed)
-        if cfg.kick_speed_noise > 0:
-            speed *= max(0.0, 1.0 + float(rng.normal(0.0, cfg.kick_speed_noise)))
-        body = self._robots[g]
-        direction = body.angle
-        if cfg.kick_direction_noise > 0:
-            direction += float(rng.normal(0.0, cfg.kick_direction_noise))
-        bx, by, _, _ = self._dribbler_point(g, _KICK_GAP)
-        walls = self.field.rect_with_boundary.with_margin(-cfg.ball.radius)
-        bx = min(max(bx, walls.x_min), walls.x_max)
-        by = min(max(by, walls.y_min), walls.y_max)
-        c, s = math.cos(direction), math.sin(direction)
-        self._set_holder(None)
-        self._z = 0.0
-        if kick.kick is KickType.CHIP:
-            horizontal = speed * math.cos(cfg.chip_angle)
-            vz = speed * math.sin(cfg.chip_angle)
-            self._bv = (horizontal * c, horizontal * s)
-            if vz * vz / (2 * cfg.ball.gravity) <= cfg.ball.min_hop_height:
-                self._vz = 0.0
-                self._spin = self._bv
-            else:
-                self._vz = vz
-                self._spin = (0.0, 0.0)
-                self._first_hop = True
-        else:
-            self._bv = (speed * c, speed * s)
-            self._vz = 0.0
-            self._spin = (0.0, 0.0)
-        self._ball.position = (bx, by)
-        self._ball.velocity = self._bv
-        self._last_kick = g
-        self._last_touch = g
-        self._kick_live = True
-        self._kicks += 1
-        self._no_capture_until[g] = self._substep_time + _KICK_NO_CAPTURE
-        self._emit(
-            "kick",
-            g,
-            (bx, by),
-            kick=kick.kick,
-            speed=speed,
-            direction=_wrap_scalar(direction),
-            redirect=cmd.redirect,
-            vel3=(self._bv[0], self._bv[1], self._vz),
-        )
-        self._set(g, dataclasses.replace(cmd, kick=None, redirect=False))
-        self._update_band()
-
-    def _capture(self, g: int) -> None:
-        pos = self._ball_xy()
-        kind = "capture"
-        details: dict[str, Any] = {}
-        if self._kick_live and self._last_kick is not None:
-            details = self._kicker_details()
-            if self._teams[self._last_kick] == self._teams[g] and self._last_kick != g:
-                kind = "pass_received"
-                details["redirect"] = False
-        self._kick_live = False
-        self._set_holder(g)
-        self._last_touch = g
-        self._emit(kind, g, pos, **details)
-        if not self._hold(g):
-            self._drop(g)
-
-    def _drop(self, g: int) -> None:
-        """The ball is blocked (pinned against a wall, or another robot presses on it): let go,
-        and let pymunk separate the bodies for a while instead of capturing again at once."""
-        self._release()
-        self._no_capture_until[g] = self._substep_time + _DROP_NO_CAPTURE
-
-    def _resolve_pending(self, rng: np.random.Generator) -> None:
-        if self._pending is None:
-            return
-        kind, g = self._pending
-        self._pending = None
-        if kind == "kick":
-            self._kick(g, rng)
-        else:
-            self._capture(g)
-
-    # collision callbacks (ball ↔ robot); only Python state changes happen inside them
-    def _on_begin(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: Any) -> None:
-        g = self._shape_robot[arbiter.shapes[1]]
-        if g == self._holder:
-            arbiter.process_collision = False
-            return
-        # (another robot running into a held ball makes a plain contact, see _set_holder)
-        pos = self._ball_xy()
-        self._last_touch = g
-        self._emit("touch", g, pos)
-        if (
-            self._kick_live
-            and self._last_kick is not None
-            and self._teams[self._last_kick] != self._teams[g]
-        ):
-            self._emit("interception", g, pos, **self._kicker_details())
-            self._kick_live = False
-
-    def _on_pre_solve(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: Any) -> None:
-        g = self._shape_robot[arbiter.shapes[1]]
-        if g == self._holder or (self._pending is not None and self._pending[1] == g):
-            arbiter.process_collision = False
-            return
-        # pymunk keeps a False set in begin (or an earlier pre_solve) for the whole contact:
-        # a ball captured and then dropped while still touching (the soak's ball 4.4 cm inside
-        # its robot for several frames) must get its contact back, so decide every step
-        arbiter.process_collision = True
-        if self._holder is not None:
-            return  # pressing on another robot's held ball: plain contact
-        if self._pending is not None:
-            return
-        decision = self._dribbler_decision(g)
-        if decision is not None:
-            self._pending = (decision, g)
-            arbiter.process_collision = False
-
-    def _dribbler_decision(self, g: int) -> str | None:
-        """What robot ``g`` does with a ball at (within ``dribbler_width`` of) its dribbler:
-        ``"kick"`` (armed and facing its target, or redirecting), ``"capture"`` (dribbling or
-        armed, the ball not faster than ``capture_speed`` towards the dribbler and not moving
-        away from it), or ``None`` (ordinary contact: the ball bounces)."""
-        cmd = self._commands[g]
-        if not (cmd.dribble or cmd.kick is not None):
-            return None
-        if self._substep_time < self._no_capture_until[g]:
-            return None
-        body = self._robots[g]
-        px, py = body.position
-        a = body.angle
-        c, s = math.cos(a), math.sin(a)
-        bx, by = self._ball.position
-        lx = (bx - px) * c + (by - py) * s
-        ly = -(bx - px) * s + (by - py) * c
-        front = float(self._front[g])
-        tol = self.config.dribbler_width
-        half_chord = math.sqrt(self.config.robot_radius**2 - front * front)
-        if not front <= lx <= front + self.config.ball.radius + tol or abs(ly) > half_chord + tol:
-            return None
-        hx, hy, _, _ = self._dribbler_point(g, _KICK_GAP)
-        if not self._room_for_ball(hx, hy):
-            return None  # pinned against a wall: no room at the dribbler, plain contact
-        if cmd.kick is not None and (cmd.redirect or self._aligned(g)):
-            return "kick"
-        rvx, rvy = body.velocity
-        bvx, bvy = self._ball.velocity
-        closing = (rvx - bvx) * c + (rvy - bvy) * s
-        if -_AWAY_SPEED < closing < self.config.capture_speed:
-            return "capture"
-        return None
-
-    def _check_dribblers(self, pos: FloatArray, ang: FloatArray, rng: np.random.Generator) -> None:
-        """Capture / kick a ball that rests at a dribbler without a pymunk contact (the contact
-        callbacks only see balls that touch), vectorised over the robots that want the ball."""
-        if self._holder is not None or self._band != 0 or self._z > 0.0:
-            return
-        wants = self._wants_ball & (self._no_capture_until <= self._time)
-        if not wants.any():
-            return
-        bx, by = self._ball.position
-        # A ball at a dribbler is within sqrt(reach² + half chord²) of the robot's centre; most
-        # frames no robot is that close, which a scalar pass settles before the array test.
-        near_any = self._dribbler_reach2
-        for px, py in pos.tolist():
-            if (bx - px) * (bx - px) + (by - py) * (by - py) <= near_any:
-                break
-        else:
-            return
-        dx, dy = bx - pos[:, 0], by - pos[:, 1]
-        c, s = np.cos(ang), np.sin(ang)
-        lx = dx * c + dy * s
-        ly = np.abs(dy * c - dx * s)
-        reach = self._front + self.config.ball.radius + self.config.dribbler_width
-        near = wants & (lx >= self._front) & (lx <= reach) & (ly <= self._half_chord)
-        if not near.any():
-            return
-        g = int(np.argmin(np.where(near, lx - self._front, np.inf)))
-        self._substep_time = self._time
-        decision = self._dribbler_decision(g)
-        if decision is not None:
-            self._pending = (decision, g)
-            self._resolve_pending(rng)
-
-    def _update_band(self) -> None:
-        p = self.config.ball
-        z = self._z
-        band = 0 if z <= p.max_interceptable_height else (1 if z <= self.field.goal_height else 2)
-        if band == 0 and (self._band != 0 or self._ghost):
-            # a ball coming down onto a robot passes through it instead of being shot out
-            bx, by = self._ball.position
-            reach = self.config.robot_radius + p.radius
-            self._ghost = any(
-                (b.position[0] - bx) ** 2 + (b.position[1] - by) ** 2 < reach * reach
-                for b in self._robots
-            )
-            if self._ghost:
-                band = 1
-        if band != self._band:
-            self._band = band
-            self._ball_shape.filter = _BALL_FILTERS[band]
-
-    def _keep_ball_inside(self) -> None:
-        """Safety net: a ball outside the walls (never expected) is put back and reflected."""
-        bx, by = self._ball.position
-        if self._inside_walls(bx, by):
-            return
-        walls = self.field.rect_with_boundary.with_margin(-self.config.ball.radius)
-        vx, vy = self._bv
-        if not walls.x_min <= bx <= walls.x_max:
-            vx = -vx
-        if not walls.y_min <= by <= walls.y_max:
-            vy = -vy
-        self._ball.position = (
-            min(max(bx, walls.x_min), walls.x_max),
-            min(max(by, walls.y_min), walls.y_max),
-        )
-        self._bv = (vx, vy)
-        self._spin = self._bv
-        self._ball.velocity = self._bv
 
     # ------------------------------------------------------------------ read-outs
     def _read(self) -> FloatArray:
@@ -1728,48 +778,22 @@ class Simulation:
         if cached is not None:
             return cached  # frozen, so the same snapshot can be handed out again
         snap = self._history[0] if cfg.obs_latency_frames > 0 else self._snapshot()
-        ball3, vel3, spin, pos, vel, ang, w, when = snap
         if noisy:
             if rng is None:
                 raise ValueError("world_state needs an rng when observation noise is configured")
-            ball3 = ball3.copy()
-            ball3[:2] += rng.normal(0.0, cfg.obs_pos_noise, 2)
-            vel3 = vel3.copy()
-            vel3[:2] += rng.normal(0.0, cfg.obs_vel_noise, 2)
-            pos = pos + rng.normal(0.0, cfg.obs_pos_noise, pos.shape)
-            vel = vel + rng.normal(0.0, cfg.obs_vel_noise, vel.shape)
-            ang = _wrap(ang + rng.normal(0.0, cfg.obs_orientation_noise, ang.shape))
-            walls = self.field.rect_with_boundary
-            lo, hi = np.array([walls.x_min, walls.y_min]), np.array([walls.x_max, walls.y_max])
-            pos = np.clip(pos, lo, hi)
-            ball3[:2] = np.clip(ball3[:2], lo, hi)
-        ours, theirs = self._team_slice(t), self._team_slice(other_team(t))
-        sign = 1.0 if t == "blue" else -1.0
-        turn = 0.0 if t == "blue" else math.pi
-        holder = None if when[1] < 0 else self._team_index(int(when[1]))
-        world = WorldState(
-            field=self.field,
-            ball_pos=sign * ball3[:2],
-            ball_vel=sign * vel3[:2],
-            our_pos=sign * pos[ours],
-            our_vel=sign * vel[ours],
-            their_pos=sign * pos[theirs],
-            their_vel=sign * vel[theirs],
-            our_orientation=_wrap(ang[ours] + turn),
-            their_orientation=_wrap(ang[theirs] + turn),
-            our_keeper=our_keeper,
-            their_keeper=their_keeper,
-            game_state=game_state,
-            ball_z=float(ball3[2]),
-            ball_vel_z=float(vel3[2]),
-            time=float(when[0]),
-            our_angular_vel=w[ours],
-            their_angular_vel=w[theirs],
-            our_limits=cfg.limits(t),
-            their_limits=cfg.limits(other_team(t)),
-            ball_handler=holder[1] if holder is not None and holder[0] == t else None,
-            their_markers=their_markers,
-            ball_spin=sign * spin / cfg.ball.radius,
+            snap = noisy_snapshot(snap, cfg, self.field, rng)
+        holder = None if snap[-1][1] < 0 else self._team_index(int(snap[-1][1]))
+        world = observed_world(
+            snap,
+            t,
+            self.n_blue,
+            self.field,
+            cfg,
+            game_state,
+            our_keeper,
+            their_keeper,
+            holder,
+            their_markers,
         )
         if not noisy:
             self._world_cache[key] = world
@@ -1796,7 +820,7 @@ class Simulation:
 
     def _plain_state(self) -> dict[str, Any]:
         state = {k: v for k, v in self.__dict__.items() if k not in self._TRANSIENT}
-        state["_joint_impulses"] = _joint_impulses(self._space)
+        state["_joint_impulses"] = joint_impulses(self._space)
         return state
 
     def __getstate__(self) -> dict[str, Any]:
@@ -1815,74 +839,7 @@ class Simulation:
         self._cache = None
         self._world_cache = {}
         self._index_bodies()
-        _set_joint_impulses(self._space, impulses)
-
-
-# The accumulated impulse of a pivot / gear joint (its solver warm start) lives in the C struct
-# only: pymunk exposes its length (Constraint.impulse) but neither reads nor pickles the value.
-# It is read and written as doubles at fixed offsets into the struct (Munk2D's cpPivotJoint:
-# header, anchorA, anchorB, r1, r2, k, jAcc; cpGearJoint: header, phase, ratio, ratio_inv,
-# iSum, bias, jAcc). _joint_layout_ok checks these offsets against the public accessors of a
-# probe, so a pymunk with another layout restores no impulses instead of corrupting memory.
-_PIVOT_IMPULSE = (25, 26)
-_GEAR_IMPULSE = (18,)
-_JOINT_LAYOUT: list[bool] = []
-"""Memo of :func:`_joint_layout_ok` (empty until the first check)."""
-
-
-def _impulse_slots(joint: pymunk.Constraint) -> tuple[Any, tuple[int, ...]]:
-    doubles = _ffi.cast("double *", joint._constraint)
-    return doubles, (_PIVOT_IMPULSE if isinstance(joint, pymunk.PivotJoint) else _GEAR_IMPULSE)
-
-
-def _joint_layout_ok() -> bool:
-    """Whether the struct offsets above match this pymunk: a probe pivot and gear joint, after
-    a few steps, must show their anchors / phase and ratio, max force and impulse there."""
-    if not _JOINT_LAYOUT:
-        space = pymunk.Space()
-        control = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
-        body = pymunk.Body(1.0, 1.0)
-        pivot = pymunk.PivotJoint(control, body, (1.25, -0.5), (0.375, 2.0))
-        gear = pymunk.GearJoint(control, body, 0.625, 1.5)
-        for joint in (pivot, gear):
-            joint.max_force, joint.max_bias = 75.0, 0.0
-        space.add(control, body, pivot, gear)
-        control.velocity, control.angular_velocity = (1.0, -2.0), 3.0
-        for _ in range(3):
-            space.step(1.0 / 480.0)
-        p, p_at = _impulse_slots(pivot)
-        g, g_at = _impulse_slots(gear)
-        _JOINT_LAYOUT.append(
-            [p[i] for i in range(13, 17)] == [1.25, -0.5, 0.375, 2.0]
-            and [g[13], g[14]] == [0.625, 1.5]
-            and p[6] == g[6] == 75.0
-            and pivot.impulse > 0.0
-            and math.sqrt(p[p_at[0]] ** 2 + p[p_at[1]] ** 2) == pivot.impulse
-            and gear.impulse > 0.0
-            and abs(g[g_at[0]]) == gear.impulse
-        )
-    return _JOINT_LAYOUT[0]
-
-
-def _joint_impulses(space: pymunk.Space) -> list[tuple[float, ...]] | None:
-    """The accumulated impulses of the space's joints in order (``None`` if unreadable)."""
-    if not _joint_layout_ok():
-        return None
-    out = []
-    for joint in space.constraints:
-        doubles, at = _impulse_slots(joint)
-        out.append(tuple(float(doubles[i]) for i in at))
-    return out
-
-
-def _set_joint_impulses(space: pymunk.Space, impulses: list[tuple[float, ...]] | None) -> None:
-    joints = space.constraints
-    if impulses is None or not _joint_layout_ok() or len(impulses) != len(joints):
-        return
-    for joint, values in zip(joints, impulses, strict=True):
-        doubles, at = _impulse_slots(joint)
-        for i, value in zip(at, values, strict=True):
-            doubles[i] = value
+        set_joint_impulses(self._space, impulses)
 
 
 __all__ = [

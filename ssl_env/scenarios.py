@@ -16,12 +16,15 @@ import dataclasses
 import types
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 from numpy.typing import NDArray
 
 from heuristics.geometry import BALL_RADIUS, CENTER_TO_DRIBBLER, ROBOT_RADIUS, Field
+
+if TYPE_CHECKING:
+    from ssl_env.physics import PhysicsConfig
 
 Region = tuple[float, float, float, float]
 """(x_min, x_max, y_min, y_max) [m] in the blue team's field frame."""
@@ -368,6 +371,30 @@ class ScenarioConfig:
     def n_actions(self) -> int:
         """K + 2: K candidate slots, shoot, hold."""
         return self.n_candidates + 2
+
+    @property
+    def physics_config(self) -> PhysicsConfig:
+        """The simulator's parameters for this scenario: kick noise, observation noise and
+        latency, and the opponents' limits scaled by ``opponent_speed``."""
+        from ssl_env.physics import PhysicsConfig
+
+        limits = PhysicsConfig().yellow_limits
+        factor = self.opponent_speed
+        return PhysicsConfig(
+            kick_speed_noise=self.kick_noise,
+            kick_direction_noise=self.kick_noise,
+            obs_pos_noise=self.obs_noise_position,
+            obs_vel_noise=self.obs_noise_velocity,
+            obs_orientation_noise=self.obs_noise_angle,
+            obs_latency_frames=self.obs_latency_frames,
+        ).replace(
+            yellow_limits=dataclasses.replace(
+                limits,
+                v_max=limits.v_max * factor,
+                acc_max=limits.acc_max * factor,
+                brk_max=limits.brk_max * factor,
+            )
+        )
 
     @property
     def obs_latency_frames(self) -> int:

@@ -1,5 +1,7 @@
 """Vision: the observed ``WorldState`` snapshots the env hands to skills, opponents, the pass
-tracker and the pipeline, built fast from the simulator (beside ``Simulation.world_state``).
+tracker and the pipeline. :func:`noisy_snapshot` and :func:`observed_world` are the steps of
+``Simulation.world_state`` (a frame's snapshot, possibly ``obs_latency_frames`` old, its
+observation noise, the team's frame).
 
 :func:`blue_world` is our team's snapshot (``Simulation.world_state("blue", ...)``, built without
 re-validation when there is no observation noise or latency); :func:`mirrored_world` the
@@ -9,13 +11,15 @@ the validated snapshots.
 
 from __future__ import annotations
 
-from typing import Any
+import math
+from typing import Any, Protocol
 
 import numpy as np
 from numpy.typing import NDArray
 
+from heuristics.geometry import Field
 from heuristics.world import GameState, WorldState
-from ssl_env.physics import Simulation
+from ssl_env.sim_types import FloatArray, PhysicsConfig, TeamName, other_team, wrap_angle
 
 _WORLD_FIELDS = frozenset(WorldState.__dataclass_fields__)
 _WORLD_ARRAYS = (
@@ -33,6 +37,115 @@ _WORLD_ARRAYS = (
     "ball_spin",
 )
 """The ``WorldState`` fields that hold arrays (or ``None``); frozen read-only."""
+
+
+Snapshot = tuple[FloatArray, ...]
+"""One frame as the vision sees it, field frame: ``(ball_pos3 (3,), ball_vel3 (3,), spin (2,),
+robot pos (n, 2), vel (n, 2), orientation (n,), angular vel (n,), (time, holder or -1))``, all
+robots blue rows first (``Simulation._snapshot``; kept ``obs_latency_frames`` frames back for the
+latency)."""
+
+
+def noisy_snapshot(
+    snap: Snapshot, config: PhysicsConfig, field: Field, rng: np.random.Generator
+) -> Snapshot:
+    """``snap`` with the observation noise of ``config`` (``obs_*``) drawn from ``rng``:
+    Gaussian on ball and robot positions, velocities and orientations, positions clipped to
+    the walls of ``field``."""
+    ball3, vel3, spin, pos, vel, ang, w, when = snap
+    ball3 = ball3.copy()
+    ball3[:2] += rng.normal(0.0, config.obs_pos_noise, 2)
+    vel3 = vel3.copy()
+    vel3[:2] += rng.normal(0.0, config.obs_vel_noise, 2)
+    pos = pos + rng.normal(0.0, config.obs_pos_noise, pos.shape)
+    vel = vel + rng.normal(0.0, config.obs_vel_noise, vel.shape)
+    ang = wrap_angle(ang + rng.normal(0.0, config.obs_orientation_noise, ang.shape))
+    walls = field.rect_with_boundary
+    lo, hi = np.array([walls.x_min, walls.y_min]), np.array([walls.x_max, walls.y_max])
+    pos = np.clip(pos, lo, hi)
+    ball3[:2] = np.clip(ball3[:2], lo, hi)
+    return ball3, vel3, spin, pos, vel, ang, w, when
+
+
+def observed_world(
+    snap: Snapshot,
+    team: TeamName,
+    n_blue: int,
+    field: Field,
+    config: PhysicsConfig,
+    game_state: GameState,
+    our_keeper: int | None,
+    their_keeper: int | None,
+    holder: tuple[TeamName, int] | None,
+    their_markers: NDArray[np.bool_] | None,
+) -> WorldState:
+    """The validated ``WorldState`` of ``snap`` in ``team``'s attacking frame (blue as is,
+    yellow point-mirrored); ``holder``: who holds the ball (team, index) in ``snap``."""
+    ball3, vel3, spin, pos, vel, ang, w, when = snap
+    blue, yellow = slice(0, n_blue), slice(n_blue, None)
+    ours, theirs = (blue, yellow) if team == "blue" else (yellow, blue)
+    sign = 1.0 if team == "blue" else -1.0
+    turn = 0.0 if team == "blue" else math.pi
+    return WorldState(
+        field=field,
+        ball_pos=sign * ball3[:2],
+        ball_vel=sign * vel3[:2],
+        our_pos=sign * pos[ours],
+        our_vel=sign * vel[ours],
+        their_pos=sign * pos[theirs],
+        their_vel=sign * vel[theirs],
+        our_orientation=wrap_angle(ang[ours] + turn),
+        their_orientation=wrap_angle(ang[theirs] + turn),
+        our_keeper=our_keeper,
+        their_keeper=their_keeper,
+        game_state=game_state,
+        ball_z=float(ball3[2]),
+        ball_vel_z=float(vel3[2]),
+        time=float(when[0]),
+        our_angular_vel=w[ours],
+        their_angular_vel=w[theirs],
+        our_limits=config.limits(team),
+        their_limits=config.limits(other_team(team)),
+        ball_handler=holder[1] if holder is not None and holder[0] == team else None,
+        their_markers=their_markers,
+        ball_spin=sign * spin / config.ball.radius,
+    )
+
+
+class SimulatorView(Protocol):
+    """What :func:`blue_world` reads of a :class:`~ssl_env.physics.Simulation`."""
+
+    @property
+    def config(self) -> PhysicsConfig: ...
+
+    @property
+    def field(self) -> Field: ...
+
+    @property
+    def time(self) -> float: ...
+
+    @property
+    def possession(self) -> tuple[TeamName, int] | None: ...
+
+    def ball_arrays(self) -> tuple[FloatArray, FloatArray, float, float, FloatArray]: ...
+
+    def team_arrays(
+        self,
+    ) -> tuple[
+        tuple[FloatArray, FloatArray, FloatArray, FloatArray],
+        tuple[FloatArray, FloatArray, FloatArray, FloatArray],
+    ]: ...
+
+    def world_state(
+        self,
+        team: str,
+        game_state: GameState = GameState.RUNNING,
+        *,
+        our_keeper: int | None = 0,
+        their_keeper: int | None = 0,
+        rng: np.random.Generator | None = None,
+        their_markers: NDArray[np.bool_] | None = None,
+    ) -> WorldState: ...
 
 
 def trusted_world(values: dict[str, Any]) -> WorldState:
@@ -54,7 +167,7 @@ def trusted_world(values: dict[str, Any]) -> WorldState:
 
 
 def blue_world(
-    sim: Simulation,
+    sim: SimulatorView,
     game_state: GameState,
     our_keeper: int | None,
     their_keeper: int | None,
@@ -161,4 +274,13 @@ def with_ball_handler(world: WorldState, handler: int) -> WorldState:
     return trusted_world({**world.__dict__, "ball_handler": int(handler)})
 
 
-__all__ = ["blue_world", "mirrored_world", "trusted_world", "with_ball_handler"]
+__all__ = [
+    "SimulatorView",
+    "Snapshot",
+    "blue_world",
+    "mirrored_world",
+    "noisy_snapshot",
+    "observed_world",
+    "trusted_world",
+    "with_ball_handler",
+]

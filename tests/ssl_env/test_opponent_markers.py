@@ -13,7 +13,7 @@ def _markers(**overrides: object) -> tuple[tuple[str, ...], np.ndarray]:
     env = ssl_env.parallel_env("pass_3v2", **overrides)
     env.reset(seed=3)
     world = env._observed_world()
-    return env._opponents.roles, np.asarray(world.their_markers)
+    return env._ep.opponents.roles, np.asarray(world.their_markers)
 
 
 def test_reacting_profiles_are_markers_by_default_and_the_keeper_is_not() -> None:

@@ -21,7 +21,7 @@ import pytest
 
 import ssl_env
 from heuristics.passes import KickType
-from ssl_env import physics
+from ssl_env import sim_pickle
 from ssl_env.physics import KickCommand, RobotCommand, Simulation
 
 FURTHER_STEPS = 60
@@ -196,10 +196,10 @@ def test_simulation_copies_keep_the_solver_state() -> None:
 def test_joint_impulse_layout_matches_this_pymunk() -> None:
     """The pivot / gear accumulated impulses are read at fixed struct offsets; with another
     pymunk layout a copy would lose them, so the installed pymunk must match."""
-    assert physics._joint_layout_ok()
+    assert sim_pickle._joint_layout_ok()
     sim = Simulation(ssl_env.parallel_env("pass_3v2").field, 2, 2)
     _push_and_pass(sim, 30, 0)
-    impulses = physics._joint_impulses(sim._space)
+    impulses = sim_pickle.joint_impulses(sim._space)
     assert impulses is not None and any(any(v != 0.0 for v in j) for j in impulses)
     twin = pickle.loads(pickle.dumps(sim))
-    assert physics._joint_impulses(twin._space) == impulses
+    assert sim_pickle.joint_impulses(twin._space) == impulses
