@@ -20,34 +20,12 @@ from heuristics.passes import KickType, Pass
 from heuristics.tracking import PassOutcome, PassStatistics, TrackedPass, TrackingConfig
 from heuristics.zones import ZoneGrid
 from ssl_env.behaviours import Task, TaskKind
+from ssl_env.infos import END_REASONS, STATS
 from ssl_env.physics import Event
 from ssl_env.rewards import StepTally
 
 FRAME_DT = 1.0 / 60.0
 """One physics frame [s]."""
-
-STATS = (
-    "passes_attempted",
-    "passes_completed",
-    "shots",
-    "interceptions",
-    "goals",
-    "conceded",
-    "ball_out",
-    "possession_time",
-)
-"""Episode counters (``info["stats"]``): counts, and ``possession_time`` [s]."""
-
-END_REASONS = (
-    "goal",
-    "conceded",
-    "ball_out",
-    "left_region",
-    "foul",
-    "possession_lost",
-    "time_limit",
-)
-"""Values of ``info["end_reason"]`` (besides ``None``)."""
 
 PASS_ETA_FALLBACK = 2.0
 """Planned duration [s] assumed for a pass kicked without a plan."""

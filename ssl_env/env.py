@@ -222,7 +222,6 @@ import numpy as np
 from gymnasium import spaces
 from numpy.typing import NDArray
 from pettingzoo import ParallelEnv  # type: ignore[import-untyped]
-from pettingzoo.utils import parallel_to_aec  # type: ignore[import-untyped]
 from pettingzoo.utils.env import AECEnv  # type: ignore[import-untyped]
 
 from heuristics.geometry import BALL_RADIUS
@@ -244,6 +243,7 @@ from ssl_env.decision import (
     decide,
 )
 from ssl_env.episode import Episode, marker_flags
+from ssl_env.infos import NumericInfos, check_infos_mode, state_space
 from ssl_env.observations import ObservationLayout
 from ssl_env.opponents import OpponentTeam
 from ssl_env.physics import Simulation
@@ -273,6 +273,7 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
         self,
         scenario: str | ScenarioConfig = "pass_3v2",
         render_mode: str | None = None,
+        infos: str = "full",
         **overrides: Any,
     ) -> None:
         if render_mode is not None and render_mode not in RENDER_MODES:
@@ -280,6 +281,9 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
                 f"render_mode must be None or one of {RENDER_MODES}, got {render_mode!r}"
             )
         self.config = make_config(scenario, **overrides)
+        self.infos_mode = check_infos_mode(infos)
+        """``"full"`` or ``"numeric"`` (:mod:`ssl_env.infos`); no effect on the episodes."""
+        self._numeric_infos = NumericInfos()
         self.render_mode = render_mode
         cfg = self.config
         self.field = cfg.field_geometry
@@ -287,6 +291,7 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
         self.agents: list[str] = []
         self.layout = ObservationLayout(cfg.n_blue, cfg.n_yellow, cfg.n_candidates, self.field)
         self.observation_spaces = {a: self._make_observation_space() for a in self.possible_agents}
+        self.state_space = state_space(self.layout.space())
         self.action_spaces = {a: spaces.Discrete(cfg.n_actions) for a in self.possible_agents}
         self._behaviour = BehaviourConfig(shoot_threshold=cfg.shoot_threshold)
         self._physics = cfg.physics_config
@@ -714,9 +719,26 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
         return agent_observations(self._current_decision(), self.possible_agents, self.agents)
 
     def _infos(self) -> dict[str, dict[str, Any]]:
-        ep = self._episode()
+        ep, d = self._episode(), self._current_decision()
         events, pass_events = ep.ledger.take_reports()
         tracked, ep.tracked = ep.tracked, []
+        if self.infos_mode == "numeric":
+            return self._numeric_infos.build(
+                self.possible_agents,
+                self.agents,
+                carrier=d.carrier,
+                heuristic=d.heuristic,
+                shoot_score=d.shoot_score,
+                time=self._sim_time - ep.start_time,
+                decision_steps=ep.steps,
+                end_reason=ep.ledger.end_reason,
+                weighted=ep.last_weighted,
+                tally=ep.last_tally.as_dict(),
+                stats=ep.ledger.stats,
+                events=events,
+                passes_ended=len(pass_events),
+                passes_tracked=len(tracked),
+            )
         common = {
             "reward_components": dict(ep.last_weighted),
             "tally": ep.last_tally.as_dict(),
@@ -728,7 +750,7 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
             "pass_events": pass_events,
             "tracked_passes": tracked,
         }
-        return agent_infos(self._current_decision(), self.possible_agents, self.agents, common)
+        return agent_infos(d, self.possible_agents, self.agents, common)
 
     # ------------------------------------------------------------------ render / misc
     def render(self) -> NDArray[np.uint8] | None:
@@ -809,7 +831,10 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
         return self.possible_agents[robot]
 
     def state(self) -> NDArray[np.float64]:
-        """Global state: the blue robot 0 observation vector without masks (float64)."""
+        """Global state: the blue robot 0 observation vector without masks (float64), in
+        :attr:`state_space`; ``ValueError`` before the first ``reset()``."""
+        if self._sim is None:
+            raise ValueError("reset() was not called; call reset() first")
         return np.asarray(self._current_decision().observations[0], dtype=np.float64)
 
     @property
@@ -874,8 +899,12 @@ def parallel_env(
 def env(
     scenario: str | ScenarioConfig = "pass_3v2", render_mode: str | None = None, **overrides: Any
 ) -> AECEnv:
-    """The AEC version of :func:`parallel_env` (PettingZoo's ``parallel_to_aec``)."""
-    return parallel_to_aec(parallel_env(scenario, render_mode=render_mode, **overrides))
+    """The AEC version of :func:`parallel_env` (:class:`ssl_env.aec.SslAecEnv`: PettingZoo's
+    ``parallel_to_aec`` that validates each action at the step that receives it)."""
+    from ssl_env.aec import SslAecEnv  # imports this module
+
+    aec: AECEnv = SslAecEnv(parallel_env(scenario, render_mode=render_mode, **overrides))
+    return aec
 
 
 __all__ = [

@@ -12,8 +12,8 @@ from ssl_env.version import ENV_NAME, ENV_VERSION, GYM_FLAT_ID, GYM_ID
 
 def test_ids_derive_from_the_version() -> None:
     v = ENV_VERSION
-    assert ENV_NAME == f"ssl_pass_v{v}"
-    assert ssl_env.GYM_IDS == (f"ssl_env/PassSelect-v{v}", f"ssl_env/PassSelectFlat-v{v}")
+    assert f"ssl_pass_v{v}" == ENV_NAME
+    assert (f"ssl_env/PassSelect-v{v}", f"ssl_env/PassSelectFlat-v{v}") == ssl_env.GYM_IDS
     assert (GYM_ID, GYM_FLAT_ID) == ssl_env.GYM_IDS
     assert ssl_env.SslParallelEnv.metadata["name"] == ENV_NAME
     registry = gymnasium.envs.registration.registry
