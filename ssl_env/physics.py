@@ -47,6 +47,13 @@ Model
   robot pressing on it is stopped: no stealing by pushing); a wall in the way knocks it loose.
   A fired kick disarms the robot's command.
 
+Code layout: :class:`Simulation` (set-up, state, commands, the frame loop, read-outs) builds on
+its parts, each a module: :mod:`ssl_env.sim_types` (config, commands, events, state, collision
+set-up), :mod:`ssl_env.sim_space` (the pymunk space), :mod:`ssl_env.ball_motion` (ground and
+air motion, step refinement), :mod:`ssl_env.dribbler` (capture / hold / kick state machine),
+:mod:`ssl_env.vision` (observed snapshots, noise, team frames), :mod:`ssl_env.sim_pickle`. Every
+public name stays importable from ``ssl_env.physics``.
+
 Events (:class:`Event`) of kind ``"kick"``, ``"capture"``, ``"pass_received"``,
 ``"interception"``, ``"touch"`` come from here; ``"out"``, ``"goal"``, ``"foul"`` from
 :mod:`ssl_env.rules`.
