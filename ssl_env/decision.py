@@ -20,6 +20,7 @@ from ssl_env import behaviours as bh
 from ssl_env.actions import SlotTable, carrier_slots, receiver_slots
 from ssl_env.assignment import is_free
 from ssl_env.behaviours import BehaviourConfig, Task, TaskKind
+from ssl_env.infos import NumericInfos
 from ssl_env.observations import (
     N_RATINGS,
     ObservationLayout,
@@ -292,6 +293,33 @@ def active_robot(decision: Decision, tasks: Sequence[Task], keeper: int | None) 
     return 1 if (keeper is not None and len(tasks) > 1) else 0
 
 
+def numeric_agent_infos(
+    decision: Decision,
+    builder: NumericInfos,
+    possible_agents: Sequence[str],
+    agents: Sequence[str],
+    common: dict[str, Any],
+) -> dict[str, dict[str, Any]]:
+    """The ``infos="numeric"`` infos (:mod:`ssl_env.infos`) of the live ``agents`` from the
+    same ``common`` entries as :func:`agent_infos`."""
+    return builder.build(
+        possible_agents,
+        agents,
+        carrier=decision.carrier,
+        heuristic=decision.heuristic,
+        shoot_score=decision.shoot_score,
+        time=common["time"],
+        decision_steps=common["decision_steps"],
+        end_reason=common["end_reason"],
+        weighted=common["reward_components"],
+        tally=common["tally"],
+        stats=common["stats"],
+        events=common["events"],
+        passes_ended=len(common["pass_events"]),
+        passes_tracked=len(common["tracked_passes"]),
+    )
+
+
 __all__ = [
     "REGION_CANDIDATE_MARGIN",
     "Decision",
@@ -300,5 +328,6 @@ __all__ = [
     "agent_observations",
     "decide",
     "inside_region",
+    "numeric_agent_infos",
     "region_candidates",
 ]

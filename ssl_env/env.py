@@ -187,28 +187,16 @@ change bumps it.
   (seeded episodes identical to it, ``bench/episode_digest.py``); the v0 ids are not
   registered any more, because "v0" named nine different behaviours.
 * v0 (development, superseded): the initial release, then eight behaviour changes made
-  without a version bump, in this order:
-
-  1. issue 6: pass statistics from the pass tracker on the observed ball (option
-     ``statistics_source``); ``info["pass_events"]`` / ``info["tracked_passes"]``; ground-truth
-     pass success by the spec §11 rule (was: any reception by the intended receiver).
-  2. redirects: a pass planned with receive mode REDIRECT is redirected one-touch at their goal
-     by its receiver (was: always stopped).
-  3. reward: component ``time_elapsed`` [s], weight -0.05 in pass_3v2, attack_4v3 and
-     freekick_4v4 (always-hold no longer beats attacking; table above).
-  4. keepaway: keepaway_3v2 has no shoot action (``allow_shoot=False``) and only passes to
-     targets inside the play region are candidates (``candidates_in_region=True``); before,
-     the heuristic carrier shot at once and most episodes ended by the ball leaving the region.
-  5. opponents: ``opponent_profile=NAME`` override (every opponent but the keeper plays NAME).
-  6. vision: observation noise and latency overrides ``obs_noise_position``,
-     ``obs_noise_velocity``, ``obs_noise_angle``, ``obs_latency`` (default 0: unchanged); the
-     stage ``tracking`` in ``env.profile``; ``env.clock`` selects the profile's clock.
-  7. reward: ``pass_completed`` weight 0.1 -> 0.02 in pass_3v2, attack_4v3, freekick_4v4 (the
-     pass bonus could be farmed).
-  8. markers: ``opponent_markers`` override, default ``"reacting"``: interceptor, marker and
-     zone opponents are man-to-man markers for the interception rating (before: nobody). On
-     pass_3v2 the heuristic's passes lost 0.13 of their interception score between decision
-     and kick; with the markers they do not (``bench/pass_failures.py``).
+  without a version bump, in this order: (1) pass statistics from the pass tracker
+  (``statistics_source``), ``info["pass_events"]`` / ``["tracked_passes"]``, ground-truth
+  success by spec §11 (issue 6); (2) REDIRECT passes redirected one-touch at their goal (was:
+  stopped); (3) reward component ``time_elapsed``, weight -0.05 in the attack scenarios;
+  (4) keepaway_3v2 without shoot action and with in-region candidates only; (5)
+  ``opponent_profile=NAME``; (6) observation noise and latency overrides, profile stage
+  ``tracking``, ``env.clock``; (7) ``pass_completed`` weight 0.1 -> 0.02 in the attack
+  scenarios (the bonus could be farmed); (8) ``opponent_markers``, default ``"reacting"`` (the
+  heuristic's passes no longer lose 0.13 of their interception score between decision and
+  kick on pass_3v2, ``bench/pass_failures.py``).
 """
 
 from __future__ import annotations
@@ -241,6 +229,7 @@ from ssl_env.decision import (
     agent_infos,
     agent_observations,
     decide,
+    numeric_agent_infos,
 )
 from ssl_env.episode import Episode, marker_flags
 from ssl_env.infos import NumericInfos, check_infos_mode, state_space
@@ -722,23 +711,6 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
         ep, d = self._episode(), self._current_decision()
         events, pass_events = ep.ledger.take_reports()
         tracked, ep.tracked = ep.tracked, []
-        if self.infos_mode == "numeric":
-            return self._numeric_infos.build(
-                self.possible_agents,
-                self.agents,
-                carrier=d.carrier,
-                heuristic=d.heuristic,
-                shoot_score=d.shoot_score,
-                time=self._sim_time - ep.start_time,
-                decision_steps=ep.steps,
-                end_reason=ep.ledger.end_reason,
-                weighted=ep.last_weighted,
-                tally=ep.last_tally.as_dict(),
-                stats=ep.ledger.stats,
-                events=events,
-                passes_ended=len(pass_events),
-                passes_tracked=len(tracked),
-            )
         common = {
             "reward_components": dict(ep.last_weighted),
             "tally": ep.last_tally.as_dict(),
@@ -750,6 +722,10 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
             "pass_events": pass_events,
             "tracked_passes": tracked,
         }
+        if self.infos_mode == "numeric":
+            return numeric_agent_infos(
+                d, self._numeric_infos, self.possible_agents, self.agents, common
+            )
         return agent_infos(d, self.possible_agents, self.agents, common)
 
     # ------------------------------------------------------------------ render / misc
