@@ -24,8 +24,7 @@ Quirk fixes (spec [QUIRK] markers), each covered by a test:
   pass with the straight model; option ``FilterConfig.chip_model_for_pen_area_timing``).
 
 Speed: the cheap point checks, ``IsReachable`` and ``NotReachingOurPenAreaSoon`` run as
-compiled per-target loops (:mod:`heuristics._filter_kernels`, the last one in
-:mod:`heuristics._passes_kernels`; numba); the check functions of
+compiled per-target loops (:mod:`heuristics._filter_kernels`; numba); the check functions of
 :data:`POINT_CHECKS` stay the plain numpy definitions the kernels are tested against.
 """
 
@@ -39,8 +38,7 @@ from functools import cached_property
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from heuristics._filter_kernels import cheap_codes_kernel, reachable_kernel
-from heuristics._passes_kernels import pen_area_soon_kernel
+from heuristics._filter_kernels import cheap_codes_kernel, pen_area_soon_kernel, reachable_kernel
 from heuristics.ball import BallParams, ChipBallTrajectory, FlatBallTrajectory
 from heuristics.bang_bang import _rotation_time_trusted, _sync_paths_trusted
 from heuristics.geometry import (
@@ -51,14 +49,9 @@ from heuristics.geometry import (
     normalize_angle,
     relative,
 )
-from heuristics.passes import (
-    CREATION_REJECTION_NAMES,
-    KickOrigin,
-    Pass,
-    PassBatch,
-    _ball_params,
-    _chip_tables_of,
-)
+from heuristics.kick_speeds import _ball_params, _chip_tables_of
+from heuristics.pass_types import CREATION_REJECTION_NAMES, KickOrigin, Pass, PassBatch
+from heuristics.validation import check_numbers
 from heuristics.world import GameState, WorldState
 
 FloatArray = NDArray[np.float64]
@@ -171,14 +164,9 @@ class FilterConfig:
                 if not isinstance(value, bool):
                     raise ValueError(f"FilterConfig.{f.name} must be a bool, got {value!r}")
                 continue
-            if isinstance(value, bool) or not np.isfinite(value):
-                raise ValueError(f"FilterConfig.{f.name} must be a finite number, got {value!r}")
-            if f.name not in ("field_margin", "reachable_border_margin") and value < 0:
-                raise ValueError(f"FilterConfig.{f.name} must be >= 0, got {value!r}")
-        if self.reachable_time_step <= 0:
-            raise ValueError(
-                f"FilterConfig.reachable_time_step must be > 0, got {self.reachable_time_step!r}"
-            )
+            signed = f.name in ("field_margin", "reachable_border_margin")
+            check_numbers(self, "finite" if signed else ">= 0", (f.name,))
+        check_numbers(self, "> 0", ("reachable_time_step",))
         if self.free_kick_tolerance_far <= self.free_kick_tolerance_near:
             raise ValueError(
                 "FilterConfig.free_kick_tolerance_far must exceed free_kick_tolerance_near"
@@ -387,12 +375,14 @@ def inaccessible_ball_angles(
 ) -> FloatArray:
     """Approach-angle ranges from the ball that the shooter cannot use (spec §8.1).
 
-    Blocking: other own robots closer than ``accessibility_robot_distance`` to the ball; the
-    same for opponents while the shooter's kicker is farther than a robot radius from the ball;
-    both penalty areas (ours grown by a robot radius) when the ball is within a robot radius of
-    them, one range per rectangle edge. Returns (r, 2) ``[right, left]`` with ``right <= left``
-    [rad] (angles of the direction from the ball; ``left`` may exceed π). Empty when the ball is
-    faster than ``ball_rolling_threshold``.
+    Blocking: other own robots and opponents closer than ``accessibility_robot_distance`` to the
+    ball (one shared obstacle list, Decision 6: the release ignores opponents once our shooter's
+    kicker is within a robot radius of the ball, so a pressing opponent never removed a
+    direction of a shooter already at the ball); both penalty areas (ours grown by a robot
+    radius) when the ball is within a robot radius of them, one range per rectangle edge.
+    Returns (r, 2) ``[right, left]`` with ``right <= left`` [rad] (angles of the direction from
+    the ball; ``left`` may exceed π). Empty when the ball is faster than
+    ``ball_rolling_threshold``.
     """
     cfg = config or _DEFAULT_FILTERS
     if world.ball_speed > cfg.ball_rolling_threshold:
@@ -414,9 +404,7 @@ def inaccessible_ball_angles(
     if 0 <= shooter < world.n_ours:
         others[shooter] = False
     robots(world.our_pos[others])
-    kicker = world.kicker_pos(ours=True)[shooter] if 0 <= shooter < world.n_ours else b
-    if np.hypot(kicker[0] - b[0], kicker[1] - b[1]) > ROBOT_RADIUS:
-        robots(world.their_pos)
+    robots(world.their_pos)
     fld = world.field
     for area in (fld.their_penalty_area, fld.our_penalty_area.with_margin(ROBOT_RADIUS)):
         rect = area.rect

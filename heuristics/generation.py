@@ -55,19 +55,22 @@ from heuristics.filters import (
     run_point_checks,
 )
 from heuristics.geometry import BALL_RADIUS, ROBOT_RADIUS
+from heuristics.kick_speeds import (
+    _ball_params,
+    _kick_speeds_compiled,
+    flat_travel,
+    straight_kick_speed,
+)
 from heuristics.moving_robot import _stopping_horizon_trusted
-from heuristics.passes import (
+from heuristics.pass_types import (
     CREATION_REJECTION_NAMES,
     KickOrigin,
     Pass,
     PassBatch,
     PassCreationConfig,
-    _ball_params,
-    _kick_speeds_compiled,
-    create_passes_to_targets,
-    flat_travel,
-    straight_kick_speed,
 )
+from heuristics.passes import create_passes_to_targets
+from heuristics.validation import check_numbers
 from heuristics.world import WorldState
 
 FloatArray = NDArray[np.float64]
@@ -133,29 +136,14 @@ class GenerationConfig:
                 "GenerationConfig.refill_rejected_targets must be a bool, "
                 f"got {self.refill_rejected_targets!r}"
             )
-        for key in ("max_new_targets_per_bot", "max_old_targets", "max_random_draws"):
-            value = getattr(self, key)
-            if isinstance(value, bool) or not isinstance(value, int) or value < 0:
-                raise ValueError(f"GenerationConfig.{key} must be an int >= 0, got {value!r}")
-        for key in (
-            "max_bot_horizon",
-            "relative_bot_horizon",
-            "min_slack_time",
-            "min_distance_between_targets",
-            "ball_moving_threshold",
-            "max_interception_time",
-            "kickable_our_area_margin",
-            "kickable_their_area_margin",
-            "same_target_tolerance",
-        ):
-            value = getattr(self, key)
-            if isinstance(value, bool) or not np.isfinite(value) or value < 0:
-                raise ValueError(f"GenerationConfig.{key} must be finite and >= 0, got {value!r}")
-        if not self.interception_time_step > 0:
-            raise ValueError(
-                "GenerationConfig.interception_time_step must be > 0, "
-                f"got {self.interception_time_step!r}"
-            )
+        counts = ("max_new_targets_per_bot", "max_old_targets", "max_random_draws")
+        check_numbers(self, "int >= 0", counts)
+        check_numbers(
+            self,
+            ">= 0",
+            exclude=(*counts, "refill_rejected_targets", "interception_time_step"),
+        )
+        check_numbers(self, "> 0", ("interception_time_step",))
 
 
 _DEFAULT_GENERATION = GenerationConfig()

@@ -74,14 +74,18 @@ from heuristics.passes import (
     create_passes_to_targets,
 )
 from heuristics.rating import (
+    RATING_ORDER,
+    GoalKickConfig,
     PassRating,
     PassStatsView,
     RatingConfig,
     RatingContext,
+    RedirectConfig,
     apply_hysteresis,
     rate_all,
 )
 from heuristics.selection import SelectionConfig, select
+from heuristics.validation import check_numbers
 from heuristics.world import WorldState
 
 FloatArray = NDArray[np.float64]
@@ -96,8 +100,6 @@ ORIENTATION = "CanTargetOrientationBeReachedInTime"
 _CODE_NAMES = np.array([*FILTER_NAMES, None], dtype=object)
 """Point-check code -> name (``PASSED`` = -1 indexes the trailing ``None``)."""
 
-RATING_ORDER: tuple[PassRating, ...] = tuple(PassRating)
-"""Column order of :attr:`PipelineOutput.score_array`."""
 
 STAGES: tuple[str, ...] = ("generation", "filters", "creation", "rating", "selection")
 """Keys of :attr:`PipelineOutput.timings`, in pipeline order."""
@@ -122,10 +124,7 @@ class RetryConfig:
     max_retries: int = 2
 
     def __post_init__(self) -> None:
-        for key in ("min_viable_passes", "max_retries"):
-            value = getattr(self, key)
-            if isinstance(value, bool) or not isinstance(value, int) or value < 0:
-                raise ValueError(f"RetryConfig.{key} must be an int >= 0, got {value!r}")
+        check_numbers(self, "int >= 0", ("min_viable_passes", "max_retries"))
 
 
 @dataclass(frozen=True)
@@ -171,9 +170,18 @@ class PipelineConfig:
 
     @classmethod
     def release(cls, **overrides: Any) -> PipelineConfig:
-        """The release's variant: its selection table (finisher, free-kick chip phase) and a
-        single target draw per frame (no retries)."""
+        """The release's variant: its selection table (finisher, free-kick chip phase), a
+        single target draw per frame (no retries), its GOAL_KICK formula (improvement over the
+        source) and its redirect angles 0.9 / 1.2 rad. A ``rating=`` override replaces the
+        whole rating tree, release rating values included."""
         overrides.setdefault("selection", SelectionConfig.release())
+        overrides.setdefault(
+            "rating",
+            RatingConfig(
+                goal_kick=GoalKickConfig(improvement_over_source=True),
+                redirect=RedirectConfig.release(),
+            ),
+        )
         overrides.setdefault("retry", RetryConfig(min_viable_passes=0, max_retries=0))
         return cls(**overrides)
 

@@ -37,6 +37,26 @@ Deliberate deviations from the Sumatra release, each covered by a test:
 * Identical consecutive plans are stored once in the buffer (the release stores one copy per
   frame, so a steady plan fills all ten slots and pushes out the alternatives that the
   last-moment target switches need).
+* A matched pass whose source or target has no zone is tracked when there is no ongoing pass
+  to keep (spec §11 step 7 keeps the previous one, i.e. none, so by the spec it is never tracked):
+  the paper's tracker "observes all passes played", so it counts in the global totals (which
+  drive the success-ratio offset) and in no zone cell. With an ongoing pass, a zone-less
+  candidate keeps that pass, as the spec says.
+
+Approximations of the spec, not pinned by a test:
+
+* In the early match (spec §11 step 5) a plan takes part in the average target when its fit
+  score is > 0, i.e. within 45° of the kick direction *and* with a position score > 0 (plans
+  whose predicted positions already miss the ball by more than the tolerance do not pull the
+  average); the current ongoing pass's 0.2 hysteresis bonus does not count here (it would
+  let a misaligned current pass always pull the average). This can change the candidate only
+  while the kick is younger than 0.2 s.
+* The pass-line flag's "ball still needs > 0.1 s" is remaining distance / current ball speed,
+  not the ball trajectory's time by distance: for a decelerating ball it is a little shorter
+  (0.100 s against 0.106 s for 0.3 m at 3 m/s sliding, default ball), so the flag can come a
+  frame later.
+
+``tests/heuristics/test_tracking_spec.py`` pins the spec §11–§12.1 rules one crafted world each.
 """
 
 from __future__ import annotations
@@ -66,7 +86,8 @@ from heuristics._tracking_kernels import (
 )
 from heuristics.ball import BallParams, ChipBallTrajectory, FlatBallTrajectory
 from heuristics.geometry import BALL_RADIUS, ROBOT_RADIUS, Field, relative
-from heuristics.passes import Pass, ReceiveMode
+from heuristics.pass_types import Pass, ReceiveMode
+from heuristics.validation import check_numbers
 from heuristics.world import WorldState
 from heuristics.zones import N_ZONES, NO_ZONE, ZoneGrid
 
@@ -126,12 +147,8 @@ class TrackingConfig:
     touch_min_speed: float = 0.3
 
     def __post_init__(self) -> None:
-        for key in self.__dataclass_fields__:
-            value = getattr(self, key)
-            if not np.isfinite(value) or value < 0:
-                raise ValueError(f"TrackingConfig.{key} must be finite and >= 0, got {value!r}")
-        if self.max_passes_to_remember < 1:
-            raise ValueError("TrackingConfig.max_passes_to_remember must be >= 1")
+        check_numbers(self, ">= 0", exclude=("max_passes_to_remember",))
+        check_numbers(self, "int > 0", ("max_passes_to_remember",))
 
 
 @dataclass(frozen=True)
@@ -667,7 +684,7 @@ class PassTracker:
             self._considered = (self._kick_buffer, current, world.n_ours, considered, is_current)
         if not considered:
             return
-        fit = self._fit_scores(considered, world)
+        fit = raw_fit = self._fit_scores(considered, world)
         if current is not None:
             fit = np.where(is_current, fit + c.keep_current_pass_hyst, fit)
         fit = np.minimum(fit, 1.0)
@@ -676,11 +693,8 @@ class PassTracker:
             best = int(np.argmax(fit))
             accept = fit[best] > c.min_fit_score
         else:
-            aligned = [
-                p
-                for p, f in zip(considered, fit, strict=True)
-                if f > 0.0  # within the maximum angle change
-            ]
+            # within the maximum angle change: the fit without the current pass's bonus
+            aligned = [p for p, f in zip(considered, raw_fit, strict=True) if f > 0.0]
             avg = np.mean([p.target for p in aligned], axis=0) if aligned else np.zeros(2)
             dists = np.array(
                 [np.hypot(p.target[0] - avg[0], p.target[1] - avg[1]) for p in considered]

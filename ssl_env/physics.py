@@ -22,8 +22,7 @@ Model
   likewise with ``vel_max_w`` / ``acc_max_w``. It is the closed-loop form of the time-optimal
   trajectory (re-planned every frame along the line to the target, vectorised over all robots),
   so collisions and new targets need no separate re-planning (evaluated for all robots in one
-  compiled call, :func:`ssl_env._kernels.control_into`, which repeats
-  :func:`bang_bang_velocity_command` / :func:`bang_bang_angular_command` bit for bit). The
+  compiled call, :func:`ssl_env._kernels.control_into`). The
   arrival time matches :class:`heuristics.bang_bang.BangBang2D` within a few per cent (from
   rest within 5 %; with an
   initial velocity 0–5 % earlier, as shedding velocity may use ``brk_max``); the path of a
@@ -97,63 +96,6 @@ from ssl_env.sim_types import (
     wrap_angle,
 )
 from ssl_env.vision import noisy_snapshot, observed_world
-
-_wrap = wrap_angle
-
-
-def bang_bang_velocity_command(
-    pos: FloatArray,
-    vel: FloatArray,
-    target: FloatArray,
-    v_max: FloatArray,
-    acc_max: FloatArray,
-    brk_max: FloatArray,
-    dt: float,
-) -> FloatArray:
-    """Velocity [m/s] to command for the next ``dt`` [s] so each robot moves time-optimally
-    to its target: accelerate with ``acc_max``, cruise at ``v_max``, brake with ``acc_max``
-    to stop on the target (the bang-bang profile, re-planned every frame so disturbances and
-    target changes are absorbed); velocity changes that slow the robot down may use
-    ``brk_max``. All vectorised: ``pos``, ``vel``, ``target`` (n, 2); limits (n,).
-
-    The braking curve is the discrete one, ``v² / (2a) + v dt / 2 = d``, so robots stop on the
-    target without overshoot at the frame rate.
-    """
-    err = target - pos
-    dist = np.hypot(err[:, 0], err[:, 1])
-    half = 0.5 * dt * acc_max
-    speed = np.sqrt(half * half + 2.0 * acc_max * dist)
-    speed -= half
-    np.minimum(speed, v_max, out=speed)
-    np.minimum(speed, dist / dt, out=speed)
-    change = err * (speed / np.maximum(dist, 1e-12))[:, None]
-    change -= vel
-    limit = np.where(speed < np.hypot(vel[:, 0], vel[:, 1]), brk_max, acc_max) * dt
-    factor = np.minimum(1.0, limit / np.maximum(np.hypot(change[:, 0], change[:, 1]), 1e-12))
-    change *= factor[:, None]
-    result: FloatArray = vel + change
-    return result
-
-
-def bang_bang_angular_command(
-    angle: FloatArray,
-    angular_vel: FloatArray,
-    target: FloatArray,
-    w_max: FloatArray,
-    alpha_max: FloatArray,
-    dt: float,
-) -> FloatArray:
-    """Angular velocity [rad/s] to command for the next ``dt``: the 1-D bang-bang law of
-    :func:`bang_bang_velocity_command` on the wrapped angle error. Shapes (n,)."""
-    err = _wrap(target - angle)
-    mag = np.abs(err)
-    half = 0.5 * alpha_max * dt
-    speed = np.sqrt(half * half + 2.0 * alpha_max * mag) - half
-    speed = np.minimum(np.minimum(speed, w_max), mag / dt)
-    desired = np.sign(err) * speed
-    change = np.clip(desired - angular_vel, -alpha_max * dt, alpha_max * dt)
-    result: FloatArray = angular_vel + change
-    return result
 
 
 def _as_array(value: ArrayLike, shape: tuple[int, ...], name: str) -> FloatArray:
@@ -302,11 +244,11 @@ class Simulation(BallDynamics):
             ball_first_hop=ball_spin is not None and not np.any(ball_spin),
             blue_pos=blue,
             blue_vel=np.zeros((self.n_blue, 2)),
-            blue_orientation=_wrap(bo),
+            blue_orientation=wrap_angle(bo),
             blue_angular_vel=np.zeros(self.n_blue),
             yellow_pos=yellow,
             yellow_vel=np.zeros((self.n_yellow, 2)),
-            yellow_orientation=_wrap(yo),
+            yellow_orientation=wrap_angle(yo),
             yellow_angular_vel=np.zeros(self.n_yellow),
         )
         self.set_state(state)
@@ -365,7 +307,7 @@ class Simulation(BallDynamics):
         rows = self._read()[self._robot_rows]
         pos = rows[:, self._col_pos : self._col_pos + 2].copy()
         vel = rows[:, self._col_vel : self._col_vel + 2].copy()
-        ang = _wrap(rows[:, self._col_ang].copy())
+        ang = wrap_angle(rows[:, self._col_ang].copy())
         w = rows[:, self._col_w].copy()
         nb = self.n_blue
         bx, by = self._ball.position
@@ -524,8 +466,7 @@ class Simulation(BallDynamics):
             rows = data[self._robot_rows]
             pos = rows[:, self._col_pos : self._col_pos + 2]
             out = self._write
-            # the bang-bang law of bang_bang_velocity_command / bang_bang_angular_command for
-            # every control body, compiled (same bits)
+            # the bang-bang law for every control body, compiled
             control_into(
                 data,
                 self._robot_rows,
@@ -599,7 +540,7 @@ class Simulation(BallDynamics):
             np.array(self._spin),
             rows[:, self._col_pos : self._col_pos + 2].copy(),
             rows[:, self._col_vel : self._col_vel + 2].copy(),
-            _wrap(rows[:, self._col_ang]),
+            wrap_angle(rows[:, self._col_ang]),
             rows[:, self._col_w].copy(),
             np.array([self._time, -1.0 if self._holder is None else float(self._holder)]),
         )
@@ -673,7 +614,7 @@ class Simulation(BallDynamics):
     def robot_orientation(self, team: str) -> FloatArray:
         """(n,) orientations in [-pi, pi) [rad]."""
         rows = self._robot_rows[self._team_slice(team)]
-        return _wrap(self._read()[rows, self._col_ang])
+        return wrap_angle(self._read()[rows, self._col_ang])
 
     def robot_angular_vel(self, team: str) -> FloatArray:
         """(n,) angular velocities [rad/s]."""
@@ -703,7 +644,7 @@ class Simulation(BallDynamics):
         pos_at, vel_at, ang_at, w_at = self._gather
         pos = flat.take(pos_at)
         vel = flat.take(vel_at)
-        ang = _wrap(flat.take(ang_at))
+        ang = wrap_angle(flat.take(ang_at))
         w = flat.take(w_at)
         nb = self.n_blue
         return (
@@ -860,8 +801,6 @@ __all__ = [
     "Simulation",
     "TeamName",
     "ball_ground_motion",
-    "bang_bang_angular_command",
-    "bang_bang_velocity_command",
     "check_team",
     "other_team",
 ]
