@@ -185,7 +185,9 @@ change bumps it.
 
 * v1 (December 2026): the behaviour of the last v0 state below, now under its own version
   (seeded episodes identical to it, ``bench/episode_digest.py``); the v0 ids are not
-  registered any more, because "v0" named nine different behaviours.
+  registered any more, because "v0" named nine different behaviours. New options, default
+  episodes unchanged: opponent profile ``anticipating`` and ``opponent_preset="strong"``
+  (issue 14).
 * v0 (development, superseded): the initial release, then eight behaviour changes made
   without a version bump, in this order: (1) pass statistics from the pass tracker
   (``statistics_source``), ``info["pass_events"]`` / ``["tracked_passes"]``, ground-truth
