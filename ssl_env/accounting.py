@@ -16,6 +16,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from heuristics.geometry import BALL_RADIUS
 from heuristics.passes import KickType, Pass
 from heuristics.tracking import PassOutcome, PassStatistics, TrackedPass, TrackingConfig
 from heuristics.zones import ZoneGrid
@@ -118,6 +119,14 @@ def judge_reception(
     if late <= -config.success_time_tolerance:
         return PassOutcome.TOO_EARLY
     return PassOutcome.SUCCESS
+
+
+def ball_left(ball_xy: tuple[float, float], region: tuple[float, float, float, float]) -> bool:
+    """Whether the ball at ``ball_xy`` (x, y) [m] is wholly outside the play ``region``
+    (x0, x1, y0, y1) [m]: its centre beyond an edge by more than its radius."""
+    x, y = ball_xy
+    m = BALL_RADIUS
+    return bool(x < region[0] - m or x > region[1] + m or y < region[2] - m or y > region[3] + m)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -347,5 +356,6 @@ __all__ = [
     "EpisodeLedger",
     "OngoingPass",
     "Reaction",
+    "ball_left",
     "judge_reception",
 ]

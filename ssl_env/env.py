@@ -118,6 +118,11 @@ Arguments
 ``persist_statistics=True``, ``opponent_markers="none"``). Unknown names raise ``ValueError``
 listing the accepted ones.
 
+``infos``: ``"full"`` (default, the Info section below) or ``"numeric"``: fixed numeric keys only,
+the same every step, no action mask copy (:mod:`ssl_env.infos`, for TorchRL, Tianshou and other
+clients that stack infos); it never changes the episode. Unknown keywords raise
+:class:`~ssl_env.scenarios.UnknownOverrideError` (a ``ValueError`` and a ``TypeError``).
+
 ``opponent_markers`` (``"reacting"`` default, ``"none"``, ``"all"``) says which opponents the
 pipeline's interception rater treats as man-to-man markers, i.e. as moving during the preparation
 time before our kick (spec §9.3). By default these are the opponents playing a profile that
@@ -179,15 +184,15 @@ all agents is the baseline team.
 
 Version history
 ---------------
-``ENV_VERSION`` (:mod:`ssl_env.version`) is the one version constant; ``ssl_pass_vN``,
-``ssl_env/PassSelect-vN`` and ``ssl_env/PassSelectFlat-vN`` derive from it. Every behaviour
-change bumps it.
+``ENV_VERSION`` (:mod:`ssl_env.version`): ``ssl_pass_vN``, ``ssl_env/PassSelect(Flat)-vN``
+derive from it; every behaviour change bumps it.
 
 * v1 (December 2026): the behaviour of the last v0 state below, now under its own version
   (seeded episodes identical to it, ``bench/episode_digest.py``); the v0 ids are not
   registered any more, because "v0" named nine different behaviours. New options, default
   episodes unchanged: opponent profile ``anticipating`` and ``opponent_preset="strong"``
-  (issue 14).
+  (issue 14); ``infos="numeric"``, ``state_space``, ``UnknownOverrideError``, 0-d tensor
+  actions, the AEC env's per-step action checks (issue 10); ``frame_listeners``.
 * v0 (development, superseded): the initial release, then eight behaviour changes made
   without a version bump, in this order: (1) pass statistics from the pass tracker
   (``statistics_source``), ``info["pass_events"]`` / ``["tracked_passes"]``, ground-truth
@@ -214,14 +219,13 @@ from numpy.typing import NDArray
 from pettingzoo import ParallelEnv  # type: ignore[import-untyped]
 from pettingzoo.utils.env import AECEnv  # type: ignore[import-untyped]
 
-from heuristics.geometry import BALL_RADIUS
 from heuristics.passes import Pass
 from heuristics.tracking import PassStatistics, PassTracker, TrackingConfig
 from heuristics.world import WorldState
 from heuristics.zones import ZoneGrid
 from ssl_env import assignment as assign
 from ssl_env import behaviours as bh
-from ssl_env.accounting import FRAME_DT, EpisodeLedger, Reaction
+from ssl_env.accounting import FRAME_DT, EpisodeLedger, Reaction, ball_left
 from ssl_env.actions import INTERCEPTION_COLUMN, Intent, decode_actions
 from ssl_env.behaviours import BehaviourConfig, Task, TaskKind
 from ssl_env.decision import (
@@ -299,6 +303,9 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
         self._renderer: Any = None
         self._recording: list[NDArray[np.uint8]] | None = None
         self._record_every = 2
+        self.frame_listeners: list[Callable[[Simulation, Referee], None]] = []
+        """Called after every physics frame with the simulation and the referee (e.g. by
+        :func:`ssl_env.render.record_log`); they must not change either."""
         self.profile = dict.fromkeys(STAGES, 0.0)
         self.clock: Callable[[], float] = _time.perf_counter
         """Clock of :attr:`profile` [s] (``time.process_time`` for CPU time)."""
@@ -497,6 +504,8 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
         self._frames_total += 1
         if self._recording is not None and ep.frames % self._record_every == 0:
             self._recording.append(self._draw())
+        for listener in self.frame_listeners:
+            listener(sim, referee)
         prof = self.profile
         prof["behaviour"] += t1 - t0
         prof["opponents"] += t2 - t1
@@ -615,7 +624,8 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
             )
             gained |= reaction.gained
             self._react(reaction, now)
-        left = not ledger.terminal and self.config.region is not None and self._ball_left_region()
+        region = self.config.region
+        left = not ledger.terminal and region is not None and ball_left(sim.ball_xy(), region)
         last = sim.last_touch
         ledger.end_frame(t, counting, left, last is not None and last[0] == "blue", sim.possession)
         return gained
@@ -643,16 +653,6 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
         sim, referee = self._require()
         kickoff_placement(sim, sample_start(self.config, self._rng), team)
         referee.start(Stage.KICKOFF, team)
-
-    def _ball_left_region(self) -> bool:
-        sim, _ = self._require()
-        region = self.config.region
-        assert region is not None
-        x, y = sim.ball_xy()
-        m = BALL_RADIUS
-        return bool(
-            x < region[0] - m or x > region[1] + m or y < region[2] - m or y > region[3] + m
-        )
 
     def _time_up(self) -> bool:
         elapsed = self._sim_time - self._episode().start_time
