@@ -1,8 +1,9 @@
 """SSL pass selection environment: PettingZoo parallel / AEC envs and Gymnasium ids.
 
-``import ssl_env`` registers ``ssl_env/PassSelect-v0`` (one agent: whichever of our robots has
+``import ssl_env`` registers ``ssl_env/PassSelect-v1`` (one agent: whichever of our robots has
 the ball; teammates heuristic; Dict observation with action mask) and
-``ssl_env/PassSelectFlat-v0`` (the same with one flat Box observation, for stable-baselines3).
+``ssl_env/PassSelectFlat-v1`` (the same with one flat Box observation, for stable-baselines3).
+The version is :data:`ssl_env.version.ENV_VERSION`; the ids derive from it.
 Pass ``scenario=...`` and overrides to ``gymnasium.make`` (``infos="numeric"`` for clients that
 stack infos into arrays, :mod:`ssl_env.infos`); an unknown keyword raises
 :class:`UnknownOverrideError`, both a ``ValueError`` and a ``TypeError``. Importing does not
@@ -26,10 +27,11 @@ from ssl_env.scenarios import (
     UnknownOverrideError,
     make_config,
 )
+from ssl_env.version import ENV_NAME, ENV_VERSION, GYM_FLAT_ID, GYM_ID
 
 __version__ = "0.1.0"
 
-GYM_IDS = ("ssl_env/PassSelect-v0", "ssl_env/PassSelectFlat-v0")
+GYM_IDS = (GYM_ID, GYM_FLAT_ID)
 
 
 def _register() -> None:
@@ -43,6 +45,10 @@ def _register() -> None:
 _register()
 
 __all__ = [
+    "ENV_NAME",
+    "ENV_VERSION",
+    "GYM_FLAT_ID",
+    "GYM_ID",
     "GYM_IDS",
     "INFO_MODES",
     "SCENARIOS",

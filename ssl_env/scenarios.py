@@ -16,12 +16,15 @@ import dataclasses
 import types
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 from numpy.typing import NDArray
 
 from heuristics.geometry import BALL_RADIUS, CENTER_TO_DRIBBLER, ROBOT_RADIUS, Field
+
+if TYPE_CHECKING:
+    from ssl_env.physics import PhysicsConfig
 
 Region = tuple[float, float, float, float]
 """(x_min, x_max, y_min, y_max) [m] in the blue team's field frame."""
@@ -413,6 +416,30 @@ class ScenarioConfig:
         return self.n_candidates + 2
 
     @property
+    def physics_config(self) -> PhysicsConfig:
+        """The simulator's parameters for this scenario: kick noise, observation noise and
+        latency, and the opponents' limits scaled by ``opponent_speed``."""
+        from ssl_env.physics import PhysicsConfig
+
+        limits = PhysicsConfig().yellow_limits
+        factor = self.opponent_speed
+        return PhysicsConfig(
+            kick_speed_noise=self.kick_noise,
+            kick_direction_noise=self.kick_noise,
+            obs_pos_noise=self.obs_noise_position,
+            obs_vel_noise=self.obs_noise_velocity,
+            obs_orientation_noise=self.obs_noise_angle,
+            obs_latency_frames=self.obs_latency_frames,
+        ).replace(
+            yellow_limits=dataclasses.replace(
+                limits,
+                v_max=limits.v_max * factor,
+                acc_max=limits.acc_max * factor,
+                brk_max=limits.brk_max * factor,
+            )
+        )
+
+    @property
     def obs_latency_frames(self) -> int:
         """``obs_latency`` in physics frames (1/60 s)."""
         return round(self.obs_latency * 60.0)
@@ -467,27 +494,54 @@ def _keepaway_region() -> Region:
     return (-1.8, 1.8, -1.8, 1.8)
 
 
-_PRESETS: dict[str, ScenarioConfig] = {
-    "pass_3v2": ScenarioConfig(
-        name="pass_3v2",
-        field="div_b",
-        n_blue=3,
-        n_yellow=2,
-        blue_keeper=False,
-        yellow_keeper=True,
-        opponents=(("keeper",), ("interceptor", "marker", "zone")),
-        start="attack",
-        start_region=(0.3, 3.2, -2.6, 2.6),
-        region=(0.0, 4.5, -3.0, 3.0),
-        max_episode_time=20.0,
-        reward=RewardWeights(pass_completed=ATTACK_PASS_WEIGHT, time_elapsed=ATTACK_TIME_WEIGHT),
+_ATTACK_REWARD = RewardWeights(pass_completed=ATTACK_PASS_WEIGHT, time_elapsed=ATTACK_TIME_WEIGHT)
+_GAME_REWARD = RewardWeights(possession_lost=-0.1, ball_out=-0.1, pass_completed=0.02)
+
+# Every preset is the base (pass_3v2: the default attack on a Division B half) with the fields
+# it changes; the class defaults hold the rest.
+_PASS_3V2 = ScenarioConfig(
+    name="pass_3v2",
+    start_region=(0.3, 3.2, -2.6, 2.6),
+    region=(0.0, 4.5, -3.0, 3.0),
+    reward=_ATTACK_REWARD,
+)
+_ATTACK_4V3 = dataclasses.replace(
+    _PASS_3V2,
+    name="attack_4v3",
+    field="div_a",
+    n_blue=4,
+    n_yellow=3,
+    opponents=(("keeper",), ("interceptor", "marker"), ("zone", "marker", "passive")),
+    start_region=(0.3, 4.0, -4.0, 4.0),
+    region=(0.0, 6.0, -4.5, 4.5),
+    max_episode_time=25.0,
+)
+_GAME_6V6 = dataclasses.replace(
+    _PASS_3V2,
+    name="game_6v6",
+    n_blue=6,
+    n_yellow=6,
+    blue_keeper=True,
+    opponents=(
+        ("keeper",),
+        ("interceptor",),
+        ("marker", "zone"),
+        ("marker", "zone"),
+        ("zone", "passive", "interceptor"),
+        ("marker", "interceptor"),
     ),
-    "keepaway_3v2": ScenarioConfig(
+    start="kickoff",
+    start_region=(-4.5, 4.5, -3.0, 3.0),
+    region=None,
+    game=True,
+    max_episode_time=120.0,
+    reward=_GAME_REWARD,
+)
+_PRESETS: dict[str, ScenarioConfig] = {
+    "pass_3v2": _PASS_3V2,
+    "keepaway_3v2": dataclasses.replace(
+        _PASS_3V2,
         name="keepaway_3v2",
-        field="div_b",
-        n_blue=3,
-        n_yellow=2,
-        blue_keeper=False,
         yellow_keeper=False,
         opponents=(("interceptor",), ("interceptor", "marker", "zone")),
         start="keepaway",
@@ -500,63 +554,23 @@ _PRESETS: dict[str, ScenarioConfig] = {
             goal=0.0, conceded=0.0, possession_lost=0.0, ball_out=0.0, time_held=1.0
         ),
     ),
-    "attack_4v3": ScenarioConfig(
-        name="attack_4v3",
-        field="div_a",
-        n_blue=4,
-        n_yellow=3,
-        blue_keeper=False,
-        yellow_keeper=True,
-        opponents=(("keeper",), ("interceptor", "marker"), ("zone", "marker", "passive")),
-        start="attack",
-        start_region=(0.3, 4.0, -4.0, 4.0),
-        region=(0.0, 6.0, -4.5, 4.5),
-        max_episode_time=25.0,
-        reward=RewardWeights(pass_completed=ATTACK_PASS_WEIGHT, time_elapsed=ATTACK_TIME_WEIGHT),
-    ),
-    "freekick_4v4": ScenarioConfig(
+    "attack_4v3": _ATTACK_4V3,
+    "freekick_4v4": dataclasses.replace(
+        _ATTACK_4V3,
         name="freekick_4v4",
-        field="div_a",
-        n_blue=4,
         n_yellow=4,
-        blue_keeper=False,
-        yellow_keeper=True,
         opponents=(("keeper",), ("marker",), ("zone", "marker"), ("interceptor", "zone")),
         start="free_kick",
         start_region=(0.5, 4.0, -4.0, 4.0),
-        region=(0.0, 6.0, -4.5, 4.5),
         max_episode_time=20.0,
-        reward=RewardWeights(pass_completed=ATTACK_PASS_WEIGHT, time_elapsed=ATTACK_TIME_WEIGHT),
     ),
-    "game_6v6": ScenarioConfig(
-        name="game_6v6",
-        field="div_b",
-        n_blue=6,
-        n_yellow=6,
-        blue_keeper=True,
-        yellow_keeper=True,
-        opponents=(
-            ("keeper",),
-            ("interceptor",),
-            ("marker", "zone"),
-            ("marker", "zone"),
-            ("zone", "passive", "interceptor"),
-            ("marker", "interceptor"),
-        ),
-        start="kickoff",
-        start_region=(-4.5, 4.5, -3.0, 3.0),
-        region=None,
-        game=True,
-        max_episode_time=120.0,
-        reward=RewardWeights(possession_lost=-0.1, ball_out=-0.1, pass_completed=0.02),
-    ),
-    "game_11v11": ScenarioConfig(
+    "game_6v6": _GAME_6V6,
+    "game_11v11": dataclasses.replace(
+        _GAME_6V6,
         name="game_11v11",
         field="div_a",
         n_blue=11,
         n_yellow=11,
-        blue_keeper=True,
-        yellow_keeper=True,
         opponents=(
             ("keeper",),
             ("interceptor",),
@@ -570,12 +584,7 @@ _PRESETS: dict[str, ScenarioConfig] = {
             ("passive", "marker"),
             ("interceptor", "zone"),
         ),
-        start="kickoff",
         start_region=(-6.0, 6.0, -4.5, 4.5),
-        region=None,
-        game=True,
-        max_episode_time=120.0,
-        reward=RewardWeights(possession_lost=-0.1, ball_out=-0.1, pass_completed=0.02),
     ),
 }
 
