@@ -60,6 +60,12 @@ def test_example_runs(name: str, tmp_path: Path) -> None:
         assert (tmp_path / "sb3" / "model.zip").is_file()
 
 
+TESTED_ELSEWHERE = {"rllib_ppo.py": ROOT / "tests" / "train" / "test_rllib_ray.py"}
+"""Examples run by another test file (it needs that file's Ray set-up)."""
+
+
 def test_every_example_is_tested() -> None:
     scripts = {p.name for p in (ROOT / "examples").glob("*.py")}
-    assert scripts == {s for s, _, _ in EXAMPLES.values()}
+    assert scripts == {s for s, _, _ in EXAMPLES.values()} | set(TESTED_ELSEWHERE)
+    for script, test_file in TESTED_ELSEWHERE.items():
+        assert f"examples/{script}" in test_file.read_text(), (script, test_file)
