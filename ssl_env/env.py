@@ -981,10 +981,8 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
     def _kickoff(self, team: str) -> None:
         """Re-place everybody for a kick-off of ``team`` (games only)."""
         sim, referee = self._require()
-        start = sample_start(self.config, self._rng)
+        start = sample_start(self.config, self._rng, kickoff_team=team)
         blue, yellow = start.blue_pos, start.yellow_pos
-        if team == "yellow":  # mirror the formation: they kick off, we stand in our half
-            blue, yellow = _mirror_formation(blue, yellow, self.config.n_blue, self.config.n_yellow)
         sim.reset(
             np.zeros(2),
             blue,
@@ -1503,19 +1501,6 @@ def _scaled_limits(limits: Any, factor: float) -> Any:
         acc_max=limits.acc_max * factor,
         brk_max=limits.brk_max * factor,
     )
-
-
-def _mirror_formation(
-    blue_kicking: NDArray[np.float64],
-    yellow_waiting: NDArray[np.float64],
-    n_blue: int,
-    n_yellow: int,
-) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """Swap roles for a yellow kick-off: blue takes the waiting formation and yellow the kicking
-    one, each point-mirrored (robot 0, the keeper, stays robot 0). Returns (blue, yellow)."""
-    blue = -np.resize(yellow_waiting, (n_blue, 2))
-    yellow = -np.resize(blue_kicking, (n_yellow, 2))
-    return blue, yellow
 
 
 def parallel_env(

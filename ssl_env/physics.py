@@ -36,8 +36,11 @@ Model
   (restitution from :class:`PhysicsConfig`). A contact changes the spin along with the velocity,
   so a rolling ball keeps rolling after a bounce. Chip kicks fly ballistically in z with the
   chip model's damped hops; while above ``max_interceptable_height`` the ball passes over
-  robots, while above the goal height over the goal walls too. A ball coming down onto a robot
-  passes through it instead of being shot out sideways.
+  robots, while above the goal height over the goal walls too (``z`` is the height of the ball's
+  lowest point). A ball coming down onto or beside a robot lands just outside it (moved out
+  along the robot's surface normal, its velocity into the robot bounced) instead of being shot
+  out sideways by a deep contact; at the end of every frame a free ball deeper than 1 cm inside
+  a robot (squeezed by the contact solver) is pushed out the same way.
 * Kicks fire only with the ball at (within ``dribbler_width`` of) the dribbler and the robot
   facing its target orientation (``kick_orientation_tolerance``); the ball leaves along the
   robot's actual heading plus noise. A ball arriving at the dribbler of a robot that dribbles
@@ -406,6 +409,11 @@ leaves, under the 1 cm overlap budget."""
 _AWAY_SPEED = 0.1
 """A ball leaving the dribbler faster than this [m/s] (e.g. after a bounce) is not captured."""
 """A robot that lost the ball against a wall cannot capture it again for this long [s]."""
+_PUSH_GAP = 0.001
+"""A ball pushed out of a robot is put this far outside its shape [m]."""
+_MAX_BALL_OVERLAP = 0.01
+"""Deepest a free ball may sit inside a robot's shape at the end of a frame [m]; deeper, it is
+pushed out (the 1 cm overlap budget)."""
 
 # ball height bands: 0 = touches robots, 1 = above robots (below the crossbar), 2 = above the goal
 _BALL_FILTERS = (
@@ -883,7 +891,6 @@ class Simulation:
         self._spin = (float(state.ball_spin[0]), float(state.ball_spin[1]))
         self._first_hop = bool(state.ball_first_hop)
         self._band = 0
-        self._ghost = False
         self._update_band()
         self._time = float(state.time)
         self._frame = int(state.frame)
@@ -1027,7 +1034,8 @@ class Simulation:
             self._check_dribblers(pos, rows[:, self._col_ang], rng)
         h = cfg.substep_dt
         robot_pos = pos if self._n else None
-        if self._ball_untouchable(robot_pos):
+        untouchable = self._ball_untouchable(robot_pos)
+        if untouchable:
             self._free_ball_frame(h)
         else:
             # a ball about to hit a robot gets finer steps: a contact only starts once the
@@ -1051,13 +1059,17 @@ class Simulation:
         self._cache = None
         self._world_cache = {}
         self._keep_ball_inside()
+        if self._band == 0 and not untouchable:
+            # safety net: the contact solver may leave a squeezed ball deeper than the 1 cm
+            # overlap budget (e.g. between two robots); never at rest inside a robot
+            self._push_out_of_robots(_MAX_BALL_OVERLAP)
         self._remember()
         return self._events
 
     def _ball_untouchable(self, robot_pos: FloatArray | None) -> bool:
         """Whether nothing can touch the ball during this frame: free on the ground, and
         farther from every robot, wall and goal than both can travel in a frame."""
-        if self._holder is not None or self._pending is not None or self._band or self._ghost:
+        if self._holder is not None or self._pending is not None or self._band:
             return False
         if self._z > 0.0 or self._vz > 0.0:
             return False
@@ -1164,7 +1176,7 @@ class Simulation:
             self._bv = (self._bv[0] + dvx, self._bv[1] + dvy)
             if self._z == 0.0:
                 self._spin = (self._spin[0] + dvx, self._spin[1] + dvy)
-        if self._band or self._ghost or self._z > 0.0:
+        if self._band or self._z > 0.0:
             self._update_band()
 
     def _air_motion(self, h: float) -> tuple[float, float]:
@@ -1389,7 +1401,11 @@ class Simulation:
             arbiter.process_collision = False
             return
         # (another robot running into a held ball makes a plain contact, see _set_holder)
-        pos = self._ball_xy()
+        self._touched(g, self._ball_xy())
+
+    def _touched(self, g: int, pos: tuple[float, float]) -> None:
+        """Robot ``g`` touched the free ball at ``pos``: a touch, an interception if the ball
+        was a live kick of the other team."""
         self._last_touch = g
         self._emit("touch", g, pos)
         if (
@@ -1488,19 +1504,65 @@ class Simulation:
         p = self.config.ball
         z = self._z
         band = 0 if z <= p.max_interceptable_height else (1 if z <= self.field.goal_height else 2)
-        if band == 0 and (self._band != 0 or self._ghost):
-            # a ball coming down onto a robot passes through it instead of being shot out
-            bx, by = self._ball.position
-            reach = self.config.robot_radius + p.radius
-            self._ghost = any(
-                (b.position[0] - bx) ** 2 + (b.position[1] - by) ** 2 < reach * reach
-                for b in self._robots
-            )
-            if self._ghost:
-                band = 1
+        if band == 0 and self._band != 0:
+            # A ball passes over robots only while above them (``z`` is the height of the ball's
+            # lowest point, so above ``max_interceptable_height`` = the robot height): one that
+            # comes down onto or beside a robot lands outside it, as off the robot's top or side.
+            self._push_out_of_robots(0.0)
         if band != self._band:
             self._band = band
             self._ball_shape.filter = _BALL_FILTERS[band]
+
+    def _push_out_of_robots(self, tolerance: float) -> None:
+        """Move a free ball that overlaps a robot's shape by more than ``tolerance`` [m] to just
+        outside it, and take away the velocity into the robot (bounced with the ball-robot
+        restitution) as the contact would have: a ball never rests inside a robot.
+
+        The robot's own shape gives the direction (pymunk's point query: nearest surface point
+        and outward normal); a spot that is in a wall or another robot is tried again along the
+        line from the robot's centre, turned in 30 degree steps."""
+        if self._holder is not None or self._n == 0:
+            return
+        r = self.config.ball.radius
+        for _ in range(3):  # a spot pushed into a second robot gets pushed again
+            bx, by = self._ball.position
+            hits = self._space.point_query((bx, by), r - tolerance, _ROBOT_QUERY)
+            if not hits:
+                return
+            hit = min(hits, key=lambda info: info.distance)
+            g = self._shape_robot[hit.shape]
+            body = self._robots[g]
+            cx, cy = body.position
+            nx, ny = hit.gradient
+            if hit.distance < 0.0 and math.hypot(bx - cx, by - cy) < 1e-9:
+                nx, ny = -self._bv[0], -self._bv[1]  # dead centre: back the way it came
+                norm = math.hypot(nx, ny)
+                nx, ny = (nx / norm, ny / norm) if norm > 0.0 else (1.0, 0.0)
+            gap = r + _PUSH_GAP
+            spot = (hit.point[0] + nx * gap, hit.point[1] + ny * gap)
+            if not self._room_for_ball(*spot):
+                base = math.atan2(spot[1] - cy, spot[0] - cx)
+                reach = self.config.robot_radius + gap
+                for k in (1, -1, 2, -2, 3, -3, 4, -4, 5, -5, 6):
+                    a = base + k * math.pi / 6.0
+                    candidate = (cx + reach * math.cos(a), cy + reach * math.sin(a))
+                    if self._room_for_ball(*candidate):
+                        spot = candidate
+                        nx, ny = math.cos(a), math.sin(a)
+                        break
+                else:
+                    return  # boxed in: leave it to the contact solver
+            self._ball.position = spot
+            rvx, rvy = body.velocity
+            into = (self._bv[0] - rvx) * nx + (self._bv[1] - rvy) * ny
+            if into < 0.0:
+                bounce = (1.0 + self.config.ball_robot_restitution) * into
+                self._bv = (self._bv[0] - bounce * nx, self._bv[1] - bounce * ny)
+                if self._z == 0.0 and self._vz == 0.0:
+                    self._spin = self._bv
+            self._ball.velocity = self._bv
+            self._touched(g, (float(spot[0]), float(spot[1])))
+            self._cache = None
 
     def _keep_ball_inside(self) -> None:
         """Safety net: a ball outside the walls (never expected) is put back and reflected."""
@@ -1781,7 +1843,7 @@ class Simulation:
     # their hash ids, the cached contact arbiters with their accumulated impulses, the time
     # stamp and the previous step length, which scale the solver's warm start), the joints'
     # accumulated impulses, which pymunk leaves out (see _joint_impulses), and every Python-side
-    # field (commands, capture timers, ghost / height band, latency history). Rebuilding the
+    # field (commands, capture timers, height band, latency history). Rebuilding the
     # space from a SimState instead lost the warm start, and the copy drifted apart within a
     # few frames of contact.
     #

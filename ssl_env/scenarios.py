@@ -583,7 +583,8 @@ class StartState:
     Attributes:
         ball_pos: (2,) [m]; blue_pos (n_blue, 2), yellow_pos (n_yellow, 2) [m];
         blue_orientation (n_blue,), yellow_orientation (n_yellow,) [rad].
-        carrier: our robot placed at the ball (it gets the ball in the first frames), or -1.
+        carrier: our robot placed at the ball (it gets the ball in the first frames), or -1
+            (their kick-off).
         restart: ``"running"``, ``"free_kick"`` or ``"kickoff"`` (the referee stage, blue executes).
         roles: the opponent profile drawn for every yellow robot.
     """
@@ -633,8 +634,13 @@ def _clip_box(box: Region, fld: Field, margin: float = 0.25) -> Region:
     )
 
 
-def sample_start(config: ScenarioConfig, rng: np.random.Generator) -> StartState:
+def sample_start(
+    config: ScenarioConfig, rng: np.random.Generator, kickoff_team: str = "blue"
+) -> StartState:
     """Random start positions for ``config`` from ``rng`` (the only randomness used).
+
+    ``kickoff_team`` (``"blue"`` or ``"yellow"``) is the team that kicks off when
+    ``config.start`` is ``"kickoff"`` (a game restarts with their kick-off after our goal).
 
     * ``attack`` / ``free_kick``: the ball somewhere in ``start_region`` with our first field
       player right behind it facing +x, the other field players spread over ``start_region``;
@@ -642,9 +648,12 @@ def sample_start(config: ScenarioConfig, rng: np.random.Generator) -> StartState
       at least 0.6 m (free kick: 0.7 m) from the ball.
     * ``keepaway``: our robots near three corners of the region, the ball at one of them, the
       opponents near the fourth corner (the classic takers' start).
-    * ``kickoff``: the ball on the centre spot, our kicker behind it, everybody else in its own
-      half outside the centre circle.
+    * ``kickoff``: the ball on the centre spot, the kicker of ``kickoff_team`` behind it,
+      everybody else in its own half outside the centre circle (teams of any sizes: every
+      robot gets its own spot).
     """
+    if kickoff_team not in ("blue", "yellow"):
+        raise ValueError(f"kickoff_team must be 'blue' or 'yellow', got {kickoff_team!r}")
     fld = config.field_geometry
     roles = tuple(str(pool[int(rng.integers(len(pool)))]) for pool in config.opponents)
     n, m = config.n_blue, config.n_yellow
@@ -681,6 +690,24 @@ def sample_start(config: ScenarioConfig, rng: np.random.Generator) -> StartState
         taken_k = [*blue, ball]
         for j, p in zip(opp, _sample_points(rng, len(opp), takers_box, taken_k, fld), strict=True):
             yellow[j] = p
+    elif config.start == "kickoff" and kickoff_team == "yellow":
+        # their kick-off (games, after our goal): their kicker behind the ball facing -x
+        ball = np.zeros(2)
+        carrier = -1
+        own = _clip_box((-fld.half_length, -0.7, -fld.half_width, fld.half_width), fld, 0.4)
+        theirs = _clip_box((0.7, fld.half_length, -fld.half_width, fld.half_width), fld, 0.4)
+        kicker = 1 if (config.yellow_keeper and m > 1) else 0
+        opp = [j for j in range(m) if j != kicker and not (first_yellow and j == 0)]
+        taken_y = [ball, *([yellow[0]] if first_yellow and kicker != 0 else [])]
+        if m:
+            yellow[kicker] = np.array([behind, 0.0])
+            taken_y.append(yellow[kicker])
+        for j, p in zip(opp, _sample_points(rng, len(opp), theirs, taken_y, fld), strict=True):
+            yellow[j] = p
+        rest = [i for i in range(n) if not (config.blue_keeper and i == 0)]
+        taken = [ball, *([blue[0]] if config.blue_keeper else [])]
+        for i, p in zip(rest, _sample_points(rng, len(rest), own, taken, fld), strict=True):
+            blue[i] = p
     elif config.start == "kickoff":
         ball = np.zeros(2)
         blue[carrier] = np.array([-behind, 0.0])
