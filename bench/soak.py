@@ -382,10 +382,15 @@ def plan(total_frames: int, seed: int, jobs: Sequence[str]) -> list[tuple[str, i
 
 
 def soak(
-    total_frames: int, seed: int = 0, processes: int = 1, jobs: Sequence[str] | None = None
+    total_frames: int,
+    seed: int = 0,
+    processes: int = 1,
+    jobs: Sequence[str] | None = None,
+    verbose: bool = False,
 ) -> Tally:
     """Run the soak (module doc) with ``total_frames`` physics frames over ``jobs`` (default
-    all of :data:`JOBS`) in ``processes`` worker processes; returns the merged tally."""
+    all of :data:`JOBS`) in ``processes`` worker processes; returns the merged tally.
+    ``verbose`` prints a line per finished chunk."""
     if total_frames < 1:
         raise ValueError(f"--frames must be >= 1, got {total_frames}")
     if processes < 1:
@@ -396,11 +401,28 @@ def soak(
         raise ValueError(f"unknown job(s) {unknown}; accepted: {list(JOBS)}")
     tasks = plan(total_frames, seed, names)
     tally = Tally()
+    start = time.perf_counter()
+
+    def progress(done: int, result: Tally) -> None:
+        if verbose:
+            print(
+                f"[{time.perf_counter() - start:7.0f} s] chunk {done}/{len(tasks)} "
+                f"{tasks[done - 1][0]}: {result.total_frames} frames, "
+                f"{result.total_violations} violations {sorted(result.first)}",
+                flush=True,
+            )
+
     if processes == 1:
-        results = [run_chunk(t) for t in tasks]
+        results = []
+        for task in tasks:
+            results.append(run_chunk(task))
+            progress(len(results), results[-1])
     else:
         with multiprocessing.get_context("spawn").Pool(processes) as pool:
-            results = pool.map(run_chunk, tasks, chunksize=1)
+            results = []
+            for result in pool.imap(run_chunk, tasks, chunksize=1):
+                results.append(result)
+                progress(len(results), result)
     for result in results:  # in task order: the first violations do not depend on timing
         tally.merge(result)
     return tally
@@ -453,7 +475,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         if args.replay:
             tally = replay(args.replay[0], int(args.replay[1]))
         else:
-            tally = soak(args.frames, args.seed, args.processes, args.jobs)
+            tally = soak(args.frames, args.seed, args.processes, args.jobs, verbose=True)
     except ValueError as exc:
         parser.error(str(exc))
     seconds = time.perf_counter() - start
