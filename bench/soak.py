@@ -99,11 +99,9 @@ JOBS: Mapping[str, tuple[str, dict[str, Any], float]] = {
         0.15,
     ),
 }
-CHUNK_FRAMES = 25_000
+CHUNK_FRAMES = 5_000
 """Frames per job chunk (the unit of work of a process; fixed, so results do not depend on
 the number of processes)."""
-SEEDS_PER_CHUNK = 100_000
-"""Episode seeds of chunk ``k`` start at ``seed * 10**8 + job * 10**6 + k * SEEDS_PER_CHUNK``."""
 
 
 # ----------------------------------------------------------------------------- geometry
@@ -362,23 +360,30 @@ def run_chunk(task: tuple[str, int, int]) -> Tally:
 
 
 def plan(total_frames: int, seed: int, jobs: Sequence[str]) -> list[tuple[str, int, int]]:
-    """The chunks (job, first episode seed, frames) of a run; independent of the processes."""
+    """The chunks (job, first episode seed, frames) of a run; independent of the processes.
+
+    Chunk ``k`` of the job at position ``i`` in :data:`JOBS` seeds its episodes from
+    ``seed * 10**9 + i * 10**7 + k * 10**4`` on (a chunk plays fewer than 10**4 episodes)."""
     if seed < 0:
         raise ValueError(f"--seed must be >= 0, got {seed}")
     shares = {j: JOBS[j][2] for j in jobs}
     norm = sum(shares.values())
-    tasks: list[tuple[str, int, int]] = []
+    per_job: list[list[tuple[str, int, int]]] = []
     for index, job in enumerate(JOBS):
         if job not in shares:
             continue
         frames = max(1, round(total_frames * shares[job] / norm))
+        chunks = []
         k = 0
         while frames > 0:
             n = min(CHUNK_FRAMES, frames)
-            tasks.append((job, seed * 10**8 + index * 10**6 + k * SEEDS_PER_CHUNK, n))
+            chunks.append((job, seed * 10**9 + index * 10**7 + k * 10**4, n))
             frames -= n
             k += 1
-    return tasks
+        per_job.append(chunks)
+    # round robin over the jobs, so that a run stopped early has covered every job alike
+    longest = max(len(c) for c in per_job)
+    return [c[k] for k in range(longest) for c in per_job if k < len(c)]
 
 
 def soak(

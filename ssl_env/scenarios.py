@@ -13,6 +13,7 @@ team (our team, attacking +x).
 from __future__ import annotations
 
 import dataclasses
+import math
 import types
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -63,8 +64,21 @@ MAX_OBS_NOISE_VELOCITY = 5.0
 MAX_OBS_NOISE_ANGLE = float(np.pi)
 """Largest accepted ``obs_noise_angle`` [rad]."""
 MAX_OBS_LATENCY = 1.0
+MAX_OPPONENT_SPEED = 1.5
+"""Largest accepted ``opponent_speed`` (scale of the opponents' speed and accelerations): up to
+4.5 m/s the physics keeps robot-robot and ball-robot overlaps within 1 cm (measured with
+``bench/soak.py``, docs/results.md); faster robots push balls to implausible speeds."""
 """Largest accepted ``obs_latency`` [s] (60 frames; real vision + network is ~20-100 ms)."""
 START_KINDS = ("attack", "keepaway", "free_kick", "kickoff")
+
+
+def _clip_box(box: Region, fld: Field, margin: float = 0.25) -> Region:
+    return (
+        max(box[0], -fld.half_length + margin),
+        min(box[1], fld.half_length - margin),
+        max(box[2], -fld.half_width + margin),
+        min(box[3], fld.half_width - margin),
+    )
 
 
 @dataclass(frozen=True)
@@ -119,6 +133,12 @@ class RewardWeights:
             raise ValueError(
                 f"unknown reward component(s) {unknown}; accepted: {list(cls.names())}"
             )
+        for key, weight in value.items():
+            if isinstance(weight, bool) or not isinstance(weight, (int, float)):
+                raise ValueError(
+                    f"reward[{key!r}] must be a real number (int or float, not str or bool), "
+                    f"got {weight!r}"
+                )
         return cls(**{k: float(v) for k, v in value.items()})
 
 
@@ -157,7 +177,8 @@ class ScenarioConfig:
         reward: reward weights (a :class:`RewardWeights` or a mapping of overrides).
         kick_noise: relative standard deviation of the kick speed and absolute one of the kick
             direction [rad], passed to the physics.
-        opponent_speed: scale of the opponents' speed and acceleration limits (1 = defaults).
+        opponent_speed: scale of the opponents' speed and acceleration limits (1 = defaults),
+            in (0, :data:`MAX_OPPONENT_SPEED`].
         dynamic_scoring: feed our pass statistics to the pipeline's dynamic interception
             rating (spec §9.4); off: the plain interception rating.
         persist_statistics: keep the pass statistics across episodes (TIGERs keep them for a
@@ -251,7 +272,8 @@ class ScenarioConfig:
         ):
             value = getattr(self, key)
             if isinstance(value, bool) or not isinstance(value, (int, float)) or not value > 0:
-                raise ValueError(f"{key} must be a positive number [s], got {value!r}")
+                unit = "" if key == "opponent_speed" else " [s]"
+                raise ValueError(f"{key} must be a positive number{unit}, got {value!r}")
             if value == float("inf"):
                 raise ValueError(f"{key} must be finite, got {value!r}")
         frames = self.control_period * 60.0
@@ -308,10 +330,19 @@ class ScenarioConfig:
                 f"obs_latency must be a multiple of the 1/60 s physics frame, got "
                 f"{self.obs_latency!r} (e.g. 0.05 = 3 frames, or 2 / 60)"
             )
-        if not 0.0 <= self.kick_noise <= 0.5:
-            raise ValueError(f"kick_noise must be in [0, 0.5], got {self.kick_noise!r}")
-        if not 0.0 <= self.shoot_threshold <= 1.0:
-            raise ValueError(f"shoot_threshold must be in [0, 1], got {self.shoot_threshold!r}")
+        for key, high in (("kick_noise", 0.5), ("shoot_threshold", 1.0)):
+            value = getattr(self, key)
+            if (
+                isinstance(value, bool)
+                or not isinstance(value, (int, float))
+                or not 0.0 <= value <= high
+            ):
+                raise ValueError(f"{key} must be a number in [0, {high:g}], got {value!r}")
+        if self.opponent_speed > MAX_OPPONENT_SPEED:
+            raise ValueError(
+                f"opponent_speed must be at most {MAX_OPPONENT_SPEED:g} (faster opponents break "
+                f"the physics' contact budget), got {self.opponent_speed!r}"
+            )
         if isinstance(self.pipeline, str):
             if self.pipeline not in ("paper", "release"):
                 _pipeline_config(self.pipeline)  # raises, naming what is accepted
@@ -324,19 +355,42 @@ class ScenarioConfig:
                 f"opponents needs one profile tuple per opponent robot: n_yellow={self.n_yellow}, "
                 f"got {len(opponents)}"
             )
-        for pool in opponents:
+        for index, pool in enumerate(opponents):
             bad = [p for p in pool if p not in OPPONENT_PROFILES]
             if not pool or bad:
                 raise ValueError(
                     f"unknown opponent profile(s) {bad or 'none given'}; "
                     f"accepted: {list(OPPONENT_PROFILES)}"
                 )
+            if index > 0 and "keeper" in pool:
+                raise ValueError(
+                    f"opponents[{index}] may not play 'keeper': only opponent 0 can be the "
+                    f"keeper (at most one keeper per team), got {pool!r}"
+                )
+        if self.yellow_keeper and self.n_yellow == 0:
+            raise ValueError(
+                "yellow_keeper=True needs an opponent to be the keeper, got n_yellow=0 "
+                "(pass yellow_keeper=False)"
+            )
         for key in ("start_region", "region"):
             value = getattr(self, key)
             if value is None and key == "region":
                 continue
+            if (
+                isinstance(value, (str, bytes))
+                or not isinstance(value, (tuple, list))
+                or len(value) != 4
+                or not all(
+                    isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+                    for v in value
+                )
+            ):
+                raise ValueError(
+                    f"{key} must be (x_min, x_max, y_min, y_max), four finite numbers [m], "
+                    f"got {value!r}"
+                )
             region = tuple(float(v) for v in value)
-            if len(region) != 4 or not (region[0] < region[1] and region[2] < region[3]):
+            if not (region[0] < region[1] and region[2] < region[3]):
                 raise ValueError(
                     f"{key} must be (x_min, x_max, y_min, y_max) with min < max, got {value!r}"
                 )
@@ -352,6 +406,26 @@ class ScenarioConfig:
                     f"(|x| <= {fld.half_length}, |y| <= {fld.half_width})"
                 )
             set_(self, key, region)
+        self._check_start_room()
+
+    def _check_start_room(self) -> None:
+        """``start_region`` (clipped 0.25 m inside the field, as :func:`sample_start` does) must
+        hold our robots: in the attack / free-kick starts the ball and its kicker (the ball at
+        least ``CENTER_TO_DRIBBLER + BALL_RADIUS`` in from the left edge), in the keepaway start
+        a corner inset of 0.35 m on each side."""
+        if self.start == "kickoff":
+            return  # placed in the halves, start_region unused
+        box = _clip_box(self.start_region, self.field_geometry)
+        width, height = box[1] - box[0], box[3] - box[2]
+        need = (
+            2 * 0.35 + 0.3 if self.start == "keepaway" else CENTER_TO_DRIBBLER + BALL_RADIUS + 0.01
+        )
+        if width <= need or height <= 0.0:
+            raise ValueError(
+                f"start_region {self.start_region} leaves {width:.2f} x {height:.2f} m inside "
+                f"the field's 0.25 m margin, too small to place the robots of a {self.start!r} "
+                f"start (needs more than {need:.2f} m in x and some room in y)"
+            )
 
     # ------------------------------------------------------------------ derived
     @property
@@ -625,15 +699,6 @@ def _sample_points(
     return points
 
 
-def _clip_box(box: Region, fld: Field, margin: float = 0.25) -> Region:
-    return (
-        max(box[0], -fld.half_length + margin),
-        min(box[1], fld.half_length - margin),
-        max(box[2], -fld.half_width + margin),
-        min(box[3], fld.half_width - margin),
-    )
-
-
 def sample_start(
     config: ScenarioConfig, rng: np.random.Generator, kickoff_team: str = "blue"
 ) -> StartState:
@@ -765,6 +830,7 @@ __all__ = [
     "MAX_OBS_NOISE_ANGLE",
     "MAX_OBS_NOISE_POSITION",
     "MAX_OBS_NOISE_VELOCITY",
+    "MAX_OPPONENT_SPEED",
     "OPPONENT_MARKER_MODES",
     "OPPONENT_PROFILES",
     "REACTING_PROFILES",
