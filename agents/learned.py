@@ -37,9 +37,9 @@ from __future__ import annotations
 import json
 import os
 import tempfile
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, BinaryIO
 
 import numpy as np
 
@@ -53,7 +53,9 @@ __all__ = [
     "CHECKPOINT_VERSION",
     "CheckpointError",
     "LearnedAgent",
+    "atomic_write",
     "build_actor",
+    "check_finite_weights",
     "describe_space",
     "heuristic_hint",
     "load_checkpoint",
@@ -132,8 +134,6 @@ def save_checkpoint(
     """
     import torch
 
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
     for key in ("observation_space", "action_space", "network"):
         if key not in metadata:
             raise ValueError(f"checkpoint metadata needs {key!r}")
@@ -143,10 +143,24 @@ def save_checkpoint(
         "metadata": json.dumps(dict(metadata), sort_keys=True, default=str),
         "state_dict": {k: v.detach().cpu().clone() for k, v in state_dict.items()},
     }
-    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
+    return atomic_write(path, lambda fh: torch.save(payload, fh))
+
+
+def atomic_write(
+    path: str | os.PathLike[str], write: Callable[[BinaryIO], object], suffix: str = ".tmp"
+) -> Path:
+    """Write a file atomically: ``write(fh)`` fills a temp file (binary, ``suffix``) in the same
+    directory (created if missing), which is flushed to disk and renamed to ``path``.
+
+    A kill during the write leaves either the old file or the new one, never half a file; on an
+    error the temp file is removed and the error re-raised. Returns ``path`` as a ``Path``.
+    """
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=suffix, dir=path.parent)
     try:
         with os.fdopen(fd, "wb") as fh:
-            torch.save(payload, fh)
+            write(fh)
             fh.flush()
             os.fsync(fh.fileno())
         os.replace(tmp, path)
@@ -154,6 +168,25 @@ def save_checkpoint(
         Path(tmp).unlink(missing_ok=True)
         raise
     return path
+
+
+def check_finite_weights(state_dict: Mapping[str, Any], where: str) -> None:
+    """Raise :class:`CheckpointError` naming ``where`` and the first tensor with a NaN or
+    infinite value (such a policy acts on garbage, e.g. greedily always the first action)."""
+    import torch
+
+    for key, value in state_dict.items():
+        finite = (
+            not isinstance(value, torch.Tensor)
+            or not value.is_floating_point()
+            or bool(torch.isfinite(value).all())
+        )
+        if not finite:
+            bad = int((~torch.isfinite(value)).sum())
+            raise CheckpointError(
+                f"{where}: weight {key!r} has {bad} non-finite (NaN or inf) value(s); "
+                f"the checkpoint is unusable (retrain, or use an earlier checkpoint)"
+            )
 
 
 def load_checkpoint(path: str | os.PathLike[str]) -> tuple[dict[str, Any], dict[str, Any]]:
@@ -189,6 +222,7 @@ def load_checkpoint(path: str | os.PathLike[str]) -> tuple[dict[str, Any], dict[
     for key in ("observation_space", "action_space", "network"):
         if key not in metadata:
             raise CheckpointError(f"checkpoint {str(path)!r} metadata lacks {key!r}")
+    check_finite_weights(state_dict, f"checkpoint {str(path)!r}")
     return metadata, state_dict
 
 

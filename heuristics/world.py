@@ -60,6 +60,12 @@ class GameState(enum.Enum):
         return swap.get(self, self)
 
 
+MIN_ROBOT_LIMIT = 0.1
+"""Smallest accepted speed / acceleration / kick limit of :class:`RobotLimits` (m/s, m/s²,
+rad/s, rad/s²): a limit of 1e-6 made one pipeline run take seconds; at 0.1 it takes as long
+as at the defaults."""
+
+
 @dataclass(frozen=True)
 class RobotLimits:
     """Movement and kicker limits of one team's robots (spec §1.3).
@@ -80,9 +86,20 @@ class RobotLimits:
     def __post_init__(self) -> None:
         for key in self.__dataclass_fields__:
             value = getattr(self, key)
-            if not np.isfinite(value) or value <= 0:
+            if (
+                isinstance(value, bool)
+                or not isinstance(value, (int, float, np.floating, np.integer))
+                or not np.isfinite(value)
+                or value <= 0
+            ):
                 raise ValueError(
                     f"RobotLimits.{key} must be a positive finite number, got {value!r}"
+                )
+            if key != "center_to_dribbler" and value < MIN_ROBOT_LIMIT:
+                # near-zero limits make the trajectory searches take seconds per pass
+                raise ValueError(
+                    f"RobotLimits.{key} must be at least {MIN_ROBOT_LIMIT} (SI units), "
+                    f"got {value!r}"
                 )
 
     @classmethod
@@ -174,6 +191,12 @@ class WorldState:
             raise ValueError(f"field must be a Field, got {type(self.field).__name__}")
         if not isinstance(self.game_state, GameState):
             raise ValueError(f"game_state must be a GameState, got {self.game_state!r}")
+        for key in ("our_limits", "their_limits"):
+            if not isinstance(getattr(self, key), RobotLimits):
+                raise ValueError(
+                    f"{key} must be a RobotLimits, got {type(getattr(self, key)).__name__} "
+                    f"{getattr(self, key)!r}"
+                )
         set_ = object.__setattr__
         for key in ("ball_pos", "ball_vel"):
             arr = np.array(getattr(self, key), dtype=np.float64)

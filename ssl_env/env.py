@@ -391,6 +391,10 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
     ) -> tuple[dict[str, dict[str, NDArray[Any]]], dict[str, dict[str, Any]]]:
         """Start an episode (randomised from ``seed``); returns ``(observations, infos)``."""
         if seed is not None:
+            if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+                raise ValueError(
+                    f"reset(seed={seed!r}): seed must be a non-negative integer or None"
+                )
             self._rng = np.random.default_rng(seed)
         cfg = self.config
         start = sample_start(cfg, self._rng)

@@ -64,11 +64,15 @@ MAX_OBS_NOISE_VELOCITY = 5.0
 MAX_OBS_NOISE_ANGLE = float(np.pi)
 """Largest accepted ``obs_noise_angle`` [rad]."""
 MAX_OBS_LATENCY = 1.0
-MAX_OPPONENT_SPEED = 1.5
-"""Largest accepted ``opponent_speed`` (scale of the opponents' speed and accelerations): up to
-4.5 m/s the physics keeps robot-robot and ball-robot overlaps within 1 cm (measured with
-``bench/soak.py``, docs/results.md); faster robots push balls to implausible speeds."""
 """Largest accepted ``obs_latency`` [s] (60 frames; real vision + network is ~20-100 ms)."""
+MIN_OPPONENT_SPEED = 0.05
+"""Smallest accepted ``opponent_speed`` (keeps the scaled limits above
+``heuristics.world.MIN_ROBOT_LIMIT``)."""
+MAX_OPPONENT_SPEED = 1.5
+"""Largest accepted ``opponent_speed`` (scale of the opponents' speed and accelerations). Soaked
+with ``bench/soak.py`` (6,000 frames each of attack_4v3 and game_6v6, docs/results.md): at 1.5
+(4.5 m/s) no invariant was violated; at 2.0 balls reached 14 m/s in game_6v6; at 1,000 the
+fuzzing found 161 m/s balls and 11 cm overlaps."""
 START_KINDS = ("attack", "keepaway", "free_kick", "kickoff")
 
 
@@ -178,7 +182,7 @@ class ScenarioConfig:
         kick_noise: relative standard deviation of the kick speed and absolute one of the kick
             direction [rad], passed to the physics.
         opponent_speed: scale of the opponents' speed and acceleration limits (1 = defaults),
-            in (0, :data:`MAX_OPPONENT_SPEED`].
+            in [:data:`MIN_OPPONENT_SPEED`, :data:`MAX_OPPONENT_SPEED`].
         dynamic_scoring: feed our pass statistics to the pipeline's dynamic interception
             rating (spec §9.4); off: the plain interception rating.
         persist_statistics: keep the pass statistics across episodes (TIGERs keep them for a
@@ -338,10 +342,11 @@ class ScenarioConfig:
                 or not 0.0 <= value <= high
             ):
                 raise ValueError(f"{key} must be a number in [0, {high:g}], got {value!r}")
-        if self.opponent_speed > MAX_OPPONENT_SPEED:
+        if not MIN_OPPONENT_SPEED <= self.opponent_speed <= MAX_OPPONENT_SPEED:
             raise ValueError(
-                f"opponent_speed must be at most {MAX_OPPONENT_SPEED:g} (faster opponents break "
-                f"the physics' contact budget), got {self.opponent_speed!r}"
+                f"opponent_speed must be in [{MIN_OPPONENT_SPEED:g}, {MAX_OPPONENT_SPEED:g}] "
+                f"(faster opponents break the physics' 1 cm contact budget; slower ones fall "
+                f"below the smallest accepted robot limits), got {self.opponent_speed!r}"
             )
         if isinstance(self.pipeline, str):
             if self.pipeline not in ("paper", "release"):
@@ -831,6 +836,7 @@ __all__ = [
     "MAX_OBS_NOISE_POSITION",
     "MAX_OBS_NOISE_VELOCITY",
     "MAX_OPPONENT_SPEED",
+    "MIN_OPPONENT_SPEED",
     "OPPONENT_MARKER_MODES",
     "OPPONENT_PROFILES",
     "REACTING_PROFILES",

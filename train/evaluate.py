@@ -241,6 +241,9 @@ def compare(
 # --------------------------------------------------------------------------------------------
 
 EnvKind = Literal["parallel", "pass_select"]
+FieldProfile = Literal["interceptor", "passive", "marker", "zone"]
+"""The values ``--opponent-profile`` accepts: the env's opponent profiles except ``keeper``
+(``ssl_env.scenarios.OPPONENT_PROFILES``; a test keeps the two equal)."""
 
 
 def parse_overrides(items: Sequence[str]) -> dict[str, Any]:
@@ -302,10 +305,10 @@ def env_overrides(
     if opponent_profile is not None:
         from ssl_env.scenarios import OPPONENT_PROFILES, make_config
 
-        if opponent_profile not in OPPONENT_PROFILES:
+        accepted = [p for p in OPPONENT_PROFILES if p != "keeper"]
+        if opponent_profile not in accepted:
             raise ValueError(
-                f"--opponent-profile must be one of {list(OPPONENT_PROFILES)}, "
-                f"got {opponent_profile!r}"
+                f"--opponent-profile must be one of {accepted}, got {opponent_profile!r}"
             )
         cfg = make_config(scenario, **out)
         pools = tuple(
@@ -458,8 +461,8 @@ class Args:
     carrier (ssl_env/PassSelect-v0), teammates heuristic"""
     sample: bool = False
     """learned agents sample from their policy instead of acting greedily"""
-    opponent_profile: str | None = None
-    """make every non-keeper opponent play this profile (interceptor, passive, marker, zone)"""
+    opponent_profile: FieldProfile | None = None
+    """make every non-keeper opponent play this profile"""
     dynamic_scoring: bool = True
     """the pipeline's dynamic success-ratio scoring (--no-dynamic-scoring turns it off)"""
     persist_statistics: bool = False
@@ -484,6 +487,13 @@ class Args:
             )
         if self.episodes < 1:
             raise ValueError(f"--episodes must be >= 1, got {self.episodes}")
+        for name in ("seed", "bootstrap_seed"):
+            if getattr(self, name) < 0:
+                raise ValueError(
+                    f"--{name.replace('_', '-')} must be a non-negative integer, "
+                    f"got {getattr(self, name)}"
+                )
+        check_output_path(self.out, "--out")
         if not 0.0 < self.confidence < 1.0:
             raise ValueError(f"--confidence must be in (0, 1), got {self.confidence}")
         if not self.agent:
@@ -512,8 +522,35 @@ class Args:
         )
 
 
+def check_output_path(path: Path, name: str) -> None:
+    """Make sure a file can be written at ``path`` before any work: create its directory, and
+    raise ``ValueError`` naming ``name`` if ``path`` is a directory, its parent is a file, or
+    the directory is not writable."""
+    path = Path(path)
+    if path.is_dir():
+        raise ValueError(f"{name} {path} is a directory; give a file path, e.g. {path}/eval.json")
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+    except (FileExistsError, NotADirectoryError) as exc:
+        raise ValueError(
+            f"{name} {path}: cannot create its directory {path.parent} "
+            f"(a file is in the way: {exc.filename})"
+        ) from None
+    except OSError as exc:
+        raise ValueError(f"{name} {path}: cannot create its directory: {exc}") from None
+    try:
+        fd, probe = tempfile.mkstemp(prefix=path.name + ".", suffix=".probe", dir=path.parent)
+    except OSError as exc:
+        raise ValueError(f"{name} {path}: the directory is not writable: {exc}") from None
+    os.close(fd)
+    Path(probe).unlink(missing_ok=True)
+
+
 def evaluate(args: Args) -> dict[str, Any]:
-    """Run the evaluation described by ``args``; the result dict (also written to ``args.out``)."""
+    """Run the evaluation described by ``args``; the result dict (also written to ``args.out``).
+
+    The output location is checked (and its directory created) before the first episode."""
+    check_output_path(args.out, "--out")
     overrides = env_overrides(
         args.scenario,
         args.opponent_profile,

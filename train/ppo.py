@@ -20,21 +20,25 @@ Outputs in ``--out``:
 ``config.json``                the arguments, env spaces and versions
 ``policy.pt``                  the latest policy for :meth:`agents.LearnedAgent.load`
 ``checkpoints/last.zip``       SB3 model + optimiser state for ``--resume``
-``checkpoints/last.json``      progress (timesteps, evaluation history), config and versions
+``checkpoints/last.json``      progress (timesteps, evaluation history), config, versions and the
+                               SHA-256 of ``last.zip``
+``checkpoints/previous.*``     the checkpoint before (``--resume`` falls back to it, with a
+                               warning, if ``last`` is missing, corrupt or has non-finite weights)
 ``tb/``                        TensorBoard: ``charts/`` (returns, lengths, speed), ``losses/``
                                (PPO and BC losses), ``eval/`` (learned vs heuristic on fixed seeds)
 =============================  ==================================================================
 
-Every file is written atomically (temp file + rename): a kill leaves the previous checkpoint
-intact, and ``--resume`` continues from it (TensorBoard events after it are purged).
+Every file is written atomically (temp file + rename, :func:`agents.learned.atomic_write`), and
+``last`` is copied to ``previous`` before it is overwritten: a kill at any moment leaves at least
+one consistent checkpoint, and ``--resume`` continues from it (TensorBoard events after it are
+purged). If neither verifies, ``--resume`` fails naming both files and what to do.
 """
 
 from __future__ import annotations
 
+import hashlib
 import json
-import os
 import sys
-import tempfile
 import time
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass
@@ -43,6 +47,7 @@ from typing import Any, Literal
 
 import numpy as np
 
+from agents.learned import CheckpointError, check_finite_weights
 from train.args import parse_args
 
 # ============================================================================================
@@ -159,9 +164,7 @@ class Args:
             raise ValueError("--init-from heuristic needs --bc-steps >= 1")
         ckpt = self.out / "checkpoints" / "last.zip"
         if self.resume:
-            if not ckpt.is_file():
-                raise ValueError(f"--resume: no checkpoint at {ckpt}")
-            state = json.loads((self.out / "checkpoints" / "last.json").read_text())
+            _, state = usable_checkpoints(self.out)[0]
             saved = state["config"]
             keys = ("scenario", "env", "masking", "hidden", "activation", "env_override")
             for key in (*keys, "heuristic_hint"):
@@ -176,11 +179,13 @@ class Args:
                         f"--resume: --{key.replace('_', '-')} {have!r} differs from the "
                         f"checkpoint's {want!r}"
                     )
-        elif ckpt.is_file():
+        elif ckpt.is_file() or ckpt.with_name("previous.zip").is_file():
             raise ValueError(
-                f"{self.out} already holds a run (checkpoints/last.zip); pass --resume to "
+                f"{self.out} already holds a run (checkpoints/); pass --resume to "
                 f"continue it or choose another --out"
             )
+        if self.out.exists() and not self.out.is_dir():
+            raise ValueError(f"--out {self.out} is a file; give a directory for the run")
 
     def n_agents(self) -> int:
         """Robots the policy controls per env copy."""
@@ -321,34 +326,119 @@ def export_agent(model: Any, args: Args, venv: Any) -> Any:
 
 
 def _atomic_write_text(path: Path, text: str) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
+    from agents.learned import atomic_write
+
+    atomic_write(path, lambda fh: fh.write(text.encode()))
+
+
+CHECKPOINT_NAMES = ("last", "previous")
+"""The resume checkpoints in ``OUT/checkpoints``, newest first."""
+
+
+def _sha256(path: Path) -> str:
+    digest = hashlib.sha256()
+    with path.open("rb") as fh:
+        for block in iter(lambda: fh.read(1 << 20), b""):
+            digest.update(block)
+    return digest.hexdigest()
+
+
+def verify_checkpoint(out: Path, name: str) -> dict[str, Any]:
+    """The progress state of checkpoint ``name`` (``last`` / ``previous``) of run ``out``;
+    raises ``ValueError`` naming the file and the problem: missing, unreadable or malformed
+    JSON, or a zip whose SHA-256 differs from the one recorded (half of an interrupted save).
+    The weights are checked when the model is loaded (:func:`load_resume_model`)."""
+    zip_path = out / "checkpoints" / f"{name}.zip"
+    json_path = zip_path.with_suffix(".json")
+    for path in (zip_path, json_path):
+        if not path.is_file():
+            raise ValueError(f"{path} is missing")
     try:
-        with os.fdopen(fd, "w") as fh:
-            fh.write(text)
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+        state = json.loads(json_path.read_text())
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise ValueError(f"{json_path} is not readable JSON ({exc})") from None
+    if (
+        not isinstance(state, dict)
+        or not isinstance(state.get("config"), dict)
+        or not isinstance(state.get("timesteps"), int)
+    ):
+        raise ValueError(f"{json_path} lacks the 'config' / 'timesteps' of a checkpoint")
+    want = state.get("zip_sha256")
+    if want is not None and _sha256(zip_path) != want:
+        raise ValueError(f"{zip_path} does not match {json_path.name} (SHA-256 differs)")
+    return state
+
+
+def usable_checkpoints(out: Path) -> list[tuple[str, dict[str, Any]]]:
+    """``[(name, state), ...]`` of the checkpoints of run ``out`` that verify, newest first;
+    warns (stderr) about each one skipped. Raises ``ValueError`` if none verifies."""
+    found: list[tuple[str, dict[str, Any]]] = []
+    problems: list[str] = []
+    for name in CHECKPOINT_NAMES:
+        try:
+            found.append((name, verify_checkpoint(out, name)))
+        except ValueError as exc:
+            problems.append(str(exc))
+    if not found:
+        raise ValueError(
+            f"--resume: no usable checkpoint in {out / 'checkpoints'}: "
+            + "; ".join(problems)
+            + f". Start afresh with another --out (or delete {out / 'checkpoints'})."
+        )
+    if problems and found[0][0] != "last":
+        print(
+            f"warning: --resume: {problems[0]}; falling back to checkpoints/{found[0][0]} "
+            f"({found[0][1]['timesteps']} timesteps)",
+            file=sys.stderr,
+        )
+    return found
+
+
+def load_resume_model(args: Args, venv: Any) -> tuple[Any, dict[str, Any]]:
+    """The SB3 model and progress state of the newest checkpoint of ``args.out`` that verifies
+    and loads with finite weights (falling back to ``previous`` with a warning); ``ValueError``
+    naming the files and what to do if none does."""
+    problems: list[str] = []
+    for name, state in usable_checkpoints(args.out):
+        path = args.out / "checkpoints" / f"{name}.zip"
+        try:
+            model = load_model(args, venv, path)
+        except Exception as exc:  # SB3 raises zip, pickle, key and shape errors for a bad file
+            problems.append(f"{path} does not load ({type(exc).__name__}: {exc})")
+            continue
+        try:
+            check_finite_weights(model.policy.state_dict(), str(path))
+        except CheckpointError as exc:
+            problems.append(str(exc))
+            continue
+        if problems:
+            print(f"warning: --resume: {problems[-1]}; falling back to {path}", file=sys.stderr)
+        return model, state
+    raise ValueError(
+        "--resume: no usable checkpoint: "
+        + "; ".join(problems)
+        + f". Start afresh with another --out (or delete {args.out / 'checkpoints'})."
+    )
 
 
 def save_all(model: Any, args: Args, venv: Any, history: list[dict[str, Any]]) -> None:
     """Write policy.pt, checkpoints/last.zip and checkpoints/last.json, each atomically."""
-    from agents.learned import save_checkpoint
+    from agents.learned import atomic_write, save_checkpoint
     from train.evaluate import versions
 
     ckpt_dir = args.out / "checkpoints"
-    ckpt_dir.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix="last.", suffix=".zip", dir=ckpt_dir)
-    os.close(fd)
+    last_zip, last_json = ckpt_dir / "last.zip", ckpt_dir / "last.json"
+    # keep the last good checkpoint as `previous` (copied, so `last` stays whole meanwhile):
+    # a kill while `last` is rewritten leaves `previous` to resume from
     try:
-        model.save(tmp)
-        os.replace(tmp, ckpt_dir / "last.zip")
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+        verify_checkpoint(args.out, "last")
+    except ValueError:
+        pass  # none yet, or a broken one that is not worth keeping
+    else:
+        for src in (last_zip, last_json):
+            data = src.read_bytes()
+            atomic_write(src.with_stem("previous"), lambda fh, data=data: fh.write(data))
+    atomic_write(last_zip, model.save, suffix=".zip")
     config = {k: (str(v) if isinstance(v, Path) else v) for k, v in asdict(args).items()}
     state = {
         "timesteps": int(model.num_timesteps),
@@ -356,8 +446,9 @@ def save_all(model: Any, args: Args, venv: Any, history: list[dict[str, Any]]) -
         "versions": versions(),
         "eval_history": history,
         "time": time.time(),
+        "zip_sha256": _sha256(last_zip),
     }
-    _atomic_write_text(ckpt_dir / "last.json", json.dumps(state, indent=2, default=str))
+    _atomic_write_text(last_json, json.dumps(state, indent=2, default=str))
     last_eval = history[-1] if history else None
     meta = policy_metadata(args, venv, model.num_timesteps, {"last_eval": last_eval})
     save_checkpoint(args.out / "policy.pt", actor_state_dict(model.policy, len(args.hidden)), meta)
@@ -529,10 +620,8 @@ def train(args: Args) -> dict[str, Any]:
     args.out.mkdir(parents=True, exist_ok=True)
     venv = make_vec_env(args)
     history: list[dict[str, Any]] = []
-    ckpt = args.out / "checkpoints" / "last.zip"
     if args.resume:
-        model = load_model(args, venv, ckpt)
-        state = json.loads((args.out / "checkpoints" / "last.json").read_text())
+        model, state = load_resume_model(args, venv)
         history = list(state.get("eval_history", []))
         # Fresh episodes after a resume, not a replay of the first ones.
         venv.seed(args.seed + int(model.num_timesteps))
@@ -596,7 +685,11 @@ def train(args: Args) -> dict[str, Any]:
 
 def main(argv: Sequence[str] | None = None) -> int:
     args = parse_args(Args, argv, prog="python -m train.ppo")
-    result = train(args)
+    try:
+        result = train(args)
+    except ValueError as exc:  # no usable checkpoint to resume from (names the files)
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
     ev = result["eval"]
     d = ev["return_difference"]["difference"]
     print(

@@ -142,10 +142,7 @@ def plot_learning_curves(run: Path, path: Path) -> Path | None:
     import matplotlib.pyplot as plt
     import numpy as np
 
-    state_file = run / "checkpoints" / "last.json"
-    history = (
-        json.loads(state_file.read_text()).get("eval_history", []) if state_file.is_file() else []
-    )
+    history = load_history(run)
     scalars = read_scalars(run / "tb")
     if not history and not scalars:
         return None
@@ -156,7 +153,7 @@ def plot_learning_curves(run: Path, path: Path) -> Path | None:
         steps = np.array([h["step"] for h in history])
 
         def col(rows: list[Any], key: str) -> Any:
-            return np.array([r[key] if r[key] is not None else np.nan for r in rows])
+            return np.array([r.get(key) if r.get(key) is not None else np.nan for r in rows])
 
         for i, who in enumerate(("learned", "heuristic")):
             means = col([h[who]["return"] for h in history], "mean")
@@ -210,11 +207,89 @@ def plot_learning_curves(run: Path, path: Path) -> Path | None:
     return path
 
 
-def eval_history_table(run: Path) -> list[str]:
+class ReportInputError(ValueError):
+    """An input file of the report is not what ``train.evaluate`` / ``train.ppo`` write."""
+
+
+def _read_json(path: Path, what: str) -> Any:
+    try:
+        return json.loads(path.read_text())
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise ReportInputError(f"{what} {str(path)!r} is not readable JSON ({exc})") from None
+
+
+def _check_summary(value: Any, where: str) -> None:
+    """A ``{"mean", "ci_low", "ci_high"}`` summary: numbers or null."""
+    if not isinstance(value, Mapping) or "mean" not in value:
+        raise ReportInputError(f"{where} must be an object with mean / ci_low / ci_high")
+    for key in ("mean", "ci_low", "ci_high"):
+        v = value.get(key)
+        if v is not None and (isinstance(v, bool) or not isinstance(v, (int, float))):
+            raise ReportInputError(f"{where}.{key} must be a number or null, got {v!r}")
+
+
+def load_result(path: Path) -> dict[str, Any]:
+    """An evaluation result written by ``python -m train.evaluate``, checked for what the report
+    reads; :class:`ReportInputError` naming the file and the bad entry otherwise."""
+    result = _read_json(path, "--results file")
+    where = f"--results file {str(path)!r}"
+    if not isinstance(result, dict) or not isinstance(result.get("agents"), dict):
+        raise ReportInputError(
+            f"{where} is not a train.evaluate result (needs an object with 'agents')"
+        )
+    if not result["agents"]:
+        raise ReportInputError(f"{where} lists no agents")
+    for label, data in result["agents"].items():
+        metrics = data.get("metrics") if isinstance(data, dict) else None
+        if not isinstance(metrics, dict) or not metrics:
+            raise ReportInputError(f"{where}: agents.{label} has no 'metrics' object")
+        for name, summary in metrics.items():
+            _check_summary(summary, f"{where}: agents.{label}.metrics.{name}")
+    seeds = result.get("seeds", [])
+    if not isinstance(seeds, list):
+        raise ReportInputError(f"{where}: 'seeds' must be a list, got {seeds!r}")
+    comparisons = result.get("comparisons", [])
+    if not isinstance(comparisons, list):
+        raise ReportInputError(f"{where}: 'comparisons' must be a list")
+    for k, c in enumerate(comparisons):
+        if not isinstance(c, dict) or not {"a", "b", "metric", "difference"} <= set(c):
+            raise ReportInputError(f"{where}: comparisons[{k}] lacks a / b / metric / difference")
+        _check_summary(c["difference"], f"{where}: comparisons[{k}].difference")
+    return result
+
+
+def load_history(run: Path) -> list[dict[str, Any]]:
+    """The evaluation history of a training run (``checkpoints/last.json``; ``[]`` without
+    one); :class:`ReportInputError` naming the file if it is corrupt."""
     state_file = run / "checkpoints" / "last.json"
     if not state_file.is_file():
         return []
-    history = json.loads(state_file.read_text()).get("eval_history", [])
+    state = _read_json(state_file, "--runs checkpoint")
+    where = f"--runs checkpoint {str(state_file)!r}"
+    history = state.get("eval_history", []) if isinstance(state, dict) else None
+    if not isinstance(history, list):
+        raise ReportInputError(f"{where} is not a train.ppo checkpoint (no 'eval_history' list)")
+    for k, h in enumerate(history):
+        if not isinstance(h, dict) or not isinstance(h.get("step"), int):
+            raise ReportInputError(f"{where}: eval_history[{k}] needs an integer 'step'")
+        for side in ("learned", "heuristic"):
+            entry = h.get(side)
+            if not isinstance(entry, dict):
+                raise ReportInputError(f"{where}: eval_history[{k}].{side} is missing")
+            for metric in ("return", "pass_success_rate"):
+                if metric in entry or metric == "return":
+                    _check_summary(
+                        entry.get(metric), f"{where}: eval_history[{k}].{side}.{metric}"
+                    )
+        diff = h.get("return_difference")
+        if not isinstance(diff, dict):
+            raise ReportInputError(f"{where}: eval_history[{k}].return_difference is missing")
+        _check_summary(diff.get("difference"), f"{where}: eval_history[{k}].return_difference")
+    return history
+
+
+def eval_history_table(run: Path) -> list[str]:
+    history = load_history(run)
     if not history:
         return []
     lines = [
@@ -225,7 +300,7 @@ def eval_history_table(run: Path) -> list[str]:
         lines.append(
             f"| {h['step']} | {_fmt(h['learned']['return'])} | {_fmt(h['heuristic']['return'])} | "
             f"{_fmt(h['return_difference']['difference'])} | "
-            f"{_fmt(h['learned']['pass_success_rate'])} |"
+            f"{_fmt(h['learned'].get('pass_success_rate'))} |"
         )
     return lines
 
@@ -252,6 +327,12 @@ class Args:
         for r in self.runs:
             if not r.is_dir():
                 raise ValueError(f"--runs directory {str(r)!r} does not exist")
+        if self.out.exists() and not self.out.is_dir():
+            raise ValueError(f"--out {str(self.out)!r} is a file; give a directory for the report")
+        for f in self.results:
+            load_result(f)  # a bad file fails here, as a usage error naming it
+        for r in self.runs:
+            load_history(r)
 
 
 def write_report(args: Args) -> Path:
@@ -259,7 +340,7 @@ def write_report(args: Args) -> Path:
     args.out.mkdir(parents=True, exist_ok=True)
     lines = [f"# {args.title}", ""]
     for i, f in enumerate(args.results):
-        result = json.loads(f.read_text())
+        result = load_result(f)
         seeds = result.get("seeds", [])
         lines += [
             f"## Evaluation: {result.get('scenario', '?')} ({f})",
