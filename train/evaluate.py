@@ -413,16 +413,10 @@ def versions() -> dict[str, str]:
 
 def write_json_atomic(path: Path, payload: Any) -> None:
     """Write JSON to ``path`` via a temp file and rename (no half-written result files)."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w") as fh:
-            json.dump(payload, fh, indent=2, allow_nan=False, default=str)
-            fh.write("\n")
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    from agents.learned import atomic_write
+
+    text = json.dumps(payload, indent=2, allow_nan=False, default=str) + "\n"
+    atomic_write(path, lambda fh: fh.write(text.encode()))
 
 
 def _clean(value: Any) -> Any:

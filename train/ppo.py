@@ -381,7 +381,7 @@ def usable_checkpoints(out: Path) -> list[tuple[str, dict[str, Any]]]:
             problems.append(str(exc))
     if not found:
         raise ValueError(
-            f"--resume: no usable checkpoint in {out / 'checkpoints'}: "
+            f"--resume: no checkpoint in {out / 'checkpoints'} verifies: "
             + "; ".join(problems)
             + f". Start afresh with another --out (or delete {out / 'checkpoints'})."
         )
