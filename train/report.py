@@ -278,9 +278,7 @@ def load_history(run: Path) -> list[dict[str, Any]]:
                 raise ReportInputError(f"{where}: eval_history[{k}].{side} is missing")
             for metric in ("return", "pass_success_rate"):
                 if metric in entry or metric == "return":
-                    _check_summary(
-                        entry.get(metric), f"{where}: eval_history[{k}].{side}.{metric}"
-                    )
+                    _check_summary(entry.get(metric), f"{where}: eval_history[{k}].{side}.{metric}")
         diff = h.get("return_difference")
         if not isinstance(diff, dict):
             raise ReportInputError(f"{where}: eval_history[{k}].return_difference is missing")
