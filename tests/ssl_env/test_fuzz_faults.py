@@ -268,3 +268,35 @@ def test_pipeline_at_the_smallest_accepted_limits_runs() -> None:
         rng=np.random.default_rng(0),
     )
     assert out.world.our_limits == slow
+
+
+@pytest.mark.slow
+def test_soak_script_finds_no_violation(tmp_path: Path) -> None:
+    # ~1-3 min on 2 cores: 40,000 physics frames over every job, in two processes
+    import json
+    import subprocess
+
+    out = tmp_path / "soak.json"
+    proc = subprocess.run(
+        [
+            sys.executable,
+            str(_SOAK),
+            "--frames",
+            "40000",
+            "--processes",
+            "2",
+            "--seed",
+            "7",
+            "--json",
+            str(out),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=1800,
+        check=False,
+    )
+    data = json.loads(out.read_text())
+    assert data["total_frames"] >= 40_000
+    assert len(data["frames"]) == 7  # every scenario and the noisy one
+    assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
+    assert sum(data["violations"].values()) == 0, data["first"]

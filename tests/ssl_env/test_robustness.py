@@ -8,11 +8,31 @@ outside the boundary walls.
 
 from __future__ import annotations
 
+import importlib.util
+import sys
+from pathlib import Path
+
 import numpy as np
 import pytest
 
 import ssl_env
 from heuristics.geometry import BALL_RADIUS, ROBOT_RADIUS
+
+
+def _load_soak() -> object:
+    path = Path(__file__).resolve().parents[2] / "bench" / "soak.py"
+    spec = importlib.util.spec_from_file_location("soak", path)
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    sys.modules.setdefault("soak", module)
+    spec.loader.exec_module(module)
+    return module
+
+
+_soak = _load_soak()
+# the geometric checks live in bench/soak.py (one implementation for the soak and this test)
+robot_ball_overlap = _soak.robot_ball_overlap  # type: ignore[attr-defined]
+robot_robot_overlap = _soak.robot_robot_overlap  # type: ignore[attr-defined]
 
 TOTAL_STEPS = 100_000
 SHARE = {
@@ -27,34 +47,6 @@ TOLERANCE = 0.01
 """Overlap allowed [m] (the issue's 1 cm)."""
 
 
-def robot_ball_overlap(
-    robot_pos: np.ndarray,
-    orientation: np.ndarray,
-    ball: np.ndarray,
-    center_to_dribbler: float | np.ndarray,
-) -> np.ndarray:
-    """(n,) how deep [m] the ball (centre ``ball`` (2,)) reaches into each robot's shape.
-
-    The shape is the circle of radius ROBOT_RADIUS cut by the dribbler chord at
-    ``center_to_dribbler`` (scalar or (n,)); exact distance to that convex set.
-    """
-    rel = ball - robot_pos
-    c, s = np.cos(orientation), np.sin(orientation)
-    x = c * rel[:, 0] + s * rel[:, 1]  # along the robot's heading
-    y = -s * rel[:, 0] + c * rel[:, 1]
-    r = np.hypot(x, y)
-    d = center_to_dribbler
-    h = np.sqrt(ROBOT_RADIUS**2 - d**2)
-    inside = (r <= ROBOT_RADIUS) & (x <= d)
-    inside_sdf = np.maximum(r - ROBOT_RADIUS, x - d)
-    front = (x >= d) & (np.abs(y) <= h)
-    on_arc = (x * h <= d * np.abs(y)) & ~front  # direction hits the arc, not the chord
-    corner = np.hypot(x - d, np.abs(y) - h)
-    outside = np.where(front, x - d, np.where(on_arc, r - ROBOT_RADIUS, corner))
-    distance = np.where(inside, inside_sdf, outside)
-    return np.maximum(BALL_RADIUS - distance, 0.0)
-
-
 def test_overlap_helper_on_crafted_cases() -> None:
     pos = np.zeros((1, 2))
     d = 0.0715
@@ -64,37 +56,6 @@ def test_overlap_helper_on_crafted_cases() -> None:
     assert robot_ball_overlap(pos, np.zeros(1), behind, d)[0] == pytest.approx(0.02)
     turned = robot_ball_overlap(pos, np.array([np.pi]), at_dribbler, d)[0]
     assert turned == pytest.approx(ROBOT_RADIUS + BALL_RADIUS - (d + BALL_RADIUS) + 0.0)
-
-
-def _boundary_samples(d: float, n_arc: int = 40, n_chord: int = 8) -> np.ndarray:
-    """(k, 2) points on the outline of a robot (circle cut at ``d``), robot frame."""
-    cut = np.arccos(d / ROBOT_RADIUS)
-    a = np.linspace(cut, 2 * np.pi - cut, n_arc)
-    h = np.sqrt(ROBOT_RADIUS**2 - d**2)
-    arc = ROBOT_RADIUS * np.column_stack([np.cos(a), np.sin(a)])
-    chord = np.column_stack([np.full(n_chord, d), np.linspace(-h, h, n_chord)])
-    return np.concatenate([arc, chord])
-
-
-def robot_robot_overlap(pos: np.ndarray, ori: np.ndarray, d: np.ndarray) -> float:
-    """Deepest overlap [m] between any two robots (outlines sampled every ~1.3 cm; inside a
-    robot the signed distance max(|p| - R, x - d) is exact)."""
-    n = pos.shape[0]
-    deepest = 0.0
-    for i in range(n):
-        c, s = np.cos(ori[i]), np.sin(ori[i])
-        local = _boundary_samples(float(d[i]))
-        world = pos[i] + local @ np.array([[c, s], [-s, c]])  # (k, 2) outline of robot i
-        for j in range(n):
-            if j == i or np.hypot(*(pos[j] - pos[i])) > 2 * ROBOT_RADIUS:
-                continue
-            rel = world - pos[j]
-            cj, sj = np.cos(ori[j]), np.sin(ori[j])
-            x = cj * rel[:, 0] + sj * rel[:, 1]
-            y = -sj * rel[:, 0] + cj * rel[:, 1]
-            sdf = np.maximum(np.hypot(x, y) - ROBOT_RADIUS, x - d[j])
-            deepest = max(deepest, float(-sdf.min()))
-    return deepest
 
 
 def _check_world(env: ssl_env.SslParallelEnv, where: str) -> None:
@@ -115,12 +76,9 @@ def _check_world(env: ssl_env.SslParallelEnv, where: str) -> None:
     # Robots are circles cut flat at the dribbler: two facing robots may be closer than 2 R.
     depth = robot_robot_overlap(robots, oris, d)
     assert depth <= TOLERANCE, f"robots overlap by {depth:.4f} m: {where}"
-    # A chipped ball above the robots cannot touch them; one that comes down onto a robot passes
-    # through it by the physics' design (its "ghost" state, no contact) until it is clear.
-    in_contact = ball3[2] < sim.config.ball.max_interceptable_height and not getattr(
-        sim, "_ghost", False
-    )
-    if in_contact:
+    # A chipped ball above the robots cannot touch them; below, it never sits inside one (one
+    # that comes down onto a robot lands outside it).
+    if ball3[2] <= sim.config.ball.max_interceptable_height:
         over = float(robot_ball_overlap(robots, oris, ball3[:2], d).max())
         assert over <= TOLERANCE, f"ball overlaps a robot by {over:.4f} m: {where}"
 
