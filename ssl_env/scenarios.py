@@ -69,10 +69,11 @@ MIN_OPPONENT_SPEED = 0.05
 """Smallest accepted ``opponent_speed`` (keeps the scaled limits above
 ``heuristics.world.MIN_ROBOT_LIMIT``)."""
 MAX_OPPONENT_SPEED = 1.5
-"""Largest accepted ``opponent_speed`` (scale of the opponents' speed and accelerations). Soaked
-with ``bench/soak.py`` (6,000 frames each of attack_4v3 and game_6v6, docs/results.md): at 1.5
-(4.5 m/s) no invariant was violated; at 2.0 balls reached 14 m/s in game_6v6; at 1,000 the
-fuzzing found 161 m/s balls and 11 cm overlaps."""
+"""Largest accepted ``opponent_speed`` (scale of the opponents' speed and accelerations): the
+physics' contact look-ahead assumes no robot is faster than 5 m/s (``_ROBOT_SPEED_BOUND``), and
+1.5 x 3 m/s = 4.5 m/s leaves a margin for being pushed. Soaked with ``bench/soak.py`` (6,000
+frames each of attack_4v3 and game_6v6, docs/results.md §4): clean at 1.5; at 2.0 balls reached
+14 m/s in game_6v6; at 1,000 the fuzzing found 161 m/s balls and 11 cm overlaps."""
 START_KINDS = ("attack", "keepaway", "free_kick", "kickoff")
 
 
