@@ -70,7 +70,7 @@ class BallDynamics(BallHandling):
     def _ball_untouchable(self, robot_pos: FloatArray | None) -> bool:
         """Whether nothing can touch the ball during this frame: free on the ground, and
         farther from every robot, wall and goal than both can travel in a frame."""
-        if self._holder is not None or self._pending is not None or self._band or self._ghost:
+        if self._holder is not None or self._pending is not None or self._band:
             return False
         if self._z > 0.0 or self._vz > 0.0:
             return False
@@ -162,7 +162,7 @@ class BallDynamics(BallHandling):
             self._bv = (self._bv[0] + dvx, self._bv[1] + dvy)
             if self._z == 0.0:
                 self._spin = (self._spin[0] + dvx, self._spin[1] + dvy)
-        if self._band or self._ghost or self._z > 0.0:
+        if self._band or self._z > 0.0:
             self._update_band()
 
     def _air_motion(self, h: float) -> tuple[float, float]:

@@ -23,6 +23,7 @@ from ssl_env.sim_types import (
     _GOAL_QUERY,
     _KICK_GAP,
     _KICK_NO_CAPTURE,
+    _PUSH_GAP,
     _ROBOT_QUERY,
     Event,
     FloatArray,
@@ -242,7 +243,11 @@ class BallHandling(SimulationFields):
             arbiter.process_collision = False
             return
         # (another robot running into a held ball makes a plain contact, see _set_holder)
-        pos = self._ball_xy()
+        self._touched(g, self._ball_xy())
+
+    def _touched(self, g: int, pos: tuple[float, float]) -> None:
+        """Robot ``g`` touched the free ball at ``pos``: a touch, an interception if the ball
+        was a live kick of the other team."""
         self._last_touch = g
         self._emit("touch", g, pos)
         if (
@@ -341,19 +346,65 @@ class BallHandling(SimulationFields):
         p = self.config.ball
         z = self._z
         band = 0 if z <= p.max_interceptable_height else (1 if z <= self.field.goal_height else 2)
-        if band == 0 and (self._band != 0 or self._ghost):
-            # a ball coming down onto a robot passes through it instead of being shot out
-            bx, by = self._ball.position
-            reach = self.config.robot_radius + p.radius
-            self._ghost = any(
-                (b.position[0] - bx) ** 2 + (b.position[1] - by) ** 2 < reach * reach
-                for b in self._robots
-            )
-            if self._ghost:
-                band = 1
+        if band == 0 and self._band != 0:
+            # A ball passes over robots only while above them (``z`` is the height of the ball's
+            # lowest point, so above ``max_interceptable_height`` = the robot height): one that
+            # comes down onto or beside a robot lands outside it, as off the robot's top or side.
+            self._push_out_of_robots(0.0)
         if band != self._band:
             self._band = band
             self._ball_shape.filter = _BALL_FILTERS[band]
+
+    def _push_out_of_robots(self, tolerance: float) -> None:
+        """Move a free ball that overlaps a robot's shape by more than ``tolerance`` [m] to just
+        outside it, and take away the velocity into the robot (bounced with the ball-robot
+        restitution) as the contact would have: a ball never rests inside a robot.
+
+        The robot's own shape gives the direction (pymunk's point query: nearest surface point
+        and outward normal); a spot that is in a wall or another robot is tried again along the
+        line from the robot's centre, turned in 30 degree steps."""
+        if self._holder is not None or self._n == 0:
+            return
+        r = self.config.ball.radius
+        for _ in range(3):  # a spot pushed into a second robot gets pushed again
+            bx, by = self._ball.position
+            hits = self._space.point_query((bx, by), r - tolerance, _ROBOT_QUERY)
+            if not hits:
+                return
+            hit = min(hits, key=lambda info: info.distance)
+            g = self._shape_robot[hit.shape]
+            body = self._robots[g]
+            cx, cy = body.position
+            nx, ny = hit.gradient
+            if hit.distance < 0.0 and math.hypot(bx - cx, by - cy) < 1e-9:
+                nx, ny = -self._bv[0], -self._bv[1]  # dead centre: back the way it came
+                norm = math.hypot(nx, ny)
+                nx, ny = (nx / norm, ny / norm) if norm > 0.0 else (1.0, 0.0)
+            gap = r + _PUSH_GAP
+            spot = (hit.point[0] + nx * gap, hit.point[1] + ny * gap)
+            if not self._room_for_ball(*spot):
+                base = math.atan2(spot[1] - cy, spot[0] - cx)
+                reach = self.config.robot_radius + gap
+                for k in (1, -1, 2, -2, 3, -3, 4, -4, 5, -5, 6):
+                    a = base + k * math.pi / 6.0
+                    candidate = (cx + reach * math.cos(a), cy + reach * math.sin(a))
+                    if self._room_for_ball(*candidate):
+                        spot = candidate
+                        nx, ny = math.cos(a), math.sin(a)
+                        break
+                else:
+                    return  # boxed in: leave it to the contact solver
+            self._ball.position = spot
+            rvx, rvy = body.velocity
+            into = (self._bv[0] - rvx) * nx + (self._bv[1] - rvy) * ny
+            if into < 0.0:
+                bounce = (1.0 + self.config.ball_robot_restitution) * into
+                self._bv = (self._bv[0] - bounce * nx, self._bv[1] - bounce * ny)
+                if self._z == 0.0 and self._vz == 0.0:
+                    self._spin = self._bv
+            self._ball.velocity = self._bv
+            self._touched(g, (float(spot[0]), float(spot[1])))
+            self._cache = None
 
     def _keep_ball_inside(self) -> None:
         """Safety net: a ball outside the walls (never expected) is put back and reflected."""

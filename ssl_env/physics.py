@@ -35,8 +35,11 @@ Model
   (restitution from :class:`PhysicsConfig`). A contact changes the spin along with the velocity,
   so a rolling ball keeps rolling after a bounce. Chip kicks fly ballistically in z with the
   chip model's damped hops; while above ``max_interceptable_height`` the ball passes over
-  robots, while above the goal height over the goal walls too. A ball coming down onto a robot
-  passes through it instead of being shot out sideways.
+  robots, while above the goal height over the goal walls too (``z`` is the height of the ball's
+  lowest point). A ball coming down onto or beside a robot lands just outside it (moved out
+  along the robot's surface normal, its velocity into the robot bounced) instead of being shot
+  out sideways by a deep contact; at the end of every frame a free ball deeper than 1 cm inside
+  a robot (squeezed by the contact solver) is pushed out the same way.
 * Kicks fire only with the ball at (within ``dribbler_width`` of) the dribbler and the robot
   facing its target orientation (``kick_orientation_tolerance``); the ball leaves along the
   robot's actual heading plus noise. A ball arriving at the dribbler of a robot that dribbles
@@ -81,6 +84,7 @@ from ssl_env.sim_types import (
     _CT_BALL,
     _CT_ROBOT,
     _HOLD_GAP,
+    _MAX_BALL_OVERLAP,
     _READ_FIELDS,
     _WRITE_FIELDS,
     TEAMS,
@@ -360,7 +364,6 @@ class Simulation(BallDynamics):
         self._spin = (float(state.ball_spin[0]), float(state.ball_spin[1]))
         self._first_hop = bool(state.ball_first_hop)
         self._band = 0
-        self._ghost = False
         self._update_band()
         self._time = float(state.time)
         self._frame = int(state.frame)
@@ -492,7 +495,8 @@ class Simulation(BallDynamics):
             self._check_dribblers(pos, rows[:, self._col_ang], rng)
         h = cfg.substep_dt
         robot_pos = pos if self._n else None
-        if self._ball_untouchable(robot_pos):
+        untouchable = self._ball_untouchable(robot_pos)
+        if untouchable:
             self._free_ball_frame(h)
         else:
             # a ball about to hit a robot gets finer steps: a contact only starts once the
@@ -516,6 +520,10 @@ class Simulation(BallDynamics):
         self._cache = None
         self._world_cache = {}
         self._keep_ball_inside()
+        if self._band == 0 and not untouchable:
+            # safety net: the contact solver may leave a squeezed ball deeper than the 1 cm
+            # overlap budget (e.g. between two robots); never at rest inside a robot
+            self._push_out_of_robots(_MAX_BALL_OVERLAP)
         self._remember()
         return self._events
 
@@ -753,7 +761,7 @@ class Simulation(BallDynamics):
     # their hash ids, the cached contact arbiters with their accumulated impulses, the time
     # stamp and the previous step length, which scale the solver's warm start), the joints'
     # accumulated impulses, which pymunk leaves out (see _joint_impulses), and every Python-side
-    # field (commands, capture timers, ghost / height band, latency history). Rebuilding the
+    # field (commands, capture timers, height band, latency history). Rebuilding the
     # space from a SimState instead lost the warm start, and the copy drifted apart within a
     # few frames of contact.
     #

@@ -6,7 +6,6 @@ from __future__ import annotations
 import dataclasses
 
 import numpy as np
-from numpy.typing import NDArray
 
 from heuristics.geometry import BALL_RADIUS, ROBOT_RADIUS
 from ssl_env.physics import Simulation
@@ -48,35 +47,19 @@ def clear_restart_spot(sim: Simulation, distance: float = 0.5) -> None:
     )
 
 
-def kickoff_placement(sim: Simulation, start: StartState, team: str) -> None:
-    """Put the ball on the centre spot and both teams in ``start``'s kick-off formation, for a
-    kick-off of ``team`` (``"yellow"``: the formation mirrored, we wait in our half), robots at
-    rest facing the other goal; the simulation time runs on."""
-    blue, yellow = start.blue_pos, start.yellow_pos
+def kickoff_placement(sim: Simulation, start: StartState) -> None:
+    """Put the ball on the centre spot and both teams in ``start``'s kick-off formation (drawn by
+    :func:`~ssl_env.scenarios.sample_start` with ``kickoff_team``, which places each team for
+    its own role and size), robots at rest facing the other goal; the simulation time runs on."""
     n_blue, n_yellow = sim.n_blue, sim.n_yellow
-    if team == "yellow":
-        blue, yellow = mirror_formation(blue, yellow, n_blue, n_yellow)
     sim.reset(
         np.zeros(2),
-        blue,
-        yellow,
+        start.blue_pos,
+        start.yellow_pos,
         blue_orientation=np.zeros(n_blue),
         yellow_orientation=np.full(n_yellow, np.pi),
         time=sim.time,
     )
 
 
-def mirror_formation(
-    blue_kicking: NDArray[np.float64],
-    yellow_waiting: NDArray[np.float64],
-    n_blue: int,
-    n_yellow: int,
-) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """Swap roles for a yellow kick-off: blue takes the waiting formation and yellow the kicking
-    one, each point-mirrored (robot 0, the keeper, stays robot 0). Returns (blue, yellow)."""
-    blue = -np.resize(yellow_waiting, (n_blue, 2))
-    yellow = -np.resize(blue_kicking, (n_yellow, 2))
-    return blue, yellow
-
-
-__all__ = ["clear_restart_spot", "kickoff_placement", "mirror_formation"]
+__all__ = ["clear_restart_spot", "kickoff_placement"]

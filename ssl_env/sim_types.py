@@ -350,6 +350,11 @@ _CONTACT_STEP = 0.007
 leaves, under the 1 cm overlap budget."""
 _AWAY_SPEED = 0.1
 """A ball leaving the dribbler faster than this [m/s] (e.g. after a bounce) is not captured."""
+_PUSH_GAP = 0.001
+"""A ball pushed out of a robot is put this far outside its shape [m]."""
+_MAX_BALL_OVERLAP = 0.01
+"""Deepest a free ball may sit inside a robot's shape at the end of a frame [m]; deeper, it is
+pushed out (the 1 cm overlap budget)."""
 """A robot that lost the ball against a wall cannot capture it again for this long [s]."""
 
 # ball height bands: 0 = touches robots, 1 = above robots (below the crossbar), 2 = above the goal
@@ -417,7 +422,10 @@ class SimulationFields:
     """The next touchdown of a chipped ball is its first (first-hop damping)."""
     _band: int
     """Ball height band: 0 touches robots, 1 above robots, 2 above the goal."""
-    _ghost: bool
+    _n: int
+    """Number of robots (both teams)."""
+    _cache: FloatArray | None
+    """The frame's robot state rows, read once per frame (``None``: stale)."""
     _holder: int | None
     _pending: tuple[str, int] | None
     """A capture / kick decided in a contact callback, resolved after the pymunk step."""
