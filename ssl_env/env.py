@@ -184,26 +184,7 @@ all agents is the baseline team.
 
 Version history
 ---------------
-``ENV_VERSION`` (:mod:`ssl_env.version`): ``ssl_pass_vN``, ``ssl_env/PassSelect(Flat)-vN``
-derive from it; every behaviour change bumps it.
-
-* v1 (December 2026): the behaviour of the last v0 state below, now under its own version
-  (seeded episodes identical to it, ``bench/episode_digest.py``); the v0 ids are not
-  registered any more, because "v0" named nine different behaviours. New options, default
-  episodes unchanged: opponent profile ``anticipating`` and ``opponent_preset="strong"``
-  (issue 14); ``infos="numeric"``, ``state_space``, ``UnknownOverrideError``, 0-d tensor
-  actions, the AEC env's per-step action checks (issue 10); ``frame_listeners``.
-* v0 (development, superseded): the initial release, then eight behaviour changes made
-  without a version bump, in this order: (1) pass statistics from the pass tracker
-  (``statistics_source``), ``info["pass_events"]`` / ``["tracked_passes"]``, ground-truth
-  success by spec §11 (issue 6); (2) REDIRECT passes redirected one-touch at their goal (was:
-  stopped); (3) reward component ``time_elapsed``, weight -0.05 in the attack scenarios;
-  (4) keepaway_3v2 without shoot action and with in-region candidates only; (5)
-  ``opponent_profile=NAME``; (6) observation noise and latency overrides, profile stage
-  ``tracking``, ``env.clock``; (7) ``pass_completed`` weight 0.1 -> 0.02 in the attack
-  scenarios (the bonus could be farmed); (8) ``opponent_markers``, default ``"reacting"`` (the
-  heuristic's passes no longer lose 0.13 of their interception score between decision and
-  kick on pass_3v2, ``bench/pass_failures.py``).
+:mod:`ssl_env.version` (one constant, every id derived from it, the history of versions).
 """
 
 from __future__ import annotations

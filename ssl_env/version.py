@@ -1,9 +1,38 @@
 """The environment's version: one constant; every id is derived from it.
 
 Gymnasium / PettingZoo convention: a change of behaviour (anything that changes seeded
-episodes: dynamics, rewards, observations, starts, episode ends) bumps :data:`ENV_VERSION`, and
-the history in :mod:`ssl_env.env`'s docstring gets an entry. Old ids stay registered only if
-they still behave as before.
+episodes: dynamics, rewards, observations, starts, episode ends) bumps :data:`ENV_VERSION`
+(``ssl_pass_vN``, ``ssl_env/PassSelect(Flat)-vN`` derive from it), and the history below gets an
+entry. Old ids stay registered only if they still behave as before.
+
+Version history
+---------------
+* v1 (December 2026), behaviour changes against the last v0 state (commit 8339880):
+  (1) the phase selector as the paper runs it (docs/decisions.md): GOAL_KICK is the chance to
+  score from the target, opponents next to the ball always block approach angles, the paper
+  preset's redirect angles are 50° / 70°; the pass tracker's early average target ignores the
+  current pass's hysteresis bonus (issue 13); (2) a ball passes over robots only while above
+  them: one coming down onto or beside a robot lands outside it, a free ball deeper than 1 cm
+  in a robot is pushed out at the frame's end, and at a kick-off each team stands on its own
+  spots whatever the team sizes (issue 15); (3) the model core (issue 11) changes results at
+  rounding level only (observations within 3e-14 on the episodes checked). New options, default
+  episodes unchanged: opponent profile ``anticipating`` and ``opponent_preset="strong"``
+  (issue 14); ``infos="numeric"``, ``state_space``, ``UnknownOverrideError``, 0-d tensor
+  actions, the AEC env's per-step action checks (issue 10); ``frame_listeners`` (issue 17).
+  Bounds that reject configs v0 accepted: ``opponent_speed`` in [0.05, 1.5], reward weights
+  real numbers, one keeper per team, robot limits >= 0.1. The v0 ids are not registered any
+  more, because "v0" named nine different behaviours.
+* v0 (development, superseded): the initial release, then eight behaviour changes made
+  without a version bump, in this order: (1) pass statistics from the pass tracker
+  (``statistics_source``), ``info["pass_events"]`` / ``["tracked_passes"]``, ground-truth
+  success by spec §11 (issue 6); (2) REDIRECT passes redirected one-touch at their goal (was:
+  stopped); (3) reward component ``time_elapsed``, weight -0.05 in the attack scenarios;
+  (4) keepaway_3v2 without shoot action and with in-region candidates only; (5)
+  ``opponent_profile=NAME``; (6) observation noise and latency overrides, profile stage
+  ``tracking``, ``env.clock``; (7) ``pass_completed`` weight 0.1 -> 0.02 in the attack
+  scenarios (the bonus could be farmed); (8) ``opponent_markers``, default ``"reacting"`` (the
+  heuristic's passes no longer lose 0.13 of their interception score between decision and
+  kick on pass_3v2, ``bench/pass_failures.py``).
 """
 
 from __future__ import annotations

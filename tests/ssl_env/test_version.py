@@ -24,11 +24,13 @@ def test_ids_derive_from_the_version() -> None:
 
 
 def test_version_history_lists_the_current_version_once() -> None:
-    doc = sys.modules["ssl_env.env"].__doc__ or ""
+    doc = sys.modules["ssl_env.version"].__doc__ or ""
     history = doc[doc.index("Version history") :]
     entries = [line for line in history.splitlines() if line.startswith("* v")]
     assert entries[0].startswith(f"* v{ENV_VERSION} ")
     versions = [line.split()[1] for line in entries]
     assert len(versions) == len(set(versions))  # every version once, newest first
     assert versions == sorted(versions, key=lambda s: -int(s[1:]))
-    assert doc.splitlines()[0].endswith(f"(``{ENV_NAME}``).")
+    env_doc = sys.modules["ssl_env.env"].__doc__ or ""
+    assert env_doc.splitlines()[0].endswith(f"(``{ENV_NAME}``).")
+    assert ":mod:`ssl_env.version`" in env_doc[env_doc.index("Version history") :]
