@@ -45,6 +45,13 @@ from stable_baselines3.common.vec_env.base_vec_env import VecEnv, VecEnvIndices,
 __all__ = ["EnvWorkerError", "GymAsParallel", "ParallelVecEnv", "SubprocParallelVecEnv"]
 
 
+def copy_seeds(seed: int | None, n_copies: int) -> list[int | None]:
+    """Per-copy reset seeds of a vec env: copy ``i`` gets ``seed + i`` (all ``None`` without)."""
+    if seed is None:
+        return [None] * n_copies
+    return [int(seed) + i for i in range(n_copies)]
+
+
 class ParallelVecEnv(VecEnv):
     """``E`` copies of a PettingZoo ``ParallelEnv`` flattened to ``E · n_agents`` SB3 slots.
 
@@ -159,10 +166,7 @@ class ParallelVecEnv(VecEnv):
     # ------------------------------------------------------------------ VecEnv API
     def seed(self, seed: int | None = None) -> Sequence[int | None]:
         """Seeds for the next :meth:`reset`: copy ``i`` gets ``seed + i``."""
-        if seed is None:
-            self._env_seeds = [None] * self.n_copies
-        else:
-            self._env_seeds = [int(seed) + i for i in range(self.n_copies)]
+        self._env_seeds = copy_seeds(seed, self.n_copies)
         return list(self._env_seeds)
 
     def reset(self) -> np.ndarray:
@@ -489,10 +493,7 @@ class SubprocParallelVecEnv(VecEnv):
     # ------------------------------------------------------------------ VecEnv API
     def seed(self, seed: int | None = None) -> Sequence[int | None]:
         """Seeds for the next :meth:`reset`: copy ``i`` gets ``seed + i``."""
-        if seed is None:
-            self._env_seeds = [None] * self.n_copies
-        else:
-            self._env_seeds = [int(seed) + i for i in range(self.n_copies)]
+        self._env_seeds = copy_seeds(seed, self.n_copies)
         return list(self._env_seeds)
 
     def reset(self) -> np.ndarray:
