@@ -63,6 +63,7 @@ from __future__ import annotations
 
 import enum
 import json
+import math
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -379,6 +380,33 @@ class _Ongoing:
     line_reached: bool = False
 
 
+def _nearest(
+    points: FloatArray, x: float, y: float, exclude: int | None = None
+) -> tuple[int, float]:
+    """``(i, d)``: the row of ``points`` (k, 2) nearest to (x, y) and its distance [m]
+    (``(-1, inf)`` if none; row ``exclude`` skipped). The same values as ``np.argmin`` /
+    ``min`` of ``np.linalg.norm(points - (x, y), axis=1)``: its sum of two squares and sqrt
+    in floats, the first of equal distances."""
+    best, best_d = -1, math.inf
+    for i, (px, py) in enumerate(points.tolist()):
+        if i == exclude:
+            continue
+        dx, dy = px - x, py - y
+        d = math.sqrt(dx * dx + dy * dy)
+        if d < best_d:
+            best, best_d = i, d
+    return best, best_d
+
+
+def _first_argmax(values: list[float]) -> int:
+    """``int(np.argmax(values))`` of a non-empty list of floats (first of equal maxima)."""
+    best = 0
+    for i in range(1, len(values)):
+        if values[i] > values[best]:
+            best = i
+    return best
+
+
 def _abs_angle(angle: float) -> float:
     """``abs(float(normalize_angle(angle)))`` of one angle [rad], the same bits: that
     function's ``np.round`` (decimals 0) is ``np.rint`` behind a Python-level dispatch that
@@ -527,7 +555,7 @@ class PassTracker:
         self._samples: list[tuple[float, float, float]] = []
         self._position_fit: _PositionFit | None = None
         # (kick buffer, current plan, n_ours) -> (considered plans, which of them is current)
-        self._considered: tuple[list[Pass], Pass | None, int, list[Pass], BoolArray] | None = None
+        self._considered: tuple[list[Pass], Pass | None, int, list[Pass], list[bool]] | None = None
         self._kickers: tuple[WorldState, FloatArray] | None = None
         self._ongoing: _Ongoing | None = None
         self._prev_ball: tuple[float, float, float, float, float] | None = None
@@ -603,37 +631,32 @@ class PassTracker:
         self._buffer = self._buffer[-c.max_passes_to_remember :]
 
     def _detect_kick(self, world: WorldState) -> KickEvent | None:
+        # Every frame: plain floats (``tolist``) into the same numpy functions as on the
+        # arrays (np.hypot, np.arctan2 on Python floats give the same bits), no small arrays.
         c = self.config
         if self._prev_ball is None or world.n_ours == 0:
             return None
-        v = world.ball_vel
-        speed = float(np.hypot(v[0], v[1]))
+        vx, vy = world.ball_vel.tolist()
+        speed = float(np.hypot(vx, vy))
         if speed < c.min_kick_velocity:
             return None
-        pv = np.array(self._prev_ball[3:])
-        prev_speed = float(np.hypot(pv[0], pv[1]))
+        t_prev, px, py, pvx, pvy = self._prev_ball
+        prev_speed = float(np.hypot(pvx, pvy))
         jumped = speed - prev_speed >= c.kick_speed_jump
         if not jumped and prev_speed > 1e-6:
-            turn = _abs_angle(np.arctan2(v[1], v[0]) - np.arctan2(pv[1], pv[0]))
+            turn = _abs_angle(float(np.arctan2(vy, vx)) - float(np.arctan2(pvy, pvx)))
             jumped = turn >= c.kick_direction_jump
         if not jumped:
             return None
         # the ball was at the kicker one frame ago: look at the previous ball position
-        prev_pos = np.array(self._prev_ball[1:3])
-        d_ours = np.linalg.norm(world.our_pos - prev_pos, axis=1)
-        k = int(np.argmin(d_ours))
-        if d_ours[k] > c.kick_robot_distance:
+        k, d_k = _nearest(world.our_pos, px, py)
+        if d_k > c.kick_robot_distance:
             return None
         if world.n_theirs:
-            d_theirs = np.linalg.norm(world.their_pos - prev_pos, axis=1)
-            if float(d_theirs.min()) < d_ours[k]:
+            _, d_theirs = _nearest(world.their_pos, px, py)
+            if d_theirs < d_k:
                 return None  # an opponent touched the ball, not our kick
-        return KickEvent(
-            time=float(self._prev_ball[0]),
-            kicker=k,
-            pos=(float(prev_pos[0]), float(prev_pos[1])),
-            vel=(float(v[0]), float(v[1])),
-        )
+        return KickEvent(time=float(t_prev), kicker=k, pos=(float(px), float(py)), vel=(vx, vy))
 
     def _start_kick(self, kick: KickEvent) -> None:
         self._kick = kick
@@ -654,9 +677,11 @@ class PassTracker:
         fit_cache = self._position_fit
         if fit_cache is None or not fit_cache.matches(passes, self._kick):
             fit_cache = self._position_fit = _PositionFit(passes, self._kick, self.ball_params)
-        travelled = world.ball_pos - fit_cache.kick_pos
-        if np.hypot(*travelled) > 0.05:
-            direction = float(np.arctan2(travelled[1], travelled[0]))
+        bx, by = world.ball_pos.tolist()
+        kx, ky = self._kick.pos
+        tx, ty = bx - kx, by - ky
+        if np.hypot(tx, ty) > 0.05:
+            direction = float(np.arctan2(ty, tx))
         else:
             direction = float(np.arctan2(self._kick.vel[1], self._kick.vel[0]))
         return fit_cache.scores(self._samples, direction, c)
@@ -680,17 +705,23 @@ class PassTracker:
             if current is not None and current not in considered:
                 considered.append(current)
             considered = [p for p in considered if 0 <= p.receiver < world.n_ours]
-            is_current = np.array([p == current for p in considered], dtype=bool)
+            is_current = [p == current for p in considered]
             self._considered = (self._kick_buffer, current, world.n_ours, considered, is_current)
         if not considered:
             return
-        fit = raw_fit = self._fit_scores(considered, world)
+        raw_fit = self._fit_scores(considered, world).tolist()
+        # (per frame, on a handful of plans: Python floats, the same values as np.where /
+        # np.minimum / np.argmax on the arrays; ties go to the first, as argmax)
         if current is not None:
-            fit = np.where(is_current, fit + c.keep_current_pass_hyst, fit)
-        fit = np.minimum(fit, 1.0)
+            hyst = c.keep_current_pass_hyst
+            fit = [
+                min(f + hyst if cur else f, 1.0) for f, cur in zip(raw_fit, is_current, strict=True)
+            ]
+        else:
+            fit = [min(f, 1.0) for f in raw_fit]
         age = world.time - self._kick.time
         if age > c.min_kick_fit_age:
-            best = int(np.argmax(fit))
+            best = _first_argmax(fit)
             accept = fit[best] > c.min_fit_score
         else:
             # within the maximum angle change: the fit without the current pass's bonus
@@ -761,23 +792,25 @@ class PassTracker:
         c = self.config
         if world.ball_z > c.max_contact_height:
             return None
-        d_ours = np.linalg.norm(self._our_kickers(world) - world.ball_pos, axis=1)
-        if exclude_shooter is not None and 0 <= exclude_shooter < d_ours.shape[0]:
-            d_ours[exclude_shooter] = np.inf
-        d_theirs = (
-            np.linalg.norm(world.their_pos - world.ball_pos, axis=1)
-            if world.n_theirs
-            else np.zeros(0)
-        )
+        bx, by = world.ball_pos.tolist()
+        i_ours, d_ours = _nearest(self._our_kickers(world), bx, by, exclude=exclude_shooter)
         best: tuple[str, int] | None = None
-        best_d = np.inf
-        if d_ours.size and d_ours.min() < c.contact_distance_ours:
-            best, best_d = ("ours", int(np.argmin(d_ours))), float(d_ours.min())
-        if d_theirs.size and d_theirs.min() < c.contact_distance_theirs:
-            i = int(np.argmin(d_theirs))
-            if d_theirs[i] - (c.contact_distance_theirs - c.contact_distance_ours) < best_d:
+        best_d = math.inf
+        if d_ours < c.contact_distance_ours:
+            best, best_d = ("ours", i_ours), d_ours
+        if world.n_theirs:
+            i, d_theirs = _nearest(world.their_pos, bx, by)
+            if d_theirs < c.contact_distance_theirs and (
+                d_theirs - (c.contact_distance_theirs - c.contact_distance_ours) < best_d
+            ):
                 best = ("theirs", i)
         return best
+
+    def _ball_inside(self, world: WorldState) -> bool:
+        """``field.is_inside(world.ball_pos)`` (inclusive) in floats."""
+        r = self.field.rect
+        x, y = world.ball_pos.tolist()
+        return r.x_min <= x <= r.x_max and r.y_min <= y <= r.y_max
 
     def _ball_disturbed(self, world: WorldState) -> bool:
         """Whether the observed ball changed its motion since the last frame (a touch): slowed
@@ -823,7 +856,7 @@ class PassTracker:
                 outcome = PassOutcome.WRONG_RECEIVER
             else:
                 outcome = self._judge_reception(world, p, og.kick.time)
-        elif not bool(self.field.is_inside(world.ball_pos)):
+        elif not self._ball_inside(world):
             outcome = PassOutcome.OUT
         elif world.ball_speed < c.stopped_speed and age > c.min_kick_fit_age:
             outcome = PassOutcome.STOPPED
