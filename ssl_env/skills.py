@@ -229,7 +229,14 @@ def legal_target(
     field: Field, x: float, y: float, is_keeper: bool, margin: float
 ) -> tuple[float, float]:
     """Scalar fast path of :func:`keep_out_of_penalty_areas` for one point (same result)."""
-    front, half_w, x_max, y_max = _area_bounds(field, margin)
+    return _legal_in(_area_bounds(field, margin), x, y, is_keeper)
+
+
+def _legal_in(
+    bounds: tuple[float, float, float, float], x: float, y: float, is_keeper: bool
+) -> tuple[float, float]:
+    """:func:`legal_target` with the field's :func:`_area_bounds` already looked up."""
+    front, half_w, x_max, y_max = bounds
     if abs(y) <= half_w:
         if x >= front:  # the opponent's area (or behind it)
             if x - front <= half_w - abs(y):
@@ -282,7 +289,18 @@ def route_around_penalty_areas(
     """The next point to drive to from ``pos`` towards the (legal) ``target``: ``target``
     itself, or, when the straight way crosses a forbidden penalty area (grown by robot radius
     + ``margin``), the nearer front corner of that area (so robots go around, not through)."""
-    front, half_w, _, _ = _area_bounds(field, margin)
+    return _route_in(field, _area_bounds(field, margin), pos, target, is_keeper)
+
+
+def _route_in(
+    field: Field,
+    bounds: tuple[float, float, float, float],
+    pos: tuple[float, float],
+    target: tuple[float, float],
+    is_keeper: bool,
+) -> tuple[float, float]:
+    """:func:`route_around_penalty_areas` with the field's :func:`_area_bounds` looked up."""
+    front, half_w, _, _ = bounds
     # Both ends clearly on the field side of the areas' cores (the x tests of the quick reject
     # in _segment_hits_box, same expressions): the straight way is free, no boxes to build.
     x_lo = min(pos[0], target[0])
@@ -322,11 +340,11 @@ def _legal(
     world: WorldState, robot: int, x: float, y: float, config: SkillConfig
 ) -> tuple[float, float]:
     keeper = world.our_keeper is not None and robot == world.our_keeper
-    x, y = legal_target(world.field, x, y, keeper, config.area_margin)
-    pos = world.our_pos[robot]
-    return route_around_penalty_areas(
-        world.field, (float(pos[0]), float(pos[1])), (x, y), keeper, config.area_margin
-    )
+    field = world.field
+    bounds = _area_bounds(field, config.area_margin)
+    x, y = _legal_in(bounds, x, y, keeper)
+    px, py = world.our_pos[robot].tolist()
+    return _route_in(field, bounds, (px, py), (x, y), keeper)
 
 
 def _front(world: WorldState) -> float:
@@ -367,18 +385,31 @@ def move_to(
 ) -> RobotCommand:
     """Drive to ``target`` (2,) facing ``orientation`` [rad] (default: face the ball), kept
     out of forbidden penalty areas and inside the walls."""
-    cfg = _cfg(config)
-    r = _robot(world, robot)
     tx, ty = _xy(target, "target")
-    goal = _legal(world, r, tx, ty, cfg)
+    return _move(world, _robot(world, robot), tx, ty, orientation, dribble, max_speed, _cfg(config))
+
+
+def _move(
+    world: WorldState,
+    r: int,
+    tx: float,
+    ty: float,
+    orientation: float | None,
+    dribble: bool,
+    max_speed: float | None,
+    cfg: SkillConfig,
+) -> RobotCommand:
+    """:func:`move_to` for a checked robot row ``r`` and target floats (the skills' own path)."""
+    gx, gy = _legal(world, r, tx, ty, cfg)
     if orientation is None:
-        ball, pos = world.ball_pos, world.our_pos[r]
-        orientation = math.atan2(float(ball[1]) - float(pos[1]), float(ball[0]) - float(pos[0]))
-    cap = _area_speed_cap(world, r, goal[0], goal[1])
+        bx, by = world.ball_pos.tolist()
+        px, py = world.our_pos[r].tolist()
+        orientation = math.atan2(by - py, bx - px)
+    cap = _area_speed_cap(world, r, gx, gy)
     if cap is not None:
         max_speed = cap if max_speed is None else min(max_speed, cap)
     return RobotCommand(
-        (float(goal[0]), float(goal[1])), float(orientation), dribble=dribble, max_speed=max_speed
+        (float(gx), float(gy)), float(orientation), dribble=dribble, max_speed=max_speed
     )
 
 
@@ -393,8 +424,7 @@ def area_speed_cap(world: WorldState, robot: int, goal: FloatArray) -> float | N
 
 
 def _area_speed_cap(world: WorldState, robot: int, gx: float, gy: float) -> float | None:
-    pos, vel = world.our_pos[robot], world.our_vel[robot]
-    px, py = float(pos[0]), float(pos[1])
+    px, py = world.our_pos[robot].tolist()
     f = world.field
     front = f.half_length - f.penalty_area_depth - ROBOT_RADIUS
     half_w = f.penalty_area_width / 2 + ROBOT_RADIUS
@@ -410,7 +440,7 @@ def _area_speed_cap(world: WorldState, robot: int, gx: float, gy: float) -> floa
         if dist > 1.0 or dist < 1e-9:
             continue
         to_x, to_y = -gap_x / dist, -gap_y / dist
-        vx, vy = float(vel[0]), float(vel[1])
+        vx, vy = world.our_vel[robot].tolist()
         if (to_x * vx + to_y * vy) <= 0 and (to_x * (gx - px) + to_y * (gy - py)) <= 0:
             continue
         room = max(dist - 0.06, 0.0)
@@ -488,8 +518,8 @@ def kick_to(
         if (rel_x * side_x + rel_y * side_y) < 0:
             side_x, side_y = -side_x, -side_y
         out = ROBOT_RADIUS + cfg.approach_distance
-        return move_to(world, r, (bx + side_x * out, by + side_y * out), facing, config=cfg)
-    return move_to(world, r, (behind_x, behind_y), facing, config=cfg)
+        return _move(world, r, bx + side_x * out, by + side_y * out, facing, False, None, cfg)
+    return _move(world, r, behind_x, behind_y, facing, False, None, cfg)
 
 
 def receive_at(
@@ -514,7 +544,7 @@ def receive_at(
                 facing = math.atan2(-hy, -hx)
                 ahead = _front(world) + _DRIBBLER_REACH
                 sx, sy = on_x + hx * ahead, on_y + hy * ahead
-    return move_to(world, r, (sx, sy), facing, dribble=True, config=_receiving(cfg))
+    return _move(world, r, sx, sy, facing, True, None, _receiving(cfg))
 
 
 def redirect_at(
@@ -732,15 +762,8 @@ def intercept_ball(
         dx, dy, dist = _unit_xy(bx - float(pos[0]), by - float(pos[1]))
         onto = front - 0.02
         near = dist < front + 0.5
-        return move_to(
-            world,
-            r,
-            (bx - dx * onto, by - dy * onto),
-            math.atan2(dy, dx),
-            dribble=True,
-            max_speed=cfg.ball_approach_speed if near else None,
-            config=cfg,
-        )
+        cap = cfg.ball_approach_speed if near else None
+        return _move(world, r, bx - dx * onto, by - dy * onto, math.atan2(dy, dx), True, cap, cfg)
     limits = world.our_limits
     point, _ = intercept_points(
         ball,
@@ -761,7 +784,7 @@ def intercept_ball(
     vel = world.ball_vel
     hx, hy, _ = _unit_xy(float(vel[0]), float(vel[1]))
     centre = (float(point[0, 0]) + hx * front, float(point[0, 1]) + hy * front)
-    return move_to(world, r, centre, math.atan2(-hy, -hx), dribble=True, config=cfg)
+    return _move(world, r, centre[0], centre[1], math.atan2(-hy, -hx), True, None, cfg)
 
 
 __all__ = [
