@@ -381,14 +381,15 @@ class _Ongoing:
 
 
 def _nearest(
-    points: FloatArray, x: float, y: float, exclude: int | None = None
+    points: FloatArray | list[tuple[float, float]], x: float, y: float, exclude: int | None = None
 ) -> tuple[int, float]:
     """``(i, d)``: the row of ``points`` (k, 2) nearest to (x, y) and its distance [m]
     (``(-1, inf)`` if none; row ``exclude`` skipped). The same values as ``np.argmin`` /
     ``min`` of ``np.linalg.norm(points - (x, y), axis=1)``: its sum of two squares and sqrt
     in floats, the first of equal distances."""
     best, best_d = -1, math.inf
-    for i, (px, py) in enumerate(points.tolist()):
+    rows = points.tolist() if isinstance(points, np.ndarray) else points
+    for i, (px, py) in enumerate(rows):
         if i == exclude:
             continue
         dx, dy = px - x, py - y
@@ -556,7 +557,7 @@ class PassTracker:
         self._position_fit: _PositionFit | None = None
         # (kick buffer, current plan, n_ours) -> (considered plans, which of them is current)
         self._considered: tuple[list[Pass], Pass | None, int, list[Pass], list[bool]] | None = None
-        self._kickers: tuple[WorldState, FloatArray] | None = None
+        self._kickers: tuple[WorldState, list[tuple[float, float]]] | None = None
         self._ongoing: _Ongoing | None = None
         self._prev_ball: tuple[float, float, float, float, float] | None = None
 
@@ -760,7 +761,7 @@ class PassTracker:
         if og.line_reached:
             return
         r = og.pass_.receiver
-        kicker = self._our_kickers(world)[r]
+        kicker = np.array(self._our_kickers(world)[r])
         ball = world.ball_pos
         v = world.ball_vel
         speed = float(np.hypot(v[0], v[1]))
@@ -781,10 +782,21 @@ class PassTracker:
         ):
             og.line_reached = True
 
-    def _our_kickers(self, world: WorldState) -> FloatArray:
-        """``world.kicker_pos(ours=True)`` (n, 2), computed once per frame (read-only)."""
+    def _our_kickers(self, world: WorldState) -> list[tuple[float, float]]:
+        """``world.kicker_pos(ours=True)`` as n (x, y) float pairs, once per frame: the same
+        operations element by element (numpy's cos / sin of the orientations, then
+        ``pos + offset * (cos, sin)``), without the (n, 2) stack."""
         if self._kickers is None or self._kickers[0] is not world:
-            self._kickers = (world, world.kicker_pos(ours=True))
+            ori = world.our_orientation
+            assert ori is not None
+            offset = world.our_limits.center_to_dribbler
+            kickers = [
+                (px + offset * c, py + offset * s)
+                for (px, py), c, s in zip(
+                    world.our_pos.tolist(), np.cos(ori).tolist(), np.sin(ori).tolist(), strict=True
+                )
+            ]
+            self._kickers = (world, kickers)
         return self._kickers[1]
 
     # ------------------------------------------------------------------ end of a pass

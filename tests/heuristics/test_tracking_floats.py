@@ -41,3 +41,16 @@ def test_nearest_of_no_points_is_none_at_infinity() -> None:
 )
 def test_first_argmax_is_numpys_argmax(values: list[float]) -> None:
     assert _first_argmax(values) == int(np.argmax(values))
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_our_kickers_are_world_kicker_pos(seed: int) -> None:
+    from heuristics.geometry import Field
+    from heuristics.scenes import random_world
+    from heuristics.tracking import PassTracker
+
+    world = random_world(np.random.default_rng(seed), Field.div_b(), 6, 6)
+    tracker = PassTracker(world.field)
+    expected = [tuple(row) for row in world.kicker_pos(ours=True).tolist()]
+    assert tracker._our_kickers(world) == expected  # the same bits
+    assert tracker._our_kickers(world) is tracker._our_kickers(world)  # once per world
