@@ -383,7 +383,8 @@ def build_observations(
     obs[:, layout.offsets["slots"]] = _slot_features(layout, slots, passes).reshape(n, -1)
 
     low, high = layout.bounds
-    np.nan_to_num(obs, copy=False, nan=0.0, posinf=0.0, neginf=0.0)
+    # what np.nan_to_num(nan=posinf=neginf=0) does, without its Python-level dispatch
+    np.copyto(obs, 0.0, where=~np.isfinite(obs))
     np.clip(obs, low, high, out=obs)
     out: NDArray[np.float32] = obs.astype(np.float32)
     return out

@@ -516,6 +516,7 @@ class OpponentTeam:
         if self._home is None:
             self._home = world.our_pos.copy()
         carrier = other_carrier(world)
+        speed = world.ball_speed  # once per frame, for every profile
         self._marks = self._assign_marks(world, carrier)
         zones = self._zone_rows
         ctx = TeamContext(
@@ -524,7 +525,7 @@ class OpponentTeam:
             zone_index={r: k for k, r in enumerate(i for i in zones if i not in self._marks)},
             home=self._home,
             carrier=carrier,
-            ball_speed=world.ball_speed,
+            ball_speed=speed,
             lanes=(
                 lane_cuts(world, carrier, self._anticipating_rows, self.config)
                 if carrier is not None and self._anticipating_rows
@@ -533,7 +534,7 @@ class OpponentTeam:
         )
         restart = world.game_state
         kicker = self._restart_kicker(world) if restart.is_our_restart else None
-        recent = self._track_own_kick(world, kicker)
+        recent = self._track_own_kick(world, kicker, speed)
         out: list[RobotCommand] = []
         for i, role in enumerate(self._roles):
             if world.ball_handler == i or i == kicker:
@@ -548,12 +549,12 @@ class OpponentTeam:
             out.append(cmd)
         return out
 
-    def _track_own_kick(self, world: WorldState, kicker: int | None) -> int | None:
+    def _track_own_kick(self, world: WorldState, kicker: int | None, speed: float) -> int | None:
         """The robot of this team that has just kicked the ball (``None`` once the ball was
         stopped, deflected or taken, or after 3 s). Seen from the world alone: last frame one of
-        ours had the ball (or was taking the restart), now the ball runs away from it."""
+        ours had the ball (or was taking the restart), now the ball runs away from it.
+        ``speed``: ``world.ball_speed``."""
         previous = self._last_handler
-        speed = world.ball_speed
         if world.ball_handler is not None:
             self._recent = None
         elif previous is not None and speed > 1.0 and self._recent is None:
