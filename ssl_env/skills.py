@@ -434,6 +434,8 @@ def _area_speed_cap(world: WorldState, robot: int, gx: float, gy: float) -> floa
     cap: float | None = None
     for sign in (1.0, -1.0) if not keeper else (1.0,):
         x = sign * px
+        if x < front - 1.0 - 1e-6:  # over 1 m from this area (dist >= |gap_x|): no cap
+            continue
         gap_x = px - sign * max(x, front)
         gap_y = py - min(max(py, -half_w), half_w)
         dist = math.hypot(gap_x, gap_y)
