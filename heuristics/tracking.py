@@ -822,7 +822,7 @@ class PassTracker:
         """``field.is_inside(world.ball_pos)`` (inclusive) in floats."""
         r = self.field.rect
         x, y = world.ball_pos.tolist()
-        return r.x_min <= x <= r.x_max and r.y_min <= y <= r.y_max
+        return bool(r.x_min <= x <= r.x_max and r.y_min <= y <= r.y_max)
 
     def _ball_disturbed(self, world: WorldState) -> bool:
         """Whether the observed ball changed its motion since the last frame (a touch): slowed
