@@ -97,11 +97,12 @@ kick-off and out-balls with a free kick, and nothing terminates). *Truncated*: a
 Timing
 ------
 ``decision="event"`` (default): a step lasts until one of our robots must choose again: it gains
-the ball, the carrier's hold (``hold_time``) or a kick attempt expired, or the episode ends
-(cap ``max_step_time``). ``decision="fixed"``: a step lasts ``control_period`` (default 0.1 s).
-The physics runs at 60 frames/s (with ``PhysicsConfig.substeps`` pymunk steps each); the
-pipeline runs once per decision step (its output also gives the other robots' slots and the
-heuristic action). Our robots' ball work (kick, receive, intercept, hold) is commanded every
+the ball, the carrier's hold (``hold_time``) or a kick attempt expired, a pass was aborted, or
+the episode ends (cap ``max_step_time``). ``decision="fixed"``: a step lasts ``control_period``
+(default 0.1 s). The physics runs at 60 frames/s (with ``PhysicsConfig.substeps`` pymunk steps
+each); the pipeline runs once per decision step (its output also gives the other robots' slots
+and the heuristic action) and, while a pass is prepared, at ``replan_hz`` (default 20; 0: off),
+which moves its target or aborts it (:mod:`ssl_env.replan`). Our robots' ball work (kick, receive, intercept, hold) is commanded every
 frame, their positioning at 20 Hz. Every frame the simulator is observed once (one
 ``WorldState`` after the frame's physics and rules, with the observation noise and latency
 below); our skills, the opponents (mirrored), the pass tracker and the next decision's
@@ -154,25 +155,24 @@ Info
 ----
 Per agent: ``action_mask``, ``heuristic_action`` (what the TIGERs strategy would do,
 :func:`~ssl_env.behaviours.heuristic_action`), ``is_carrier``, ``carrier`` (agent id or None),
-``selected_phase``, ``shoot_score``, ``reward_components``, ``tally`` (raw components),
-``events`` (kinds seen this step), ``stats`` (episode counters: passes attempted / completed,
-shots, interceptions, goals, conceded, ball_out, possession_time [s]), ``time`` [s],
-``decision_steps``, ``end_reason`` (``goal``, ``conceded``, ``ball_out``, ``left_region``,
-``foul``, ``possession_lost``, ``time_limit`` or ``None``), ``pass_events`` (ground truth: our
-passes that ended in the step, each ``kick_time``, ``end_time`` [s], ``shooter``, planned
-``receiver``, ``target`` [m], ``kick`` (``STRAIGHT``/``CHIP``), the executed ``pass``
-(:class:`~heuristics.passes.Pass` or None), ``outcome`` (a
+``selected_phase``, ``shoot_score``, ``reward_components``, ``tally`` (raw components), ``events``
+(kinds seen this step, :data:`~ssl_env.infos.EVENT_KINDS`; ``pass_aborted``: see Timing), ``stats``
+(episode counters: passes attempted / completed, shots, interceptions, goals, conceded, ball_out,
+possession_time [s]), ``time`` [s], ``decision_steps``, ``end_reason`` (``goal``, ``conceded``,
+``ball_out``, ``left_region``, ``foul``, ``possession_lost``, ``time_limit`` or ``None``),
+``pass_events`` (ground truth: our passes that ended in the step, each ``kick_time``, ``end_time``
+[s], ``shooter``, planned ``receiver``, ``target`` [m], ``kick`` (``STRAIGHT``/``CHIP``), the
+executed ``pass`` (:class:`~heuristics.passes.Pass` or None), ``outcome`` (a
 :class:`~heuristics.tracking.PassOutcome` value; success = the intended receiver got the ball
 within ``success_target_distance`` of the planned target and ``success_time_tolerance`` of the
 planned arrival, paper §3.2 / spec §11) and ``end_robot``) and ``tracked_passes`` (the
-:class:`~heuristics.tracking.PassTracker`'s finished ``TrackedPass.to_dict()`` records; the
-tracker runs every physics frame on the observed world and our current plan, so
-``bench/tracking.py`` can score it against ``pass_events``). ``env.pass_statistics`` holds the
-pass success statistics fed to the dynamic interception rating, from the tracker
-(``statistics_source="tracker"``, default) or from ``pass_events``
-(``statistics_source="ground_truth"``); ``env.profile`` the time per stage (``physics``,
-``opponents``, ``behaviour``, ``tracking``, ``pipeline``, ``observation``) of ``env.clock``
-(default ``time.perf_counter``, wall time; ``time.process_time`` for CPU time).
+:class:`~heuristics.tracking.PassTracker`'s finished ``TrackedPass.to_dict()`` records; the tracker
+runs every physics frame on the observed world and our current plan, so ``bench/tracking.py`` can
+score it against ``pass_events``). ``env.pass_statistics`` holds the pass success statistics fed to
+the dynamic interception rating, from the tracker (``statistics_source="tracker"``, default) or
+from ``pass_events`` (``statistics_source="ground_truth"``); ``env.profile`` the time per stage
+(``physics``, ``opponents``, ``behaviour``, ``tracking``, ``pipeline``, ``observation``) of
+``env.clock`` (default ``time.perf_counter``, wall time; ``time.process_time`` for CPU time).
 
 The heuristic (TIGERs) team
 ---------------------------
@@ -223,6 +223,7 @@ from ssl_env.infos import NumericInfos, check_infos_mode, state_space
 from ssl_env.observations import ObservationLayout
 from ssl_env.opponents import OpponentTeam
 from ssl_env.physics import Simulation
+from ssl_env.replan import ReplanSettings, replan_episode, start_preparation
 from ssl_env.restarts import clear_restart_spot, kickoff_placement
 from ssl_env.rewards import StepTally, reward_from_tally
 from ssl_env.rules import Referee, RulesConfig, Stage
@@ -272,6 +273,7 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
         self._behaviour = BehaviourConfig(shoot_threshold=cfg.shoot_threshold)
         self._physics = cfg.physics_config
         self._blue_keeper = 0 if cfg.blue_keeper else None
+        self._replanning = ReplanSettings.of(cfg, self._behaviour, self._blue_keeper)
         self._yellow_keeper = 0 if (cfg.yellow_keeper and cfg.n_yellow) else None
         # Imported here so that importing ssl_env (e.g. only for ssl_env.physics) does not need
         # the whole pass pipeline.
@@ -412,6 +414,8 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
             ep.tasks, intents, decision, self._blue_keeper, self._behaviour, self._sim_time
         )
         ep.ledger.plans.update(plans)
+        if self._replanning.period:
+            ep.preparing = start_preparation(decision, intents, plans, ep, self._pipeline)
         tally = StepTally()
         self._run_frames(tally)
         ep.steps += 1
@@ -461,13 +465,14 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
                 return
 
     def _frame(self, tally: StepTally | None) -> bool:
-        """One physics frame; returns whether one of our robots gained the ball."""
+        """One physics frame; whether a decision is due (we gained the ball, a pass aborted)."""
         sim, referee = self._require()
         ep = self._episode()
         clock = self.clock
         t0 = clock()
         blue, yellow = self._worlds()
         self._update_tasks(blue)
+        aborted = self._replan(blue)
         planned = self._current_plan()
         # Ball work (kick, receive, intercept, hold) is commanded every frame; positioning and
         # moves at 20 Hz or when the task changes (commands persist in the simulator), which
@@ -495,7 +500,7 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
         prof["behaviour"] += t1 - t0
         prof["opponents"] += t2 - t1
         prof["physics"] += t3 - t2
-        gained = self._account(events, tally)
+        gained = self._account(events, tally) or aborted
         t4 = clock()
         # The tracker sees what the pipeline sees (issue 6: kicks detected and matched on the
         # observed ball alone).
@@ -503,6 +508,17 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
             ep.tracked.append(tracked.to_dict())
         prof["tracking"] += clock() - t4
         return gained
+
+    def _replan(self, world: WorldState) -> bool:
+        """Re-plan the pass being prepared (:func:`~ssl_env.replan.replan_episode`, timed as
+        ``pipeline``); whether it was aborted."""
+        ep, t0 = self._episode(), self.clock()
+        stats = self.pass_statistics if self.config.dynamic_scoring else None
+        holder, now = self._require()[0].possession, self._sim_time
+        args = (self._pipeline, self._rng, stats, self._replanning, now)
+        aborted = ep.preparing is not None and replan_episode(ep, world, holder, *args)
+        self.profile["pipeline"] += self.clock() - t0
+        return aborted
 
     def _current_plan(self) -> Pass | None:
         """The pass our team intends to play in this frame (taken before the frame's physics,

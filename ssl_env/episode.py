@@ -18,6 +18,7 @@ from ssl_env.scenarios import REACTING_PROFILES
 
 if TYPE_CHECKING:
     from heuristics.pipeline import PipelineOutput
+    from ssl_env.replan import Preparation
 
 
 @dataclasses.dataclass
@@ -36,6 +37,7 @@ class Episode:
         held_since: when our last reception happened [s].
         selected_pass: the last decision's selected pass (selector hysteresis, tracker plan).
         previous: the last pipeline output (``previous=`` of the next run).
+        preparing: the pass being prepared and re-planned (:mod:`ssl_env.replan`), or ``None``.
         tracked: the pass tracker's records not reported yet (``info["tracked_passes"]``).
         frames: physics frames of the episode; steps: decision steps.
         last_tally, last_weighted: the last step's raw and weighted reward components.
@@ -52,6 +54,7 @@ class Episode:
     held_since: float
     selected_pass: Pass | None = None
     previous: PipelineOutput | None = None
+    preparing: Preparation | None = None
     tracked: list[dict[str, Any]] = dataclasses.field(default_factory=list)
     frames: int = 0
     steps: int = 0

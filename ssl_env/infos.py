@@ -83,8 +83,10 @@ EVENT_KINDS = (
     "foul",
     "game_state",
     "out",
+    "pass_aborted",
 )
-"""Event kinds counted in ``events_<kind>`` (``info["events"]``: physics and referee events)."""
+"""Event kinds counted in ``events_<kind>`` (``info["events"]``: physics and referee events, and
+``pass_aborted``: a pass being prepared was aborted by its re-planning, :mod:`ssl_env.replan`)."""
 
 _END_CODES = {name: i + 1 for i, name in enumerate(END_REASONS)}
 

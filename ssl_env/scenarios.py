@@ -263,6 +263,8 @@ class ScenarioConfig:
             world per frame that our robots' skills, the pass tracker, the pipeline, the agents'
             observations and (mirrored) the opponents all read; possession (the dribbler's
             ball sensor), events, rewards and the referee use the true state.
+        replan_hz: how often [1/s] the pass being prepared is re-planned (:mod:`ssl_env.replan`:
+            same receiver, target moved, ``pass_aborted``); 0: planned once per decision.
     """
 
     name: str = "custom"
@@ -298,9 +300,13 @@ class ScenarioConfig:
     obs_noise_velocity: float = 0.0
     obs_noise_angle: float = 0.0
     obs_latency: float = 0.0
+    replan_hz: float = 20.0
 
     def __post_init__(self) -> None:
+        from ssl_env.replan import check_replan_hz  # imports ssl_env.decision, which imports us
+
         set_ = object.__setattr__
+        set_(self, "replan_hz", check_replan_hz(self.replan_hz))
         set_(self, "reward", RewardWeights.coerce(self.reward))
         if self.field not in ("div_a", "div_b"):
             raise ValueError(f"field must be 'div_a' or 'div_b', got {self.field!r}")
