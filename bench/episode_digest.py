@@ -4,6 +4,7 @@ Usage::
 
     python bench/episode_digest.py --save /tmp/before.json      # on the unchanged code
     python bench/episode_digest.py --compare /tmp/before.json   # after the change; exit 1 on a diff
+    python bench/episode_digest.py --compare /tmp/before.json --set replan_hz=0  # with overrides
 
 For every scenario, both decision modes and a few seeds it plays one episode (at most
 ``--steps`` decision steps) with the heuristic team, and with masked random actions drawn from a
@@ -63,9 +64,17 @@ def _feed(h: Any, value: Any) -> None:
         raise TypeError(f"cannot digest {type(value).__name__}")
 
 
-def episode_digest(scenario: str, decision: str, seed: int, policy: str, steps: int) -> str:
-    """Hex digest of one seeded episode (``policy``: ``heuristic`` or ``random``)."""
-    env = ssl_env.parallel_env(scenario, decision=decision)
+def episode_digest(
+    scenario: str,
+    decision: str,
+    seed: int,
+    policy: str,
+    steps: int,
+    overrides: dict[str, Any] | None = None,
+) -> str:
+    """Hex digest of one seeded episode (``policy``: ``heuristic`` or ``random``; ``overrides``:
+    extra scenario overrides)."""
+    env = ssl_env.parallel_env(scenario, decision=decision, **(overrides or {}))
     rng = np.random.default_rng(seed + 1000)
     h = hashlib.sha256()
     # two episodes on one env: the second one starts from the first one's leftovers
@@ -94,7 +103,9 @@ def _play(env: Any, seed: int, steps: int, policy: str, rng: np.random.Generator
         _feed(h, out)
 
 
-def all_digests(seeds: int, steps: int) -> dict[str, str]:
+def all_digests(
+    seeds: int, steps: int, overrides: dict[str, Any] | None = None
+) -> dict[str, str]:
     """Digests keyed ``scenario/decision/policy/seed``."""
     result = {}
     for scenario in SCENARIOS:
@@ -103,7 +114,9 @@ def all_digests(seeds: int, steps: int) -> dict[str, str]:
             for policy in ("heuristic", "random"):
                 for seed in range(seeds):
                     key = f"{scenario}/{decision}/{policy}/{seed}"
-                    result[key] = episode_digest(scenario, decision, seed, policy, n_steps)
+                    result[key] = episode_digest(
+                        scenario, decision, seed, policy, n_steps, overrides
+                    )
                     print(key, result[key][:16], flush=True)
     return result
 
@@ -115,8 +128,24 @@ def main(argv: list[str] | None = None) -> int:
     group.add_argument("--compare", metavar="FILE")
     parser.add_argument("--seeds", type=int, default=3)
     parser.add_argument("--steps", type=int, default=60, help="decision steps per episode (cap)")
+    parser.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="scenario override for every episode (VALUE parsed as JSON), e.g. replan_hz=0",
+    )
     args = parser.parse_args(argv)
-    digests = all_digests(args.seeds, args.steps)
+    overrides = {}
+    for item in args.set:
+        key, sep, value = item.partition("=")
+        if not sep:
+            parser.error(f"--set expects KEY=VALUE, got {item!r}")
+        try:
+            overrides[key] = json.loads(value)
+        except json.JSONDecodeError:
+            overrides[key] = value
+    digests = all_digests(args.seeds, args.steps, overrides)
     if args.save:
         with open(args.save, "w") as f:
             json.dump({"seeds": args.seeds, "steps": args.steps, "digests": digests}, f, indent=1)
