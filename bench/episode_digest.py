@@ -103,9 +103,7 @@ def _play(env: Any, seed: int, steps: int, policy: str, rng: np.random.Generator
         _feed(h, out)
 
 
-def all_digests(
-    seeds: int, steps: int, overrides: dict[str, Any] | None = None
-) -> dict[str, str]:
+def all_digests(seeds: int, steps: int, overrides: dict[str, Any] | None = None) -> dict[str, str]:
     """Digests keyed ``scenario/decision/policy/seed``."""
     result = {}
     for scenario in SCENARIOS:

@@ -92,7 +92,11 @@ def table(results: dict[str, Any]) -> list[str]:
     for case, res in results.items():
         for hz, s in res["settings"].items():
             m = s["metrics"]
-            ps, g, pa = m["pass_success_rate"], m["goals_per_episode"], m["pass_attempts_per_episode"]
+            ps, g, pa = (
+                m["pass_success_rate"],
+                m["goals_per_episode"],
+                m["pass_attempts_per_episode"],
+            )
             ab = s["aborted_per_episode"]
             lines.append(
                 f"| {case} | {float(hz):g} | {ps['mean']:.3f} [{ps['ci_low']:.3f}, "

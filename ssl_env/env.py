@@ -97,15 +97,15 @@ kick-off and out-balls with a free kick, and nothing terminates). *Truncated*: a
 Timing
 ------
 ``decision="event"`` (default): a step lasts until one of our robots must choose again: it gains
-the ball, the carrier's hold (``hold_time``) or a kick attempt expired, a pass was aborted, or
-the episode ends (cap ``max_step_time``). ``decision="fixed"``: a step lasts ``control_period``
+the ball, the carrier's hold (``hold_time``) or a kick attempt expired, a pass was aborted, or the
+episode ends (cap ``max_step_time``). ``decision="fixed"``: a step lasts ``control_period``
 (default 0.1 s). The physics runs at 60 frames/s (with ``PhysicsConfig.substeps`` pymunk steps
-each); the pipeline runs once per decision step (its output also gives the other robots' slots
-and the heuristic action) and, while a pass is prepared, at ``replan_hz`` (default 20; 0: off),
-which moves its target or aborts it (:mod:`ssl_env.replan`). Our robots' ball work (kick, receive, intercept, hold) is commanded every
-frame, their positioning at 20 Hz. Every frame the simulator is observed once (one
-``WorldState`` after the frame's physics and rules, with the observation noise and latency
-below); our skills, the opponents (mirrored), the pass tracker and the next decision's
+each); the pipeline runs once per decision step (its output also gives the other robots' slots and
+the heuristic action) and, while a pass is prepared, at ``replan_hz`` (default 20; 0: off), which
+moves its target or aborts it (:mod:`ssl_env.replan`). Our robots' ball work (kick, receive,
+intercept, hold) is commanded every frame, their positioning at 20 Hz. Every frame the simulator is
+observed once (one ``WorldState`` after the frame's physics and rules, with the observation noise
+and latency below); our skills, the opponents (mirrored), the pass tracker and the next decision's
 pipeline run all read that snapshot.
 
 Arguments

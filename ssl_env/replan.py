@@ -264,9 +264,7 @@ def retask(
     )
     if 0 <= receiver < len(new) and new[receiver].kind in RECEIVING:
         redirect = plan.receive_mode is ReceiveMode.REDIRECT
-        new[receiver] = receive_task(
-            new[shooter], redirect, world, behaviour, new[receiver].since
-        )
+        new[receiver] = receive_task(new[shooter], redirect, world, behaviour, new[receiver].since)
     return new
 
 

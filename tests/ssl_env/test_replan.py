@@ -50,9 +50,7 @@ def best_slot(env: ssl_env.SslParallelEnv, infos: dict[str, dict[str, Any]]) -> 
     return actions
 
 
-def play(
-    env: ssl_env.SslParallelEnv, seed: int, policy: Policy, max_steps: int = 400
-) -> list[Any]:
+def play(env: ssl_env.SslParallelEnv, seed: int, policy: Policy, max_steps: int = 400) -> list[Any]:
     """Every output of one seeded episode."""
     obs, infos = env.reset(seed=seed)
     outputs: list[Any] = [obs, infos]
@@ -225,7 +223,7 @@ def test_a_collapsing_pass_is_aborted_with_the_event(monkeypatch: pytest.MonkeyP
     monkeypatch.setattr(rp, "replan", collapse_then_replan)
     aborted_steps = 0
     for seed in range(6):
-        obs, infos = env.reset(seed=seed)
+        _, infos = env.reset(seed=seed)
         while env.agents:
             actions = heuristic(env, infos)
             carrier = next((a for a in env.agents if infos[a]["is_carrier"]), None)
@@ -353,16 +351,14 @@ def test_copy_mid_preparation_continues_identically(how: str) -> None:
     env = ssl_env.parallel_env("pass_3v2", replan_hz=20, decision="fixed")
     copied = None
     for seed in range(10):
-        obs, infos = env.reset(seed=seed)
+        _, infos = env.reset(seed=seed)
         for _ in range(200):
             if not env.agents:
                 break
             _, _, _, _, infos = env.step(heuristic(env, infos))
             prep = env._episode().preparing if env.agents else None
             if prep is not None and env._episode().tasks[prep.shooter].kind is TaskKind.PASS:
-                copied = (
-                    pickle.loads(pickle.dumps(env)) if how == "pickle" else copy.deepcopy(env)
-                )
+                copied = pickle.loads(pickle.dumps(env)) if how == "pickle" else copy.deepcopy(env)
                 break
         if copied is not None:
             break
