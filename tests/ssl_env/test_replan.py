@@ -5,6 +5,7 @@ from __future__ import annotations
 import copy
 import dataclasses
 import importlib
+import itertools
 import math
 import pickle
 from collections.abc import Callable
@@ -372,3 +373,33 @@ def test_copy_mid_preparation_continues_identically(how: str) -> None:
         out_b = copied.step(heuristic(copied, infos_b))
         assert _same(out_a, out_b)
         infos_a, infos_b = out_a[4], out_b[4]
+
+
+def test_next_decision_remembers_the_last_replanning(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The decision after a re-planning runs the pipeline with that re-planning's output as
+    ``previous=`` (the original carries the last frame's output)."""
+    log: list[tuple[str, Any]] = []
+
+    class Recording(PassPipeline):
+        def run(self, *args: Any, **kwargs: Any) -> PipelineOutput:
+            log.append(("run", kwargs.get("previous")))
+            return super().run(*args, **kwargs)
+
+    real = rp.replan
+
+    def spy(*args: Any, **kwargs: Any) -> rp.Replanned:
+        result = real(*args, **kwargs)
+        log.append(("replan", result.output))
+        return result
+
+    monkeypatch.setattr(rp, "replan", spy)
+    env = ssl_env.parallel_env("pass_3v2", replan_hz=20)
+    env._pipeline = Recording(env._pipeline.config)
+    for seed in range(3):
+        play(env, seed, heuristic)
+    checked = 0
+    for (kind, output), (next_kind, previous) in itertools.pairwise(log):
+        if kind == "replan" and next_kind == "run":  # the next re-planning's or the decision's
+            assert previous is output
+            checked += 1
+    assert checked > 0
