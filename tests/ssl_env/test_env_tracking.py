@@ -69,7 +69,9 @@ def _force_redirect(env: Any) -> None:
 
 
 def test_redirect_pass_is_redirected_not_stopped() -> None:
-    env = ssl_env.parallel_env("pass_3v2", kick_noise=0.0, decision="fixed")
+    # replan_hz=0: the forced REDIRECT plan must stay the plan (re-planning would replace it
+    # with the pipeline's own receive mode 3 frames on)
+    env = ssl_env.parallel_env("pass_3v2", kick_noise=0.0, decision="fixed", replan_hz=0)
     redirected = 0
     for seed in range(8):
         _, infos = env.reset(seed=seed)
