@@ -121,6 +121,36 @@ def judge_reception(
     return PassOutcome.SUCCESS
 
 
+def record_statistics(
+    statistics: PassStatistics,
+    zones: ZoneGrid,
+    ongoing: OngoingPass,
+    now: float,
+    outcome: PassOutcome,
+    end_robot: tuple[str, int] | None,
+) -> None:
+    """Count the ground-truth ``outcome`` of the pass ``ongoing`` ended at ``now`` [s] in
+    ``statistics`` (spec §12; nothing for a pass kicked without a plan)."""
+    plan = ongoing.plan
+    if plan is None:
+        return
+    zone = zones.zone_of(np.array([plan.source, plan.target]))
+    statistics.record(
+        TrackedPass(
+            pass_=plan,
+            kick_time=ongoing.kick_time,
+            end_time=now,
+            kicker=ongoing.kicker,
+            outcome=outcome,
+            origin_zone=int(zone[0]),
+            target_zone=int(zone[1]),
+            line_reached_on_time=outcome is PassOutcome.SUCCESS,
+            fit_score=1.0,
+            end_robot=end_robot,
+        )
+    )
+
+
 def ball_left(ball_xy: tuple[float, float], region: tuple[float, float, float, float]) -> bool:
     """Whether the ball at ``ball_xy`` (x, y) [m] is wholly outside the play ``region``
     (x0, x1, y0, y1) [m]: its centre beyond an edge by more than its radius."""
@@ -205,24 +235,9 @@ class EpisodeLedger:
         ongoing, self.ongoing = self.ongoing, None
         if ongoing is None:
             return None
-        plan = ongoing.plan
         self.pass_events.append(ongoing.record(now, outcome, end_robot))
-        if plan is not None and self.statistics is not None:
-            zones = self.zones.zone_of(np.array([plan.source, plan.target]))
-            self.statistics.record(
-                TrackedPass(
-                    pass_=plan,
-                    kick_time=ongoing.kick_time,
-                    end_time=now,
-                    kicker=ongoing.kicker,
-                    outcome=outcome,
-                    origin_zone=int(zones[0]),
-                    target_zone=int(zones[1]),
-                    line_reached_on_time=outcome is PassOutcome.SUCCESS,
-                    fit_score=1.0,
-                    end_robot=end_robot,
-                )
-            )
+        if self.statistics is not None:
+            record_statistics(self.statistics, self.zones, ongoing, now, outcome, end_robot)
         return ongoing.receiver
 
     def on_event(
@@ -358,4 +373,5 @@ __all__ = [
     "Reaction",
     "ball_left",
     "judge_reception",
+    "record_statistics",
 ]

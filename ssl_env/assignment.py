@@ -127,18 +127,20 @@ def expire(
     keeper: int | None,
     kick_timeout: float,
     now: float,
+    team: str = "blue",
 ) -> list[Task]:
     """Kicks not done within ``kick_timeout`` [s] and holds of a robot that lost the ball end
-    (the robot holds if it still has the ball, else goes back to its default task)."""
+    (the robot holds if it still has the ball, else goes back to its default task); ``team``:
+    whose robots ``tasks`` are (``holder`` names the team)."""
     new = list(tasks)
     for i, task in enumerate(tasks):
         if task.kind in KICKING and now - task.since > kick_timeout:
             new[i] = (
                 Task(TaskKind.HOLD, since=now)
-                if holder == ("blue", i)
+                if holder == (team, i)
                 else default_task(i, keeper, now)
             )
-        elif task.kind is TaskKind.HOLD and holder != ("blue", i):
+        elif task.kind is TaskKind.HOLD and holder != (team, i):
             new[i] = default_task(i, keeper, now)
     return new
 
@@ -156,17 +158,19 @@ def assign_ball_getter(
     pass_in_flight: bool,
     keeper: int | None,
     now: float,
+    team: str = "blue",
 ) -> list[Task]:
     """Pick the robot that fetches a loose ball (task ``INTERCEPT``): the closest to the ball
     (the keeper only inside our penalty area), kept unless another is clearly closer; nobody
-    while we have the ball, pass, kick, or it is their restart or STOP."""
+    while we have the ball, pass, kick, or it is their restart or STOP. ``team``: whose robots
+    ``tasks`` are (``holder`` names the team; ``world`` is in that team's frame)."""
     new = list(tasks)
     busy = any(t.kind in KICKING for t in tasks)
     need = (
         world.game_state not in _NOT_OUR_BALL
         and not pass_in_flight
         and not busy
-        and (holder is None or holder[0] != "blue")
+        and (holder is None or holder[0] != team)
     )
     current = [i for i, t in enumerate(tasks) if t.kind is TaskKind.INTERCEPT]
     if not need:

@@ -37,9 +37,6 @@ if TYPE_CHECKING:
 REGION_CANDIDATE_MARGIN = 0.3
 """Candidate pass targets stay this far [m] inside the play region (``candidates_in_region``)."""
 
-_POSSESSION = {"blue": 0, "yellow": 1}
-"""The observation's possession code of the team in control (2: loose)."""
-
 
 @dataclasses.dataclass(frozen=True)
 class Decision:
@@ -132,6 +129,7 @@ def decide(
     receiver: int,
     elapsed: float,
     held_for: float,
+    team: str = "blue",
 ) -> Decision:
     """Every agent's slots, observation, mask and heuristic action from the pipeline's
     ``output`` on ``world``.
@@ -139,20 +137,22 @@ def decide(
     ``carrier``: ours with the ball; ``tasks``: our robots' tasks; ``previous_selected``: the
     last decision's selected pass (selector hysteresis); ``holder``: who has the ball (team,
     robot) or ``None``; ``control``: the team in control; ``receiver``: of the ongoing pass or
-    -1; ``elapsed`` [s] of the episode; ``held_for`` [s]: since the carrier got the ball.
+    -1; ``elapsed`` [s] of the episode; ``held_for`` [s]: since the carrier got the ball;
+    ``team``: the deciding team (``"yellow"``: ``world`` is yellow's attacking frame, so the
+    play region is point-mirrored, and ``holder``/``control`` name yellow as "ours").
     """
     batch = output.batch
     scores = np.asarray(output.score_array, dtype=np.float64).reshape(len(batch), N_RATINGS)
     selected = output.selected
     shooters = batch.shooter
     if config.candidates_in_region and config.region is not None and len(batch):
-        shooters, selected = region_candidates(
-            output, world, config.region, previous_selected, selection
-        )
+        x0, x1, y0, y1 = config.region
+        region = config.region if team == "blue" else (-x1, -x0, -y1, -y0)
+        shooters, selected = region_candidates(output, world, region, previous_selected, selection)
     shoot_score, shoot_target = 0.0, world.field.their_goal_center
     if carrier is not None:
         shoot_score, shoot_target = bh.direct_shot(world, carrier, behaviour.goal_samples)
-    n, k = config.n_blue, config.n_candidates
+    n, k = len(tasks), config.n_candidates
     free = [is_free(tasks[i], i, carrier) for i in range(n)]
     slots: list[SlotTable] = []
     for i in range(n):
@@ -190,9 +190,11 @@ def decide(
     if carrier is not None:
         has_ball[carrier] = True
     if holder is not None:
-        possession = 0 if holder[0] == "blue" else 1
+        possession = 0 if holder[0] == team else 1
+    elif control is None:
+        possession = 2
     else:
-        possession = _POSSESSION.get(control or "", 2)
+        possession = 0 if control == team else 1
     assert world.our_orientation is not None
     view = TeamView(
         our_pos=world.our_pos,

@@ -227,6 +227,7 @@ from ssl_env.restarts import clear_restart_spot, kickoff_placement
 from ssl_env.rewards import StepTally, reward_from_tally
 from ssl_env.rules import Referee, RulesConfig, Stage
 from ssl_env.scenarios import ScenarioConfig, make_config, sample_start
+from ssl_env.teams import first_kickoff, make_team
 from ssl_env.version import ENV_NAME
 from ssl_env.vision import blue_world, mirrored_world, with_ball_handler
 
@@ -303,6 +304,9 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
         self._zones = ZoneGrid(self.field)
         self._tracking = TrackingConfig()
         self._tracker = PassTracker(self.field, self._tracking, self._physics.ball)
+        keepers = (self._yellow_keeper, self._blue_keeper)
+        self.yellow_team = make_team(cfg, self._behaviour, keepers, self._zones, self._tracking)
+        """Yellow's TIGERs team (``opponents="heuristic"``, :mod:`ssl_env.teams`) or ``None``."""
 
     # ------------------------------------------------------------------ spaces
     def _make_observation_space(self) -> spaces.Dict:
@@ -339,7 +343,7 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
                 )
             self._rng = np.random.default_rng(seed)
         cfg = self.config
-        start = sample_start(cfg, self._rng)
+        start = sample_start(cfg, self._rng, kickoff_team=first_kickoff(cfg, seed, self._rng))
         if self._sim is None:
             self._sim = Simulation(self.field, cfg.n_blue, cfg.n_yellow, self._physics)
         sim = self._sim
@@ -362,10 +366,11 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
         if restart is None:
             self._referee.start(Stage.RUNNING)
         else:
-            self._referee.start(restart, "blue")
+            self._referee.start(restart, "blue" if start.carrier >= 0 else "yellow")
         self.agents = list(self.possible_agents)
         tasks = [assign.default_task(i, self._blue_keeper, 0.0) for i in range(cfg.n_blue)]
-        tasks[start.carrier] = Task(TaskKind.INTERCEPT)
+        if start.carrier >= 0:  # -1: yellow's kick-off (kickoff_team="yellow")
+            tasks[start.carrier] = Task(TaskKind.INTERCEPT)
         if not cfg.persist_statistics:
             self.pass_statistics.reset()
         stats_source = cfg.statistics_source
@@ -388,6 +393,8 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
         )
         self._tracker.reset()
         self._tracker.statistics = self.pass_statistics if stats_source == "tracker" else None
+        if self.yellow_team is not None:
+            self.yellow_team.reset(-start.yellow_pos, sim.time, cfg.persist_statistics)
         self._warm_up(start.carrier)
         self._decision = self._decide()
         observations, infos = self._observations(), self._infos()
@@ -479,7 +486,13 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
                 sim.set_command("blue", i, command)
                 ep.commanded[i] = task
         t1 = clock()
-        sim.set_commands("yellow", ep.opponents.commands(yellow, self._rng), team_frame=True)
+        yellow_commands = ep.opponents.commands(yellow, self._rng)
+        if self.yellow_team is not None:
+            yellow_commands = self.yellow_team.commands(
+                yellow, sim.possession, ep.ledger.control, yellow_commands, self._pipeline,
+                self._rng, self._sim_time,
+            )  # fmt: skip
+        sim.set_commands("yellow", yellow_commands, team_frame=True)
         t2 = clock()
         self._observed = None
         events = sim.step(self._rng)
@@ -523,7 +536,7 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
     def _warm_up(self, carrier: int) -> None:
         """Let the starting carrier take the ball (at most 1 s) before the first decision."""
         sim, _ = self._require()
-        for _ in range(60):
+        for _ in range(60 if carrier >= 0 else 0):
             if sim.possession == ("blue", carrier):
                 break
             self._frame(None)
@@ -608,6 +621,8 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
                 lambda i: sim.robot_pos("blue")[i],
             )
             gained |= reaction.gained
+            if self.yellow_team is not None:
+                self.yellow_team.on_event(ev, now, -sim.robot_pos("yellow"))
             self._react(reaction, now)
         region = self.config.region
         left = not ledger.terminal and region is not None and ball_left(sim.ball_xy(), region)

@@ -18,6 +18,8 @@ Metrics (each ``{"mean", "ci_low", "ci_high", "n", "method"}``):
 name                           definition                                                interval
 =============================  ========================================================  ========
 ``goals_per_episode``          goals we scored per episode                                t
+``conceded_per_episode``       goals the opponents scored per episode                     t
+``goal_difference``            goals minus conceded per episode                           t
 ``pass_attempts_per_episode``  passes we kicked per episode                               t
 ``pass_success_rate``          completed passes / finished passes, pooled over episodes   Wilson
 ``interceptions_per_episode``  our passes the opponents intercepted, per episode          t
@@ -65,6 +67,8 @@ from train.args import parse_args
 
 METRICS = (
     "goals_per_episode",
+    "conceded_per_episode",
+    "goal_difference",
     "pass_attempts_per_episode",
     "pass_success_rate",
     "interceptions_per_episode",
@@ -76,6 +80,8 @@ METRICS = (
 
 HIGHER_IS_BETTER: dict[str, bool | None] = {
     "goals_per_episode": True,
+    "conceded_per_episode": False,
+    "goal_difference": True,
     "pass_attempts_per_episode": None,  # neither direction is better in itself
     "pass_success_rate": True,
     "interceptions_per_episode": False,
@@ -87,6 +93,8 @@ HIGHER_IS_BETTER: dict[str, bool | None] = {
 
 _PER_EPISODE = {
     "goals_per_episode": "goals",
+    "conceded_per_episode": "conceded",
+    "goal_difference": "goal_difference",
     "pass_attempts_per_episode": "pass_attempts",
     "interceptions_per_episode": "interceptions",
     "possession_time": "possession_time",
@@ -143,6 +151,7 @@ def episode_record(result: Any, seed: int | None, dt: float | None = None) -> di
     for name, key in STATS_FIELDS.items():
         value = _num(counters.get(key, 0.0))
         record[name] = value if name == "possession_time" else round(value)
+    record["goal_difference"] = record["goals"] - record["conceded"]
     record["pass_unfinished"] = 0
     if record["truncated"]:
         # every pass that ended is one ground-truth pass event; the rest were still rolling
@@ -291,8 +300,12 @@ def env_overrides(
     persist_statistics: bool = False,
     extra: Mapping[str, Any] | None = None,
     opponent_preset: str | None = None,
+    opponents: str = "scripted",
 ) -> dict[str, Any]:
     """Env overrides for the evaluation options.
+
+    ``opponents``: who plays yellow (the scenario override ``opponents=NAME``, i.e.
+    ``opponent_mode``: ``"scripted"``, ``"heuristic"`` = the TIGERs team, ``"heuristic_attack"``).
 
     ``opponent_preset``: the scenario override ``opponent_preset`` (e.g. ``"strong"``, see
     ``ssl_env.scenarios.OPPONENT_PRESETS``); ``opponent_profile`` wins over its profile.
@@ -327,6 +340,12 @@ def env_overrides(
             for i in range(cfg.n_yellow)
         )
         out["opponents"] = pools
+    if opponents != "scripted":
+        from ssl_env.scenarios import OPPONENT_MODES
+
+        if opponents not in OPPONENT_MODES:
+            raise ValueError(f"--opponents must be one of {OPPONENT_MODES}, got {opponents!r}")
+        out["opponent_mode"] = opponents
     if not dynamic_scoring:
         out["dynamic_scoring"] = False
     if persist_statistics:
@@ -471,6 +490,9 @@ class Args:
     opponent_preset: str | None = None
     """opponent preset (scenario override opponent_preset): 'strong' = every non-keeper
     anticipating; --opponent-profile wins over its profile"""
+    opponents: Literal["scripted", "heuristic", "heuristic_attack"] = "scripted"
+    """who plays yellow: the scripted profiles, 'heuristic' = the TIGERs team (attack and
+    defence, mirrored), 'heuristic_attack' = TIGERs with the ball, scripted without"""
     dynamic_scoring: bool = True
     """the pipeline's dynamic success-ratio scoring (--no-dynamic-scoring turns it off)"""
     persist_statistics: bool = False
@@ -527,6 +549,7 @@ class Args:
                 self.persist_statistics,
                 parse_overrides(self.env_override),
                 self.opponent_preset,
+                self.opponents,
             ),
         )
 
@@ -567,6 +590,7 @@ def evaluate(args: Args) -> dict[str, Any]:
         args.persist_statistics,
         parse_overrides(args.env_override),
         args.opponent_preset,
+        args.opponents,
     )
     probe = make_env(args.scenario, args.env, **overrides)
     seeds = [args.seed + k for k in range(args.episodes)]
@@ -640,7 +664,10 @@ def summary_lines(result: Mapping[str, Any]) -> list[str]:
 
         lines.append(
             f"{label}: "
-            + "; ".join(fmt(n) for n in ("return", "pass_success_rate", "goals_per_episode"))
+            + "; ".join(
+                fmt(n)
+                for n in ("return", "pass_success_rate", "goals_per_episode", "goal_difference")
+            )
         )
     for c in result["comparisons"]:
         if c["verdict"]:

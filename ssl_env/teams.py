@@ -1,0 +1,353 @@
+"""The TIGERs team on the yellow side (``opponents="heuristic"``, issue 14 §1).
+
+:class:`TigersTeam` plays yellow with the same team as blue's heuristic baseline, mirrored into
+yellow's attacking frame (:func:`~ssl_env.vision.mirrored_world`): the pass pipeline runs for
+its carrier and receivers, the TIGERs actions (:func:`~ssl_env.behaviours.heuristic_action`)
+are turned into tasks by the same :mod:`ssl_env.assignment` code as ours, and the same skills
+(:func:`~ssl_env.behaviours.task_command`) execute them.
+
+Two modes (``ScenarioConfig.opponent_mode``):
+
+* ``"heuristic"``: the TIGERs team all the time, also without the ball (positioning, one ball
+  getter, the keeper on its arc: what blue's robots do then). Both sides run the same code, so
+  the TIGERs team against itself is even by construction, up to the kick-off (measure over
+  ``kickoff_team="alternate"``).
+* ``"heuristic_attack"``: the TIGERs team while yellow has the ball (it is in control, takes
+  its restart or has a pass in flight), the scripted defensive profiles of the episode
+  (:class:`~ssl_env.opponents.OpponentTeam`) otherwise. Not even: the scripted defenders
+  defend better than the TIGERs positioning (docs/results.md).
+
+Yellow decides at its own events, inside the env's physics frames: when one of its robots
+gains the ball and when its carrier's hold (``hold_time``) expired; the agents' decision steps
+are unchanged (blue's events). Yellow's pass statistics (dynamic scoring) are counted from the
+ground truth of its own passes (:func:`~ssl_env.accounting.record_statistics`).
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import numpy as np
+from numpy.typing import NDArray
+
+from heuristics.passes import Pass
+from heuristics.tracking import PassOutcome, PassStatistics, TrackingConfig
+from heuristics.world import WorldState
+from heuristics.zones import ZoneGrid
+from ssl_env import assignment as assign
+from ssl_env import behaviours as bh
+from ssl_env.accounting import OngoingPass, judge_reception, record_statistics
+from ssl_env.actions import decode_action
+from ssl_env.behaviours import BehaviourConfig, Task, TaskKind
+from ssl_env.decision import Decision, decide
+from ssl_env.observations import ObservationLayout
+from ssl_env.physics import Event
+from ssl_env.scenarios import ScenarioConfig
+from ssl_env.sim_types import RobotCommand
+from ssl_env.vision import with_ball_handler
+
+if TYPE_CHECKING:
+    from heuristics.pipeline import PassPipeline, PipelineOutput
+
+_CAPTURES = ("capture", "pass_received", "interception")
+
+
+class TigersTeam:
+    """Yellow played by the TIGERs team (module docstring); m = yellow robots.
+
+    Args:
+        config: the scenario (``n_candidates``, ``hold_time``, ``dynamic_scoring``, ...).
+        behaviour: the team behaviour parameters (the same as blue's).
+        keeper: yellow's keeper row or ``None``.
+        their_keeper: blue's keeper row or ``None``.
+        zones: zone grid of the pass statistics.
+        tracking: the pass success rule (:func:`~ssl_env.accounting.judge_reception`).
+    """
+
+    def __init__(
+        self,
+        config: ScenarioConfig,
+        behaviour: BehaviourConfig,
+        keeper: int | None,
+        their_keeper: int | None,
+        zones: ZoneGrid,
+        tracking: TrackingConfig,
+    ) -> None:
+        self.config = config
+        self.behaviour = behaviour
+        self.keeper = keeper
+        self.their_keeper = their_keeper
+        self.zones = zones
+        self.tracking = tracking
+        self.defence = "tigers" if config.opponent_mode == "heuristic" else "scripted"
+        """``"tigers"`` (``opponents="heuristic"``): the TIGERs team also defends, as blue's
+        robots do; ``"scripted"`` (``"heuristic_attack"``): the scripted profiles defend."""
+        self.layout = ObservationLayout(
+            config.n_yellow, config.n_blue, config.n_candidates, config.field_geometry
+        )
+        self.statistics = PassStatistics()
+        """Yellow's pass statistics (ground truth of its own passes)."""
+        m = config.n_yellow
+        self.tasks: list[Task] = [assign.default_task(i, keeper, 0.0) for i in range(m)]
+        self.anchors: NDArray[np.float64] = np.zeros((m, 2))
+        self.positions: NDArray[np.float64] = np.zeros((m, 2))
+        self._commands: list[RobotCommand | None] = [None] * m
+        self._commanded: list[Task | None] = [None] * m
+        self.ongoing: OngoingPass | None = None
+        self.plans: dict[int, Pass] = {}
+        self.previous: PipelineOutput | None = None
+        self.selected_pass: Pass | None = None
+        self.decision: Decision | None = None
+        self.decisions = 0
+        """Yellow decisions (pipeline runs) since the env was made."""
+        self.passes: list[dict[str, object]] = []
+        """Yellow's ended passes of the episode (``OngoingPass.record`` entries)."""
+        self.stats = dict.fromkeys(("passes_attempted", "passes_completed", "shots"), 0)
+        """Yellow's counters of the episode (TIGERs-controlled kicks only)."""
+        self._due = False
+        self._active = False
+        self._held_since = 0.0
+        self._start = 0.0
+        self._frames = 0
+
+    # ------------------------------------------------------------------ episode
+    def reset(self, anchors: NDArray[np.float64], now: float, persist: bool) -> None:
+        """A new episode at ``now`` [s]; ``anchors`` (m, 2) [m] yellow's start formation in
+        yellow's frame; ``persist``: keep the pass statistics."""
+        self.anchors = np.asarray(anchors, dtype=np.float64).copy()
+        self.positions = self.anchors.copy()
+        self._release(now)
+        self.previous = None
+        self.passes = []
+        self.stats = dict.fromkeys(self.stats, 0)
+        self._start = now
+        self._frames = 0
+        if not persist:
+            self.statistics.reset()
+
+    def _release(self, now: float) -> None:
+        """Back to defence: default tasks, no pass, no plan."""
+        self.tasks = [assign.default_task(i, self.keeper, now) for i in range(len(self.tasks))]
+        self._commanded = [None] * len(self.tasks)
+        self.ongoing = None
+        self.plans = {}
+        self.selected_pass = None
+        self.decision = None
+        self._due = False
+        self._active = False
+
+    @property
+    def active(self) -> bool:
+        """Whether the TIGERs team (not the scripted profiles) commands yellow right now."""
+        return self._active
+
+    # ------------------------------------------------------------------ frames
+    def commands(
+        self,
+        world: WorldState,
+        holder: tuple[str, int] | None,
+        control: str | None,
+        scripted: list[RobotCommand],
+        pipeline: PassPipeline,
+        rng: np.random.Generator,
+        now: float,
+    ) -> list[RobotCommand]:
+        """Yellow's commands for this frame (yellow's frame, like ``scripted``): the TIGERs
+        team's while yellow has the ball, else ``scripted``. ``world``: yellow's observed
+        world; ``holder``: who has the ball (team, robot); ``control``: the team in control;
+        ``pipeline``: the pass pipeline (stateless: the env's own, not kept here so that the
+        team pickles); ``rng``: the env's generator (the pipeline's sampling)."""
+        attack = (
+            self.defence == "tigers"
+            or control == "yellow"
+            or self.ongoing is not None
+            or (holder is not None and holder[0] == "yellow")
+            or world.game_state.is_our_restart
+        )
+        if not attack:
+            if self._active:
+                self._release(now)
+            return scripted
+        self._active = True
+        self._update_tasks(world, holder, now)
+        if self._due or assign.carrier_must_choose(self.tasks, now, self.config.hold_time):
+            self._decide_and_assign(world, holder, control, pipeline, rng, now)
+        replan = self._frames % 3 == 0
+        out = list(scripted)
+        for i, task in enumerate(self.tasks):
+            cmd = self._commands[i]
+            # ball work every frame, positioning at 20 Hz (as blue's robots)
+            fresh = replan or task.kind in assign.BALL_WORK or self._commanded[i] is not task
+            if cmd is None or fresh:
+                cmd = bh.task_command(task, world, i, self.positions[i], self.behaviour)
+                self._commands[i] = cmd
+                self._commanded[i] = task
+            out[i] = cmd
+        self._frames += 1
+        return out
+
+    def _update_tasks(self, world: WorldState, holder: tuple[str, int] | None, now: float) -> None:
+        """Blue's per-frame bookkeeping (``SslParallelEnv._update_tasks``) for yellow."""
+        keeper = self.keeper
+        self.tasks = assign.expire(
+            self.tasks, holder, keeper, self.behaviour.kick_timeout, now, team="yellow"
+        )
+        ongoing = self.ongoing
+        if ongoing is not None and ongoing.is_over(now, world.ball_speed):
+            assign.free_receiver(self.tasks, self._end_pass(now, PassOutcome.TIMEOUT), keeper, now)
+        self.tasks = assign.assign_ball_getter(
+            self.tasks, world, holder, self.ongoing is not None, keeper, now, team="yellow"
+        )
+        if self._frames % 6 == 0:
+            self.positions = assign.positions(
+                world,
+                self.anchors,
+                None if self.decision is None else self.decision.carrier,
+                _mirror(self.config.region),
+                self.config.game,
+                keeper,
+                self.behaviour,
+            )
+
+    def _decide_and_assign(
+        self,
+        world: WorldState,
+        holder: tuple[str, int] | None,
+        control: str | None,
+        pipeline: PassPipeline,
+        rng: np.random.Generator,
+        now: float,
+    ) -> None:
+        """Run the pipeline for yellow's carrier (or ball getter), take the TIGERs action of
+        every free robot and turn it into tasks (the same code as blue's agents)."""
+        self._due = False
+        carrier = holder[1] if holder is not None and holder[0] == "yellow" else None
+        getter = next((i for i, t in enumerate(self.tasks) if t.kind is TaskKind.INTERCEPT), None)
+        handler = carrier if carrier is not None else getter
+        if handler is not None and handler != world.ball_handler:
+            world = with_ball_handler(world, handler)
+        stats = self.statistics if self.config.dynamic_scoring else None
+        output = pipeline.run(world, previous=self.previous, rng=rng, stats=stats)
+        self.previous = output
+        ongoing = self.ongoing
+        decision = decide(
+            output,
+            world,
+            carrier,
+            self.tasks,
+            config=self.config,
+            layout=self.layout,
+            behaviour=self.behaviour,
+            selection=pipeline.config.selection,
+            previous_selected=self.selected_pass,
+            our_keeper=self.keeper,
+            their_keeper=self.their_keeper,
+            holder=holder,
+            control=control,
+            receiver=-1 if ongoing is None else int(ongoing.receiver),
+            elapsed=now - self._start,
+            held_for=now - self._held_since,
+            team="yellow",
+        )
+        self.decision = decision
+        self.selected_pass = decision.selected_pass
+        self.decisions += 1
+        intents = {
+            i: decode_action(a, decision.slots[i])
+            for i, a in enumerate(decision.heuristic)
+            if decision.free[i]
+        }
+        self.tasks, plans = assign.assign(
+            self.tasks, intents, decision, self.keeper, self.behaviour, now
+        )
+        self.plans.update(plans)
+
+    # ------------------------------------------------------------------ events
+    def on_event(self, ev: Event, now: float, yellow_pos: NDArray[np.float64]) -> None:
+        """Yellow's part of one frame's event at ``now`` [s] (kicks, receptions, losses);
+        ``yellow_pos`` (m, 2) [m] yellow's true positions in yellow's frame."""
+        if ev.kind == "kick" and ev.team == "yellow" and ev.robot is not None and self._active:
+            task = self.tasks[ev.robot]
+            if task.kind is TaskKind.SHOOT:
+                self.stats["shots"] += 1
+            if task.kind is TaskKind.PASS:
+                self.stats["passes_attempted"] += 1
+                plan = self.plans.pop(ev.robot, None)
+                self.ongoing = OngoingPass.kicked(ev.robot, task, plan, now)
+            if task.kind in assign.KICKING:
+                self.tasks[ev.robot] = assign.default_task(ev.robot, self.keeper, now)
+            return
+        if ev.kind in _CAPTURES and ev.robot is not None:
+            r = ev.robot
+            if ev.team != "yellow":
+                if not self._active:
+                    return
+                receiver = self._end_pass(now, PassOutcome.INTERCEPTED, ("theirs", r))
+                assign.free_receiver(self.tasks, receiver, self.keeper, now)
+                return
+            outcome = PassOutcome.WRONG_RECEIVER
+            ongoing = self.ongoing
+            if ongoing is not None and r != ongoing.kicker:
+                self.stats["passes_completed"] += 1
+            if ongoing is not None and r == ongoing.receiver:
+                outcome = judge_reception(ongoing, yellow_pos[r], now, self.tracking)
+            receiver = self._end_pass(now, outcome, ("ours", r))
+            assign.free_receiver(self.tasks, receiver, self.keeper, now)
+            if ev.details.get("redirect"):
+                self.tasks[r] = assign.default_task(r, self.keeper, now)
+                return
+            self.tasks[r] = Task(TaskKind.HOLD, since=now)
+            self._held_since = now
+            self._due = True
+            return
+        if ev.kind in ("goal", "out", "foul") and self._active:
+            self._end_pass(now, PassOutcome.OUT)
+            self._release(now)
+
+    def _end_pass(
+        self, now: float, outcome: PassOutcome, end_robot: tuple[str, int] | None = None
+    ) -> int | None:
+        """Close yellow's pass in flight (counted in its statistics); returns its receiver."""
+        ongoing, self.ongoing = self.ongoing, None
+        if ongoing is None:
+            return None
+        self.passes.append(ongoing.record(now, outcome, end_robot))
+        record_statistics(self.statistics, self.zones, ongoing, now, outcome, end_robot)
+        return ongoing.receiver
+
+
+def make_team(
+    config: ScenarioConfig,
+    behaviour: BehaviourConfig,
+    keepers: tuple[int | None, int | None],
+    zones: ZoneGrid,
+    tracking: TrackingConfig,
+) -> TigersTeam | None:
+    """Yellow's TIGERs team for ``opponents="heuristic"`` or ``"heuristic_attack"``
+    (``keepers``: yellow's, blue's keeper row), else ``None`` (scripted)."""
+    if config.opponent_mode not in ("heuristic", "heuristic_attack"):
+        return None
+    return TigersTeam(config, behaviour, keepers[0], keepers[1], zones, tracking)
+
+
+def first_kickoff(config: ScenarioConfig, seed: int | None, rng: np.random.Generator) -> str:
+    """The team that kicks off an episode started by ``reset(seed)`` (``kickoff_team``;
+    ``"alternate"``: by the seed's parity, or one draw from ``rng`` without a seed)."""
+    team = config.kickoff_team
+    if team != "alternate":
+        return team
+    odd = int(rng.integers(2)) if seed is None else int(seed) % 2
+    return "yellow" if odd else "blue"
+
+
+def _mirror(
+    region: tuple[float, float, float, float] | None,
+) -> tuple[float, float, float, float] | None:
+    """``region`` (x0, x1, y0, y1) [m] seen from the other team (point reflection)."""
+    if region is None:
+        return None
+    x0, x1, y0, y1 = region
+    return (-x1, -x0, -y1, -y0)
+
+
+__all__ = ["TigersTeam", "first_kickoff", "make_team"]
