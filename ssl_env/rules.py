@@ -73,6 +73,9 @@ class RulesConfig:
         restart_grace: after the referee calls a restart, the other team's touches are
             ignored this long [s] (time to get out of the way) before they are fouls.
         robot_radius: robot radius used for the penalty-area check [m].
+        restart_timeout: a kick-off / free kick not taken this long [s] after it was called
+            is released (play goes on, as the SSL referee's force start after no progress; a
+            ball left inside a penalty area could otherwise never be played); ``inf``: never.
     """
 
     max_ball_speed: float = 6.5
@@ -84,6 +87,7 @@ class RulesConfig:
     place_ball: bool = True
     restart_grace: float = 1.0
     robot_radius: float = ROBOT_RADIUS
+    restart_timeout: float = 10.0
 
     def __post_init__(self) -> None:
         for key in ("max_ball_speed", "release_distance", "robot_radius"):
@@ -94,6 +98,11 @@ class RulesConfig:
             value = getattr(self, key)
             if not np.isfinite(value) or value < 0:
                 raise ValueError(f"RulesConfig.{key} must be >= 0 and finite, got {value!r}")
+        if not self.restart_timeout > 0:
+            raise ValueError(
+                f"RulesConfig.restart_timeout must be positive (inf: never), "
+                f"got {self.restart_timeout!r}"
+            )
 
 
 class Referee:
@@ -130,6 +139,7 @@ class Referee:
         self._double_touch_since = 0.0
         self._double_touch_pos = np.zeros(2)
         self._restart_time = -np.inf
+        self._stage_since: float | None = None
         self._in_area: set[tuple[TeamName, int]] = set()
         self._events: list[Event] = []
 
@@ -169,6 +179,7 @@ class Referee:
         self._stage = stage
         self._restart_pos = None
         self._restart_time = -np.inf
+        self._stage_since = None
         self._double_touch = None
         self._prev_ball = None
 
@@ -179,6 +190,13 @@ class Referee:
         ball3 = sim.ball_pos3
         if self._restart_pos is None and self._stage in (Stage.KICKOFF, Stage.FREE_KICK):
             self._restart_pos = ball3[:2].copy()
+        if self._stage_since is None:
+            self._stage_since = sim.time
+        elif (
+            self._stage in (Stage.KICKOFF, Stage.FREE_KICK)
+            and sim.time - self._stage_since > self.config.restart_timeout
+        ):
+            self._set_stage(Stage.RUNNING, None, sim.time, ball3[:2])  # no progress: play on
         restart = False
         if self._stage is not Stage.STOP:
             restart = self._touches(sim, physics_events, ball3)
@@ -208,6 +226,7 @@ class Referee:
     def _set_stage(self, stage: Stage, team: TeamName | None, time: float, pos: ArrayLike) -> None:
         self._stage = stage
         self._team = team
+        self._stage_since = time
         self._emit("game_state", team, None, time, pos, stage=stage.value)
 
     def _award_free_kick(self, sim: Simulation, team: TeamName, pos: ArrayLike) -> None:
