@@ -126,16 +126,27 @@ class Args:
     """show a progress bar"""
     env_override: tuple[str, ...] = ()
     """scenario overrides as KEY=VALUE (VALUE parsed as JSON)"""
+    opponents: Literal["scripted", "heuristic", "heuristic_attack"] = "scripted"
+    """who plays yellow while training and evaluating: the scripted profiles, 'heuristic' = the
+    TIGERs team (attack and defence), 'heuristic_attack' = TIGERs with the ball only"""
+
+    def overrides(self) -> dict[str, Any]:
+        """The env overrides: ``--env-override`` and ``--opponents`` (as ``opponent_mode``)."""
+        from train.evaluate import parse_overrides
+
+        out = parse_overrides(self.env_override)
+        if self.opponents != "scripted":
+            out["opponent_mode"] = self.opponents
+        return out
 
     def validate(self) -> None:
         from ssl_env.scenarios import SCENARIOS, make_config
-        from train.evaluate import parse_overrides
 
         if self.scenario not in SCENARIOS:
             raise ValueError(
                 f"--scenario {self.scenario!r} is unknown; accepted: {sorted(SCENARIOS)}"
             )
-        make_config(self.scenario, **parse_overrides(self.env_override))
+        make_config(self.scenario, **self.overrides())
         positive = ("timesteps", "n_envs", "n_steps", "batch_size", "n_epochs", "eval_episodes")
         for name in positive:
             if getattr(self, name) < 1:
@@ -171,13 +182,13 @@ class Args:
             _, state = usable_checkpoints(self.out)[0]
             saved = state["config"]
             keys = ("scenario", "env", "masking", "hidden", "activation", "env_override")
-            for key in (*keys, "heuristic_hint"):
+            for key in (*keys, "heuristic_hint", "opponents"):
                 have = (
                     list(getattr(self, key))
                     if key in ("hidden", "env_override")
                     else getattr(self, key)
                 )
-                want = saved.get(key, False)
+                want = saved.get(key, "scripted" if key == "opponents" else False)
                 if have != want:
                     raise ValueError(
                         f"--resume: --{key.replace('_', '-')} {have!r} differs from the "
@@ -196,9 +207,8 @@ class Args:
         if self.env == "pass_select":
             return 1
         from ssl_env.scenarios import make_config
-        from train.evaluate import parse_overrides
 
-        return int(make_config(self.scenario, **parse_overrides(self.env_override)).n_blue)
+        return int(make_config(self.scenario, **self.overrides()).n_blue)
 
 
 # ============================================================================================
@@ -208,9 +218,9 @@ class Args:
 
 def env_factory(args: Args) -> Any:
     """A zero-argument constructor of one env copy."""
-    from train.evaluate import make_env, parse_overrides
+    from train.evaluate import make_env
 
-    overrides = parse_overrides(args.env_override)
+    overrides = args.overrides()
 
     def make() -> Any:
         return make_env(args.scenario, args.env, **overrides)
@@ -294,7 +304,7 @@ def policy_metadata(
     args: Args, venv: Any, timesteps: int, extra: dict[str, Any] | None = None
 ) -> dict[str, Any]:
     from agents.learned import describe_space
-    from train.evaluate import parse_overrides, versions
+    from train.evaluate import versions
 
     config = {k: (str(v) if isinstance(v, Path) else v) for k, v in asdict(args).items()}
     meta = {
@@ -304,7 +314,7 @@ def policy_metadata(
         "network": {"hidden": list(args.hidden), "activation": args.activation},
         "scenario": args.scenario,
         "env": args.env,
-        "env_overrides": parse_overrides(args.env_override),
+        "env_overrides": args.overrides(),
         "agents": list(venv.agent_ids),
         "config": config,
         "versions": versions(),

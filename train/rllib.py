@@ -88,6 +88,7 @@ _RESUME_KEYS = (
     "activation",
     "init_from",
     "seed",
+    "opponents",
 )
 _REPO = Path(__file__).resolve().parent.parent
 
@@ -185,11 +186,18 @@ class Args:
     """seconds an iteration may wait for samples before RLlib gives up"""
     env_override: tuple[str, ...] = ()
     """scenario overrides as KEY=VALUE (VALUE parsed as JSON)"""
+    opponents: Literal["scripted", "heuristic", "heuristic_attack"] = "scripted"
+    """who plays yellow: the scripted profiles, 'heuristic' = the TIGERs team (attack and
+    defence), 'heuristic_attack' = TIGERs with the ball only"""
 
     def overrides(self) -> dict[str, Any]:
+        """The env overrides: ``--env-override`` and ``--opponents`` (as ``opponent_mode``)."""
         from train.evaluate import parse_overrides
 
-        return parse_overrides(self.env_override)
+        out = parse_overrides(self.env_override)
+        if self.opponents != "scripted":
+            out["opponent_mode"] = self.opponents
+        return out
 
     def validate(self) -> None:
         from ssl_env.scenarios import SCENARIOS, make_config
@@ -250,7 +258,7 @@ class Args:
             saved = marker["args"]
             for key in _RESUME_KEYS:
                 have = _jsonable(getattr(self, key))
-                want = saved.get(key)
+                want = saved.get(key, "scripted" if key == "opponents" else None)
                 if have != want:
                     raise RLlibCheckpointError(
                         f"--resume: --{key.replace('_', '-')} {have!r} differs from the "
