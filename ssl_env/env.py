@@ -130,25 +130,19 @@ re-plans every frame (interceptor, marker, zone; not passive, not the keeper), s
 TIGERs opponent classifier that the spec leaves out; ``"none"`` is the spec's rater with an empty
 classifier, which over-rates passes against reacting defenders.
 
-Observation noise and latency (overrides; default 0 = the exact, current state):
+Observation noise and latency: the overrides ``obs_noise_position`` [m], ``obs_noise_velocity``
+[m/s], ``obs_noise_angle`` [rad] (Gaussian std) and ``obs_latency`` [s] (whole frames), default 0
+(:class:`~ssl_env.scenarios.ScenarioConfig` gives the ranges). Per physics frame there is one
+observed world (noise drawn from the env's generator): our robots' skills, the pass tracker, the
+pipeline input, the agents' observations and, mirrored, the opponents all read it (one shared
+vision system, as in the SSL). Possession (the dribbler's ball sensor), events, rewards, the
+referee and the episode end use the true state.
 
-======================  ======  ====================================================  ==========
-key                     unit    meaning                                               accepted
-======================  ======  ====================================================  ==========
-``obs_noise_position``  m       std of Gaussian noise on observed robot and ball      [0, 0.5]
-                                positions (x, y independently, clipped to the walls)
-``obs_noise_velocity``  m/s     std of the noise on observed robot / ball velocities  [0, 5]
-``obs_noise_angle``     rad     std of the noise on observed robot orientations       [0, π]
-``obs_latency``         s       the observation shows the state this long ago         [0, 1],
-                                (whole frames: ``obs_latency * 60`` frames)           k / 60
-======================  ======  ====================================================  ==========
-
-Per physics frame there is one observed world (noise drawn from the env's generator, so the
-same seed gives the same episode): our robots' skills, the pass tracker, the pipeline input,
-the agents' observations and, mirrored, the scripted opponents all read it (one shared vision
-system, as in the SSL). Possession (the dribbler's ball sensor), events, rewards, the referee
-and the episode end use the true state. A value outside its range, NaN, a bool or a
-non-number, or a latency that is not a whole number of frames raises ``ValueError``.
+Two teams: ``opponents="scripted"`` (default: the scripted profiles), ``"heuristic"`` (yellow
+plays the TIGERs team mirrored into its attacking frame, with and without the ball) or
+``"heuristic_attack"`` (the TIGERs team with the ball, the scripted profiles without it);
+:mod:`ssl_env.teams`. ``kickoff_team`` (``"blue"``, ``"yellow"``, ``"alternate"``) says who
+kicks off a game. Yellow as PettingZoo agents (``"agents"``) is not implemented.
 
 Info
 ----
