@@ -197,3 +197,19 @@ def test_restart_ball_is_placed_clear_of_robots() -> None:
     assert ref.stage is Stage.FREE_KICK
     assert np.linalg.norm(sim.ball_pos - sim.robot_pos("blue")[0]) >= 0.13 - 1e-6
     assert sim.max_penetration() < 0.01
+
+
+def test_a_restart_not_taken_is_released_after_the_timeout() -> None:
+    """No progress: a free kick nobody takes is released after ``restart_timeout`` (SSL force
+    start), not held for the rest of the game."""
+    sim = Simulation(FIELD, 1, 1)
+    sim.reset([1.0, 0.0], [[-3.0, 2.0]], [[3.0, -2.0]])
+    ref = Referee(FIELD, RulesConfig(restart_timeout=2.0))
+    ref.start(Stage.FREE_KICK, "blue")
+    play(sim, ref, 110)  # 1.83 s
+    assert ref.stage is Stage.FREE_KICK
+    events = play(sim, ref, 20)
+    assert ref.stage is Stage.RUNNING
+    assert [e.details.get("stage") for e in kinds(events, "game_state")] == ["running"]
+    with pytest.raises(ValueError, match="restart_timeout must be positive"):
+        RulesConfig(restart_timeout=0.0)

@@ -170,3 +170,19 @@ def test_evaluate_opponents_override() -> None:
     assert env_overrides("game_6v6") == {}
     with pytest.raises(ValueError, match="--opponents must be one of"):
         env_overrides("game_6v6", opponents="agents")
+
+
+def test_gymnasium_view_with_heuristic_opponents() -> None:
+    """The single-agent view works unchanged (yellow is not an agent in this mode)."""
+    import gymnasium as gym
+    from gymnasium.utils.env_checker import check_env
+
+    env = gym.make(
+        ssl_env.GYM_ID,
+        scenario="pass_3v2",
+        opponents="heuristic",
+        max_episode_time=4.0,
+        disable_env_checker=True,
+    )
+    check_env(env.unwrapped, skip_render_check=True)
+    env.close()
