@@ -164,6 +164,14 @@ def episode_record(result: Any, seed: int | None, dt: float | None = None) -> di
     return record
 
 
+def _value(record: Mapping[str, Any], key: str) -> float:
+    """``record[key]``; ``goal_difference`` from goals and conceded in records made before it
+    existed."""
+    if key == "goal_difference" and key not in record:
+        return float(record["goals"]) - float(record.get("conceded", 0))
+    return float(record[key])
+
+
 def _finished(record: Mapping[str, Any]) -> int:
     """Passes of an episode with a known outcome (attempted minus still rolling at truncation)."""
     return int(record["pass_attempts"]) - int(record.get("pass_unfinished", 0))
@@ -173,7 +181,7 @@ def aggregate(records: Sequence[Mapping[str, Any]], confidence: float = 0.95) ->
     """Metrics of :data:`METRICS` over per-episode ``records`` (see the module docstring)."""
     out: dict[str, stats.Summary] = {}
     for name, key in _PER_EPISODE.items():
-        out[name] = stats.t_interval([float(r[key]) for r in records], confidence)
+        out[name] = stats.t_interval([_value(r, key) for r in records], confidence)
     attempts = sum(_finished(r) for r in records)
     completions = sum(int(r["pass_completions"]) for r in records)
     out["pass_success_rate"] = stats.wilson_interval(
@@ -227,8 +235,8 @@ def compare(
         else:
             key = _PER_EPISODE[metric]
             cmp = stats.paired_difference(
-                [float(r[key]) for r in rec_a],
-                [float(r[key]) for r in rec_b],
+                [_value(r, key) for r in rec_a],
+                [_value(r, key) for r in rec_b],
                 metric=metric,
                 a=name_a,
                 b=name_b,
