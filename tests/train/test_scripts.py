@@ -88,7 +88,7 @@ def test_evaluate_and_report(trained: Path, tmp_path: Path) -> None:
     assert len(result["episodes"]) == 2 and [e["seed"] for e in result["episodes"]] == [5, 6]
     assert set(result["agents"]) == {"learned", "heuristic", "random"}
     assert result["args"]["episodes"] == 2
-    assert len(result["comparisons"]) == 3 * 8
+    assert len(result["comparisons"]) == 3 * 10  # 3 pairs x 10 metrics
     rep = tmp_path / "report"
     proc = _run("train.report", "--results", str(out), "--runs", str(trained), "--out", str(rep))
     assert "report.md" in proc.stdout
