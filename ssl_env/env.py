@@ -201,7 +201,7 @@ from heuristics.zones import ZoneGrid
 from ssl_env import assignment as assign
 from ssl_env import behaviours as bh
 from ssl_env.accounting import FRAME_DT, EpisodeLedger, Reaction, ball_left
-from ssl_env.actions import INTERCEPTION_COLUMN, Intent, decode_actions
+from ssl_env.actions import Intent, decode_actions
 from ssl_env.behaviours import BehaviourConfig, Task, TaskKind
 from ssl_env.decision import (
     REGION_CANDIDATE_MARGIN,
@@ -770,34 +770,13 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
         return frames
 
     def snapshot(self) -> dict[str, Any]:
-        """What the renderer draws: positions, orientations, ball height, candidates, the pass."""
+        """What the renderer draws (:func:`ssl_env.render.snapshot_of`)."""
+        from ssl_env.render import snapshot_of
+
         sim, _ = self._require()
-        d = self._decision
-        ep = self._episode()
-        candidates = np.zeros((0, 2))
-        cand_scores = np.zeros(0)
-        selected_target = None
-        if d is not None and len(d.output.batch):
-            out = d.output
-            candidates = out.batch.target
-            cand_scores = np.asarray(out.score_array)[:, INTERCEPTION_COLUMN]
-            if out.selected is not None:
-                selected_target = out.batch.target[out.selected]
-        ongoing = ep.ledger.ongoing
-        return {
-            "ball": sim.ball_pos3.copy(),
-            "blue_pos": sim.robot_pos("blue"),
-            "blue_orientation": sim.robot_orientation("blue"),
-            "yellow_pos": sim.robot_pos("yellow"),
-            "yellow_orientation": sim.robot_orientation("yellow"),
-            "carrier": None if d is None else d.carrier,
-            "candidates": candidates,
-            "candidate_scores": cand_scores,
-            "selected_target": selected_target,
-            "ongoing_pass": None if ongoing is None else ongoing.target,
-            "time": self._sim_time - ep.start_time if d is not None else 0.0,
-            "scenario": self.config.name,
-        }
+        d, ep = self._decision, self._episode()
+        elapsed = self._sim_time - ep.start_time if d is not None else 0.0
+        return snapshot_of(sim, d, ep.ledger.ongoing, elapsed, self.config.name)
 
     def close(self) -> None:
         """Close the render window, if any."""

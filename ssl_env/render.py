@@ -15,12 +15,17 @@ from __future__ import annotations
 import os
 from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from heuristics.geometry import BALL_RADIUS, CENTER_TO_DRIBBLER, ROBOT_RADIUS, Field
+
+if TYPE_CHECKING:
+    from ssl_env.decision import Decision
+    from ssl_env.episode import OngoingPass
+    from ssl_env.physics import Simulation
 
 Frame = NDArray[np.uint8]
 
@@ -300,11 +305,49 @@ def record_log(
     return _record_log(env, policy, path, **options)
 
 
+def snapshot_of(
+    sim: Simulation,
+    decision: Decision | None,
+    ongoing: OngoingPass | None,
+    elapsed: float,
+    scenario: str,
+) -> dict[str, Any]:
+    """What the renderer draws: positions, orientations, ball height (3,) [m], the pipeline's
+    candidate targets (c, 2) [m] with their INTERCEPTION scores (c,), the selected target, the
+    ongoing pass's target, the episode time ``elapsed`` [s] and the scenario name."""
+    from ssl_env.actions import INTERCEPTION_COLUMN
+
+    candidates = np.zeros((0, 2))
+    cand_scores = np.zeros(0)
+    selected_target = None
+    if decision is not None and len(decision.output.batch):
+        out = decision.output
+        candidates = out.batch.target
+        cand_scores = np.asarray(out.score_array)[:, INTERCEPTION_COLUMN]
+        if out.selected is not None:
+            selected_target = out.batch.target[out.selected]
+    return {
+        "ball": sim.ball_pos3.copy(),
+        "blue_pos": sim.robot_pos("blue"),
+        "blue_orientation": sim.robot_orientation("blue"),
+        "yellow_pos": sim.robot_pos("yellow"),
+        "yellow_orientation": sim.robot_orientation("yellow"),
+        "carrier": None if decision is None else decision.carrier,
+        "candidates": candidates,
+        "candidate_scores": cand_scores,
+        "selected_target": selected_target,
+        "ongoing_pass": None if ongoing is None else ongoing.target,
+        "time": elapsed,
+        "scenario": scenario,
+    }
+
+
 __all__ = [
     "FRAME_WIDTH",
     "Renderer",
     "record_episode",
     "record_log",
     "score_colour",
+    "snapshot_of",
     "write_video",
 ]
