@@ -14,7 +14,14 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
-from heuristics._core.bang_bang import adapt_speed, bisect_one, nan_max, parts_1d
+from heuristics._core.bang_bang import (
+    PATH_AXIS,
+    adapt_speed,
+    axis_position,
+    bisect_one,
+    nan_max,
+    parts_1d,
+)
 from heuristics._jit import njit
 
 FloatArray = NDArray[np.float64]
@@ -103,28 +110,34 @@ def sync_paths(
 
 
 @njit
-def positions(parts: FloatArray, ends: FloatArray, t: FloatArray) -> FloatArray:
-    """(2, k, m) x and y [m] of :func:`sync_paths`' trajectories at ``t`` (k, m) [s]
-    (``bang_bang._evaluate`` order 0; ``t`` clamped at 0, at rest after the last part)."""
+def flat_paths(parts: FloatArray, ends: FloatArray) -> FloatArray:
+    """(k, 2·PATH_AXIS) rows of :func:`sync_paths`' ``parts`` (4, 2, k, 3) and ``ends``
+    (2, 2, k): per axis the part end times, accelerations, start velocities, start positions
+    and the final position (the layout :func:`heuristics._core.bang_bang.axis_position`
+    reads)."""
+    k = parts.shape[2]
+    rows = np.empty((k, 2 * PATH_AXIS))
+    for j in range(k):
+        for ax in range(2):
+            o = ax * PATH_AXIS
+            for c in range(4):
+                for q in range(3):
+                    rows[j, o + 3 * c + q] = parts[c, ax, j, q]
+            rows[j, o + 12] = ends[0, ax, j]
+    return rows
+
+
+@njit
+def positions(rows: FloatArray, t: FloatArray) -> FloatArray:
+    """(2, k, m) x and y [m] of the trajectories ``rows`` (k, 2·PATH_AXIS) (see
+    :func:`flat_paths`) at ``t`` (k, m) [s] (``bang_bang._evaluate`` order 0; ``t`` clamped at
+    0, at rest after the last part)."""
     k, m = t.shape
     result = np.empty((2, k, m))
     for ax in range(2):
         for j in range(k):
-            te0, te1, te2 = parts[0, ax, j, 0], parts[0, ax, j, 1], parts[0, ax, j, 2]
             for x in range(m):
-                tau = max(t[j, x], 0.0)
-                if tau < te0:
-                    q, start = 0, 0.0
-                elif tau < te1:
-                    q, start = 1, te0
-                elif tau < te2:
-                    q, start = 2, te1
-                else:
-                    result[ax, j, x] = ends[0, ax, j]
-                    continue
-                dt = tau - start
-                acc = parts[1, ax, j, q]
-                result[ax, j, x] = parts[3, ax, j, q] + (parts[2, ax, j, q] + 0.5 * acc * dt) * dt
+                result[ax, j, x] = axis_position(rows[j], ax * PATH_AXIS, t[j, x])
     return result
 
 

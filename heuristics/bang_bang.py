@@ -611,7 +611,13 @@ class SyncPaths(NamedTuple):
         """(2, k, m) x and y [m] at ``t`` (k, m) [s] (the batch's ``position(t)`` moved to the
         front axis; up to the sign of zero, which the batch's ``+ origin`` turns positive)."""
         t = np.array(t, dtype=np.float64)
-        return _kernels.positions(self.packed, self.ends, t)
+        return _kernels.positions(self.rows(), t)
+
+    def rows(self) -> FloatArray:
+        """(k, 26) the trajectories as flat rows, x axis then y axis (part end times,
+        accelerations, start velocities, start positions, final position; the layout of
+        :func:`heuristics._core.bang_bang.axis_position`)."""
+        return _kernels.flat_paths(self.packed, self.ends)
 
 
 def _sync_paths_trusted(

@@ -135,6 +135,23 @@ def _scalars(value: ArrayLike | None, n: int, name: str) -> FloatArray:
     return arr
 
 
+def _targets(value: ArrayLike, n: int) -> FloatArray:
+    """Checked commanded targets (n, 2): finite rows or all-NaN rows (unknown)."""
+    arr = np.array(value, dtype=np.float64)
+    if arr.ndim == 1 and arr.shape[0] == 0:
+        arr = arr.reshape(0, 2)
+    if arr.shape != (n, 2):
+        raise ValueError(f"our_targets must have shape ({n}, 2), got {arr.shape}")
+    known = np.isfinite(arr)
+    if not np.all(known[:, 0] == known[:, 1]) or np.any(np.isinf(arr)):
+        raise ValueError(
+            "our_targets rows must be finite (x, y) targets [m] or both NaN (unknown), "
+            f"got {arr[known[:, 0] != known[:, 1]] if arr.size else arr}"
+        )
+    arr.setflags(write=False)
+    return arr
+
+
 @dataclass(frozen=True, eq=False)
 class WorldState:
     """One frozen snapshot of the game, in the frame of the team to move (attacking +x).
@@ -154,6 +171,11 @@ class WorldState:
             closest to the ball (see :attr:`shooter`).
         their_markers: (m,) bool, opponents known to man-mark (spec §9.3); default all False.
         ball_spin: (2,) ball spin [rad/s] or ``None`` (kicked without spin).
+        our_targets: (n, 2) the position [m] each own robot is currently commanded to drive
+            to, where known (the env knows its skill commands); a NaN row or ``None`` (all
+            unknown) keeps the constant-velocity model for that robot. Known targets make
+            the interception and goal-kick raters follow the robot's bang-bang trajectory
+            (issue 13 §1, docs/decisions.md).
     """
 
     field: Field
@@ -178,6 +200,7 @@ class WorldState:
     ball_handler: int | None = None
     their_markers: NDArray[np.bool_] | None = None
     ball_spin: FloatArray | None = None
+    our_targets: FloatArray | None = None
 
     def __post_init__(self) -> None:
         if not isinstance(self.field, Field):
@@ -247,6 +270,8 @@ class WorldState:
             if spin.shape != (2,) or not np.all(np.isfinite(spin)):
                 raise ValueError(f"ball_spin must be a finite (2,) vector, got {spin}")
             set_(self, "ball_spin", spin)
+        if self.our_targets is not None:
+            set_(self, "our_targets", _targets(self.our_targets, n))
         for key, pos in (("ball_pos", self.ball_pos[None]), ("our_pos", our), ("their_pos", their)):
             if pos.size and not np.all(self.field.is_inside_walls(pos.reshape(-1, 2), margin=0.05)):
                 raise ValueError(
@@ -328,6 +353,7 @@ class WorldState:
             ball_handler=None,
             their_markers=None,
             ball_spin=rot(self.ball_spin),
+            our_targets=None,
         )
 
     def replace(self, **changes: Any) -> WorldState:

@@ -228,7 +228,7 @@ from ssl_env.rewards import StepTally, reward_from_tally
 from ssl_env.rules import Referee, RulesConfig, Stage
 from ssl_env.scenarios import ScenarioConfig, make_config, sample_start
 from ssl_env.version import ENV_NAME
-from ssl_env.vision import blue_world, mirrored_world, with_ball_handler
+from ssl_env.vision import blue_world, mirrored_world, with_ball_handler, with_our_targets
 
 RENDER_MODES = ("human", "rgb_array")
 STAGES = ("decide", "behaviour", "opponents", "physics", "tracking", "pipeline", "observation")
@@ -659,6 +659,8 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
         world = self._observed_world()
         if handler is not None and handler != world.ball_handler:
             world = with_ball_handler(world, handler)
+        # our robots' commanded targets: the raters follow their bang-bang paths (issue 13 §1)
+        world = with_our_targets(world, [sim.command("blue", i).target_pos for i in range(cfg.n_blue)])
         stats = self.pass_statistics if cfg.dynamic_scoring else None
         output = self._pipeline.run(world, previous=ep.previous, rng=self._rng, stats=stats)
         ep.previous = output

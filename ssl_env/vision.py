@@ -35,6 +35,7 @@ _WORLD_ARRAYS = (
     "their_angular_vel",
     "their_markers",
     "ball_spin",
+    "our_targets",
 )
 """The ``WorldState`` fields that hold arrays (or ``None``); frozen read-only."""
 
@@ -225,6 +226,7 @@ def blue_world(
                 np.zeros(n_yellow, dtype=bool) if their_markers is None else their_markers
             ),
             "ball_spin": spin / cfg.ball.radius,
+            "our_targets": None,
         }
     )
 
@@ -264,8 +266,15 @@ def mirrored_world(
             "ball_handler": ball_handler,
             "their_markers": np.zeros(world.n_ours, dtype=bool),
             "ball_spin": None if world.ball_spin is None else -world.ball_spin,
+            "our_targets": None,
         }
     )
+
+
+def with_our_targets(world: WorldState, targets: FloatArray) -> WorldState:
+    """``world.replace(our_targets=targets)`` without re-validation: ``targets`` (n, 2) the
+    positions [m] our robots are commanded to drive to (finite; the env's skill commands)."""
+    return trusted_world({**world.__dict__, "our_targets": np.array(targets, dtype=np.float64)})
 
 
 def with_ball_handler(world: WorldState, handler: int) -> WorldState:
@@ -283,4 +292,5 @@ __all__ = [
     "observed_world",
     "trusted_world",
     "with_ball_handler",
+    "with_our_targets",
 ]

@@ -164,3 +164,31 @@ def frame_speed(dist: float, a: float, dt: float) -> float:
     dist`` (the per-frame control law of the simulation; also for angles)."""
     half = 0.5 * dt * a
     return math.sqrt(half * half + 2.0 * a * dist) - half
+
+
+PATH_AXIS = 13
+"""Columns of one axis of a flat trajectory row: part end times (3) [s], accelerations (3)
+[m/s²], start velocities (3) [m/s], start positions (3) [m], final position [m]."""
+PATH_COLS = 1 + 2 * PATH_AXIS
+"""Columns of a robot path row: a flag (1.0 = known trajectory, 0.0 = unknown), then the x and
+the y axis (:data:`PATH_AXIS` each, from column 1 and ``1 + PATH_AXIS``)."""
+
+
+@njit
+def axis_position(p: FloatArray, o: int, t: float) -> float:
+    """Position [m] at ``t`` [s] of the 1-D trajectory stored flat in ``p[o : o + PATH_AXIS]``
+    (``t`` clamped at 0; at rest on its final position after the last part)."""
+    tau = max(t, 0.0)
+    if tau < p[o]:
+        q, start = 0, 0.0
+    elif tau < p[o + 1]:
+        q, start = 1, p[o]
+    elif tau < p[o + 2]:
+        q, start = 2, p[o + 1]
+    else:
+        end: float = p[o + 12]
+        return end
+    dt = tau - start
+    acc = p[o + 3 + q]
+    result: float = p[o + 9 + q] + (p[o + 6 + q] + 0.5 * acc * dt) * dt
+    return result

@@ -16,6 +16,7 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
+from heuristics._core.bang_bang import PATH_AXIS, axis_position
 from heuristics._jit import njit
 
 FloatArray = NDArray[np.float64]
@@ -51,6 +52,7 @@ def obstacle_circles_kernel(
     react: FloatArray,
     is_opp: BoolArray,
     table: FloatArray,
+    paths: FloatArray,
     exclude: BoolArray,
     owner: IntArray,
     use_exclude: bool,
@@ -65,7 +67,9 @@ def obstacle_circles_kernel(
 
     ``origins`` (N, 2), ``ttk`` (N,) time to kick; bots: ``bot_pos``/``bot_vel`` (k, 2),
     ``react`` (k,) the reaction factor ``relative(|v|, 0, max_opponent_reaction_vel)`` (0
-    outside the field margin), ``is_opp`` (k,), ``table`` (k, 23) the fast-robot table rows;
+    outside the field margin), ``is_opp`` (k,), ``table`` (k, 23) the fast-robot table rows,
+    ``paths`` (k, PATH_COLS) own robots' known bang-bang trajectories (flag column 0: placed on
+    them at ``t_r`` instead of the constant-velocity prediction);
     ``exclude`` (n, k) per pass, row ``owner[i]`` for origin ``i`` (if ``use_exclude``).
     ``params``: time_for_bot_to_react, obstacle_radius, kick_speed, none_optimal_drive_factor,
     time_before_reaction_usage_factor, max_horizon, and the flat-kick constants of the ball at
@@ -90,8 +94,12 @@ def obstacle_circles_kernel(
         tk = ttk[i]
         for j in range(k):
             t_r = tk * react[j] + t_react
-            px = bot_pos[j, 0] + bot_vel[j, 0] * t_r
-            py = bot_pos[j, 1] + bot_vel[j, 1] * t_r
+            if not is_opp[j] and paths[j, 0] > 0.0:
+                px = axis_position(paths[j], 1, t_r)
+                py = axis_position(paths[j], 1 + PATH_AXIS, t_r)
+            else:
+                px = bot_pos[j, 0] + bot_vel[j, 0] * t_r
+                py = bot_pos[j, 1] + bot_vel[j, 1] * t_r
             if use_exclude:
                 active[i, j] = not exclude[owner[i], j]
             else:

@@ -29,6 +29,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from heuristics._core import flat
+from heuristics._core.bang_bang import PATH_AXIS, PATH_COLS, axis_position
 from heuristics._core.numeric import max0 as _max0
 from heuristics._jit import njit
 
@@ -66,7 +67,10 @@ N_BOT_COLS = 23
 # per-job columns: robot minus source, pass direction, horizon shift / reaction offsets, the
 # ball segment (start time, distance, speed, acc/2)
 WX, WY, UX, UY, SHIFT, RFA, RSA, TK, SK, VK, HK = range(N_BOT_COLS, N_BOT_COLS + 11)
-N_PARAMS = N_BOT_COLS + 11
+# then an own robot's known trajectory (issue 13 §1): a flag (1.0 = follow the path) and the
+# path row (heuristics._core.bang_bang.PATH_COLS layout: flag, x axis, y axis)
+PATH = N_BOT_COLS + 11
+N_PARAMS = PATH + PATH_COLS
 
 # entries of the ``conf`` vector handed to :func:`rate`
 (
@@ -94,8 +98,17 @@ def evaluate(
     """(score, penetration, dx, dy, r_slow, span) of one job with parameters ``p``
     (N_PARAMS,) at ball time ``t`` [s]; ``radius`` = robot + ball + clearance [m], ``al`` /
     ``slow_vel`` / ``brk`` the slow robot's limits. The final braking phase of the fast robot
-    is added where a horizon reaches it (exactly neutral elsewhere)."""
+    is added where a horizon reaches it (exactly neutral elsewhere). A job with a known path
+    (own robot, ``p[PATH] > 0``) puts the robot on its bang-bang trajectory; its score is
+    binary (the own-robot rule, both circles the bare robot)."""
     th = t + p[SHIFT]
+    if p[PATH] > 0.0:
+        tau = t - p[TK]
+        s_ball = (p[HK] * tau + p[VK]) * tau + p[SK]
+        dx = (axis_position(p, PATH + 1, th) - p[PX]) + p[WX] - p[UX] * s_ball
+        dy = (axis_position(p, PATH + 1 + PATH_AXIS, th) - p[PY]) + p[WY] - p[UY] * s_ball
+        dist = math.sqrt(dx * dx + dy * dy)
+        return (1.0 if dist > radius else 0.0), dist - radius, dx, dy, 0.0, 0.0
     # fast robot (interception._fast)
     tm = _max0(th - p[RFA])
     d_fast = (th - tm) * p[SPEED]
@@ -226,6 +239,15 @@ def _fast_radius(row: FloatArray, t_h: float) -> float:
 
 
 @njit
+def _reach(path: FloatArray, o: int, t: float) -> float:
+    """Upper bound [m] of how far the axis ``path[o : o + PATH_AXIS]`` moves from its start
+    in ``t`` [s]: its start speed times ``t`` plus its largest acceleration times ``t²/2``."""
+    a = max(abs(path[o + 3]), abs(path[o + 4]), abs(path[o + 5]))
+    result: float = (abs(path[o + 6]) + 0.5 * a * t) * t
+    return result
+
+
+@njit
 def _argmin(x: FloatArray, start: int, stop: int) -> int:
     """``start + np.argmin(x[start:stop])`` (the first minimum; a NaN counts as minimal)."""
     best = start
@@ -262,6 +284,7 @@ def rate(
     valid: BoolArray,
     cand: BoolArray,
     table: FloatArray,
+    paths: FloatArray,
     is_ours: BoolArray,
     is_marker: BoolArray,
     conf: FloatArray,
@@ -280,8 +303,8 @@ def rate(
     ball profiles ``t0``, ``s0``, ``v0``, ``acc`` (n, m) (segment start time [s], distance
     [m], speed [m/s], acceleration [m/s²]; unused segments start at inf), ``t_rest`` (n,),
     ``direction`` (n, 2); time ranges ``ranges`` (n, r, 2) [s] with ``valid`` (n, r);
-    candidate robots ``cand`` (n, k); robot table ``table`` (k, 23), ``is_ours``,
-    ``is_marker`` (k,). ``conf`` (N_CONF,) the scalar settings (C_* indices), ``grid`` the
+    candidate robots ``cand`` (n, k); robot table ``table`` (k, 23), own robots' known
+    trajectories ``paths`` (k, PATH_COLS) (flag column 0), ``is_ours``, ``is_marker`` (k,). ``conf`` (N_CONF,) the scalar settings (C_* indices), ``grid`` the
     grid fractions (g,), ``offsets`` (p,) / ``spread`` (p − 1,) the zoom brackets' fractions,
     ``combination`` a code (SMALLEST ...), ``skip`` whether the skip bound applies (SMALLEST,
     factor > 0, slow robot no faster than the fast one), ``prune_min_jobs`` the job count from
@@ -369,6 +392,8 @@ def rate(
             if not cand[i, b]:
                 continue
             row = table[b]
+            path = paths[b]
+            known = is_ours[b] and path[0] > 0.0
             marker = is_marker[b]
             shift = pp if marker else 0.0
             add = pp - shift
@@ -383,9 +408,14 @@ def rate(
                     ax, ay = sub_ball[i, c, 0], sub_ball[i, c, 1]
                     ex, ey = sub_ball[i, c, 2], sub_ball[i, c, 3]
                     th = hi + shift
-                    half = 0.5 * row[SPEED] * th
-                    mx = row[PX] + row[DX] * half
-                    my = row[PY] + row[DY] * half
+                    if known:
+                        # a known path stays within |v0| t + max|a| t² / 2 of its start per axis
+                        mx, my = row[PX], row[PY]
+                        half = math.hypot(_reach(path, 1, th), _reach(path, 1 + PATH_AXIS, th))
+                    else:
+                        half = 0.5 * row[SPEED] * th
+                        mx = row[PX] + row[DX] * half
+                        my = row[PY] + row[DY] * half
                     r_dyn = 0.0 if is_ours[b] else _fast_radius(row, th)
                     e2 = ex * ex + ey * ey
                     lam = ((mx - ax) * ex + (my - ay) * ey) / (e2 if e2 > 0 else 1.0)
@@ -423,6 +453,9 @@ def rate(
                 q[SK] = s0[i, seg]
                 q[VK] = v0[i, seg]
                 q[HK] = 0.5 * acc[i, seg]
+                q[PATH] = 1.0 if known else 0.0
+                if known:
+                    q[PATH + 1 :] = path[1:]
                 j_pass[n_jobs] = i
                 j_group[n_jobs] = b * n_rng + r
                 j_lo[n_jobs], j_hi[n_jobs] = lo, hi

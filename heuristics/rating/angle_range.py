@@ -384,6 +384,7 @@ def _obstacle_circles_xy(
         react,
         is_opp,
         np.ascontiguousarray(ctx.obstacle_table, dtype=np.float64),
+        np.ascontiguousarray(bots.paths, dtype=np.float64),
         excl,
         own,
         use,

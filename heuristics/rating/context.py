@@ -20,7 +20,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from heuristics._core.bang_bang import PATH_COLS
 from heuristics.ball import BallParams
+from heuristics.bang_bang import _sync_paths_trusted
 from heuristics.rating.angle_range import (
     AngleRangeConfig,
     FinisherConfig,
@@ -87,7 +89,10 @@ class ConsideredBots:
 
     Shapes ``(k,)`` / ``(k, 2)``: ``pos``, ``vel`` [m, m/s]; ``is_ours`` (team); ``index`` (row in
     ``our_pos`` or ``their_pos``); ``v_max``, ``acc_max`` [m/s, m/s²] movement limits;
-    ``is_their_keeper``; ``is_marker`` (opponent man-to-man marker, spec §9.3).
+    ``is_their_keeper``; ``is_marker`` (opponent man-to-man marker, spec §9.3); ``paths``
+    (k, PATH_COLS) the bang-bang trajectory of each own robot with a known commanded target
+    (``WorldState.our_targets``; flag column 0 = 1.0, layout of
+    :func:`heuristics._core.bang_bang.axis_position`), all zeros (unknown) otherwise.
     """
 
     pos: FloatArray
@@ -98,6 +103,7 @@ class ConsideredBots:
     acc_max: FloatArray
     is_their_keeper: BoolArray
     is_marker: BoolArray
+    paths: FloatArray
 
     def __len__(self) -> int:
         return int(self.pos.shape[0])
@@ -111,9 +117,11 @@ class ConsideredBots:
         theirs = np.arange(world.n_theirs)
         n_o, n_t = len(ours), len(theirs)
         assert world.their_markers is not None
+        pos = np.concatenate([world.our_pos[ours], world.their_pos]).reshape(-1, 2)
+        vel = np.concatenate([world.our_vel[ours], world.their_vel]).reshape(-1, 2)
         return cls(
-            pos=np.concatenate([world.our_pos[ours], world.their_pos]).reshape(-1, 2),
-            vel=np.concatenate([world.our_vel[ours], world.their_vel]).reshape(-1, 2),
+            pos=pos,
+            vel=vel,
             is_ours=np.concatenate([np.ones(n_o, bool), np.zeros(n_t, bool)]),
             index=np.concatenate([ours, theirs]).astype(np.int64),
             v_max=np.concatenate(
@@ -129,7 +137,28 @@ class ConsideredBots:
                 ]
             ),
             is_marker=np.concatenate([np.zeros(n_o, bool), world.their_markers.astype(bool)]),
+            paths=_own_paths(world, ours, pos[:n_o], vel[:n_o], n_o + n_t),
         )
+
+
+def _own_paths(
+    world: WorldState, ours: IntArray, pos: FloatArray, vel: FloatArray, k: int
+) -> FloatArray:
+    """(k, PATH_COLS) path rows of the considered bots (own robots ``ours`` first, at ``pos``,
+    ``vel`` (n_o, 2)): the synchronous bang-bang trajectory (spec §4.2, our limits) towards
+    each known commanded target, zeros elsewhere (unknown: constant velocity)."""
+    paths = np.zeros((k, PATH_COLS))
+    if world.our_targets is None or ours.size == 0:
+        return paths
+    target = world.our_targets[ours]
+    known = np.flatnonzero(np.isfinite(target[:, 0]))
+    if known.size == 0:
+        return paths
+    lim = world.our_limits
+    sync = _sync_paths_trusted(pos[known], target[known], vel[known], lim.v_max, lim.acc_max)
+    paths[known, 0] = 1.0
+    paths[known, 1:] = sync.rows()
+    return paths
 
 
 @lru_cache(maxsize=16)
@@ -205,7 +234,7 @@ class RatingContext:
         )
         # same robot constants, the interception rater's teams and reaction times
         intercept = obstacles.subset(
-            keep, bots.is_ours[keep], bots.is_marker[keep], config.interception
+            keep, bots.is_ours[keep], bots.is_marker[keep], config.interception, bots.paths
         )
         return cls(
             world=world,

@@ -94,6 +94,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import NDArray
 
+from heuristics._core.bang_bang import PATH_COLS
 from heuristics.ball import BallParams
 from heuristics.geometry import BALL_RADIUS, ROBOT_RADIUS, Field
 from heuristics.pass_types import PassBatch
@@ -272,12 +273,16 @@ class InterceptionBots:
     robots, which turns both circles into their constant-velocity prediction with the bare
     radius, i.e. the binary own-robot rule), and the fast/slow model constants.
     ``is_ours``, ``index`` (row in ``our_pos`` / ``their_pos``), ``is_marker``: (k,).
+    ``paths`` (k, PATH_COLS): the bang-bang trajectory of own robots with a known commanded
+    target (flag column 0 = 1.0; :class:`~heuristics.rating.context.ConsideredBots`), followed
+    instead of the constant-velocity prediction; all zeros = unknown.
     """
 
     table: FloatArray
     is_ours: BoolArray
     index: IntArray
     is_marker: BoolArray
+    paths: FloatArray
 
     def __len__(self) -> int:
         return int(self.table.shape[0])
@@ -330,12 +335,20 @@ class InterceptionBots:
             is_ours=ours,
             index=np.asarray(index, dtype=np.int64),
             is_marker=np.asarray(is_marker, dtype=bool) & ~ours,
+            paths=_no_paths(k),
         )
 
     def subset(
-        self, rows: IntArray, is_ours: BoolArray, is_marker: BoolArray, config: InterceptionConfig
+        self,
+        rows: IntArray,
+        is_ours: BoolArray,
+        is_marker: BoolArray,
+        config: InterceptionConfig,
+        paths: FloatArray | None = None,
     ) -> InterceptionBots:
-        """The robots ``rows`` with other team flags and reaction times (``config``'s).
+        """The robots ``rows`` with other team flags and reaction times (``config``'s), and
+        the own robots' known trajectories ``paths[rows]`` (``paths``: one row per robot of
+        this table; ``None``: none known).
 
         The bang-bang and stopping constants depend on the robot and the slow-robot limits
         only, so a context builds one table for the goal-kick obstacles and takes the
@@ -346,11 +359,18 @@ class InterceptionBots:
         t[:, _R_FAST] = np.where(ours, np.inf, config.fast_reaction_time)
         t[:, _R_SLOW] = np.where(ours, np.inf, config.slow_reaction_time)
         t.setflags(write=False)
+        if paths is None:
+            own_paths = _no_paths(t.shape[0])
+        else:
+            own_paths = paths[rows]
+            own_paths[~ours, 0] = 0.0  # (only own robots follow a known trajectory)
+            own_paths.setflags(write=False)
         return InterceptionBots(
             table=t,
             is_ours=ours,
             index=self.index[rows],
             is_marker=np.asarray(is_marker, dtype=bool) & ~ours,
+            paths=own_paths,
         )
 
     @cached_property
@@ -359,6 +379,13 @@ class InterceptionBots:
         if len(self) == 0:
             return np.inf
         return float(min(self.table[:, _T12F].min(), self.table[:, _T12B].min()))
+
+
+def _no_paths(k: int) -> FloatArray:
+    """(k, PATH_COLS) read-only zeros: no robot's trajectory known."""
+    paths = np.zeros((k, PATH_COLS))
+    paths.setflags(write=False)
+    return paths
 
 
 def _col(p: FloatArray, c: int) -> FloatArray:
@@ -725,6 +752,7 @@ def _scores_and_counts(batch: PassBatch, ctx: RatingContext) -> tuple[FloatArray
         valid,
         cand,
         bots.table,
+        bots.paths,
         np.array(bots.is_ours, dtype=np.bool_),
         np.array(bots.is_marker, dtype=np.bool_),
         _kernel_conf(cfg, factor, _accel_bound(ctx)),
@@ -795,6 +823,10 @@ def _pair_eval(
     params[:, _kernels.SK] = prof.s0[0, seg]
     params[:, _kernels.VK] = prof.v0[0, seg]
     params[:, _kernels.HK] = 0.5 * prof.a[0, seg]
+    # an own robot with a known path is evaluated on it (rate() does the same per job)
+    known = bool(ctx.intercept.is_ours[bot_index]) and ctx.intercept.paths[bot_index, 0] > 0
+    params[:, _kernels.PATH] = 1.0 if known else 0.0
+    params[:, _kernels.PATH + 1 :] = ctx.intercept.paths[bot_index, 1:]
     tc = np.array(np.minimum(t, prof.t_rest[0])[:, None])
     factor = max(0.0, cfg.scoring_factor + ctx.scoring_factor_offset)
     ev = _kernels.evaluate_many(params, tc, _kernel_conf(cfg, factor, _accel_bound(ctx)))

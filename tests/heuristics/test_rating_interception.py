@@ -493,6 +493,7 @@ def _random_jobs(rng: np.random.Generator, n_jobs: int) -> tuple[np.ndarray, Rat
     p[:, k.SK] = prof.s0[i, seg]
     p[:, k.VK] = prof.v0[i, seg]
     p[:, k.HK] = 0.5 * prof.a[i, seg]
+    p[:, k.PATH :] = 0.0  # no known own-robot paths
     return p, ctx
 
 
