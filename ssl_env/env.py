@@ -660,7 +660,9 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
         if handler is not None and handler != world.ball_handler:
             world = with_ball_handler(world, handler)
         # our robots' commanded targets: the raters follow their bang-bang paths (issue 13 §1)
-        world = with_our_targets(world, [sim.command("blue", i).target_pos for i in range(cfg.n_blue)])
+        world = with_our_targets(
+            world, [sim.command("blue", i).target_pos for i in range(cfg.n_blue)]
+        )
         stats = self.pass_statistics if cfg.dynamic_scoring else None
         output = self._pipeline.run(world, previous=ep.previous, rng=self._rng, stats=stats)
         ep.previous = output

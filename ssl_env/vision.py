@@ -15,7 +15,7 @@ import math
 from typing import Any, Protocol
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from heuristics.geometry import Field
 from heuristics.world import GameState, WorldState
@@ -271,7 +271,7 @@ def mirrored_world(
     )
 
 
-def with_our_targets(world: WorldState, targets: FloatArray) -> WorldState:
+def with_our_targets(world: WorldState, targets: ArrayLike) -> WorldState:
     """``world.replace(our_targets=targets)`` without re-validation: ``targets`` (n, 2) the
     positions [m] our robots are commanded to drive to (finite; the env's skill commands)."""
     return trusted_world({**world.__dict__, "our_targets": np.array(targets, dtype=np.float64)})

@@ -18,17 +18,27 @@ from numpy.typing import NDArray
 
 from heuristics._core.bang_bang import PATH_AXIS, axis_position
 from heuristics._jit import njit
+from heuristics.rating._interception_kernels import DX as _DX  # the moving-robot table's columns
+from heuristics.rating._interception_kernels import DY as _DY
+from heuristics.rating._interception_kernels import H1B as _H1B
+from heuristics.rating._interception_kernels import H1F as _H1F
+from heuristics.rating._interception_kernels import H3B as _H3B
+from heuristics.rating._interception_kernels import H3F as _H3F
+from heuristics.rating._interception_kernels import R_FAST as _R_FAST
+from heuristics.rating._interception_kernels import SPEED as _SPEED
+from heuristics.rating._interception_kernels import T1B as _T1B
+from heuristics.rating._interception_kernels import T1F as _T1F
+from heuristics.rating._interception_kernels import T3B as _T3B
+from heuristics.rating._interception_kernels import T3F as _T3F
+from heuristics.rating._interception_kernels import T12B as _T12B
+from heuristics.rating._interception_kernels import T12F as _T12F
+from heuristics.rating._interception_kernels import V0 as _V0
+from heuristics.rating._interception_kernels import VB as _VB
+from heuristics.rating._interception_kernels import VF as _VF
 
 FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
 IntArray = NDArray[np.int64]
-
-# Columns of the moving-robot table (see heuristics.rating.interception); repeated here as
-# plain ints so that the kernels compile them as constants.
-_SPEED, _R_FAST, _V0, _VF, _VB = 4, 5, 7, 8, 22
-_DX, _DY = 2, 3
-_T1F, _H1F, _T12F, _H3F, _T3F = 9, 10, 11, 12, 13
-_T1B, _H1B, _T12B, _H3B, _T3B = 14, 15, 16, 17, 18
 
 
 @njit

@@ -304,11 +304,12 @@ def rate(
     [m], speed [m/s], acceleration [m/s²]; unused segments start at inf), ``t_rest`` (n,),
     ``direction`` (n, 2); time ranges ``ranges`` (n, r, 2) [s] with ``valid`` (n, r);
     candidate robots ``cand`` (n, k); robot table ``table`` (k, 23), own robots' known
-    trajectories ``paths`` (k, PATH_COLS) (flag column 0), ``is_ours``, ``is_marker`` (k,). ``conf`` (N_CONF,) the scalar settings (C_* indices), ``grid`` the
-    grid fractions (g,), ``offsets`` (p,) / ``spread`` (p − 1,) the zoom brackets' fractions,
-    ``combination`` a code (SMALLEST ...), ``skip`` whether the skip bound applies (SMALLEST,
-    factor > 0, slow robot no faster than the fast one), ``prune_min_jobs`` the job count from
-    which on the pass upper bound prunes.
+    trajectories ``paths`` (k, PATH_COLS) (flag column 0), ``is_ours``, ``is_marker`` (k,).
+    ``conf`` (N_CONF,) the scalar settings (C_* indices), ``grid`` the grid fractions (g,),
+    ``offsets`` (p,) / ``spread`` (p − 1,) the zoom brackets' fractions, ``combination`` a code
+    (SMALLEST ...), ``skip`` whether the skip bound applies (SMALLEST, factor > 0, slow robot no
+    faster than the fast one), ``prune_min_jobs`` the job count from which on the pass upper
+    bound prunes.
     """
     n = src.shape[0]
     n_seg = t0.shape[1]

@@ -49,14 +49,12 @@ formulation they replaced).
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
 
-from heuristics.geometry import BALL_RADIUS, ROBOT_RADIUS, Field
+from heuristics.geometry import Field
 from heuristics.pass_types import PassBatch
 from heuristics.rating._angle_kernels import (
     finisher_samples_kernel,
@@ -64,10 +62,13 @@ from heuristics.rating._angle_kernels import (
     redirect_kernel,
     uncovered_kernel,
 )
-from heuristics.validation import check_numbers
-
-if TYPE_CHECKING:
-    from heuristics.rating.context import RatingContext
+from heuristics.rating.configs import (  # (re-exported: the rater's own parameters)
+    AngleRangeConfig as AngleRangeConfig,
+)
+from heuristics.rating.configs import FinisherConfig as FinisherConfig
+from heuristics.rating.configs import GoalKickConfig as GoalKickConfig
+from heuristics.rating.configs import RedirectConfig as RedirectConfig
+from heuristics.rating.context import RatingContext
 
 FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
@@ -92,122 +93,6 @@ def relative(value: FloatArray, start: float, end: float) -> FloatArray:
     lo, hi = min(start, end), max(start, end)
     result: FloatArray = (_clip(value, lo, hi) - start) / (end - start)
     return result
-
-
-def _check(obj: object, positive: tuple[str, ...], non_negative: tuple[str, ...]) -> None:
-    check_numbers(obj, "> 0", positive)
-    check_numbers(obj, ">= 0", non_negative)
-
-
-@dataclass(frozen=True)
-class AngleRangeConfig:
-    """AngleRangeRater and MovingObstacleGen parameters (spec §9.5), SI units."""
-
-    max_horizon: float = 2.0
-    time_for_bot_to_react: float = 0.12
-    probably_a_goal_angle: float = 0.3
-    max_opponent_reaction_vel: float = 1.5
-    time_before_reaction_usage_factor: float = 0.1
-    none_optimal_drive_factor: float = 1.0
-    kick_speed: float = 6.5
-    obstacle_reaction_time: float = 0.1
-    obstacle_radius: float = ROBOT_RADIUS + BALL_RADIUS
-    reaction_field_margin: float = 4 * ROBOT_RADIUS
-
-    def __post_init__(self) -> None:
-        _check(
-            self,
-            ("probably_a_goal_angle", "max_opponent_reaction_vel", "kick_speed"),
-            (
-                "max_horizon",
-                "time_for_bot_to_react",
-                "time_before_reaction_usage_factor",
-                "none_optimal_drive_factor",
-                "obstacle_reaction_time",
-                "obstacle_radius",
-                "reaction_field_margin",
-            ),
-        )
-
-
-@dataclass(frozen=True)
-class GoalKickConfig:
-    """GoalRater parameters (spec §9.5); see the module docstring for the quirk fix.
-
-    Attributes:
-        best_improvement: improvement for full marks (only with ``improvement_over_source``).
-        time_to_kick_factor: share of the pass duration the obstacles may react in.
-        exclude_shooter_and_receiver: the pass's own shooter and receiver are no obstacles
-            (Decision 2; ``False`` reproduces the release's quirk).
-        improvement_over_source: the release's formula ``min(relative(s_tgt − s_src, 0,
-            best_improvement), s_tgt)``; ``False`` (paper, Decision 5) rates ``s_tgt``.
-    """
-
-    best_improvement: float = 0.5
-    time_to_kick_factor: float = 0.5
-    exclude_shooter_and_receiver: bool = True
-    improvement_over_source: bool = False
-
-    def __post_init__(self) -> None:
-        _check(self, ("best_improvement",), ("time_to_kick_factor",))
-
-
-@dataclass(frozen=True)
-class RedirectConfig:
-    """ReflectorRater parameters (spec §9.6): angles [rad], improvement for full marks.
-
-    The redirect-angle factor is 1 below ``min_critical_angle`` and 0 above
-    ``max_critical_angle``. The defaults are the paper's 50° / 70° (Decision 6);
-    :meth:`release` gives the release's code values 0.9 rad (51.6°) / 1.2 rad (68.8°).
-    """
-
-    min_critical_angle: float = math.radians(50.0)
-    max_critical_angle: float = math.radians(70.0)
-    best_improvement: float = 0.5
-
-    def __post_init__(self) -> None:
-        _check(self, ("best_improvement", "max_critical_angle"), ("min_critical_angle",))
-        if self.min_critical_angle >= self.max_critical_angle:
-            raise ValueError(
-                "RedirectConfig.min_critical_angle must be below max_critical_angle, got "
-                f"{self.min_critical_angle} >= {self.max_critical_angle}"
-            )
-
-    @classmethod
-    def release(cls) -> RedirectConfig:
-        """The release's critical angles 0.9 / 1.2 rad."""
-        return cls(min_critical_angle=0.9, max_critical_angle=1.2)
-
-
-@dataclass(frozen=True)
-class FinisherConfig:
-    """FinisherRater parameters (spec §9.7) and the shape approximation [m]."""
-
-    best_improvement: float = 0.5
-    penalty_factor: float = 0.8
-    sampling_step: float = 0.2
-    max_dribbling_length: float = 0.87
-    corner_radius: float = 0.6
-    side_margin: float = 2 * ROBOT_RADIUS
-    side_band: float = 1.0
-    front_margin: float = 3 * ROBOT_RADIUS - BALL_RADIUS
-    front_band: float = 1.9
-    on_shape_tolerance: float = ROBOT_RADIUS
-
-    def __post_init__(self) -> None:
-        _check(
-            self,
-            ("best_improvement", "sampling_step", "corner_radius"),
-            (
-                "penalty_factor",
-                "max_dribbling_length",
-                "side_margin",
-                "side_band",
-                "front_margin",
-                "front_band",
-                "on_shape_tolerance",
-            ),
-        )
 
 
 # ---------------------------------------------------------------------------------------------

@@ -23,17 +23,18 @@ from numpy.typing import NDArray
 from heuristics._core.bang_bang import PATH_COLS
 from heuristics.ball import BallParams
 from heuristics.bang_bang import _sync_paths_trusted
-from heuristics.rating.angle_range import (
+from heuristics.rating.configs import (
     AngleRangeConfig,
     FinisherConfig,
     GoalKickConfig,
+    InterceptionConfig,
+    PassabilityConfig,
+    PressureConfig,
     RedirectConfig,
 )
 from heuristics.rating.dynamic import DynamicInterceptionConfig, PassStatsView, stats_adjustments
 from heuristics.rating.hysteresis import HysteresisConfig
-from heuristics.rating.interception import InterceptionBots, InterceptionConfig
-from heuristics.rating.passability import PassabilityConfig
-from heuristics.rating.pressure import PressureConfig
+from heuristics.rating.robots import InterceptionBots
 from heuristics.world import WorldState
 from heuristics.zones import ZoneGrid, ZoneGridConfig
 

@@ -86,33 +86,51 @@ them from numba's on-disk cache.
 
 from __future__ import annotations
 
-import enum
 from dataclasses import dataclass
-from functools import cached_property, lru_cache
-from typing import TYPE_CHECKING
+from functools import lru_cache
 
 import numpy as np
 from numpy.typing import NDArray
 
-from heuristics._core.bang_bang import PATH_COLS
 from heuristics.ball import BallParams
-from heuristics.geometry import BALL_RADIUS, ROBOT_RADIUS, Field
+from heuristics.geometry import Field
 from heuristics.pass_types import PassBatch
 from heuristics.rating import _interception_kernels as _kernels
 from heuristics.rating import _interception_prep_kernels as _prep
+from heuristics.rating._interception_kernels import H1B as _H1B
+from heuristics.rating._interception_kernels import H1F as _H1F
+from heuristics.rating._interception_kernels import H3B as _H3B
+from heuristics.rating._interception_kernels import H3F as _H3F
+from heuristics.rating._interception_kernels import N_BOT_COLS as _N_BOT_COLS
+from heuristics.rating._interception_kernels import PX as _PX  # the robot-table columns
+from heuristics.rating._interception_kernels import PY as _PY
+from heuristics.rating._interception_kernels import R_FAST as _R_FAST
+from heuristics.rating._interception_kernels import R_SLOW as _R_SLOW
+from heuristics.rating._interception_kernels import SPEED as _SPEED
+from heuristics.rating._interception_kernels import STOP as _STOP
+from heuristics.rating._interception_kernels import T1B as _T1B
+from heuristics.rating._interception_kernels import T1F as _T1F
+from heuristics.rating._interception_kernels import T3B as _T3B
+from heuristics.rating._interception_kernels import T3F as _T3F
+from heuristics.rating._interception_kernels import T12B as _T12B
+from heuristics.rating._interception_kernels import T12F as _T12F
+from heuristics.rating._interception_kernels import TACC2 as _TACC2
+from heuristics.rating._interception_kernels import TB as _TB
+from heuristics.rating._interception_kernels import V0 as _V0
+from heuristics.rating._interception_kernels import VB as _VB
+from heuristics.rating._interception_kernels import VF as _VF
+from heuristics.rating.configs import (  # (re-exported: the rater's own parameters)
+    InterceptionConfig as InterceptionConfig,
+)
+from heuristics.rating.configs import RateCombination as RateCombination
+from heuristics.rating.context import RatingContext
 from heuristics.rating.dynamic import apply_zone_bonus
-
-if TYPE_CHECKING:
-    from heuristics.rating.context import RatingContext
+from heuristics.rating.robots import InterceptionBots as InterceptionBots  # (re-exported)
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
 BoolArray = NDArray[np.bool_]
 
-LARGE_DISTANCE = 20.0
-"""Target distance [m] of the fast robot's bang-bang trajectories (spec §5.2)."""
-_ADAPT_VEL_MARGIN = 0.2
-"""adaptVel (spec §4.1): a speed up to this much above v_max is treated as v_max [m/s]."""
 _ROLLING_TOL = 1e-5
 """Kick speed [m/s] below which a flat ball counts as already rolling (spec: 0.01 mm/s)."""
 _PRUNE_MIN_JOBS = 400
@@ -120,272 +138,6 @@ _PRUNE_MIN_JOBS = 400
 jobs it cost the former numpy version more than it saved, and it keeps the results identical)."""
 _COUNT_BROADCAST_MAX = 8192
 """Up to this many (time, segment) pairs :func:`_count_reached` compares in one broadcast."""
-
-
-class RateCombination(enum.Enum):
-    """How the per-(robot, range) minima of one pass are combined (spec §9.3)."""
-
-    SMALLEST = "smallest"
-    RECIPROCAL_SUM = "reciprocal_sum"
-    COUNTER_PROBABILITY = "counter_probability"
-
-
-@dataclass(frozen=True)
-class InterceptionConfig:
-    """Spec §9.3 defaults (SI units) plus the minimiser's resolution.
-
-    Attributes:
-        slow_reaction_time / fast_reaction_time: reaction of the slow / fast robot [s].
-        scoring_factor: multiplies the score (the dynamic offset is added to it).
-        min_dist_to_robot: extra clearance [m]; radius = robot + ball + this = 0.1415 m.
-        chip_kick_penalty: subtracted from chip passes (paper §3.1).
-        max_dist_own_bots: own robots farther than this from the source are ignored [m].
-        slow_vel / slow_acc / slow_brk: limits of the slow robot [m/s, m/s², m/s²].
-        consider_preparation_time: use the pass's preparation time (else 0).
-        rate_combination: see :class:`RateCombination`.
-        robot_radius / ball_radius: [m].
-        receiver_margin: ranges must start this much ball travel before the target [m].
-        min_range_duration: shorter time ranges are dropped [s].
-        time_tolerance / relative_time_tolerance: time resolution of the minimum [s, -]; the
-            score minimum is taken over each range shrunk by ``tol(t) = time_tolerance +
-            relative_time_tolerance·t`` at both ends, as the release's Brent search (absolute
-            0.01 s, relative 1e-3) never evaluates that close to a range end. This reproduces
-            the release's values where the minimum lies at a range end (spec §9.3 table: e.g.
-            the minimum at t 0.981 of the range ending at 0.9999). Interception (the ball
-            entering the slow circle) is still detected over the whole range. 0 gives the
-            exact minimum.
-        grid_points: grid times per piece of a range (>= 3).
-        skip_by_bound: skip jobs whose bound shows they cannot lower the score (SMALLEST).
-        refine_steps / refine_points: refinement steps of the minimiser and the times each
-            step evaluates per bracket (a zoom grid; the first penetration step starts from the
-            closest approach of the linearised motion).
-        refine_margin: with SMALLEST, a job is refined only if its grid minimum is within this
-            of its pass's best grid minimum (or its penetration bound reaches 0).
-    """
-
-    slow_reaction_time: float = 0.08
-    fast_reaction_time: float = 0.0
-    scoring_factor: float = 1.0
-    min_dist_to_robot: float = 0.03
-    chip_kick_penalty: float = 0.1
-    max_dist_own_bots: float = 3.0
-    slow_vel: float = 1.0
-    slow_acc: float = 1.0
-    slow_brk: float = 2.5
-    consider_preparation_time: bool = True
-    rate_combination: RateCombination = RateCombination.SMALLEST
-    robot_radius: float = ROBOT_RADIUS
-    ball_radius: float = BALL_RADIUS
-    receiver_margin: float = ROBOT_RADIUS
-    min_range_duration: float = 0.01
-    time_tolerance: float = 0.01
-    relative_time_tolerance: float = 1e-3
-    grid_points: int = 7
-    skip_by_bound: bool = True
-    refine_steps: int = 2
-    refine_points: int = 8
-    refine_margin: float = 0.25
-
-    def __post_init__(self) -> None:
-        for key in (
-            "slow_reaction_time",
-            "fast_reaction_time",
-            "scoring_factor",
-            "min_dist_to_robot",
-            "chip_kick_penalty",
-            "max_dist_own_bots",
-            "robot_radius",
-            "ball_radius",
-            "receiver_margin",
-            "min_range_duration",
-            "time_tolerance",
-            "relative_time_tolerance",
-        ):
-            value = getattr(self, key)
-            if not np.isfinite(value) or value < 0:
-                raise ValueError(f"InterceptionConfig.{key} must be >= 0 and finite, got {value!r}")
-        for key in ("slow_vel", "slow_acc", "slow_brk"):
-            value = getattr(self, key)
-            if not np.isfinite(value) or value <= 0:
-                raise ValueError(f"InterceptionConfig.{key} must be > 0, got {value!r}")
-        if not isinstance(self.rate_combination, RateCombination):
-            raise ValueError(
-                "InterceptionConfig.rate_combination must be a RateCombination "
-                f"({', '.join(c.name for c in RateCombination)}), got {self.rate_combination!r}"
-            )
-        if (
-            self.grid_points < 3
-            or self.refine_steps < 0
-            or self.refine_points < 2
-            or not self.refine_margin >= 0
-        ):
-            raise ValueError(
-                "InterceptionConfig needs grid_points >= 3, refine_steps >= 0, "
-                "refine_points >= 2, refine_margin >= 0"
-            )
-
-    @property
-    def dist_to_robot(self) -> float:
-        """Radius of both moving robots: robot + ball + min distance (0.1415 m)."""
-        return self.robot_radius + self.ball_radius + self.min_dist_to_robot
-
-
-# ---------------------------------------------------------------------------------------------
-# Moving robots (spec §5), batched over robots and evaluated per job
-# ---------------------------------------------------------------------------------------------
-
-# Columns of the per-robot table. Fast robot: forward/backward bang-bang towards ±20 m as
-# "accelerate (or brake) to ±v_max, cruise" plus the final braking phase (only evaluated when a
-# horizon gets that long). Slow robot: the stopping model's per-robot constants.
-(
-    _PX,
-    _PY,
-    _DX,
-    _DY,
-    _SPEED,
-    _R_FAST,
-    _R_SLOW,
-    _V0,
-    _VF,
-    _T1F,
-    _H1F,
-    _T12F,
-    _H3F,
-    _T3F,
-    _T1B,
-    _H1B,
-    _T12B,
-    _H3B,
-    _T3B,
-    _TB,
-    _STOP,
-    _TACC2,
-    _VB,
-) = range(23)
-_N_BOT_COLS = 23
-
-
-@dataclass(frozen=True, eq=False)
-class InterceptionBots:
-    """The interception rater's robots (spec §9: considered bots minus their keeper).
-
-    ``table`` (k, 22): position, unit direction, speed, fast/slow reaction time (``inf`` for own
-    robots, which turns both circles into their constant-velocity prediction with the bare
-    radius, i.e. the binary own-robot rule), and the fast/slow model constants.
-    ``is_ours``, ``index`` (row in ``our_pos`` / ``their_pos``), ``is_marker``: (k,).
-    ``paths`` (k, PATH_COLS): the bang-bang trajectory of own robots with a known commanded
-    target (flag column 0 = 1.0; :class:`~heuristics.rating.context.ConsideredBots`), followed
-    instead of the constant-velocity prediction; all zeros = unknown.
-    """
-
-    table: FloatArray
-    is_ours: BoolArray
-    index: IntArray
-    is_marker: BoolArray
-    paths: FloatArray
-
-    def __len__(self) -> int:
-        return int(self.table.shape[0])
-
-    @classmethod
-    def build(
-        cls,
-        pos: FloatArray,
-        vel: FloatArray,
-        is_ours: BoolArray,
-        index: IntArray,
-        v_max: FloatArray,
-        acc_max: FloatArray,
-        is_marker: BoolArray,
-        config: InterceptionConfig,
-    ) -> InterceptionBots:
-        """Precompute the moving-robot tables of ``k`` robots (pos/vel (k, 2), rest (k,))."""
-        pos = np.asarray(pos, dtype=np.float64).reshape(-1, 2)
-        vel = np.asarray(vel, dtype=np.float64).reshape(-1, 2)
-        k = pos.shape[0]
-        v_max = np.asarray(v_max, dtype=np.float64)
-        if v_max.shape != (k,):  # (broadcast_to only when needed: it is slow at small k)
-            v_max = np.broadcast_to(v_max, (k,))
-        acc = np.asarray(acc_max, dtype=np.float64)
-        if acc.shape != (k,):
-            acc = np.broadcast_to(acc, (k,))
-        ours = np.asarray(is_ours, dtype=bool)
-        conf = np.array(
-            [
-                config.fast_reaction_time,
-                config.slow_reaction_time,
-                config.slow_vel,
-                config.slow_acc,
-                config.slow_brk,
-                LARGE_DISTANCE,
-                _ADAPT_VEL_MARGIN,
-            ]
-        )
-        t = _prep.bot_table(
-            np.array(pos),
-            np.array(vel),
-            np.array(v_max),
-            np.array(acc),
-            np.array(ours),
-            conf,
-        )
-        t.setflags(write=False)
-        return cls(
-            table=t,
-            is_ours=ours,
-            index=np.asarray(index, dtype=np.int64),
-            is_marker=np.asarray(is_marker, dtype=bool) & ~ours,
-            paths=_no_paths(k),
-        )
-
-    def subset(
-        self,
-        rows: IntArray,
-        is_ours: BoolArray,
-        is_marker: BoolArray,
-        config: InterceptionConfig,
-        paths: FloatArray | None = None,
-    ) -> InterceptionBots:
-        """The robots ``rows`` with other team flags and reaction times (``config``'s), and
-        the own robots' known trajectories ``paths[rows]`` (``paths``: one row per robot of
-        this table; ``None``: none known).
-
-        The bang-bang and stopping constants depend on the robot and the slow-robot limits
-        only, so a context builds one table for the goal-kick obstacles and takes the
-        interception robots from it (``config`` must have this table's slow-robot limits).
-        """
-        ours = np.asarray(is_ours, dtype=bool)
-        t = self.table[rows]
-        t[:, _R_FAST] = np.where(ours, np.inf, config.fast_reaction_time)
-        t[:, _R_SLOW] = np.where(ours, np.inf, config.slow_reaction_time)
-        t.setflags(write=False)
-        if paths is None:
-            own_paths = _no_paths(t.shape[0])
-        else:
-            own_paths = paths[rows]
-            own_paths[~ours, 0] = 0.0  # (only own robots follow a known trajectory)
-            own_paths.setflags(write=False)
-        return InterceptionBots(
-            table=t,
-            is_ours=ours,
-            index=self.index[rows],
-            is_marker=np.asarray(is_marker, dtype=bool) & ~ours,
-            paths=own_paths,
-        )
-
-    @cached_property
-    def min_cruise_end(self) -> float:
-        """Earliest time [s] at which a fast robot's final braking phase starts."""
-        if len(self) == 0:
-            return np.inf
-        return float(min(self.table[:, _T12F].min(), self.table[:, _T12B].min()))
-
-
-def _no_paths(k: int) -> FloatArray:
-    """(k, PATH_COLS) read-only zeros: no robot's trajectory known."""
-    paths = np.zeros((k, PATH_COLS))
-    paths.setflags(write=False)
-    return paths
 
 
 def _col(p: FloatArray, c: int) -> FloatArray:

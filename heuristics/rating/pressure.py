@@ -13,40 +13,16 @@ x window moves forward with the source, so a pass backwards from far up the fiel
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import TYPE_CHECKING
-
 import numpy as np
 from numpy.typing import NDArray
 
 from heuristics.pass_types import PassBatch
-from heuristics.validation import check_numbers
-
-if TYPE_CHECKING:
-    from heuristics.rating.context import RatingContext
+from heuristics.rating.configs import (  # (re-exported: the rater's own parameters)
+    PressureConfig as PressureConfig,
+)
+from heuristics.rating.context import RatingContext
 
 FloatArray = NDArray[np.float64]
-
-
-@dataclass(frozen=True)
-class PressureConfig:
-    """Shape of the pressure map (spec §9.2); fractions of the half length / width."""
-
-    max_x_fraction: float = 0.75
-    source_shift: float = 0.35
-    min_x_cap: float = 0.25
-    lane_width_divisor: float = 6.0
-    y_falloff_divisor: float = 2.5
-    y_rating_floor: float = 0.1
-    forward_bonus: float = 0.5
-
-    def __post_init__(self) -> None:
-        check_numbers(self)
-        if self.max_x_fraction <= 0 or self.lane_width_divisor <= 0 or self.y_falloff_divisor <= 0:
-            raise ValueError(
-                "PressureConfig: max_x_fraction, lane_width_divisor and y_falloff_divisor "
-                "must be positive"
-            )
 
 
 def pressure(

@@ -76,12 +76,12 @@ def test_uncovered_kernel_edge_cases() -> None:
 
 
 def test_kernel_table_columns_are_the_interception_tables() -> None:
-    # the obstacle kernel reads the fast-robot table of heuristics.rating.interception by
-    # column number; its copies of the column indices must be that module's
+    # the obstacle kernel reads the moving-robot table by column number: the columns are the
+    # ones the table is built with (one definition, in the interception kernels)
     from heuristics.rating import _angle_kernels as ak
-    from heuristics.rating import interception as ri
+    from heuristics.rating import _interception_kernels as ik
 
-    for name in ("_SPEED", "_R_FAST", "_V0", "_VF", "_VB", "_DX", "_DY", "_T1F", "_H1F", "_T12F"):
-        assert getattr(ak, name) == getattr(ri, name), name
-    for name in ("_H3F", "_T3F", "_T1B", "_H1B", "_T12B", "_H3B", "_T3B"):
-        assert getattr(ak, name) == getattr(ri, name), name
+    for name in ("SPEED", "R_FAST", "V0", "VF", "VB", "DX", "DY", "T1F", "H1F", "T12F"):
+        assert getattr(ak, "_" + name) == getattr(ik, name), name
+    for name in ("H3F", "T3F", "T1B", "H1B", "T12B", "H3B", "T3B"):
+        assert getattr(ak, "_" + name) == getattr(ik, name), name

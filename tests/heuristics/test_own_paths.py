@@ -98,7 +98,9 @@ def test_goal_kick_obstacle_sits_on_the_bang_bang_trajectory() -> None:
         speed = float(np.hypot(*world.our_vel[i]))
         for o in range(len(origins)):
             # the constant-velocity centre pos + vel·t_r gives the horizon t_r
-            t_r = 0.12 if speed < 1e-9 else float(np.hypot(*(c_cv[o, j] - world.our_pos[i]))) / speed
+            t_r = (
+                0.12 if speed < 1e-9 else float(np.hypot(*(c_cv[o, j] - world.our_pos[i]))) / speed
+            )
             np.testing.assert_allclose(c_bb[o, j], traj.position(t_r), atol=1e-9)
 
 

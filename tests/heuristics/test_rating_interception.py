@@ -149,6 +149,7 @@ def test_circles_agree_with_moving_robot(speed: float) -> None:
     b = spec_pass()
     # a pass along +x far from the robot: the score function exposes the circles via
     # penetration = |C − P| − r_slow − radius; compare the circle pair directly instead
+    from heuristics.rating import _interception_kernels as ik
     from heuristics.rating import interception as itc
 
     p = ctx.intercept.table[[-1]]
@@ -175,7 +176,7 @@ def test_circles_agree_with_moving_robot(speed: float) -> None:
     )
     for mine_c, mine_r, robot in ((cf, rf, fast), (cs, rs, slow)):
         centre, radius = robot.horizon(t[0])
-        d = p[0, itc._DX : itc._DY + 1]
+        d = p[0, ik.DX : ik.DY + 1]
         np.testing.assert_allclose(world.their_pos[1] + mine_c[0][:, None] * d, centre, atol=1e-9)
         np.testing.assert_allclose(mine_r[0] + cfg.dist_to_robot, radius, atol=1e-9)
     assert b.is_chip.sum() == 0
@@ -415,6 +416,7 @@ def test_fast_circles_agree_with_moving_robot_up_to_long_horizons(
 ) -> None:
     # covers the cruise phase, the final braking towards ±20 m and triangular profiles (no
     # cruise when v_max² / acc is large)
+    from heuristics.rating import _interception_kernels as ik
     from heuristics.rating import interception as itc
 
     cfg = InterceptionConfig()
@@ -434,7 +436,7 @@ def test_fast_circles_agree_with_moving_robot_up_to_long_horizons(
     c, r = itc._fast(p, t, itc._col(p, itc._R_FAST), True)
     robot = accelerating_robot(np.array([0.5, -0.5]), vel[0], v_max, acc, cfg.dist_to_robot, 0.0)
     centre, radius = robot.horizon(t[0])
-    d = p[0, itc._DX : itc._DY + 1]
+    d = p[0, ik.DX : ik.DY + 1]
     np.testing.assert_allclose(np.array([0.5, -0.5]) + c[0][:, None] * d, centre, atol=1e-6)
     np.testing.assert_allclose(r[0] + cfg.dist_to_robot, radius, atol=1e-6)
     np.testing.assert_allclose(itc._fast_radius(p, np.zeros(1, np.int64), t[0][:10]), r[0][:10])

@@ -9,10 +9,10 @@ import ssl_env
 
 def test_pipeline_world_carries_the_skill_commands() -> None:
     env = ssl_env.parallel_env("pass_3v2", max_episode_time=3.0)
-    obs, infos = env.reset(seed=3)
+    _, infos = env.reset(seed=3)
     for _ in range(3):
         actions = {a: infos[a]["heuristic_action"] for a in env.agents}
-        obs, _, term, trunc, infos = env.step(actions)
+        _, _, _, _, infos = env.step(actions)
         if not env.agents:
             break
     core = env.unwrapped if hasattr(env, "unwrapped") else env
