@@ -49,6 +49,7 @@ from numpy.typing import ArrayLike, NDArray
 from heuristics._selection_kernels import select_kernel
 from heuristics.pass_types import Pass, PassBatch
 from heuristics.rating import PassRating
+from heuristics.validation import check_numbers
 from heuristics.world import GameState
 
 FloatArray = NDArray[np.float64]
@@ -373,10 +374,7 @@ class SelectionConfig:
             raise ValueError(
                 f"SelectionConfig.grouping_factor must be in (0, 1], got {self.grouping_factor}"
             )
-        for key in ("hysteresis_distance", "kick_origin_match_distance"):
-            value = getattr(self, key)
-            if not math.isfinite(value) or value < 0:
-                raise ValueError(f"SelectionConfig.{key} must be finite and >= 0, got {value}")
+        check_numbers(self, ">= 0", ("hysteresis_distance", "kick_origin_match_distance"))
 
     @classmethod
     def paper(cls, **overrides: Any) -> SelectionConfig:

@@ -44,6 +44,7 @@ from numpy.typing import NDArray
 
 from heuristics.geometry import BALL_RADIUS, ROBOT_RADIUS
 from heuristics.passes import KickType
+from heuristics.validation import check_numbers
 from heuristics.world import GameState, WorldState
 from ssl_env import skills
 from ssl_env.physics import RobotCommand
@@ -94,22 +95,23 @@ class OpponentConfig:
     skills: SkillConfig = field(default_factory=SkillConfig)
 
     def __post_init__(self) -> None:
-        for key in (
-            "rolling_speed",
-            "passive_challenge_radius",
-            "marking_distance",
-            "zone_lane_radius",
-            "keeper_radius",
-            "press_distance",
-            "restart_distance",
-            "shot_speed",
-            "clear_speed",
-            "lane_passer_distance",
-            "lane_receiver_distance",
-        ):
-            value = getattr(self, key)
-            if not np.isfinite(value) or value < 0:
-                raise ValueError(f"OpponentConfig.{key} must be >= 0 and finite, got {value!r}")
+        check_numbers(
+            self,
+            ">= 0",
+            (
+                "rolling_speed",
+                "passive_challenge_radius",
+                "marking_distance",
+                "zone_lane_radius",
+                "keeper_radius",
+                "press_distance",
+                "restart_distance",
+                "shot_speed",
+                "clear_speed",
+                "lane_passer_distance",
+                "lane_receiver_distance",
+            ),
+        )
         if not self.zone_distances or min(self.zone_distances) <= 0:
             raise ValueError("OpponentConfig.zone_distances must be positive distances [m]")
         if not 0.0 < self.anticipation_cone <= math.pi:

@@ -28,6 +28,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from heuristics.geometry import ROBOT_RADIUS, Field
+from heuristics.validation import check_numbers
 from heuristics.world import GameState
 from ssl_env.physics import Event, Simulation, TeamName, check_team, other_team
 
@@ -86,14 +87,8 @@ class RulesConfig:
     robot_radius: float = ROBOT_RADIUS
 
     def __post_init__(self) -> None:
-        for key in ("max_ball_speed", "release_distance", "robot_radius"):
-            value = getattr(self, key)
-            if not np.isfinite(value) or value <= 0:
-                raise ValueError(f"RulesConfig.{key} must be positive and finite, got {value!r}")
-        for key in ("placement_margin", "area_tolerance", "restart_grace"):
-            value = getattr(self, key)
-            if not np.isfinite(value) or value < 0:
-                raise ValueError(f"RulesConfig.{key} must be >= 0 and finite, got {value!r}")
+        check_numbers(self, "> 0", ("max_ball_speed", "release_distance", "robot_radius"))
+        check_numbers(self, ">= 0", ("placement_margin", "area_tolerance", "restart_grace"))
 
 
 class Referee:

@@ -23,6 +23,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from heuristics.geometry import BALL_RADIUS, CENTER_TO_DRIBBLER, ROBOT_RADIUS, Field
+from heuristics.validation import check_numbers
 
 if TYPE_CHECKING:
     from ssl_env.physics import PhysicsConfig
@@ -158,12 +159,7 @@ class RewardWeights:
     time_elapsed: float = 0.0
 
     def __post_init__(self) -> None:
-        for key in self.__dataclass_fields__:
-            value = getattr(self, key)
-            if isinstance(value, bool) or not isinstance(value, (int, float)):
-                raise ValueError(f"RewardWeights.{key} must be a number, got {value!r}")
-            if value != value or abs(value) == float("inf"):
-                raise ValueError(f"RewardWeights.{key} must be finite, got {value!r}")
+        check_numbers(self)
 
     @classmethod
     def names(cls) -> tuple[str, ...]:

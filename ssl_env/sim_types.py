@@ -17,6 +17,7 @@ from numpy.typing import ArrayLike, NDArray
 from heuristics.ball import BallParams
 from heuristics.geometry import ROBOT_HEIGHT, ROBOT_RADIUS, Field
 from heuristics.passes import KickType
+from heuristics.validation import check_numbers
 from heuristics.world import RobotLimits
 
 FloatArray = NDArray[np.float64]
@@ -125,10 +126,7 @@ class PhysicsConfig:
             "kick_orientation_tolerance",
             "capture_speed",
         )
-        for key in positive:
-            value = getattr(self, key)
-            if not np.isfinite(value) or value <= 0:
-                raise ValueError(f"PhysicsConfig.{key} must be positive and finite, got {value!r}")
+        check_numbers(self, "> 0", positive)
         non_negative = (
             "kick_speed_noise",
             "kick_direction_noise",
@@ -137,10 +135,7 @@ class PhysicsConfig:
             "obs_vel_noise",
             "obs_orientation_noise",
         )
-        for key in non_negative:
-            value = getattr(self, key)
-            if not np.isfinite(value) or value < 0:
-                raise ValueError(f"PhysicsConfig.{key} must be >= 0 and finite, got {value!r}")
+        check_numbers(self, ">= 0", non_negative)
         for key in ("ball_robot_restitution", "ball_wall_restitution", "ball_goal_restitution"):
             value = getattr(self, key)
             if not 0.0 <= value <= 1.0:

@@ -35,6 +35,7 @@ from numpy.typing import ArrayLike, NDArray
 from heuristics.ball import BallParams
 from heuristics.geometry import BALL_RADIUS, ROBOT_RADIUS, Field
 from heuristics.passes import KickType
+from heuristics.validation import check_numbers
 from heuristics.world import WorldState
 from ssl_env import _skills_kernels as _k
 from ssl_env.physics import KickCommand, RobotCommand
@@ -78,10 +79,7 @@ class SkillConfig:
     receive_area_margin: float = 0.0
 
     def __post_init__(self) -> None:
-        for key in self.__dataclass_fields__:
-            value = getattr(self, key)
-            if not np.isfinite(value) or value < 0:
-                raise ValueError(f"SkillConfig.{key} must be >= 0 and finite, got {value!r}")
+        check_numbers(self, ">= 0")
         if self.intercept_dt <= 0 or self.ball_approach_speed <= 0:
             raise ValueError("SkillConfig.intercept_dt and ball_approach_speed must be positive")
 

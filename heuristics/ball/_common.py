@@ -3,12 +3,13 @@
 from __future__ import annotations
 
 import math
-import numbers
 from dataclasses import dataclass, fields
 from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+
+from heuristics.validation import check_numbers
 
 FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
@@ -61,14 +62,9 @@ class BallParams:
     gravity: float = 9.81
 
     def __post_init__(self) -> None:
+        check_numbers(self)
         for f in fields(self):
-            value = getattr(self, f.name)
-            if isinstance(value, bool) or not isinstance(value, numbers.Real):
-                raise ValueError(f"{f.name} must be a real number, got {value!r}")
-            value = float(value)
-            if not math.isfinite(value):
-                raise ValueError(f"{f.name} must be finite, got {value}")
-            object.__setattr__(self, f.name, value)
+            object.__setattr__(self, f.name, float(getattr(self, f.name)))
         checks: dict[str, tuple[bool, str]] = {
             "radius": (self.radius > 0, "> 0"),
             "acc_slide": (self.acc_slide < 0, "< 0 (a deceleration)"),

@@ -24,6 +24,7 @@ from typing import Protocol, runtime_checkable
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from heuristics.validation import check_numbers
 from heuristics.zones import N_ZONES
 
 FloatArray = NDArray[np.float64]
@@ -67,15 +68,11 @@ class DynamicInterceptionConfig:
     max_ratio_deviation: float = 0.5
 
     def __post_init__(self) -> None:
-        for key in (
-            "max_adjustment",
-            "adjustment_step",
-            "adjustment_factor",
-            "max_ratio_deviation",
-        ):
-            value = getattr(self, key)
-            if not np.isfinite(value) or value < 0:
-                raise ValueError(f"DynamicInterceptionConfig.{key} must be >= 0, got {value!r}")
+        check_numbers(
+            self,
+            ">= 0",
+            ("max_adjustment", "adjustment_step", "adjustment_factor", "max_ratio_deviation"),
+        )
         if not 0.0 <= self.target_ratio <= 1.0:
             raise ValueError(
                 f"DynamicInterceptionConfig.target_ratio must be in [0, 1], got {self.target_ratio}"

@@ -15,6 +15,7 @@ from numpy.typing import NDArray
 
 from heuristics.pass_types import Pass, PassBatch
 from heuristics.rating.ratings import PassRating
+from heuristics.validation import check_numbers
 
 FloatArray = NDArray[np.float64]
 
@@ -28,10 +29,7 @@ class HysteresisConfig:
     target_distance: float = 0.005
 
     def __post_init__(self) -> None:
-        for key in self.__dataclass_fields__:
-            value = getattr(self, key)
-            if not np.isfinite(value) or value < 0:
-                raise ValueError(f"HysteresisConfig.{key} must be >= 0 and finite, got {value!r}")
+        check_numbers(self, ">= 0")
 
 
 def hysteresis_factor(

@@ -394,9 +394,11 @@ def test_pipeline_input_is_the_validated_snapshot_with_the_ball_handler() -> Non
         reference = env._sim.world_state(
             "blue", env._referee.game_state("blue"), our_keeper=None, their_keeper=0
         )
-        # (their_markers: the scenario's opponent_markers flags, set by the env)
-        _assert_same_world(reference, world, skip=("ball_handler", "their_markers"))
+        # (their_markers: the scenario's opponent_markers flags, set by the env; our_targets:
+        # our skill commands, tests/ssl_env/test_own_targets.py)
+        _assert_same_world(reference, world, skip=("ball_handler", "their_markers", "our_targets"))
         assert world.their_markers.shape == (env.config.n_yellow,)
+        assert world.our_targets is not None and world.our_targets.shape == (env.config.n_blue, 2)
         carrier = env._decision.carrier
         if carrier is not None:
             assert world.ball_handler == carrier
