@@ -23,8 +23,7 @@ from heuristics._core.bang_bang import (
     parts_1d,
 )
 from heuristics._jit import njit
-
-FloatArray = NDArray[np.float64]
+from heuristics._types import FloatArray
 
 
 @njit

@@ -13,9 +13,8 @@ from numpy.typing import ArrayLike, NDArray
 
 from heuristics import _bang_bang_kernels as _kernels
 from heuristics._core.bang_bang import ADAPT_VEL_MARGIN
-
-FloatArray = NDArray[np.float64]
-IntArray = NDArray[np.int64]
+from heuristics._types import FloatArray, IntArray
+from heuristics.validation import finite_array
 
 SYNC_ACCURACY = 1e-3
 """|Tx - Ty| [s] at which the 2-D bisection on α stops (spec §4.2)."""
@@ -294,13 +293,7 @@ def _take_axis(parts: _Parts, i: int) -> _Parts:
 
 
 def _finite(value: ArrayLike, name: str) -> FloatArray:
-    try:
-        arr = np.asarray(value, dtype=np.float64)
-    except (TypeError, ValueError) as exc:
-        raise ValueError(f"{name} must be a real number or array, got {value!r}") from exc
-    if not np.all(np.isfinite(arr)):
-        raise ValueError(f"{name} must be finite (no NaN/inf), got {value!r}")
-    return arr
+    return finite_array(value, name)
 
 
 def _positive(value: ArrayLike, name: str) -> FloatArray:

@@ -22,10 +22,7 @@ from numpy.typing import NDArray
 from heuristics._core.chip import travel as chip_travel
 from heuristics._core.flat import travel as flat_travel
 from heuristics._jit import njit
-
-FloatArray = NDArray[np.float64]
-BoolArray = NDArray[np.bool_]
-IntArray = NDArray[np.int64]
+from heuristics._types import BoolArray, FloatArray, IntArray
 
 
 @njit

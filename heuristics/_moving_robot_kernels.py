@@ -11,12 +11,10 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numpy.typing import NDArray
 
 from heuristics._core import robots
 from heuristics._jit import njit
-
-FloatArray = NDArray[np.float64]
+from heuristics._types import FloatArray
 
 
 @njit

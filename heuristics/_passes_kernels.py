@@ -23,9 +23,7 @@ from heuristics._core.flat import min_travel as flat_min_travel
 from heuristics._core.flat import speed_for_distance as flat_speed_for_distance
 from heuristics._core.flat import travel as flat_travel
 from heuristics._jit import njit
-
-FloatArray = NDArray[np.float64]
-BoolArray = NDArray[np.bool_]
+from heuristics._types import BoolArray, FloatArray
 
 
 @njit

@@ -26,13 +26,11 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numpy.typing import NDArray
 
 from heuristics._core import flat
 from heuristics._core.numeric import pairwise_sum
 from heuristics._jit import njit
-
-FloatArray = NDArray[np.float64]
+from heuristics._types import FloatArray
 
 # Columns of the model table, one row per plan.
 COL_CHIP = 0

@@ -60,10 +60,7 @@ from heuristics._bang_bang_solver import (
     _times,
     _vec2,
 )
-
-FloatArray = NDArray[np.float64]
-IntArray = NDArray[np.int64]
-
+from heuristics._types import FloatArray, IntArray
 
 # ---------------------------------------------------------------------------------------------
 # 1-D

@@ -39,6 +39,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from heuristics._filter_kernels import cheap_codes_kernel, pen_area_soon_kernel, reachable_kernel
+from heuristics._types import BoolArray, FloatArray
 from heuristics.ball import BallParams, ChipBallTrajectory, FlatBallTrajectory
 from heuristics.bang_bang import _rotation_time_trusted, _sync_paths_trusted
 from heuristics.geometry import (
@@ -54,9 +55,7 @@ from heuristics.pass_types import CREATION_REJECTION_NAMES, KickOrigin, Pass, Pa
 from heuristics.validation import check_numbers
 from heuristics.world import GameState, WorldState
 
-FloatArray = NDArray[np.float64]
 BallTrajectory = FlatBallTrajectory | ChipBallTrajectory
-BoolArray = NDArray[np.bool_]
 CodeArray = NDArray[np.int8]
 
 POINT_CHECK_NAMES: tuple[str, ...] = (

@@ -42,6 +42,7 @@ from heuristics._generation_kernels import (
     first_interception_kernel,
     interception_spots_kernel,
 )
+from heuristics._types import FloatArray, IntArray
 from heuristics.ball import BallParams
 from heuristics.bang_bang import _times_2d
 from heuristics.filters import (
@@ -73,8 +74,6 @@ from heuristics.passes import create_passes_to_targets
 from heuristics.validation import check_numbers
 from heuristics.world import WorldState
 
-FloatArray = NDArray[np.float64]
-IntArray = NDArray[np.int64]
 CodeArray = NDArray[np.int8]
 
 TARGET_PREVIOUS_SELECTED = 0

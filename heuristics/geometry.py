@@ -12,8 +12,9 @@ from functools import cached_property
 from typing import Any
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
+from heuristics._types import BoolArray, FloatArray
 from heuristics.validation import check_numbers
 
 ROBOT_RADIUS = 0.09
@@ -24,9 +25,6 @@ ROBOT_HEIGHT = 0.15
 """Maximum robot height [m]."""
 CENTER_TO_DRIBBLER = 0.0715
 """Distance from robot centre to the flat front (dribbler) [m] (TIGERs v2020)."""
-
-FloatArray = NDArray[np.float64]
-BoolArray = NDArray[np.bool_]
 
 
 def as_points(points: ArrayLike, name: str = "points") -> FloatArray:

@@ -24,15 +24,12 @@ import math
 from collections.abc import Callable
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
 from heuristics import _passes_kernels as _kernels
+from heuristics._types import BoolArray, FloatArray
 from heuristics.ball import BallParams
 from heuristics.pass_types import _DEFAULT_CREATION, PassCreationConfig
-
-FloatArray = NDArray[np.float64]
-BoolArray = NDArray[np.bool_]
-
 
 _MAX_HOPS = 40
 

@@ -36,26 +36,20 @@ from dataclasses import Field, dataclass, field, fields, replace
 from typing import Any, Self
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
 from heuristics import _moving_robot_kernels as _kernels
 from heuristics._bang_bang_solver import _adapt_vel_1d, _evaluate, _generate_1d, _Parts
-
-FloatArray = NDArray[np.float64]
+from heuristics._types import FloatArray
+from heuristics.validation import finite_array
 
 LARGE_DISTANCE = 20.0
 """Target distance [m] of the accelerating robot's bang-bang trajectories (spec §5.2)."""
 
 
 def _finite(value: ArrayLike, name: str) -> FloatArray:
-    try:
-        # a copy: the robots are frozen even if the caller later changes its arrays
-        arr = np.array(value, dtype=np.float64)
-    except (TypeError, ValueError) as exc:
-        raise ValueError(f"{name} must be a real number or array, got {value!r}") from exc
-    if not np.all(np.isfinite(arr)):
-        raise ValueError(f"{name} must be finite (no NaN/inf), got {value!r}")
-    return arr
+    # a copy: the robots are frozen even if the caller later changes its arrays
+    return finite_array(value, name, copy=True)
 
 
 @dataclass(frozen=True, eq=False)

@@ -18,11 +18,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from heuristics._types import BoolArray, FloatArray, IntArray
 from heuristics.validation import check_numbers
-
-FloatArray = NDArray[np.float64]
-IntArray = NDArray[np.int64]
-BoolArray = NDArray[np.bool_]
 
 
 class KickType(enum.IntEnum):

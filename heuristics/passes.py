@@ -82,9 +82,7 @@ __all__ = [
     "straight_kick_speed",
 ]
 
-FloatArray = NDArray[np.float64]
-IntArray = NDArray[np.int64]
-BoolArray = NDArray[np.bool_]
+from heuristics._types import BoolArray, FloatArray, IntArray
 
 
 def redirect_angle(

@@ -46,6 +46,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from heuristics._types import FloatArray
 from heuristics.ball import BallParams
 from heuristics.filters import (
     FILTER_NAMES,
@@ -87,8 +88,6 @@ from heuristics.rating import (
 from heuristics.selection import SelectionConfig, select
 from heuristics.validation import check_numbers
 from heuristics.world import WorldState
-
-FloatArray = NDArray[np.float64]
 
 NO_KICK_ORIGIN = "NoKickOrigin"
 """Rejection reason: no kick origin (no own robot, or the ball cannot be kicked where it is)."""

@@ -27,8 +27,8 @@ import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 from matplotlib.patches import Circle, Rectangle
-from numpy.typing import NDArray
 
+from heuristics._types import FloatArray
 from heuristics.ball import BallParams, ChipBallTrajectory, FlatBallTrajectory
 from heuristics.bang_bang import BangBang2D
 from heuristics.generation import generation_circles, kick_origins
@@ -40,8 +40,6 @@ from heuristics.rating import RATERS, GoalKickConfig, PassRating, RatingConfig, 
 from heuristics.scenes import random_world
 from heuristics.selection import SelectionConfig, admissible_counts
 from heuristics.world import WorldState
-
-FloatArray = NDArray[np.float64]
 
 OUR_COLOR = "#f2c200"
 THEIR_COLOR = "#2b6cd4"

@@ -10,12 +10,10 @@ overlapping, moderate random velocities. Everything comes from the ``Generator``
 from __future__ import annotations
 
 import numpy as np
-from numpy.typing import NDArray
 
+from heuristics._types import FloatArray
 from heuristics.geometry import BALL_RADIUS, CENTER_TO_DRIBBLER, ROBOT_RADIUS, Field
 from heuristics.world import GameState, WorldState
-
-FloatArray = NDArray[np.float64]
 
 _ROLLING = 0.2
 """Ball speed [m/s] above which the ball counts as rolling (the handler waits on its path)."""

@@ -47,13 +47,11 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from heuristics._selection_kernels import select_kernel
+from heuristics._types import BoolArray, FloatArray
 from heuristics.pass_types import Pass, PassBatch
 from heuristics.rating import PassRating
 from heuristics.validation import check_numbers
 from heuristics.world import GameState
-
-FloatArray = NDArray[np.float64]
-BoolArray = NDArray[np.bool_]
 
 _I = PassRating.INTERCEPTION
 _R = PassRating.REDIRECT_GOAL_KICK

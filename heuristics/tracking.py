@@ -69,7 +69,6 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
 
 from heuristics._tracking_kernels import (
     COL_CHIP,
@@ -84,16 +83,13 @@ from heuristics._tracking_kernels import (
     PARAM_DIRECTION,
     position_fit_kernel,
 )
+from heuristics._types import BoolArray, FloatArray, IntArray
 from heuristics.ball import BallParams, ChipBallTrajectory, FlatBallTrajectory
 from heuristics.geometry import BALL_RADIUS, ROBOT_RADIUS, Field, relative
 from heuristics.pass_types import Pass, ReceiveMode
 from heuristics.validation import check_numbers
 from heuristics.world import WorldState
 from heuristics.zones import N_ZONES, NO_ZONE, ZoneGrid
-
-FloatArray = NDArray[np.float64]
-IntArray = NDArray[np.int64]
-BoolArray = NDArray[np.bool_]
 
 
 class PassOutcome(enum.Enum):

@@ -13,7 +13,10 @@ import numbers
 from collections.abc import Iterable
 from typing import Any, Literal
 
-__all__ = ["Rule", "check_numbers"]
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+__all__ = ["Rule", "check_numbers", "finite_array"]
 
 Rule = Literal["finite", ">= 0", "> 0", "int >= 0", "int > 0"]
 
@@ -70,3 +73,15 @@ def check_numbers(
             raise ValueError(
                 f"{type(config).__name__}.{name} must be {_WORDS[rule]}, got {value!r}"
             )
+
+
+def finite_array(value: ArrayLike, name: str, copy: bool = False) -> NDArray[np.float64]:
+    """``value`` as a float64 array, or ``ValueError`` naming ``name`` if it is not numeric or
+    holds NaN/inf. ``copy``: always a new array (else a view where numpy allows one)."""
+    try:
+        arr = np.array(value, dtype=np.float64) if copy else np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"{name} must be a real number or array, got {value!r}") from exc
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"{name} must be finite (no NaN/inf), got {value!r}")
+    return arr

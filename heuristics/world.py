@@ -14,10 +14,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from heuristics._types import FloatArray
 from heuristics.geometry import CENTER_TO_DRIBBLER, Field
 from heuristics.validation import check_numbers
-
-FloatArray = NDArray[np.float64]
 
 
 class GameState(enum.Enum):

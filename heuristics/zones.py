@@ -18,13 +18,11 @@ from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
+from heuristics._types import FloatArray, IntArray
 from heuristics.geometry import Field, Rect, as_points
 from heuristics.validation import check_numbers
-
-IntArray = NDArray[np.int64]
-FloatArray = NDArray[np.float64]
 
 NO_ZONE = -1
 """Value of :meth:`ZoneGrid.zone_of` for points in no zone."""

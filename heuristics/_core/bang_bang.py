@@ -11,12 +11,8 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-from numpy.typing import NDArray
-
 from heuristics._jit import njit
-
-FloatArray = NDArray[np.float64]
+from heuristics._types import FloatArray
 
 ADAPT_VEL_MARGIN = 0.2
 """adaptVel (spec §4.1/§4.2): initial speeds in (v_max, v_max + 0.2) count as v_max [m/s]."""

@@ -9,10 +9,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from heuristics._types import BoolArray, FloatArray
 from heuristics.validation import check_numbers
 
-FloatArray = NDArray[np.float64]
-BoolArray = NDArray[np.bool_]
 IntArray = NDArray[np.intp]
 
 DEFAULT_CHIP_ANGLE = math.pi / 4

@@ -9,11 +9,10 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from heuristics._types import BoolArray, FloatArray
 from heuristics.ball._common import (
     _DIST_TOL,
     BallParams,
-    BoolArray,
-    FloatArray,
     IntArray,
     TrajectorySegments,
     _arr,

@@ -8,12 +8,11 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
+from heuristics._types import BoolArray, FloatArray
 from heuristics.ball._common import (
     _DIST_TOL,
     _ROLLING_SLIP_TOL,
     BallParams,
-    BoolArray,
-    FloatArray,
     TrajectorySegments,
     _arr,
     _as_nonneg,

@@ -8,11 +8,10 @@ import numbers
 import numpy as np
 from numpy.typing import ArrayLike
 
+from heuristics._types import BoolArray, FloatArray
 from heuristics.ball._common import (
     DEFAULT_CHIP_ANGLE,
     BallParams,
-    BoolArray,
-    FloatArray,
     _arr,
     _as_nonneg,
     _as_times,

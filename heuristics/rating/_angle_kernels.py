@@ -14,10 +14,10 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numpy.typing import NDArray
 
 from heuristics._core.bang_bang import PATH_AXIS, axis_position
 from heuristics._jit import njit
+from heuristics._types import BoolArray, FloatArray, IntArray
 from heuristics.rating._interception_kernels import DX as _DX  # the moving-robot table's columns
 from heuristics.rating._interception_kernels import DY as _DY
 from heuristics.rating._interception_kernels import H1B as _H1B
@@ -35,10 +35,6 @@ from heuristics.rating._interception_kernels import T12F as _T12F
 from heuristics.rating._interception_kernels import V0 as _V0
 from heuristics.rating._interception_kernels import VB as _VB
 from heuristics.rating._interception_kernels import VF as _VF
-
-FloatArray = NDArray[np.float64]
-BoolArray = NDArray[np.bool_]
-IntArray = NDArray[np.int64]
 
 
 @njit

@@ -26,16 +26,12 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numpy.typing import NDArray
 
 from heuristics._core import flat
 from heuristics._core.bang_bang import PATH_AXIS, PATH_COLS, axis_position
 from heuristics._core.numeric import max0 as _max0
 from heuristics._jit import njit
-
-FloatArray = NDArray[np.float64]
-IntArray = NDArray[np.int64]
-BoolArray = NDArray[np.bool_]
+from heuristics._types import BoolArray, FloatArray, IntArray
 
 # robot-table columns (interception.py defines the same indices)
 (

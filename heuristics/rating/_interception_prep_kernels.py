@@ -10,18 +10,13 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numpy.typing import NDArray
 
 from heuristics._core import flat
 from heuristics._core.numeric import max0 as _max0
 from heuristics._core.numeric import pairwise_sum
 from heuristics._jit import njit
+from heuristics._types import BoolArray, FloatArray, IntArray
 from heuristics.rating import _interception_kernels as ik
-
-FloatArray = NDArray[np.float64]
-IntArray = NDArray[np.int64]
-BoolArray = NDArray[np.bool_]
-
 
 # ---------------------------------------------------------------------------------------------
 # Ball profiles, time ranges and candidate robots (the steps before the minimisation)

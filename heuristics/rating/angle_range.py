@@ -54,6 +54,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
+from heuristics._types import BoolArray, FloatArray
 from heuristics.geometry import Field
 from heuristics.pass_types import PassBatch
 from heuristics.rating._angle_kernels import (
@@ -69,9 +70,6 @@ from heuristics.rating.configs import FinisherConfig as FinisherConfig
 from heuristics.rating.configs import GoalKickConfig as GoalKickConfig
 from heuristics.rating.configs import RedirectConfig as RedirectConfig
 from heuristics.rating.context import RatingContext
-
-FloatArray = NDArray[np.float64]
-BoolArray = NDArray[np.bool_]
 
 
 def _norm(x: FloatArray, y: FloatArray) -> FloatArray:

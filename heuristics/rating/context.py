@@ -18,9 +18,9 @@ from functools import lru_cache
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
 
 from heuristics._core.bang_bang import PATH_COLS
+from heuristics._types import BoolArray, FloatArray, IntArray
 from heuristics.ball import BallParams
 from heuristics.bang_bang import _sync_paths_trusted
 from heuristics.rating.configs import (
@@ -37,10 +37,6 @@ from heuristics.rating.hysteresis import HysteresisConfig
 from heuristics.rating.robots import InterceptionBots
 from heuristics.world import WorldState
 from heuristics.zones import ZoneGrid, ZoneGridConfig
-
-FloatArray = NDArray[np.float64]
-IntArray = NDArray[np.int64]
-BoolArray = NDArray[np.bool_]
 
 BallModel = BallParams
 """The ball parameters the raters use (an alias, so ``rating`` needs no ball types of its own)."""

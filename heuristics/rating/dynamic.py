@@ -24,10 +24,9 @@ from typing import Protocol, runtime_checkable
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from heuristics._types import FloatArray
 from heuristics.validation import check_numbers
 from heuristics.zones import N_ZONES
-
-FloatArray = NDArray[np.float64]
 
 
 @runtime_checkable

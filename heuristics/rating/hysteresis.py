@@ -11,13 +11,11 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
-from numpy.typing import NDArray
 
+from heuristics._types import FloatArray
 from heuristics.pass_types import Pass, PassBatch
 from heuristics.rating.ratings import PassRating
 from heuristics.validation import check_numbers
-
-FloatArray = NDArray[np.float64]
 
 
 @dataclass(frozen=True)

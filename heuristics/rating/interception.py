@@ -90,8 +90,8 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
-from numpy.typing import NDArray
 
+from heuristics._types import BoolArray, FloatArray, IntArray
 from heuristics.ball import BallParams
 from heuristics.geometry import Field
 from heuristics.pass_types import PassBatch
@@ -126,10 +126,6 @@ from heuristics.rating.configs import RateCombination as RateCombination
 from heuristics.rating.context import RatingContext
 from heuristics.rating.dynamic import apply_zone_bonus
 from heuristics.rating.robots import InterceptionBots as InterceptionBots  # (re-exported)
-
-FloatArray = NDArray[np.float64]
-IntArray = NDArray[np.int64]
-BoolArray = NDArray[np.bool_]
 
 _ROLLING_TOL = 1e-5
 """Kick speed [m/s] below which a flat ball counts as already rolling (spec: 0.01 mm/s)."""

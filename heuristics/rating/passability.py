@@ -8,16 +8,14 @@ receiving speed mapped linearly from ``worst_receiving_speed`` (0) to ``best_rec
 from __future__ import annotations
 
 import numpy as np
-from numpy.typing import NDArray
 
+from heuristics._types import FloatArray
 from heuristics.geometry import relative
 from heuristics.pass_types import PassBatch
 from heuristics.rating.configs import (  # (re-exported: the rater's own parameters)
     PassabilityConfig as PassabilityConfig,
 )
 from heuristics.rating.context import RatingContext
-
-FloatArray = NDArray[np.float64]
 
 
 class PassabilityRater:

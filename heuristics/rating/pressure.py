@@ -14,15 +14,13 @@ x window moves forward with the source, so a pass backwards from far up the fiel
 from __future__ import annotations
 
 import numpy as np
-from numpy.typing import NDArray
 
+from heuristics._types import FloatArray
 from heuristics.pass_types import PassBatch
 from heuristics.rating.configs import (  # (re-exported: the rater's own parameters)
     PressureConfig as PressureConfig,
 )
 from heuristics.rating.context import RatingContext
-
-FloatArray = NDArray[np.float64]
 
 
 def pressure(

@@ -7,7 +7,6 @@ from types import MappingProxyType
 from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
-from numpy.typing import NDArray
 
 from heuristics.pass_types import PassBatch
 from heuristics.rating.angle_range import FinisherRater, GoalKickRater, RedirectGoalKickRater
@@ -19,7 +18,7 @@ from heuristics.rating.ratings import PassRating
 if TYPE_CHECKING:
     from heuristics.rating.context import RatingContext
 
-FloatArray = NDArray[np.float64]
+from heuristics._types import FloatArray
 
 
 class Rater(Protocol):

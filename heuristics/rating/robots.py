@@ -11,16 +11,12 @@ from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
-from numpy.typing import NDArray
 
 from heuristics._core.bang_bang import PATH_COLS
+from heuristics._types import BoolArray, FloatArray, IntArray
 from heuristics.rating import _interception_prep_kernels as _prep
 from heuristics.rating._interception_kernels import R_FAST, R_SLOW, T12B, T12F
 from heuristics.rating.configs import InterceptionConfig
-
-FloatArray = NDArray[np.float64]
-IntArray = NDArray[np.int64]
-BoolArray = NDArray[np.bool_]
 
 LARGE_DISTANCE = 20.0
 """Target distance [m] of the fast robot's bang-bang trajectories (spec §5.2)."""
