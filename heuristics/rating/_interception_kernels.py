@@ -28,7 +28,7 @@ import math
 import numpy as np
 
 from heuristics._core import flat
-from heuristics._core.bang_bang import PATH_AXIS, PATH_COLS, axis_position
+from heuristics._core.bang_bang import PATH_AXIS, axis_position
 from heuristics._core.numeric import max0 as _max0
 from heuristics._jit import njit
 from heuristics._types import BoolArray, FloatArray, IntArray
@@ -63,10 +63,10 @@ N_BOT_COLS = 23
 # per-job columns: robot minus source, pass direction, horizon shift / reaction offsets, the
 # ball segment (start time, distance, speed, acc/2)
 WX, WY, UX, UY, SHIFT, RFA, RSA, TK, SK, VK, HK = range(N_BOT_COLS, N_BOT_COLS + 11)
-# then an own robot's known trajectory (issue 13 §1): a flag (1.0 = follow the path) and the
-# path row (heuristics._core.bang_bang.PATH_COLS layout: flag, x axis, y axis)
+# then an own robot's known trajectory (issue 13 §1): its row + 1 in the ``paths`` table
+# (heuristics._core.bang_bang.PATH_COLS layout: flag, x axis, y axis), 0 = none known
 PATH = N_BOT_COLS + 11
-N_PARAMS = PATH + PATH_COLS
+N_PARAMS = PATH + 1
 
 # entries of the ``conf`` vector handed to :func:`rate`
 (
@@ -89,20 +89,29 @@ SMALLEST, RECIPROCAL_SUM, COUNTER_PROBABILITY = 0, 1, 2
 
 @njit
 def evaluate(
-    p: FloatArray, t: float, factor: float, radius: float, al: float, slow_vel: float, brk: float
+    p: FloatArray,
+    t: float,
+    factor: float,
+    radius: float,
+    al: float,
+    slow_vel: float,
+    brk: float,
+    paths: FloatArray,
 ) -> tuple[float, float, float, float, float, float]:
     """(score, penetration, dx, dy, r_slow, span) of one job with parameters ``p``
     (N_PARAMS,) at ball time ``t`` [s]; ``radius`` = robot + ball + clearance [m], ``al`` /
     ``slow_vel`` / ``brk`` the slow robot's limits. The final braking phase of the fast robot
     is added where a horizon reaches it (exactly neutral elsewhere). A job with a known path
-    (own robot, ``p[PATH] > 0``) puts the robot on its bang-bang trajectory; its score is
-    binary (the own-robot rule, both circles the bare robot)."""
+    (own robot, ``p[PATH] > 0``: row ``p[PATH] − 1`` of ``paths`` (k, PATH_COLS)) puts the
+    robot on its bang-bang trajectory; its score is binary (the own-robot rule, both circles
+    the bare robot)."""
     th = t + p[SHIFT]
     if p[PATH] > 0.0:
+        path = paths[int(p[PATH]) - 1]
         tau = t - p[TK]
         s_ball = (p[HK] * tau + p[VK]) * tau + p[SK]
-        dx = (axis_position(p, PATH + 1, th) - p[PX]) + p[WX] - p[UX] * s_ball
-        dy = (axis_position(p, PATH + 1 + PATH_AXIS, th) - p[PY]) + p[WY] - p[UY] * s_ball
+        dx = (axis_position(path, 1, th) - p[PX]) + p[WX] - p[UX] * s_ball
+        dy = (axis_position(path, 1 + PATH_AXIS, th) - p[PY]) + p[WY] - p[UY] * s_ball
         dist = math.sqrt(dx * dx + dy * dy)
         return (1.0 if dist > radius else 0.0), dist - radius, dx, dy, 0.0, 0.0
     # fast robot (interception._fast)
@@ -156,10 +165,11 @@ def evaluate(
 
 @njit
 def evaluate_many(
-    params: FloatArray, t: FloatArray, conf: FloatArray
+    params: FloatArray, t: FloatArray, conf: FloatArray, paths: FloatArray
 ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
-    """:func:`evaluate` of jobs ``params`` (J, N_PARAMS) at times ``t`` (J, X): six (J, X)
-    arrays (score, penetration, dx, dy, r_slow, span). For the tests and score functions."""
+    """:func:`evaluate` of jobs ``params`` (J, N_PARAMS) at times ``t`` (J, X) with the own
+    robots' known paths ``paths``: six (J, X) arrays (score, penetration, dx, dy, r_slow,
+    span). For the tests and score functions."""
     n_jobs, n_t = t.shape
     out = np.empty((6, n_jobs, n_t))
     for j in range(n_jobs):
@@ -172,6 +182,7 @@ def evaluate_many(
                 conf[C_SLOW_ACC],
                 conf[C_SLOW_VEL],
                 conf[C_SLOW_BRK],
+                paths,
             )
             for q in range(6):
                 out[q, j, x] = r[q]
@@ -450,9 +461,7 @@ def rate(
                 q[SK] = s0[i, seg]
                 q[VK] = v0[i, seg]
                 q[HK] = 0.5 * acc[i, seg]
-                q[PATH] = 1.0 if known else 0.0
-                if known:
-                    q[PATH + 1 :] = path[1:]
+                q[PATH] = b + 1.0 if known else 0.0
                 j_pass[n_jobs] = i
                 j_group[n_jobs] = b * n_rng + r
                 j_lo[n_jobs], j_hi[n_jobs] = lo, hi
@@ -476,10 +485,10 @@ def rate(
         for e in range(n_jobs):
             q = params[e]
             ts = _start_time(q, j_lo[e], j_hi[e])
-            s = evaluate(q, ts, factor, radius, al, slow_vel, brk)[0]
+            s = evaluate(q, ts, factor, radius, al, slow_vel, brk, paths)[0]
             if ts >= j_lo_s[e] and ts <= j_hi_s[e] and s < upper[j_pass[e]]:
                 upper[j_pass[e]] = s
-            ev = evaluate(q, j_hi[e], factor, radius, al, slow_vel, brk)
+            ev = evaluate(q, j_hi[e], factor, radius, al, slow_vel, brk, paths)
             r_slow = ev[4]
             r_fast = ev[5] + r_slow
             # (1e-9: rounding of the centre-path bound)
@@ -532,7 +541,7 @@ def rate(
         tt[g + 2] = _start_time(q, lo, hi)
         for x in range(n_t):
             sc[x], pen[x], gx[x], gy[x], grs[x], gsp[x] = evaluate(
-                q, tt[x], factor, radius, al, slow_vel, brk
+                q, tt[x], factor, radius, al, slow_vel, brk, paths
             )
         sc[0] = inf
         sc[g + 1] = inf
@@ -643,7 +652,7 @@ def rate(
             jp, vp_new = -1, inf
             step_min = inf
             for x in range(x_first, n_tr):
-                s, pn = evaluate(q, tr[x], factor, radius, al, slow_vel, brk)[:2]
+                s, pn = evaluate(q, tr[x], factor, radius, al, slow_vel, brk, paths)[:2]
                 if not (tr[x] >= lo_s and tr[x] <= hi_s):
                     s = inf
                 if s < step_min or s != s:

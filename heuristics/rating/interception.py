@@ -573,9 +573,9 @@ def _pair_eval(
     params[:, _kernels.HK] = 0.5 * prof.a[0, seg]
     # an own robot with a known path is evaluated on it (rate() does the same per job)
     known = bool(ctx.intercept.is_ours[bot_index]) and ctx.intercept.paths[bot_index, 0] > 0
-    params[:, _kernels.PATH] = 1.0 if known else 0.0
-    params[:, _kernels.PATH + 1 :] = ctx.intercept.paths[bot_index, 1:]
+    params[:, _kernels.PATH] = bot_index + 1.0 if known else 0.0
     tc = np.array(np.minimum(t, prof.t_rest[0])[:, None])
     factor = max(0.0, cfg.scoring_factor + ctx.scoring_factor_offset)
-    ev = _kernels.evaluate_many(params, tc, _kernel_conf(cfg, factor, _accel_bound(ctx)))
+    conf = _kernel_conf(cfg, factor, _accel_bound(ctx))
+    ev = _kernels.evaluate_many(params, tc, conf, ctx.intercept.paths)
     return ev[0][:, 0], ev[1][:, 0]

@@ -495,7 +495,7 @@ def _random_jobs(rng: np.random.Generator, n_jobs: int) -> tuple[np.ndarray, Rat
     p[:, k.SK] = prof.s0[i, seg]
     p[:, k.VK] = prof.v0[i, seg]
     p[:, k.HK] = 0.5 * prof.a[i, seg]
-    p[:, k.PATH :] = 0.0  # no known own-robot paths
+    p[:, k.PATH] = 0.0  # no known own-robot paths
     return p, ctx
 
 
@@ -513,7 +513,7 @@ def test_compiled_evaluation_equals_the_plain_formulas(horizon: float) -> None:
         t = rng.uniform(-0.2, horizon, (60, 7))
         t[:, 0] = 0.0
         conf = itc._kernel_conf(cfg, 0.9, itc._accel_bound(ctx))
-        fast = k.evaluate_many(p, t, conf)
+        fast = k.evaluate_many(p, t, conf, ctx.intercept.paths)
         plain = _plain_evaluate(p, t, 0.9, cfg)
         keys = ("score", "pen", "dx", "dy", "r_slow", "span")
         for key, got, want in zip(keys, fast, plain, strict=True):
