@@ -89,31 +89,14 @@ SMALLEST, RECIPROCAL_SUM, COUNTER_PROBABILITY = 0, 1, 2
 
 @njit
 def evaluate(
-    p: FloatArray,
-    t: float,
-    factor: float,
-    radius: float,
-    al: float,
-    slow_vel: float,
-    brk: float,
-    paths: FloatArray,
+    p: FloatArray, t: float, factor: float, radius: float, al: float, slow_vel: float, brk: float
 ) -> tuple[float, float, float, float, float, float]:
     """(score, penetration, dx, dy, r_slow, span) of one job with parameters ``p``
     (N_PARAMS,) at ball time ``t`` [s]; ``radius`` = robot + ball + clearance [m], ``al`` /
     ``slow_vel`` / ``brk`` the slow robot's limits. The final braking phase of the fast robot
-    is added where a horizon reaches it (exactly neutral elsewhere). A job with a known path
-    (own robot, ``p[PATH] > 0``: row ``p[PATH] − 1`` of ``paths`` (k, PATH_COLS)) puts the
-    robot on its bang-bang trajectory; its score is binary (the own-robot rule, both circles
-    the bare robot)."""
+    is added where a horizon reaches it (exactly neutral elsewhere). (A job with a known path:
+    :func:`evaluate_path`.)"""
     th = t + p[SHIFT]
-    if p[PATH] > 0.0:
-        path = paths[int(p[PATH]) - 1]
-        tau = t - p[TK]
-        s_ball = (p[HK] * tau + p[VK]) * tau + p[SK]
-        dx = (axis_position(path, 1, th) - p[PX]) + p[WX] - p[UX] * s_ball
-        dy = (axis_position(path, 1 + PATH_AXIS, th) - p[PY]) + p[WY] - p[UY] * s_ball
-        dist = math.sqrt(dx * dx + dy * dy)
-        return (1.0 if dist > radius else 0.0), dist - radius, dx, dy, 0.0, 0.0
     # fast robot (interception._fast)
     tm = _max0(th - p[RFA])
     d_fast = (th - tm) * p[SPEED]
@@ -164,6 +147,41 @@ def evaluate(
 
 
 @njit
+def evaluate_path(
+    p: FloatArray, t: float, radius: float, paths: FloatArray
+) -> tuple[float, float, float, float, float, float]:
+    """:func:`evaluate` of a job with a known path (own robot, ``p[PATH] > 0``: row
+    ``p[PATH] − 1`` of ``paths`` (k, PATH_COLS)): the robot on its bang-bang trajectory, the
+    score binary (the own-robot rule, both circles the bare robot). Kept apart from
+    :func:`evaluate` so that the hot path of jobs without one compiles as before."""
+    th = t + p[SHIFT]
+    path = paths[int(p[PATH]) - 1]
+    tau = t - p[TK]
+    s_ball = (p[HK] * tau + p[VK]) * tau + p[SK]
+    dx = (axis_position(path, 1, th) - p[PX]) + p[WX] - p[UX] * s_ball
+    dy = (axis_position(path, 1 + PATH_AXIS, th) - p[PY]) + p[WY] - p[UY] * s_ball
+    dist = math.sqrt(dx * dx + dy * dy)
+    return (1.0 if dist > radius else 0.0), dist - radius, dx, dy, 0.0, 0.0
+
+
+@njit
+def evaluate_job(
+    p: FloatArray,
+    t: float,
+    factor: float,
+    radius: float,
+    al: float,
+    slow_vel: float,
+    brk: float,
+    paths: FloatArray,
+) -> tuple[float, float, float, float, float, float]:
+    """:func:`evaluate_path` for a job with a known path, else :func:`evaluate`."""
+    if p[PATH] > 0.0:
+        return evaluate_path(p, t, radius, paths)
+    return evaluate(p, t, factor, radius, al, slow_vel, brk)
+
+
+@njit
 def evaluate_many(
     params: FloatArray, t: FloatArray, conf: FloatArray, paths: FloatArray
 ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
@@ -174,7 +192,7 @@ def evaluate_many(
     out = np.empty((6, n_jobs, n_t))
     for j in range(n_jobs):
         for x in range(n_t):
-            r = evaluate(
+            r = evaluate_job(
                 params[j],
                 t[j, x],
                 conf[C_FACTOR],
@@ -400,8 +418,7 @@ def rate(
             if not cand[i, b]:
                 continue
             row = table[b]
-            path = paths[b]
-            known = is_ours[b] and path[0] > 0.0
+            known = is_ours[b] and paths[b, 0] > 0.0
             marker = is_marker[b]
             shift = pp if marker else 0.0
             add = pp - shift
@@ -419,6 +436,7 @@ def rate(
                     if known:
                         # a known path stays within |v0| t + max|a| t² / 2 of its start per axis
                         mx, my = row[PX], row[PY]
+                        path = paths[b]
                         half = math.hypot(_reach(path, 1, th), _reach(path, 1 + PATH_AXIS, th))
                     else:
                         half = 0.5 * row[SPEED] * th
@@ -485,10 +503,14 @@ def rate(
         for e in range(n_jobs):
             q = params[e]
             ts = _start_time(q, j_lo[e], j_hi[e])
-            s = evaluate(q, ts, factor, radius, al, slow_vel, brk, paths)[0]
+            if q[PATH] > 0.0:
+                s = evaluate_path(q, ts, radius, paths)[0]
+                ev = evaluate_path(q, j_hi[e], radius, paths)
+            else:
+                s = evaluate(q, ts, factor, radius, al, slow_vel, brk)[0]
+                ev = evaluate(q, j_hi[e], factor, radius, al, slow_vel, brk)
             if ts >= j_lo_s[e] and ts <= j_hi_s[e] and s < upper[j_pass[e]]:
                 upper[j_pass[e]] = s
-            ev = evaluate(q, j_hi[e], factor, radius, al, slow_vel, brk, paths)
             r_slow = ev[4]
             r_fast = ev[5] + r_slow
             # (1e-9: rounding of the centre-path bound)
@@ -539,10 +561,14 @@ def rate(
             tt[1 + x] = (g_hi - g_lo) * grid[x] + g_lo
         tt[g + 1] = hi
         tt[g + 2] = _start_time(q, lo, hi)
-        for x in range(n_t):
-            sc[x], pen[x], gx[x], gy[x], grs[x], gsp[x] = evaluate(
-                q, tt[x], factor, radius, al, slow_vel, brk, paths
-            )
+        if q[PATH] > 0.0:
+            for x in range(n_t):
+                sc[x], pen[x], gx[x], gy[x], grs[x], gsp[x] = evaluate_path(q, tt[x], radius, paths)
+        else:
+            for x in range(n_t):
+                sc[x], pen[x], gx[x], gy[x], grs[x], gsp[x] = evaluate(
+                    q, tt[x], factor, radius, al, slow_vel, brk
+                )
         sc[0] = inf
         sc[g + 1] = inf
         if pen_only:
@@ -612,6 +638,7 @@ def rate(
             continue
         counts[3] += 1
         q = params[e]
+        known_path = q[PATH] > 0.0
         lo, hi, lo_s, hi_s = j_lo[e], j_hi[e], j_lo_s[e], j_hi_s[e]
         pen_only = j_pen[e]
         ts = times[e]
@@ -652,7 +679,10 @@ def rate(
             jp, vp_new = -1, inf
             step_min = inf
             for x in range(x_first, n_tr):
-                s, pn = evaluate(q, tr[x], factor, radius, al, slow_vel, brk, paths)[:2]
+                if known_path:
+                    s, pn = evaluate_path(q, tr[x], radius, paths)[:2]
+                else:
+                    s, pn = evaluate(q, tr[x], factor, radius, al, slow_vel, brk)[:2]
                 if not (tr[x] >= lo_s and tr[x] <= hi_s):
                     s = inf
                 if s < step_min or s != s:
