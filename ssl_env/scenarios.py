@@ -22,6 +22,7 @@ from typing import TYPE_CHECKING, Any, Literal
 import numpy as np
 
 from heuristics.geometry import BALL_RADIUS, CENTER_TO_DRIBBLER, Field
+from heuristics.validation import check_numbers
 from ssl_env.starts import StartState, _clip_box, sample_start
 
 if TYPE_CHECKING:
@@ -153,12 +154,7 @@ class RewardWeights:
     time_elapsed: float = 0.0
 
     def __post_init__(self) -> None:
-        for key in self.__dataclass_fields__:
-            value = getattr(self, key)
-            if isinstance(value, bool) or not isinstance(value, (int, float)):
-                raise ValueError(f"RewardWeights.{key} must be a number, got {value!r}")
-            if value != value or abs(value) == float("inf"):
-                raise ValueError(f"RewardWeights.{key} must be finite, got {value!r}")
+        check_numbers(self)
 
     @classmethod
     def names(cls) -> tuple[str, ...]:

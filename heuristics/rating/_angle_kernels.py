@@ -14,20 +14,27 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numpy.typing import NDArray
 
+from heuristics._core.bang_bang import PATH_AXIS, axis_position
 from heuristics._jit import njit
-
-FloatArray = NDArray[np.float64]
-BoolArray = NDArray[np.bool_]
-IntArray = NDArray[np.int64]
-
-# Columns of the moving-robot table (see heuristics.rating.interception); repeated here as
-# plain ints so that the kernels compile them as constants.
-_SPEED, _R_FAST, _V0, _VF, _VB = 4, 5, 7, 8, 22
-_DX, _DY = 2, 3
-_T1F, _H1F, _T12F, _H3F, _T3F = 9, 10, 11, 12, 13
-_T1B, _H1B, _T12B, _H3B, _T3B = 14, 15, 16, 17, 18
+from heuristics._types import BoolArray, FloatArray, IntArray
+from heuristics.rating._interception_kernels import DX as _DX  # the moving-robot table's columns
+from heuristics.rating._interception_kernels import DY as _DY
+from heuristics.rating._interception_kernels import H1B as _H1B
+from heuristics.rating._interception_kernels import H1F as _H1F
+from heuristics.rating._interception_kernels import H3B as _H3B
+from heuristics.rating._interception_kernels import H3F as _H3F
+from heuristics.rating._interception_kernels import R_FAST as _R_FAST
+from heuristics.rating._interception_kernels import SPEED as _SPEED
+from heuristics.rating._interception_kernels import T1B as _T1B
+from heuristics.rating._interception_kernels import T1F as _T1F
+from heuristics.rating._interception_kernels import T3B as _T3B
+from heuristics.rating._interception_kernels import T3F as _T3F
+from heuristics.rating._interception_kernels import T12B as _T12B
+from heuristics.rating._interception_kernels import T12F as _T12F
+from heuristics.rating._interception_kernels import V0 as _V0
+from heuristics.rating._interception_kernels import VB as _VB
+from heuristics.rating._interception_kernels import VF as _VF
 
 
 @njit
@@ -51,6 +58,7 @@ def obstacle_circles_kernel(
     react: FloatArray,
     is_opp: BoolArray,
     table: FloatArray,
+    paths: FloatArray,
     exclude: BoolArray,
     owner: IntArray,
     use_exclude: bool,
@@ -65,7 +73,9 @@ def obstacle_circles_kernel(
 
     ``origins`` (N, 2), ``ttk`` (N,) time to kick; bots: ``bot_pos``/``bot_vel`` (k, 2),
     ``react`` (k,) the reaction factor ``relative(|v|, 0, max_opponent_reaction_vel)`` (0
-    outside the field margin), ``is_opp`` (k,), ``table`` (k, 23) the fast-robot table rows;
+    outside the field margin), ``is_opp`` (k,), ``table`` (k, 23) the fast-robot table rows,
+    ``paths`` (k, PATH_COLS) own robots' known bang-bang trajectories (flag column 0: placed on
+    them at ``t_r`` instead of the constant-velocity prediction);
     ``exclude`` (n, k) per pass, row ``owner[i]`` for origin ``i`` (if ``use_exclude``).
     ``params``: time_for_bot_to_react, obstacle_radius, kick_speed, none_optimal_drive_factor,
     time_before_reaction_usage_factor, max_horizon, and the flat-kick constants of the ball at
@@ -90,8 +100,12 @@ def obstacle_circles_kernel(
         tk = ttk[i]
         for j in range(k):
             t_r = tk * react[j] + t_react
-            px = bot_pos[j, 0] + bot_vel[j, 0] * t_r
-            py = bot_pos[j, 1] + bot_vel[j, 1] * t_r
+            if not is_opp[j] and paths[j, 0] > 0.0:
+                px = axis_position(paths[j], 1, t_r)
+                py = axis_position(paths[j], 1 + PATH_AXIS, t_r)
+            else:
+                px = bot_pos[j, 0] + bot_vel[j, 0] * t_r
+                py = bot_pos[j, 1] + bot_vel[j, 1] * t_r
             if use_exclude:
                 active[i, j] = not exclude[owner[i], j]
             else:

@@ -26,15 +26,12 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numpy.typing import NDArray
 
 from heuristics._core import flat
+from heuristics._core.bang_bang import PATH_AXIS, axis_position
 from heuristics._core.numeric import max0 as _max0
 from heuristics._jit import njit
-
-FloatArray = NDArray[np.float64]
-IntArray = NDArray[np.int64]
-BoolArray = NDArray[np.bool_]
+from heuristics._types import BoolArray, FloatArray, IntArray
 
 # robot-table columns (interception.py defines the same indices)
 (
@@ -66,7 +63,10 @@ N_BOT_COLS = 23
 # per-job columns: robot minus source, pass direction, horizon shift / reaction offsets, the
 # ball segment (start time, distance, speed, acc/2)
 WX, WY, UX, UY, SHIFT, RFA, RSA, TK, SK, VK, HK = range(N_BOT_COLS, N_BOT_COLS + 11)
-N_PARAMS = N_BOT_COLS + 11
+# then an own robot's known trajectory (issue 13 §1): its row + 1 in the ``paths`` table
+# (heuristics._core.bang_bang.PATH_COLS layout: flag, x axis, y axis), 0 = none known
+PATH = N_BOT_COLS + 11
+N_PARAMS = PATH + 1
 
 # entries of the ``conf`` vector handed to :func:`rate`
 (
@@ -94,7 +94,8 @@ def evaluate(
     """(score, penetration, dx, dy, r_slow, span) of one job with parameters ``p``
     (N_PARAMS,) at ball time ``t`` [s]; ``radius`` = robot + ball + clearance [m], ``al`` /
     ``slow_vel`` / ``brk`` the slow robot's limits. The final braking phase of the fast robot
-    is added where a horizon reaches it (exactly neutral elsewhere)."""
+    is added where a horizon reaches it (exactly neutral elsewhere). (A job with a known path:
+    :func:`evaluate_path`.)"""
     th = t + p[SHIFT]
     # fast robot (interception._fast)
     tm = _max0(th - p[RFA])
@@ -146,16 +147,52 @@ def evaluate(
 
 
 @njit
+def evaluate_path(
+    p: FloatArray, t: float, radius: float, paths: FloatArray
+) -> tuple[float, float, float, float, float, float]:
+    """:func:`evaluate` of a job with a known path (own robot, ``p[PATH] > 0``: row
+    ``p[PATH] − 1`` of ``paths`` (k, PATH_COLS)): the robot on its bang-bang trajectory, the
+    score binary (the own-robot rule, both circles the bare robot). Kept apart from
+    :func:`evaluate` so that the hot path of jobs without one compiles as before."""
+    th = t + p[SHIFT]
+    path = paths[int(p[PATH]) - 1]
+    tau = t - p[TK]
+    s_ball = (p[HK] * tau + p[VK]) * tau + p[SK]
+    dx = (axis_position(path, 1, th) - p[PX]) + p[WX] - p[UX] * s_ball
+    dy = (axis_position(path, 1 + PATH_AXIS, th) - p[PY]) + p[WY] - p[UY] * s_ball
+    dist = math.sqrt(dx * dx + dy * dy)
+    return (1.0 if dist > radius else 0.0), dist - radius, dx, dy, 0.0, 0.0
+
+
+@njit
+def evaluate_job(
+    p: FloatArray,
+    t: float,
+    factor: float,
+    radius: float,
+    al: float,
+    slow_vel: float,
+    brk: float,
+    paths: FloatArray,
+) -> tuple[float, float, float, float, float, float]:
+    """:func:`evaluate_path` for a job with a known path, else :func:`evaluate`."""
+    if p[PATH] > 0.0:
+        return evaluate_path(p, t, radius, paths)
+    return evaluate(p, t, factor, radius, al, slow_vel, brk)
+
+
+@njit
 def evaluate_many(
-    params: FloatArray, t: FloatArray, conf: FloatArray
+    params: FloatArray, t: FloatArray, conf: FloatArray, paths: FloatArray
 ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
-    """:func:`evaluate` of jobs ``params`` (J, N_PARAMS) at times ``t`` (J, X): six (J, X)
-    arrays (score, penetration, dx, dy, r_slow, span). For the tests and score functions."""
+    """:func:`evaluate` of jobs ``params`` (J, N_PARAMS) at times ``t`` (J, X) with the own
+    robots' known paths ``paths``: six (J, X) arrays (score, penetration, dx, dy, r_slow,
+    span). For the tests and score functions."""
     n_jobs, n_t = t.shape
     out = np.empty((6, n_jobs, n_t))
     for j in range(n_jobs):
         for x in range(n_t):
-            r = evaluate(
+            r = evaluate_job(
                 params[j],
                 t[j, x],
                 conf[C_FACTOR],
@@ -163,6 +200,7 @@ def evaluate_many(
                 conf[C_SLOW_ACC],
                 conf[C_SLOW_VEL],
                 conf[C_SLOW_BRK],
+                paths,
             )
             for q in range(6):
                 out[q, j, x] = r[q]
@@ -226,6 +264,15 @@ def _fast_radius(row: FloatArray, t_h: float) -> float:
 
 
 @njit
+def _reach(path: FloatArray, o: int, t: float) -> float:
+    """Upper bound [m] of how far the axis ``path[o : o + PATH_AXIS]`` moves from its start
+    in ``t`` [s]: its start speed times ``t`` plus its largest acceleration times ``t²/2``."""
+    a = max(abs(path[o + 3]), abs(path[o + 4]), abs(path[o + 5]))
+    result: float = (abs(path[o + 6]) + 0.5 * a * t) * t
+    return result
+
+
+@njit
 def _argmin(x: FloatArray, start: int, stop: int) -> int:
     """``start + np.argmin(x[start:stop])`` (the first minimum; a NaN counts as minimal)."""
     best = start
@@ -262,6 +309,7 @@ def rate(
     valid: BoolArray,
     cand: BoolArray,
     table: FloatArray,
+    paths: FloatArray,
     is_ours: BoolArray,
     is_marker: BoolArray,
     conf: FloatArray,
@@ -280,12 +328,13 @@ def rate(
     ball profiles ``t0``, ``s0``, ``v0``, ``acc`` (n, m) (segment start time [s], distance
     [m], speed [m/s], acceleration [m/s²]; unused segments start at inf), ``t_rest`` (n,),
     ``direction`` (n, 2); time ranges ``ranges`` (n, r, 2) [s] with ``valid`` (n, r);
-    candidate robots ``cand`` (n, k); robot table ``table`` (k, 23), ``is_ours``,
-    ``is_marker`` (k,). ``conf`` (N_CONF,) the scalar settings (C_* indices), ``grid`` the
-    grid fractions (g,), ``offsets`` (p,) / ``spread`` (p − 1,) the zoom brackets' fractions,
-    ``combination`` a code (SMALLEST ...), ``skip`` whether the skip bound applies (SMALLEST,
-    factor > 0, slow robot no faster than the fast one), ``prune_min_jobs`` the job count from
-    which on the pass upper bound prunes.
+    candidate robots ``cand`` (n, k); robot table ``table`` (k, 23), own robots' known
+    trajectories ``paths`` (k, PATH_COLS) (flag column 0), ``is_ours``, ``is_marker`` (k,).
+    ``conf`` (N_CONF,) the scalar settings (C_* indices), ``grid`` the grid fractions (g,),
+    ``offsets`` (p,) / ``spread`` (p − 1,) the zoom brackets' fractions, ``combination`` a code
+    (SMALLEST ...), ``skip`` whether the skip bound applies (SMALLEST, factor > 0, slow robot no
+    faster than the fast one), ``prune_min_jobs`` the job count from which on the pass upper
+    bound prunes.
     """
     n = src.shape[0]
     n_seg = t0.shape[1]
@@ -369,6 +418,7 @@ def rate(
             if not cand[i, b]:
                 continue
             row = table[b]
+            known = is_ours[b] and paths[b, 0] > 0.0
             marker = is_marker[b]
             shift = pp if marker else 0.0
             add = pp - shift
@@ -383,9 +433,15 @@ def rate(
                     ax, ay = sub_ball[i, c, 0], sub_ball[i, c, 1]
                     ex, ey = sub_ball[i, c, 2], sub_ball[i, c, 3]
                     th = hi + shift
-                    half = 0.5 * row[SPEED] * th
-                    mx = row[PX] + row[DX] * half
-                    my = row[PY] + row[DY] * half
+                    if known:
+                        # a known path stays within |v0| t + max|a| t² / 2 of its start per axis
+                        mx, my = row[PX], row[PY]
+                        path = paths[b]
+                        half = math.hypot(_reach(path, 1, th), _reach(path, 1 + PATH_AXIS, th))
+                    else:
+                        half = 0.5 * row[SPEED] * th
+                        mx = row[PX] + row[DX] * half
+                        my = row[PY] + row[DY] * half
                     r_dyn = 0.0 if is_ours[b] else _fast_radius(row, th)
                     e2 = ex * ex + ey * ey
                     lam = ((mx - ax) * ex + (my - ay) * ey) / (e2 if e2 > 0 else 1.0)
@@ -423,6 +479,7 @@ def rate(
                 q[SK] = s0[i, seg]
                 q[VK] = v0[i, seg]
                 q[HK] = 0.5 * acc[i, seg]
+                q[PATH] = b + 1.0 if known else 0.0
                 j_pass[n_jobs] = i
                 j_group[n_jobs] = b * n_rng + r
                 j_lo[n_jobs], j_hi[n_jobs] = lo, hi
@@ -446,10 +503,14 @@ def rate(
         for e in range(n_jobs):
             q = params[e]
             ts = _start_time(q, j_lo[e], j_hi[e])
-            s = evaluate(q, ts, factor, radius, al, slow_vel, brk)[0]
+            if q[PATH] > 0.0:
+                s = evaluate_path(q, ts, radius, paths)[0]
+                ev = evaluate_path(q, j_hi[e], radius, paths)
+            else:
+                s = evaluate(q, ts, factor, radius, al, slow_vel, brk)[0]
+                ev = evaluate(q, j_hi[e], factor, radius, al, slow_vel, brk)
             if ts >= j_lo_s[e] and ts <= j_hi_s[e] and s < upper[j_pass[e]]:
                 upper[j_pass[e]] = s
-            ev = evaluate(q, j_hi[e], factor, radius, al, slow_vel, brk)
             r_slow = ev[4]
             r_fast = ev[5] + r_slow
             # (1e-9: rounding of the centre-path bound)
@@ -500,10 +561,14 @@ def rate(
             tt[1 + x] = (g_hi - g_lo) * grid[x] + g_lo
         tt[g + 1] = hi
         tt[g + 2] = _start_time(q, lo, hi)
-        for x in range(n_t):
-            sc[x], pen[x], gx[x], gy[x], grs[x], gsp[x] = evaluate(
-                q, tt[x], factor, radius, al, slow_vel, brk
-            )
+        if q[PATH] > 0.0:
+            for x in range(n_t):
+                sc[x], pen[x], gx[x], gy[x], grs[x], gsp[x] = evaluate_path(q, tt[x], radius, paths)
+        else:
+            for x in range(n_t):
+                sc[x], pen[x], gx[x], gy[x], grs[x], gsp[x] = evaluate(
+                    q, tt[x], factor, radius, al, slow_vel, brk
+                )
         sc[0] = inf
         sc[g + 1] = inf
         if pen_only:
@@ -573,6 +638,7 @@ def rate(
             continue
         counts[3] += 1
         q = params[e]
+        known_path = q[PATH] > 0.0
         lo, hi, lo_s, hi_s = j_lo[e], j_hi[e], j_lo_s[e], j_hi_s[e]
         pen_only = j_pen[e]
         ts = times[e]
@@ -613,7 +679,10 @@ def rate(
             jp, vp_new = -1, inf
             step_min = inf
             for x in range(x_first, n_tr):
-                s, pn = evaluate(q, tr[x], factor, radius, al, slow_vel, brk)[:2]
+                if known_path:
+                    s, pn = evaluate_path(q, tr[x], radius, paths)[:2]
+                else:
+                    s, pn = evaluate(q, tr[x], factor, radius, al, slow_vel, brk)[:2]
                 if not (tr[x] >= lo_s and tr[x] <= hi_s):
                     s = inf
                 if s < step_min or s != s:

@@ -11,12 +11,11 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
-from numpy.typing import NDArray
 
+from heuristics._types import FloatArray
 from heuristics.pass_types import Pass, PassBatch
 from heuristics.rating.ratings import PassRating
-
-FloatArray = NDArray[np.float64]
+from heuristics.validation import check_numbers
 
 
 @dataclass(frozen=True)
@@ -28,10 +27,7 @@ class HysteresisConfig:
     target_distance: float = 0.005
 
     def __post_init__(self) -> None:
-        for key in self.__dataclass_fields__:
-            value = getattr(self, key)
-            if not np.isfinite(value) or value < 0:
-                raise ValueError(f"HysteresisConfig.{key} must be >= 0 and finite, got {value!r}")
+        check_numbers(self, ">= 0")
 
 
 def hysteresis_factor(

@@ -149,6 +149,7 @@ def test_circles_agree_with_moving_robot(speed: float) -> None:
     b = spec_pass()
     # a pass along +x far from the robot: the score function exposes the circles via
     # penetration = |C − P| − r_slow − radius; compare the circle pair directly instead
+    from heuristics.rating import _interception_kernels as ik
     from heuristics.rating import interception as itc
 
     p = ctx.intercept.table[[-1]]
@@ -175,7 +176,7 @@ def test_circles_agree_with_moving_robot(speed: float) -> None:
     )
     for mine_c, mine_r, robot in ((cf, rf, fast), (cs, rs, slow)):
         centre, radius = robot.horizon(t[0])
-        d = p[0, itc._DX : itc._DY + 1]
+        d = p[0, ik.DX : ik.DY + 1]
         np.testing.assert_allclose(world.their_pos[1] + mine_c[0][:, None] * d, centre, atol=1e-9)
         np.testing.assert_allclose(mine_r[0] + cfg.dist_to_robot, radius, atol=1e-9)
     assert b.is_chip.sum() == 0
@@ -415,6 +416,7 @@ def test_fast_circles_agree_with_moving_robot_up_to_long_horizons(
 ) -> None:
     # covers the cruise phase, the final braking towards ±20 m and triangular profiles (no
     # cruise when v_max² / acc is large)
+    from heuristics.rating import _interception_kernels as ik
     from heuristics.rating import interception as itc
 
     cfg = InterceptionConfig()
@@ -434,7 +436,7 @@ def test_fast_circles_agree_with_moving_robot_up_to_long_horizons(
     c, r = itc._fast(p, t, itc._col(p, itc._R_FAST), True)
     robot = accelerating_robot(np.array([0.5, -0.5]), vel[0], v_max, acc, cfg.dist_to_robot, 0.0)
     centre, radius = robot.horizon(t[0])
-    d = p[0, itc._DX : itc._DY + 1]
+    d = p[0, ik.DX : ik.DY + 1]
     np.testing.assert_allclose(np.array([0.5, -0.5]) + c[0][:, None] * d, centre, atol=1e-6)
     np.testing.assert_allclose(r[0] + cfg.dist_to_robot, radius, atol=1e-6)
     np.testing.assert_allclose(itc._fast_radius(p, np.zeros(1, np.int64), t[0][:10]), r[0][:10])
@@ -493,6 +495,7 @@ def _random_jobs(rng: np.random.Generator, n_jobs: int) -> tuple[np.ndarray, Rat
     p[:, k.SK] = prof.s0[i, seg]
     p[:, k.VK] = prof.v0[i, seg]
     p[:, k.HK] = 0.5 * prof.a[i, seg]
+    p[:, k.PATH] = 0.0  # no known own-robot paths
     return p, ctx
 
 
@@ -510,7 +513,7 @@ def test_compiled_evaluation_equals_the_plain_formulas(horizon: float) -> None:
         t = rng.uniform(-0.2, horizon, (60, 7))
         t[:, 0] = 0.0
         conf = itc._kernel_conf(cfg, 0.9, itc._accel_bound(ctx))
-        fast = k.evaluate_many(p, t, conf)
+        fast = k.evaluate_many(p, t, conf, ctx.intercept.paths)
         plain = _plain_evaluate(p, t, 0.9, cfg)
         keys = ("score", "pen", "dx", "dy", "r_slow", "span")
         for key, got, want in zip(keys, fast, plain, strict=True):
