@@ -84,7 +84,7 @@ from heuristics._tracking_kernels import (
     PARAM_DIRECTION,
     position_fit_kernel,
 )
-from heuristics._types import BoolArray, FloatArray, IntArray
+from heuristics._types import FloatArray, IntArray
 from heuristics.ball import BallParams, ChipBallTrajectory, FlatBallTrajectory
 from heuristics.geometry import BALL_RADIUS, ROBOT_RADIUS, Field, relative
 from heuristics.pass_types import Pass, ReceiveMode
