@@ -24,7 +24,7 @@ from heuristics.geometry import BALL_RADIUS, CENTER_TO_DRIBBLER, ROBOT_RADIUS, F
 
 if TYPE_CHECKING:
     from ssl_env.decision import Decision
-    from ssl_env.episode import OngoingPass
+    from ssl_env.accounting import OngoingPass
     from ssl_env.physics import Simulation
 
 Frame = NDArray[np.uint8]
