@@ -23,8 +23,8 @@ from numpy.typing import NDArray
 from heuristics.geometry import BALL_RADIUS, CENTER_TO_DRIBBLER, ROBOT_RADIUS, Field
 
 if TYPE_CHECKING:
-    from ssl_env.decision import Decision
     from ssl_env.accounting import OngoingPass
+    from ssl_env.decision import Decision
     from ssl_env.physics import Simulation
 
 Frame = NDArray[np.uint8]
