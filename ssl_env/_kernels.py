@@ -86,3 +86,79 @@ def control_into(
         step = al * dt
         change = min(max(sign * spin - w, -step), step)
         out[crow, w_col_w] = w + change
+
+
+@njit
+def quiet_frame(
+    data: FloatArray,
+    robot_rows: IntArray,
+    col_pos: int,
+    col_vel: int,
+    ball_x: float,
+    ball_y: float,
+    ball_vx: float,
+    ball_vy: float,
+    ball_dv: float,
+    skip_robot: int,
+    segments: FloatArray,
+    robot_radius: float,
+    ball_radius: float,
+    dt: float,
+    acc_bound: float,
+    margin: float,
+) -> bool:
+    """Whether no contact can start or persist during the next frame of ``dt`` [s].
+
+    Bodies: the robots (rows ``robot_rows`` of the read-out ``data``, circles of
+    ``robot_radius`` [m], each velocity changing by at most ``acc_bound`` [m/s²], its joint's
+    force limit, while nothing touches it), the ball (a circle of ``ball_radius`` at
+    (``ball_x``, ``ball_y``) with velocity (``ball_vx``, ``ball_vy``) [m/s] changing by at most
+    ``ball_dv`` [m/s] in the frame; robot ``skip_robot`` is left out, its held ball being no
+    contact; -1: none) and the static walls (``segments`` (k, 5): end points x0, y0, x1, y1
+    and radius [m]). Quiet means every two of them stay more than ``margin`` [m] apart,
+    bounding how far two bodies can close by their relative velocity and its largest change.
+
+    In such a frame the solver has only the joints to solve, each between a kinematic and one
+    dynamic body and independent of the others, which one iteration settles exactly.
+    """
+    n = robot_rows.shape[0]
+    accel = acc_bound * dt * dt  # two robots' velocity changes, each (1/2) acc dt²
+    ball_speed = math.hypot(ball_vx, ball_vy)
+    for i in range(n):
+        ri = robot_rows[i]
+        xi, yi = data[ri, col_pos], data[ri, col_pos + 1]
+        vxi, vyi = data[ri, col_vel], data[ri, col_vel + 1]
+        for j in range(i + 1, n):
+            rj = robot_rows[j]
+            closing = math.hypot(data[rj, col_vel] - vxi, data[rj, col_vel + 1] - vyi) * dt
+            reach = 2.0 * robot_radius + closing + accel + margin
+            dx, dy = data[rj, col_pos] - xi, data[rj, col_pos + 1] - yi
+            if dx * dx + dy * dy <= reach * reach:
+                return False
+        if i != skip_robot:
+            closing = (math.hypot(ball_vx - vxi, ball_vy - vyi) + ball_dv) * dt
+            reach = robot_radius + ball_radius + closing + 0.5 * accel + margin
+            dx, dy = ball_x - xi, ball_y - yi
+            if dx * dx + dy * dy <= reach * reach:
+                return False
+        travel = math.hypot(vxi, vyi) * dt + 0.5 * accel
+        if _near_segment(xi, yi, robot_radius + travel + margin, segments):
+            return False
+    reach = ball_radius + (ball_speed + ball_dv) * dt + margin
+    return not _near_segment(ball_x, ball_y, reach, segments)
+
+
+@njit
+def _near_segment(x: float, y: float, reach: float, segments: FloatArray) -> bool:
+    """Whether (x, y) is within ``reach`` [m] of one of the capsules ``segments`` (k, 5)."""
+    for k in range(segments.shape[0]):
+        x0, y0, x1, y1, radius = segments[k]
+        ex, ey = x1 - x0, y1 - y0
+        length2 = ex * ex + ey * ey
+        t = 0.0 if length2 == 0.0 else ((x - x0) * ex + (y - y0) * ey) / length2
+        t = min(max(t, 0.0), 1.0)
+        dx, dy = x - (x0 + t * ex), y - (y0 + t * ey)
+        limit = reach + radius
+        if dx * dx + dy * dy <= limit * limit:
+            return True
+    return False

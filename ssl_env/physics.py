@@ -76,7 +76,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from heuristics.geometry import BALL_RADIUS, Field
 from heuristics.world import GameState, RobotLimits, WorldState
-from ssl_env._kernels import control_into
+from ssl_env._kernels import control_into, quiet_frame
 from ssl_env.ball_motion import BallDynamics, ball_ground_motion
 from ssl_env.sim_pickle import joint_impulses, set_joint_impulses
 from ssl_env.sim_space import build_space
@@ -85,6 +85,8 @@ from ssl_env.sim_types import (
     _CT_ROBOT,
     _HOLD_GAP,
     _MAX_BALL_OVERLAP,
+    _QUIET_ITERATIONS,
+    _QUIET_MARGIN,
     _READ_FIELDS,
     _WRITE_FIELDS,
     TEAMS,
@@ -92,6 +94,7 @@ from ssl_env.sim_types import (
     FloatArray,
     KickCommand,
     PhysicsConfig,
+    SOLVER_ITERATIONS,
     RobotCommand,
     SimState,
     TeamName,
@@ -165,6 +168,10 @@ class Simulation(BallDynamics):
         self._w_max = np.array([x.vel_max_w for x in lim], dtype=np.float64)
         self._alpha = np.array([x.acc_max_w for x in lim], dtype=np.float64)
         self._front = np.array([x.center_to_dribbler for x in lim], dtype=np.float64)
+        self._joint_acc = float(np.max(self._brk, initial=1.0)) * cfg.robot_max_force_factor
+        """The most a joint can accelerate a robot [m/s²] (its force limit / mass)."""
+        self._alpha_max = float(np.max(self._alpha, initial=1.0)) * cfg.robot_max_force_factor
+        """The most a joint can turn-accelerate a robot [rad/s²]."""
         self._half_chord = np.sqrt(np.maximum(cfg.robot_radius**2 - self._front**2, 0.0))
         self._hold_offset = [float(f) + cfg.ball.radius + _HOLD_GAP for f in self._front]
         """Distance robot centre -> centre of the held ball [m], per robot."""
@@ -271,6 +278,7 @@ class Simulation(BallDynamics):
         self._space, self._ball, self._ball_shape = built.space, built.ball, built.ball_shape
         self._robots, self._controls = built.robots, built.controls
         self._shape_robot = built.shape_robot
+        self._iterations = SOLVER_ITERATIONS
         self._index_bodies()
 
     def _index_bodies(self) -> None:
@@ -305,6 +313,16 @@ class Simulation(BallDynamics):
         self._w_col_w = wl[pymunk.batch.BodyFields.ANGULAR_VELOCITY][0]
         self._write_buf = pymunk.batch.Buffer()
         self._read_buf = pymunk.batch.Buffer()
+        self._segments = np.array(
+            [
+                (*shape.a, *shape.b, shape.radius)
+                for shape in space.static_body.shapes
+                if isinstance(shape, pymunk.Segment)
+            ],
+            dtype=np.float64,
+        ).reshape(-1, 5)
+        """The static walls (k, 5): end points x0, y0, x1, y1 and radius [m] (the quiet-frame
+        test's wall distances)."""
 
     def get_state(self) -> SimState:
         """Snapshot of the complete state (copies)."""
@@ -493,6 +511,7 @@ class Simulation(BallDynamics):
             self._write_buf.set_float_buf(out.reshape(-1))
             pymunk.batch.set_space_bodies(self._space, _WRITE_FIELDS, self._write_buf)
             self._check_dribblers(pos, rows[:, self._col_ang], rng)
+        self._choose_iterations(data if self._n else None)
         h = cfg.substep_dt
         robot_pos = pos if self._n else None
         untouchable = self._ball_untouchable(robot_pos)
@@ -510,11 +529,13 @@ class Simulation(BallDynamics):
                 self._holder_substep(rng)
                 if self._kicks != kicks:
                     factor, h = self._refine_after_kick(robot_pos, factor, h, elapsed)
+                    self._set_iterations(SOLVER_ITERATIONS)
                     kicks = self._kicks
                 self._substep(h, rng)
                 elapsed += h
                 if self._kicks != kicks:
                     factor, h = self._refine_after_kick(robot_pos, factor, h, elapsed)
+                    self._set_iterations(SOLVER_ITERATIONS)
         self._frame += 1
         self._time = self._time + cfg.frame_dt
         self._cache = None
@@ -526,6 +547,54 @@ class Simulation(BallDynamics):
             self._push_out_of_robots(_MAX_BALL_OVERLAP)
         self._remember()
         return self._events
+
+    def _choose_iterations(self, data: FloatArray | None) -> None:
+        """All solver iterations for a frame that may have contacts, one for a quiet frame
+        (``PhysicsConfig.adaptive_solver``; ``data`` the frame's read-out, ``None`` without
+        robots). A pending capture or kick is never quiet; a kick fired during the frame
+        switches back to all iterations before its ball moves."""
+        cfg = self.config
+        quiet = cfg.adaptive_solver and self._pending is None
+        if quiet:
+            dt = cfg.frame_dt
+            holder, bvx, bvy = -1, self._bv[0], self._bv[1]
+            if self._holder is not None:
+                cmd = self._commands[self._holder]
+                if cmd.dribble and cmd.kick is None:
+                    holder = self._holder  # keeps the ball all frame: no contact with it
+                # a held ball moves with its holder's velocity and turn
+                body = self._robots[self._holder]
+                w, off = body.angular_velocity, self._hold_offset[self._holder]
+                dv = self._joint_acc + (self._alpha_max * off + w * w * off)
+            elif self._z > 0.0 or self._vz > 0.0:
+                dv = math.hypot(bvx, bvy) / dt  # a hop's damping: at most all of it
+            else:
+                dv = -cfg.ball.acc_slide
+            bx, by = self._ball.position
+            quiet = quiet_frame(
+                np.zeros((0, self._read_stride)) if data is None else data,
+                self._robot_rows,
+                self._col_pos,
+                self._col_vel,
+                bx,
+                by,
+                bvx,
+                bvy,
+                dv * dt,
+                holder,
+                self._segments,
+                cfg.robot_radius,
+                cfg.ball.radius,
+                dt,
+                self._joint_acc,
+                _QUIET_MARGIN,
+            )
+        self._set_iterations(_QUIET_ITERATIONS if quiet else SOLVER_ITERATIONS)
+
+    def _set_iterations(self, iterations: int) -> None:
+        if iterations != self._iterations:
+            self._space.iterations = iterations
+            self._iterations = iterations
 
     # ------------------------------------------------------------------ read-outs
     def _read(self) -> FloatArray:
@@ -796,6 +865,7 @@ class Simulation(BallDynamics):
         self._world_cache = {}
         self._index_bodies()
         set_joint_impulses(self._space, impulses)
+        self._space.iterations = self._iterations
 
 
 __all__ = [

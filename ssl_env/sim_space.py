@@ -20,6 +20,7 @@ from ssl_env.sim_types import (
     _WALL_FILTER,
     _WALL_THICKNESS,
     FloatArray,
+    SOLVER_ITERATIONS,
     PhysicsConfig,
 )
 
@@ -42,7 +43,7 @@ def build_space(
     torque limits follow the largest braking ``max_brk`` [m/s²] and angular acceleration
     ``max_alpha`` [rad/s²] of any robot. The env adds the ball-robot collision handlers."""
     space = pymunk.Space()
-    space.iterations = 40
+    space.iterations = SOLVER_ITERATIONS
     space.collision_slop = 0.0005
     # pymunk's default pushes overlaps apart by ~10 % per 1/60 s; resolve 30 % per step
     space.collision_bias = 0.7 ** (1.0 / cfg.substep_dt)

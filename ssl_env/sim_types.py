@@ -75,6 +75,12 @@ class PhysicsConfig:
         obs_vel_noise: std of observation noise on velocities [m/s].
         obs_orientation_noise: std of orientation noise [rad].
         obs_latency_frames: ``world_state`` reports the state this many frames ago.
+        adaptive_solver: a frame in which no contact can occur (every robot, the ball and the
+            walls farther apart than they can close in the frame) solves with one iteration
+            instead of ``SOLVER_ITERATIONS``: its constraints are only the robots' joints, each
+            between a kinematic and one dynamic body, which one iteration settles (the same
+            motion to rounding, about twice the frames per second). ``False``: every frame
+            uses all iterations (the reference the tests compare against).
     """
 
     frame_dt: float = 1.0 / 60.0
@@ -101,6 +107,7 @@ class PhysicsConfig:
     obs_vel_noise: float = 0.0
     obs_orientation_noise: float = 0.0
     obs_latency_frames: int = 0
+    adaptive_solver: bool = True
 
     def __post_init__(self) -> None:
         if not isinstance(self.ball, BallParams):
@@ -110,6 +117,8 @@ class PhysicsConfig:
                 raise ValueError(f"{key} must be a RobotLimits, got {getattr(self, key)!r}")
         if not isinstance(self.substeps, int) or self.substeps < 4:
             raise ValueError(f"substeps must be an int >= 4 (>= 240 Hz), got {self.substeps!r}")
+        if not isinstance(self.adaptive_solver, bool):
+            raise ValueError(f"adaptive_solver must be a bool, got {self.adaptive_solver!r}")
         if not isinstance(self.obs_latency_frames, int) or self.obs_latency_frames < 0:
             raise ValueError(
                 f"obs_latency_frames must be an int >= 0, got {self.obs_latency_frames!r}"
@@ -345,6 +354,14 @@ _ROBOT_SPEED_BOUND = 5.0
 _cp_space_step = pymunk.space.lib.cpSpaceStep  # type: ignore[attr-defined]
 """Chipmunk's step. Called directly (pymunk's ``Space.step`` only adds bookkeeping for
 objects added or removed in callbacks, which this simulation never does)."""
+SOLVER_ITERATIONS = 40
+"""pymunk solver iterations of a frame in which contacts may occur (robots pressing on each
+other, the ball at a robot or wall)."""
+_QUIET_ITERATIONS = 1
+"""Solver iterations of a frame without contacts (``PhysicsConfig.adaptive_solver``)."""
+_QUIET_MARGIN = 0.02
+"""Extra gap [m] a frame without contacts keeps between any two bodies (above pymunk's
+collision slop and the held ball's wobble at the dribbler)."""
 _CONTACT_STEP = 0.007
 """Deepest a ball-robot contact may start [m] (closing speed x step); with the 3 mm the solver
 leaves, under the 1 cm overlap budget."""
@@ -445,6 +462,8 @@ class SimulationFields:
     _hold_offset: list[float]
     _dribbler_reach2: float
     _ball_box: tuple[float, float, float, float]
+    _iterations: int
+    """The pymunk space's current solver iterations."""
 
 
 __all__ = [
@@ -453,6 +472,7 @@ __all__ = [
     "FloatArray",
     "KickCommand",
     "PhysicsConfig",
+    "SOLVER_ITERATIONS",
     "RobotCommand",
     "SimState",
     "SimulationFields",
