@@ -301,10 +301,26 @@ def _worker_main(
         conn.send(("error", traceback.format_exc()))
         conn.close()
         return
+    try:  # the env needs no torch threads; a worker with several would compete for the cores
+        import torch
+
+        torch.set_num_threads(1)
+    except ImportError:
+        pass
     conn.send(("ok", None))
+    sent_reset: list[Any] = []
 
     def state() -> tuple[Any, ...]:
-        return (venv.last_masks.copy(), venv.alive, list(venv.last_infos), list(venv.reset_infos))
+        # reset infos change only when a copy resets: sent then, else None (kept by the parent)
+        nonlocal sent_reset
+        reset = list(venv.reset_infos)
+        fresh = len(reset) != len(sent_reset) or any(
+            a is not b for a, b in zip(reset, sent_reset, strict=False)
+        )
+        if fresh:
+            sent_reset = reset
+        masks = venv.last_masks.copy()
+        return (masks, venv.alive, list(venv.last_infos), reset if fresh else None)
 
     while True:
         try:
@@ -488,7 +504,8 @@ class SubprocParallelVecEnv(VecEnv):
         self.last_masks[sl] = masks
         self._alive[sl] = alive
         self.last_infos[sl] = infos
-        self.reset_infos[sl] = reset_infos
+        if reset_infos is not None:  # None: unchanged since the worker last sent them
+            self.reset_infos[sl] = reset_infos
 
     # ------------------------------------------------------------------ VecEnv API
     def seed(self, seed: int | None = None) -> Sequence[int | None]:
