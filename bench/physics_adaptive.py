@@ -62,7 +62,9 @@ def play(
         out = step(rng)
         quiet += sim._iterations == 1
         events.extend((e.kind, e.team, e.robot, sim.frame, str(e.details.get("kick"))) for e in out)
-        balls.append(np.concatenate([[sim.frame], sim.ball_pos3, sim.robot_positions().reshape(-1)]))
+        balls.append(
+            np.concatenate([[sim.frame], sim.ball_pos3, sim.robot_positions().reshape(-1)])
+        )
         return out
 
     sim.step = watched  # type: ignore[method-assign]

@@ -95,18 +95,48 @@ print(json.dumps({"rate": rate}))
 
 # (name, script, argv normal, argv --quick, target ratio, ratio against)
 CASES: tuple[tuple[str, str, list[str], list[str], float, str], ...] = (
-    ("pass_3v2 event [steps/CPU s]", _ENV, ["pass_3v2", "event", "150", "5"],
-     ["pass_3v2", "event", "40", "3"], 3.0, "same"),
-    ("pass_3v2 fixed [steps/CPU s]", _ENV, ["pass_3v2", "fixed", "400", "20"],
-     ["pass_3v2", "fixed", "100", "10"], 2.0, "same"),
-    ("game_11v11 fixed [steps/CPU s]", _ENV, ["game_11v11", "fixed", "200", "10"],
-     ["game_11v11", "fixed", "50", "5"], 2.0, "same"),
+    (
+        "pass_3v2 event [steps/CPU s]",
+        _ENV,
+        ["pass_3v2", "event", "150", "5"],
+        ["pass_3v2", "event", "40", "3"],
+        3.0,
+        "same",
+    ),
+    (
+        "pass_3v2 fixed [steps/CPU s]",
+        _ENV,
+        ["pass_3v2", "fixed", "400", "20"],
+        ["pass_3v2", "fixed", "100", "10"],
+        2.0,
+        "same",
+    ),
+    (
+        "game_11v11 fixed [steps/CPU s]",
+        _ENV,
+        ["game_11v11", "fixed", "200", "10"],
+        ["game_11v11", "fixed", "50", "5"],
+        2.0,
+        "same",
+    ),
     ("physics 11v11 [frames/CPU s]", _PHYSICS, ["2000", "11"], ["500", "11"], 1.5, "same"),
     ("physics 6v6 [frames/CPU s]", _PHYSICS, ["2000", "6"], ["500", "6"], 1.5, "same"),
-    ("train.ppo 1 process [decisions/wall s]", _PPO, ["dummy", "1024"], ["dummy", "512"],
-     float("nan"), "same"),
-    ("train.ppo 2 workers [decisions/wall s]", _PPO, ["subproc", "1024"], ["subproc", "512"],
-     4.0, "train.ppo 1 process [decisions/wall s]"),
+    (
+        "train.ppo 1 process [decisions/wall s]",
+        _PPO,
+        ["dummy", "1024"],
+        ["dummy", "512"],
+        float("nan"),
+        "same",
+    ),
+    (
+        "train.ppo 2 workers [decisions/wall s]",
+        _PPO,
+        ["subproc", "1024"],
+        ["subproc", "512"],
+        4.0,
+        "train.ppo 1 process [decisions/wall s]",
+    ),
 )
 """The measurements; "ratio against" names the old figure the new one is divided by."""
 
@@ -192,14 +222,23 @@ def main(argv: list[str] | None = None) -> int:
     rows: list[dict[str, Any]] = []
     for name, _, _, _, target, against in cases:
         new = statistics.median(rates[name]["new"]) if rates[name]["new"] else None
-        old_rates = rates.get(against, rates[name])["old"] if against != "same" else rates[name]["old"]
+        old_rates = (
+            rates.get(against, rates[name])["old"] if against != "same" else rates[name]["old"]
+        )
         base = statistics.median(old_rates) if old_rates else None
         own_old = statistics.median(rates[name]["old"]) if rates[name]["old"] else None
         ratio = None if new is None or base is None else new / base
         rows.append(
-            {"case": name, "old": own_old, "new": new, "ratio": ratio, "target": target,
-             "ratio_against": "old" if against == "same" else f"old {against}",
-             "old_runs": rates[name]["old"], "new_runs": rates[name]["new"]}
+            {
+                "case": name,
+                "old": own_old,
+                "new": new,
+                "ratio": ratio,
+                "target": target,
+                "ratio_against": "old" if against == "same" else f"old {against}",
+                "old_runs": rates[name]["old"],
+                "new_runs": rates[name]["new"],
+            }
         )
     new_head = subprocess.run(
         ["git", "-C", str(ROOT), "rev-parse", "--short", "HEAD"], capture_output=True, text=True
@@ -207,21 +246,37 @@ def main(argv: list[str] | None = None) -> int:
     old_head = subprocess.run(
         ["git", "-C", str(old), "rev-parse", "--short", "HEAD"], capture_output=True, text=True
     ).stdout.strip()
-    print(f"\nold {old_head} ({old}) vs new {new_head} ({ROOT}); {args.rounds} rounds; "
-          f"load average (1 min) {min(loads):.1f}-{max(loads):.1f} on {os.cpu_count()} cores")
+    print(
+        f"\nold {old_head} ({old}) vs new {new_head} ({ROOT}); {args.rounds} rounds; "
+        f"load average (1 min) {min(loads):.1f}-{max(loads):.1f} on {os.cpu_count()} cores"
+    )
     print(f"{'case':42s} {'old':>10s} {'new':>10s} {'ratio':>7s} {'target':>7s}")
     for row in rows:
+
         def fmt(x: float | None) -> str:
             return "-" if x is None else f"{x:,.1f}"
+
         ratio = "-" if row["ratio"] is None else f"{row['ratio']:.2f}x"
         target = "" if row["target"] != row["target"] else f">={row['target']:.1f}x"
         note = "" if row["ratio_against"] == "old" else "  (vs old 1 process)"
-        print(f"{row['case']:42s} {fmt(row['old']):>10s} {fmt(row['new']):>10s} "
-              f"{ratio:>7s} {target:>7s}{note}")
+        print(
+            f"{row['case']:42s} {fmt(row['old']):>10s} {fmt(row['new']):>10s} "
+            f"{ratio:>7s} {target:>7s}{note}"
+        )
     if args.json:
-        args.json.write_text(json.dumps(
-            {"old": old_head, "new": new_head, "rounds": args.rounds, "load": loads,
-             "rows": rows}, indent=1, default=lambda x: None))
+        args.json.write_text(
+            json.dumps(
+                {
+                    "old": old_head,
+                    "new": new_head,
+                    "rounds": args.rounds,
+                    "load": loads,
+                    "rows": rows,
+                },
+                indent=1,
+                default=lambda x: None,
+            )
+        )
     return 0
 
 

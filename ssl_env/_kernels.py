@@ -89,7 +89,7 @@ def control_into(
 
 
 @njit
-def quiet_frame(
+def contact_free(
     data: FloatArray,
     robot_rows: IntArray,
     col_pos: int,
@@ -99,32 +99,37 @@ def quiet_frame(
     ball_vx: float,
     ball_vy: float,
     ball_dv: float,
-    skip_robot: int,
+    kick_dv: float,
+    holder: int,
     segments: FloatArray,
     robot_radius: float,
     ball_radius: float,
     dt: float,
     acc_bound: float,
     margin: float,
+    free: NDArray[np.bool_],
 ) -> bool:
-    """Whether no contact can start or persist during the next frame of ``dt`` [s].
+    """Which bodies can touch nothing during the next frame of ``dt`` [s].
 
     Bodies: the robots (rows ``robot_rows`` of the read-out ``data``, circles of
     ``robot_radius`` [m], each velocity changing by at most ``acc_bound`` [m/s²], its joint's
     force limit, while nothing touches it), the ball (a circle of ``ball_radius`` at
     (``ball_x``, ``ball_y``) with velocity (``ball_vx``, ``ball_vy``) [m/s] changing by at most
-    ``ball_dv`` [m/s] in the frame; robot ``skip_robot`` is left out, its held ball being no
-    contact; -1: none) and the static walls (``segments`` (k, 5): end points x0, y0, x1, y1
-    and radius [m]). Quiet means every two of them stay more than ``margin`` [m] apart,
-    bounding how far two bodies can close by their relative velocity and its largest change.
+    ``ball_dv`` [m/s] in the frame, or ``kick_dv`` if a kick may fire) and the static walls
+    (``segments`` (k, 5): end points x0, y0, x1, y1 and radius [m]). Two bodies cannot touch
+    when they stay more than ``margin`` [m] apart however far they can close: their relative
+    velocity and its largest change.
 
-    In such a frame the solver has only the joints to solve, each between a kinematic and one
-    dynamic body and independent of the others, which one iteration settles exactly.
+    Fills ``free`` (n,): robot ``g`` can touch no robot, wall or ball (even a kicked one).
+    Returns whether no two bodies can touch at all, leaving out the contact of robot ``holder``
+    (-1: none) with the ball it keeps (a held ball is none) and counting a kick with
+    ``ball_dv`` (a kick fired mid-frame switches the solver back before its ball moves).
     """
     n = robot_rows.shape[0]
     accel = acc_bound * dt * dt  # two robots' velocity changes, each (1/2) acc dt²
-    ball_speed = math.hypot(ball_vx, ball_vy)
     for i in range(n):
+        free[i] = True
+    for i in range(n):  # robot with robot, robot with wall
         ri = robot_rows[i]
         xi, yi = data[ri, col_pos], data[ri, col_pos + 1]
         vxi, vyi = data[ri, col_vel], data[ri, col_vel + 1]
@@ -134,18 +139,95 @@ def quiet_frame(
             reach = 2.0 * robot_radius + closing + accel + margin
             dx, dy = data[rj, col_pos] - xi, data[rj, col_pos + 1] - yi
             if dx * dx + dy * dy <= reach * reach:
-                return False
-        if i != skip_robot:
-            closing = (math.hypot(ball_vx - vxi, ball_vy - vyi) + ball_dv) * dt
-            reach = robot_radius + ball_radius + closing + 0.5 * accel + margin
-            dx, dy = ball_x - xi, ball_y - yi
-            if dx * dx + dy * dy <= reach * reach:
-                return False
+                free[i] = False
+                free[j] = False
         travel = math.hypot(vxi, vyi) * dt + 0.5 * accel
         if _near_segment(xi, yi, robot_radius + travel + margin, segments):
-            return False
-    reach = ball_radius + (ball_speed + ball_dv) * dt + margin
+            free[i] = False
+    quiet = True
+    for i in range(n):
+        quiet = quiet and free[i]
+    for i in range(n):  # robot with ball
+        ri = robot_rows[i]
+        dx, dy = ball_x - data[ri, col_pos], ball_y - data[ri, col_pos + 1]
+        relative = math.hypot(ball_vx - data[ri, col_vel], ball_vy - data[ri, col_vel + 1])
+        base = robot_radius + ball_radius + 0.5 * accel + margin
+        ball2 = dx * dx + dy * dy
+        reach = base + (relative + kick_dv) * dt
+        if ball2 <= reach * reach:
+            free[i] = False
+            reach = base + (relative + ball_dv) * dt
+            if i != holder and ball2 <= reach * reach:
+                quiet = False
+    if not quiet:
+        return False
+    reach = ball_radius + (math.hypot(ball_vx, ball_vy) + ball_dv) * dt + margin
     return not _near_segment(ball_x, ball_y, reach, segments)
+
+
+@njit
+def advance_free_robots(
+    start: FloatArray,
+    end: FloatArray,
+    robot_rows: IntArray,
+    control_rows: IntArray,
+    free: NDArray[np.bool_],
+    col_pos: int,
+    col_vel: int,
+    col_ang: int,
+    col_w: int,
+    controls: FloatArray,
+    w_col_vel: int,
+    w_col_w: int,
+    steps: FloatArray,
+    mass: float,
+    moment: float,
+    max_force: float,
+    max_torque: float,
+    impulses: FloatArray,
+) -> None:
+    """The frame of the robots ``free`` (n,) whose joints are out of the solver: what pymunk
+    makes of a body pulled by its pivot and gear joint alone, step by step.
+
+    From the frame's start read-out ``start`` (n_bodies, stride) and the control bodies'
+    velocities in the write buffer ``controls``, for each step ``h`` of ``steps`` [s]: the
+    position and angle move with the current velocities (pymunk integrates positions first),
+    then the joint solves the velocity difference to the control body within its impulse
+    limit (``max_force`` h [N s], ``max_torque`` h [N m s]); with one dynamic body its
+    accumulated impulse is that clamped difference, whatever the warm start. Writes the end
+    state into the free robots' rows of ``end`` and their last accumulated impulses into
+    ``impulses`` (n, 3) (pivot x, y and gear: the warm start when the joints rejoin).
+    """
+    for g in range(robot_rows.shape[0]):
+        if not free[g]:
+            continue
+        row, crow = robot_rows[g], control_rows[g]
+        px, py = start[row, col_pos], start[row, col_pos + 1]
+        vx, vy = start[row, col_vel], start[row, col_vel + 1]
+        a, w = start[row, col_ang], start[row, col_w]
+        cvx, cvy = controls[crow, w_col_vel], controls[crow, w_col_vel + 1]
+        cw = controls[crow, w_col_w]
+        jx = jy = jw = 0.0
+        for k in range(steps.shape[0]):
+            h = steps[k]
+            px += vx * h
+            py += vy * h
+            a += w * h
+            jx, jy = mass * (cvx - vx), mass * (cvy - vy)
+            limit = max_force * h
+            length2 = jx * jx + jy * jy
+            if length2 > limit * limit:
+                scale = limit / math.sqrt(length2)
+                jx, jy = jx * scale, jy * scale
+            vx += jx / mass
+            vy += jy / mass
+            limit = max_torque * h
+            jw = min(max(moment * (cw - w), -limit), limit)
+            w += jw / moment
+        end[row, col_pos], end[row, col_pos + 1] = px, py
+        end[row, col_vel], end[row, col_vel + 1] = vx, vy
+        end[row, col_ang], end[row, col_w] = a, w
+        impulses[g, 0], impulses[g, 1], impulses[g, 2] = jx, jy, jw
 
 
 @njit

@@ -43,6 +43,7 @@ class BallHandling(SimulationFields):
     def _set(self, g: int, command: RobotCommand) -> None:
         self._commands[g] = command
         self._wants_ball[g] = command.dribble or command.kick is not None
+        self._armed[g] = command.kick is not None
         self._target[g] = command.target_pos
         self._target_ori[g] = command.target_orientation
         cap = self._v_max[g]

@@ -76,9 +76,9 @@ from numpy.typing import ArrayLike, NDArray
 
 from heuristics.geometry import BALL_RADIUS, Field
 from heuristics.world import GameState, RobotLimits, WorldState
-from ssl_env._kernels import control_into, quiet_frame
+from ssl_env._kernels import advance_free_robots, contact_free, control_into
 from ssl_env.ball_motion import BallDynamics, ball_ground_motion
-from ssl_env.sim_pickle import joint_impulses, set_joint_impulses
+from ssl_env.sim_pickle import joint_impulses, set_joint_impulses, set_joint_impulses_of
 from ssl_env.sim_space import build_space
 from ssl_env.sim_types import (
     _CT_BALL,
@@ -89,12 +89,12 @@ from ssl_env.sim_types import (
     _QUIET_MARGIN,
     _READ_FIELDS,
     _WRITE_FIELDS,
+    SOLVER_ITERATIONS,
     TEAMS,
     Event,
     FloatArray,
     KickCommand,
     PhysicsConfig,
-    SOLVER_ITERATIONS,
     RobotCommand,
     SimState,
     TeamName,
@@ -278,7 +278,24 @@ class Simulation(BallDynamics):
         self._space, self._ball, self._ball_shape = built.space, built.ball, built.ball_shape
         self._robots, self._controls = built.robots, built.controls
         self._shape_robot = built.shape_robot
+        self._joints = built.joints
+        pivot, gear = built.joints[0] if built.joints else (None, None)
+        self._joint_limits = (
+            (0.0, 0.0, 0.0, 0.0)
+            if pivot is None or gear is None
+            else (
+                float(built.robots[0].mass),
+                float(built.robots[0].moment),
+                float(pivot.max_force),
+                float(gear.max_force),
+            )
+        )
+        """Robot mass [kg], moment of inertia [kg m²], joint force [N] and torque [N m]."""
         self._iterations = SOLVER_ITERATIONS
+        self._detached = np.zeros(self._n, dtype=bool)
+        """Robots whose joints are out of the space this frame (:meth:`_detach_free_robots`)."""
+        self._free_impulses = np.zeros((self._n, 3))
+        """Their joints' accumulated impulses (pivot x, y, gear) as the space would have them."""
         self._index_bodies()
 
     def _index_bodies(self) -> None:
@@ -313,6 +330,8 @@ class Simulation(BallDynamics):
         self._w_col_w = wl[pymunk.batch.BodyFields.ANGULAR_VELOCITY][0]
         self._write_buf = pymunk.batch.Buffer()
         self._read_buf = pymunk.batch.Buffer()
+        self._state_buf = pymunk.batch.Buffer()
+        self._free = np.zeros(len(self._robots), dtype=bool)
         self._segments = np.array(
             [
                 (*shape.a, *shape.b, shape.radius)
@@ -406,6 +425,7 @@ class Simulation(BallDynamics):
             self._target_ori = ang.copy()
             self._v_cap = self._v_max.copy()
             self._wants_ball = np.zeros(n, dtype=bool)
+            self._armed = np.zeros(n, dtype=bool)
         self._remember()
 
     def place_ball(self, pos: ArrayLike, vel: ArrayLike | None = None) -> None:
@@ -511,12 +531,14 @@ class Simulation(BallDynamics):
             self._write_buf.set_float_buf(out.reshape(-1))
             pymunk.batch.set_space_bodies(self._space, _WRITE_FIELDS, self._write_buf)
             self._check_dribblers(pos, rows[:, self._col_ang], rng)
-        self._choose_iterations(data if self._n else None)
+            self._choose_iterations(data)
         h = cfg.substep_dt
+        steps: list[float] = []
         robot_pos = pos if self._n else None
         untouchable = self._ball_untouchable(robot_pos)
         if untouchable:
             self._free_ball_frame(h)
+            steps = [h] * cfg.substeps
         else:
             # a ball about to hit a robot gets finer steps: a contact only starts once the
             # shapes overlap, by up to (closing speed x step)
@@ -532,10 +554,13 @@ class Simulation(BallDynamics):
                     self._set_iterations(SOLVER_ITERATIONS)
                     kicks = self._kicks
                 self._substep(h, rng)
+                steps.append(h)
                 elapsed += h
                 if self._kicks != kicks:
                     factor, h = self._refine_after_kick(robot_pos, factor, h, elapsed)
                     self._set_iterations(SOLVER_ITERATIONS)
+        if self._n and self._detached.any():
+            self._finish_free_robots(data, steps)
         self._frame += 1
         self._time = self._time + cfg.frame_dt
         self._cache = None
@@ -548,48 +573,108 @@ class Simulation(BallDynamics):
         self._remember()
         return self._events
 
-    def _choose_iterations(self, data: FloatArray | None) -> None:
-        """All solver iterations for a frame that may have contacts, one for a quiet frame
-        (``PhysicsConfig.adaptive_solver``; ``data`` the frame's read-out, ``None`` without
-        robots). A pending capture or kick is never quiet; a kick fired during the frame
-        switches back to all iterations before its ball moves."""
+    def _choose_iterations(self, data: FloatArray) -> None:
+        """The solver work of the frame from ``data``, its start read-out (robots present).
+
+        Robots that can touch nothing during the frame (:func:`contact_free`; a kick that
+        may fire counted as a ball at full kick speed) leave the solver: their joints are taken
+        out of the space and their frame is computed as the joints alone would make it
+        (:meth:`_finish_free_robots`). A frame in which nothing can touch anything at all
+        (``PhysicsConfig.adaptive_solver``; a pending capture or kick never is) runs one
+        solver iteration instead of all: only independent joints are left, which one settles.
+        A kick fired during it switches back to all iterations before its ball moves.
+        """
         cfg = self.config
-        quiet = cfg.adaptive_solver and self._pending is None
-        if quiet:
-            dt = cfg.frame_dt
-            holder, bvx, bvy = -1, self._bv[0], self._bv[1]
-            if self._holder is not None:
-                cmd = self._commands[self._holder]
-                if cmd.dribble and cmd.kick is None:
-                    holder = self._holder  # keeps the ball all frame: no contact with it
-                # a held ball moves with its holder's velocity and turn
-                body = self._robots[self._holder]
-                w, off = body.angular_velocity, self._hold_offset[self._holder]
-                dv = self._joint_acc + (self._alpha_max * off + w * w * off)
-            elif self._z > 0.0 or self._vz > 0.0:
-                dv = math.hypot(bvx, bvy) / dt  # a hop's damping: at most all of it
+        if not cfg.adaptive_solver:
+            return
+        dt = cfg.frame_dt
+        holder, bvx, bvy = -1, self._bv[0], self._bv[1]
+        if self._holder is not None:
+            cmd = self._commands[self._holder]
+            if cmd.dribble and cmd.kick is None:
+                holder = self._holder  # keeps the ball all frame: no contact with it
+            # a held ball moves with its holder's velocity and turn
+            body = self._robots[self._holder]
+            w, off = body.angular_velocity, self._hold_offset[self._holder]
+            dv = self._joint_acc + (self._alpha_max * off + w * w * off)
+        elif self._z > 0.0 or self._vz > 0.0:
+            dv = math.hypot(bvx, bvy) / dt  # a hop's damping: at most all of it
+        else:
+            dv = -cfg.ball.acc_slide
+        bx, by = self._ball.position
+        # with a kick armed anywhere, the ball may leave at full kick speed in any direction
+        kick_dv = dv + (cfg.max_kick_speed / dt if self._armed.any() else 0.0)
+        free = self._free
+        quiet = contact_free(
+            data,
+            self._robot_rows,
+            self._col_pos,
+            self._col_vel,
+            bx,
+            by,
+            bvx,
+            bvy,
+            dv * dt,
+            kick_dv * dt,
+            holder,
+            self._segments,
+            cfg.robot_radius,
+            cfg.ball.radius,
+            dt,
+            self._joint_acc,
+            _QUIET_MARGIN,
+            free,
+        )
+        self._set_iterations(
+            _QUIET_ITERATIONS if quiet and self._pending is None else SOLVER_ITERATIONS
+        )
+        if self._holder is not None:
+            free[self._holder] = False  # its ball is placed at it every substep
+        if not np.array_equal(free, self._detached):
+            self._detach_free_robots(free)
+
+    def _detach_free_robots(self, free: NDArray[np.bool_]) -> None:
+        """Take the joints of the robots ``free`` (n,) out of the space, put the others' back
+        (with the accumulated impulses they would have, their solver warm start)."""
+        changed = np.flatnonzero(free != self._detached)
+        space = self._space
+        for g in changed.tolist():
+            pivot, gear = self._joints[g]
+            if free[g]:
+                space.remove(pivot, gear)
             else:
-                dv = -cfg.ball.acc_slide
-            bx, by = self._ball.position
-            quiet = quiet_frame(
-                np.zeros((0, self._read_stride)) if data is None else data,
-                self._robot_rows,
-                self._col_pos,
-                self._col_vel,
-                bx,
-                by,
-                bvx,
-                bvy,
-                dv * dt,
-                holder,
-                self._segments,
-                cfg.robot_radius,
-                cfg.ball.radius,
-                dt,
-                self._joint_acc,
-                _QUIET_MARGIN,
-            )
-        self._set_iterations(_QUIET_ITERATIONS if quiet else SOLVER_ITERATIONS)
+                set_joint_impulses_of(pivot, gear, self._free_impulses[g])
+                space.add(pivot, gear)
+        self._detached = free.copy()
+
+    def _finish_free_robots(self, start: FloatArray, steps: list[float]) -> None:
+        """Give the detached robots their end-of-frame state (from ``start``, the frame's
+        read-out, over the pymunk ``steps`` [s] the frame made; :func:`advance_free_robots`)."""
+        self._cache = None
+        end = self._read()
+        mass, moment, max_force, max_torque = self._joint_limits
+        advance_free_robots(
+            start,
+            end,
+            self._robot_rows,
+            self._control_rows,
+            self._detached,
+            self._col_pos,
+            self._col_vel,
+            self._col_ang,
+            self._col_w,
+            self._write,
+            self._w_col_vel,
+            self._w_col_w,
+            np.array(steps),
+            mass,
+            moment,
+            max_force,
+            max_torque,
+            self._free_impulses,
+        )
+        self._state_buf.set_float_buf(end.reshape(-1))
+        pymunk.batch.set_space_bodies(self._space, _READ_FIELDS, self._state_buf)
 
     def _set_iterations(self, iterations: int) -> None:
         if iterations != self._iterations:
@@ -841,7 +926,7 @@ class Simulation(BallDynamics):
     # space for a restored one (same bodies, contacts and impulses), and original and copies
     # then continue from identical trees. The price: an env that was copied continues at
     # rounding level differently from one that never was (same physics, other summation order).
-    _TRANSIENT = ("_write_buf", "_read_buf", "_cache", "_world_cache")
+    _TRANSIENT = ("_write_buf", "_read_buf", "_state_buf", "_cache", "_world_cache")
 
     def _plain_state(self) -> dict[str, Any]:
         state = {k: v for k, v in self.__dict__.items() if k not in self._TRANSIENT}

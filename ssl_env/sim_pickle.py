@@ -4,6 +4,7 @@ solver warm start), which pymunk itself neither exposes nor pickles."""
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from typing import Any
 
 import pymunk
@@ -76,4 +77,16 @@ def set_joint_impulses(space: pymunk.Space, impulses: list[tuple[float, ...]] | 
             doubles[i] = value
 
 
-__all__ = ["joint_impulses", "set_joint_impulses"]
+def set_joint_impulses_of(
+    pivot: pymunk.PivotJoint, gear: pymunk.GearJoint, impulses: Sequence[float]
+) -> None:
+    """Set one robot's pivot (x, y) and gear accumulated impulses ``impulses`` (3,) [N s]."""
+    if not _joint_layout_ok():
+        return
+    for joint, values in ((pivot, impulses[:2]), (gear, impulses[2:])):
+        doubles, at = _impulse_slots(joint)
+        for i, value in zip(at, values, strict=True):
+            doubles[i] = float(value)
+
+
+__all__ = ["joint_impulses", "set_joint_impulses", "set_joint_impulses_of"]

@@ -19,8 +19,8 @@ from ssl_env.sim_types import (
     _ROBOT_FILTER,
     _WALL_FILTER,
     _WALL_THICKNESS,
-    FloatArray,
     SOLVER_ITERATIONS,
+    FloatArray,
     PhysicsConfig,
 )
 
@@ -34,6 +34,8 @@ class BuiltSpace(NamedTuple):
     robots: list[pymunk.Body]
     controls: list[pymunk.Body]
     shape_robot: dict[pymunk.Shape, int]
+    joints: list[tuple[pymunk.PivotJoint, pymunk.GearJoint]]
+    """Each robot's pivot (velocity) and gear (rotation) joint to its control body."""
 
 
 def build_space(
@@ -99,6 +101,7 @@ def build_space(
     robots: list[pymunk.Body] = []
     controls: list[pymunk.Body] = []
     shape_robot: dict[pymunk.Shape, int] = {}
+    joints: list[tuple[pymunk.PivotJoint, pymunk.GearJoint]] = []
     verts = {f: _robot_vertices(cfg.robot_radius, f) for f in set(front.tolist())}
     for g in range(len(front)):
         body = pymunk.Body(cfg.robot_mass, moment)
@@ -118,7 +121,8 @@ def build_space(
         robots.append(body)
         controls.append(control)
         shape_robot[shape] = g
-    return BuiltSpace(space, ball, ball_shape, robots, controls, shape_robot)
+        joints.append((pivot, gear))
+    return BuiltSpace(space, ball, ball_shape, robots, controls, shape_robot, joints)
 
 
 def _robot_vertices(radius: float, front: float, n_arc: int = 15) -> list[tuple[float, float]]:

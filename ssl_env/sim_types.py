@@ -453,6 +453,8 @@ class SimulationFields:
     _no_capture_until: FloatArray
     _commands: list[RobotCommand]
     _wants_ball: NDArray[np.bool_]
+    _armed: NDArray[np.bool_]
+    """Robots whose command has a kick armed."""
     _target: FloatArray
     _target_ori: FloatArray
     _v_max: FloatArray
@@ -467,12 +469,12 @@ class SimulationFields:
 
 
 __all__ = [
+    "SOLVER_ITERATIONS",
     "TEAMS",
     "Event",
     "FloatArray",
     "KickCommand",
     "PhysicsConfig",
-    "SOLVER_ITERATIONS",
     "RobotCommand",
     "SimState",
     "SimulationFields",

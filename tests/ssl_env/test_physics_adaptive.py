@@ -51,9 +51,7 @@ def kick_case(case: str, adaptive: bool) -> tuple[np.ndarray, list[tuple[str, in
     )
     kind = KickType.CHIP if case == "chip" else KickType.STRAIGHT
     speed = 5.0 if case == "chip" else 6.5
-    sim.set_command(
-        "blue", 0, RobotCommand(tuple(kicker), heading, kick=KickCommand(kind, speed))
-    )
+    sim.set_command("blue", 0, RobotCommand(tuple(kicker), heading, kick=KickCommand(kind, speed)))
     sim.set_command("blue", 1, RobotCommand(tuple(receiver), np.pi, dribble=True))
     if case == "pass":  # crosses the pass line behind the ball
         sim.set_command("yellow", 0, RobotCommand((-1.0, 1.5), 0.0))
@@ -94,7 +92,10 @@ def test_quiet_frames_have_no_contacts() -> None:
             if k % 20 == 0:
                 for team in TEAMS:
                     for i in range(n):
-                        target = (gen.uniform(-1, 1) * walls.x_max, gen.uniform(-1, 1) * walls.y_max)
+                        target = (
+                            gen.uniform(-1, 1) * walls.x_max,
+                            gen.uniform(-1, 1) * walls.y_max,
+                        )
                         if gen.random() < 0.3:
                             target = tuple(sim.ball_pos + gen.normal(0, 0.3, 2))
                         kick = KickCommand(KickType(int(gen.integers(2))), gen.uniform(1, 6.5))
@@ -128,7 +129,9 @@ def test_adaptive_solver_copies_continue_bit_identically() -> None:
     simulation continue exactly as the original, iterations included."""
     sim = Simulation(FIELD, 2, 2)
     sim.reset([-3.0 + FRONT + BALL_R + 0.001, 0.0], [[-3.0, 0.0], [1.0, 0.0]], [[-1, 1], [3, 2]])
-    sim.set_command("blue", 0, RobotCommand((-3.0, 0.0), 0.0, kick=KickCommand(KickType.STRAIGHT, 5.0)))
+    sim.set_command(
+        "blue", 0, RobotCommand((-3.0, 0.0), 0.0, kick=KickCommand(KickType.STRAIGHT, 5.0))
+    )
     sim.set_command("blue", 1, RobotCommand((1.0, 0.0), np.pi, dribble=True))
     gen = np.random.default_rng(3)
     for _ in range(20):
