@@ -100,7 +100,9 @@ def contact_free(
     ball_vy: float,
     ball_dv: float,
     kick_dv: float,
+    armed: NDArray[np.bool_],
     holder: int,
+    keeps_ball: bool,
     segments: FloatArray,
     robot_radius: float,
     ball_radius: float,
@@ -108,22 +110,26 @@ def contact_free(
     acc_bound: float,
     margin: float,
     free: NDArray[np.bool_],
-) -> bool:
+    detached: NDArray[np.bool_],
+) -> int:
     """Which bodies can touch nothing during the next frame of ``dt`` [s].
 
     Bodies: the robots (rows ``robot_rows`` of the read-out ``data``, circles of
     ``robot_radius`` [m], each velocity changing by at most ``acc_bound`` [m/s²], its joint's
     force limit, while nothing touches it), the ball (a circle of ``ball_radius`` at
     (``ball_x``, ``ball_y``) with velocity (``ball_vx``, ``ball_vy``) [m/s] changing by at most
-    ``ball_dv`` [m/s] in the frame, or ``kick_dv`` if a kick may fire) and the static walls
+    ``ball_dv`` [m/s] in the frame, or that plus ``kick_dv`` if a robot has a kick ``armed``
+    (n,), as a kick may send it off in any direction) and the static walls
     (``segments`` (k, 5): end points x0, y0, x1, y1 and radius [m]). Two bodies cannot touch
     when they stay more than ``margin`` [m] apart however far they can close: their relative
     velocity and its largest change.
 
-    Fills ``free`` (n,): robot ``g`` can touch no robot, wall or ball (even a kicked one).
-    Returns whether no two bodies can touch at all, leaving out the contact of robot ``holder``
-    (-1: none) with the ball it keeps (a held ball is none) and counting a kick with
-    ``ball_dv`` (a kick fired mid-frame switches the solver back before its ball moves).
+    Fills ``free`` (n,): robot ``g`` can touch no robot, wall or ball (even a kicked one), and
+    is not the ball's ``holder`` (-1: none; its ball is placed at it every substep).
+    Returns bit 1: no two bodies can touch at all, leaving out the holder's contact with the
+    ball when it ``keeps_ball`` all frame (a held ball is none) and counting no kick (one fired
+    mid-frame switches the solver back before its ball moves); bit 2: ``free`` differs from
+    ``detached`` (n,).
     """
     n = robot_rows.shape[0]
     accel = acc_bound * dt * dt  # two robots' velocity changes, each (1/2) acc dt²
@@ -145,24 +151,34 @@ def contact_free(
         if _near_segment(xi, yi, robot_radius + travel + margin, segments):
             free[i] = False
     quiet = True
+    any_armed = False
     for i in range(n):
         quiet = quiet and free[i]
+        any_armed = any_armed or armed[i]
+    if not any_armed:
+        kick_dv = 0.0
     for i in range(n):  # robot with ball
         ri = robot_rows[i]
         dx, dy = ball_x - data[ri, col_pos], ball_y - data[ri, col_pos + 1]
         relative = math.hypot(ball_vx - data[ri, col_vel], ball_vy - data[ri, col_vel + 1])
         base = robot_radius + ball_radius + 0.5 * accel + margin
         ball2 = dx * dx + dy * dy
-        reach = base + (relative + kick_dv) * dt
+        reach = base + (relative + ball_dv + kick_dv) * dt
         if ball2 <= reach * reach:
             free[i] = False
             reach = base + (relative + ball_dv) * dt
-            if i != holder and ball2 <= reach * reach:
+            if not (i == holder and keeps_ball) and ball2 <= reach * reach:
                 quiet = False
-    if not quiet:
-        return False
-    reach = ball_radius + (math.hypot(ball_vx, ball_vy) + ball_dv) * dt + margin
-    return not _near_segment(ball_x, ball_y, reach, segments)
+    if holder >= 0:
+        free[holder] = False
+    changed = 0
+    for i in range(n):
+        if free[i] != detached[i]:
+            changed = 2
+    if quiet:
+        reach = ball_radius + (math.hypot(ball_vx, ball_vy) + ball_dv) * dt + margin
+        quiet = not _near_segment(ball_x, ball_y, reach, segments)
+    return changed + (1 if quiet else 0)
 
 
 @njit

@@ -293,6 +293,7 @@ class Simulation(BallDynamics):
         """Robot mass [kg], moment of inertia [kg m²], joint force [N] and torque [N m]."""
         self._iterations = SOLVER_ITERATIONS
         self._detached = np.zeros(self._n, dtype=bool)
+        self._n_detached = 0
         """Robots whose joints are out of the space this frame (:meth:`_detach_free_robots`)."""
         self._free_impulses = np.zeros((self._n, 3))
         """Their joints' accumulated impulses (pivot x, y, gear) as the space would have them."""
@@ -559,7 +560,7 @@ class Simulation(BallDynamics):
                 if self._kicks != kicks:
                     factor, h = self._refine_after_kick(robot_pos, factor, h, elapsed)
                     self._set_iterations(SOLVER_ITERATIONS)
-        if self._n and self._detached.any():
+        if self._n_detached:
             self._finish_free_robots(data, steps)
         self._frame += 1
         self._time = self._time + cfg.frame_dt
@@ -588,24 +589,21 @@ class Simulation(BallDynamics):
         if not cfg.adaptive_solver:
             return
         dt = cfg.frame_dt
-        holder, bvx, bvy = -1, self._bv[0], self._bv[1]
-        if self._holder is not None:
-            cmd = self._commands[self._holder]
-            if cmd.dribble and cmd.kick is None:
-                holder = self._holder  # keeps the ball all frame: no contact with it
+        g = self._holder
+        bvx, bvy = self._bv
+        keeps = False
+        if g is not None:
+            cmd = self._commands[g]
+            keeps = cmd.dribble and cmd.kick is None  # no contact with its ball all frame
             # a held ball moves with its holder's velocity and turn
-            body = self._robots[self._holder]
-            w, off = body.angular_velocity, self._hold_offset[self._holder]
+            w, off = self._robots[g].angular_velocity, self._hold_offset[g]
             dv = self._joint_acc + (self._alpha_max * off + w * w * off)
         elif self._z > 0.0 or self._vz > 0.0:
             dv = math.hypot(bvx, bvy) / dt  # a hop's damping: at most all of it
         else:
             dv = -cfg.ball.acc_slide
         bx, by = self._ball.position
-        # with a kick armed anywhere, the ball may leave at full kick speed in any direction
-        kick_dv = dv + (cfg.max_kick_speed / dt if self._armed.any() else 0.0)
-        free = self._free
-        quiet = contact_free(
+        flags = contact_free(
             data,
             self._robot_rows,
             self._col_pos,
@@ -615,23 +613,23 @@ class Simulation(BallDynamics):
             bvx,
             bvy,
             dv * dt,
-            kick_dv * dt,
-            holder,
+            cfg.max_kick_speed,
+            self._armed,
+            -1 if g is None else g,
+            keeps,
             self._segments,
             cfg.robot_radius,
             cfg.ball.radius,
             dt,
             self._joint_acc,
             _QUIET_MARGIN,
-            free,
+            self._free,
+            self._detached,
         )
-        self._set_iterations(
-            _QUIET_ITERATIONS if quiet and self._pending is None else SOLVER_ITERATIONS
-        )
-        if self._holder is not None:
-            free[self._holder] = False  # its ball is placed at it every substep
-        if not np.array_equal(free, self._detached):
-            self._detach_free_robots(free)
+        quiet = flags & 1 and self._pending is None
+        self._set_iterations(_QUIET_ITERATIONS if quiet else SOLVER_ITERATIONS)
+        if flags & 2:
+            self._detach_free_robots(self._free)
 
     def _detach_free_robots(self, free: NDArray[np.bool_]) -> None:
         """Take the joints of the robots ``free`` (n,) out of the space, put the others' back
@@ -646,6 +644,7 @@ class Simulation(BallDynamics):
                 set_joint_impulses_of(pivot, gear, self._free_impulses[g])
                 space.add(pivot, gear)
         self._detached = free.copy()
+        self._n_detached = int(np.count_nonzero(free))
 
     def _finish_free_robots(self, start: FloatArray, steps: list[float]) -> None:
         """Give the detached robots their end-of-frame state (from ``start``, the frame's
