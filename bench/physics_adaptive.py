@@ -92,6 +92,8 @@ def main(argv: list[str] | None = None) -> int:
         ev_f, ball_f, _, _ = play(args.scenario, args.decision, seed, False)
         frames += len(ball_a)
         quiet_frames += quiet
+        if seed % 10 == 9:
+            print(f"{seed + 1} episodes: {same + (ev_a == ev_f)} identical so far", flush=True)
         if ev_a == ev_f:
             same += 1
             continue

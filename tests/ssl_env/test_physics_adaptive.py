@@ -145,3 +145,35 @@ def test_adaptive_solver_copies_continue_bit_identically() -> None:
             assert other._iterations == sim._iterations
             assert np.array_equal(other.ball_pos3, sim.ball_pos3)
             assert np.array_equal(other.robot_pos("blue"), sim.robot_pos("blue"))
+
+
+def drive(adaptive: bool) -> tuple[np.ndarray, int]:
+    """Two blue robots drive at each other from 3 m apart and push (free while apart, in the
+    solver once near), a yellow one crosses the field alone and turns. Returns every robot's
+    position and orientation per frame (frames, 3, 3) and the frames with a robot detached."""
+    sim = Simulation(FIELD, 2, 1, PhysicsConfig(adaptive_solver=adaptive))
+    sim.reset([0.0, 3.0], [[-1.5, -1.0], [1.5, -1.0]], [[-4.0, 2.0]])
+    sim.set_command("blue", 0, RobotCommand((1.0, -1.0), 0.0))
+    sim.set_command("blue", 1, RobotCommand((-1.0, -1.0), np.pi))
+    sim.set_command("yellow", 0, RobotCommand((4.0, 1.0), 2.5))
+    gen = np.random.default_rng(0)
+    states, detached = [], 0
+    for _ in range(240):
+        sim.step(gen)
+        detached += bool(sim._detached.any())
+        pos = np.concatenate([sim.robot_pos("blue"), sim.robot_pos("yellow")])
+        ang = np.concatenate([sim.robot_orientation("blue"), sim.robot_orientation("yellow")])
+        states.append(np.column_stack([pos, ang]))
+    return np.array(states), detached
+
+
+def test_free_robots_move_as_in_the_solver_to_rounding() -> None:
+    fine, fine_detached = drive(adaptive=False)
+    fast, detached = drive(adaptive=True)
+    assert fine_detached == 0
+    assert detached > 100
+    # they did meet and push (centres closer than two radii plus 1 cm)
+    assert np.min(np.linalg.norm(fine[:, 0, :2] - fine[:, 1, :2], axis=1)) < 2 * ROBOT_R + 0.01
+    assert float(np.max(np.abs(fast[..., :2] - fine[..., :2]))) < 1e-6
+    turn = (fast[..., 2] - fine[..., 2] + np.pi) % (2 * np.pi) - np.pi  # (+-pi are one heading)
+    assert float(np.max(np.abs(turn))) < 1e-6
