@@ -12,6 +12,17 @@ Model
   many, so that a contact starts at most 7 mm deep (pymunk starts a contact only once shapes
   overlap, by up to closing speed x step); a kick fired mid-frame switches the rest of the
   frame to the step its ball needs, before the ball moves.
+* Solver work (``PhysicsConfig.adaptive_solver``, default on; issue 12): at the start of each
+  frame one compiled pass (:func:`ssl_env._kernels.contact_free`) bounds how far every two
+  bodies can close during the frame (relative velocity plus the largest velocity change; a
+  ball that may be kicked at full kick speed). A robot that can touch nothing leaves the
+  solver for the frame: its joints are taken out of the space and its frame is computed as
+  the joints alone make it (:func:`ssl_env._kernels.advance_free_robots`, pymunk's step order;
+  equal to rounding), the joints rejoin with their warm start when it nears something. A frame
+  in which nothing can touch anything runs one solver iteration instead of 40 (only
+  independent joints left, which one settles); a kick fired in it switches back at once.
+  ``adaptive_solver=False`` keeps every joint in a 40-iteration solve every frame (the
+  reference of ``tests/ssl_env/test_physics_adaptive.py``).
 * Robots are dynamic bodies (a circle of radius 0.09 m cut flat at the dribbler,
   ``RobotLimits.center_to_dribbler`` from the centre). Each is pulled by a kinematic *control
   body* through a force-limited ``PivotJoint`` (velocity) and ``GearJoint`` (rotation), so

@@ -75,12 +75,13 @@ class PhysicsConfig:
         obs_vel_noise: std of observation noise on velocities [m/s].
         obs_orientation_noise: std of orientation noise [rad].
         obs_latency_frames: ``world_state`` reports the state this many frames ago.
-        adaptive_solver: a frame in which no contact can occur (every robot, the ball and the
-            walls farther apart than they can close in the frame) solves with one iteration
-            instead of ``SOLVER_ITERATIONS``: its constraints are only the robots' joints, each
-            between a kinematic and one dynamic body, which one iteration settles (the same
-            motion to rounding, about twice the frames per second). ``False``: every frame
-            uses all iterations (the reference the tests compare against).
+        adaptive_solver: solve only what can touch (module docstring of
+            :mod:`ssl_env.physics`): robots that can touch nothing this frame are moved as their
+            joints alone would move them, outside the solver, and a frame in which nothing can
+            touch anything solves with one iteration instead of ``SOLVER_ITERATIONS`` (the
+            same motion to rounding; 1.2-1.5x the raw frames/s under random commands, more
+            where robots keep apart). ``False``: every joint in every frame's full solve (the
+            reference the tests compare against).
     """
 
     frame_dt: float = 1.0 / 60.0
