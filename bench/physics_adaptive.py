@@ -85,15 +85,19 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--scenario", default="pass_3v2")
     parser.add_argument("--decision", default="event")
     parser.add_argument("--episodes", type=int, default=200)
+    parser.add_argument("--first-seed", type=int, default=0, help="seeds first .. first + n - 1")
     args = parser.parse_args(argv)
     same = frames = quiet_frames = 0
-    for seed in range(args.episodes):
+    for seed in range(args.first_seed, args.first_seed + args.episodes):
         ev_a, ball_a, _, quiet = play(args.scenario, args.decision, seed, True)
         ev_f, ball_f, _, _ = play(args.scenario, args.decision, seed, False)
         frames += len(ball_a)
         quiet_frames += quiet
-        if seed % 10 == 9:
-            print(f"{seed + 1} episodes: {same + (ev_a == ev_f)} identical so far", flush=True)
+        if (seed - args.first_seed) % 10 == 9:
+            print(
+                f"{seed - args.first_seed + 1} episodes: {same + (ev_a == ev_f)} identical so far",
+                flush=True,
+            )
         if ev_a == ev_f:
             same += 1
             continue

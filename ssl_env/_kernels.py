@@ -196,6 +196,7 @@ def advance_free_robots(
     w_col_vel: int,
     w_col_w: int,
     steps: FloatArray,
+    last_step: float,
     mass: float,
     moment: float,
     max_force: float,
@@ -205,14 +206,16 @@ def advance_free_robots(
     """The frame of the robots ``free`` (n,) whose joints are out of the solver: what pymunk
     makes of a body pulled by its pivot and gear joint alone, step by step.
 
-    From the frame's start read-out ``start`` (n_bodies, stride) and the control bodies'
-    velocities in the write buffer ``controls``, for each step ``h`` of ``steps`` [s]: the
-    position and angle move with the current velocities (pymunk integrates positions first),
-    then the joint solves the velocity difference to the control body within its impulse
-    limit (``max_force`` h [N s], ``max_torque`` h [N m s]); with one dynamic body its
-    accumulated impulse is that clamped difference, whatever the warm start. Writes the end
-    state into the free robots' rows of ``end`` and their last accumulated impulses into
-    ``impulses`` (n, 3) (pivot x, y and gear: the warm start when the joints rejoin).
+    From the frame's start read-out ``start`` (n_bodies, stride), the control bodies'
+    velocities in the write buffer ``controls`` and the joints' accumulated impulses
+    ``impulses`` (n, 3) (pivot x, y [N s], gear [N m s]), for each step ``h`` of ``steps`` [s]
+    (``last_step``: the space's step before them, 0 if none): the position and angle move with
+    the current velocities (pymunk integrates positions first); the warm start applies the
+    accumulated impulse scaled by ``h`` / previous step; the joint then solves the velocity
+    difference to the control body, the accumulated impulse clamped to ``max_force`` h /
+    ``max_torque`` h. With one dynamic body one iteration settles it (a second sees the same
+    unclamped sum). Writes the end state into the free robots' rows of ``end`` and their
+    accumulated impulses back into ``impulses`` (the warm start when the joints rejoin).
     """
     for g in range(robot_rows.shape[0]):
         if not free[g]:
@@ -223,23 +226,33 @@ def advance_free_robots(
         a, w = start[row, col_ang], start[row, col_w]
         cvx, cvy = controls[crow, w_col_vel], controls[crow, w_col_vel + 1]
         cw = controls[crow, w_col_w]
-        jx = jy = jw = 0.0
+        jx, jy, jw = impulses[g, 0], impulses[g, 1], impulses[g, 2]
+        previous = last_step
         for k in range(steps.shape[0]):
             h = steps[k]
+            coef = 0.0 if previous == 0.0 else h / previous
+            previous = h
             px += vx * h
             py += vy * h
             a += w * h
-            jx, jy = mass * (cvx - vx), mass * (cvy - vy)
+            # translation: warm start, then the clamped accumulated impulse
+            vx += jx * coef / mass
+            vy += jy * coef / mass
+            nx, ny = jx + mass * (cvx - vx), jy + mass * (cvy - vy)
             limit = max_force * h
-            length2 = jx * jx + jy * jy
+            length2 = nx * nx + ny * ny
             if length2 > limit * limit:
                 scale = limit / math.sqrt(length2)
-                jx, jy = jx * scale, jy * scale
-            vx += jx / mass
-            vy += jy / mass
+                nx, ny = nx * scale, ny * scale
+            vx += (nx - jx) / mass
+            vy += (ny - jy) / mass
+            jx, jy = nx, ny
+            # rotation, the same with the gear joint
+            w += jw * coef / moment
             limit = max_torque * h
-            jw = min(max(moment * (cw - w), -limit), limit)
-            w += jw / moment
+            nw = min(max(jw + moment * (cw - w), -limit), limit)
+            w += (nw - jw) / moment
+            jw = nw
         end[row, col_pos], end[row, col_pos + 1] = px, py
         end[row, col_vel], end[row, col_vel + 1] = vx, vy
         end[row, col_ang], end[row, col_w] = a, w

@@ -89,7 +89,12 @@ from heuristics.geometry import BALL_RADIUS, Field
 from heuristics.world import GameState, RobotLimits, WorldState
 from ssl_env._kernels import advance_free_robots, contact_free, control_into
 from ssl_env.ball_motion import BallDynamics, ball_ground_motion
-from ssl_env.sim_pickle import joint_impulses, set_joint_impulses, set_joint_impulses_of
+from ssl_env.sim_pickle import (
+    joint_impulses,
+    joint_impulses_of,
+    set_joint_impulses,
+    set_joint_impulses_of,
+)
 from ssl_env.sim_space import build_space
 from ssl_env.sim_types import (
     _CT_BALL,
@@ -305,6 +310,8 @@ class Simulation(BallDynamics):
         self._iterations = SOLVER_ITERATIONS
         self._detached = np.zeros(self._n, dtype=bool)
         self._n_detached = 0
+        self._last_step = 0.0
+        """The space's last step [s] (0: none yet; pymunk scales its warm start by the ratio)."""
         """Robots whose joints are out of the space this frame (:meth:`_detach_free_robots`)."""
         self._free_impulses = np.zeros((self._n, 3))
         """Their joints' accumulated impulses (pivot x, y, gear) as the space would have them."""
@@ -573,6 +580,7 @@ class Simulation(BallDynamics):
                     self._set_iterations(SOLVER_ITERATIONS)
         if self._n_detached:
             self._finish_free_robots(data, steps)
+        self._last_step = steps[-1]
         self._frame += 1
         self._time = self._time + cfg.frame_dt
         self._cache = None
@@ -650,6 +658,7 @@ class Simulation(BallDynamics):
         for g in changed.tolist():
             pivot, gear = self._joints[g]
             if free[g]:
+                self._free_impulses[g] = joint_impulses_of(pivot, gear)
                 space.remove(pivot, gear)
             else:
                 set_joint_impulses_of(pivot, gear, self._free_impulses[g])
@@ -677,6 +686,7 @@ class Simulation(BallDynamics):
             self._w_col_vel,
             self._w_col_w,
             np.array(steps),
+            self._last_step,
             mass,
             moment,
             max_force,

@@ -77,6 +77,17 @@ def set_joint_impulses(space: pymunk.Space, impulses: list[tuple[float, ...]] | 
             doubles[i] = value
 
 
+def joint_impulses_of(pivot: pymunk.PivotJoint, gear: pymunk.GearJoint) -> list[float]:
+    """One robot's pivot (x, y) and gear accumulated impulses [N s] (zeros if unreadable)."""
+    if not _joint_layout_ok():
+        return [0.0, 0.0, 0.0]
+    out = []
+    for joint in (pivot, gear):
+        doubles, at = _impulse_slots(joint)
+        out += [float(doubles[i]) for i in at]
+    return out
+
+
 def set_joint_impulses_of(
     pivot: pymunk.PivotJoint, gear: pymunk.GearJoint, impulses: Sequence[float]
 ) -> None:
@@ -89,4 +100,4 @@ def set_joint_impulses_of(
             doubles[i] = float(value)
 
 
-__all__ = ["joint_impulses", "set_joint_impulses", "set_joint_impulses_of"]
+__all__ = ["joint_impulses", "joint_impulses_of", "set_joint_impulses", "set_joint_impulses_of"]
