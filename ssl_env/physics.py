@@ -63,7 +63,8 @@ Model
 Code layout: :class:`Simulation` (set-up, state, commands, the frame loop, read-outs) builds on
 its parts, each a module: :mod:`ssl_env.sim_types` (config, commands, events, state, collision
 set-up), :mod:`ssl_env.sim_space` (the pymunk space), :mod:`ssl_env.ball_motion` (ground and
-air motion, step refinement), :mod:`ssl_env.dribbler` (capture / hold / kick state machine),
+air motion, step refinement), :mod:`ssl_env.sim_solver` (free robots, solver iterations),
+:mod:`ssl_env.dribbler` (capture / hold / kick state machine),
 :mod:`ssl_env.vision` (observed snapshots, noise, team frames), :mod:`ssl_env.sim_pickle`. Every
 public name stays importable from ``ssl_env.physics``.
 
@@ -87,22 +88,19 @@ from numpy.typing import ArrayLike, NDArray
 
 from heuristics.geometry import BALL_RADIUS, Field
 from heuristics.world import GameState, RobotLimits, WorldState
-from ssl_env._kernels import advance_free_robots, contact_free, control_into
-from ssl_env.ball_motion import BallDynamics, ball_ground_motion
+from ssl_env._kernels import control_into
+from ssl_env.ball_motion import ball_ground_motion
 from ssl_env.sim_pickle import (
     joint_impulses,
-    joint_impulses_of,
     set_joint_impulses,
-    set_joint_impulses_of,
 )
+from ssl_env.sim_solver import SolverWork
 from ssl_env.sim_space import build_space
 from ssl_env.sim_types import (
     _CT_BALL,
     _CT_ROBOT,
     _HOLD_GAP,
     _MAX_BALL_OVERLAP,
-    _QUIET_ITERATIONS,
-    _QUIET_MARGIN,
     _READ_FIELDS,
     _WRITE_FIELDS,
     SOLVER_ITERATIONS,
@@ -132,7 +130,7 @@ def _as_array(value: ArrayLike, shape: tuple[int, ...], name: str) -> FloatArray
     return arr
 
 
-class Simulation(BallDynamics):
+class Simulation(SolverWork):
     """The pymunk world. Build once per episode layout, :meth:`reset`, then per frame
     :meth:`set_command` for each robot and :meth:`step`.
 
@@ -579,7 +577,8 @@ class Simulation(BallDynamics):
                     factor, h = self._refine_after_kick(robot_pos, factor, h, elapsed)
                     self._set_iterations(SOLVER_ITERATIONS)
         if self._n_detached:
-            self._finish_free_robots(data, steps)
+            self._cache = None
+            self._finish_free_robots(data, self._read(), steps)
         self._last_step = steps[-1]
         self._frame += 1
         self._time = self._time + cfg.frame_dt
@@ -592,114 +591,6 @@ class Simulation(BallDynamics):
             self._push_out_of_robots(_MAX_BALL_OVERLAP)
         self._remember()
         return self._events
-
-    def _choose_iterations(self, data: FloatArray) -> None:
-        """The solver work of the frame from ``data``, its start read-out (robots present).
-
-        Robots that can touch nothing during the frame (:func:`contact_free`; a kick that
-        may fire counted as a ball at full kick speed) leave the solver: their joints are taken
-        out of the space and their frame is computed as the joints alone would make it
-        (:meth:`_finish_free_robots`). A frame in which nothing can touch anything at all
-        (``PhysicsConfig.adaptive_solver``; a pending capture or kick never is) runs one
-        solver iteration instead of all: only independent joints are left, which one settles.
-        A kick fired during it switches back to all iterations before its ball moves.
-        """
-        cfg = self.config
-        if not cfg.adaptive_solver:
-            return
-        dt = cfg.frame_dt
-        g = self._holder
-        bvx, bvy = self._bv
-        keeps = False
-        if g is not None:
-            cmd = self._commands[g]
-            keeps = cmd.dribble and cmd.kick is None  # no contact with its ball all frame
-            # a held ball moves with its holder's velocity and turn
-            w, off = self._robots[g].angular_velocity, self._hold_offset[g]
-            dv = self._joint_acc + (self._alpha_max * off + w * w * off)
-        elif self._z > 0.0 or self._vz > 0.0:
-            dv = math.hypot(bvx, bvy) / dt  # a hop's damping: at most all of it
-        else:
-            dv = -cfg.ball.acc_slide
-        bx, by = self._ball.position
-        flags = contact_free(
-            data,
-            self._robot_rows,
-            self._col_pos,
-            self._col_vel,
-            bx,
-            by,
-            bvx,
-            bvy,
-            dv * dt,
-            cfg.max_kick_speed,
-            self._armed,
-            -1 if g is None else g,
-            keeps,
-            self._segments,
-            cfg.robot_radius,
-            cfg.ball.radius,
-            dt,
-            self._joint_acc,
-            _QUIET_MARGIN,
-            self._free,
-            self._detached,
-        )
-        quiet = flags & 1 and self._pending is None
-        self._set_iterations(_QUIET_ITERATIONS if quiet else SOLVER_ITERATIONS)
-        if flags & 2:
-            self._detach_free_robots(self._free)
-
-    def _detach_free_robots(self, free: NDArray[np.bool_]) -> None:
-        """Take the joints of the robots ``free`` (n,) out of the space, put the others' back
-        (with the accumulated impulses they would have, their solver warm start)."""
-        changed = np.flatnonzero(free != self._detached)
-        space = self._space
-        for g in changed.tolist():
-            pivot, gear = self._joints[g]
-            if free[g]:
-                self._free_impulses[g] = joint_impulses_of(pivot, gear)
-                space.remove(pivot, gear)
-            else:
-                set_joint_impulses_of(pivot, gear, self._free_impulses[g])
-                space.add(pivot, gear)
-        self._detached = free.copy()
-        self._n_detached = int(np.count_nonzero(free))
-
-    def _finish_free_robots(self, start: FloatArray, steps: list[float]) -> None:
-        """Give the detached robots their end-of-frame state (from ``start``, the frame's
-        read-out, over the pymunk ``steps`` [s] the frame made; :func:`advance_free_robots`)."""
-        self._cache = None
-        end = self._read()
-        mass, moment, max_force, max_torque = self._joint_limits
-        advance_free_robots(
-            start,
-            end,
-            self._robot_rows,
-            self._control_rows,
-            self._detached,
-            self._col_pos,
-            self._col_vel,
-            self._col_ang,
-            self._col_w,
-            self._write,
-            self._w_col_vel,
-            self._w_col_w,
-            np.array(steps),
-            self._last_step,
-            mass,
-            moment,
-            max_force,
-            max_torque,
-            self._free_impulses,
-        )
-        self._state_buf.set_float_buf(end.reshape(-1))
-        pymunk.batch.set_space_bodies(self._space, _READ_FIELDS, self._state_buf)
-
-    def _set_iterations(self, iterations: int) -> None:
-        if iterations != self._iterations:
-            self._space.iterations = iterations
-            self._iterations = iterations
 
     # ------------------------------------------------------------------ read-outs
     def _read(self) -> FloatArray:
