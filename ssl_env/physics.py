@@ -12,6 +12,17 @@ Model
   many, so that a contact starts at most 7 mm deep (pymunk starts a contact only once shapes
   overlap, by up to closing speed x step); a kick fired mid-frame switches the rest of the
   frame to the step its ball needs, before the ball moves.
+* Solver work (``PhysicsConfig.adaptive_solver``, default on; issue 12): at the start of each
+  frame one compiled pass (:func:`ssl_env._kernels.contact_free`) bounds how far every two
+  bodies can close during the frame (relative velocity plus the largest velocity change; a
+  ball that may be kicked at full kick speed). A robot that can touch nothing leaves the
+  solver for the frame: its joints are taken out of the space and its frame is computed as
+  the joints alone make it (:func:`ssl_env._kernels.advance_free_robots`, pymunk's step order;
+  equal to rounding), the joints rejoin with their warm start when it nears something. A frame
+  in which nothing can touch anything runs one solver iteration instead of 40 (only
+  independent joints left, which one settles); a kick fired in it switches back at once.
+  ``adaptive_solver=False`` keeps every joint in a 40-iteration solve every frame (the
+  reference of ``tests/ssl_env/test_physics_adaptive.py``).
 * Robots are dynamic bodies (a circle of radius 0.09 m cut flat at the dribbler,
   ``RobotLimits.center_to_dribbler`` from the centre). Each is pulled by a kinematic *control
   body* through a force-limited ``PivotJoint`` (velocity) and ``GearJoint`` (rotation), so
@@ -52,7 +63,8 @@ Model
 Code layout: :class:`Simulation` (set-up, state, commands, the frame loop, read-outs) builds on
 its parts, each a module: :mod:`ssl_env.sim_types` (config, commands, events, state, collision
 set-up), :mod:`ssl_env.sim_space` (the pymunk space), :mod:`ssl_env.ball_motion` (ground and
-air motion, step refinement), :mod:`ssl_env.dribbler` (capture / hold / kick state machine),
+air motion, step refinement), :mod:`ssl_env.sim_solver` (free robots, solver iterations),
+:mod:`ssl_env.dribbler` (capture / hold / kick state machine),
 :mod:`ssl_env.vision` (observed snapshots, noise, team frames), :mod:`ssl_env.sim_pickle`. Every
 public name stays importable from ``ssl_env.physics``.
 
@@ -77,8 +89,12 @@ from numpy.typing import ArrayLike, NDArray
 from heuristics.geometry import BALL_RADIUS, Field
 from heuristics.world import GameState, RobotLimits, WorldState
 from ssl_env._kernels import control_into
-from ssl_env.ball_motion import BallDynamics, ball_ground_motion
-from ssl_env.sim_pickle import joint_impulses, set_joint_impulses
+from ssl_env.ball_motion import ball_ground_motion
+from ssl_env.sim_pickle import (
+    joint_impulses,
+    set_joint_impulses,
+)
+from ssl_env.sim_solver import SolverWork
 from ssl_env.sim_space import build_space
 from ssl_env.sim_types import (
     _CT_BALL,
@@ -87,6 +103,7 @@ from ssl_env.sim_types import (
     _MAX_BALL_OVERLAP,
     _READ_FIELDS,
     _WRITE_FIELDS,
+    SOLVER_ITERATIONS,
     TEAMS,
     Event,
     FloatArray,
@@ -113,7 +130,7 @@ def _as_array(value: ArrayLike, shape: tuple[int, ...], name: str) -> FloatArray
     return arr
 
 
-class Simulation(BallDynamics):
+class Simulation(SolverWork):
     """The pymunk world. Build once per episode layout, :meth:`reset`, then per frame
     :meth:`set_command` for each robot and :meth:`step`.
 
@@ -165,6 +182,10 @@ class Simulation(BallDynamics):
         self._w_max = np.array([x.vel_max_w for x in lim], dtype=np.float64)
         self._alpha = np.array([x.acc_max_w for x in lim], dtype=np.float64)
         self._front = np.array([x.center_to_dribbler for x in lim], dtype=np.float64)
+        self._joint_acc = float(np.max(self._brk, initial=1.0)) * cfg.robot_max_force_factor
+        """The most a joint can accelerate a robot [m/s²] (its force limit / mass)."""
+        self._alpha_max = float(np.max(self._alpha, initial=1.0)) * cfg.robot_max_force_factor
+        """The most a joint can turn-accelerate a robot [rad/s²]."""
         self._half_chord = np.sqrt(np.maximum(cfg.robot_radius**2 - self._front**2, 0.0))
         self._hold_offset = [float(f) + cfg.ball.radius + _HOLD_GAP for f in self._front]
         """Distance robot centre -> centre of the held ball [m], per robot."""
@@ -271,6 +292,27 @@ class Simulation(BallDynamics):
         self._space, self._ball, self._ball_shape = built.space, built.ball, built.ball_shape
         self._robots, self._controls = built.robots, built.controls
         self._shape_robot = built.shape_robot
+        self._joints = built.joints
+        pivot, gear = built.joints[0] if built.joints else (None, None)
+        self._joint_limits = (
+            (0.0, 0.0, 0.0, 0.0)
+            if pivot is None or gear is None
+            else (
+                float(built.robots[0].mass),
+                float(built.robots[0].moment),
+                float(pivot.max_force),
+                float(gear.max_force),
+            )
+        )
+        """Robot mass [kg], moment of inertia [kg m²], joint force [N] and torque [N m]."""
+        self._iterations = SOLVER_ITERATIONS
+        self._detached = np.zeros(self._n, dtype=bool)
+        self._n_detached = 0
+        self._last_step = 0.0
+        """The space's last step [s] (0: none yet; pymunk scales its warm start by the ratio)."""
+        """Robots whose joints are out of the space this frame (:meth:`_detach_free_robots`)."""
+        self._free_impulses = np.zeros((self._n, 3))
+        """Their joints' accumulated impulses (pivot x, y, gear) as the space would have them."""
         self._index_bodies()
 
     def _index_bodies(self) -> None:
@@ -305,6 +347,18 @@ class Simulation(BallDynamics):
         self._w_col_w = wl[pymunk.batch.BodyFields.ANGULAR_VELOCITY][0]
         self._write_buf = pymunk.batch.Buffer()
         self._read_buf = pymunk.batch.Buffer()
+        self._state_buf = pymunk.batch.Buffer()
+        self._free = np.zeros(len(self._robots), dtype=bool)
+        self._segments = np.array(
+            [
+                (*shape.a, *shape.b, shape.radius)
+                for shape in space.static_body.shapes
+                if isinstance(shape, pymunk.Segment)
+            ],
+            dtype=np.float64,
+        ).reshape(-1, 5)
+        """The static walls (k, 5): end points x0, y0, x1, y1 and radius [m] (the quiet-frame
+        test's wall distances)."""
 
     def get_state(self) -> SimState:
         """Snapshot of the complete state (copies)."""
@@ -388,6 +442,7 @@ class Simulation(BallDynamics):
             self._target_ori = ang.copy()
             self._v_cap = self._v_max.copy()
             self._wants_ball = np.zeros(n, dtype=bool)
+            self._armed = np.zeros(n, dtype=bool)
         self._remember()
 
     def place_ball(self, pos: ArrayLike, vel: ArrayLike | None = None) -> None:
@@ -493,11 +548,14 @@ class Simulation(BallDynamics):
             self._write_buf.set_float_buf(out.reshape(-1))
             pymunk.batch.set_space_bodies(self._space, _WRITE_FIELDS, self._write_buf)
             self._check_dribblers(pos, rows[:, self._col_ang], rng)
+            self._choose_iterations(data)
         h = cfg.substep_dt
+        steps: list[float] = []
         robot_pos = pos if self._n else None
         untouchable = self._ball_untouchable(robot_pos)
         if untouchable:
             self._free_ball_frame(h)
+            steps = [h] * cfg.substeps
         else:
             # a ball about to hit a robot gets finer steps: a contact only starts once the
             # shapes overlap, by up to (closing speed x step)
@@ -510,11 +568,18 @@ class Simulation(BallDynamics):
                 self._holder_substep(rng)
                 if self._kicks != kicks:
                     factor, h = self._refine_after_kick(robot_pos, factor, h, elapsed)
+                    self._set_iterations(SOLVER_ITERATIONS)
                     kicks = self._kicks
                 self._substep(h, rng)
+                steps.append(h)
                 elapsed += h
                 if self._kicks != kicks:
                     factor, h = self._refine_after_kick(robot_pos, factor, h, elapsed)
+                    self._set_iterations(SOLVER_ITERATIONS)
+        if self._n_detached:
+            self._cache = None
+            self._finish_free_robots(data, self._read(), steps)
+        self._last_step = steps[-1]
         self._frame += 1
         self._time = self._time + cfg.frame_dt
         self._cache = None
@@ -772,7 +837,7 @@ class Simulation(BallDynamics):
     # space for a restored one (same bodies, contacts and impulses), and original and copies
     # then continue from identical trees. The price: an env that was copied continues at
     # rounding level differently from one that never was (same physics, other summation order).
-    _TRANSIENT = ("_write_buf", "_read_buf", "_cache", "_world_cache")
+    _TRANSIENT = ("_write_buf", "_read_buf", "_state_buf", "_cache", "_world_cache")
 
     def _plain_state(self) -> dict[str, Any]:
         state = {k: v for k, v in self.__dict__.items() if k not in self._TRANSIENT}
@@ -796,6 +861,7 @@ class Simulation(BallDynamics):
         self._world_cache = {}
         self._index_bodies()
         set_joint_impulses(self._space, impulses)
+        self._space.iterations = self._iterations
 
 
 __all__ = [

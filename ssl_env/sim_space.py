@@ -19,6 +19,7 @@ from ssl_env.sim_types import (
     _ROBOT_FILTER,
     _WALL_FILTER,
     _WALL_THICKNESS,
+    SOLVER_ITERATIONS,
     FloatArray,
     PhysicsConfig,
 )
@@ -33,6 +34,8 @@ class BuiltSpace(NamedTuple):
     robots: list[pymunk.Body]
     controls: list[pymunk.Body]
     shape_robot: dict[pymunk.Shape, int]
+    joints: list[tuple[pymunk.PivotJoint, pymunk.GearJoint]]
+    """Each robot's pivot (velocity) and gear (rotation) joint to its control body."""
 
 
 def build_space(
@@ -42,7 +45,7 @@ def build_space(
     torque limits follow the largest braking ``max_brk`` [m/s²] and angular acceleration
     ``max_alpha`` [rad/s²] of any robot. The env adds the ball-robot collision handlers."""
     space = pymunk.Space()
-    space.iterations = 40
+    space.iterations = SOLVER_ITERATIONS
     space.collision_slop = 0.0005
     # pymunk's default pushes overlaps apart by ~10 % per 1/60 s; resolve 30 % per step
     space.collision_bias = 0.7 ** (1.0 / cfg.substep_dt)
@@ -98,6 +101,7 @@ def build_space(
     robots: list[pymunk.Body] = []
     controls: list[pymunk.Body] = []
     shape_robot: dict[pymunk.Shape, int] = {}
+    joints: list[tuple[pymunk.PivotJoint, pymunk.GearJoint]] = []
     verts = {f: _robot_vertices(cfg.robot_radius, f) for f in set(front.tolist())}
     for g in range(len(front)):
         body = pymunk.Body(cfg.robot_mass, moment)
@@ -117,7 +121,8 @@ def build_space(
         robots.append(body)
         controls.append(control)
         shape_robot[shape] = g
-    return BuiltSpace(space, ball, ball_shape, robots, controls, shape_robot)
+        joints.append((pivot, gear))
+    return BuiltSpace(space, ball, ball_shape, robots, controls, shape_robot, joints)
 
 
 def _robot_vertices(radius: float, front: float, n_arc: int = 15) -> list[tuple[float, float]]:
