@@ -1,4 +1,4 @@
-"""stable-baselines3 / sb3-contrib ``MaskablePPO`` on ``ssl_env/PassSelectFlat-v1``.
+"""stable-baselines3 / sb3-contrib ``MaskablePPO`` on ``ssl_env/PassSelectFlat-v2``.
 
 The flat env exposes ``action_masks()``, which ``MaskablePPO`` calls through the vector env, so
 no wrapper is needed. (``python -m train.ppo`` is the full trainer: every robot a learner,
@@ -32,7 +32,7 @@ def main() -> None:
     args = p.parse_args()
 
     venv = make_vec_env(
-        "ssl_env/PassSelectFlat-v1",
+        "ssl_env/PassSelectFlat-v2",
         n_envs=args.n_envs,
         seed=args.seed,
         env_kwargs={"scenario": args.scenario},
@@ -47,7 +47,7 @@ def main() -> None:
     print(f"trained {model.num_timesteps} decisions; saved {args.out / 'model.zip'}")
 
     model = MaskablePPO.load(args.out / "model.zip")
-    env = gym.make("ssl_env/PassSelectFlat-v1", scenario=args.scenario)
+    env = gym.make("ssl_env/PassSelectFlat-v2", scenario=args.scenario)
     obs, _ = env.reset(seed=args.seed)
     episode_return, steps, done = 0.0, 0, False
     while not done:

@@ -7,6 +7,20 @@ entry. Old ids stay registered only if they still behave as before.
 
 Version history
 ---------------
+* v2 (December 2026), behaviour changes against v1 (commit 6dffb65): (1) the pass being prepared
+  is re-planned at ``replan_hz`` (default 20 Hz): same receiver, target and kick moved to the
+  best pass to it, ``pass_aborted`` event (numeric info ``events_pass_aborted``) when none
+  passes its phase any more; ``replan_hz=0`` restores v1's blind execution (issue 13 §2);
+  (2) own robots with a known commanded target (``WorldState.our_targets``, filled by the env
+  from our skill commands) are rated on their bang-bang trajectories in INTERCEPTION and in the
+  GOAL_KICK / REDIRECT obstacles (issue 13 §1); (3) ``PhysicsConfig.adaptive_solver=True``:
+  robots that can touch nothing in a frame move outside the pymunk solver, frames without any
+  possible contact solve with 1 iteration instead of 40 (the same motion to about 1e-14 m,
+  which can still flip a decision at an exact tie; ``adaptive_solver=False`` is v1's solver)
+  (issue 12); (4) a kick-off or free kick nobody takes within ``RulesConfig.restart_timeout``
+  (10 s) is released (issue 14). New options, default episodes otherwise unchanged:
+  ``opponents="heuristic"|"heuristic_attack"`` (yellow plays the TIGERs team),
+  ``kickoff_team`` (issue 14). Bounds: ``replan_hz`` is 0 or 60 / k for a whole k.
 * v1 (December 2026), behaviour changes against the last v0 state (commit 8339880):
   (1) the phase selector as the paper runs it (docs/decisions.md): GOAL_KICK is the chance to
   score from the target, opponents next to the ball always block approach angles, the paper
@@ -37,7 +51,7 @@ Version history
 
 from __future__ import annotations
 
-ENV_VERSION = 1
+ENV_VERSION = 2
 """Version of the environment's behaviour."""
 ENV_NAME = f"ssl_pass_v{ENV_VERSION}"
 """PettingZoo name (``metadata["name"]``)."""

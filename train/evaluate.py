@@ -490,7 +490,7 @@ class Args:
     """result JSON file"""
     env: Literal["parallel", "pass_select"] = "parallel"
     """'parallel': the agent acts for every robot of our team; 'pass_select': only the ball
-    carrier (ssl_env/PassSelect-v1), teammates heuristic"""
+    carrier (ssl_env/PassSelect-v2), teammates heuristic"""
     sample: bool = False
     """learned agents sample from their policy instead of acting greedily"""
     opponent_profile: FieldProfile | None = None

@@ -78,7 +78,7 @@ class Args:
     --timesteps, which may grow)"""
     env: Literal["parallel", "pass_select"] = "parallel"
     """'parallel': the policy acts for every robot of our team; 'pass_select': only the ball
-    carrier (ssl_env/PassSelect-v1), teammates heuristic"""
+    carrier (ssl_env/PassSelect-v2), teammates heuristic"""
     masking: Literal["maskable", "none"] = "maskable"
     """'maskable': sb3-contrib MaskablePPO; 'none': plain PPO (masked actions act as hold)"""
     init_from: Literal["none", "heuristic"] = "none"

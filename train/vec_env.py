@@ -642,7 +642,7 @@ class SubprocParallelVecEnv(VecEnv):
 
 
 class GymAsParallel:
-    """A single-agent Gymnasium env (``ssl_env/PassSelect-v1``) seen as a one-agent parallel env.
+    """A single-agent Gymnasium env (``ssl_env/PassSelect-v2``) seen as a one-agent parallel env.
 
     The agent id is ``agent_id`` (default ``"carrier"``). Observations, rewards and infos pass
     through unchanged; a Dict observation keeps its ``action_mask``. If the env exposes

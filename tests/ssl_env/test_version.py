@@ -21,6 +21,8 @@ def test_ids_derive_from_the_version() -> None:
         assert gym_id in registry
     # v0 named nine different behaviours: not registered any more
     assert "ssl_env/PassSelect-v0" not in registry
+    # v1 (before re-planning, own bang-bang paths, the adaptive solver) is not either
+    assert "ssl_env/PassSelect-v1" not in registry
 
 
 def test_version_history_lists_the_current_version_once() -> None:
