@@ -126,6 +126,24 @@ class Args:
     """show a progress bar"""
     env_override: tuple[str, ...] = ()
     """scenario overrides as KEY=VALUE (VALUE parsed as JSON)"""
+    lr_after_bc: float | None = None
+    """PPO learning rate after the heuristic warm start (default: --learning-rate)"""
+    ent_after_bc: float | None = None
+    """PPO entropy bonus after the heuristic warm start (default: --ent-coef)"""
+    guide_coef: float = 0.0
+    """weight of the cross-entropy towards the heuristic's action, one auxiliary pass after each
+    rollout (train.guided; 0: off)"""
+    guide_decay: int = 0
+    """half-life of --guide-coef in timesteps (0: no decay)"""
+    vf_pretrain_steps: int = 0
+    """robot decisions of heuristic play on which the value network alone is pre-trained (0: off)"""
+    val_seeds: int = 0
+    """validation episodes (seeds VAL_SEED, VAL_SEED+1, ...); > 0 keeps OUT/best.pt, the policy
+    with the best validation return (0: off)"""
+    val_every: int = 10_000
+    """validate every this many timesteps (with --val-seeds)"""
+    val_seed: int = 20_000
+    """first validation seed (kept apart from the training and evaluation seeds)"""
 
     def validate(self) -> None:
         from ssl_env.scenarios import SCENARIOS, make_config
@@ -142,7 +160,16 @@ class Args:
                 raise ValueError(
                     f"--{name.replace('_', '-')} must be >= 1, got {getattr(self, name)}"
                 )
-        for name in ("bc_steps", "bc_epochs", "eval_every", "checkpoint_every"):
+        for name in (
+            "bc_steps",
+            "bc_epochs",
+            "eval_every",
+            "checkpoint_every",
+            "guide_coef",
+            "guide_decay",
+            "vf_pretrain_steps",
+            "val_seeds",
+        ):
             if getattr(self, name) < 0:
                 raise ValueError(
                     f"--{name.replace('_', '-')} must be >= 0, got {getattr(self, name)}"
@@ -164,6 +191,7 @@ class Args:
                 f"--batch-size {self.batch_size} exceeds the rollout size n_steps x slots = "
                 f"{self.n_steps} x {slots} = {self.n_steps * slots}"
             )
+        self._validate_guided()
         if self.init_from == "heuristic" and self.bc_steps < 1 and not self.resume:
             raise ValueError("--init-from heuristic needs --bc-steps >= 1")
         ckpt = self.out / "checkpoints" / "last.zip"
@@ -190,6 +218,42 @@ class Args:
             )
         if self.out.exists() and not self.out.is_dir():
             raise ValueError(f"--out {self.out} is a file; give a directory for the run")
+
+    def _validate_guided(self) -> None:
+        """The train.guided flags (checked early, before any env is built)."""
+        for name in ("lr_after_bc", "ent_after_bc"):
+            value = getattr(self, name)
+            flag = f"--{name.replace('_', '-')}"
+            if value is None:
+                continue
+            if self.init_from != "heuristic":
+                raise ValueError(f"{flag} needs the warm start --init-from heuristic")
+            if name == "lr_after_bc" and not value > 0:
+                raise ValueError(f"{flag} must be > 0, got {value}")
+            if name == "ent_after_bc" and not value >= 0:
+                raise ValueError(f"{flag} must be >= 0, got {value}")
+        if self.val_seeds and self.val_every < 1:
+            raise ValueError(f"--val-every must be >= 1 with --val-seeds, got {self.val_every}")
+        if self.val_seeds:
+            val = range(self.val_seed, self.val_seed + self.val_seeds)
+            ev = range(self.eval_seed, self.eval_seed + self.eval_episodes)
+            if set(val) & set(ev):
+                raise ValueError(
+                    f"--val-seed {self.val_seed} .. +{self.val_seeds} overlaps the evaluation "
+                    f"seeds --eval-seed {self.eval_seed} .. +{self.eval_episodes}; choose apart"
+                )
+
+    def ppo_learning_rate(self) -> float:
+        """The PPO learning rate (--lr-after-bc after a warm start, else --learning-rate)."""
+        if self.init_from == "heuristic" and self.lr_after_bc is not None:
+            return self.lr_after_bc
+        return self.learning_rate
+
+    def ppo_ent_coef(self) -> float:
+        """The PPO entropy bonus (--ent-after-bc after a warm start, else --ent-coef)."""
+        if self.init_from == "heuristic" and self.ent_after_bc is not None:
+            return self.ent_after_bc
+        return self.ent_coef
 
     def n_agents(self) -> int:
         """Robots the policy controls per env copy."""
@@ -238,14 +302,14 @@ def make_model(args: Args, venv: Any, tb_dir: Path | None = None) -> Any:
         "activation_fn": torch.nn.Tanh if args.activation == "tanh" else torch.nn.ReLU,
     }
     common: dict[str, Any] = {
-        "learning_rate": args.learning_rate,
+        "learning_rate": args.ppo_learning_rate(),
         "n_steps": args.n_steps,
         "batch_size": args.batch_size,
         "n_epochs": args.n_epochs,
         "gamma": args.gamma,
         "gae_lambda": args.gae_lambda,
         "clip_range": args.clip_range,
-        "ent_coef": args.ent_coef,
+        "ent_coef": args.ppo_ent_coef(),
         "vf_coef": args.vf_coef,
         "policy_kwargs": policy_kwargs,
         "seed": args.seed,
@@ -428,7 +492,13 @@ def load_resume_model(args: Args, venv: Any) -> tuple[Any, dict[str, Any]]:
     )
 
 
-def save_all(model: Any, args: Args, venv: Any, history: list[dict[str, Any]]) -> None:
+def save_all(
+    model: Any,
+    args: Args,
+    venv: Any,
+    history: list[dict[str, Any]],
+    guided: dict[str, Any] | None = None,
+) -> None:
     """Write policy.pt, checkpoints/last.zip and checkpoints/last.json, each atomically."""
     from agents.learned import atomic_write, save_checkpoint
     from train.evaluate import versions
@@ -452,6 +522,7 @@ def save_all(model: Any, args: Args, venv: Any, history: list[dict[str, Any]]) -
         "config": config,
         "versions": versions(),
         "eval_history": history,
+        "guided": guided or {},
         "time": time.time(),
         "zip_sha256": _sha256(last_zip),
     }
@@ -526,7 +597,12 @@ def log_eval(writer: Any, entry: dict[str, Any]) -> None:
 
 
 def make_callback(
-    args: Args, venv: Any, writer: Any, evaluator: Evaluator, history: list[dict[str, Any]]
+    args: Args,
+    venv: Any,
+    writer: Any,
+    evaluator: Evaluator,
+    history: list[dict[str, Any]],
+    guided: dict[str, Any] | None = None,
 ) -> Any:
     from stable_baselines3.common.callbacks import BaseCallback
 
@@ -589,7 +665,7 @@ def make_callback(
                 self._evaluate(step)
                 self.next_eval = step + args.eval_every
             if step >= self.next_ckpt:
-                save_all(self.model, args, venv, history)
+                save_all(self.model, args, venv, history, guided)
                 self.next_ckpt = step + args.checkpoint_every
 
         def _evaluate(self, step: int) -> None:
@@ -616,6 +692,31 @@ def make_callback(
 # ============================================================================================
 
 
+def _with_guided(
+    callback: Any, model: Any, args: Args, venv: Any, writer: Any, guided: dict[str, Any]
+) -> Any:
+    """``callback`` plus :func:`train.guided.make_guided_callback` (guide penalty, validation)."""
+    from stable_baselines3.common.callbacks import CallbackList
+
+    from agents.learned import save_checkpoint
+    from train.guided import make_guided_callback, make_validator
+
+    validate = None
+    if args.val_seeds:
+        seeds = [args.val_seed + k for k in range(args.val_seeds)]
+        validate = make_validator(env_factory(args)(), seeds)
+
+    def save_best(path: Path) -> None:
+        extra = {"validation": {"step": guided.get("best_step"), "return": guided.get("best_return")}}
+        meta = policy_metadata(args, venv, model.num_timesteps, extra)
+        save_checkpoint(path, actor_state_dict(model.policy, len(args.hidden)), meta)
+
+    guided_cb = make_guided_callback(
+        args, venv, writer, validate, lambda: export_agent(model, args, venv), save_best, guided
+    )
+    return CallbackList([callback, guided_cb])
+
+
 def train(args: Args) -> dict[str, Any]:
     """Run training as described by ``args``; returns the final state (also in last.json)."""
     import torch
@@ -627,9 +728,11 @@ def train(args: Args) -> dict[str, Any]:
     args.out.mkdir(parents=True, exist_ok=True)
     venv = make_vec_env(args)
     history: list[dict[str, Any]] = []
+    guided: dict[str, Any] = {}  # train.guided's validation state, saved with the checkpoints
     if args.resume:
         model, state = load_resume_model(args, venv)
         history = list(state.get("eval_history", []))
+        guided = dict(state.get("guided", {}))
         # Fresh episodes after a resume, not a replay of the first ones.
         venv.seed(args.seed + int(model.num_timesteps))
         writer = SummaryWriter(str(args.out / "tb"), purge_step=int(model.num_timesteps))
@@ -667,13 +770,22 @@ def train(args: Args) -> dict[str, Any]:
                 file=sys.stderr,
             )
             venv.seed(args.seed)  # PPO starts from the seeded starts, like without BC
+        if args.vf_pretrain_steps:
+            from train.guided import pretrain_value
+
+            vf_report = pretrain_value(model, venv, args.vf_pretrain_steps, seed=args.seed + 1)
+            for name, value in vf_report.items():
+                writer.add_scalar(f"losses/vf_pretrain_{name}", float(value), 0)
+            venv.seed(args.seed)
         entry = evaluator(export_agent(model, args, venv), 0)
         history.append(entry)
         log_eval(writer, entry)
-        save_all(model, args, venv, history)
+        save_all(model, args, venv, history, guided)
     remaining = args.timesteps - int(model.num_timesteps)
     if remaining > 0:
-        callback = make_callback(args, venv, writer, evaluator, history)
+        callback = make_callback(args, venv, writer, evaluator, history, guided)
+        if args.guide_coef > 0 or args.val_seeds:
+            callback = _with_guided(callback, model, args, venv, writer, guided)
         model.learn(
             total_timesteps=remaining,
             callback=callback,
@@ -683,11 +795,16 @@ def train(args: Args) -> dict[str, Any]:
         entry = evaluator(export_agent(model, args, venv), int(model.num_timesteps))
         history.append(entry)
         log_eval(writer, entry)
-        save_all(model, args, venv, history)
+        save_all(model, args, venv, history, guided)
     writer.close()
     venv.close()
     final = history[-1]
-    return {"timesteps": int(model.num_timesteps), "eval": final, "out": str(args.out)}
+    return {
+        "timesteps": int(model.num_timesteps),
+        "eval": final,
+        "out": str(args.out),
+        "guided": guided,
+    }
 
 
 def main(argv: Sequence[str] | None = None) -> int:
