@@ -39,7 +39,6 @@ from __future__ import annotations
 
 import argparse
 import copy
-import json
 import sys
 import time
 from collections.abc import Mapping, Sequence
@@ -237,10 +236,20 @@ def parse(argv: Sequence[str] | None) -> argparse.Namespace:
     p.add_argument("--seeds", type=int, default=40, help="paired episodes (seeds first-seed ...)")
     p.add_argument("--first-seed", type=int, default=0, help="seed of the first episode")
     kind = p.add_mutually_exclusive_group()
-    kind.add_argument("--copy", dest="kind", action="store_const", const="copy",
-                      help="bit-identical forks (knows the future noise)")
-    kind.add_argument("--fair", dest="kind", action="store_const", const="fair",
-                      help="reseeded forks, mean of --rollouts (default)")
+    kind.add_argument(
+        "--copy",
+        dest="kind",
+        action="store_const",
+        const="copy",
+        help="bit-identical forks (knows the future noise)",
+    )
+    kind.add_argument(
+        "--fair",
+        dest="kind",
+        action="store_const",
+        const="fair",
+        help="reseeded forks, mean of --rollouts (default)",
+    )
     p.set_defaults(kind="fair")
     p.add_argument("--rollouts", type=int, default=4, help="rollouts per legal action (fair)")
     p.add_argument("--opponent-preset", default=None, help="e.g. 'strong'")

@@ -39,9 +39,9 @@ __all__ = [
     "guide_coefficient",
     "guide_step",
     "heuristic_actions",
-    "pretrain_value",
     "make_guided_callback",
     "make_validator",
+    "pretrain_value",
 ]
 
 
@@ -66,9 +66,9 @@ def heuristic_actions(venv: Any) -> np.ndarray:
 class GuideRecorder:
     """Heuristic actions of one rollout, aligned with SB3's rollout buffer ``(n_steps, n_envs)``.
 
-    ``start()`` at the rollout start records the actions for the first observations; ``after_step()``
-    after each env step records them for the next ones; the first ``n_steps`` rows belong to the
-    buffer (the last row belongs to the next rollout's first observations).
+    ``start()`` at the rollout start records the actions for the first observations;
+    ``after_step()`` after each env step records them for the next ones; the first ``n_steps``
+    rows belong to the buffer (the last row belongs to the next rollout's first observations).
     """
 
     def __init__(self, venv: Any) -> None:
@@ -218,10 +218,10 @@ def make_guided_callback(
             if args.guide_coef > 0:
                 recorder.start()
             step = int(self.model.num_timesteps)
-            if validate is not None and state.get("next_val") is not None:
-                if step >= state["next_val"]:
-                    self._validate(step)
-                    state["next_val"] = step + args.val_every
+            due = state.get("next_val")
+            if validate is not None and due is not None and step >= due:
+                self._validate(step)
+                state["next_val"] = step + args.val_every
 
         def _on_step(self) -> bool:
             if args.guide_coef > 0:

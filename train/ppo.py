@@ -14,6 +14,11 @@ decisions* (slot steps), not env steps. Actions are masked with ``sb3_contrib.Ma
 
 ``--init-from heuristic`` first clones :class:`agents.HeuristicAgent` (behaviour cloning,
 :mod:`train.bc`) so PPO starts where the heuristic is; the first evaluation (step 0) shows it.
+The methods of :mod:`train.guided` keep it there: a decaying cross-entropy guide towards the
+heuristic's action (``--guide-coef``, ``--guide-decay``), a lower learning rate and entropy after
+the warm start (``--lr-after-bc``, ``--ent-after-bc``), value pre-training on heuristic play
+(``--vf-pretrain-steps``) and the choice of the final policy on validation seeds
+(``--val-seeds``, ``--val-every``, ``--val-seed``: ``best.pt``).
 
 Outputs in ``--out``:
 
@@ -25,6 +30,8 @@ Outputs in ``--out``:
                                SHA-256 of ``last.zip``
 ``checkpoints/previous.*``     the checkpoint before (``--resume`` falls back to it, with a
                                warning, if ``last`` is missing, corrupt or has non-finite weights)
+``best.pt``                    with ``--val-seeds``: the policy with the best validation return
+                               (:mod:`train.guided`; its step and return in the metadata)
 ``tb/``                        TensorBoard: ``charts/`` (returns, lengths, speed), ``losses/``
                                (PPO and BC losses), ``eval/`` (learned vs heuristic on fixed seeds)
 =============================  ==================================================================
@@ -707,7 +714,9 @@ def _with_guided(
         validate = make_validator(env_factory(args)(), seeds)
 
     def save_best(path: Path) -> None:
-        extra = {"validation": {"step": guided.get("best_step"), "return": guided.get("best_return")}}
+        extra = {
+            "validation": {"step": guided.get("best_step"), "return": guided.get("best_return")}
+        }
         meta = policy_metadata(args, venv, model.num_timesteps, extra)
         save_checkpoint(path, actor_state_dict(model.policy, len(args.hidden)), meta)
 

@@ -61,7 +61,7 @@ def test_same_reseed_stays_identical_other_reseed_diverges() -> None:
 
 
 def test_reseed_does_not_touch_the_original() -> None:
-    env, infos = _started("pass_3v2", 7)
+    env, _ = _started("pass_3v2", 7)
     before = env._rng.bit_generator.state
     fork = copy.deepcopy(env)
     reseed(fork, np.random.default_rng(3))
@@ -71,7 +71,7 @@ def test_reseed_does_not_touch_the_original() -> None:
 
 def test_reseed_rejects_bad_arguments() -> None:
     env, _ = _started("pass_3v2", 0)
-    with pytest.raises(ValueError, match="rng must be a numpy.random.Generator"):
+    with pytest.raises(ValueError, match=r"rng must be a numpy\.random\.Generator"):
         reseed(env, 3)  # type: ignore[arg-type]
     with pytest.raises(ValueError, match="env must be an SslParallelEnv"):
         reseed(object(), np.random.default_rng(0))

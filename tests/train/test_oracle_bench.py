@@ -1,4 +1,4 @@
-"""bench/oracle.py: the copy oracle's forks continue exactly, the fair ones do not, the CLI works."""
+"""bench/oracle.py: copy forks continue exactly, fair forks do not, the CLI works."""
 
 from __future__ import annotations
 
@@ -33,9 +33,7 @@ def _first_choice(oracle: ModuleType, kind: str, seed: int, stream: int = 0) -> 
     agent = HeuristicAgent.for_env(env)
     obs, infos = env.reset(seed=seed)
     actions = {a: agent.act(o, infos[a]) for a, o in obs.items()}
-    choice = oracle.carrier_choice(
-        env, obs, actions, agent, kind, 2, np.random.default_rng(stream)
-    )
+    choice = oracle.carrier_choice(env, obs, actions, agent, kind, 2, np.random.default_rng(stream))
     assert choice is not None, "pass_3v2 starts with a carrier that has a choice"
     return choice, actions
 
@@ -85,7 +83,11 @@ def test_cli_writes_json_and_markdown(oracle: ModuleType, tmp_path: Path) -> Non
     ],
 )
 def test_cli_rejects_bad_arguments(
-    oracle: ModuleType, tmp_path: Path, extra: list[str], message: str, capsys: pytest.CaptureFixture[str]
+    oracle: ModuleType,
+    tmp_path: Path,
+    extra: list[str],
+    message: str,
+    capsys: pytest.CaptureFixture[str],
 ) -> None:
     with pytest.raises(SystemExit):
         oracle.parse([*extra, "--out", str(tmp_path / "x.json")])
