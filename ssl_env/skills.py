@@ -66,6 +66,12 @@ class SkillConfig:
             stand where the pass was planned; with ``area_margin`` (0.1) a target in that
             0.1 m band was unreachable, the receiver was held off the ball's line and the ball
             hit the side of its body (``bench/pass_failures.py``, pass_3v2 seed 5039).
+        restart_turn_tolerance: during our kick-off / free kick, a robot with the ball at its
+            dribbler turns with it towards the target only while it faces the target within
+            this angle [rad]; beyond it, it leaves the ball and goes round behind it. Turning
+            with the ball swings it on the dribbler (0.1 m from the centre: 0.1 m per rad), and
+            once it moved the referee's ``release_distance`` (5 cm) it is in play and the kick
+            is a double touch (``bench/game_diag.py``: every turning kick-off of game_6v6).
     """
 
     approach_distance: float = 0.2
@@ -77,6 +83,7 @@ class SkillConfig:
     ball_approach_speed: float = 1.0
     moving_ball_speed: float = 0.5
     receive_area_margin: float = 0.0
+    restart_turn_tolerance: float = 0.3
 
     def __post_init__(self) -> None:
         check_numbers(self, ">= 0")
@@ -463,7 +470,8 @@ def kick_to(
     target line (going around it if needed), then push onto it slowly with the kicker armed and
     the dribbler on; with no room behind it (wall, forbidden area), take it front first. With
     the ball at the dribbler: turn towards the target; the kicker fires once aligned (physics:
-    ``kick_orientation_tolerance``).
+    ``kick_orientation_tolerance``); during our restart only when nearly facing the target
+    (``restart_turn_tolerance``), else it goes round behind the ball as without it.
     """
     cfg = _cfg(config)
     r = _robot(world, robot)
@@ -477,7 +485,11 @@ def kick_to(
         # aim from the ball (it leaves the dribbler along the heading), unless it is too close
         ax, ay = (bx, by) if math.hypot(gx - bx, gy - by) > 0.3 else (px, py)
         facing = math.atan2(gy - ay, gx - ax)
-        return RobotCommand((px, py), facing, dribble=True, kick=armed)
+        turn = abs(math.remainder(float(world.our_orientation[r]) - facing, 2 * math.pi))  # type: ignore[index]
+        if not (world.game_state.is_our_restart and turn > cfg.restart_turn_tolerance):
+            return RobotCommand((px, py), facing, dribble=True, kick=armed)
+        # our restart, facing away: turning with the ball would put it in play (see
+        # SkillConfig.restart_turn_tolerance); go round behind it below instead
     if _moving(world, cfg.moving_ball_speed):
         cmd = intercept_ball(world, r, config=cfg)
         return RobotCommand(cmd.target_pos, cmd.target_orientation, dribble=True)

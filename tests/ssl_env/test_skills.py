@@ -281,3 +281,53 @@ def test_receive_at_a_target_next_to_their_penalty_area(margin: float, captured:
             break
     assert (sim.possession == ("blue", 0)) is captured
     assert not fouls
+
+
+@pytest.mark.parametrize("team", ["blue", "yellow"])
+@pytest.mark.parametrize("state", ["kickoff", "free_kick"])
+def test_restart_kick_facing_away_is_no_double_touch(team: str, state: str) -> None:
+    """At our kick-off / free kick with the ball at the dribbler and the target behind the
+    robot, the kicker goes round the ball instead of turning with it (which swung the ball
+    5 cm, put it in play, and made the kick a double touch: bench/game_diag.py, game_6v6)."""
+    from ssl_env.rules import Stage
+
+    sim = Simulation(FIELD, 2, 2)
+    front = FRONT_GAP - 0.001
+    sign = 1.0 if team == "blue" else -1.0  # field frame: yellow attacks -x
+    blue = [[-2.0, 3.0], [-3.0, -3.0]]
+    yellow = [[2.0, 3.0], [3.0, -3.0]]
+    ours = blue if team == "blue" else yellow
+    ours[0] = [sign * -front, 0.0]  # at the ball, facing the attacking direction
+    receiver_team = np.array([-1.5, 1.0])  # in our frame: backwards to the left
+    ours[1] = [sign * receiver_team[0], sign * receiver_team[1]]
+    sim.reset(
+        [0.0, 0.0],
+        blue,
+        yellow,
+        blue_orientation=[0.0, 0.0],
+        yellow_orientation=[math.pi, math.pi],
+    )
+    referee = Referee(FIELD, blue_keeper=None, yellow_keeper=None)
+    referee.start(Stage.KICKOFF if state == "kickoff" else Stage.FREE_KICK, team)
+    gen = np.random.default_rng(0)
+    fouls: list[Event] = []
+    received: list[Event] = []
+    for _ in range(600):
+        world = sim.world_state(team, referee.game_state(team), our_keeper=None)
+        kicked = referee.game_state(team).name == "RUNNING"
+        passer = (
+            skills.move_to(world, 0, (-0.5, -0.5))
+            if kicked
+            else skills.kick_to(world, 0, receiver_team, KickType.STRAIGHT, 3.0)
+        )
+        sim.set_commands(
+            team, [passer, skills.receive_at(world, 1, receiver_team)], team_frame=True
+        )
+        events = step(sim, gen)
+        rule_events = referee.update(sim, events)
+        fouls += [e for e in rule_events if e.kind == "foul"]
+        received += [e for e in events if e.kind == "pass_received"]
+        if received or fouls:
+            break
+    assert not fouls, fouls
+    assert received and received[0].robot == 1 and received[0].team == team
