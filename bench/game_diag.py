@@ -29,7 +29,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import sys
 import time
 from collections import Counter
@@ -57,6 +56,7 @@ class GameRecorder(PassRecorder):
         self.shots: list[dict[str, Any]] = []
         self.changes: list[dict[str, Any]] = []
         self.fouls: list[dict[str, Any]] = []
+        self._context: dict[str, Any] = {}
         self.shot_kicks: list[dict[str, Any]] = []
         self._holder_team: str | None = None
         inner = env._account
@@ -72,16 +72,20 @@ class GameRecorder(PassRecorder):
         super()._before(events)
         env = self.env
         for ev in events:
-            if ev.kind == "kick" and ev.team == "blue" and ev.robot is not None:
-                if env._ep.tasks[ev.robot].kind is TaskKind.SHOOT:
-                    goal = np.asarray(env.field.their_goal_center, dtype=float)
-                    self.shot_kicks.append(
-                        {
-                            "seed": self.seed,
-                            "distance": float(np.hypot(*(goal - np.asarray(ev.position)))),
-                            "game_state": env._referee.game_state("blue").name,
-                        }
-                    )
+            if (
+                ev.kind == "kick"
+                and ev.team == "blue"
+                and ev.robot is not None
+                and env._ep.tasks[ev.robot].kind is TaskKind.SHOOT
+            ):
+                goal = np.asarray(env.field.their_goal_center, dtype=float)
+                self.shot_kicks.append(
+                    {
+                        "seed": self.seed,
+                        "distance": float(np.hypot(*(goal - np.asarray(ev.position)))),
+                        "game_state": env._referee.game_state("blue").name,
+                    }
+                )
 
     def _possession(self, events: list[Any]) -> None:
         env = self.env
@@ -179,8 +183,6 @@ class GameRecorder(PassRecorder):
                     "ball": ball.tolist(),
                 }
             )
-
-    _context: dict[str, Any] = {}
 
     def finish_episode(self) -> None:
         super().finish_episode()
@@ -314,7 +316,8 @@ def report(name: str, r: Mapping[str, Any]) -> None:
     shots = r["shots"]
     print(
         f"\nshots: {len(shots)} ({len(shots) / max(n_ep, 1):.2f} per episode), "
-        f"forced {sum(s['forced'] for s in shots)}, mean score {_mean([s['score'] for s in shots])}, "
+        f"forced {sum(s['forced'] for s in shots)}, "
+        f"mean score {_mean([s['score'] for s in shots])}, "
         f"mean distance {_mean([s['distance'] for s in shots])} m"
     )
     if shots:
@@ -354,7 +357,7 @@ def pictures(r: Mapping[str, Any], out: Path, count: int) -> list[Path]:
         ]
         # frame j of an episode was drawn at sim time t0 + j / fps (t0: the reset)
         t0 = r["start_times"][p["seed"]]
-        idx = [min(len(frames) - 1, max(0, int(round((t - t0) * fps)))) for t in times]
+        idx = [min(len(frames) - 1, max(0, round((t - t0) * fps))) for t in times]
         tiles = [Image.fromarray(frames[j]) for j in idx]
         w, h = tiles[0].size
         strip = Image.new("RGB", (w * 2, h * 2))
