@@ -18,7 +18,10 @@ Version history
   possible contact solve with 1 iteration instead of 40 (the same motion to about 1e-14 m,
   which can still flip a decision at an exact tie; ``adaptive_solver=False`` is v1's solver)
   (issue 12); (4) a kick-off or free kick nobody takes within ``RulesConfig.restart_timeout``
-  (10 s) is released (issue 14). New options, default episodes otherwise unchanged:
+  (10 s) is released (issue 14); (5) at our kick-off / free kick a kicker facing more than
+  ``SkillConfig.restart_turn_tolerance`` (0.3 rad) away from its target goes round behind the
+  ball instead of turning with it (the turn put the ball in play and made the kick a double
+  touch; changes freekick_4v4, game_6v6, game_11v11, for both teams). New options, default episodes otherwise unchanged:
   ``opponents="heuristic"|"heuristic_attack"`` (yellow plays the TIGERs team),
   ``kickoff_team`` (issue 14). Bounds: ``replan_hz`` is 0 or 60 / k for a whole k.
 * v1 (December 2026), behaviour changes against the last v0 state (commit 8339880):
