@@ -143,7 +143,10 @@ Two teams: ``opponents="scripted"`` (default: the scripted profiles), ``"heurist
 plays the TIGERs team mirrored into its attacking frame, with and without the ball) or
 ``"heuristic_attack"`` (the TIGERs team with the ball, the scripted profiles without it);
 :mod:`ssl_env.teams`. ``kickoff_team`` (``"blue"``, ``"yellow"``, ``"alternate"``) says who
-kicks off a game. Yellow as PettingZoo agents (``"agents"``) is not implemented.
+kicks off a game. ``"agents"``: yellow's robots are the agents ``yellow_0 ...`` too, with
+blue's observation and action definitions in yellow's frame; a step ends when either team must
+decide, and yellow's reward is ``yellow_reward_scale`` (-1) times blue's
+(:mod:`ssl_env.team_agents`).
 
 Info
 ----
@@ -183,7 +186,6 @@ Version history
 
 from __future__ import annotations
 
-import copy
 import time as _time
 from collections.abc import Callable, Mapping
 from typing import Any, ClassVar
@@ -200,8 +202,9 @@ from heuristics.world import WorldState
 from heuristics.zones import ZoneGrid
 from ssl_env import assignment as assign
 from ssl_env import behaviours as bh
+from ssl_env import team_agents as ta
 from ssl_env.accounting import FRAME_DT, EpisodeLedger, Reaction, ball_left
-from ssl_env.actions import Intent, decode_actions
+from ssl_env.actions import Intent
 from ssl_env.behaviours import BehaviourConfig, Task, TaskKind
 from ssl_env.decision import (
     REGION_CANDIDATE_MARGIN,
@@ -212,6 +215,7 @@ from ssl_env.decision import (
     decide,
     numeric_agent_infos,
 )
+from ssl_env.env_pickle import PicklableEnv
 from ssl_env.episode import Episode, marker_flags
 from ssl_env.infos import NumericInfos, check_infos_mode, state_space
 from ssl_env.observations import ObservationLayout
@@ -231,7 +235,7 @@ STAGES = ("decide", "behaviour", "opponents", "physics", "tracking", "pipeline",
 """Profiled stages (``env.profile`` accumulates seconds per stage of ``env.clock``)."""
 
 
-class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
+class SslParallelEnv(PicklableEnv, ParallelEnv):  # type: ignore[misc]
     """The PettingZoo ``ParallelEnv`` (module docstring). Build with :func:`parallel_env`."""
 
     metadata: ClassVar[dict[str, Any]] = {
@@ -262,7 +266,7 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
         self.possible_agents: list[str] = list(cfg.agents)
         self.agents: list[str] = []
         self.layout = ObservationLayout(cfg.n_blue, cfg.n_yellow, cfg.n_candidates, self.field)
-        self.observation_spaces = {a: self._make_observation_space() for a in self.possible_agents}
+        self.observation_spaces = {a: self._make_observation_space(a) for a in self.possible_agents}
         self.state_space = state_space(self.layout.space())
         self.action_spaces = {a: spaces.Discrete(cfg.n_actions) for a in self.possible_agents}
         self._behaviour = BehaviourConfig(shoot_threshold=cfg.shoot_threshold)
@@ -305,11 +309,14 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
         """Yellow's TIGERs team (``opponents="heuristic"``, :mod:`ssl_env.teams`) or ``None``."""
 
     # ------------------------------------------------------------------ spaces
-    def _make_observation_space(self) -> spaces.Dict:
-        k = self.config.n_actions
+    def _make_observation_space(self, agent: str) -> spaces.Dict:
+        cfg, k = self.config, self.config.n_actions
+        layout = self.layout  # yellow's agents: their own view (n and m swapped)
+        if agent.startswith("yellow"):
+            layout = ObservationLayout(cfg.n_yellow, cfg.n_blue, cfg.n_candidates, self.field)
         return spaces.Dict(
             {
-                "observation": self.layout.space(),
+                "observation": layout.space(),
                 "action_mask": spaces.Box(0, 1, shape=(k,), dtype=np.int8),
             }
         )
@@ -393,6 +400,7 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
             self.yellow_team.reset(-start.yellow_pos, sim.time, cfg.persist_statistics)
         self._warm_up(start.carrier)
         self._decision = self._decide()
+        ta.decide_yellow(self)
         observations, infos = self._observations(), self._infos()
         if self.render_mode == "human":
             self.render()
@@ -409,7 +417,8 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
     ]:
         """Decode actions → tasks and skills → physics frames → events and rules → pipeline →
         observations → rewards (module docstring)."""
-        intents = self._decode(actions)
+        intents, yellow_intents = self._decode(actions)
+        ta.act_yellow(self, yellow_intents)
         ep, decision = self._episode(), self._current_decision()
         ep.tasks, plans = assign.assign(
             ep.tasks, intents, decision, self._blue_keeper, self._behaviour, self._sim_time
@@ -421,6 +430,7 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
         self._run_frames(tally)
         ep.steps += 1
         self._decision = self._decide()
+        ta.decide_yellow(self)
         reward, ep.last_weighted = reward_from_tally(tally, self.config.reward)
         ep.last_tally = tally
         max_steps = self.config.max_decision_steps
@@ -435,17 +445,16 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
             self.render()
         return (
             observations,
-            dict.fromkeys(agents, reward),
+            ta.team_rewards(self, agents, reward),
             dict.fromkeys(agents, terminated),
             dict.fromkeys(agents, truncated),
             infos,
         )
 
-    def _decode(self, actions: Mapping[str, Any]) -> dict[int, Intent]:
+    def _decode(self, actions: Mapping[str, Any]) -> tuple[dict[int, Intent], dict[int, Intent]]:
         if not self.agents:
             raise ValueError("the episode is over (or reset() was not called); call reset() first")
-        slots = self._current_decision().slots
-        return decode_actions(actions, self.possible_agents, self.config.n_actions, slots)
+        return ta.decode_both(self, actions, self._current_decision().slots)
 
     # ------------------------------------------------------------------ frames
     def _run_frames(self, tally: StepTally) -> None:
@@ -459,7 +468,9 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
             if ep.ledger.terminal or self._time_up():
                 return
             if cfg.decision == "event" and (
-                gained or assign.carrier_must_choose(ep.tasks, self._sim_time, cfg.hold_time)
+                gained
+                or assign.carrier_must_choose(ep.tasks, self._sim_time, cfg.hold_time)
+                or ta.yellow_must_decide(self)
             ):
                 return
             if cfg.decision == "fixed" and frame + 1 >= cap:
@@ -721,7 +732,9 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
 
     # ------------------------------------------------------------------ outputs
     def _observations(self) -> dict[str, dict[str, NDArray[Any]]]:
-        return agent_observations(self._current_decision(), self.possible_agents, self.agents)
+        blue = self.possible_agents[: self.config.n_blue]
+        obs = agent_observations(self._current_decision(), blue, self.agents)
+        return obs | ta.yellow_observations(self)
 
     def _infos(self) -> dict[str, dict[str, Any]]:
         ep, d = self._episode(), self._current_decision()
@@ -738,11 +751,12 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
             "pass_events": pass_events,
             "tracked_passes": tracked,
         }
+        blue = self.possible_agents[: self.config.n_blue]
         if self.infos_mode == "numeric":
-            return numeric_agent_infos(
-                d, self._numeric_infos, self.possible_agents, self.agents, common
-            )
-        return agent_infos(d, self.possible_agents, self.agents, common)
+            infos = numeric_agent_infos(d, self._numeric_infos, blue, self.agents, common)
+        else:
+            infos = agent_infos(d, blue, self.agents, common)
+        return infos | ta.yellow_infos(self, common)
 
     # ------------------------------------------------------------------ render / misc
     def render(self) -> NDArray[np.uint8] | None:
@@ -827,37 +841,6 @@ class SslParallelEnv(ParallelEnv):  # type: ignore[misc]
         if self._decision is None:
             raise ValueError("call reset() before using the environment")
         return self._decision
-
-    # Pickling (subprocess vector envs, branching episodes): a pickled or deep-copied env
-    # continues bit-identically to the original for the same actions. Everything else is
-    # copied as is (rng, episode state, tracker, previous pipeline output); the simulator
-    # carries its pymunk solver state along (Simulation.__getstate__). The renderer is
-    # dropped, and the pass pipeline travels as its config's plain data because the selection
-    # phase table holds mapping proxies, which do not pickle; the pipeline keeps no state of
-    # its own, so rebuilding it loses nothing.
-    def __getstate__(self) -> dict[str, Any]:
-        state = self.__dict__.copy()
-        state["_renderer"] = None
-        state["_pipeline"] = self._pipeline.config.to_dict()
-        return state
-
-    def __setstate__(self, state: dict[str, Any]) -> None:
-        from heuristics.pipeline import PassPipeline, PipelineConfig
-
-        state = dict(state)
-        state["_pipeline"] = PassPipeline(PipelineConfig.from_dict(state["_pipeline"]))
-        self.__dict__.update(state)
-
-    def __deepcopy__(self, memo: dict[int, Any]) -> SslParallelEnv:
-        clone = copy.copy(self)
-        memo[id(self)] = clone
-        for key, value in self.__dict__.items():
-            if key == "_renderer":
-                value = None
-            elif key != "_pipeline":  # stateless and immutable: shared
-                value = copy.deepcopy(value, memo)
-            setattr(clone, key, value)
-        return clone
 
 
 def parallel_env(

@@ -63,7 +63,7 @@ the clock earns about -0.6, between losing the ball (-1) and scoring (+1 minus t
 
 STATISTICS_SOURCES = ("tracker", "ground_truth")
 
-OPPONENT_MODES = ("scripted", "heuristic", "heuristic_attack")
+OPPONENT_MODES = ("scripted", "heuristic", "heuristic_attack", "agents")
 """Accepted values of :attr:`ScenarioConfig.opponent_mode` (override ``opponents=NAME``)."""
 KICKOFF_TEAMS = ("blue", "yellow", "alternate")
 """Accepted values of :attr:`ScenarioConfig.kickoff_team`."""
@@ -244,7 +244,10 @@ class ScenarioConfig:
         opponent_mode: who plays yellow (override ``opponents=NAME``): ``"scripted"`` (the
             profiles of ``opponents``), ``"heuristic"`` (the TIGERs team mirrored, attack and
             defence), ``"heuristic_attack"`` (the TIGERs team while yellow has the ball, the
-            scripted profiles otherwise); :mod:`ssl_env.teams`.
+            scripted profiles otherwise), ``"agents"`` (yellow's robots are PettingZoo agents
+            ``yellow_0 ...`` choosing like blue's in yellow's frame); :mod:`ssl_env.teams`.
+        yellow_reward_scale: with ``opponents="agents"``, yellow's reward is this factor times
+            blue's team reward (default -1: zero-sum; a scenario may say otherwise).
         kickoff_team: who kicks off at the start of a ``start="kickoff"`` episode: ``"blue"``,
             ``"yellow"`` or ``"alternate"`` (blue after an even ``reset`` seed, yellow after an
             odd one, drawn from the generator without a seed): fair two-team games.
@@ -296,6 +299,7 @@ class ScenarioConfig:
     pipeline: Any = "paper"
     opponent_mode: str = "scripted"
     kickoff_team: str = "blue"
+    yellow_reward_scale: float = -1.0
     obs_noise_position: float = 0.0
     obs_noise_velocity: float = 0.0
     obs_noise_angle: float = 0.0
@@ -367,6 +371,13 @@ class ScenarioConfig:
                 f"opponents (opponent_mode) must be one of {OPPONENT_MODES} or a tuple of "
                 f"profile pools, got {self.opponent_mode!r}"
             )
+        scale = self.yellow_reward_scale
+        if (
+            isinstance(scale, bool)
+            or not isinstance(scale, (int, float))
+            or not math.isfinite(scale)
+        ):
+            raise ValueError(f"yellow_reward_scale must be a finite number, got {scale!r}")
         if self.kickoff_team not in KICKOFF_TEAMS:
             raise ValueError(
                 f"kickoff_team must be one of {KICKOFF_TEAMS}, got {self.kickoff_team!r}"
@@ -546,8 +557,12 @@ class ScenarioConfig:
 
     @property
     def agents(self) -> tuple[str, ...]:
-        """Agent ids ``blue_0 ... blue_{n-1}``."""
-        return tuple(f"blue_{i}" for i in range(self.n_blue))
+        """Agent ids ``blue_0 ... blue_{n-1}``, then ``yellow_0 ... yellow_{m-1}`` with
+        ``opponents="agents"``."""
+        blue = tuple(f"blue_{i}" for i in range(self.n_blue))
+        if self.opponent_mode != "agents":
+            return blue
+        return blue + tuple(f"yellow_{i}" for i in range(self.n_yellow))
 
     def replace(self, **overrides: Any) -> ScenarioConfig:
         """A copy with ``overrides`` applied; unknown keys raise :class:`UnknownOverrideError`

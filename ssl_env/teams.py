@@ -17,9 +17,19 @@ Two modes (``ScenarioConfig.opponent_mode``):
   (:class:`~ssl_env.opponents.OpponentTeam`) otherwise. Not even: the scripted defenders
   defend better than the TIGERs positioning (docs/results.md).
 
-Yellow decides at its own events, inside the env's physics frames: when one of its robots
-gains the ball and when its carrier's hold (``hold_time``) expired; the agents' decision steps
-are unchanged (blue's events). Yellow's pass statistics (dynamic scoring) are counted from the
+* ``"agents"``: the TIGERs team's tasks, assignment and skills as in ``"heuristic"``, but the
+  choices of yellow's free robots are the actions of the PettingZoo agents ``yellow_0 ...``
+  (:meth:`TigersTeam.decide_for_agents`, :meth:`TigersTeam.act`); the TIGERs action is only
+  reported (``heuristic_action``). Decision steps: see below.
+
+In the heuristic modes yellow decides at its own events, inside the env's physics frames: when
+one of its robots gains the ball and when its carrier's hold (``hold_time``) expired; the
+agents' decision steps are unchanged (blue's events). With ``"agents"`` a step ends when either
+team must decide (blue's events or yellow's, :meth:`TigersTeam.must_decide`); at every step
+end the pipeline runs for both teams and all agents of both teams get observations; an agent
+that is not free (busy, or not the carrier's team's decider) has its action ignored, exactly
+as blue's busy robots. Yellow's reward is ``yellow_reward_scale`` (default -1) times blue's
+team reward (:func:`yellow_reward`). Yellow's pass statistics (dynamic scoring) are counted from the
 ground truth of its own passes (:func:`~ssl_env.accounting.record_statistics`).
 """
 
@@ -37,7 +47,7 @@ from heuristics.zones import ZoneGrid
 from ssl_env import assignment as assign
 from ssl_env import behaviours as bh
 from ssl_env.accounting import OngoingPass, judge_reception, record_statistics
-from ssl_env.actions import decode_action
+from ssl_env.actions import Intent, decode_action
 from ssl_env.behaviours import BehaviourConfig, Task, TaskKind
 from ssl_env.decision import Decision, decide
 from ssl_env.observations import ObservationLayout
@@ -79,9 +89,14 @@ class TigersTeam:
         self.their_keeper = their_keeper
         self.zones = zones
         self.tracking = tracking
-        self.defence = "tigers" if config.opponent_mode == "heuristic" else "scripted"
-        """``"tigers"`` (``opponents="heuristic"``): the TIGERs team also defends, as blue's
-        robots do; ``"scripted"`` (``"heuristic_attack"``): the scripted profiles defend."""
+        self.external = config.opponent_mode == "agents"
+        """Whether agents choose yellow's actions (``opponents="agents"``)."""
+        self.defence = "scripted" if config.opponent_mode == "heuristic_attack" else "tigers"
+        """``"tigers"`` (``opponents="heuristic"`` / ``"agents"``): the TIGERs team also
+        defends, as blue's robots do; ``"scripted"`` (``"heuristic_attack"``): the scripted
+        profiles defend."""
+        self.names = tuple(f"yellow_{i}" for i in range(config.n_yellow))
+        """Yellow's agent ids (``opponents="agents"``)."""
         self.layout = ObservationLayout(
             config.n_yellow, config.n_blue, config.n_candidates, config.field_geometry
         )
@@ -170,7 +185,7 @@ class TigersTeam:
             return scripted
         self._active = True
         self._update_tasks(world, holder, now)
-        if self._due or assign.carrier_must_choose(self.tasks, now, self.config.hold_time):
+        if not self.external and self.must_decide(now):
             self._decide_and_assign(world, holder, control, pipeline, rng, now)
         replan = self._frames % 3 == 0
         out = list(scripted)
@@ -209,6 +224,36 @@ class TigersTeam:
                 self.behaviour,
             )
 
+    def must_decide(self, now: float) -> bool:
+        """Whether yellow must choose at ``now`` [s]: one of its robots gained the ball, or
+        its carrier's hold or kick attempt expired (blue's rule for its own decisions)."""
+        return self._due or assign.carrier_must_choose(self.tasks, now, self.config.hold_time)
+
+    def decide_for_agents(
+        self,
+        world: WorldState,
+        holder: tuple[str, int] | None,
+        control: str | None,
+        pipeline: PassPipeline,
+        rng: np.random.Generator,
+        now: float,
+    ) -> Decision:
+        """``opponents="agents"``: yellow's :class:`~ssl_env.decision.Decision` at a decision
+        step (observations, masks, slots, TIGERs actions of ``yellow_0 ...``); arguments as
+        :meth:`commands`. Its actions come back through :meth:`act`."""
+        self._active = True
+        return self._decide(world, holder, control, pipeline, rng, now)
+
+    def act(self, intents: dict[int, Intent], now: float) -> None:
+        """``opponents="agents"``: turn the decoded actions of yellow's robots (robot index →
+        intent; robots that are not free in the last decision are ignored) into tasks."""
+        if self.decision is None:
+            raise ValueError("yellow has no decision yet: call decide_for_agents first")
+        self.tasks, plans = assign.assign(
+            self.tasks, intents, self.decision, self.keeper, self.behaviour, now
+        )
+        self.plans.update(plans)
+
     def _decide_and_assign(
         self,
         world: WorldState,
@@ -220,6 +265,28 @@ class TigersTeam:
     ) -> None:
         """Run the pipeline for yellow's carrier (or ball getter), take the TIGERs action of
         every free robot and turn it into tasks (the same code as blue's agents)."""
+        decision = self._decide(world, holder, control, pipeline, rng, now)
+        intents = {
+            i: decode_action(a, decision.slots[i])
+            for i, a in enumerate(decision.heuristic)
+            if decision.free[i]
+        }
+        self.tasks, plans = assign.assign(
+            self.tasks, intents, decision, self.keeper, self.behaviour, now
+        )
+        self.plans.update(plans)
+
+    def _decide(
+        self,
+        world: WorldState,
+        holder: tuple[str, int] | None,
+        control: str | None,
+        pipeline: PassPipeline,
+        rng: np.random.Generator,
+        now: float,
+    ) -> Decision:
+        """Run the pipeline for yellow's carrier (or ball getter) and build yellow's
+        decision (the same code as blue's)."""
         self._due = False
         carrier = holder[1] if holder is not None and holder[0] == "yellow" else None
         getter = next((i for i, t in enumerate(self.tasks) if t.kind is TaskKind.INTERCEPT), None)
@@ -252,15 +319,7 @@ class TigersTeam:
         self.decision = decision
         self.selected_pass = decision.selected_pass
         self.decisions += 1
-        intents = {
-            i: decode_action(a, decision.slots[i])
-            for i, a in enumerate(decision.heuristic)
-            if decision.free[i]
-        }
-        self.tasks, plans = assign.assign(
-            self.tasks, intents, decision, self.keeper, self.behaviour, now
-        )
-        self.plans.update(plans)
+        return decision
 
     # ------------------------------------------------------------------ events
     def on_event(self, ev: Event, now: float, yellow_pos: NDArray[np.float64]) -> None:
@@ -323,9 +382,9 @@ def make_team(
     zones: ZoneGrid,
     tracking: TrackingConfig,
 ) -> TigersTeam | None:
-    """Yellow's TIGERs team for ``opponents="heuristic"`` or ``"heuristic_attack"``
-    (``keepers``: yellow's, blue's keeper row), else ``None`` (scripted)."""
-    if config.opponent_mode not in ("heuristic", "heuristic_attack"):
+    """Yellow's TIGERs team for ``opponents="heuristic"``, ``"heuristic_attack"`` or
+    ``"agents"`` (``keepers``: yellow's, blue's keeper row), else ``None`` (scripted)."""
+    if config.opponent_mode not in ("heuristic", "heuristic_attack", "agents"):
         return None
     return TigersTeam(config, behaviour, keepers[0], keepers[1], zones, tracking)
 
