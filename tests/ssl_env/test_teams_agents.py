@@ -142,7 +142,7 @@ def test_yellow_actions_are_used() -> None:
 
     def run(yellow_action: str) -> tuple[int, dict[str, int]]:
         env = make(max_episode_time=10.0, kickoff_team="yellow")
-        obs, infos = env.reset(seed=6)
+        _, infos = env.reset(seed=6)
         while env.agents:
             actions = heuristic(env, infos)
             if yellow_action == "hold":
@@ -166,7 +166,7 @@ def test_step_ends_when_yellow_must_decide() -> None:
     env = make(max_episode_time=12.0, kickoff_team="yellow")
     team = env.yellow_team
     assert team is not None
-    obs, infos = env.reset(seed=1)
+    _, infos = env.reset(seed=1)
     hold = env.config.n_actions - 1
     checked = 0
     while env.agents:
