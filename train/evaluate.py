@@ -278,6 +278,19 @@ def parse_overrides(items: Sequence[str]) -> dict[str, Any]:
     return out
 
 
+def check_trainable(overrides: Mapping[str, Any], flag: str = "--opponents") -> None:
+    """Refuse ``opponents="agents"`` (``opponent_mode``) in the training and evaluation
+    scripts: yellow's robots as PettingZoo agents are an env feature only so far (these scripts
+    control blue's agents alone; ``ssl_env.parallel_env(..., opponents="agents")``)."""
+    if overrides.get("opponent_mode") == "agents":
+        raise ValueError(
+            f"{flag} agents (yellow robots as PettingZoo agents) is env-only so far: "
+            "train.ppo, train.rllib and train.evaluate control blue's agents only; use "
+            "'heuristic' (the TIGERs team plays yellow) or ssl_env.parallel_env(..., "
+            "opponents='agents') directly"
+        )
+
+
 def _tuplify(value: Any) -> Any:
     if isinstance(value, list):
         return tuple(_tuplify(v) for v in value)
@@ -354,6 +367,7 @@ def env_overrides(
         if opponents not in OPPONENT_MODES:
             raise ValueError(f"--opponents must be one of {OPPONENT_MODES}, got {opponents!r}")
         out["opponent_mode"] = opponents
+    check_trainable(out)
     if not dynamic_scoring:
         out["dynamic_scoring"] = False
     if persist_statistics:
@@ -498,9 +512,10 @@ class Args:
     opponent_preset: str | None = None
     """opponent preset (scenario override opponent_preset): 'strong' = every non-keeper
     anticipating; --opponent-profile wins over its profile"""
-    opponents: Literal["scripted", "heuristic", "heuristic_attack"] = "scripted"
+    opponents: Literal["scripted", "heuristic", "heuristic_attack", "agents"] = "scripted"
     """who plays yellow: the scripted profiles, 'heuristic' = the TIGERs team (attack and
-    defence, mirrored), 'heuristic_attack' = TIGERs with the ball, scripted without"""
+    defence, mirrored), 'heuristic_attack' = TIGERs with the ball, scripted without ('agents':
+    env-only so far, refused)"""
     dynamic_scoring: bool = True
     """the pipeline's dynamic success-ratio scoring (--no-dynamic-scoring turns it off)"""
     persist_statistics: bool = False

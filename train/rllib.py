@@ -186,17 +186,18 @@ class Args:
     """seconds an iteration may wait for samples before RLlib gives up"""
     env_override: tuple[str, ...] = ()
     """scenario overrides as KEY=VALUE (VALUE parsed as JSON)"""
-    opponents: Literal["scripted", "heuristic", "heuristic_attack"] = "scripted"
+    opponents: Literal["scripted", "heuristic", "heuristic_attack", "agents"] = "scripted"
     """who plays yellow: the scripted profiles, 'heuristic' = the TIGERs team (attack and
     defence), 'heuristic_attack' = TIGERs with the ball only"""
 
     def overrides(self) -> dict[str, Any]:
         """The env overrides: ``--env-override`` and ``--opponents`` (as ``opponent_mode``)."""
-        from train.evaluate import parse_overrides
+        from train.evaluate import check_trainable, parse_overrides
 
         out = parse_overrides(self.env_override)
         if self.opponents != "scripted":
             out["opponent_mode"] = self.opponents
+        check_trainable(out)  # "agents": env-only so far
         return out
 
     def validate(self) -> None:

@@ -43,7 +43,7 @@ def test_opponents_override_maps_to_opponent_mode() -> None:
     assert make_config("game_6v6", opponents=pools).opponents == pools
 
 
-@pytest.mark.parametrize("bad", ["agents", "tigers", ""])
+@pytest.mark.parametrize("bad", ["Agents", "tigers", ""])
 def test_bad_opponents_value_lists_accepted(bad: str) -> None:
     with pytest.raises(ValueError, match=r"scripted.*heuristic"):
         ssl_env.parallel_env("game_6v6", opponents=bad)

@@ -209,3 +209,16 @@ def test_single_agent_view_plays_yellow_by_the_heuristic() -> None:
         obs, _, term, trunc, info = view.step(int(np.flatnonzero(obs["action_mask"])[-1]))
         assert info["agent"].startswith("blue")
         done = term or trunc
+
+
+def test_training_scripts_refuse_agents_mode_clearly() -> None:
+    from train import ppo
+    from train.evaluate import env_overrides
+
+    with pytest.raises(ValueError, match="env-only so far"):
+        ppo.Args(scenario="game_6v6", opponents="agents").validate()
+    with pytest.raises(ValueError, match="env-only so far"):
+        ppo.Args(scenario="game_6v6", env_override=('opponent_mode="agents"',)).validate()
+    with pytest.raises(ValueError, match="env-only so far"):
+        env_overrides("game_6v6", opponents="agents")
+    ppo.Args(scenario="game_6v6", opponents="heuristic").validate()  # still accepted
