@@ -2,7 +2,8 @@
 
 * :class:`PassSelectEnv` (``ssl_env/PassSelect-v2``): one agent, whichever of our robots must
   decide (:meth:`SslParallelEnv.active_agent`: the ball carrier, else the robot fetching the
-  ball); every other robot plays ``info["heuristic_action"]``. Observation: the Dict
+  ball); every other robot plays ``info["heuristic_action"]`` (with ``opponents="agents"``
+  yellow's agents too: the TIGERs team through the agents' interface). Observation: the Dict
   ``{"observation", "action_mask"}`` of that robot; reward: the team reward.
 * :class:`PassSelectFlatEnv` (``ssl_env/PassSelectFlat-v2``): the Dict flattened into one
   float32 Box ``[observation, action_mask]`` for stable-baselines3; ``action_masks()`` serves
