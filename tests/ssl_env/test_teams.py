@@ -169,6 +169,8 @@ def test_evaluate_opponents_override() -> None:
     assert env_overrides("game_6v6", opponents="heuristic") == {"opponent_mode": "heuristic"}
     assert env_overrides("game_6v6") == {}
     with pytest.raises(ValueError, match="--opponents must be one of"):
+        env_overrides("game_6v6", opponents="tigers")
+    with pytest.raises(ValueError, match="env-only so far"):
         env_overrides("game_6v6", opponents="agents")
 
 
