@@ -13,8 +13,10 @@ Decision steps: a step ends when either team must decide (blue's events in
 must_decide`; the ``max_step_time`` cap; in ``decision="fixed"`` mode every control period).
 At every step end the pipeline runs for both teams and every live agent of both teams gets an
 observation; the actions of robots that are not free (busy with a kick, a reception, the
-keeper's goal) are ignored as blue's always were. All the functions here are no-ops in the
-other modes, so the default episodes are unchanged.
+keeper's goal) are ignored as blue's always were. An agent left out of the actions keeps its
+task, as blue's always did (a carrier left out keeps holding and, its hold expired, ends every
+step after one frame), so give every live agent of both teams an action. All the functions
+here are no-ops in the other modes, so the default episodes are unchanged.
 """
 
 from __future__ import annotations
