@@ -23,6 +23,8 @@ Version history
   ball instead of turning with it (the turn put the ball in play and made the kick a double
   touch; changes freekick_4v4, game_6v6, game_11v11, for both teams). New options, default episodes otherwise unchanged:
   ``opponents="heuristic"|"heuristic_attack"`` (yellow plays the TIGERs team),
+  ``opponents="agents"`` (yellow robots as PettingZoo agents ``yellow_0 ...``, zero-sum reward
+  via ``yellow_reward_scale``),
   ``kickoff_team`` (issue 14). Bounds: ``replan_hz`` is 0 or 60 / k for a whole k.
 * v1 (December 2026), behaviour changes against the last v0 state (commit 8339880):
   (1) the phase selector as the paper runs it (docs/decisions.md): GOAL_KICK is the chance to
