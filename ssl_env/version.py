@@ -21,7 +21,8 @@ Version history
   (10 s) is released (issue 14); (5) at our kick-off / free kick a kicker facing more than
   ``SkillConfig.restart_turn_tolerance`` (0.3 rad) away from its target goes round behind the
   ball instead of turning with it (the turn put the ball in play and made the kick a double
-  touch; changes freekick_4v4, game_6v6, game_11v11, for both teams). New options, default episodes otherwise unchanged:
+  touch; changes freekick_4v4, game_6v6, game_11v11, for both teams). New options, default
+  episodes otherwise unchanged:
   ``opponents="heuristic"|"heuristic_attack"`` (yellow plays the TIGERs team),
   ``opponents="agents"`` (yellow robots as PettingZoo agents ``yellow_0 ...``, zero-sum reward
   via ``yellow_reward_scale``),

@@ -251,21 +251,23 @@ def test_strong_opponents_keep_the_robot_limits_and_are_deterministic() -> None:
 
 @pytest.mark.slow
 def test_static_selector_completes_fewer_than_70_percent_against_strong() -> None:
-    """The static phase selector on attack_4v3 against ``strong``: the Wilson 95 % upper bound
-    of its pass success stays below 0.75 on 200 episodes (the >= 300-pass measurement, below
-    0.70, is in docs/results.md §3)."""
+    """The static phase selector on attack_4v3 against ``strong`` completes fewer than 70 % of
+    its tracked passes on 800 episodes (env v2: 0.651 on 289 passes, re-planning at 20 Hz; 0.596
+    with ``replan_hz=0``), and the Wilson 95 % upper bound stays below 0.75. 200 episodes (69
+    passes) left the upper bound at 0.78: too few passes to bound it."""
     from train.stats import wilson_interval
 
     env = ssl_env.parallel_env(
         "attack_4v3", opponent_preset="strong", dynamic_scoring=False, persist_statistics=True
     )
-    for k in range(200):
+    for k in range(800):
         _, infos = env.reset(seed=7000 + k)
         while env.agents:
             _, _, _, _, infos = env.step({a: infos[a]["heuristic_action"] for a in env.agents})
     stats = env.pass_statistics
     w = wilson_interval(stats.n_successful, stats.n_passes)
-    assert stats.n_passes >= 40
+    assert stats.n_passes >= 250
+    assert stats.n_successful / stats.n_passes < 0.70, (stats.n_successful, stats.n_passes)
     assert w.ci_high < 0.75, (stats.n_successful, stats.n_passes)
 
 
