@@ -104,10 +104,13 @@ class SslPassMultiAgentEnv(MultiAgentEnv):  # type: ignore[misc]
         truncated = {a: bool(v) and not terminated.get(a, False) for a, v in truncs.items()}
         terminated["__all__"] = done and any(terminated.values())
         truncated["__all__"] = done and not terminated["__all__"]
-        self.agents = list(self.env.agents)
         live = {a: o for a, o in obs.items() if not (terminated.get(a) or truncated.get(a))}
         if done:
-            live = dict(obs)  # RLlib wants the final observation of every agent that ended
+            # RLlib wants the final observation of every agent that ended, and its env check
+            # accepts only ids in `agents`: keep this step's agents until the next reset.
+            live = dict(obs)
+        else:
+            self.agents = list(self.env.agents)
         return (
             self._obs(live, infos),
             {a: float(r) for a, r in rewards.items()},
