@@ -271,10 +271,7 @@ class TigersTeam:
             for i, a in enumerate(decision.heuristic)
             if decision.free[i]
         }
-        self.tasks, plans = assign.assign(
-            self.tasks, intents, decision, self.keeper, self.behaviour, now
-        )
-        self.plans.update(plans)
+        self.act(intents, now)
 
     def _decide(
         self,
