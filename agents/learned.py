@@ -17,7 +17,8 @@ key                       value
 :func:`heuristic_hint`, so its input is ``d + n`` wide and ``act`` needs
 ``info["heuristic_action"]``),
 ``action_space`` (``{"type": "Discrete", "n": n}``), ``network`` (``{"hidden": [64, 64],
-"activation": "tanh"}``), ``scenario`` (name), ``env_overrides`` (dict), ``config`` (the training
+"activation": "tanh"}``), ``scenario`` (name), ``env_version`` (:data:`ssl_env.ENV_VERSION` at
+training time; ``train.evaluate`` warns on a mismatch), ``env_overrides`` (dict), ``config`` (the training
 arguments), ``versions`` (package versions), ``timesteps`` (environment steps trained), and
 optionally ``metrics``. Only plain tensors and strings are stored, so loading uses
 ``torch.load(weights_only=True)``: a checkpoint cannot run code.
@@ -285,6 +286,12 @@ class LearnedAgent:
         """The scenario the policy was trained on."""
         value = self.metadata.get("scenario")
         return None if value is None else str(value)
+
+    @property
+    def env_version(self) -> int | None:
+        """The env version (:data:`ssl_env.ENV_VERSION`) the policy was trained on, if recorded."""
+        value = self.metadata.get("env_version")
+        return None if value is None else int(value)
 
     def check_spaces(self, observation_space: Any, action_space: Any) -> None:
         """Raise :class:`CheckpointError` if the env's spaces differ from the checkpoint's."""

@@ -402,6 +402,16 @@ def build_agent(
             f"(pass --allow-scenario-mismatch to evaluate it anyway)"
         )
     agent.check_spaces(*_agent_env(env, env.possible_agents[0]))
+    from ssl_env.version import ENV_VERSION
+
+    if agent.env_version is not None and agent.env_version != ENV_VERSION:
+        # Same spaces, other dynamics: the figures are still valid for this env, but the user
+        # should know the policy met another one in training.
+        print(
+            f"warning: checkpoint {spec!r} was trained on env v{agent.env_version}, "
+            f"this is env v{ENV_VERSION}",
+            file=sys.stderr,
+        )
     return agent
 
 

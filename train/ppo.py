@@ -377,6 +377,7 @@ def policy_metadata(
     args: Args, venv: Any, timesteps: int, extra: dict[str, Any] | None = None
 ) -> dict[str, Any]:
     from agents.learned import describe_space
+    from ssl_env.version import ENV_VERSION
     from train.evaluate import versions
 
     config = {k: (str(v) if isinstance(v, Path) else v) for k, v in asdict(args).items()}
@@ -386,6 +387,7 @@ def policy_metadata(
         "action_space": describe_space(venv.action_space),
         "network": {"hidden": list(args.hidden), "activation": args.activation},
         "scenario": args.scenario,
+        "env_version": ENV_VERSION,
         "env": args.env,
         "env_overrides": args.overrides(),
         "agents": list(venv.agent_ids),

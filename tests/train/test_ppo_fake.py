@@ -55,6 +55,9 @@ def test_bc_warm_start_starts_at_the_heuristic(tmp_path: Path, fake_env: None) -
     assert agent.metadata["scenario"] == "pass_3v2"
     assert agent.metadata["config"]["init_from"] == "heuristic"
     assert "torch" in agent.metadata["versions"]
+    from ssl_env.version import ENV_VERSION
+
+    assert agent.env_version == ENV_VERSION
     tags = {p.name for p in (tmp_path / "run" / "tb").iterdir()}
     assert tags  # an events file exists
 
@@ -122,3 +125,21 @@ def test_plain_ppo_without_masks(tmp_path: Path, fake_env: None) -> None:
     assert agent.metadata["algorithm"] == "PPO"
     first = json.loads((out / "checkpoints" / "last.json").read_text())["eval_history"][0]
     assert first["learned"]["return"]["mean"] >= 4.5
+
+
+def test_evaluate_warns_on_another_env_version(
+    tmp_path: Path, fake_env: None, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from agents.learned import load_checkpoint, save_checkpoint
+    from train.evaluate import build_agent
+
+    ppo.train(_args(tmp_path / "run", timesteps=64, eval_every=0))
+    meta, state = load_checkpoint(tmp_path / "run" / "policy.pt")
+    meta["env_version"] = -1
+    old = tmp_path / "old.pt"
+    save_checkpoint(old, state, meta)
+    env = FakeParallelEnv(max_steps=5)
+    build_agent(str(tmp_path / "run" / "policy.pt"), env, "pass_3v2")
+    assert "trained on env" not in capsys.readouterr().err
+    build_agent(str(old), env, "pass_3v2")
+    assert "trained on env v-1" in capsys.readouterr().err
