@@ -18,6 +18,10 @@ Two kinds of fork (``--copy`` / ``--fair``):
   (common random numbers across the actions). The oracle sees only what a policy could know:
   the current state and the distributions of what follows.
 
+``--horizon H`` stops each rollout H simulated seconds after the fork (the value is then the
+return within H seconds), which makes long episodes such as keepaway affordable; the oracle
+then looks only that far ahead, so it is a weaker bound than the full rollout.
+
 Ties keep the heuristic's action (so an oracle that finds nothing better plays the heuristic).
 The same seeds are played by the heuristic and by a random agent (``random``, its generator
 re-seeded with the episode seed), and every pair is compared per episode
@@ -72,14 +76,26 @@ def _live(observations: Mapping[str, Any], terms: Mapping[str, Any], truncs: Map
     return {a: o for a, o in observations.items() if not (terms[a] or truncs.get(a, False))}
 
 
-def rollout(env: Any, actions: Mapping[str, int], agent: HeuristicAgent) -> float:
+def _sim_time(env: Any) -> float:
+    return float(env.unwrapped._sim.time)
+
+
+def rollout(
+    env: Any, actions: Mapping[str, int], agent: HeuristicAgent, horizon: float = 0.0
+) -> float:
     """Play ``env`` (a fork) one step with ``actions``, then the heuristic to the end; the
-    undiscounted team return [reward units] from this step on."""
+    undiscounted team return [reward units] from this step on.
+
+    ``horizon`` > 0 [s of simulated time]: stop after the first step that ends at least that
+    long after the fork, so the value is the return within the horizon (every action of one
+    choice gets the same horizon; what happens later is not counted).
+    """
     total = 0.0
+    start = _sim_time(env)
     observations, rewards, terms, truncs, infos = env.step(dict(actions))
     total += _mean_reward(rewards)
     observations = _live(observations, terms, truncs)
-    while env.agents:
+    while env.agents and not (horizon > 0.0 and _sim_time(env) - start >= horizon):
         acts = {a: agent.act(o, infos.get(a, {})) for a, o in observations.items()}
         observations, rewards, terms, truncs, infos = env.step(acts)
         total += _mean_reward(rewards)
@@ -95,6 +111,7 @@ def carrier_choice(
     kind: str,
     rollouts: int,
     stream: np.random.Generator,
+    horizon: float = 0.0,
 ) -> tuple[str, int, dict[int, float]] | None:
     """The oracle's carrier action at this step: ``(carrier id, action, mean return per legal
     action)``, or ``None`` if there is no carrier with a choice (one legal action or none)."""
@@ -119,7 +136,7 @@ def carrier_choice(
             fork = copy.deepcopy(env)
             if kind == "fair":
                 reseed(fork, np.random.default_rng(int(seeds[r])))
-            total += rollout(fork, acts, agent)
+            total += rollout(fork, acts, agent, horizon)
         values[int(action)] = total / k
     base = int(actions[carrier])
     best = base
@@ -130,7 +147,13 @@ def carrier_choice(
 
 
 def oracle_episode(
-    env: Any, agent: HeuristicAgent, seed: int, kind: str, rollouts: int, stream_seed: int
+    env: Any,
+    agent: HeuristicAgent,
+    seed: int,
+    kind: str,
+    rollouts: int,
+    stream_seed: int,
+    horizon: float = 0.0,
 ) -> tuple[dict[str, Any], dict[str, int]]:
     """One oracle episode on ``seed``: the episode record and ``{"choices", "changed"}``."""
     stream = np.random.default_rng([stream_seed, seed])
@@ -139,7 +162,7 @@ def oracle_episode(
     choices = changed = 0
     while env.agents:
         actions = {a: agent.act(o, infos.get(a, {})) for a, o in observations.items()}
-        choice = carrier_choice(env, observations, actions, agent, kind, rollouts, stream)
+        choice = carrier_choice(env, observations, actions, agent, kind, rollouts, stream, horizon)
         if choice is not None:
             carrier, best, _ = choice
             choices += 1
@@ -252,6 +275,12 @@ def parse(argv: Sequence[str] | None) -> argparse.Namespace:
     )
     p.set_defaults(kind="fair")
     p.add_argument("--rollouts", type=int, default=4, help="rollouts per legal action (fair)")
+    p.add_argument(
+        "--horizon",
+        type=float,
+        default=0.0,
+        help="rollouts stop this many simulated seconds after the fork (0: at the episode's end)",
+    )
     p.add_argument("--opponent-preset", default=None, help="e.g. 'strong'")
     p.add_argument("--stream-seed", type=int, default=12345, help="seed of the fair forks' streams")
     p.add_argument("--out", type=Path, required=True, help="JSON output (a .md is written beside)")
@@ -264,6 +293,8 @@ def parse(argv: Sequence[str] | None) -> argparse.Namespace:
         p.error(f"--scenario {args.scenario!r} is unknown; accepted: {sorted(SCENARIOS)}")
     if args.seeds < 1:
         p.error(f"--seeds must be >= 1, got {args.seeds}")
+    if not np.isfinite(args.horizon) or args.horizon < 0:
+        p.error(f"--horizon must be a finite number of seconds >= 0, got {args.horizon}")
     if args.rollouts < 1:
         p.error(f"--rollouts must be >= 1, got {args.rollouts}")
     if args.out.suffix != ".json":
@@ -291,7 +322,9 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
         bar = tqdm(total=len(seeds), desc=f"{args.scenario} {args.kind}", unit="ep")
     payload: dict[str, Any] = {}
     for seed in seeds:
-        rec, _ = oracle_episode(env, agent, seed, args.kind, args.rollouts, args.stream_seed)
+        rec, _ = oracle_episode(
+            env, agent, seed, args.kind, args.rollouts, args.stream_seed, args.horizon
+        )
         records["oracle"].append(rec)
         if not args.no_baselines:
             records["heuristic"] += ev.run_agent(env, agent, [seed])

@@ -58,6 +58,24 @@ def test_fair_forks_are_reseeded_and_reproducible(oracle: ModuleType) -> None:
     assert fair_a != copy_values
 
 
+def test_horizon_cuts_the_rollout(oracle: ModuleType) -> None:
+    env = ssl_env.parallel_env("keepaway_3v2")
+    agent = HeuristicAgent.for_env(env)
+    obs, infos = env.reset(seed=0)
+    actions = {a: agent.act(o, infos[a]) for a, o in obs.items()}
+    full = oracle.copy.deepcopy(env)
+    start = full.unwrapped._sim.time
+    oracle.rollout(full, actions, agent)
+    whole = full.unwrapped._sim.time - start
+    assert whole > 2.0, "the test needs an episode longer than the horizon"
+    cut = oracle.copy.deepcopy(env)
+    oracle.rollout(cut, actions, agent, horizon=1.0)
+    elapsed = cut.unwrapped._sim.time - start
+    # stops at the first step ending >= 1 s after the fork, well before the episode's end
+    assert 1.0 <= elapsed < whole
+    assert cut.agents, "the cut fork is still mid-episode"
+
+
 def test_cli_writes_json_and_markdown(oracle: ModuleType, tmp_path: Path) -> None:
     out = tmp_path / "o.json"
     argv = ["--scenario", "attack_4v3", "--opponent-preset", "strong", "--copy", "--seeds", "2"]
@@ -80,6 +98,8 @@ def test_cli_writes_json_and_markdown(oracle: ModuleType, tmp_path: Path) -> Non
         (["--rollouts", "0"], "--rollouts must be >= 1"),
         (["--scenario", "nope"], "is unknown"),
         (["--seeds", "0"], "--seeds must be >= 1"),
+        (["--horizon", "-1"], "--horizon must be"),
+        (["--horizon", "nan"], "--horizon must be"),
     ],
 )
 def test_cli_rejects_bad_arguments(
