@@ -154,15 +154,39 @@ def oracle_episode(
     rollouts: int,
     stream_seed: int,
     horizon: float = 0.0,
+    dump: list[dict[str, Any]] | None = None,
 ) -> tuple[dict[str, Any], dict[str, int]]:
-    """One oracle episode on ``seed``: the episode record and ``{"choices", "changed"}``."""
+    """One oracle episode on ``seed``: the episode record and ``{"choices", "changed"}``.
+
+    ``dump``: if given, one row per decision step is appended for the single-agent view's
+    deciding robot (:meth:`SslParallelEnv.active_agent`): ``obs`` (d,), ``mask`` (n,),
+    ``heuristic`` action, ``values`` (n,) mean rollout return per action (NaN where not
+    evaluated: illegal actions, or a step that was not a carrier choice), ``seed``, ``step``.
+    """
     stream = np.random.default_rng([stream_seed, seed])
     observations, infos = env.reset(seed=seed)
     result = EpisodeResult(returns={a: 0.0 for a in env.agents}, infos=[dict(infos)])
     choices = changed = 0
+    n_actions = int(env.action_space(env.possible_agents[0]).n)
     while env.agents:
         actions = {a: agent.act(o, infos.get(a, {})) for a, o in observations.items()}
+        active = env.active_agent()
         choice = carrier_choice(env, observations, actions, agent, kind, rollouts, stream, horizon)
+        if dump is not None and active in observations:
+            values = np.full(n_actions, np.nan)
+            if choice is not None and choice[0] == active:
+                for action, value in choice[2].items():
+                    values[action] = value
+            dump.append(
+                {
+                    "obs": np.asarray(observations[active]["observation"], dtype=np.float32),
+                    "mask": np.asarray(observations[active]["action_mask"], dtype=bool),
+                    "heuristic": int(infos[active]["heuristic_action"]),
+                    "values": values,
+                    "seed": seed,
+                    "step": result.steps,
+                }
+            )
         if choice is not None:
             carrier, best, _ = choice
             choices += 1
@@ -284,6 +308,13 @@ def parse(argv: Sequence[str] | None) -> argparse.Namespace:
     p.add_argument("--opponent-preset", default=None, help="e.g. 'strong'")
     p.add_argument("--stream-seed", type=int, default=12345, help="seed of the fair forks' streams")
     p.add_argument("--out", type=Path, required=True, help="JSON output (a .md is written beside)")
+    p.add_argument(
+        "--dump-choices",
+        type=Path,
+        default=None,
+        help="also write every decision step's observation, mask, heuristic action and the "
+        "oracle's values per action to this .npz (training data for train.distill)",
+    )
     p.add_argument("--no-baselines", action="store_true", help="oracle only (no heuristic/random)")
     p.add_argument("--progress", action=argparse.BooleanOptionalAction, default=True)
     args = p.parse_args(argv)
@@ -299,9 +330,30 @@ def parse(argv: Sequence[str] | None) -> argparse.Namespace:
         p.error(f"--rollouts must be >= 1, got {args.rollouts}")
     if args.out.suffix != ".json":
         p.error(f"--out must end in .json, got {args.out}")
+    if args.dump_choices is not None:
+        if args.dump_choices.suffix != ".npz":
+            p.error(f"--dump-choices must end in .npz, got {args.dump_choices}")
+        if args.kind != "fair":
+            p.error("--dump-choices needs --fair (copy forks know the future noise)")
+        args.dump_choices.parent.mkdir(parents=True, exist_ok=True)
     if args.kind == "copy":
         args.rollouts = 1
     return args
+
+
+def write_dump(path: Path, rows: Sequence[Mapping[str, Any]]) -> None:
+    """The dumped rows as one .npz of stacked arrays (written atomically)."""
+    arrays = {
+        "obs": np.stack([r["obs"] for r in rows]),
+        "mask": np.stack([r["mask"] for r in rows]),
+        "heuristic": np.array([r["heuristic"] for r in rows], dtype=np.int64),
+        "values": np.stack([r["values"] for r in rows]),
+        "seed": np.array([r["seed"] for r in rows], dtype=np.int64),
+        "step": np.array([r["step"] for r in rows], dtype=np.int64),
+    }
+    tmp = path.with_name(path.name + ".tmp.npz")
+    np.savez_compressed(tmp, **arrays)
+    tmp.replace(path)
 
 
 def run(args: argparse.Namespace) -> dict[str, Any]:
@@ -321,10 +373,13 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
 
         bar = tqdm(total=len(seeds), desc=f"{args.scenario} {args.kind}", unit="ep")
     payload: dict[str, Any] = {}
+    dump: list[dict[str, Any]] | None = [] if args.dump_choices is not None else None
     for seed in seeds:
         rec, _ = oracle_episode(
-            env, agent, seed, args.kind, args.rollouts, args.stream_seed, args.horizon
+            env, agent, seed, args.kind, args.rollouts, args.stream_seed, args.horizon, dump
         )
+        if dump:
+            write_dump(args.dump_choices, dump)
         records["oracle"].append(rec)
         if not args.no_baselines:
             records["heuristic"] += ev.run_agent(env, agent, [seed])

@@ -92,6 +92,28 @@ def test_cli_writes_json_and_markdown(oracle: ModuleType, tmp_path: Path) -> Non
     assert "paired difference" in out.with_suffix(".md").read_text()
 
 
+def test_dump_choices_records_values_of_legal_actions(oracle: ModuleType, tmp_path: Path) -> None:
+    out, dump = tmp_path / "o.json", tmp_path / "d.npz"
+    argv = ["--scenario", "attack_4v3", "--fair", "--rollouts", "1", "--seeds", "2"]
+    assert (
+        oracle.main([*argv, "--out", str(out), "--dump-choices", str(dump), "--no-progress"]) == 0
+    )
+    data = np.load(dump)
+    payload = json.loads(out.read_text())
+    n = len(data["seed"])
+    assert n == sum(r["steps"] for r in payload["records"]["oracle"])
+    assert data["obs"].shape[0] == data["mask"].shape[0] == data["values"].shape[0] == n
+    evaluated = ~np.isnan(data["values"])
+    # values exist only for legal actions, and every carrier choice is there
+    assert not (evaluated & ~data["mask"]).any()
+    assert evaluated.any(axis=1).sum() == sum(
+        r["carrier_choices"] for r in payload["records"]["oracle"]
+    )
+    rows = np.flatnonzero(evaluated.any(axis=1))
+    assert evaluated[rows, data["heuristic"][rows]].all()
+    assert set(data["seed"].tolist()) == {0, 1}
+
+
 @pytest.mark.parametrize(
     ("extra", "message"),
     [
@@ -100,6 +122,8 @@ def test_cli_writes_json_and_markdown(oracle: ModuleType, tmp_path: Path) -> Non
         (["--seeds", "0"], "--seeds must be >= 1"),
         (["--horizon", "-1"], "--horizon must be"),
         (["--horizon", "nan"], "--horizon must be"),
+        (["--fair", "--dump-choices", "x.npy"], "must end in .npz"),
+        (["--copy", "--dump-choices", "x.npz"], "needs --fair"),
     ],
 )
 def test_cli_rejects_bad_arguments(
