@@ -137,7 +137,8 @@ def episode_record(result: Any, seed: int | None, dt: float | None = None) -> di
             last = next(iter(step_infos.values()))
             break
     counters = last.get("stats", {}) if isinstance(last.get("stats"), Mapping) else {}
-    returns = list(result.returns.values())
+    # our agents only: with opponents="agents" yellow's returns (-1 x ours) are in there too
+    returns = [v for a, v in result.returns.items() if not a.startswith("yellow_")]
     duration = _num(last["time"]) if "time" in last else result.steps * (dt or 1.0)
     record: dict[str, Any] = {
         "seed": seed,
@@ -278,19 +279,6 @@ def parse_overrides(items: Sequence[str]) -> dict[str, Any]:
     return out
 
 
-def check_trainable(overrides: Mapping[str, Any], flag: str = "--opponents") -> None:
-    """Refuse ``opponents="agents"`` (``opponent_mode``) in the training and evaluation
-    scripts: yellow's robots as PettingZoo agents are an env feature only so far (these scripts
-    control blue's agents alone; ``ssl_env.parallel_env(..., opponents="agents")``)."""
-    if overrides.get("opponent_mode") == "agents":
-        raise ValueError(
-            f"{flag} agents (yellow robots as PettingZoo agents) is env-only so far: "
-            "train.ppo, train.rllib and train.evaluate control blue's agents only; use "
-            "'heuristic' (the TIGERs team plays yellow) or ssl_env.parallel_env(..., "
-            "opponents='agents') directly"
-        )
-
-
 def _tuplify(value: Any) -> Any:
     if isinstance(value, list):
         return tuple(_tuplify(v) for v in value)
@@ -367,7 +355,6 @@ def env_overrides(
         if opponents not in OPPONENT_MODES:
             raise ValueError(f"--opponents must be one of {OPPONENT_MODES}, got {opponents!r}")
         out["opponent_mode"] = opponents
-    check_trainable(out)
     if not dynamic_scoring:
         out["dynamic_scoring"] = False
     if persist_statistics:
@@ -524,8 +511,9 @@ class Args:
     anticipating; --opponent-profile wins over its profile"""
     opponents: Literal["scripted", "heuristic", "heuristic_attack", "agents"] = "scripted"
     """who plays yellow: the scripted profiles, 'heuristic' = the TIGERs team (attack and
-    defence, mirrored), 'heuristic_attack' = TIGERs with the ball, scripted without ('agents':
-    env-only so far, refused)"""
+    defence, mirrored), 'heuristic_attack' = TIGERs with the ball, scripted without, 'agents' =
+    a mirror match: each evaluated agent plays both teams (a checkpoint: equal team sizes
+    only; with --env pass_select yellow plays its TIGERs actions); the metrics are blue's"""
     dynamic_scoring: bool = True
     """the pipeline's dynamic success-ratio scoring (--no-dynamic-scoring turns it off)"""
     persist_statistics: bool = False
@@ -573,18 +561,21 @@ class Args:
 
         # Unknown keys (also dynamic_scoring / persist_statistics while the env lacks them) fail
         # here, naming the key, before any episode runs.
-        make_config(
+        overrides = env_overrides(
             self.scenario,
-            **env_overrides(
-                self.scenario,
-                self.opponent_profile,
-                self.dynamic_scoring,
-                self.persist_statistics,
-                parse_overrides(self.env_override),
-                self.opponent_preset,
-                self.opponents,
-            ),
+            self.opponent_profile,
+            self.dynamic_scoring,
+            self.persist_statistics,
+            parse_overrides(self.env_override),
+            self.opponent_preset,
+            self.opponents,
         )
+        make_config(self.scenario, **overrides)
+        if self.env == "parallel" and any(s not in ("heuristic", "random") for s in self.agent):
+            from train.selfplay import check_selfplay
+
+            # a checkpoint reads one observation width: in a mirror match both teams need it
+            check_selfplay(self.scenario, overrides, self.env)
 
 
 def check_output_path(path: Path, name: str) -> None:

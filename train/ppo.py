@@ -134,18 +134,32 @@ class Args:
     env_override: tuple[str, ...] = ()
     """scenario overrides as KEY=VALUE (VALUE parsed as JSON)"""
     opponents: Literal["scripted", "heuristic", "heuristic_attack", "agents"] = "scripted"
-    """who plays yellow while training and evaluating: the scripted profiles, 'heuristic' = the
-    TIGERs team (attack and defence), 'heuristic_attack' = TIGERs with the ball only"""
+    """who plays yellow while training: the scripted profiles, 'heuristic' = the TIGERs team
+    (attack and defence), 'heuristic_attack' = TIGERs with the ball only, 'agents' = self-play
+    (yellow's robots are agents of the one shared policy; equal team sizes only). Evaluation
+    always plays blue; with 'agents' against the TIGERs team"""
+    opponent_pool: str | None = None
+    """league-lite, with --opponents agents: yellow is a frozen policy drawn per episode from
+    this directory ('auto': OUT/pool), where the policy is saved at every checkpoint; only
+    blue is trained on"""
+    pool_latest_prob: float = 0.5
+    """with --opponent-pool: probability that yellow plays the current policy instead of a
+    pool checkpoint"""
 
     def overrides(self) -> dict[str, Any]:
         """The env overrides: ``--env-override`` and ``--opponents`` (as ``opponent_mode``)."""
-        from train.evaluate import check_trainable, parse_overrides
+        from train.evaluate import parse_overrides
 
         out = parse_overrides(self.env_override)
         if self.opponents != "scripted":
             out["opponent_mode"] = self.opponents
-        check_trainable(out)  # "agents": env-only so far
         return out
+
+    def pool_dir(self) -> Path | None:
+        """The opponent pool directory (``None`` without ``--opponent-pool``)."""
+        from train.selfplay import resolve_pool
+
+        return resolve_pool(self.out, self.opponent_pool)
 
     lr_after_bc: float | None = None
     """PPO learning rate after the heuristic warm start (default: --learning-rate)"""
@@ -174,6 +188,10 @@ class Args:
                 f"--scenario {self.scenario!r} is unknown; accepted: {sorted(SCENARIOS)}"
             )
         make_config(self.scenario, **self.overrides())
+        from train.selfplay import check_pool_flags, check_selfplay
+
+        check_selfplay(self.scenario, self.overrides(), self.env)
+        check_pool_flags(self.opponents, self.opponent_pool, self.pool_latest_prob)
         positive = ("timesteps", "n_envs", "n_steps", "batch_size", "n_epochs", "eval_episodes")
         for name in positive:
             if getattr(self, name) < 1:
@@ -219,13 +237,13 @@ class Args:
             _, state = usable_checkpoints(self.out)[0]
             saved = state["config"]
             keys = ("scenario", "env", "masking", "hidden", "activation", "env_override")
-            for key in (*keys, "heuristic_hint", "opponents"):
+            for key in (*keys, "heuristic_hint", "opponents", "opponent_pool"):
                 have = (
                     list(getattr(self, key))
                     if key in ("hidden", "env_override")
                     else getattr(self, key)
                 )
-                want = saved.get(key, "scripted" if key == "opponents" else False)
+                want = saved.get(key, {"opponents": "scripted", "opponent_pool": None}.get(key))
                 if have != want:
                     raise ValueError(
                         f"--resume: --{key.replace('_', '-')} {have!r} differs from the "
@@ -281,7 +299,10 @@ class Args:
             return 1
         from ssl_env.scenarios import make_config
 
-        return int(make_config(self.scenario, **self.overrides()).n_blue)
+        cfg = make_config(self.scenario, **self.overrides())
+        if cfg.opponent_mode == "agents" and self.opponent_pool is None:
+            return int(cfg.n_blue + cfg.n_yellow)  # self-play: both teams' robots are slots
+        return int(cfg.n_blue)
 
 
 # ============================================================================================
@@ -289,14 +310,25 @@ class Args:
 # ============================================================================================
 
 
-def env_factory(args: Args) -> Any:
-    """A zero-argument constructor of one env copy."""
+def env_factory(args: Args, evaluation: bool = False) -> Any:
+    """A zero-argument constructor of one env copy: for training (self-play: both teams'
+    agents, or blue's with yellow from the opponent pool) or, ``evaluation``, the env the
+    policy is evaluated on as blue (self-play: against the TIGERs team)."""
     from train.evaluate import make_env
+    from train.selfplay import evaluation_overrides
 
     overrides = args.overrides()
+    pool = args.pool_dir()
+    if evaluation:
+        overrides, pool = evaluation_overrides(overrides), None
 
     def make() -> Any:
-        return make_env(args.scenario, args.env, **overrides)
+        env = make_env(args.scenario, args.env, **overrides)
+        if pool is not None:
+            from train.selfplay import PoolOpponentEnv
+
+            env = PoolOpponentEnv(env, pool, args.pool_latest_prob)
+        return env
 
     return make
 
@@ -415,6 +447,14 @@ def export_agent(model: Any, args: Args, venv: Any) -> Any:
     )
     actor.load_state_dict(copy.deepcopy(actor_state_dict(model.policy, len(args.hidden))))
     return LearnedAgent(actor, meta)
+
+
+def push_latest(model: Any, args: Args, venv: Any) -> None:
+    """Give every env copy's :class:`train.selfplay.PoolOpponentEnv` the current actor."""
+    meta = policy_metadata(args, venv, model.num_timesteps)
+    actor = actor_state_dict(model.policy, len(args.hidden))
+    first_slots = [c * venv.n_agents for c in range(venv.n_copies)]
+    venv.env_method("set_latest_policy", actor, meta, indices=first_slots)
 
 
 def _atomic_write_text(path: Path, text: str) -> None:
@@ -550,7 +590,13 @@ def save_all(
     _atomic_write_text(last_json, json.dumps(state, indent=2, default=str))
     last_eval = history[-1] if history else None
     meta = policy_metadata(args, venv, model.num_timesteps, {"last_eval": last_eval})
-    save_checkpoint(args.out / "policy.pt", actor_state_dict(model.policy, len(args.hidden)), meta)
+    actor = actor_state_dict(model.policy, len(args.hidden))
+    save_checkpoint(args.out / "policy.pt", actor, meta)
+    pool = args.pool_dir()
+    if pool is not None:  # league-lite: every checkpoint joins the opponents
+        from train.selfplay import pool_path
+
+        save_checkpoint(pool_path(pool, model.num_timesteps), actor, meta)
 
 
 # ============================================================================================
@@ -563,7 +609,7 @@ class Evaluator:
 
     def __init__(self, args: Args) -> None:
         self.args = args
-        self.env = env_factory(args)()
+        self.env = env_factory(args, evaluation=True)()
         self.seeds = [args.eval_seed + k for k in range(args.eval_episodes)]
         self._heuristic: dict[str, Any] | None = None
 
@@ -637,6 +683,8 @@ def make_callback(
             self.steps0 = 0
             self.next_eval = 0
             self.next_ckpt = 0
+            ids = list(venv.agent_ids)
+            self.yellow = [ids[j % len(ids)].startswith("yellow_") for j in range(venv.num_envs)]
 
         def _on_training_start(self) -> None:
             n = self.model.num_timesteps
@@ -661,8 +709,12 @@ def make_callback(
             finished = np.flatnonzero(dones)
             for j in finished:
                 if not infos[j].get("padding", False):
-                    writer.add_scalar("charts/episodic_return", float(self.ep_return[j]), step)
-                    writer.add_scalar("charts/episodic_length", int(self.ep_length[j]), step)
+                    # self-play: yellow's slots (return = -blue's) get tags of their own
+                    side = "_yellow" if self.yellow[j] else ""
+                    writer.add_scalar(
+                        f"charts/episodic_return{side}", float(self.ep_return[j]), step
+                    )
+                    writer.add_scalar(f"charts/episodic_length{side}", int(self.ep_length[j]), step)
                 self.ep_return[j] = 0.0
                 self.ep_length[j] = 0
             if self.bar is not None:
@@ -671,6 +723,8 @@ def make_callback(
 
         def _on_rollout_start(self) -> None:
             # Called after each PPO update: the policy is the one trained on num_timesteps.
+            if args.opponent_pool is not None:  # yellow's "latest" opponent is this policy
+                push_latest(self.model, args, venv)
             step = self.model.num_timesteps
             if step == self.steps0:
                 return
@@ -725,7 +779,7 @@ def _with_guided(
     validate = None
     if args.val_seeds:
         seeds = [args.val_seed + k for k in range(args.val_seeds)]
-        validate = make_validator(env_factory(args)(), seeds)
+        validate = make_validator(env_factory(args, evaluation=True)(), seeds)
 
     def save_best(path: Path) -> None:
         extra = {

@@ -188,16 +188,16 @@ class Args:
     """scenario overrides as KEY=VALUE (VALUE parsed as JSON)"""
     opponents: Literal["scripted", "heuristic", "heuristic_attack", "agents"] = "scripted"
     """who plays yellow: the scripted profiles, 'heuristic' = the TIGERs team (attack and
-    defence), 'heuristic_attack' = TIGERs with the ball only"""
+    defence), 'heuristic_attack' = TIGERs with the ball only, 'agents' = self-play (both teams'
+    robots mapped to the one shared module; equal team sizes only)"""
 
     def overrides(self) -> dict[str, Any]:
         """The env overrides: ``--env-override`` and ``--opponents`` (as ``opponent_mode``)."""
-        from train.evaluate import check_trainable, parse_overrides
+        from train.evaluate import parse_overrides
 
         out = parse_overrides(self.env_override)
         if self.opponents != "scripted":
             out["opponent_mode"] = self.opponents
-        check_trainable(out)  # "agents": env-only so far
         return out
 
     def validate(self) -> None:
@@ -208,6 +208,9 @@ class Args:
                 f"--scenario {self.scenario!r} is unknown; accepted: {sorted(SCENARIOS)}"
             )
         make_config(self.scenario, **self.overrides())
+        from train.selfplay import check_selfplay
+
+        check_selfplay(self.scenario, self.overrides())  # agents: equal team sizes
         for name in (
             "iterations",
             "envs_per_env_runner",
@@ -488,7 +491,9 @@ def build_config(args: Args) -> Any:
 
 
 def _map_to_shared(agent_id: Any, episode: Any = None, **kwargs: Any) -> str:
-    """Policy mapping: every robot of our team acts with the one shared module."""
+    """Policy mapping: every robot acts with the one shared module: our team's, and with
+    ``--opponents agents`` (self-play) yellow's ``yellow_*`` agents too, whose observations are
+    in their own attacking frame and whose rewards are ``yellow_reward_scale`` x ours."""
     return MODULE_ID
 
 

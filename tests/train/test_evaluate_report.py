@@ -154,7 +154,9 @@ def test_report_tables_and_plots(tmp_path: Path, monkeypatch: pytest.MonkeyPatch
     evaluate.write_json_atomic(res_file, evaluate._clean(result))
     json.loads(res_file.read_text())  # strict JSON
     # A tiny training run on the fake env for the learning curves.
-    monkeypatch.setattr(ppo, "env_factory", lambda args: lambda: FakeParallelEnv(max_steps=5))
+    monkeypatch.setattr(
+        ppo, "env_factory", lambda args, evaluation=False: lambda: FakeParallelEnv(max_steps=5)
+    )
     run = tmp_path / "run"
     ppo.train(
         ppo.Args(

@@ -16,7 +16,9 @@ from train import guided, ppo
 
 @pytest.fixture
 def fake_env(monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.setattr(ppo, "env_factory", lambda args: lambda: FakeParallelEnv(max_steps=5))
+    monkeypatch.setattr(
+        ppo, "env_factory", lambda args, evaluation=False: lambda: FakeParallelEnv(max_steps=5)
+    )
 
 
 def _args(out: Path, **kw: object) -> ppo.Args:

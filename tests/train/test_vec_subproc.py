@@ -111,7 +111,9 @@ def test_train_ppo_subproc_trains_exactly_like_in_process(
 ) -> None:
     import torch
 
-    monkeypatch.setattr(ppo, "env_factory", lambda args: lambda: FakeParallelEnv(max_steps=5))
+    monkeypatch.setattr(
+        ppo, "env_factory", lambda args, evaluation=False: lambda: FakeParallelEnv(max_steps=5)
+    )
     weights = {}
     for vec in ("dummy", "subproc"):
         args = ppo.Args(
