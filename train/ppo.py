@@ -57,6 +57,7 @@ import numpy as np
 
 from agents.learned import CheckpointError, check_finite_weights
 from train.args import parse_args
+from train.common import TrainArgs
 
 # ============================================================================================
 # Arguments
@@ -64,11 +65,9 @@ from train.args import parse_args
 
 
 @dataclass(frozen=True)
-class Args:
+class Args(TrainArgs):
     """Train a pass-selection policy with PPO (parameter sharing across our robots)."""
 
-    scenario: str = "pass_3v2"
-    """scenario preset name (ssl_env.scenarios.SCENARIOS)"""
     timesteps: int = 20_000
     """total training steps, counted in robot decisions (env steps x controlled robots)"""
     out: Path = Path("runs/ppo")
@@ -88,17 +87,9 @@ class Args:
     carrier (ssl_env/PassSelect-v2), teammates heuristic"""
     masking: Literal["maskable", "none"] = "maskable"
     """'maskable': sb3-contrib MaskablePPO; 'none': plain PPO (masked actions act as hold)"""
-    init_from: Literal["none", "heuristic"] = "none"
-    """warm start: 'heuristic' clones the HeuristicAgent before PPO"""
     heuristic_hint: bool = False
     """append the one-hot of the heuristic's action (info['heuristic_action']) to the
     observation: cloning then matches the heuristic exactly and PPO learns when to deviate"""
-    bc_steps: int = 4096
-    """robot decisions of heuristic play collected for behaviour cloning"""
-    bc_epochs: int = 30
-    """passes over the behaviour-cloning data"""
-    bc_lr: float = 1e-3
-    """behaviour-cloning learning rate"""
     learning_rate: float = 3e-4
     """PPO learning rate (after a heuristic warm start a smaller one, e.g. 1e-4, keeps more)"""
     n_steps: int = 128
@@ -107,22 +98,9 @@ class Args:
     """PPO minibatch size (at most n_steps x slots)"""
     n_epochs: int = 4
     """PPO epochs per update"""
-    gamma: float = 0.99
-    """discount per decision step"""
-    gae_lambda: float = 0.95
-    """GAE lambda"""
-    clip_range: float = 0.2
-    """PPO clip range"""
-    ent_coef: float = 0.01
-    """entropy bonus"""
-    vf_coef: float = 0.5
-    """value-loss weight"""
-    hidden: tuple[int, ...] = (64, 64)
-    """hidden layer widths of the policy and value MLPs"""
-    activation: Literal["tanh", "relu"] = "tanh"
-    """hidden activation"""
     eval_every: int = 5_000
-    """evaluate learned vs heuristic every this many timesteps (0: only at start and end)"""
+    """evaluate learned vs heuristic every this many timesteps (0: only at start and end); both
+    play blue (with --opponents agents against the TIGERs team, so the figure compares)"""
     eval_episodes: int = 8
     """episodes per evaluation (fixed seeds EVAL_SEED, EVAL_SEED+1, ...)"""
     eval_seed: int = 10_000
@@ -131,13 +109,6 @@ class Args:
     """write checkpoints every this many timesteps"""
     progress: bool = True
     """show a progress bar"""
-    env_override: tuple[str, ...] = ()
-    """scenario overrides as KEY=VALUE (VALUE parsed as JSON)"""
-    opponents: Literal["scripted", "heuristic", "heuristic_attack", "agents"] = "scripted"
-    """who plays yellow while training: the scripted profiles, 'heuristic' = the TIGERs team
-    (attack and defence), 'heuristic_attack' = TIGERs with the ball only, 'agents' = self-play
-    (yellow's robots are agents of the one shared policy; equal team sizes only). Evaluation
-    always plays blue; with 'agents' against the TIGERs team"""
     opponent_pool: str | None = None
     """league-lite, with --opponents agents: yellow is a frozen policy drawn per episode from
     this directory ('auto': OUT/pool), where the policy is saved at every checkpoint; only
@@ -145,15 +116,6 @@ class Args:
     pool_latest_prob: float = 0.5
     """with --opponent-pool: probability that yellow plays the current policy instead of a
     pool checkpoint"""
-
-    def overrides(self) -> dict[str, Any]:
-        """The env overrides: ``--env-override`` and ``--opponents`` (as ``opponent_mode``)."""
-        from train.evaluate import parse_overrides
-
-        out = parse_overrides(self.env_override)
-        if self.opponents != "scripted":
-            out["opponent_mode"] = self.opponents
-        return out
 
     def pool_dir(self) -> Path | None:
         """The opponent pool directory (``None`` without ``--opponent-pool``)."""
@@ -181,16 +143,9 @@ class Args:
     """first validation seed (kept apart from the training and evaluation seeds)"""
 
     def validate(self) -> None:
-        from ssl_env.scenarios import SCENARIOS, make_config
+        from train.selfplay import check_pool_flags
 
-        if self.scenario not in SCENARIOS:
-            raise ValueError(
-                f"--scenario {self.scenario!r} is unknown; accepted: {sorted(SCENARIOS)}"
-            )
-        make_config(self.scenario, **self.overrides())
-        from train.selfplay import check_pool_flags, check_selfplay
-
-        check_selfplay(self.scenario, self.overrides(), self.env)
+        self.validate_shared(self.env, self.resume)
         check_pool_flags(self.opponents, self.opponent_pool, self.pool_latest_prob)
         positive = ("timesteps", "n_envs", "n_steps", "batch_size", "n_epochs", "eval_episodes")
         for name in positive:
@@ -199,8 +154,6 @@ class Args:
                     f"--{name.replace('_', '-')} must be >= 1, got {getattr(self, name)}"
                 )
         for name in (
-            "bc_steps",
-            "bc_epochs",
             "eval_every",
             "checkpoint_every",
             "guide_coef",
@@ -212,17 +165,6 @@ class Args:
                 raise ValueError(
                     f"--{name.replace('_', '-')} must be >= 0, got {getattr(self, name)}"
                 )
-        for name in ("learning_rate", "bc_lr", "clip_range"):
-            if not getattr(self, name) > 0:
-                raise ValueError(
-                    f"--{name.replace('_', '-')} must be > 0, got {getattr(self, name)}"
-                )
-        if not 0 < self.gamma <= 1 or not 0 < self.gae_lambda <= 1:
-            raise ValueError("--gamma and --gae-lambda must be in (0, 1]")
-        if self.ent_coef < 0 or self.vf_coef < 0:
-            raise ValueError("--ent-coef and --vf-coef must be >= 0")
-        if not self.hidden or any(h < 1 for h in self.hidden):
-            raise ValueError(f"--hidden must list positive widths, got {self.hidden}")
         slots = self.n_envs * self.n_agents()
         if self.batch_size > self.n_steps * slots:
             raise ValueError(
@@ -230,8 +172,6 @@ class Args:
                 f"{self.n_steps} x {slots} = {self.n_steps * slots}"
             )
         self._validate_guided()
-        if self.init_from == "heuristic" and self.bc_steps < 1 and not self.resume:
-            raise ValueError("--init-from heuristic needs --bc-steps >= 1")
         ckpt = self.out / "checkpoints" / "last.zip"
         if self.resume:
             _, state = usable_checkpoints(self.out)[0]

@@ -56,11 +56,12 @@ import time
 from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass
 from pathlib import Path
-from typing import Any, Literal
+from typing import Any
 
 import numpy as np
 
 from train.args import parse_args
+from train.common import TrainArgs
 
 __all__ = [
     "CHECKPOINT_MARKER",
@@ -116,11 +117,9 @@ def ray_available() -> bool:
 
 
 @dataclass(frozen=True)
-class Args:
+class Args(TrainArgs):
     """Train a pass-selection policy with RLlib PPO (one policy shared by our robots)."""
 
-    scenario: str = "pass_3v2"
-    """scenario preset name (ssl_env.scenarios.SCENARIOS)"""
     iterations: int = 10
     """total training iterations (each samples --train-batch robot decisions, then updates)"""
     out: Path = Path("runs/rllib")
@@ -144,16 +143,8 @@ class Args:
     """continue from OUT/checkpoints/last (the problem-defining arguments must match; only
     --iterations, --num-env-runners, --envs-per-env-runner, --address, --num-cpus, Ray
     limits and --checkpoint-every may change)"""
-    init_from: Literal["none", "heuristic"] = "none"
-    """warm start: 'heuristic' clones the HeuristicAgent before PPO"""
     heuristic_hint: bool = False
     """append the one-hot of the heuristic's action to the observation (as train.ppo)"""
-    bc_steps: int = 4096
-    """robot decisions of heuristic play collected for behaviour cloning"""
-    bc_epochs: int = 30
-    """passes over the behaviour-cloning data"""
-    bc_lr: float = 1e-3
-    """behaviour-cloning learning rate"""
     learning_rate: float = 3e-4
     """PPO learning rate"""
     train_batch: int = 1024
@@ -162,20 +153,6 @@ class Args:
     """PPO minibatch size in robot decisions"""
     num_epochs: int = 4
     """PPO epochs per iteration"""
-    gamma: float = 0.99
-    """discount per decision step"""
-    gae_lambda: float = 0.95
-    """GAE lambda"""
-    clip_range: float = 0.2
-    """PPO clip range"""
-    ent_coef: float = 0.01
-    """entropy bonus"""
-    vf_coef: float = 0.5
-    """value-loss weight"""
-    hidden: tuple[int, ...] = (64, 64)
-    """hidden layer widths of the policy and value MLPs"""
-    activation: Literal["tanh", "relu"] = "tanh"
-    """hidden activation"""
     checkpoint_every: int = 2
     """write a checkpoint every this many iterations (and always at the end)"""
     restart_env_runners: bool = True
@@ -184,33 +161,9 @@ class Args:
     """restarts allowed over the run before a death ends it"""
     sample_timeout_s: float = 300.0
     """seconds an iteration may wait for samples before RLlib gives up"""
-    env_override: tuple[str, ...] = ()
-    """scenario overrides as KEY=VALUE (VALUE parsed as JSON)"""
-    opponents: Literal["scripted", "heuristic", "heuristic_attack", "agents"] = "scripted"
-    """who plays yellow: the scripted profiles, 'heuristic' = the TIGERs team (attack and
-    defence), 'heuristic_attack' = TIGERs with the ball only, 'agents' = self-play (both teams'
-    robots mapped to the one shared module; equal team sizes only)"""
-
-    def overrides(self) -> dict[str, Any]:
-        """The env overrides: ``--env-override`` and ``--opponents`` (as ``opponent_mode``)."""
-        from train.evaluate import parse_overrides
-
-        out = parse_overrides(self.env_override)
-        if self.opponents != "scripted":
-            out["opponent_mode"] = self.opponents
-        return out
 
     def validate(self) -> None:
-        from ssl_env.scenarios import SCENARIOS, make_config
-
-        if self.scenario not in SCENARIOS:
-            raise ValueError(
-                f"--scenario {self.scenario!r} is unknown; accepted: {sorted(SCENARIOS)}"
-            )
-        make_config(self.scenario, **self.overrides())
-        from train.selfplay import check_selfplay
-
-        check_selfplay(self.scenario, self.overrides())  # agents: equal team sizes
+        self.validate_shared("parallel", self.resume)
         for name in (
             "iterations",
             "envs_per_env_runner",
@@ -224,7 +177,7 @@ class Args:
                 raise ValueError(
                     f"--{name.replace('_', '-')} must be >= 1, got {getattr(self, name)}"
                 )
-        for name in ("num_env_runners", "num_cpus", "bc_steps", "bc_epochs"):
+        for name in ("num_env_runners", "num_cpus"):
             if getattr(self, name) < 0:
                 raise ValueError(
                     f"--{name.replace('_', '-')} must be >= 0, got {getattr(self, name)}"
@@ -235,19 +188,8 @@ class Args:
             raise ValueError(
                 f"--object-store-mb must be >= 80 (Ray's minimum), got {self.object_store_mb}"
             )
-        for name in ("learning_rate", "bc_lr", "clip_range", "sample_timeout_s"):
-            if not getattr(self, name) > 0:
-                raise ValueError(
-                    f"--{name.replace('_', '-')} must be > 0, got {getattr(self, name)}"
-                )
-        if not 0 < self.gamma <= 1 or not 0 < self.gae_lambda <= 1:
-            raise ValueError("--gamma and --gae-lambda must be in (0, 1]")
-        if self.ent_coef < 0 or self.vf_coef < 0:
-            raise ValueError("--ent-coef and --vf-coef must be >= 0")
-        if not self.hidden or any(h < 1 for h in self.hidden):
-            raise ValueError(f"--hidden must list positive widths, got {self.hidden}")
-        if self.init_from == "heuristic" and self.bc_steps < 1 and not self.resume:
-            raise ValueError("--init-from heuristic needs --bc-steps >= 1")
+        if not self.sample_timeout_s > 0:
+            raise ValueError(f"--sample-timeout-s must be > 0, got {self.sample_timeout_s}")
         if self.address is not None:
             parse_address(self.address)
         elif self.num_env_runners > self.local_cpus():

@@ -52,7 +52,69 @@ def copy_seeds(seed: int | None, n_copies: int) -> list[int | None]:
     return [int(seed) + i for i in range(n_copies)]
 
 
-class ParallelVecEnv(VecEnv):
+class _SlotViews:
+    """What both vector envs serve the same way from their per-slot state: seeding, the live
+    slots, the masks, and SB3's index and wrapper queries (the transport differs)."""
+
+    num_envs: int
+    n_copies: int
+    _env_seeds: list[int | None]
+    _alive: np.ndarray
+    last_masks: np.ndarray
+
+    def seed(self, seed: int | None = None) -> Sequence[int | None]:
+        """Seeds for the next :meth:`reset`: copy ``i`` gets ``seed + i``."""
+        self._env_seeds = copy_seeds(seed, self.n_copies)
+        return list(self._env_seeds)
+
+    @property
+    def alive(self) -> np.ndarray:
+        """(num_envs,) bool: slots whose agent is currently playing (not padding)."""
+        return self._alive.copy()
+
+    def action_masks(self) -> np.ndarray:
+        """Current masks, shape ``(num_envs, n_actions)`` bool."""
+        return self.last_masks.copy()
+
+    @property
+    def template_env(self) -> Any:
+        raise NotImplementedError
+
+    def has_attr(self, attr_name: str) -> bool:
+        if attr_name == "action_masks":
+            return True
+        return hasattr(self.template_env, attr_name)
+
+    def env_method(
+        self,
+        method_name: str,
+        *method_args: Any,
+        indices: VecEnvIndices = None,
+        **method_kwargs: Any,
+    ) -> list[Any]:
+        """``action_masks`` from the slots' masks (what MaskablePPO asks), else the env copies'
+        method (once per slot of ``indices``)."""
+        if method_name == "action_masks":
+            return [self.last_masks[j].copy() for j in self._get_indices(indices)]
+        return self._call(method_name, method_args, method_kwargs, indices)
+
+    def _call(
+        self, method_name: str, args: Sequence[Any], kwargs: dict[str, Any], indices: VecEnvIndices
+    ) -> list[Any]:
+        raise NotImplementedError
+
+    def env_is_wrapped(self, wrapper_class: type, indices: VecEnvIndices = None) -> list[bool]:
+        return [False for _ in self._get_indices(indices)]
+
+    def _get_indices(self, indices: VecEnvIndices) -> Iterable[int]:
+        if indices is None:
+            return range(self.num_envs)
+        if isinstance(indices, int):
+            return [indices]
+        return indices
+
+
+class ParallelVecEnv(_SlotViews, VecEnv):
     """``E`` copies of a PettingZoo ``ParallelEnv`` flattened to ``E · n_agents`` SB3 slots.
 
     Args:
@@ -164,11 +226,6 @@ class ParallelVecEnv(VecEnv):
             self.last_infos[j] = info
 
     # ------------------------------------------------------------------ VecEnv API
-    def seed(self, seed: int | None = None) -> Sequence[int | None]:
-        """Seeds for the next :meth:`reset`: copy ``i`` gets ``seed + i``."""
-        self._env_seeds = copy_seeds(seed, self.n_copies)
-        return list(self._env_seeds)
-
     def reset(self) -> np.ndarray:
         obs = np.zeros((self.num_envs, *self._obs_shape), dtype=self._obs_dtype)
         for copy in range(self.n_copies):
@@ -229,26 +286,12 @@ class ParallelVecEnv(VecEnv):
                     self.last_infos[j] = infos[j]
         return obs, rewards, dones, infos
 
-    @property
-    def alive(self) -> np.ndarray:
-        """(num_envs,) bool: slots whose agent is currently playing (not padding)."""
-        return self._alive.copy()
-
-    def action_masks(self) -> np.ndarray:
-        """Current masks, shape ``(num_envs, n_actions)`` bool."""
-        return self.last_masks.copy()
-
     def close(self) -> None:
         for env in self.envs:
             env.close()
 
     def _copies(self, indices: VecEnvIndices) -> list[int]:
         return [j // self.n_agents for j in self._get_indices(indices)]
-
-    def has_attr(self, attr_name: str) -> bool:
-        if attr_name == "action_masks":
-            return True
-        return hasattr(self.envs[0], attr_name)
 
     def get_attr(self, attr_name: str, indices: VecEnvIndices = None) -> list[Any]:
         return [getattr(self.envs[c], attr_name) for c in self._copies(indices)]
@@ -257,32 +300,13 @@ class ParallelVecEnv(VecEnv):
         for c in sorted(set(self._copies(indices))):
             setattr(self.envs[c], attr_name, value)
 
-    def env_method(
-        self,
-        method_name: str,
-        *method_args: Any,
-        indices: VecEnvIndices = None,
-        **method_kwargs: Any,
+    def _call(
+        self, method_name: str, args: Sequence[Any], kwargs: dict[str, Any], indices: VecEnvIndices
     ) -> list[Any]:
-        if method_name == "action_masks":
-            return [self.last_masks[j].copy() for j in self._get_indices(indices)]
-        return [
-            getattr(self.envs[c], method_name)(*method_args, **method_kwargs)
-            for c in self._copies(indices)
-        ]
-
-    def env_is_wrapped(self, wrapper_class: type, indices: VecEnvIndices = None) -> list[bool]:
-        return [False for _ in self._get_indices(indices)]
+        return [getattr(self.envs[c], method_name)(*args, **kwargs) for c in self._copies(indices)]
 
     def get_images(self) -> Sequence[np.ndarray | None]:
         return [env.render() for env in self.envs]
-
-    def _get_indices(self, indices: VecEnvIndices) -> Iterable[int]:
-        if indices is None:
-            return range(self.num_envs)
-        if isinstance(indices, int):
-            return [indices]
-        return indices
 
 
 class EnvWorkerError(RuntimeError):
@@ -358,7 +382,7 @@ def _worker_main(
     conn.close()
 
 
-class SubprocParallelVecEnv(VecEnv):
+class SubprocParallelVecEnv(_SlotViews, VecEnv):
     """:class:`ParallelVecEnv` with the env copies stepped in worker processes.
 
     Slots, seeding, truncation, padding, masks and infos are those of :class:`ParallelVecEnv`
@@ -508,11 +532,6 @@ class SubprocParallelVecEnv(VecEnv):
             self.reset_infos[sl] = reset_infos
 
     # ------------------------------------------------------------------ VecEnv API
-    def seed(self, seed: int | None = None) -> Sequence[int | None]:
-        """Seeds for the next :meth:`reset`: copy ``i`` gets ``seed + i``."""
-        self._env_seeds = copy_seeds(seed, self.n_copies)
-        return list(self._env_seeds)
-
     def reset(self) -> np.ndarray:
         obs = np.zeros((self.num_envs, *self._obs_shape), dtype=self._obs_dtype)
         for w, block in enumerate(self._blocks):
@@ -545,15 +564,6 @@ class SubprocParallelVecEnv(VecEnv):
             self._store(w, *rest)
         return obs, rewards, dones, infos
 
-    @property
-    def alive(self) -> np.ndarray:
-        """(num_envs,) bool: slots whose agent is currently playing (not padding)."""
-        return self._alive.copy()
-
-    def action_masks(self) -> np.ndarray:
-        """Current masks, shape ``(num_envs, n_actions)`` bool."""
-        return self.last_masks.copy()
-
     def close(self) -> None:
         if self._closed:
             return
@@ -584,11 +594,6 @@ class SubprocParallelVecEnv(VecEnv):
             out.append((w, j - self._blocks[w][0] * self.n_agents))
         return out
 
-    def has_attr(self, attr_name: str) -> bool:
-        if attr_name == "action_masks":
-            return True
-        return hasattr(self.template_env, attr_name)
-
     def get_attr(self, attr_name: str, indices: VecEnvIndices = None) -> list[Any]:
         if attr_name == "render_mode" or not hasattr(self, "_conns"):
             # Asked by VecEnv.__init__ before the workers exist; the same for every copy.
@@ -604,23 +609,14 @@ class SubprocParallelVecEnv(VecEnv):
             self._send(w, "set_attr", (attr_name, value, [local]))
             self._recv(w)
 
-    def env_method(
-        self,
-        method_name: str,
-        *method_args: Any,
-        indices: VecEnvIndices = None,
-        **method_kwargs: Any,
+    def _call(
+        self, method_name: str, args: Sequence[Any], kwargs: dict[str, Any], indices: VecEnvIndices
     ) -> list[Any]:
-        if method_name == "action_masks":
-            return [self.last_masks[j].copy() for j in self._get_indices(indices)]
         out = []
         for w, local in self._route(indices):
-            self._send(w, "env_method", (method_name, method_args, method_kwargs, [local]))
+            self._send(w, "env_method", (method_name, tuple(args), kwargs, [local]))
             out.extend(self._recv(w))
         return out
-
-    def env_is_wrapped(self, wrapper_class: type, indices: VecEnvIndices = None) -> list[bool]:
-        return [False for _ in self._get_indices(indices)]
 
     def get_images(self) -> Sequence[np.ndarray | None]:
         images: list[np.ndarray | None] = []
@@ -628,13 +624,6 @@ class SubprocParallelVecEnv(VecEnv):
             self._send(w, "render", None)
             images.extend(self._recv(w))
         return images
-
-    def _get_indices(self, indices: VecEnvIndices) -> Iterable[int]:
-        if indices is None:
-            return range(self.num_envs)
-        if isinstance(indices, int):
-            return [indices]
-        return indices
 
     def __del__(self) -> None:
         if not getattr(self, "_closed", True):

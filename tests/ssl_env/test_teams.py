@@ -170,8 +170,7 @@ def test_evaluate_opponents_override() -> None:
     assert env_overrides("game_6v6") == {}
     with pytest.raises(ValueError, match="--opponents must be one of"):
         env_overrides("game_6v6", opponents="tigers")
-    with pytest.raises(ValueError, match="env-only so far"):
-        env_overrides("game_6v6", opponents="agents")
+    assert env_overrides("game_6v6", opponents="agents") == {"opponent_mode": "agents"}
 
 
 def test_gymnasium_view_with_heuristic_opponents() -> None:

@@ -211,14 +211,14 @@ def test_single_agent_view_plays_yellow_by_the_heuristic() -> None:
         done = term or trunc
 
 
-def test_training_scripts_refuse_agents_mode_clearly() -> None:
+def test_training_scripts_accept_agents_mode_with_equal_teams_only() -> None:
+    # self-play training itself is tested in tests/train/test_selfplay.py
     from train import ppo
     from train.evaluate import env_overrides
 
-    with pytest.raises(ValueError, match="env-only so far"):
-        ppo.Args(scenario="game_6v6", opponents="agents").validate()
-    with pytest.raises(ValueError, match="env-only so far"):
-        ppo.Args(scenario="game_6v6", env_override=('opponent_mode="agents"',)).validate()
-    with pytest.raises(ValueError, match="env-only so far"):
-        env_overrides("game_6v6", opponents="agents")
+    ppo.Args(scenario="game_6v6", opponents="agents").validate()
+    ppo.Args(scenario="game_6v6", env_override=('opponent_mode="agents"',)).validate()
+    assert env_overrides("game_6v6", opponents="agents") == {"opponent_mode": "agents"}
+    with pytest.raises(ValueError, match="equal team sizes"):
+        ppo.Args(scenario="pass_3v2", opponents="agents").validate()
     ppo.Args(scenario="game_6v6", opponents="heuristic").validate()  # still accepted

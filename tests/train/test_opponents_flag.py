@@ -65,5 +65,4 @@ def test_evaluate_against_the_tigers_team(tmp_path: Path) -> None:
     assert {"goal_difference", "conceded_per_episode"} <= set(m)
     with pytest.raises(ValueError, match="--opponents must be one of"):
         evaluate.env_overrides("pass_3v2", opponents="tigers")
-    with pytest.raises(ValueError, match="env-only so far"):
-        evaluate.env_overrides("pass_3v2", opponents="agents")
+    assert evaluate.env_overrides("pass_3v2", opponents="agents") == {"opponent_mode": "agents"}

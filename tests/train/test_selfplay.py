@@ -61,8 +61,10 @@ def _save_policy(path: Path, env: Any, seed: int, width: int | None = None) -> N
 
 def _heuristic_actions(venv: Any) -> np.ndarray:
     return np.array(
-        [int(info.get("heuristic_action", np.flatnonzero(m)[-1])) for info, m in
-         zip(venv.last_infos, venv.action_masks(), strict=True)]
+        [
+            int(info.get("heuristic_action", np.flatnonzero(m)[-1]))
+            for info, m in zip(venv.last_infos, venv.action_masks(), strict=True)
+        ]
     )
 
 
@@ -139,10 +141,9 @@ def test_the_shared_policy_gets_both_teams_samples(tmp_path: Path) -> None:
     model = ppo.make_model(args, venv)
     model.learn(total_timesteps=args.n_steps * venv.num_envs)
     obs = model.rollout_buffer.observations
-    if obs.ndim == 2:  # flattened by the update: slot-major (SB3's swap_and_flatten)
-        obs = obs.reshape(venv.num_envs, args.n_steps, -1)
-    else:  # (n_steps, slots, d)
-        obs = obs.swapaxes(0, 1)
+    # flattened by the update, slot-major (SB3's swap_and_flatten); else (n_steps, slots, d)
+    flat = obs.ndim == 2
+    obs = obs.reshape(venv.num_envs, args.n_steps, -1) if flat else obs.swapaxes(0, 1)
     live = np.any(obs != 0, axis=-1)  # (slots, n_steps): padding slots see zeros
     blue, yellow = int(live[:4].sum()), int(live[4:].sum())
     assert blue > 0 and yellow > 0
@@ -183,12 +184,12 @@ def test_pool_draws_deterministically_from_the_saved_checkpoints(tmp_path: Path)
     assert "heuristic" in mixed and set(mixed) - {"heuristic"}
     # the frozen copy plays yellow, and blue only is seen
     env = _pool_env(pool, 0.0)
-    obs, infos = env.reset(seed=5)
+    _, infos = env.reset(seed=5)
     out = env.step({a: int(infos[a]["heuristic_action"]) for a in env.agents})
     assert all(set(d) <= set(env.possible_agents) for d in out)
     # a pool file that does not fit yellow's observation is named
     _save_policy(pool / "bad.pt", probe, 9, width=7)
-    with pytest.raises(CheckpointError, match="bad.pt"):
+    with pytest.raises(CheckpointError, match=r"bad\.pt"):
         _pool_env(pool, 0.5)
 
 
@@ -204,8 +205,9 @@ def test_pool_run_saves_checkpoints_and_resume_keeps_the_pool(tmp_path: Path) ->
     assert state["config"]["opponent_pool"] == "auto"
     with pytest.raises(ValueError, match="--opponent-pool"):
         _ppo_args(out, timesteps=64, resume=True).validate()  # the pool flag must match
-    resumed = _ppo_args(out, opponent_pool="auto", timesteps=64, n_steps=8, batch_size=8,
-                        resume=True)
+    resumed = _ppo_args(
+        out, opponent_pool="auto", timesteps=64, n_steps=8, batch_size=8, resume=True
+    )
     resumed.validate()
     ppo.train(resumed)
     after = [p.name for p in pool_checkpoints(out / "pool")]
