@@ -297,3 +297,23 @@ def test_rllib_env_adapter_has_both_teams() -> None:
     env = SslPassMultiAgentEnv({"scenario": "game_6v6", "overrides": {"opponent_mode": "agents"}})
     obs, _ = env.reset(seed=0)
     assert {a for a in obs if a.startswith("yellow_")} == {f"yellow_{i}" for i in range(6)}
+
+
+@pytest.mark.parametrize("vec", ["dummy", pytest.param("subproc", marks=pytest.mark.slow)])
+def test_the_current_policy_reaches_every_copy_as_latest(tmp_path: Path, vec: str) -> None:
+    args = _ppo_args(tmp_path, opponent_pool="auto", pool_latest_prob=1.0, n_envs=2, vec=vec)
+    venv = ppo.make_vec_env(args)
+    try:
+        assert venv.num_envs == 8 and all(a.startswith("blue_") for a in venv.agent_ids)
+        model = ppo.make_model(args, venv)
+        venv.seed(3)
+        venv.reset()  # before the push: yellow plays its TIGERs actions
+        assert [d[-1] for d in venv.get_attr("draws", [0, 4])] == ["heuristic", "heuristic"]
+        ppo.push_latest(model, args, venv)
+        venv.seed(3)
+        venv.reset()
+        assert [d[-1] for d in venv.get_attr("draws", [0, 4])] == ["latest", "latest"]
+        _, r, _, _ = venv.step(_heuristic_actions(venv))  # the frozen copy acts for yellow
+        assert r.shape == (8,)
+    finally:
+        venv.close()
