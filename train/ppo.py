@@ -57,6 +57,7 @@ import numpy as np
 
 from agents.learned import CheckpointError, check_finite_weights
 from train.args import parse_args
+from train.common import TrainArgs
 
 # ============================================================================================
 # Arguments
@@ -64,11 +65,9 @@ from train.args import parse_args
 
 
 @dataclass(frozen=True)
-class Args:
+class Args(TrainArgs):
     """Train a pass-selection policy with PPO (parameter sharing across our robots)."""
 
-    scenario: str = "pass_3v2"
-    """scenario preset name (ssl_env.scenarios.SCENARIOS)"""
     timesteps: int = 20_000
     """total training steps, counted in robot decisions (env steps x controlled robots)"""
     out: Path = Path("runs/ppo")
@@ -88,17 +87,9 @@ class Args:
     carrier (ssl_env/PassSelect-v2), teammates heuristic"""
     masking: Literal["maskable", "none"] = "maskable"
     """'maskable': sb3-contrib MaskablePPO; 'none': plain PPO (masked actions act as hold)"""
-    init_from: Literal["none", "heuristic"] = "none"
-    """warm start: 'heuristic' clones the HeuristicAgent before PPO"""
     heuristic_hint: bool = False
     """append the one-hot of the heuristic's action (info['heuristic_action']) to the
     observation: cloning then matches the heuristic exactly and PPO learns when to deviate"""
-    bc_steps: int = 4096
-    """robot decisions of heuristic play collected for behaviour cloning"""
-    bc_epochs: int = 30
-    """passes over the behaviour-cloning data"""
-    bc_lr: float = 1e-3
-    """behaviour-cloning learning rate"""
     learning_rate: float = 3e-4
     """PPO learning rate (after a heuristic warm start a smaller one, e.g. 1e-4, keeps more)"""
     n_steps: int = 128
@@ -107,22 +98,9 @@ class Args:
     """PPO minibatch size (at most n_steps x slots)"""
     n_epochs: int = 4
     """PPO epochs per update"""
-    gamma: float = 0.99
-    """discount per decision step"""
-    gae_lambda: float = 0.95
-    """GAE lambda"""
-    clip_range: float = 0.2
-    """PPO clip range"""
-    ent_coef: float = 0.01
-    """entropy bonus"""
-    vf_coef: float = 0.5
-    """value-loss weight"""
-    hidden: tuple[int, ...] = (64, 64)
-    """hidden layer widths of the policy and value MLPs"""
-    activation: Literal["tanh", "relu"] = "tanh"
-    """hidden activation"""
     eval_every: int = 5_000
-    """evaluate learned vs heuristic every this many timesteps (0: only at start and end)"""
+    """evaluate learned vs heuristic every this many timesteps (0: only at start and end); both
+    play blue (with --opponents agents against the TIGERs team, so the figure compares)"""
     eval_episodes: int = 8
     """episodes per evaluation (fixed seeds EVAL_SEED, EVAL_SEED+1, ...)"""
     eval_seed: int = 10_000
@@ -131,21 +109,19 @@ class Args:
     """write checkpoints every this many timesteps"""
     progress: bool = True
     """show a progress bar"""
-    env_override: tuple[str, ...] = ()
-    """scenario overrides as KEY=VALUE (VALUE parsed as JSON)"""
-    opponents: Literal["scripted", "heuristic", "heuristic_attack", "agents"] = "scripted"
-    """who plays yellow while training and evaluating: the scripted profiles, 'heuristic' = the
-    TIGERs team (attack and defence), 'heuristic_attack' = TIGERs with the ball only"""
+    opponent_pool: str | None = None
+    """league-lite, with --opponents agents: yellow is a frozen policy drawn per episode from
+    this directory ('auto': OUT/pool), where the policy is saved at every checkpoint; only
+    blue is trained on"""
+    pool_latest_prob: float = 0.5
+    """with --opponent-pool: probability that yellow plays the current policy instead of a
+    pool checkpoint"""
 
-    def overrides(self) -> dict[str, Any]:
-        """The env overrides: ``--env-override`` and ``--opponents`` (as ``opponent_mode``)."""
-        from train.evaluate import check_trainable, parse_overrides
+    def pool_dir(self) -> Path | None:
+        """The opponent pool directory (``None`` without ``--opponent-pool``)."""
+        from train.selfplay import resolve_pool
 
-        out = parse_overrides(self.env_override)
-        if self.opponents != "scripted":
-            out["opponent_mode"] = self.opponents
-        check_trainable(out)  # "agents": env-only so far
-        return out
+        return resolve_pool(self.out, self.opponent_pool)
 
     lr_after_bc: float | None = None
     """PPO learning rate after the heuristic warm start (default: --learning-rate)"""
@@ -167,13 +143,10 @@ class Args:
     """first validation seed (kept apart from the training and evaluation seeds)"""
 
     def validate(self) -> None:
-        from ssl_env.scenarios import SCENARIOS, make_config
+        from train.selfplay import check_pool_flags
 
-        if self.scenario not in SCENARIOS:
-            raise ValueError(
-                f"--scenario {self.scenario!r} is unknown; accepted: {sorted(SCENARIOS)}"
-            )
-        make_config(self.scenario, **self.overrides())
+        self.validate_shared(self.env, self.resume)
+        check_pool_flags(self.opponents, self.opponent_pool, self.pool_latest_prob)
         positive = ("timesteps", "n_envs", "n_steps", "batch_size", "n_epochs", "eval_episodes")
         for name in positive:
             if getattr(self, name) < 1:
@@ -181,8 +154,6 @@ class Args:
                     f"--{name.replace('_', '-')} must be >= 1, got {getattr(self, name)}"
                 )
         for name in (
-            "bc_steps",
-            "bc_epochs",
             "eval_every",
             "checkpoint_every",
             "guide_coef",
@@ -194,17 +165,6 @@ class Args:
                 raise ValueError(
                     f"--{name.replace('_', '-')} must be >= 0, got {getattr(self, name)}"
                 )
-        for name in ("learning_rate", "bc_lr", "clip_range"):
-            if not getattr(self, name) > 0:
-                raise ValueError(
-                    f"--{name.replace('_', '-')} must be > 0, got {getattr(self, name)}"
-                )
-        if not 0 < self.gamma <= 1 or not 0 < self.gae_lambda <= 1:
-            raise ValueError("--gamma and --gae-lambda must be in (0, 1]")
-        if self.ent_coef < 0 or self.vf_coef < 0:
-            raise ValueError("--ent-coef and --vf-coef must be >= 0")
-        if not self.hidden or any(h < 1 for h in self.hidden):
-            raise ValueError(f"--hidden must list positive widths, got {self.hidden}")
         slots = self.n_envs * self.n_agents()
         if self.batch_size > self.n_steps * slots:
             raise ValueError(
@@ -212,20 +172,18 @@ class Args:
                 f"{self.n_steps} x {slots} = {self.n_steps * slots}"
             )
         self._validate_guided()
-        if self.init_from == "heuristic" and self.bc_steps < 1 and not self.resume:
-            raise ValueError("--init-from heuristic needs --bc-steps >= 1")
         ckpt = self.out / "checkpoints" / "last.zip"
         if self.resume:
             _, state = usable_checkpoints(self.out)[0]
             saved = state["config"]
             keys = ("scenario", "env", "masking", "hidden", "activation", "env_override")
-            for key in (*keys, "heuristic_hint", "opponents"):
+            for key in (*keys, "heuristic_hint", "opponents", "opponent_pool"):
                 have = (
                     list(getattr(self, key))
                     if key in ("hidden", "env_override")
                     else getattr(self, key)
                 )
-                want = saved.get(key, "scripted" if key == "opponents" else False)
+                want = saved.get(key, {"opponents": "scripted", "opponent_pool": None}.get(key))
                 if have != want:
                     raise ValueError(
                         f"--resume: --{key.replace('_', '-')} {have!r} differs from the "
@@ -281,7 +239,10 @@ class Args:
             return 1
         from ssl_env.scenarios import make_config
 
-        return int(make_config(self.scenario, **self.overrides()).n_blue)
+        cfg = make_config(self.scenario, **self.overrides())
+        if cfg.opponent_mode == "agents" and self.opponent_pool is None:
+            return int(cfg.n_blue + cfg.n_yellow)  # self-play: both teams' robots are slots
+        return int(cfg.n_blue)
 
 
 # ============================================================================================
@@ -289,14 +250,25 @@ class Args:
 # ============================================================================================
 
 
-def env_factory(args: Args) -> Any:
-    """A zero-argument constructor of one env copy."""
+def env_factory(args: Args, evaluation: bool = False) -> Any:
+    """A zero-argument constructor of one env copy: for training (self-play: both teams'
+    agents, or blue's with yellow from the opponent pool) or, ``evaluation``, the env the
+    policy is evaluated on as blue (self-play: against the TIGERs team)."""
     from train.evaluate import make_env
+    from train.selfplay import evaluation_overrides
 
     overrides = args.overrides()
+    pool = args.pool_dir()
+    if evaluation:
+        overrides, pool = evaluation_overrides(overrides), None
 
     def make() -> Any:
-        return make_env(args.scenario, args.env, **overrides)
+        env = make_env(args.scenario, args.env, **overrides)
+        if pool is not None:
+            from train.selfplay import PoolOpponentEnv
+
+            env = PoolOpponentEnv(env, pool, args.pool_latest_prob)
+        return env
 
     return make
 
@@ -415,6 +387,14 @@ def export_agent(model: Any, args: Args, venv: Any) -> Any:
     )
     actor.load_state_dict(copy.deepcopy(actor_state_dict(model.policy, len(args.hidden))))
     return LearnedAgent(actor, meta)
+
+
+def push_latest(model: Any, args: Args, venv: Any) -> None:
+    """Give every env copy's :class:`train.selfplay.PoolOpponentEnv` the current actor."""
+    meta = policy_metadata(args, venv, model.num_timesteps)
+    actor = actor_state_dict(model.policy, len(args.hidden))
+    first_slots = [c * venv.n_agents for c in range(venv.n_copies)]
+    venv.env_method("set_latest_policy", actor, meta, indices=first_slots)
 
 
 def _atomic_write_text(path: Path, text: str) -> None:
@@ -550,7 +530,13 @@ def save_all(
     _atomic_write_text(last_json, json.dumps(state, indent=2, default=str))
     last_eval = history[-1] if history else None
     meta = policy_metadata(args, venv, model.num_timesteps, {"last_eval": last_eval})
-    save_checkpoint(args.out / "policy.pt", actor_state_dict(model.policy, len(args.hidden)), meta)
+    actor = actor_state_dict(model.policy, len(args.hidden))
+    save_checkpoint(args.out / "policy.pt", actor, meta)
+    pool = args.pool_dir()
+    if pool is not None:  # league-lite: every checkpoint joins the opponents
+        from train.selfplay import pool_path
+
+        save_checkpoint(pool_path(pool, model.num_timesteps), actor, meta)
 
 
 # ============================================================================================
@@ -563,7 +549,7 @@ class Evaluator:
 
     def __init__(self, args: Args) -> None:
         self.args = args
-        self.env = env_factory(args)()
+        self.env = env_factory(args, evaluation=True)()
         self.seeds = [args.eval_seed + k for k in range(args.eval_episodes)]
         self._heuristic: dict[str, Any] | None = None
 
@@ -637,6 +623,8 @@ def make_callback(
             self.steps0 = 0
             self.next_eval = 0
             self.next_ckpt = 0
+            ids = list(venv.agent_ids)
+            self.yellow = [ids[j % len(ids)].startswith("yellow_") for j in range(venv.num_envs)]
 
         def _on_training_start(self) -> None:
             n = self.model.num_timesteps
@@ -661,8 +649,12 @@ def make_callback(
             finished = np.flatnonzero(dones)
             for j in finished:
                 if not infos[j].get("padding", False):
-                    writer.add_scalar("charts/episodic_return", float(self.ep_return[j]), step)
-                    writer.add_scalar("charts/episodic_length", int(self.ep_length[j]), step)
+                    # self-play: yellow's slots (return = -blue's) get tags of their own
+                    side = "_yellow" if self.yellow[j] else ""
+                    writer.add_scalar(
+                        f"charts/episodic_return{side}", float(self.ep_return[j]), step
+                    )
+                    writer.add_scalar(f"charts/episodic_length{side}", int(self.ep_length[j]), step)
                 self.ep_return[j] = 0.0
                 self.ep_length[j] = 0
             if self.bar is not None:
@@ -671,6 +663,8 @@ def make_callback(
 
         def _on_rollout_start(self) -> None:
             # Called after each PPO update: the policy is the one trained on num_timesteps.
+            if args.opponent_pool is not None:  # yellow's "latest" opponent is this policy
+                push_latest(self.model, args, venv)
             step = self.model.num_timesteps
             if step == self.steps0:
                 return
@@ -725,7 +719,7 @@ def _with_guided(
     validate = None
     if args.val_seeds:
         seeds = [args.val_seed + k for k in range(args.val_seeds)]
-        validate = make_validator(env_factory(args)(), seeds)
+        validate = make_validator(env_factory(args, evaluation=True)(), seeds)
 
     def save_best(path: Path) -> None:
         extra = {
