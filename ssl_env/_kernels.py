@@ -273,3 +273,18 @@ def _near_segment(x: float, y: float, reach: float, segments: FloatArray) -> boo
         if dx * dx + dy * dy <= limit * limit:
             return True
     return False
+
+
+@njit
+def min_dist2(pos: FloatArray, x: float, y: float) -> float:
+    """The smallest squared distance [m²] from (x, y) to the points ``pos`` (n, 2), n >= 1:
+    ``min((pos[:, 0] - x)² + (pos[:, 1] - y)²)``, each term with numpy's operations (the
+    same bits as that expression; one call instead of five array operations)."""
+    best = math.inf
+    for i in range(pos.shape[0]):
+        dx = pos[i, 0] - x
+        dy = pos[i, 1] - y
+        d2 = dx * dx + dy * dy
+        if d2 < best:
+            best = d2
+    return best

@@ -12,8 +12,15 @@ import math
 import numpy as np
 
 from heuristics.ball import BallParams
+from ssl_env._kernels import min_dist2
 from ssl_env.dribbler import BallHandling
-from ssl_env.sim_types import _CONTACT_STEP, _ROBOT_SPEED_BOUND, FloatArray, _cp_space_step
+from ssl_env.sim_types import (
+    _CONTACT_STEP,
+    _ROBOT_SPEED_BOUND,
+    FloatArray,
+    _cp_set_velocity,
+    _cp_space_step,
+)
 
 
 def ball_ground_motion(
@@ -86,9 +93,7 @@ class BallDynamics(BallHandling):
         if robot_pos is None:
             return True
         reach = cfg.robot_radius + r + travel + _ROBOT_SPEED_BOUND * cfg.frame_dt
-        dx = robot_pos[:, 0] - bx
-        dy = robot_pos[:, 1] - by
-        return bool(np.min(dx * dx + dy * dy) > reach * reach)
+        return bool(min_dist2(robot_pos, bx, by) > reach * reach)
 
     def _contact_refinement(self, robot_pos: FloatArray | None) -> int:
         """How many steps per substep this frame needs (1 if no free ball can reach a robot
@@ -103,9 +108,7 @@ class BallDynamics(BallHandling):
             return 1
         bx, by = self._ball.position
         reach = cfg.robot_radius + cfg.ball.radius + closing * cfg.frame_dt
-        dx = robot_pos[:, 0] - bx
-        dy = robot_pos[:, 1] - by
-        return factor if bool(np.min(dx * dx + dy * dy) < reach * reach) else 1
+        return factor if min_dist2(robot_pos, bx, by) < reach * reach else 1
 
     def _free_ball_frame(self, h: float) -> None:
         """A frame in which nothing can touch the ball: its exact flat-model motion over the
@@ -120,6 +123,50 @@ class BallDynamics(BallHandling):
         self._bv = (vx, vy)
         self._spin = (wx, wy)
         self._ball.velocity = self._bv
+
+    def _quiet_frame(
+        self, robot_pos: FloatArray, rng: np.random.Generator
+    ) -> tuple[bool, list[float]]:
+        """The pymunk steps of a frame in which nothing can touch anything and no robot holds
+        the ball (the adaptive solver's quiet frame with every robot out of the solver).
+
+        The same steps and ball motion as :meth:`_free_ball_frame` / :meth:`_substep` with
+        :meth:`_holder_substep`, bit for bit, without what only a contact, capture or kick
+        needs between the steps (no holder to place the ball at, no contact that changes the
+        ball's velocity to look for: the frame's check rules both out). Returns
+        ``(untouchable, steps)``: whether the ball was untouchable (one motion over the frame)
+        and the pymunk steps [s] made.
+        """
+        cfg = self.config
+        h = cfg.substep_dt
+        if self._ball_untouchable(robot_pos):
+            self._free_ball_frame(h)
+            return True, [h] * cfg.substeps
+        factor = self._contact_refinement(robot_pos)
+        h = cfg.substep_dt / factor
+        step, space, set_velocity = _cp_space_step, self._space._space, _cp_set_velocity
+        body = self._ball._body
+        params = cfg.ball
+        frame_dt, t0 = cfg.frame_dt, self._time
+        steps: list[float] = []
+        elapsed = 0.0
+        while elapsed < frame_dt - 0.5 * h:
+            self._substep_time = t0 + elapsed
+            if self._z > 0.0 or self._vz > 0.0:
+                dx, dy = self._air_motion(h)
+            else:
+                dx, dy, vx, vy, wx, wy = ball_ground_motion(self._bv, self._spin, h, params)
+                self._bv = (vx, vy)
+                self._spin = (wx, wy)
+            set_velocity(body, (dx / h, dy / h))
+            step(space, h)
+            steps.append(h)
+            elapsed += h
+            if self._pending is not None:  # never expected in a quiet frame; as _substep
+                self._resolve_pending(rng)
+            elif self._band or self._z > 0.0:
+                self._update_band()
+        return False, steps
 
     def _refine_after_kick(
         self, robot_pos: FloatArray | None, factor: int, h: float, elapsed: float

@@ -103,6 +103,7 @@ from ssl_env.sim_types import (
     _MAX_BALL_OVERLAP,
     _READ_FIELDS,
     _WRITE_FIELDS,
+    _QUIET_ITERATIONS,
     SOLVER_ITERATIONS,
     TEAMS,
     Event,
@@ -146,6 +147,10 @@ class Simulation(SolverWork):
     solver caches included; copying re-bases the original's collision index, see
     ``__getstate__``); :meth:`set_state` rebuilds the space and so starts cold.
     """
+
+    _fast_quiet = True
+    """Step quiet frames (nothing can touch anything, no held ball) through
+    :meth:`_quiet_frame`; False: through the general substep loop (the same bits; tests)."""
 
     def __init__(
         self,
@@ -552,8 +557,16 @@ class Simulation(SolverWork):
         h = cfg.substep_dt
         steps: list[float] = []
         robot_pos = pos if self._n else None
-        untouchable = self._ball_untouchable(robot_pos)
-        if untouchable:
+        quiet = (
+            self._n_detached == self._n > 0
+            and self._iterations == _QUIET_ITERATIONS
+            and self._holder is None
+            and self._fast_quiet
+        )
+        if quiet:
+            # nothing can touch anything: the steps without the per-step contact bookkeeping
+            untouchable, steps = self._quiet_frame(pos, rng)
+        elif untouchable := self._ball_untouchable(robot_pos):
             self._free_ball_frame(h)
             steps = [h] * cfg.substeps
         else:
@@ -585,7 +598,7 @@ class Simulation(SolverWork):
         self._cache = None
         self._world_cache = {}
         self._keep_ball_inside()
-        if self._band == 0 and not untouchable:
+        if self._band == 0 and not untouchable and not quiet:
             # safety net: the contact solver may leave a squeezed ball deeper than the 1 cm
             # overlap budget (e.g. between two robots); never at rest inside a robot
             self._push_out_of_robots(_MAX_BALL_OVERLAP)

@@ -350,6 +350,8 @@ _ROBOT_SPEED_BOUND = 5.0
 _cp_space_step = pymunk.space.lib.cpSpaceStep  # type: ignore[attr-defined]
 """Chipmunk's step. Called directly (pymunk's ``Space.step`` only adds bookkeeping for
 objects added or removed in callbacks, which this simulation never does)."""
+_cp_set_velocity = pymunk.space.lib.cpBodySetVelocity  # type: ignore[attr-defined]
+"""Chipmunk's velocity setter (what ``Body.velocity = v`` calls, without its Python layers)."""
 SOLVER_ITERATIONS = 40
 """pymunk solver iterations of a frame in which contacts may occur (robots pressing on each
 other, the ball at a robot or wall)."""
