@@ -425,6 +425,7 @@ class BallHandling(SimulationFields):
         self._bv = (vx, vy)
         self._spin = self._bv
         self._ball.velocity = self._bv
+        self._cache = None
 
 
 __all__ = ["BallHandling"]

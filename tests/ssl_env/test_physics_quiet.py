@@ -92,3 +92,23 @@ def test_a_copy_continues_a_quiet_frame_bit_identically() -> None:
         twin.step(twin_gen)
         assert _state_bits(sim) == _state_bits(twin)
     assert sim._iterations == _QUIET_ITERATIONS
+
+
+def test_the_kept_read_out_equals_a_fresh_one() -> None:
+    """After a frame with free robots the written state is kept as the read-out; it must be
+    what the space returns."""
+    sim = Simulation(Field.div_b(), 3, 3)
+    sim.place_ball((0.5, 0.2), (2.0, -1.0))
+    for i in range(3):
+        sim.set_command("blue", i, RobotCommand((-1.0 - i, 2.0 - i), 0.5))
+        sim.set_command("yellow", i, RobotCommand((0.6 + i, 0.0), -0.5))
+    gen = np.random.default_rng(2)
+    kept = 0
+    for _ in range(150):
+        sim.step(gen)
+        if sim._cache is not None:
+            kept += 1
+            cached = sim._cache.copy()
+            sim._cache = None
+            assert sim._read().tobytes() == cached.tobytes()
+    assert kept > 100
