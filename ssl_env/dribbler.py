@@ -14,6 +14,7 @@ from typing import Any
 
 import numpy as np
 import pymunk
+import pymunk.space
 
 from heuristics.passes import KickType
 from ssl_env.sim_types import (
@@ -32,6 +33,10 @@ from ssl_env.sim_types import (
     TeamName,
     wrap_angle_scalar,
 )
+
+
+_cp: Any = pymunk.space.lib
+"""Chipmunk's C functions (what pymunk's body properties call)."""
 
 
 class BallHandling(SimulationFields):
@@ -94,21 +99,23 @@ class BallHandling(SimulationFields):
 
     def _hold(self, g: int) -> bool:
         """Put the ball at robot ``g``'s dribbler, moving with it; False if that is in a wall."""
-        # (every substep while the ball is held: _dribbler_point inlined, the offset cached)
-        body = self._robots[g]
-        px, py = body.position
-        a = body.angle
+        # (every substep while the ball is held: _dribbler_point inlined, the offset cached,
+        # chipmunk's getters and setters called directly: the values of pymunk's properties)
+        body = self._robots[g]._body
+        p = _cp.cpBodyGetPosition(body)
+        a = _cp.cpBodyGetAngle(body)
         c, s = math.cos(a), math.sin(a)
         off = self._hold_offset[g]
-        bx, by = px + c * off, py + s * off
+        bx, by = p.x + c * off, p.y + s * off
         # other robots are checked once a frame: a held ball pushes them away like the robot
         if not self._room_for_ball(bx, by, robots=self._substep_time == self._time):
             return False
-        vx, vy = body.velocity
-        w = body.angular_velocity
-        v = (vx - w * off * s, vy + w * off * c)
-        self._ball.position = (bx, by)
-        self._ball.velocity = v
+        rv = _cp.cpBodyGetVelocity(body)
+        w = _cp.cpBodyGetAngularVelocity(body)
+        v = (rv.x - w * off * s, rv.y + w * off * c)
+        ball = self._ball._body
+        _cp.cpBodySetPosition(ball, (bx, by))
+        _cp.cpBodySetVelocity(ball, v)
         self._bv = v
         self._spin = v
         self._z = self._vz = 0.0
