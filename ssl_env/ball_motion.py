@@ -18,6 +18,7 @@ from ssl_env.sim_types import (
     _CONTACT_STEP,
     _ROBOT_SPEED_BOUND,
     FloatArray,
+    _cp_get_velocity,
     _cp_set_velocity,
     _cp_space_step,
 )
@@ -115,14 +116,15 @@ class BallDynamics(BallHandling):
         whole frame, the substeps stepped without per-substep Python work."""
         dt = self.config.frame_dt
         dx, dy, vx, vy, wx, wy = ball_ground_motion(self._bv, self._spin, dt, self.config.ball)
-        self._ball.velocity = (dx / dt, dy / dt)
+        body = self._ball._body
+        _cp_set_velocity(body, (dx / dt, dy / dt))
         self._substep_time = self._time
         step, space = _cp_space_step, self._space._space
         for _ in range(self.config.substeps):
             step(space, h)
         self._bv = (vx, vy)
         self._spin = (wx, wy)
-        self._ball.velocity = self._bv
+        _cp_set_velocity(body, self._bv)
 
     def _quiet_frame(
         self, robot_pos: FloatArray, rng: np.random.Generator
@@ -196,12 +198,14 @@ class BallDynamics(BallHandling):
             self._bv = (vx, vy)
             self._spin = (wx, wy)
         ax, ay = dx / h, dy / h
-        ball.velocity = (ax, ay)
+        body = ball._body
+        _cp_set_velocity(body, (ax, ay))
         _cp_space_step(self._space._space, h)
         if self._pending is not None:
             self._resolve_pending(rng)
             return
-        vx_after, vy_after = ball.velocity
+        after = _cp_get_velocity(body)
+        vx_after, vy_after = after.x, after.y
         if vx_after != ax or vy_after != ay:
             # a contact: the impulse changes velocity and (through contact friction) the spin
             # alike, so a ball that rolled keeps rolling after a bounce

@@ -352,6 +352,8 @@ _cp_space_step = pymunk.space.lib.cpSpaceStep  # type: ignore[attr-defined]
 objects added or removed in callbacks, which this simulation never does)."""
 _cp_set_velocity = pymunk.space.lib.cpBodySetVelocity  # type: ignore[attr-defined]
 """Chipmunk's velocity setter (what ``Body.velocity = v`` calls, without its Python layers)."""
+_cp_get_velocity = pymunk.space.lib.cpBodyGetVelocity  # type: ignore[attr-defined]
+"""Chipmunk's velocity getter (a struct with ``x``, ``y``: the values of ``Body.velocity``)."""
 SOLVER_ITERATIONS = 40
 """pymunk solver iterations of a frame in which contacts may occur (robots pressing on each
 other, the ball at a robot or wall)."""
