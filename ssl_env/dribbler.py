@@ -34,8 +34,7 @@ from ssl_env.sim_types import (
     wrap_angle_scalar,
 )
 
-
-_cp: Any = pymunk.space.lib
+_cp: Any = pymunk.space.lib  # type: ignore[attr-defined]
 """Chipmunk's C functions (what pymunk's body properties call)."""
 
 

@@ -101,9 +101,9 @@ from ssl_env.sim_types import (
     _CT_ROBOT,
     _HOLD_GAP,
     _MAX_BALL_OVERLAP,
+    _QUIET_ITERATIONS,
     _READ_FIELDS,
     _WRITE_FIELDS,
-    _QUIET_ITERATIONS,
     SOLVER_ITERATIONS,
     TEAMS,
     Event,
@@ -118,7 +118,6 @@ from ssl_env.sim_types import (
     wrap_angle,
 )
 from ssl_env.vision import noisy_snapshot, observed_world
-
 
 _NEGATIVE_ZERO_BITS = np.float64(-0.0).view(np.int64)
 """The bit pattern of ``-0.0`` as an int64."""

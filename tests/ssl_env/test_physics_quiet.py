@@ -35,7 +35,7 @@ def _kick_run(kind: KickType, speed: float, fast: bool) -> tuple[list[bytes], li
     sim._fast_quiet = fast
     kicker = np.array([-3.0, 0.0])
     sim.reset(
-        kicker + (FRONT + BALL_R + 0.001, 0.0),
+        kicker + np.array([FRONT + BALL_R + 0.001, 0.0]),
         [kicker, [2.0, 3.0]],
         [[0.0, -3.0]],
         blue_orientation=[0.0, np.pi],
