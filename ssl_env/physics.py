@@ -119,9 +119,6 @@ from ssl_env.sim_types import (
 )
 from ssl_env.vision import noisy_snapshot, observed_world
 
-_NEGATIVE_ZERO_BITS = np.float64(-0.0).view(np.int64)
-"""The bit pattern of ``-0.0`` as an int64."""
-
 
 def _as_array(value: ArrayLike, shape: tuple[int, ...], name: str) -> FloatArray:
     arr = np.array(value, dtype=np.float64)
@@ -596,13 +593,12 @@ class Simulation(SolverWork):
         if self._n_detached:
             self._cache = None
             end = self._read()
-            self._finish_free_robots(data, end, steps)
+            if not self._finish_free_robots(data, end, steps):
+                end = None
         self._last_step = steps[-1]
         self._frame += 1
         self._time = self._time + cfg.frame_dt
-        # the space now holds exactly what was written: keep it as the read-out, unless a
-        # position is -0.0 (pymunk stores 0 + p, which can turn it into +0.0)
-        self._cache = end if end is not None and self._cache_exact(end) else None
+        self._cache = end  # (what the space now holds, when exact)
         self._world_cache = {}
         self._keep_ball_inside()
         if self._band == 0 and not untouchable and not quiet:
@@ -613,15 +609,6 @@ class Simulation(SolverWork):
         return self._events
 
     # ------------------------------------------------------------------ read-outs
-    def _cache_exact(self, written: FloatArray) -> bool:
-        """Whether reading the space back after writing ``written`` (a read-out layout) gives
-        its bits: pymunk stores velocities and angles as given and a position ``p`` as
-        ``R 0 + p`` (the rotated centre of gravity, at the origin, plus ``p``), which
-        changes nothing but a ``-0.0`` (to ``+0.0`` unless ``R 0`` is ``-0.0`` too)."""
-        c = self._col_pos
-        bits = written[:, c : c + 2].view(np.int64)
-        return not bool(np.any(bits == _NEGATIVE_ZERO_BITS))
-
     def _read(self) -> FloatArray:
         if self._cache is None:
             self._read_buf.clear()

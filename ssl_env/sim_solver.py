@@ -25,6 +25,9 @@ from ssl_env.sim_types import (
     FloatArray,
 )
 
+_NEGATIVE_ZERO_BITS = np.float64(-0.0).view(np.int64)
+"""The bit pattern of ``-0.0`` as an int64."""
+
 
 class SolverWork(BallDynamics):
     """Free robots and solver iterations per frame (module docstring)."""
@@ -123,10 +126,15 @@ class SolverWork(BallDynamics):
         self._detached = free.copy()
         self._n_detached = int(np.count_nonzero(free))
 
-    def _finish_free_robots(self, start: FloatArray, end: FloatArray, steps: list[float]) -> None:
+    def _finish_free_robots(self, start: FloatArray, end: FloatArray, steps: list[float]) -> bool:
         """Give the detached robots their end-of-frame state (from ``start``, the frame's
         read-out, over the pymunk ``steps`` [s] the frame made; :func:`advance_free_robots`),
-        written into ``end``, the read-out after the steps, and back into the space."""
+        written into ``end``, the read-out after the steps, and back into the space.
+
+        Returns whether reading the space back now gives ``end``'s bits (so ``end`` can serve
+        as the read-out): pymunk stores velocities and angles as given and a position ``p`` as
+        ``R 0 + p`` (the rotated centre of gravity, at the origin, plus ``p``), which changes
+        nothing but a ``-0.0`` (to ``+0.0`` unless ``R 0`` is ``-0.0`` too)."""
         mass, moment, max_force, max_torque = self._joint_limits
         advance_free_robots(
             start,
@@ -151,6 +159,8 @@ class SolverWork(BallDynamics):
         )
         self._state_buf.set_float_buf(end.reshape(-1))
         pymunk.batch.set_space_bodies(self._space, _READ_FIELDS, self._state_buf)
+        c = self._col_pos
+        return not bool(np.any(end[:, c : c + 2].view(np.int64) == _NEGATIVE_ZERO_BITS))
 
     def _set_iterations(self, iterations: int) -> None:
         if iterations != self._iterations:
