@@ -21,6 +21,7 @@ Model
   equal to rounding), the joints rejoin with their warm start when it nears something. A frame
   in which nothing can touch anything runs one solver iteration instead of 40 (only
   independent joints left, which one settles); a kick fired in it switches back at once.
+  Such a frame without a held ball skips the per-step contact bookkeeping (same bits).
   ``adaptive_solver=False`` keeps every joint in a 40-iteration solve every frame (the
   reference of ``tests/ssl_env/test_physics_adaptive.py``).
 * Robots are dynamic bodies (a circle of radius 0.09 m cut flat at the dribbler,
