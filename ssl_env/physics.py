@@ -21,6 +21,7 @@ Model
   equal to rounding), the joints rejoin with their warm start when it nears something. A frame
   in which nothing can touch anything runs one solver iteration instead of 40 (only
   independent joints left, which one settles); a kick fired in it switches back at once.
+  Such a frame without a held ball skips the per-step contact bookkeeping (same bits).
   ``adaptive_solver=False`` keeps every joint in a 40-iteration solve every frame (the
   reference of ``tests/ssl_env/test_physics_adaptive.py``).
 * Robots are dynamic bodies (a circle of radius 0.09 m cut flat at the dribbler,
@@ -101,6 +102,7 @@ from ssl_env.sim_types import (
     _CT_ROBOT,
     _HOLD_GAP,
     _MAX_BALL_OVERLAP,
+    _QUIET_ITERATIONS,
     _READ_FIELDS,
     _WRITE_FIELDS,
     SOLVER_ITERATIONS,
@@ -146,6 +148,10 @@ class Simulation(SolverWork):
     solver caches included; copying re-bases the original's collision index, see
     ``__getstate__``); :meth:`set_state` rebuilds the space and so starts cold.
     """
+
+    _fast_quiet = True
+    """Step quiet frames (nothing can touch anything, no held ball) through
+    :meth:`_quiet_frame`; False: through the general substep loop (the same bits; tests)."""
 
     def __init__(
         self,
@@ -552,8 +558,16 @@ class Simulation(SolverWork):
         h = cfg.substep_dt
         steps: list[float] = []
         robot_pos = pos if self._n else None
-        untouchable = self._ball_untouchable(robot_pos)
-        if untouchable:
+        quiet = (
+            self._n_detached == self._n > 0
+            and self._iterations == _QUIET_ITERATIONS
+            and self._holder is None
+            and self._fast_quiet
+        )
+        if quiet:
+            # nothing can touch anything: the steps without the per-step contact bookkeeping
+            untouchable, steps = self._quiet_frame(pos, rng)
+        elif untouchable := self._ball_untouchable(robot_pos):
             self._free_ball_frame(h)
             steps = [h] * cfg.substeps
         else:
@@ -576,16 +590,19 @@ class Simulation(SolverWork):
                 if self._kicks != kicks:
                     factor, h = self._refine_after_kick(robot_pos, factor, h, elapsed)
                     self._set_iterations(SOLVER_ITERATIONS)
+        end = None
         if self._n_detached:
             self._cache = None
-            self._finish_free_robots(data, self._read(), steps)
+            end = self._read()
+            if not self._finish_free_robots(data, end, steps):
+                end = None
         self._last_step = steps[-1]
         self._frame += 1
         self._time = self._time + cfg.frame_dt
-        self._cache = None
+        self._cache = end  # (what the space now holds, when exact)
         self._world_cache = {}
         self._keep_ball_inside()
-        if self._band == 0 and not untouchable:
+        if self._band == 0 and not untouchable and not quiet:
             # safety net: the contact solver may leave a squeezed ball deeper than the 1 cm
             # overlap budget (e.g. between two robots); never at rest inside a robot
             self._push_out_of_robots(_MAX_BALL_OVERLAP)
