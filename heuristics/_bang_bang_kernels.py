@@ -17,7 +17,9 @@ from numpy.typing import NDArray
 from heuristics._core.bang_bang import (
     PATH_AXIS,
     adapt_speed,
+    axis_acceleration,
     axis_position,
+    axis_velocity,
     bisect_one,
     nan_max,
     parts_1d,
@@ -158,3 +160,20 @@ def generate_1d(
     for j in range(s0.shape[0]):
         s_end[j], n_parts[j] = parts_1d(s0[j], s1[j], v0[j], v_max[j], a_max[j], out)
         parts[:, j, :] = out
+
+
+@njit
+def evaluate_axes(rows: FloatArray, t: FloatArray, order: int) -> FloatArray:
+    """Position [m] (``order`` 0), velocity [m/s] (1) or acceleration [m/s²] (2) of ``n``
+    1-D trajectories ``rows`` (n, PATH_AXIS) (the layout of :func:`flat_paths`) at ``t`` (n,)
+    [s]: :func:`heuristics._core.bang_bang.axis_position` and its siblings per element."""
+    n = t.shape[0]
+    out = np.empty(n)
+    for j in range(n):
+        if order == 0:
+            out[j] = axis_position(rows[j], 0, t[j])
+        elif order == 1:
+            out[j] = axis_velocity(rows[j], 0, t[j])
+        else:
+            out[j] = axis_acceleration(rows[j], 0, t[j])
+    return out

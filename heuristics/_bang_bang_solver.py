@@ -110,33 +110,19 @@ def _generate_1d(
 
 
 def _evaluate(parts: _Parts, t: FloatArray, order: int) -> FloatArray:
-    """Position (order 0), velocity (1) or acceleration (2) at ``t``, numpy-broadcast vs ``B``."""
-    tau = np.maximum(t, 0.0)
-    te = parts.t_end
-    in0 = tau < te[..., 0]
-    in1 = tau < te[..., 1]
-    in2 = tau < te[..., 2]
-
-    def pick(values: FloatArray, after: FloatArray | float) -> FloatArray:
-        result: FloatArray = np.where(
-            in0,
-            values[..., 0],
-            np.where(in1, values[..., 1], np.where(in2, values[..., 2], after)),
-        )
-        return result
-
-    acc = pick(parts.acc, 0.0)
-    if order == 2:
-        return acc
-    start = pick(np.concatenate([np.zeros_like(te[..., :1]), te[..., :2]], axis=-1), 0.0)
-    dt = np.where(in2, tau - start, 0.0)
-    v0 = pick(parts.v0, 0.0)
-    if order == 1:
-        result: FloatArray = v0 + acc * dt
-        return result
-    s0 = pick(parts.s0, parts.s_end)
-    result = s0 + (v0 + 0.5 * acc * dt) * dt
-    return result
+    """Position (order 0), velocity (1) or acceleration (2) at ``t``, numpy-broadcast vs ``B``:
+    one compiled call over the broadcast elements
+    (:func:`heuristics._core.bang_bang.axis_position` and its siblings)."""
+    batch = parts.s_end.shape
+    shape = np.broadcast_shapes(np.shape(t), batch)
+    # the PATH_AXIS row layout: part end times, accelerations, start velocities and positions
+    rows = np.concatenate(
+        [parts.t_end, parts.acc, parts.v0, parts.s0, parts.s_end[..., None]], axis=-1
+    )
+    rows = np.ascontiguousarray(np.broadcast_to(rows, (*shape, rows.shape[-1])), np.float64)
+    tt = np.ascontiguousarray(np.broadcast_to(t, shape), np.float64)
+    out = _kernels.evaluate_axes(rows.reshape(-1, rows.shape[-1]), tt.reshape(-1), order)
+    return out.reshape(shape)
 
 
 def _adapt_vel_1d(v0: FloatArray, v_max: FloatArray) -> FloatArray:

@@ -64,3 +64,30 @@ def stopping_reach_many(
     """:func:`heuristics._core.robots.stopping_reach` per element of the (n,) arrays."""
     for i in range(v.shape[0]):
         forward[i], backward[i] = robots.stopping_reach(v[i], t[i], v_limit[i], a[i], brk[i])
+
+
+@njit
+def accelerating_reach_many(
+    v: FloatArray,
+    t: FloatArray,
+    v_max: FloatArray,
+    acc: FloatArray,
+    large: float,
+    margin: float,
+    forward: FloatArray,
+    backward: FloatArray,
+) -> None:
+    """(forward, backward) signed distances [m] of accelerating robots (spec §5.2) at speed
+    ``v`` [m/s] after ``t >= 0`` [s], per element of the (n,) arrays: adaptVel (speeds in
+    ``(v_max, v_max + margin)`` count as ``v_max``), then the bang-bang trajectories towards
+    ``±large`` [m] (:func:`heuristics._core.robots.towards`, evaluated by
+    :func:`heuristics._core.robots.reach_towards`, as the interception rater's robot table)."""
+    for i in range(v.shape[0]):
+        vm = v_max[i]
+        speed = v[i]
+        v0 = vm if (speed > vm and speed < vm + margin) else speed
+        tm = max(t[i], 0.0)
+        t1, h1, t12, h3, t3, vf = robots.towards(v0, vm, large, acc[i])
+        forward[i] = robots.reach_towards(tm, v0, t1, h1, vf, t12, h3, t3)
+        t1, h1, t12, h3, t3, vb = robots.towards(v0, vm, -large, acc[i])
+        backward[i] = robots.reach_towards(tm, v0, t1, h1, -vb, t12, h3, t3)

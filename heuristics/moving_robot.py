@@ -39,7 +39,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from heuristics import _moving_robot_kernels as _kernels
-from heuristics._bang_bang_solver import _adapt_vel_1d, _evaluate, _generate_1d, _Parts
+from heuristics._core.bang_bang import ADAPT_VEL_MARGIN
 from heuristics._types import FloatArray
 from heuristics.validation import finite_array
 
@@ -209,22 +209,12 @@ class AcceleratingRobot(MovingRobots):
 
     v_max: FloatArray
     acc: FloatArray
-    _forward: _Parts = field(init=False, repr=False)
-    _backward: _Parts = field(init=False, repr=False)
-
-    def _prepare(self) -> None:
-        v0 = _adapt_vel_1d(self._speed, self.v_max)
-        zero = np.zeros_like(v0)
-        object.__setattr__(
-            self, "_forward", _generate_1d(zero, zero + LARGE_DISTANCE, v0, self.v_max, self.acc)
-        )
-        object.__setattr__(
-            self, "_backward", _generate_1d(zero, zero - LARGE_DISTANCE, v0, self.v_max, self.acc)
-        )
 
     def forward_backward(self, t: FloatArray) -> tuple[FloatArray, FloatArray]:
-        """Bang-bang positions towards +20 m and −20 m at ``t`` [s] (broadcast vs ``K``)."""
-        return _evaluate(self._forward, t, 0), _evaluate(self._backward, t, 0)
+        """Bang-bang positions towards +20 m and −20 m at ``t`` [s] (broadcast vs ``K``;
+        :func:`heuristics._core.robots.reach_towards` per element)."""
+        args = np.broadcast_arrays(self._speed, t, self.v_max, self.acc)
+        return _per_element(args, _kernels.accelerating_reach_many, LARGE_DISTANCE, ADAPT_VEL_MARGIN)
 
 
 @dataclass(frozen=True, eq=False)
@@ -242,11 +232,20 @@ class StoppingRobot(MovingRobots):
         """Forward: keep going and stop at ``t``; backward: brake, then go back and stop
         (:func:`heuristics._core.robots.stopping_reach` per element)."""
         args = np.broadcast_arrays(self._speed, t, self.v_limit, self.a_limit, self.brk_limit)
-        shape = args[0].shape
-        flat = [np.ascontiguousarray(x, dtype=np.float64).reshape(-1) for x in args]
-        forward, backward = np.empty(flat[0].shape), np.empty(flat[0].shape)
-        _kernels.stopping_reach_many(flat[0], flat[1], flat[2], flat[3], flat[4], forward, backward)
-        return forward.reshape(shape), backward.reshape(shape)
+        return _per_element(args, _kernels.stopping_reach_many)
+
+
+def _per_element(
+    args: list[FloatArray], kernel: Any, *extra: float
+) -> tuple[FloatArray, FloatArray]:
+    """Run the (forward, backward) ``kernel`` on the broadcast ``args`` flattened to (n,)
+    contiguous float64 arrays (``extra`` scalars after them); results in the broadcast
+    shape."""
+    shape = args[0].shape
+    flat = [np.ascontiguousarray(x, dtype=np.float64).reshape(-1) for x in args]
+    forward, backward = np.empty(flat[0].shape), np.empty(flat[0].shape)
+    kernel(*flat, *extra, forward, backward)
+    return forward.reshape(shape), backward.reshape(shape)
 
 
 def accelerating_robot(

@@ -171,20 +171,49 @@ the y axis (:data:`PATH_AXIS` each, from column 1 and ``1 + PATH_AXIS``)."""
 
 
 @njit
+def axis_part(p: FloatArray, o: int, t: float) -> tuple[int, float]:
+    """The part of the 1-D trajectory stored flat in ``p[o : o + PATH_AXIS]`` that holds time
+    ``t`` [s] (clamped at 0) and the time since that part began [s]; part ``-1`` (and 0.0)
+    after the last part, when the trajectory is at rest on its final position."""
+    tau = max(t, 0.0)
+    if tau < p[o]:
+        return 0, tau - 0.0
+    if tau < p[o + 1]:
+        return 1, tau - p[o]
+    if tau < p[o + 2]:
+        return 2, tau - p[o + 1]
+    return -1, 0.0
+
+
+@njit
 def axis_position(p: FloatArray, o: int, t: float) -> float:
     """Position [m] at ``t`` [s] of the 1-D trajectory stored flat in ``p[o : o + PATH_AXIS]``
     (``t`` clamped at 0; at rest on its final position after the last part)."""
-    tau = max(t, 0.0)
-    if tau < p[o]:
-        q, start = 0, 0.0
-    elif tau < p[o + 1]:
-        q, start = 1, p[o]
-    elif tau < p[o + 2]:
-        q, start = 2, p[o + 1]
-    else:
+    q, dt = axis_part(p, o, t)
+    if q < 0:
         end: float = p[o + 12]
         return end
-    dt = tau - start
     acc = p[o + 3 + q]
     result: float = p[o + 9 + q] + (p[o + 6 + q] + 0.5 * acc * dt) * dt
+    return result
+
+
+@njit
+def axis_velocity(p: FloatArray, o: int, t: float) -> float:
+    """Velocity [m/s] at ``t`` [s] of the trajectory ``p[o : o + PATH_AXIS]`` (0 at rest)."""
+    q, dt = axis_part(p, o, t)
+    if q < 0:
+        return 0.0
+    result: float = p[o + 6 + q] + p[o + 3 + q] * dt
+    return result
+
+
+@njit
+def axis_acceleration(p: FloatArray, o: int, t: float) -> float:
+    """Acceleration [m/s²] at ``t`` [s] of the trajectory ``p[o : o + PATH_AXIS]`` (0 at
+    rest)."""
+    q, _ = axis_part(p, o, t)
+    if q < 0:
+        return 0.0
+    result: float = p[o + 3 + q]
     return result

@@ -51,3 +51,46 @@ def stopping_reach(v: float, t: float, v_limit: float, a: float, brk: float) -> 
     forward = stop_distance(v, t, v_limit, a, brk)
     backward = 0.5 * v * t_brake - stop_distance(0.0, max(t - t_brake, 0.0), v_limit, a, brk)
     return forward, backward
+
+
+@njit
+def towards(
+    v0: float, v_max: float, s3: float, a: float
+) -> tuple[float, float, float, float, float, float]:
+    """The 1-D bang-bang trajectory (spec §4.1) of a robot at 0 moving at ``v0 >= 0`` [m/s]
+    towards ``s3`` [m] (the accelerating robot's ±20 m, spec §5.2) under ``v_max`` [m/s] and
+    ``a`` [m/s²]: trapezoidal, cruising at ±v_max, or triangular when the target is too close
+    for v_max (the peak speed ``sqrt(a·|s3| + v0²/2)`` takes its place). Returns (t1 [s], a1/2
+    [m/s²], t1 + t2 [s], a3/2 [m/s²], t3 [s], |v1| [m/s]): the first part's end and half
+    acceleration, the cruise's end, the braking part's half acceleration and duration, the
+    cruise speed (evaluated by :func:`reach_towards`)."""
+    peak = math.sqrt(a * abs(s3) + 0.5 * v0 * v0)
+    sign = 1.0 if s3 > 0 else (-1.0 if s3 < 0 else 0.0)
+    v1 = sign * min(v_max, max(peak, v0 if s3 > 0 else 0.0))
+    a1 = -a if v0 > v1 else a
+    a3 = -a if v1 > 0 else a
+    t1 = (v1 - v0) / a1
+    t3 = -v1 / a3
+    s1 = 0.5 * (v0 + v1) * t1
+    s2 = s3 - 0.5 * v1 * t3
+    t2 = (s2 - s1) / v1
+    t2 = 0.0 if t2 < 0.0 else t2
+    return t1, 0.5 * a1, t1 + t2, 0.5 * a3, t3, abs(v1)
+
+
+@njit
+def reach_towards(
+    tm: float, v0: float, t1: float, h1: float, v: float, t12: float, h3: float, t3: float
+) -> float:
+    """Signed distance [m] covered after ``tm >= 0`` [s] on a trajectory of :func:`towards`:
+    ``v`` is the signed cruise speed (``+|v1|`` towards +20 m, ``-|v1|`` towards −20 m), the
+    other arguments its part table. The braking part only adds where ``tm`` passes the cruise
+    end."""
+    tau = min(tm, t1)
+    after = tm - t1
+    d = tau * (v0 + h1 * tau) + v * (0.0 if after < 0.0 else after)
+    if tm > t12:
+        over = tm - t12
+        tau3 = min(over, t3)
+        d = d + (h3 * tau3 * tau3 - v * (over - tau3))
+    return d

@@ -20,21 +20,9 @@ from heuristics._jit import njit
 from heuristics._types import BoolArray, FloatArray, IntArray
 from heuristics.rating._interception_kernels import DX as _DX  # the moving-robot table's columns
 from heuristics.rating._interception_kernels import DY as _DY
-from heuristics.rating._interception_kernels import H1B as _H1B
-from heuristics.rating._interception_kernels import H1F as _H1F
-from heuristics.rating._interception_kernels import H3B as _H3B
-from heuristics.rating._interception_kernels import H3F as _H3F
 from heuristics.rating._interception_kernels import R_FAST as _R_FAST
 from heuristics.rating._interception_kernels import SPEED as _SPEED
-from heuristics.rating._interception_kernels import T1B as _T1B
-from heuristics.rating._interception_kernels import T1F as _T1F
-from heuristics.rating._interception_kernels import T3B as _T3B
-from heuristics.rating._interception_kernels import T3F as _T3F
-from heuristics.rating._interception_kernels import T12B as _T12B
-from heuristics.rating._interception_kernels import T12F as _T12F
-from heuristics.rating._interception_kernels import V0 as _V0
-from heuristics.rating._interception_kernels import VB as _VB
-from heuristics.rating._interception_kernels import VF as _VF
+from heuristics.rating._interception_kernels import _forward_backward
 
 
 @njit
@@ -131,24 +119,7 @@ def obstacle_circles_kernel(
             t_h = min(max_h, h)
             tm = max(t_h - table[j, _R_FAST], 0.0)
             d_react = table[j, _SPEED] * (t_h - tm)
-            v0 = table[j, _V0]
-            vf = table[j, _VF]
-            vb = table[j, _VB]
-            t1f = table[j, _T1F]
-            t1b = table[j, _T1B]
-            tau = min(tm, t1f)
-            f = tau * (v0 + table[j, _H1F] * tau) + vf * max(tm - t1f, 0.0)
-            tau = min(tm, t1b)
-            b = tau * (v0 + table[j, _H1B] * tau) - vb * max(tm - t1b, 0.0)
-            # final braking towards ±20 m: only horizons past the cruise end add anything
-            over = tm - table[j, _T12F]
-            if over > 0:
-                tau3 = min(over, table[j, _T3F])
-                f = f + (table[j, _H3F] * tau3 * tau3 - vf * (over - tau3))
-            over = tm - table[j, _T12B]
-            if over > 0:
-                tau3 = min(over, table[j, _T3B])
-                b = b + (table[j, _H3B] * tau3 * tau3 + vb * (over - tau3))
+            f, b = _forward_backward(table[j], tm)
             c_off = d_react + 0.5 * (f + b)
             c_x[i, j] = px + table[j, _DX] * c_off
             c_y[i, j] = py + table[j, _DY] * c_off

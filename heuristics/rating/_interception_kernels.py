@@ -27,7 +27,7 @@ import math
 
 import numpy as np
 
-from heuristics._core import flat
+from heuristics._core import flat, robots
 from heuristics._core.bang_bang import PATH_AXIS, axis_position
 from heuristics._core.numeric import max0 as _max0
 from heuristics._jit import njit
@@ -100,21 +100,7 @@ def evaluate(
     # fast robot (interception._fast)
     tm = _max0(th - p[RFA])
     d_fast = (th - tm) * p[SPEED]
-    v0 = p[V0]
-    tau = min(tm, p[T1F])
-    f = (p[H1F] * tau + v0) * tau
-    f += _max0(tm - p[T1F]) * p[VF]
-    tau = min(tm, p[T1B])
-    bk = (p[H1B] * tau + v0) * tau
-    bk -= _max0(tm - p[T1B]) * p[VB]
-    if tm > p[T12F]:
-        over = tm - p[T12F]
-        tau3 = min(over, p[T3F])
-        f += p[H3F] * tau3 * tau3 - (over - tau3) * p[VF]
-    if tm > p[T12B]:
-        over = tm - p[T12B]
-        tau3 = min(over, p[T3B])
-        bk += p[H3B] * tau3 * tau3 - (over - tau3) * -p[VB]
+    f, bk = _forward_backward(p, tm)
     c = (f + bk) * 0.5 + d_fast
     r_fast = (f - bk) * 0.5
     # slow robot (interception._slow)
@@ -235,22 +221,12 @@ def _start_time(p: FloatArray, lo: float, hi: float) -> float:
 
 @njit
 def _forward_backward(row: FloatArray, tm: float) -> tuple[float, float]:
-    """Distances [m] the fast robot ``row`` covers in ``tm`` [s] after its reaction time when
-    accelerating forwards along / backwards against its velocity (spec §5.3; the operations
-    in the order of the former numpy code, so the results are the same bits)."""
+    """Distances [m] the fast robot ``row`` (robot-table columns) covers in ``tm`` [s] after
+    its reaction time when accelerating forwards along / backwards against its velocity (spec
+    §5.2: :func:`heuristics._core.robots.reach_towards` towards ±20 m)."""
     v0 = row[V0]
-    tau = min(tm, row[T1F])
-    f = tau * (v0 + row[H1F] * tau) + row[VF] * _max0(tm - row[T1F])
-    tau = min(tm, row[T1B])
-    b = tau * (v0 + row[H1B] * tau) - row[VB] * _max0(tm - row[T1B])
-    if tm > row[T12F]:
-        over = tm - row[T12F]
-        tau3 = min(over, row[T3F])
-        f = f + (row[H3F] * tau3 * tau3 - row[VF] * (over - tau3))
-    if tm > row[T12B]:
-        over = tm - row[T12B]
-        tau3 = min(over, row[T3B])
-        b = b + (row[H3B] * tau3 * tau3 - -1.0 * row[VB] * (over - tau3))
+    f = robots.reach_towards(tm, v0, row[T1F], row[H1F], row[VF], row[T12F], row[H3F], row[T3F])
+    b = robots.reach_towards(tm, v0, row[T1B], row[H1B], -row[VB], row[T12B], row[H3B], row[T3B])
     return f, b
 
 

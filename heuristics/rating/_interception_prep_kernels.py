@@ -11,7 +11,7 @@ import math
 
 import numpy as np
 
-from heuristics._core import flat
+from heuristics._core import flat, robots
 from heuristics._core.numeric import max0 as _max0
 from heuristics._core.numeric import pairwise_sum
 from heuristics._jit import njit
@@ -298,26 +298,13 @@ def candidates(
 
 
 @njit
-def _trapz_row(
+def _towards_row(
     v0: float, v_max: float, s3: float, a: float, out: FloatArray, c_t1: int, c_h1: int,
     c_t12: int, c_h3: int, c_t3: int, c_v: int,
 ) -> None:  # fmt: skip
-    """Bang-bang (spec §4.1) from 0 at speed ``v0`` >= 0 towards ``s3`` = ±20 m: TRAPZ
-    cruising at ±v_max, or TRI (no cruise) when the target is too close for reaching v_max
-    (the peak speed ``sqrt(a·|s3| + v0²/2)`` takes its place). Writes t1, a1/2, t1 + t2,
-    a3/2, t3 and the cruise speed |v1| into ``out`` at the given columns."""
-    peak = math.sqrt(a * abs(s3) + 0.5 * v0 * v0)
-    sign = 1.0 if s3 > 0 else (-1.0 if s3 < 0 else 0.0)
-    v1 = sign * min(v_max, max(peak, v0 if s3 > 0 else 0.0))
-    a1 = -a if v0 > v1 else a
-    a3 = -a if v1 > 0 else a
-    t1 = (v1 - v0) / a1
-    t3 = -v1 / a3
-    s1 = 0.5 * (v0 + v1) * t1
-    s2 = s3 - 0.5 * v1 * t3
-    t2 = _max0((s2 - s1) / v1)
-    out[c_t1], out[c_h1], out[c_t12] = t1, 0.5 * a1, t1 + t2
-    out[c_h3], out[c_t3], out[c_v] = 0.5 * a3, t3, abs(v1)
+    """:func:`heuristics._core.robots.towards` into ``out`` at the given columns."""
+    t1, h1, t12, h3, t3, v = robots.towards(v0, v_max, s3, a)
+    out[c_t1], out[c_h1], out[c_t12], out[c_h3], out[c_t3], out[c_v] = t1, h1, t12, h3, t3, v
 
 
 @njit
@@ -354,8 +341,8 @@ def bot_table(
         vm = v_max[b]
         v0 = vm if (speed > vm and speed < vm + margin) else speed
         row[ik.V0] = v0
-        _trapz_row(v0, vm, large, acc[b], row, ik.T1F, ik.H1F, ik.T12F, ik.H3F, ik.T3F, ik.VF)
-        _trapz_row(v0, vm, -large, acc[b], row, ik.T1B, ik.H1B, ik.T12B, ik.H3B, ik.T3B, ik.VB)
+        _towards_row(v0, vm, large, acc[b], row, ik.T1F, ik.H1F, ik.T12F, ik.H3F, ik.T3F, ik.VF)
+        _towards_row(v0, vm, -large, acc[b], row, ik.T1B, ik.H1B, ik.T12B, ik.H3B, ik.T3B, ik.VB)
         row[ik.TB] = speed / slow_brk
         row[ik.STOP] = 0.5 * speed * row[ik.TB]
         row[ik.TACC2] = 2.0 * _max0(slow_vel - speed) / slow_acc

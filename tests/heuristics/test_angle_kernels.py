@@ -81,7 +81,7 @@ def test_kernel_table_columns_are_the_interception_tables() -> None:
     from heuristics.rating import _angle_kernels as ak
     from heuristics.rating import _interception_kernels as ik
 
-    for name in ("SPEED", "R_FAST", "V0", "VF", "VB", "DX", "DY", "T1F", "H1F", "T12F"):
+    for name in ("SPEED", "R_FAST", "DX", "DY"):
         assert getattr(ak, "_" + name) == getattr(ik, name), name
-    for name in ("H3F", "T3F", "T1B", "H1B", "T12B", "H3B", "T3B"):
-        assert getattr(ak, "_" + name) == getattr(ik, name), name
+    # and the fast robot's reach is the interception kernels' one (no copy of the formula)
+    assert ak._forward_backward is ik._forward_backward

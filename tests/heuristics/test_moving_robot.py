@@ -60,14 +60,19 @@ def test_accelerating_robot_reference_circles(
     assert float(radius) == pytest.approx(radius_mm * MM, rel=1e-9)
 
 
-def test_accelerating_robot_equals_1d_bang_bang() -> None:
-    robot = accelerating_robot((0.0, 0.0), (0.0, 1.2), 2.5, 3.5, 0.0, 0.0)
-    t = np.linspace(0, 3, 13)
-    forward = BangBang1D(0.0, 20.0, 1.2, 2.5, 3.5).position(t)
-    backward = BangBang1D(0.0, -20.0, 1.2, 2.5, 3.5).position(t)
+@pytest.mark.parametrize("speed", [0.0, 1.2, 2.5, 2.6, 3.4])
+def test_accelerating_robot_equals_1d_bang_bang(speed: float) -> None:
+    # the robot's closed form (core.robots.towards / reach_towards) is the general 1-D
+    # solution (core.bang_bang.parts_1d) for a far target, up to rounding; also past the
+    # arrival (t = 12 s) and above v_max (2.6: adaptVel snaps it, 3.4: braking first)
+    robot = accelerating_robot((0.0, 0.0), (0.0, speed), 2.5, 3.5, 0.0, 0.0)
+    t = np.linspace(0, 12, 49)
+    v0 = 2.5 if 2.5 < speed < 2.7 else speed
+    forward = BangBang1D(0.0, 20.0, v0, 2.5, 3.5).position(t)
+    backward = BangBang1D(0.0, -20.0, v0, 2.5, 3.5).position(t)
     f, b = robot.offsets(t)
-    np.testing.assert_array_equal(f, forward)
-    np.testing.assert_array_equal(b, backward)
+    np.testing.assert_allclose(f, forward, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(b, backward, rtol=0, atol=1e-12)
 
 
 # --------------------------------------------------------------------------------------------
