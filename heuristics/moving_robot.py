@@ -32,11 +32,12 @@ Units: positions, distances and radii in m, speeds m/s, accelerations m/s², tim
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
+from collections.abc import Sequence
 from dataclasses import Field, dataclass, field, fields, replace
 from typing import Any, Self
 
 import numpy as np
-from numpy.typing import ArrayLike
+from numpy.typing import ArrayLike, NDArray
 
 from heuristics import _moving_robot_kernels as _kernels
 from heuristics._core.bang_bang import ADAPT_VEL_MARGIN
@@ -214,7 +215,9 @@ class AcceleratingRobot(MovingRobots):
         """Bang-bang positions towards +20 m and −20 m at ``t`` [s] (broadcast vs ``K``;
         :func:`heuristics._core.robots.reach_towards` per element)."""
         args = np.broadcast_arrays(self._speed, t, self.v_max, self.acc)
-        return _per_element(args, _kernels.accelerating_reach_many, LARGE_DISTANCE, ADAPT_VEL_MARGIN)
+        return _per_element(
+            args, _kernels.accelerating_reach_many, LARGE_DISTANCE, ADAPT_VEL_MARGIN
+        )
 
 
 @dataclass(frozen=True, eq=False)
@@ -236,7 +239,7 @@ class StoppingRobot(MovingRobots):
 
 
 def _per_element(
-    args: list[FloatArray], kernel: Any, *extra: float
+    args: Sequence[NDArray[Any]], kernel: Any, *extra: float
 ) -> tuple[FloatArray, FloatArray]:
     """Run the (forward, backward) ``kernel`` on the broadcast ``args`` flattened to (n,)
     contiguous float64 arrays (``extra`` scalars after them); results in the broadcast

@@ -67,6 +67,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from heuristics._core import flat as _flat
 from heuristics._tracking_kernels import (
     COL_CHIP,
     COL_DIR,
@@ -195,8 +196,11 @@ class _PositionFit:
         rows = np.flatnonzero(~is_chip)
         if rows.size:
             f = FlatBallTrajectory.from_kick(source[rows], kick_vel[rows, :2], params)
-            model[rows, COL_FLAT : COL_FLAT + 12] = np.column_stack(
-                [f._p0, f._v0, f._a_slide, f._t_switch, f._t_rest, f._v_switch, f._a_roll]
+            model[rows, COL_FLAT : COL_FLAT + 12] = f.state_columns(
+                (
+                    *(_flat.P0X, _flat.P0Y, _flat.V0X, _flat.V0Y, _flat.ASX, _flat.ASY),
+                    *(_flat.T_SW, _flat.T_REST, _flat.VSX, _flat.VSY, _flat.ARX, _flat.ARY),
+                )
             )
         self.model: FloatArray = model
         self.acc_roll = params.acc_roll

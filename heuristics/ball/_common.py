@@ -9,6 +9,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from heuristics._core import flat
 from heuristics._types import BoolArray, FloatArray
 from heuristics.validation import check_numbers
 
@@ -17,10 +18,8 @@ IntArray = NDArray[np.intp]
 DEFAULT_CHIP_ANGLE = math.pi / 4
 """Chip angle of the kicker [rad] (45°, spec §3.4)."""
 
-_ROLLING_SLIP_TOL = 1e-5
-"""|contact-point velocity| [m/s] below which a ball counts as already rolling (spec: 0.01 mm/s)."""
-_DIST_TOL = 1e-9
-"""Distances [m] up to this much beyond the rest distance still count as reachable."""
+_ROLLING_SLIP_TOL = flat.ROLLING_SLIP_TOL
+_DIST_TOL = flat.DIST_TOL
 
 
 # ---------------------------------------------------------------------------------------------

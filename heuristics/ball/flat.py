@@ -2,16 +2,15 @@
 
 from __future__ import annotations
 
-import math
 from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
 
-from heuristics._types import BoolArray, FloatArray
+from heuristics._core import flat
+from heuristics._types import BoolArray, FloatArray, IntArray
+from heuristics.ball import _flat_kernels as _kernels
 from heuristics.ball._common import (
-    _DIST_TOL,
-    _ROLLING_SLIP_TOL,
     BallParams,
     TrajectorySegments,
     _arr,
@@ -22,9 +21,14 @@ from heuristics.ball._common import (
     _compact_segments,
     _norm,
     _params,
-    _time_for_dist,
-    _unit,
 )
+
+
+def _param_vector(params: BallParams) -> FloatArray:
+    """The flat-ball parameters of :func:`heuristics._core.flat.state_row`: radius [m],
+    acc_slide, acc_roll [m/s²], inertia distribution."""
+    return np.array([params.radius, params.acc_slide, params.acc_roll, params.inertia_distribution])
+
 
 # ---------------------------------------------------------------------------------------------
 # Flat ball
@@ -59,105 +63,43 @@ class FlatBallTrajectory:
         p0 = _as_vectors(pos, 2, "pos")
         v0 = _as_vectors(vel, 2, "vel")
         w0 = np.zeros(2) if spin is None else _as_vectors(spin, 2, "spin")
-        if p0.shape == v0.shape == w0.shape == (2,):
-            self._init_single(p0, v0, w0)
-            return
-        shape = _broadcast_batch(
-            [("pos", p0.shape[:-1]), ("vel", v0.shape[:-1]), ("spin", w0.shape[:-1])]
-        )
-        self._shape = shape
-        self._p0: FloatArray = np.array(np.broadcast_to(p0, (*shape, 2)))
-        self._v0: FloatArray = np.array(np.broadcast_to(v0, (*shape, 2)))
-        self._w0: FloatArray = np.array(np.broadcast_to(w0, (*shape, 2)))
-
-        prm = self.params
-        r, a_s, a_r, inertia = prm.radius, prm.acc_slide, prm.acc_roll, prm.inertia_distribution
-        slip = self._v0 - self._w0 * r
-        slip_speed = _norm(slip)
-        rolling = (slip_speed < _ROLLING_SLIP_TOL)[..., None]
-        self._speed0: FloatArray = _norm(self._v0)
-        self._a_slide: FloatArray = np.where(rolling, _unit(self._v0) * a_r, _unit(slip) * a_s)
-        self._a_slide_spin: FloatArray = np.where(
-            rolling, self._a_slide / r, self._a_slide / (r * inertia)
-        )
-        # The slip shrinks at |acc_slide|·(1 + 1/I); this is the reference's component ratio
-        # slideVel / aSlideVec written with norms (the two vectors are parallel).
-        self._t_switch: FloatArray = np.where(
-            rolling[..., 0], 0.0, slip_speed * (inertia / (1.0 + inertia)) / -a_s
-        )
-        ts = self._t_switch[..., None]
-        self._v_switch: FloatArray = self._v0 + self._a_slide * ts
-        self._p_switch: FloatArray = self._p0 + self._v0 * ts + 0.5 * self._a_slide * ts * ts
-        self._speed_switch: FloatArray = _norm(self._v_switch)
-        self._u_switch: FloatArray = _unit(self._v_switch)
-        self._a_roll: FloatArray = self._u_switch * a_r
-        self._t_roll: FloatArray = self._speed_switch / -a_r
-        self._t_rest: FloatArray = self._t_switch + self._t_roll
-        self._d_switch: FloatArray = 0.5 * (self._speed0 + self._speed_switch) * self._t_switch
-        self._d_roll: FloatArray = self._speed_switch * self._speed_switch / (-2.0 * a_r)
-        self._p_rest: FloatArray = self._p_switch + self._u_switch * self._d_roll[..., None]
-        # mean rate of change of the speed while sliding (= acc_slide without spin)
-        self._a_slide_along: FloatArray = np.divide(
-            self._speed_switch - self._speed0,
-            self._t_switch,
-            out=np.full(shape, a_s),
-            where=self._t_switch > 0,
-        )
-
-    def _init_single(self, p0: FloatArray, v0: FloatArray, w0: FloatArray) -> None:
-        """``__init__`` for one ball (batch shape ``()``), in Python floats: the same IEEE
-        operations in the same order as the array code (a frame builds one such trajectory,
-        where the array code's ~40 tiny numpy calls cost more than the physics)."""
-        prm = self.params
-        r, a_s, a_r, inertia = prm.radius, prm.acc_slide, prm.acc_roll, prm.inertia_distribution
-        px, py = float(p0[0]), float(p0[1])
-        vx, vy = float(v0[0]), float(v0[1])
-        wx, wy = float(w0[0]), float(w0[1])
-        sx, sy = vx - wx * r, vy - wy * r
-        slip_speed = math.sqrt(sx * sx + sy * sy)
-        rolling = slip_speed < _ROLLING_SLIP_TOL
-        speed0 = math.sqrt(vx * vx + vy * vy)
-        if rolling:
-            ux, uy = (vx / speed0, vy / speed0) if speed0 > 0 else (0.0, 0.0)
-            ax, ay = ux * a_r, uy * a_r
-            spin_x, spin_y = ax / r, ay / r
-            t_switch = 0.0
+        if p0.shape == v0.shape == w0.shape:
+            shape = p0.shape[:-1]
         else:
-            ux, uy = (sx / slip_speed, sy / slip_speed) if slip_speed > 0 else (0.0, 0.0)
-            ax, ay = ux * a_s, uy * a_s
-            spin_x, spin_y = ax / (r * inertia), ay / (r * inertia)
-            t_switch = slip_speed * (inertia / (1.0 + inertia)) / -a_s
-        ts = t_switch
-        vsx, vsy = vx + ax * ts, vy + ay * ts
-        psx = px + vx * ts + 0.5 * ax * ts * ts
-        psy = py + vy * ts + 0.5 * ay * ts * ts
-        speed_switch = math.sqrt(vsx * vsx + vsy * vsy)
-        if speed_switch > 0:
-            usx, usy = vsx / speed_switch, vsy / speed_switch
-        else:
-            usx, usy = 0.0, 0.0
-        t_roll = speed_switch / -a_r
-        d_roll = speed_switch * speed_switch / (-2.0 * a_r)
-        self._shape = ()
-        self._p0 = np.array([px, py])
-        self._v0 = np.array([vx, vy])
-        self._w0 = np.array([wx, wy])
-        self._speed0 = np.asarray(speed0, dtype=np.float64)
-        self._a_slide = np.array([ax, ay])
-        self._a_slide_spin = np.array([spin_x, spin_y])
-        self._t_switch = np.asarray(t_switch, dtype=np.float64)
-        self._v_switch = np.array([vsx, vsy])
-        self._p_switch = np.array([psx, psy])
-        self._speed_switch = np.asarray(speed_switch, dtype=np.float64)
-        self._u_switch = np.array([usx, usy])
-        self._a_roll = np.array([usx * a_r, usy * a_r])
-        self._t_roll = np.asarray(t_roll, dtype=np.float64)
-        self._t_rest = np.asarray(t_switch + t_roll, dtype=np.float64)
-        self._d_switch = np.asarray(0.5 * (speed0 + speed_switch) * t_switch, dtype=np.float64)
-        self._d_roll = np.asarray(d_roll, dtype=np.float64)
-        self._p_rest = np.array([psx + usx * d_roll, psy + usy * d_roll])
-        along = (speed_switch - speed0) / t_switch if t_switch > 0 else a_s
-        self._a_slide_along = np.asarray(along, dtype=np.float64)
+            shape = _broadcast_batch(
+                [("pos", p0.shape[:-1]), ("vel", v0.shape[:-1]), ("spin", w0.shape[:-1])]
+            )
+        flat2 = [
+            np.ascontiguousarray(np.broadcast_to(x, (*shape, 2)), np.float64).reshape(-1, 2)
+            for x in (p0, v0, w0)
+        ]
+        table = _kernels.build(flat2[0], flat2[1], flat2[2], _param_vector(self.params))
+        self._set_table(table.reshape((*shape, flat.STATE_COLS)))
+
+    def _set_table(self, table: FloatArray) -> None:
+        """Keep the state rows ``table`` (*B, STATE_COLS) (see :func:`flat.state_row`)."""
+        self._table = table
+        self._shape: tuple[int, ...] = table.shape[:-1]
+
+    @classmethod
+    def _from_table(cls, table: FloatArray, params: BallParams) -> FlatBallTrajectory:
+        obj = cls.__new__(cls)
+        obj.params = params
+        obj._set_table(table)
+        return obj
+
+    def state_columns(self, columns: tuple[int, ...]) -> FloatArray:
+        """``(*B, len(columns))`` the given columns of the state rows (the column numbers of
+        :mod:`heuristics._core.flat`, e.g. ``flat.T_SW``), for kernels that take them."""
+        out: FloatArray = self._table[..., list(columns)]
+        return out
+
+    def _col(self, c: int) -> FloatArray:
+        return _arr(self._table[..., c])
+
+    def _vec(self, c: int) -> FloatArray:
+        out: FloatArray = self._table[..., c : c + 2]
+        return out
 
     # ---- construction -----------------------------------------------------------------------
 
@@ -189,11 +131,16 @@ class FlatBallTrajectory:
         if not np.all(np.isfinite(tt)):
             raise ValueError("t must be finite")
         shift = p_now - self.pos_at(tt)
-        return FlatBallTrajectory(self._p0 + shift, self._v0, self._w0, self.params)
+        return FlatBallTrajectory(
+            self.initial_pos + shift, self.initial_vel, self.initial_spin, self.params
+        )
 
     def __getitem__(self, index: Any) -> FlatBallTrajectory:
         """Select trajectories of the batch with numpy indexing on the batch axes."""
-        return FlatBallTrajectory(self._p0[index], self._v0[index], self._w0[index], self.params)
+        rows = np.asarray(self._table[index], dtype=np.float64)
+        if rows.ndim == 0 or rows.shape[-1] != flat.STATE_COLS:
+            raise IndexError(f"index {index!r} must select along the batch axes {self._shape}")
+        return FlatBallTrajectory._from_table(rows, self.params)
 
     # ---- properties -------------------------------------------------------------------------
 
@@ -205,52 +152,52 @@ class FlatBallTrajectory:
     @property
     def initial_pos(self) -> FloatArray:
         """``(*B, 2)`` [m]."""
-        return self._p0
+        return self._vec(flat.P0X)
 
     @property
     def initial_vel(self) -> FloatArray:
         """``(*B, 2)`` [m/s]."""
-        return self._v0
+        return self._vec(flat.V0X)
 
     @property
     def initial_spin(self) -> FloatArray:
         """``(*B, 2)`` [rad/s]."""
-        return self._w0
+        return self._vec(flat.W0X)
 
     @property
     def t_switch(self) -> FloatArray:
         """``(*B,)`` time the ball starts rolling [s] (0 if it already rolls)."""
-        return _arr(self._t_switch)
+        return self._col(flat.T_SW)
 
     @property
     def pos_switch(self) -> FloatArray:
         """``(*B, 2)`` position where rolling starts [m]."""
-        return self._p_switch
+        return self._vec(flat.PSX)
 
     @property
     def vel_switch(self) -> FloatArray:
         """``(*B, 2)`` velocity when rolling starts [m/s]."""
-        return self._v_switch
+        return self._vec(flat.VSX)
 
     @property
     def dist_switch(self) -> FloatArray:
         """``(*B,)`` distance travelled while sliding [m]."""
-        return _arr(self._d_switch)
+        return self._col(flat.D_SW)
 
     @property
     def time_at_rest(self) -> FloatArray:
         """``(*B,)`` time the ball stops [s]."""
-        return _arr(self._t_rest)
+        return self._col(flat.T_REST)
 
     @property
     def final_pos(self) -> FloatArray:
         """``(*B, 2)`` rest position [m]."""
-        return self._p_rest
+        return self._vec(flat.PRX)
 
     @property
     def dist_at_rest(self) -> FloatArray:
         """``(*B,)`` total travel distance [m]."""
-        return _arr(self._d_switch + self._d_roll)
+        return _arr(self._table[..., flat.D_SW] + self._table[..., flat.D_ROLL])
 
     @property
     def travel_segments(self) -> TrajectorySegments:
@@ -259,19 +206,13 @@ class FlatBallTrajectory:
         Only the second one when the ball already rolls (``t_switch = 0``); shapes
         ``times (*B, 2, 2)``, ``points (*B, 2, 2, 2)`` (see :class:`TrajectorySegments`).
         """
-        zeros = np.zeros(self._shape)
+        t_sw, t_rest = self._col(flat.T_SW), self._col(flat.T_REST)
+        p0, p_sw, p_rest = self.initial_pos, self.pos_switch, self.final_pos
         times = np.stack(
-            [np.stack([zeros, self._t_switch], -1), np.stack([self._t_switch, self._t_rest], -1)],
-            axis=-2,
+            [np.stack([np.zeros(self._shape), t_sw], -1), np.stack([t_sw, t_rest], -1)], axis=-2
         )
-        points = np.stack(
-            [
-                np.stack([self._p0, self._p_switch], -2),
-                np.stack([self._p_switch, self._p_rest], -2),
-            ],
-            axis=-3,
-        )
-        valid = np.stack([self._t_switch > 0, np.ones(self._shape, dtype=bool)], axis=-1)
+        points = np.stack([np.stack([p0, p_sw], -2), np.stack([p_sw, p_rest], -2)], axis=-3)
+        valid = np.stack([t_sw > 0, np.ones(self._shape, dtype=bool)], axis=-1)
         return _compact_segments(times, points, valid)
 
     def interceptable_segments(self, height: float | None = None) -> TrajectorySegments:
@@ -282,74 +223,66 @@ class FlatBallTrajectory:
     @property
     def rolling_segment(self) -> TrajectorySegments:
         """``p_switch → p_rest`` with times ``[t_switch, t_rest]`` (k = 1)."""
-        times = np.stack([self._t_switch, self._t_rest], axis=-1)[..., None, :]
-        points = np.stack([self._p_switch, self._p_rest], axis=-2)[..., None, :, :]
+        times = np.stack([self._col(flat.T_SW), self._col(flat.T_REST)], axis=-1)[..., None, :]
+        points = np.stack([self.pos_switch, self.final_pos], axis=-2)[..., None, :, :]
         return TrajectorySegments(
             times=times, points=points, count=np.ones(self._shape, dtype=np.intp)
         )
 
     def is_interceptable_at(self, t: ArrayLike) -> BoolArray:
         """Always True for a flat ball, ``broadcast(t, B)``."""
-        tt, _, _ = self._phase_times(t)
+        tt, _ = self._query(_as_times(t))
         return np.ones(tt.shape, dtype=bool)
 
     def is_rolling_at(self, t: ArrayLike) -> BoolArray:
         """Whether the ball rolls (``t >= t_switch``; also at rest), ``broadcast(t, B)``."""
-        tt, _, _ = self._phase_times(t)
-        out: BoolArray = tt >= self._t_switch
-        return out
-
-    # ---- state at time t ----------------------------------------------------------------------
-
-    def _phase_times(self, t: ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray]:
-        """(t, time spent sliding, time spent rolling), each ``broadcast(t, B)``."""
         tt = _as_times(t)
-        if self._shape:  # (one ball: t already has the broadcast shape)
-            shape = np.broadcast_shapes(tt.shape, self._shape)
-            tt = np.broadcast_to(tt, shape)
-        # np.clip's values (t is never NaN here, and t_switch <= t_rest), without its dispatch
-        s = np.minimum(np.maximum(tt, 0.0), self._t_switch)
-        tau = np.minimum(np.maximum(tt, self._t_switch), self._t_rest) - self._t_switch
-        return tt, s, tau
-
-    def pos_at(self, t: ArrayLike) -> FloatArray:
-        """Position [m], ``broadcast(t, B) + (2,)``; the initial position for t < 0."""
-        _, s, tau = self._phase_times(t)
-        s2, tau2 = s[..., None], tau[..., None]
-        out: FloatArray = (
-            self._p0
-            + s2 * (self._v0 + 0.5 * self._a_slide * s2)
-            + tau2 * (self._v_switch + 0.5 * self._a_roll * tau2)
+        out: BoolArray = (
+            np.broadcast_to(tt, np.broadcast_shapes(tt.shape, self._shape))
+            >= (self._table[..., flat.T_SW])
         )
         return out
 
+    # ---- state at time t: compiled loops over heuristics._core.flat -------------------------
+
+    def _query(self, q: FloatArray) -> tuple[FloatArray, IntArray]:
+        """Query values ``q`` broadcast against ``B``: (the values, the state row of each),
+        both in the broadcast shape."""
+        shape = np.broadcast_shapes(q.shape, self._shape)
+        rows = np.arange(max(1, int(np.prod(self._shape))), dtype=np.intp).reshape(self._shape)
+        return np.broadcast_to(q, shape), np.broadcast_to(rows, shape)
+
+    def _vectors(self, t: ArrayLike, what: int) -> FloatArray:
+        tt, rows = self._query(_as_times(t))
+        out = _kernels.vectors(
+            self._rows(),
+            np.ascontiguousarray(rows).reshape(-1),
+            np.ascontiguousarray(tt, np.float64).reshape(-1),
+            what,
+            self.params.radius,
+        )
+        return out.reshape((*tt.shape, 2))
+
+    def _rows(self) -> FloatArray:
+        """The state rows as one contiguous (n, STATE_COLS) table."""
+        return np.ascontiguousarray(self._table, np.float64).reshape(-1, flat.STATE_COLS)
+
+    def pos_at(self, t: ArrayLike) -> FloatArray:
+        """Position [m], ``broadcast(t, B) + (2,)``; the initial position for t < 0."""
+        return self._vectors(t, 0)
+
     def vel_at(self, t: ArrayLike) -> FloatArray:
         """Velocity [m/s], ``broadcast(t, B) + (2,)``; 0 after rest."""
-        tt, s, tau = self._phase_times(t)
-        v = self._v0 + self._a_slide * s[..., None] + self._a_roll * tau[..., None]
-        out: FloatArray = np.where((tt >= self._t_rest)[..., None], 0.0, v)
-        return out
+        return self._vectors(t, 1)
 
     def acc_at(self, t: ArrayLike) -> FloatArray:
         """Acceleration [m/s²], ``broadcast(t, B) + (2,)``: 0 for t < 0, the rolling
         deceleration vector also after rest (reference convention)."""
-        tt, _, _ = self._phase_times(t)
-        tt2 = tt[..., None]
-        out: FloatArray = np.where(
-            tt2 < 0, 0.0, np.where(tt2 < self._t_switch[..., None], self._a_slide, self._a_roll)
-        )
-        return out
+        return self._vectors(t, 2)
 
     def spin_at(self, t: ArrayLike) -> FloatArray:
         """Spin [rad/s], ``broadcast(t, B) + (2,)`` (``vel / r`` once rolling)."""
-        tt, _, _ = self._phase_times(t)
-        tt2 = tt[..., None]
-        sliding = self._w0 - self._a_slide_spin * tt2
-        rolling = self.vel_at(t) / self.params.radius
-        out: FloatArray = np.where(
-            tt2 < 0, self._w0, np.where(tt2 < self._t_switch[..., None], sliding, rolling)
-        )
-        return out
+        return self._vectors(t, 3)
 
     def abs_vel_at(self, t: ArrayLike) -> FloatArray:
         """Speed [m/s], ``broadcast(t, B)``."""
@@ -357,38 +290,39 @@ class FlatBallTrajectory:
 
     def dist_at(self, t: ArrayLike) -> FloatArray:
         """Distance from the initial position [m], ``broadcast(t, B)``."""
-        return _arr(_norm(self.pos_at(t) - self._p0))
+        return _arr(_norm(self.pos_at(t) - self.initial_pos))
 
     # ---- inverses -----------------------------------------------------------------------------
 
     def time_by_dist(self, d: ArrayLike) -> FloatArray:
         """Time [s] at which the ball is ``d`` [m] from its initial position, ``broadcast(d, B)``;
         ``inf`` where the ball stops before (spec §2.3)."""
-        dd = _as_nonneg(d, "d", allow_inf=True)
-        shape = np.broadcast_shapes(dd.shape, self._shape)
-        dd = np.broadcast_to(dd, shape)
-        sliding = dd < self._d_switch
-        t_slide = _time_for_dist(self._speed0, self._a_slide_along, np.minimum(dd, self._d_switch))
-        p = np.clip(dd - self._d_switch, 0.0, self._d_roll)
-        t_roll = self._t_switch + _time_for_dist(self._speed_switch, self.params.acc_roll, p)
-        reachable = dd <= self._d_switch + self._d_roll + _DIST_TOL
-        return _arr(np.where(sliding, t_slide, np.where(reachable, t_roll, np.inf)))
+        dd, rows = self._query(_as_nonneg(d, "d", allow_inf=True))
+        out = _kernels.times_by_dist(
+            self._rows(),
+            np.ascontiguousarray(rows).reshape(-1),
+            np.ascontiguousarray(dd, np.float64).reshape(-1),
+            self.params.acc_roll,
+        )
+        return out.reshape(dd.shape)
 
     def time_by_pos(self, p: ArrayLike) -> FloatArray:
         """``time_by_dist(|p - p0|)`` for points ``p`` ``(..., 2)`` assumed on the travel line."""
         pp = _as_vectors(p, 2, "p")
-        return self.time_by_dist(_norm(pp - self._p0))
+        return self.time_by_dist(_norm(pp - self.initial_pos))
 
     def time_by_vel(self, v: ArrayLike) -> FloatArray:
         """Time [s] at which the speed has dropped to ``v`` [m/s], ``broadcast(v, B)``: 0 if ``v``
         exceeds the initial speed, ``time_at_rest`` for ``v = 0`` (spec §2.3)."""
-        vv = _as_nonneg(v, "v")
-        shape = np.broadcast_shapes(vv.shape, self._shape)
-        vv = np.broadcast_to(vv, shape)
-        t_slide = (self._speed0 - vv) / -self.params.acc_slide
-        t_roll = self._t_switch + (self._speed_switch - vv) / -self.params.acc_roll
-        out = np.where(vv > self._speed0, 0.0, np.where(vv > self._speed_switch, t_slide, t_roll))
-        return _arr(out)
+        vv, rows = self._query(_as_nonneg(v, "v"))
+        out = _kernels.times_by_vel(
+            self._rows(),
+            np.ascontiguousarray(rows).reshape(-1),
+            np.ascontiguousarray(vv, np.float64).reshape(-1),
+            self.params.acc_slide,
+            self.params.acc_roll,
+        )
+        return out.reshape(vv.shape)
 
     def abs_vel_by_dist(self, d: ArrayLike) -> FloatArray:
         """Speed [m/s] when the ball is ``d`` [m] from its start, ``broadcast(d, B)``; 0 where

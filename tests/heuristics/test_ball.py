@@ -999,37 +999,45 @@ def test_to_list_needs_a_single_trajectory() -> None:
         batch.travel_segments.to_list()
 
 
-def test_single_ball_fast_path_equals_the_array_code() -> None:
-    # one ball (batch shape ()) is built in Python floats; every attribute must equal the
-    # array code's (a batch of one) bit for bit, and keep its shape
-    rng = np.random.default_rng(12)
-    names = [
-        "_p0", "_v0", "_w0", "_speed0", "_a_slide", "_a_slide_spin", "_t_switch", "_v_switch",
-        "_p_switch", "_speed_switch", "_u_switch", "_a_roll", "_t_roll", "_t_rest", "_d_switch",
-        "_d_roll", "_p_rest", "_a_slide_along",
-    ]  # fmt: skip
-    for i in range(300):
-        p = rng.uniform(-5, 5, 2)
-        v = rng.uniform(-6, 6, 2) * (0.0 if i % 17 == 0 else 1.0)
-        params = (
-            BallParams(acc_slide=-3.6, acc_roll=-0.4, inertia_distribution=0.61) if i % 2 else DIV_A
+@settings(max_examples=150, deadline=None)
+@given(
+    vx=st.floats(-6.5, 6.5),
+    vy=st.floats(-6.5, 6.5),
+    wx=st.floats(-300.0, 300.0),
+    wy=st.floats(-300.0, 300.0),
+    spin_kind=st.integers(0, 2),
+)
+def test_flat_ball_properties(vx: float, vy: float, wx: float, wy: float, spin_kind: int) -> None:
+    # the compiled state functions (heuristics._core.flat) against the model's properties:
+    # position and velocity continuous at the slide/roll switch and at rest; without side
+    # spin the speed does not increase and the distance and speed inverses undo dist_at and
+    # abs_vel_at; a single ball equals a batch of one
+    v = np.array([vx, vy])
+    w = None if spin_kind == 0 else (v / DIV_A.radius if spin_kind == 1 else np.array([wx, wy]))
+    p0 = np.array([0.3, -0.2])
+    one = FlatBallTrajectory(p0, v, w, DIV_A)
+    batch = FlatBallTrajectory(p0[None], v[None], None if w is None else w[None], DIV_A)
+    assert one.batch_shape == () and np.shape(one.abs_vel_at(0.7)) == ()
+    t = np.linspace(-0.5, float(one.time_at_rest) + 1.0, 400)
+    assert one.pos_at(t.reshape(20, 20)).shape == (20, 20, 2)
+    for name in ("pos_at", "vel_at", "acc_at", "spin_at", "time_by_dist"):
+        q = t.clip(0) if name == "time_by_dist" else t
+        a, b = getattr(one, name)(q), getattr(batch, name)(q[:, None])[:, 0]
+        np.testing.assert_array_equal(a, b, err_msg=name)
+    for edge in (float(one.t_switch), float(one.time_at_rest)):
+        before, after = one.pos_at(np.array([edge - 1e-9, edge + 1e-9]))
+        assert np.linalg.norm(after - before) < 1e-7
+    ts = float(one.t_switch)
+    if ts > 1e-6:
+        vb, va = one.vel_at(np.array([ts - 1e-9, ts + 1e-9]))
+        assert np.linalg.norm(va - vb) < 1e-7
+    tt = t[(t >= 0) & (t < float(one.time_at_rest))]
+    if spin_kind != 2:  # spin along the velocity: a straight line, the inverses are exact
+        # (with other spin a slipping ball can speed up: spin at rest sets it moving)
+        assert np.all(np.diff(one.abs_vel_at(t[t >= 0])) <= 1e-12)
+        np.testing.assert_allclose(one.time_by_dist(one.dist_at(tt)), tt, rtol=0, atol=1e-6)
+        moving = one.abs_vel_at(tt) > 1e-6
+        np.testing.assert_allclose(
+            one.time_by_vel(one.abs_vel_at(tt[moving])), tt[moving], rtol=0, atol=1e-6
         )
-        w = None
-        if i % 3 == 1:
-            w = v / params.radius  # already rolling
-        elif i % 3 == 2:
-            w = rng.uniform(-200, 200, 2)
-        one = FlatBallTrajectory(p, v, w, params)
-        batch = FlatBallTrajectory(p[None], v[None], None if w is None else w[None], params)
-        assert one.batch_shape == ()
-        for name in names:
-            a, b = np.asarray(getattr(one, name)), np.asarray(getattr(batch, name))[0]
-            assert a.shape == b.shape, name
-            np.testing.assert_array_equal(a, b, err_msg=name)
-        t = np.array([0.0, 0.05, 0.3, 1.0, 4.0, 30.0])
-        np.testing.assert_array_equal(one.pos_at(t), batch.pos_at(t[:, None])[:, 0])
-        np.testing.assert_array_equal(one.vel_at(t), batch.vel_at(t[:, None])[:, 0])
-        np.testing.assert_array_equal(one.spin_at(t), batch.spin_at(t[:, None])[:, 0])
-        np.testing.assert_array_equal(one.pos_at(0.7), batch.pos_at(0.7)[0])
-        assert np.shape(one.abs_vel_at(0.7)) == ()
-        assert one.pos_at(t.reshape(2, 3)).shape == (2, 3, 2)
+    assert one.time_by_dist(float(one.dist_at_rest) + 1e-3) == np.inf
