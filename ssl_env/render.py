@@ -249,6 +249,34 @@ def write_video(frames: Sequence[Frame], path: str | Path, fps: float = 30.0) ->
     return path
 
 
+def play_episode(
+    env: Any,
+    policy: Callable[[str, Any, dict[str, Any]], int] | None,
+    *,
+    seed: int | None = None,
+    max_steps: int = 200,
+) -> int:
+    """Reset a parallel env with ``seed`` and play up to ``max_steps`` decision steps (until
+    no agent is left) with ``policy`` ``(agent, observation, info) -> action`` (``None``: each
+    agent's ``heuristic_action``); returns the number of steps played."""
+    observations, infos = env.reset(seed=seed)
+    steps = 0
+    for _ in range(max_steps):
+        if not env.agents:
+            break
+        actions = {
+            a: (
+                infos[a]["heuristic_action"]
+                if policy is None
+                else policy(a, observations[a], infos[a])
+            )
+            for a in env.agents
+        }
+        observations, _, _, _, infos = env.step(actions)
+        steps += 1
+    return steps
+
+
 def record_episode(
     env: Any,
     policy: Callable[[str, Any, dict[str, Any]], int] | None,
@@ -274,19 +302,7 @@ def record_episode(
         raise ValueError("record_episode needs an env made with render_mode='rgb_array'")
     frames: list[Frame] = []
     env.start_recording(every)
-    observations, infos = env.reset(seed=seed)
-    for _ in range(max_steps):
-        if not env.agents:
-            break
-        actions = {
-            a: (
-                infos[a]["heuristic_action"]
-                if policy is None
-                else policy(a, observations[a], infos[a])
-            )
-            for a in env.agents
-        }
-        observations, _, _, _, infos = env.step(actions)
+    play_episode(env, policy, seed=seed, max_steps=max_steps)
     frames = env.stop_recording()
     return write_video(frames, path, fps=fps)
 
@@ -345,6 +361,7 @@ def snapshot_of(
 __all__ = [
     "FRAME_WIDTH",
     "Renderer",
+    "play_episode",
     "record_episode",
     "record_log",
     "score_colour",

@@ -24,7 +24,7 @@ from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from types import TracebackType
-from typing import BinaryIO
+from typing import BinaryIO, Self
 
 HEADER = b"SSL_LOG_FILE"
 FORMAT_VERSION = 1
@@ -87,7 +87,25 @@ def _open_binary(path: Path) -> tuple[BinaryIO, BinaryIO]:
     return raw, raw
 
 
-class LogReader:
+class _ClosedOnExit:
+    """A context manager that closes its file on exit (the reader and the writer)."""
+
+    def close(self) -> None:
+        raise NotImplementedError
+
+    def __enter__(self) -> Self:
+        return self
+
+    def __exit__(
+        self,
+        exc_type: type[BaseException] | None,
+        exc: BaseException | None,
+        tb: TracebackType | None,
+    ) -> None:
+        self.close()
+
+
+class LogReader(_ClosedOnExit):
     """Iterate the records of a league log, streaming.
 
     Args:
@@ -119,16 +137,6 @@ class LogReader:
             return self.size
         return self._raw.tell()
 
-    def __enter__(self) -> LogReader:
-        return self
-
-    def __exit__(
-        self,
-        exc_type: type[BaseException] | None,
-        exc: BaseException | None,
-        tb: TracebackType | None,
-    ) -> None:
-        self.close()
 
     def close(self) -> None:
         """Close the file (iteration closes it at its end as well)."""
@@ -190,7 +198,7 @@ class LogReader:
             )
 
 
-class LogWriter:
+class LogWriter(_ClosedOnExit):
     """Write a league log (gzip when the name ends in ``.gz``).
 
     Args:
@@ -224,16 +232,6 @@ class LogWriter:
         """Flush and close the file."""
         self._file.close()
 
-    def __enter__(self) -> LogWriter:
-        return self
-
-    def __exit__(
-        self,
-        exc_type: type[BaseException] | None,
-        exc: BaseException | None,
-        tb: TracebackType | None,
-    ) -> None:
-        self.close()
 
 
 __all__ = [

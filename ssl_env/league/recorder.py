@@ -29,6 +29,7 @@ from ssl_env.league.log import LogWriter, MessageType
 from ssl_env.league.proto import ssl_vision_wrapper_pb2 as wrapper_pb2
 from ssl_env.league.referee import command_for, referee_message
 from ssl_env.physics import Simulation
+from ssl_env.render import play_episode
 from ssl_env.rules import Referee
 
 DEFAULT_START_TIME = 1_767_225_600.0
@@ -181,20 +182,7 @@ def record_log(
         recorder = LogRecorder(writer, None, start_time, vision_noise, rng)
         env.frame_listeners.append(recorder)
         try:
-            observations, infos = env.reset(seed=seed)
-            for _ in range(max_steps):
-                if not env.agents:
-                    break
-                actions = {
-                    a: (
-                        infos[a]["heuristic_action"]
-                        if policy is None
-                        else policy(a, observations[a], infos[a])
-                    )
-                    for a in env.agents
-                }
-                observations, _, _, _, infos = env.step(actions)
-                steps += 1
+            steps = play_episode(env, policy, seed=seed, max_steps=max_steps)
         finally:
             env.frame_listeners.remove(recorder)
         records = writer.records
