@@ -131,3 +131,64 @@ def test_frame_speed_is_the_discrete_braking_curve(d1: float, d2: float, a: floa
     assert v * v / (2 * a) + v * dt / 2 == pytest.approx(d1, abs=1e-9)
     lo, hi = min(d1, d2), max(d1, d2)
     assert core_bb.frame_speed(hi, a, dt) >= core_bb.frame_speed(lo, a, dt)
+
+
+def _row(s0: float, s1: float, v0: float, vm: float, a: float) -> np.ndarray:
+    """A PATH_AXIS row of core.bang_bang.parts_1d (the layout axis_position reads)."""
+    out = np.empty((4, 3))
+    s_end, _ = core_bb.parts_1d(s0, s1, v0, vm, a, out)
+    return np.concatenate([out.reshape(-1), [s_end]])
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    v0=st.floats(0.0, 4.0),
+    vm=st.floats(0.5, 4.0),
+    a=st.floats(0.5, 6.0),
+    ts=st.lists(st.floats(0.0, 15.0), min_size=1, max_size=8),
+)
+def test_accelerating_robot_reach_is_the_1d_bang_bang(
+    v0: float, vm: float, a: float, ts: list[float]
+) -> None:
+    # core.robots.towards / reach_towards (the interception rater's and AcceleratingRobot's
+    # fast robot) is the general 1-D solution towards ±20 m, also past the arrival
+    for sign in (1.0, -1.0):
+        t1, h1, t12, h3, t3, v = core_robots.towards(v0, vm, sign * 20.0, a)
+        row = _row(0.0, sign * 20.0, v0, vm, a)
+        for t in ts:
+            reach = core_robots.reach_towards(t, v0, t1, h1, sign * v, t12, h3, t3)
+            assert reach == pytest.approx(core_bb.axis_position(row, 0, t), abs=1e-9)
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    s0=st.floats(-5.0, 5.0),
+    s1=st.floats(-5.0, 5.0),
+    v0=st.floats(-4.0, 4.0),
+    vm=st.floats(0.5, 4.0),
+    a=st.floats(0.5, 6.0),
+)
+def test_bang_bang_axis_state_is_continuous_and_consistent(
+    s0: float, s1: float, v0: float, vm: float, a: float
+) -> None:
+    # position and velocity continuous at every part switch, velocity the derivative of the
+    # position, acceleration that of the velocity, at rest on the target at the end
+    row = _row(s0, s1, v0, vm, a)
+    for k in range(3):
+        te = float(row[k])
+        if k < 2 and te >= float(row[k + 1]):  # a zero-length part: no switch there
+            continue
+        for f in (core_bb.axis_position, core_bb.axis_velocity):
+            assert abs(f(row, 0, te + 1e-9) - f(row, 0, max(te - 1e-9, 0.0))) < 1e-6
+    h = 1e-6
+    for t in np.linspace(0.0, float(row[2]), 7)[1:-1]:
+        if np.min(np.abs(row[:3] - t)) < 1e-4:
+            continue
+        dp = core_bb.axis_position(row, 0, t + h) - core_bb.axis_position(row, 0, t - h)
+        dv = core_bb.axis_velocity(row, 0, t + h) - core_bb.axis_velocity(row, 0, t - h)
+        assert dp / (2 * h) == pytest.approx(core_bb.axis_velocity(row, 0, t), abs=1e-5)
+        assert dv / (2 * h) == pytest.approx(core_bb.axis_acceleration(row, 0, t), abs=1e-4)
+    end = float(row[2]) + 1.0
+    assert core_bb.axis_position(row, 0, end) == s1 + 0.0
+    assert core_bb.axis_velocity(row, 0, end) == 0.0
+    assert core_bb.axis_acceleration(row, 0, end) == 0.0
