@@ -137,7 +137,6 @@ class LogReader(_ClosedOnExit):
             return self.size
         return self._raw.tell()
 
-
     def close(self) -> None:
         """Close the file (iteration closes it at its end as well)."""
         if self._file is not None:
@@ -231,7 +230,6 @@ class LogWriter(_ClosedOnExit):
     def close(self) -> None:
         """Flush and close the file."""
         self._file.close()
-
 
 
 __all__ = [
