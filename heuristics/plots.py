@@ -27,6 +27,7 @@ import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 from matplotlib.patches import Circle, Rectangle
+from numpy.typing import NDArray
 
 from heuristics._types import FloatArray
 from heuristics.ball import BallParams, ChipBallTrajectory, FlatBallTrajectory
@@ -303,6 +304,24 @@ def pressure_figure(coarse: bool = False) -> Figure:
     return fig
 
 
+def _passes_from_ball(
+    world: WorldState, targets: FloatArray, shooter: int, receiver: int
+) -> tuple[PassBatch, NDArray[np.int8]]:
+    """Straight kicks (kick type 0, no minimum duration or preparation) from the ball to each
+    of ``targets`` (n, 2) [m]: :func:`create_passes`' batch and rejection reasons."""
+    n = len(targets)
+    return create_passes(
+        world,
+        np.broadcast_to(world.ball_pos, (n, 2)),
+        targets,
+        np.full(n, shooter),
+        np.full(n, receiver),
+        np.zeros(n, dtype=np.int64),
+        np.zeros(n),
+        np.zeros(n),
+    )
+
+
 def _interception_world() -> WorldState:
     field = Field.div_a()
     return WorldState(
@@ -333,16 +352,7 @@ def interception_figure(coarse: bool = False) -> Figure:
     n = len(points)
     shooter = 2
     receiver = 1
-    batch, reasons = create_passes(
-        world,
-        np.broadcast_to(world.ball_pos, (n, 2)),
-        points,
-        np.full(n, shooter),
-        np.full(n, receiver),
-        np.zeros(n, dtype=np.int64),
-        np.zeros(n),
-        np.zeros(n),
-    )
+    batch, reasons = _passes_from_ball(world, points, shooter, receiver)
     ctx = RatingContext.build(world)
     score = np.full(n, np.nan)
     score[reasons == 0] = RATERS[PassRating.INTERCEPTION].rate(batch, ctx)
@@ -373,17 +383,7 @@ def interception_figure(coarse: bool = False) -> Figure:
     )
     angles = np.linspace(-0.9, 0.3, 61)
     fan = world.ball_pos + 4.0 * np.stack([np.cos(angles), np.sin(angles)], axis=-1)
-    k = len(fan)
-    example, _ = create_passes(
-        world,
-        np.broadcast_to(world.ball_pos, (k, 2)),
-        fan,
-        np.full(k, shooter),
-        np.full(k, receiver),
-        np.zeros(k, dtype=np.int64),
-        np.zeros(k),
-        np.zeros(k),
-    )
+    example, _ = _passes_from_ball(world, fan, shooter, receiver)
     flat = FlatBallTrajectory.from_kick(
         np.broadcast_to(world.ball_pos, (len(example), 1, 2)),
         example.kick_vel[:, None, :2],
@@ -558,16 +558,7 @@ def goal_kick_figure(coarse: bool = False) -> Figure:
     keep = points[:, 0] > 0.0  # their half: where a goal kick means something
     xs = xs[xs > 0.0]
     n = int(keep.sum())
-    batch, reasons = create_passes(
-        world,
-        np.broadcast_to(world.ball_pos, (n, 2)),
-        points[keep],
-        np.full(n, 2),
-        np.full(n, 1),
-        np.zeros(n, dtype=np.int64),
-        np.zeros(n),
-        np.zeros(n),
-    )
+    batch, reasons = _passes_from_ball(world, points[keep], 2, 1)
     fig = Figure(figsize=(10, 5.6), layout="constrained")
     axes = fig.subplots(1, 2)
     for ax, improvement, title in (
