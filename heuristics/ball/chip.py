@@ -7,11 +7,12 @@ import numbers
 from typing import Any
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
+from heuristics._core import chip
 from heuristics._types import BoolArray, FloatArray
+from heuristics.ball import _chip_kernels as _kernels
 from heuristics.ball._common import (
-    _DIST_TOL,
     BallParams,
     IntArray,
     TrajectorySegments,
@@ -24,9 +25,22 @@ from heuristics.ball._common import (
     _compact_segments,
     _norm,
     _params,
-    _time_for_dist,
-    _unit,
 )
+
+
+def _hop_params(params: BallParams) -> FloatArray:
+    """The hop parameters of :func:`heuristics._core.chip.hop_rows`: gravity [m/s²],
+    min_hop_height [m], the xy dampings of the first and the other touchdowns, z damping."""
+    return np.array(
+        [
+            params.gravity,
+            params.min_hop_height,
+            params.chip_damping_xy_first_hop,
+            params.chip_damping_xy_other_hops,
+            params.chip_damping_z,
+        ]
+    )
+
 
 # ---------------------------------------------------------------------------------------------
 # Chip ball
@@ -101,71 +115,40 @@ class ChipBallTrajectory:
         self._init_vel: FloatArray = np.array(np.broadcast_to(iv, (*shape, 3)))
 
     def _build_hops(self) -> None:
-        prm = self.params
-        g, shape = prm.gravity, self._shape
-        pos = self._kick_pos.copy()
-        vxy = self._kick_vel[..., :2].copy()
-        vz = self._kick_vel[..., 2].copy()
-        t_now = -self._t_in_air
+        """The hop and rolling tables (:func:`heuristics._core.chip.hop_rows` per chip, one
+        compiled call) and the per-column views the properties and segments read."""
+        prm, shape = self.params, self._shape
         spinning = np.any(self._spin0 != 0, axis=-1)
-        active = np.ones(shape, dtype=bool)
-        rows: list[
-            tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray, BoolArray]
-        ] = []
-        # One iteration per hop index (vertical speed shrinks geometrically: a handful of hops).
-        while True:
-            real = active & (vz * vz / (2.0 * g) > prm.min_hop_height)
-            if not real.any():
-                break
-            t_fly = np.where(real, 2.0 * vz / g, 0.0)
-            rows.append((t_now, pos, vxy, np.where(real, vz, 0.0), t_fly, real))
-            pos = pos + vxy * t_fly[..., None]
-            t_now = t_now + t_fly
-            # after the first touchdown the ball spins (v_xy / r) unless it has no xy speed, in
-            # which case the xy factor multiplies zero anyway
-            first = ~spinning if len(rows) == 1 else np.zeros(shape, dtype=bool)
-            damp_xy = np.where(first, prm.chip_damping_xy_first_hop, prm.chip_damping_xy_other_hops)
-            vxy = np.where(real[..., None], vxy * damp_xy[..., None], vxy)
-            vz = np.where(real, vz * prm.chip_damping_z, vz)
-            active = real
-        n = len(rows)
-        if n:
-            self._hop_t_launch: FloatArray = np.stack([r[0] for r in rows], axis=-1)
-            self._hop_pos: FloatArray = np.stack([r[1] for r in rows], axis=-2)
-            self._hop_vel_xy: FloatArray = np.stack([r[2] for r in rows], axis=-2)
-            self._hop_vz: FloatArray = np.stack([r[3] for r in rows], axis=-1)
-            self._hop_t_fly: FloatArray = np.stack([r[4] for r in rows], axis=-1)
-            self._hop_valid: BoolArray = np.stack([r[5] for r in rows], axis=-1)
-        else:
-            self._hop_t_launch = np.zeros((*shape, 0))
-            self._hop_pos = np.zeros((*shape, 0, 2))
-            self._hop_vel_xy = np.zeros((*shape, 0, 2))
-            self._hop_vz = np.zeros((*shape, 0))
-            self._hop_t_fly = np.zeros((*shape, 0))
-            self._hop_valid = np.zeros((*shape, 0), dtype=bool)
-        self._n_hops = n
-        self._hop_count: IntArray = np.sum(self._hop_valid, axis=-1).astype(np.intp)
-        self._hop_speed: FloatArray = _norm(self._hop_vel_xy)
-        # touchdown times; +inf on padding so that "touchdown <= t" counts real hops only
-        self._hop_t_land: FloatArray = np.where(
-            self._hop_valid, self._hop_t_launch + self._hop_t_fly, np.inf
+        hops, roll = _kernels.build(
+            np.ascontiguousarray(self._kick_pos, np.float64).reshape(-1, 2),
+            np.ascontiguousarray(self._kick_vel, np.float64).reshape(-1, 3),
+            np.ascontiguousarray(self._t_in_air, np.float64).reshape(-1),
+            np.ascontiguousarray(spinning).reshape(-1),
+            _hop_params(prm),
+            prm.acc_roll,
         )
-        parts = self._hop_speed * self._hop_t_fly
-        self._hop_dist_part: FloatArray = parts
-        self._roll_t0: FloatArray = t_now
-        self._roll_pos: FloatArray = pos
-        self._roll_speed: FloatArray = _norm(vxy)
-        self._roll_dir: FloatArray = _unit(vxy)
-        self._roll_dur: FloatArray = self._roll_speed / -prm.acc_roll
-        self._t_rest: FloatArray = t_now + self._roll_dur
-        self._roll_len: FloatArray = self._roll_speed * self._roll_speed / (-2.0 * prm.acc_roll)
-        self._p_rest: FloatArray = pos + self._roll_dir * self._roll_len[..., None]
-        # distances along the xy line measured from the kick point (initial pos handled in the
-        # distance queries by subtracting the offset of the current hop)
-        cum = np.cumsum(parts, axis=-1)
-        self._hop_dist_end_kick: FloatArray = np.where(self._hop_valid, cum, np.inf)
-        self._hop_dist_start_kick: FloatArray = cum - parts
-        self._roll_dist0_kick: FloatArray = cum[..., -1] if n else np.zeros(shape, dtype=np.float64)
+        n = hops.shape[1]
+        self._hops: FloatArray = hops
+        self._roll: FloatArray = roll
+        h = hops.reshape((*shape, n, chip.HOP_COLS))
+        r = roll.reshape((*shape, chip.ROLL_COLS))
+        self._n_hops: int = int(n)
+        self._hop_t_launch: FloatArray = h[..., chip.H_T0]
+        self._hop_t_fly: FloatArray = h[..., chip.H_FLY]
+        self._hop_t_land: FloatArray = h[..., chip.H_LAND]
+        self._hop_pos: FloatArray = h[..., chip.H_X : chip.H_Y + 1]
+        self._hop_vel_xy: FloatArray = h[..., chip.H_VX : chip.H_VY + 1]
+        self._hop_vz: FloatArray = h[..., chip.H_VZ]
+        self._hop_speed: FloatArray = h[..., chip.H_SPEED]
+        self._hop_valid: BoolArray = h[..., chip.H_REAL] > 0.0
+        self._hop_count: IntArray = r[..., chip.R_COUNT].astype(np.intp)
+        self._roll_t0: FloatArray = r[..., chip.R_T0]
+        self._roll_pos: FloatArray = r[..., chip.R_X : chip.R_Y + 1]
+        self._roll_dir: FloatArray = r[..., chip.R_UX : chip.R_UY + 1]
+        self._roll_speed: FloatArray = r[..., chip.R_SPEED]
+        self._roll_dur: FloatArray = r[..., chip.R_DUR]
+        self._t_rest: FloatArray = r[..., chip.R_REST]
+        self._p_rest: FloatArray = r[..., chip.R_PX : chip.R_PY + 1]
 
     # ---- construction -----------------------------------------------------------------------
 
@@ -397,82 +380,53 @@ class ChipBallTrajectory:
 
     # ---- state at time t ----------------------------------------------------------------------
 
+    def _query(self, q: FloatArray) -> tuple[FloatArray, IntArray]:
+        """Query values ``q`` broadcast against ``B``: (the values, flat (m,) contiguous; the
+        chip of each, (m,)) and the broadcast shape as the values' shape."""
+        shape = np.broadcast_shapes(q.shape, self._shape)
+        rows = np.arange(max(1, int(np.prod(self._shape))), dtype=np.intp).reshape(self._shape)
+        return np.broadcast_to(q, shape), np.broadcast_to(rows, shape)
+
+    def _states(self, tt: FloatArray, initial: FloatArray, velocity: bool) -> FloatArray:
+        q, rows = self._query(tt)
+        out = _kernels.states(
+            self._hops,
+            self._roll,
+            np.ascontiguousarray(initial, np.float64).reshape(-1, 3),
+            np.ascontiguousarray(rows).reshape(-1),
+            np.ascontiguousarray(q, np.float64).reshape(-1),
+            self.params.gravity,
+            self.params.acc_roll,
+            velocity,
+        )
+        return out.reshape((*q.shape, 3))
+
     def _locate(self, t: FloatArray) -> tuple[FloatArray, BoolArray, IntArray]:
         """(t broadcast to S = broadcast(t, B), in a hop?, hop index clipped to the table)."""
-        shape = np.broadcast_shapes(t.shape, self._shape)
-        tt = np.broadcast_to(t, shape)
-        if self._n_hops == 0:
-            return tt, np.zeros(shape, dtype=bool), np.zeros(shape, dtype=np.intp)
-        idx = np.sum(self._hop_t_land <= tt[..., None], axis=-1)
-        in_hop = idx < self._hop_count
-        return tt, in_hop, np.minimum(idx, self._n_hops - 1)
-
-    def _gather(self, table: NDArray[Any], idx: IntArray) -> NDArray[Any]:
-        """``table[..., idx, ...]`` for a hop table ``(*B, n_hops, *rest)`` and ``idx`` (S)."""
-        rest = table.shape[len(self._shape) + 1 :]
-        full = np.broadcast_to(table, (*idx.shape, self._n_hops, *rest))
-        ix = idx.reshape(idx.shape + (1,) * (1 + len(rest)))
-        return np.take_along_axis(full, ix, axis=idx.ndim).reshape(idx.shape + rest)
-
-    def _hop_tau(self, tt: FloatArray, idx: IntArray) -> FloatArray:
-        """Time since the launch of hop ``idx``, clipped to the hop (keeps ±inf out)."""
-        tau = tt - self._gather(self._hop_t_launch, idx)
-        out: FloatArray = np.clip(tau, 0.0, self._gather(self._hop_t_fly, idx))
-        return out
-
-    def _rolling_tau(self, tt: FloatArray) -> FloatArray:
-        out: FloatArray = np.clip(tt - self._roll_t0, 0.0, self._roll_dur)
-        return out
+        q, rows = self._query(t)
+        in_hop, idx = _kernels.locate_many(
+            self._hops,
+            self._roll,
+            np.ascontiguousarray(rows).reshape(-1),
+            np.ascontiguousarray(q, np.float64).reshape(-1),
+        )
+        return q, in_hop.reshape(q.shape), idx.reshape(q.shape)
 
     def _model_pos(self, tt: FloatArray) -> FloatArray:
-        """Model position at t >= 0 (no t < 0 handling), ``S + (3,)``."""
-        tt, in_hop, idx = self._locate(tt)
-        tau_r = self._rolling_tau(tt)[..., None]
-        roll_xy = self._roll_pos + self._roll_dir * (
-            self._roll_speed[..., None] * tau_r + 0.5 * self.params.acc_roll * tau_r * tau_r
-        )
-        if self._n_hops == 0:
-            return np.concatenate([roll_xy, np.zeros((*tt.shape, 1))], axis=-1)
-        tau = self._hop_tau(tt, idx)
-        vz = self._gather(self._hop_vz, idx)
-        hop_xy = (
-            self._gather(self._hop_pos, idx) + self._gather(self._hop_vel_xy, idx) * tau[..., None]
-        )
-        hop_z = np.maximum(vz * tau - 0.5 * self.params.gravity * tau * tau, 0.0)
-        xy = np.where(in_hop[..., None], hop_xy, roll_xy)
-        z = np.where(in_hop, hop_z, 0.0)
-        return np.concatenate([xy, z[..., None]], axis=-1)
+        """Model position at t >= 0 (for the default initial position), ``S + (3,)``."""
+        return self._states(np.maximum(tt, 0.0), np.zeros((*self._shape, 3)), False)
 
     def _model_vel(self, tt: FloatArray) -> FloatArray:
-        tt, in_hop, idx = self._locate(tt)
-        tau_r = self._rolling_tau(tt)
-        speed = np.where(
-            tt - self._roll_t0 >= self._roll_dur,
-            0.0,
-            self._roll_speed + self.params.acc_roll * tau_r,
-        )
-        roll_xy = self._roll_dir * speed[..., None]
-        if self._n_hops == 0:
-            return np.concatenate([roll_xy, np.zeros((*tt.shape, 1))], axis=-1)
-        tau = self._hop_tau(tt, idx)
-        hop_vz = self._gather(self._hop_vz, idx) - self.params.gravity * tau
-        xy = np.where(in_hop[..., None], self._gather(self._hop_vel_xy, idx), roll_xy)
-        z = np.where(in_hop, hop_vz, 0.0)
-        return np.concatenate([xy, z[..., None]], axis=-1)
+        """Model velocity at t >= 0 (for the default initial velocity), ``S + (3,)``."""
+        return self._states(np.maximum(tt, 0.0), np.zeros((*self._shape, 3)), True)
 
     def pos_at(self, t: ArrayLike) -> FloatArray:
         """Position [m], ``broadcast(t, B) + (3,)``; the initial position for t < 0."""
-        tt = _as_times(t)
-        p = self._model_pos(tt)
-        neg = np.broadcast_to(tt, p.shape[:-1]) < 0
-        return np.where(neg[..., None], self._init_pos, p)
+        return self._states(_as_times(t), self._init_pos, False)
 
     def vel_at(self, t: ArrayLike) -> FloatArray:
         """Velocity [m/s], ``broadcast(t, B) + (3,)``; the initial velocity for t < 0, 0 at rest."""
-        tt = _as_times(t)
-        v = self._model_vel(tt)
-        neg = np.broadcast_to(tt, v.shape[:-1]) < 0
-        return np.where(neg[..., None], self._init_vel, v)
+        return self._states(_as_times(t), self._init_vel, True)
 
     def acc_at(self, t: ArrayLike) -> FloatArray:
         """Acceleration [m/s²], ``broadcast(t, B) + (3,)``: ``(0, 0, -g)`` in a hop, the rolling
@@ -516,46 +470,32 @@ class ChipBallTrajectory:
     def time_by_dist(self, d: ArrayLike) -> FloatArray:
         """Time [s] at which the ball is the horizontal distance ``d`` [m] from its initial
         position, ``broadcast(d, B)``; ``inf`` where it stops before (spec §3.3)."""
-        dd = _as_nonneg(d, "d", allow_inf=True)
-        shape = np.broadcast_shapes(dd.shape, self._shape)
-        dd = np.broadcast_to(dd, shape)
-        # distances below are measured from the launch of the current hop
-        dk = dd + _norm(self._init_pos[..., :2] - self._kick_pos)
-        p = np.clip(dk - self._roll_dist0_kick, 0.0, self._roll_len)
-        t_roll = self._roll_t0 + _time_for_dist(self._roll_speed, self.params.acc_roll, p)
-        reachable = dk <= self._roll_dist0_kick + self._roll_len + _DIST_TOL
-        t_roll = np.where(reachable, t_roll, np.inf)
-        if self._n_hops == 0:
-            return _arr(t_roll)
-        idx = np.sum(self._hop_dist_end_kick <= dk[..., None], axis=-1)
-        in_hop = idx < self._hop_count
-        idx = np.minimum(idx, self._n_hops - 1)
-        speed = self._gather(self._hop_speed, idx)
-        along = dk - self._gather(self._hop_dist_start_kick, idx)
-        t_hop = self._gather(self._hop_t_launch, idx) + np.divide(
-            along, speed, out=np.zeros_like(along), where=speed > 0
+        dd, rows = self._query(_as_nonneg(d, "d", allow_inf=True))
+        # distances in the core are measured from the launch of the current hop
+        offset = _norm(self._init_pos[..., :2] - self._kick_pos)
+        out = _kernels.times_by_dist(
+            self._hops,
+            self._roll,
+            np.ascontiguousarray(offset, np.float64).reshape(-1),
+            np.ascontiguousarray(rows).reshape(-1),
+            np.ascontiguousarray(dd, np.float64).reshape(-1),
+            self.params.acc_roll,
         )
-        return _arr(np.where(in_hop, t_hop, t_roll))
+        return out.reshape(dd.shape)
 
     def time_by_vel(self, v: ArrayLike) -> FloatArray:
         """Time [s] at which the horizontal speed has dropped to ``v`` [m/s] (spec §3.3),
         ``broadcast(v, B)``: the launch of the first hop slower than ``v`` (clamped to 0 for the
         current hop of a state), else the time in the rolling phase."""
-        vv = _as_nonneg(v, "v")
-        shape = np.broadcast_shapes(vv.shape, self._shape)
-        vv = np.broadcast_to(vv, shape)
-        t_roll = np.where(
-            self._roll_speed < vv,
-            self._roll_t0,
-            self._roll_t0 + (self._roll_speed - vv) / -self.params.acc_roll,
+        vv, rows = self._query(_as_nonneg(v, "v"))
+        out = _kernels.times_by_vel(
+            self._hops,
+            self._roll,
+            np.ascontiguousarray(rows).reshape(-1),
+            np.ascontiguousarray(vv, np.float64).reshape(-1),
+            self.params.acc_roll,
         )
-        if self._n_hops == 0:
-            return _arr(np.maximum(t_roll, 0.0))
-        slower = self._hop_valid & (self._hop_speed < vv[..., None])
-        has = np.any(slower, axis=-1)
-        first = np.argmax(slower, axis=-1)
-        t_hop = self._gather(self._hop_t_launch, first)
-        return _arr(np.maximum(np.where(has, t_hop, t_roll), 0.0))
+        return out.reshape(vv.shape)
 
     def abs_vel_by_dist(self, d: ArrayLike) -> FloatArray:
         """Horizontal speed [m/s] at horizontal distance ``d`` [m], ``broadcast(d, B)``; 0 where
