@@ -120,10 +120,10 @@ class ChipBallTrajectory:
         prm, shape = self.params, self._shape
         spinning = np.any(self._spin0 != 0, axis=-1)
         hops, roll = _kernels.build(
-            np.ascontiguousarray(self._kick_pos, np.float64).reshape(-1, 2),
-            np.ascontiguousarray(self._kick_vel, np.float64).reshape(-1, 3),
-            np.ascontiguousarray(self._t_in_air, np.float64).reshape(-1),
-            np.ascontiguousarray(spinning).reshape(-1),
+            np.array(self._kick_pos, dtype=np.float64).reshape(-1, 2),
+            np.array(self._kick_vel, dtype=np.float64).reshape(-1, 3),
+            np.array(self._t_in_air, dtype=np.float64).reshape(-1),
+            np.array(spinning, dtype=np.bool_).reshape(-1),
             _hop_params(prm),
             prm.acc_roll,
         )
@@ -392,9 +392,9 @@ class ChipBallTrajectory:
         out = _kernels.states(
             self._hops,
             self._roll,
-            np.ascontiguousarray(initial, np.float64).reshape(-1, 3),
-            np.ascontiguousarray(rows).reshape(-1),
-            np.ascontiguousarray(q, np.float64).reshape(-1),
+            np.array(initial, dtype=np.float64).reshape(-1, 3),
+            np.array(rows, dtype=np.intp).reshape(-1),
+            np.array(q, dtype=np.float64).reshape(-1),
             self.params.gravity,
             self.params.acc_roll,
             velocity,
@@ -407,8 +407,8 @@ class ChipBallTrajectory:
         in_hop, idx = _kernels.locate_many(
             self._hops,
             self._roll,
-            np.ascontiguousarray(rows).reshape(-1),
-            np.ascontiguousarray(q, np.float64).reshape(-1),
+            np.array(rows, dtype=np.intp).reshape(-1),
+            np.array(q, dtype=np.float64).reshape(-1),
         )
         return q, in_hop.reshape(q.shape), idx.reshape(q.shape)
 
@@ -476,9 +476,9 @@ class ChipBallTrajectory:
         out = _kernels.times_by_dist(
             self._hops,
             self._roll,
-            np.ascontiguousarray(offset, np.float64).reshape(-1),
-            np.ascontiguousarray(rows).reshape(-1),
-            np.ascontiguousarray(dd, np.float64).reshape(-1),
+            np.array(offset, dtype=np.float64).reshape(-1),
+            np.array(rows, dtype=np.intp).reshape(-1),
+            np.array(dd, dtype=np.float64).reshape(-1),
             self.params.acc_roll,
         )
         return out.reshape(dd.shape)
@@ -491,8 +491,8 @@ class ChipBallTrajectory:
         out = _kernels.times_by_vel(
             self._hops,
             self._roll,
-            np.ascontiguousarray(rows).reshape(-1),
-            np.ascontiguousarray(vv, np.float64).reshape(-1),
+            np.array(rows, dtype=np.intp).reshape(-1),
+            np.array(vv, dtype=np.float64).reshape(-1),
             self.params.acc_roll,
         )
         return out.reshape(vv.shape)

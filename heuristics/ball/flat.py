@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 from typing import Any
 
 import numpy as np
@@ -24,6 +25,7 @@ from heuristics.ball._common import (
 )
 
 
+@functools.lru_cache(maxsize=16)
 def _param_vector(params: BallParams) -> FloatArray:
     """The flat-ball parameters of :func:`heuristics._core.flat.state_row`: radius [m],
     acc_slide, acc_roll [m/s²], inertia distribution."""
@@ -63,14 +65,16 @@ class FlatBallTrajectory:
         p0 = _as_vectors(pos, 2, "pos")
         v0 = _as_vectors(vel, 2, "vel")
         w0 = np.zeros(2) if spin is None else _as_vectors(spin, 2, "spin")
-        if p0.shape == v0.shape == w0.shape:
-            shape = p0.shape[:-1]
-        else:
-            shape = _broadcast_batch(
-                [("pos", p0.shape[:-1]), ("vel", v0.shape[:-1]), ("spin", w0.shape[:-1])]
-            )
+        if p0.shape == v0.shape == w0.shape == (2,):  # one ball: no broadcasting to do
+            one = [np.array(x, dtype=np.float64).reshape(1, 2) for x in (p0, v0, w0)]
+            table = _kernels.build(one[0], one[1], one[2], _param_vector(self.params))
+            self._set_table(table.reshape(flat.STATE_COLS))
+            return
+        shape = _broadcast_batch(
+            [("pos", p0.shape[:-1]), ("vel", v0.shape[:-1]), ("spin", w0.shape[:-1])]
+        )
         flat2 = [
-            np.ascontiguousarray(np.broadcast_to(x, (*shape, 2)), np.float64).reshape(-1, 2)
+            np.array(np.broadcast_to(x, (*shape, 2)), dtype=np.float64).reshape(-1, 2)
             for x in (p0, v0, w0)
         ]
         table = _kernels.build(flat2[0], flat2[1], flat2[2], _param_vector(self.params))
@@ -80,6 +84,8 @@ class FlatBallTrajectory:
         """Keep the state rows ``table`` (*B, STATE_COLS) (see :func:`flat.state_row`)."""
         self._table = table
         self._shape: tuple[int, ...] = table.shape[:-1]
+        # the rows as one contiguous (n, STATE_COLS) table for the kernels
+        self._flat_rows = np.array(table, dtype=np.float64).reshape(-1, flat.STATE_COLS)
 
     @classmethod
     def _from_table(cls, table: FloatArray, params: BallParams) -> FlatBallTrajectory:
@@ -231,8 +237,7 @@ class FlatBallTrajectory:
 
     def is_interceptable_at(self, t: ArrayLike) -> BoolArray:
         """Always True for a flat ball, ``broadcast(t, B)``."""
-        tt, _ = self._query(_as_times(t))
-        return np.ones(tt.shape, dtype=bool)
+        return np.ones(np.broadcast_shapes(_as_times(t).shape, self._shape), dtype=bool)
 
     def is_rolling_at(self, t: ArrayLike) -> BoolArray:
         """Whether the ball rolls (``t >= t_switch``; also at rest), ``broadcast(t, B)``."""
@@ -248,24 +253,22 @@ class FlatBallTrajectory:
     def _query(self, q: FloatArray) -> tuple[FloatArray, IntArray]:
         """Query values ``q`` broadcast against ``B``: (the values, the state row of each),
         both in the broadcast shape."""
+        if not self._shape:  # one ball: every value belongs to row 0
+            return q, np.zeros(q.shape, dtype=np.intp)
         shape = np.broadcast_shapes(q.shape, self._shape)
-        rows = np.arange(max(1, int(np.prod(self._shape))), dtype=np.intp).reshape(self._shape)
+        rows = np.arange(int(np.prod(self._shape)), dtype=np.intp).reshape(self._shape)
         return np.broadcast_to(q, shape), np.broadcast_to(rows, shape)
 
     def _vectors(self, t: ArrayLike, what: int) -> FloatArray:
         tt, rows = self._query(_as_times(t))
         out = _kernels.vectors(
-            self._rows(),
-            np.ascontiguousarray(rows).reshape(-1),
-            np.ascontiguousarray(tt, np.float64).reshape(-1),
+            self._flat_rows,
+            np.array(rows, dtype=np.intp).reshape(-1),
+            np.array(tt, dtype=np.float64).reshape(-1),
             what,
             self.params.radius,
         )
         return out.reshape((*tt.shape, 2))
-
-    def _rows(self) -> FloatArray:
-        """The state rows as one contiguous (n, STATE_COLS) table."""
-        return np.ascontiguousarray(self._table, np.float64).reshape(-1, flat.STATE_COLS)
 
     def pos_at(self, t: ArrayLike) -> FloatArray:
         """Position [m], ``broadcast(t, B) + (2,)``; the initial position for t < 0."""
@@ -299,9 +302,9 @@ class FlatBallTrajectory:
         ``inf`` where the ball stops before (spec §2.3)."""
         dd, rows = self._query(_as_nonneg(d, "d", allow_inf=True))
         out = _kernels.times_by_dist(
-            self._rows(),
-            np.ascontiguousarray(rows).reshape(-1),
-            np.ascontiguousarray(dd, np.float64).reshape(-1),
+            self._flat_rows,
+            np.array(rows, dtype=np.intp).reshape(-1),
+            np.array(dd, dtype=np.float64).reshape(-1),
             self.params.acc_roll,
         )
         return out.reshape(dd.shape)
@@ -316,9 +319,9 @@ class FlatBallTrajectory:
         exceeds the initial speed, ``time_at_rest`` for ``v = 0`` (spec §2.3)."""
         vv, rows = self._query(_as_nonneg(v, "v"))
         out = _kernels.times_by_vel(
-            self._rows(),
-            np.ascontiguousarray(rows).reshape(-1),
-            np.ascontiguousarray(vv, np.float64).reshape(-1),
+            self._flat_rows,
+            np.array(rows, dtype=np.intp).reshape(-1),
+            np.array(vv, dtype=np.float64).reshape(-1),
             self.params.acc_slide,
             self.params.acc_roll,
         )
