@@ -179,6 +179,23 @@ def _time_for_dist(speed: FloatArray, acc: FloatArray | float, dist: FloatArray)
     return out
 
 
+def _query(values: FloatArray, batch: tuple[int, ...]) -> tuple[FloatArray, IntArray, FloatArray]:
+    """Query values (times, distances, speeds) broadcast against a trajectory batch ``B``, as
+    the compiled loops take them: (the values flat (m,), the batch row of each (m,), both
+    writable copies, so each kernel has one compiled signature; and the values broadcast to
+    ``broadcast(values, B)``, whose shape the results take)."""
+    if not batch:  # one trajectory: every value belongs to row 0
+        return (
+            np.array(values, dtype=np.float64).reshape(-1),
+            np.zeros(values.size, np.intp),
+            values,
+        )
+    shape = np.broadcast_shapes(values.shape, batch)
+    rows = np.broadcast_to(np.arange(int(np.prod(batch)), dtype=np.intp).reshape(batch), shape)
+    full = np.broadcast_to(values, shape)
+    return np.array(full, dtype=np.float64).reshape(-1), np.array(rows).reshape(-1), full
+
+
 def _arr(x: Any) -> FloatArray:
     """Numpy reductions on 0-d inputs return scalars; we always hand out arrays."""
     return np.asarray(x, dtype=np.float64)

@@ -25,6 +25,7 @@ from heuristics.ball._common import (
     _compact_segments,
     _norm,
     _params,
+    _query,
 )
 
 
@@ -380,37 +381,20 @@ class ChipBallTrajectory:
 
     # ---- state at time t ----------------------------------------------------------------------
 
-    def _query(self, q: FloatArray) -> tuple[FloatArray, IntArray]:
-        """Query values ``q`` broadcast against ``B``: (the values, flat (m,) contiguous; the
-        chip of each, (m,)) and the broadcast shape as the values' shape."""
-        shape = np.broadcast_shapes(q.shape, self._shape)
-        rows = np.arange(max(1, int(np.prod(self._shape))), dtype=np.intp).reshape(self._shape)
-        return np.broadcast_to(q, shape), np.broadcast_to(rows, shape)
-
     def _states(self, tt: FloatArray, initial: FloatArray, velocity: bool) -> FloatArray:
-        q, rows = self._query(tt)
+        q, rows, full = _query(tt, self._shape)
+        start = np.array(initial, dtype=np.float64).reshape(-1, 3)
+        prm = self.params
         out = _kernels.states(
-            self._hops,
-            self._roll,
-            np.array(initial, dtype=np.float64).reshape(-1, 3),
-            np.array(rows, dtype=np.intp).reshape(-1),
-            np.array(q, dtype=np.float64).reshape(-1),
-            self.params.gravity,
-            self.params.acc_roll,
-            velocity,
+            self._hops, self._roll, start, rows, q, prm.gravity, prm.acc_roll, velocity
         )
-        return out.reshape((*q.shape, 3))
+        return out.reshape((*full.shape, 3))
 
     def _locate(self, t: FloatArray) -> tuple[FloatArray, BoolArray, IntArray]:
         """(t broadcast to S = broadcast(t, B), in a hop?, hop index clipped to the table)."""
-        q, rows = self._query(t)
-        in_hop, idx = _kernels.locate_many(
-            self._hops,
-            self._roll,
-            np.array(rows, dtype=np.intp).reshape(-1),
-            np.array(q, dtype=np.float64).reshape(-1),
-        )
-        return q, in_hop.reshape(q.shape), idx.reshape(q.shape)
+        q, rows, full = _query(t, self._shape)
+        in_hop, idx = _kernels.locate_many(self._hops, self._roll, rows, q)
+        return full, in_hop.reshape(full.shape), idx.reshape(full.shape)
 
     def _model_pos(self, tt: FloatArray) -> FloatArray:
         """Model position at t >= 0 (for the default initial position), ``S + (3,)``."""
@@ -470,32 +454,21 @@ class ChipBallTrajectory:
     def time_by_dist(self, d: ArrayLike) -> FloatArray:
         """Time [s] at which the ball is the horizontal distance ``d`` [m] from its initial
         position, ``broadcast(d, B)``; ``inf`` where it stops before (spec §3.3)."""
-        dd, rows = self._query(_as_nonneg(d, "d", allow_inf=True))
+        dd, rows, full = _query(_as_nonneg(d, "d", allow_inf=True), self._shape)
         # distances in the core are measured from the launch of the current hop
-        offset = _norm(self._init_pos[..., :2] - self._kick_pos)
-        out = _kernels.times_by_dist(
-            self._hops,
-            self._roll,
-            np.array(offset, dtype=np.float64).reshape(-1),
-            np.array(rows, dtype=np.intp).reshape(-1),
-            np.array(dd, dtype=np.float64).reshape(-1),
-            self.params.acc_roll,
+        offset = np.array(_norm(self._init_pos[..., :2] - self._kick_pos)).reshape(-1)
+        a_r = self.params.acc_roll
+        return _kernels.times_by_dist(self._hops, self._roll, offset, rows, dd, a_r).reshape(
+            full.shape
         )
-        return out.reshape(dd.shape)
 
     def time_by_vel(self, v: ArrayLike) -> FloatArray:
         """Time [s] at which the horizontal speed has dropped to ``v`` [m/s] (spec §3.3),
         ``broadcast(v, B)``: the launch of the first hop slower than ``v`` (clamped to 0 for the
         current hop of a state), else the time in the rolling phase."""
-        vv, rows = self._query(_as_nonneg(v, "v"))
-        out = _kernels.times_by_vel(
-            self._hops,
-            self._roll,
-            np.array(rows, dtype=np.intp).reshape(-1),
-            np.array(vv, dtype=np.float64).reshape(-1),
-            self.params.acc_roll,
-        )
-        return out.reshape(vv.shape)
+        vv, rows, full = _query(_as_nonneg(v, "v"), self._shape)
+        out = _kernels.times_by_vel(self._hops, self._roll, rows, vv, self.params.acc_roll)
+        return out.reshape(full.shape)
 
     def abs_vel_by_dist(self, d: ArrayLike) -> FloatArray:
         """Horizontal speed [m/s] at horizontal distance ``d`` [m], ``broadcast(d, B)``; 0 where

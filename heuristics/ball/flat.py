@@ -9,7 +9,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from heuristics._core import flat
-from heuristics._types import BoolArray, FloatArray, IntArray
+from heuristics._types import BoolArray, FloatArray
 from heuristics.ball import _flat_kernels as _kernels
 from heuristics.ball._common import (
     BallParams,
@@ -22,6 +22,7 @@ from heuristics.ball._common import (
     _compact_segments,
     _norm,
     _params,
+    _query,
 )
 
 
@@ -250,25 +251,10 @@ class FlatBallTrajectory:
 
     # ---- state at time t: compiled loops over heuristics._core.flat -------------------------
 
-    def _query(self, q: FloatArray) -> tuple[FloatArray, IntArray]:
-        """Query values ``q`` broadcast against ``B``: (the values, the state row of each),
-        both in the broadcast shape."""
-        if not self._shape:  # one ball: every value belongs to row 0
-            return q, np.zeros(q.shape, dtype=np.intp)
-        shape = np.broadcast_shapes(q.shape, self._shape)
-        rows = np.arange(int(np.prod(self._shape)), dtype=np.intp).reshape(self._shape)
-        return np.broadcast_to(q, shape), np.broadcast_to(rows, shape)
-
     def _vectors(self, t: ArrayLike, what: int) -> FloatArray:
-        tt, rows = self._query(_as_times(t))
-        out = _kernels.vectors(
-            self._flat_rows,
-            np.array(rows, dtype=np.intp).reshape(-1),
-            np.array(tt, dtype=np.float64).reshape(-1),
-            what,
-            self.params.radius,
-        )
-        return out.reshape((*tt.shape, 2))
+        tt, rows, full = _query(_as_times(t), self._shape)
+        out = _kernels.vectors(self._flat_rows, rows, tt, what, self.params.radius)
+        return out.reshape((*full.shape, 2))
 
     def pos_at(self, t: ArrayLike) -> FloatArray:
         """Position [m], ``broadcast(t, B) + (2,)``; the initial position for t < 0."""
@@ -300,14 +286,10 @@ class FlatBallTrajectory:
     def time_by_dist(self, d: ArrayLike) -> FloatArray:
         """Time [s] at which the ball is ``d`` [m] from its initial position, ``broadcast(d, B)``;
         ``inf`` where the ball stops before (spec §2.3)."""
-        dd, rows = self._query(_as_nonneg(d, "d", allow_inf=True))
-        out = _kernels.times_by_dist(
-            self._flat_rows,
-            np.array(rows, dtype=np.intp).reshape(-1),
-            np.array(dd, dtype=np.float64).reshape(-1),
-            self.params.acc_roll,
+        dd, rows, full = _query(_as_nonneg(d, "d", allow_inf=True), self._shape)
+        return _kernels.times_by_dist(self._flat_rows, rows, dd, self.params.acc_roll).reshape(
+            full.shape
         )
-        return out.reshape(dd.shape)
 
     def time_by_pos(self, p: ArrayLike) -> FloatArray:
         """``time_by_dist(|p - p0|)`` for points ``p`` ``(..., 2)`` assumed on the travel line."""
@@ -317,15 +299,10 @@ class FlatBallTrajectory:
     def time_by_vel(self, v: ArrayLike) -> FloatArray:
         """Time [s] at which the speed has dropped to ``v`` [m/s], ``broadcast(v, B)``: 0 if ``v``
         exceeds the initial speed, ``time_at_rest`` for ``v = 0`` (spec §2.3)."""
-        vv, rows = self._query(_as_nonneg(v, "v"))
-        out = _kernels.times_by_vel(
-            self._flat_rows,
-            np.array(rows, dtype=np.intp).reshape(-1),
-            np.array(vv, dtype=np.float64).reshape(-1),
-            self.params.acc_slide,
-            self.params.acc_roll,
-        )
-        return out.reshape(vv.shape)
+        vv, rows, full = _query(_as_nonneg(v, "v"), self._shape)
+        prm = self.params
+        out = _kernels.times_by_vel(self._flat_rows, rows, vv, prm.acc_slide, prm.acc_roll)
+        return out.reshape(full.shape)
 
     def abs_vel_by_dist(self, d: ArrayLike) -> FloatArray:
         """Speed [m/s] when the ball is ``d`` [m] from its start, ``broadcast(d, B)``; 0 where
