@@ -9,6 +9,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from heuristics._core import flat
 from heuristics._types import BoolArray, FloatArray
 from heuristics.validation import check_numbers
 
@@ -17,10 +18,8 @@ IntArray = NDArray[np.intp]
 DEFAULT_CHIP_ANGLE = math.pi / 4
 """Chip angle of the kicker [rad] (45°, spec §3.4)."""
 
-_ROLLING_SLIP_TOL = 1e-5
-"""|contact-point velocity| [m/s] below which a ball counts as already rolling (spec: 0.01 mm/s)."""
-_DIST_TOL = 1e-9
-"""Distances [m] up to this much beyond the rest distance still count as reachable."""
+_ROLLING_SLIP_TOL = flat.ROLLING_SLIP_TOL
+_DIST_TOL = flat.DIST_TOL
 
 
 # ---------------------------------------------------------------------------------------------
@@ -178,6 +177,23 @@ def _time_for_dist(speed: FloatArray, acc: FloatArray | float, dist: FloatArray)
     den = speed + root
     out: FloatArray = np.divide(2.0 * dist, den, out=np.zeros_like(den), where=den > 0)
     return out
+
+
+def _query(values: FloatArray, batch: tuple[int, ...]) -> tuple[FloatArray, IntArray, FloatArray]:
+    """Query values (times, distances, speeds) broadcast against a trajectory batch ``B``, as
+    the compiled loops take them: (the values flat (m,), the batch row of each (m,), both
+    writable copies, so each kernel has one compiled signature; and the values broadcast to
+    ``broadcast(values, B)``, whose shape the results take)."""
+    if not batch:  # one trajectory: every value belongs to row 0
+        return (
+            np.array(values, dtype=np.float64).reshape(-1),
+            np.zeros(values.size, np.intp),
+            values,
+        )
+    shape = np.broadcast_shapes(values.shape, batch)
+    rows = np.broadcast_to(np.arange(int(np.prod(batch)), dtype=np.intp).reshape(batch), shape)
+    full = np.broadcast_to(values, shape)
+    return np.array(full, dtype=np.float64).reshape(-1), np.array(rows).reshape(-1), full
 
 
 def _arr(x: Any) -> FloatArray:
