@@ -160,6 +160,19 @@ def start_preparation(
     :func:`~ssl_env.assignment.assign`; ``intents`` hold their pass indices into
     ``decision.output``), from the episode's current frame; ``ep.preparing`` when the step
     assigned no pass."""
+    return preparation_of(decision, intents, plans, ep.frames, ep.preparing, pipeline)
+
+
+def preparation_of(
+    decision: Decision,
+    intents: Mapping[int, Intent],
+    plans: Mapping[int, Pass],
+    frame: int,
+    current: Preparation | None,
+    pipeline: PassPipeline,
+) -> Preparation | None:
+    """:func:`start_preparation` for any team: ``frame`` the team's physics frame count of
+    the decision, ``current`` its preparation so far (returned when no pass was assigned)."""
     for robot, plan in plans.items():
         intent = intents.get(robot)
         if intent is None or intent.kind is not IntentKind.PASS:
@@ -172,9 +185,9 @@ def start_preparation(
             plan=plan,
             phase=phase_of(output, index, pipeline.config.selection),
             memory=dataclasses.replace(output, selected=index, selected_phase=None),
-            start_frame=ep.frames,
+            start_frame=frame,
         )
-    return ep.preparing
+    return current
 
 
 @functools.lru_cache(maxsize=32)
@@ -314,6 +327,58 @@ class ReplanSettings:
         return cls(replan_period(config.replan_hz), region, behaviour, keeper)
 
 
+@dataclasses.dataclass(frozen=True, eq=False)
+class ReplanStep:
+    """What one frame's re-planning changes in a team (:func:`replan_frame`).
+
+    Attributes:
+        preparation: the preparation to keep (``None``: aborted or over).
+        tasks: the team's tasks after it.
+        memory: the team's next ``previous=`` pipeline memory, or ``None`` (unchanged).
+        plan: the shooter's new plan (kicks are judged against it), or ``None`` (unchanged;
+            when ``aborted``: drop the shooter's plan).
+        aborted: the pass was aborted (a decision is due).
+    """
+
+    preparation: Preparation | None
+    tasks: list[Task]
+    memory: PipelineOutput | None
+    plan: Pass | None
+    aborted: bool
+
+
+def replan_frame(
+    prep: Preparation,
+    tasks: Sequence[Task],
+    frames: int,
+    world: WorldState,
+    holder: tuple[str, int] | None,
+    pipeline: PassPipeline,
+    rng: np.random.Generator,
+    stats: PassStatsView | None,
+    settings: ReplanSettings,
+    now: float,
+) -> ReplanStep | None:
+    """One frame of a team's pass preparation at ``now`` [s] (any team: ``world`` its view,
+    ``tasks`` its tasks, ``frames`` its physics frame count, ``settings.team`` its name in
+    ``holder``): ``None`` when nothing is due (not a re-planning frame, or the shooter does not
+    have the ball), else what changes."""
+    if tasks[prep.shooter].kind is not TaskKind.PASS:  # kicked, timed out or replaced
+        return ReplanStep(None, list(tasks), None, None, False)
+    elapsed = frames - prep.start_frame
+    if elapsed <= 0 or elapsed % settings.period or holder != (settings.team, prep.shooter):
+        return None
+    result = replan(world, prep, pipeline, rng, stats=stats, region=settings.region)
+    if result.preparation is None:
+        new = abort(tasks, prep, True, settings.keeper, now)
+        return ReplanStep(None, new, result.output, None, True)
+    if result.changed:
+        plan = result.preparation.plan
+        new = retask(tasks, plan, world, settings.behaviour)
+        return ReplanStep(result.preparation, new, result.output, plan, False)
+    return ReplanStep(result.preparation, list(tasks), result.output, None, False)
+
+
 def replan_episode(
     ep: Episode,
     world: WorldState,
@@ -331,25 +396,20 @@ def replan_episode(
     prep = ep.preparing
     if prep is None:
         return False
-    if ep.tasks[prep.shooter].kind is not TaskKind.PASS:  # kicked, timed out or replaced
-        ep.preparing = None
+    args = (pipeline, rng, stats, settings, now)
+    step = replan_frame(prep, ep.tasks, ep.frames, world, holder, *args)
+    if step is None:
         return False
-    elapsed = ep.frames - prep.start_frame
-    if elapsed <= 0 or elapsed % settings.period or holder != (settings.team, prep.shooter):
-        return False
-    result = replan(world, prep, pipeline, rng, stats=stats, region=settings.region)
-    ep.previous = result.output
-    ep.preparing = result.preparation
-    if result.preparation is None:
-        ep.tasks = abort(ep.tasks, prep, True, settings.keeper, now)
+    ep.preparing = step.preparation
+    ep.tasks = step.tasks
+    if step.memory is not None:
+        ep.previous = step.memory
+    if step.aborted:
         ep.ledger.plans.pop(prep.shooter, None)
         ep.ledger.events.append(PASS_ABORTED)
-        return True
-    if result.changed:
-        plan = result.preparation.plan
-        ep.tasks = retask(ep.tasks, plan, world, settings.behaviour)
-        ep.ledger.plans[prep.shooter] = plan
-    return False
+    elif step.plan is not None:
+        ep.ledger.plans[prep.shooter] = step.plan
+    return step.aborted
 
 
 __all__ = [
@@ -358,12 +418,15 @@ __all__ = [
     "PASS_ABORTED",
     "Preparation",
     "ReplanSettings",
+    "ReplanStep",
     "Replanned",
     "abort",
     "check_replan_hz",
     "phase_of",
+    "preparation_of",
     "replan",
     "replan_episode",
+    "replan_frame",
     "replan_period",
     "retask",
     "start_preparation",

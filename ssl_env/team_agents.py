@@ -68,7 +68,7 @@ def act_yellow(env: SslParallelEnv, intents: dict[int, Intent]) -> None:
     """Give yellow's decoded actions to its team (no-op unless ``opponents="agents"``)."""
     team = _agents_team(env)
     if team is not None:
-        team.act(intents, env._sim_time)
+        team.act(intents, env._sim_time, env._pipeline)
 
 
 def yellow_must_decide(env: SslParallelEnv) -> bool:

@@ -52,9 +52,10 @@ from ssl_env.behaviours import BehaviourConfig, Task, TaskKind
 from ssl_env.decision import Decision, decide
 from ssl_env.observations import ObservationLayout
 from ssl_env.physics import Event
+from ssl_env.replan import Preparation, ReplanSettings, preparation_of, replan_frame, replan_period
 from ssl_env.scenarios import ScenarioConfig
 from ssl_env.sim_types import RobotCommand
-from ssl_env.vision import with_ball_handler
+from ssl_env.vision import with_ball_handler, with_our_targets
 
 if TYPE_CHECKING:
     from heuristics.pipeline import PassPipeline, PipelineOutput
@@ -108,6 +109,17 @@ class TigersTeam:
         self.positions: NDArray[np.float64] = np.zeros((m, 2))
         self._commands: list[RobotCommand | None] = [None] * m
         self._commanded: list[Task | None] = [None] * m
+        self._sent: list[RobotCommand] | None = None
+        """Yellow's commands of the last frame (yellow's frame): its robots' targets."""
+        region = _mirror(config.region) if config.candidates_in_region else None
+        self.replanning = ReplanSettings(
+            replan_period(config.replan_hz), region, behaviour, keeper, team="yellow"
+        )
+        """Yellow re-plans its passes as blue does (``replan_hz``, :mod:`ssl_env.replan`)."""
+        self.preparing: Preparation | None = None
+        """Yellow's pass being prepared and re-planned, or ``None``."""
+        self.aborted = 0
+        """Yellow's passes aborted by re-planning in the episode."""
         self.ongoing: OngoingPass | None = None
         self.plans: dict[int, Pass] = {}
         self.previous: PipelineOutput | None = None
@@ -133,6 +145,8 @@ class TigersTeam:
         self.positions = self.anchors.copy()
         self._release(now)
         self.previous = None
+        self._sent = None
+        self.aborted = 0
         self.passes = []
         self.stats = dict.fromkeys(self.stats, 0)
         self._start = now
@@ -148,6 +162,7 @@ class TigersTeam:
         self.plans = {}
         self.selected_pass = None
         self.decision = None
+        self.preparing = None
         self._due = False
         self._active = False
 
@@ -182,11 +197,13 @@ class TigersTeam:
         if not attack:
             if self._active:
                 self._release(now)
+            self._sent = scripted
             return scripted
         self._active = True
         self._update_tasks(world, holder, now)
         if not self.external and self.must_decide(now):
             self._decide_and_assign(world, holder, control, pipeline, rng, now)
+        self._replan(world, holder, pipeline, rng, now)
         replan = self._frames % 3 == 0
         out = list(scripted)
         for i, task in enumerate(self.tasks):
@@ -199,7 +216,47 @@ class TigersTeam:
                 self._commanded[i] = task
             out[i] = cmd
         self._frames += 1
+        self._sent = out
         return out
+
+    def _replan(
+        self,
+        world: WorldState,
+        holder: tuple[str, int] | None,
+        pipeline: PassPipeline,
+        rng: np.random.Generator,
+        now: float,
+    ) -> None:
+        """Re-plan yellow's pass being prepared, as blue's (:func:`~ssl_env.replan.
+        replan_frame`); an aborted pass makes a decision due (the next frame's, or the agents'
+        next step)."""
+        prep = self.preparing
+        if prep is None:
+            return
+        stats = self.statistics if self.config.dynamic_scoring else None
+        step = replan_frame(
+            prep, self.tasks, self._frames, world, holder, pipeline, rng, stats,
+            self.replanning, now,
+        )  # fmt: skip
+        if step is None:
+            return
+        self.preparing = step.preparation
+        self.tasks = step.tasks
+        if step.memory is not None:
+            self.previous = step.memory
+        if step.aborted:
+            self.plans.pop(prep.shooter, None)
+            self.aborted += 1
+            self._due = True
+        elif step.plan is not None:
+            self.plans[prep.shooter] = step.plan
+
+    def our_targets(self) -> NDArray[np.float64]:
+        """(m, 2) [m] the targets yellow's robots were last commanded to (yellow's frame; at
+        the episode's start their start positions, as the simulator's stop commands)."""
+        if self._sent is None:
+            return self.anchors.copy()
+        return np.array([c.target_pos for c in self._sent], dtype=np.float64)
 
     def _update_tasks(self, world: WorldState, holder: tuple[str, int] | None, now: float) -> None:
         """Blue's per-frame bookkeeping (``SslParallelEnv._update_tasks``) for yellow."""
@@ -244,15 +301,22 @@ class TigersTeam:
         self._active = True
         return self._decide(world, holder, control, pipeline, rng, now)
 
-    def act(self, intents: dict[int, Intent], now: float) -> None:
-        """``opponents="agents"``: turn the decoded actions of yellow's robots (robot index →
-        intent; robots that are not free in the last decision are ignored) into tasks."""
-        if self.decision is None:
+    def act(self, intents: dict[int, Intent], now: float, pipeline: PassPipeline) -> None:
+        """Turn the decoded actions of yellow's robots (robot index → intent; robots that are
+        not free in the last decision are ignored) into tasks, and start re-planning the pass
+        assigned, if any (``pipeline``: the env's, whose selection table the phase is
+        looked up in)."""
+        decision = self.decision
+        if decision is None:
             raise ValueError("yellow has no decision yet: call decide_for_agents first")
         self.tasks, plans = assign.assign(
-            self.tasks, intents, self.decision, self.keeper, self.behaviour, now
+            self.tasks, intents, decision, self.keeper, self.behaviour, now
         )
         self.plans.update(plans)
+        if self.replanning.period:
+            self.preparing = preparation_of(
+                decision, intents, plans, self._frames, self.preparing, pipeline
+            )
 
     def _decide_and_assign(
         self,
@@ -271,7 +335,7 @@ class TigersTeam:
             for i, a in enumerate(decision.heuristic)
             if decision.free[i]
         }
-        self.act(intents, now)
+        self.act(intents, now, pipeline)
 
     def _decide(
         self,
@@ -290,6 +354,8 @@ class TigersTeam:
         handler = carrier if carrier is not None else getter
         if handler is not None and handler != world.ball_handler:
             world = with_ball_handler(world, handler)
+        # its robots' commanded targets, as blue's (issue 13 §1)
+        world = with_our_targets(world, self.our_targets())
         stats = self.statistics if self.config.dynamic_scoring else None
         output = pipeline.run(world, previous=self.previous, rng=rng, stats=stats)
         self.previous = output
