@@ -379,7 +379,7 @@ class SslParallelEnv(PicklableEnv, ParallelEnv):  # type: ignore[misc]
         stats_source = cfg.statistics_source
         self._ep = Episode(
             opponents=opponents,
-            their_markers=marker_flags(opponents.roles, cfg.opponent_markers),
+            their_markers=self._their_markers(opponents),
             ledger=EpisodeLedger(
                 game=cfg.game,
                 tracking=self._tracking,
@@ -582,6 +582,14 @@ class SslParallelEnv(PicklableEnv, ParallelEnv):  # type: ignore[misc]
                 their_markers=self._episode().their_markers,
             )
         return self._observed
+
+    def _their_markers(self, opponents: OpponentTeam) -> NDArray[np.bool_]:
+        """(m,) the yellow robots our pipeline treats as man markers: the scripted markers,
+        none when the TIGERs team defends for yellow (it does not man-mark)."""
+        team = self.yellow_team
+        if team is not None and team.defence == "tigers":
+            return np.zeros(self.config.n_yellow, dtype=bool)
+        return marker_flags(opponents.roles, self.config.opponent_markers)
 
     def _worlds(self) -> tuple[WorldState, WorldState]:
         """The frame's snapshots for blue and yellow (each in its attacking frame)."""

@@ -524,10 +524,15 @@ class ScenarioConfig:
     @property
     def physics_config(self) -> PhysicsConfig:
         """The simulator's parameters for this scenario: kick noise, observation noise and
-        latency, and the opponents' limits scaled by ``opponent_speed``."""
+        latency, and the opponents' limits scaled by ``opponent_speed`` (the scripted
+        opponents': ``RobotLimits.theirs()``; the TIGERs yellow's: blue's)."""
         from ssl_env.physics import PhysicsConfig
 
-        limits = PhysicsConfig().yellow_limits
+        # the TIGERs yellow (opponents="heuristic" / "heuristic_attack" / "agents") drives
+        # blue's robots: the same limits, so the two sides are even (docs/decisions.md)
+        base = PhysicsConfig()
+        tigers = self.opponent_mode != "scripted"
+        limits = base.blue_limits if tigers else base.yellow_limits
         factor = self.opponent_speed
         return PhysicsConfig(
             kick_speed_noise=self.kick_noise,

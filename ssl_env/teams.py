@@ -118,6 +118,8 @@ class TigersTeam:
         """Yellow re-plans its passes as blue does (``replan_hz``, :mod:`ssl_env.replan`)."""
         self.preparing: Preparation | None = None
         """Yellow's pass being prepared and re-planned, or ``None``."""
+        self.replans = 0
+        """Yellow's re-plannings (pipeline runs) in the episode."""
         self.aborted = 0
         """Yellow's passes aborted by re-planning in the episode."""
         self.ongoing: OngoingPass | None = None
@@ -146,7 +148,7 @@ class TigersTeam:
         self._release(now)
         self.previous = None
         self._sent = None
-        self.aborted = 0
+        self.replans = self.aborted = 0
         self.passes = []
         self.stats = dict.fromkeys(self.stats, 0)
         self._start = now
@@ -240,6 +242,7 @@ class TigersTeam:
         )  # fmt: skip
         if step is None:
             return
+        self.replans += step.memory is not None
         self.preparing = step.preparation
         self.tasks = step.tasks
         if step.memory is not None:
