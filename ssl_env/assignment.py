@@ -14,7 +14,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import NDArray
 
-from heuristics.geometry import Field
+from heuristics.geometry import ROBOT_RADIUS, Field
 from heuristics.passes import KickType, Pass
 from heuristics.world import GameState, WorldState
 from ssl_env import behaviours as bh
@@ -214,9 +214,43 @@ def positions(
     if follow_ball:
         anchors[:, 0] = np.clip(anchors[:, 0] + world.ball_pos[0], box[0], box[1])
     targets = bh.positioning_targets(world, robots, anchors, carrier, box, behaviour)
+    targets = defence_line(world, targets, keeper, behaviour)
     if keeper is not None:
         targets[keeper] = bh.keeper_target(field, world.ball_pos, behaviour.keeper_distance)
     return targets
+
+
+def defence_line(
+    world: WorldState,
+    targets: NDArray[np.float64],
+    keeper: int | None,
+    behaviour: BehaviourConfig,
+) -> NDArray[np.float64]:
+    """The positioning ``targets`` (n, 2) [m] of the field players (all but ``keeper``) kept in
+    front of the own penalty area's front line (``defence_line_margin`` plus the robot radius
+    away); during the opponents' restarts a target moved onto that line slides along it to keep
+    ``restart_distance`` from the ball. Returns a new array."""
+    field = world.field
+    line = -(field.half_length - field.penalty_area_depth) + ROBOT_RADIUS
+    line += behaviour.defence_line_margin
+    out = targets.copy()
+    players = np.ones(len(out), dtype=bool)
+    if keeper is not None:
+        players[keeper] = False
+    moved = players & (out[:, 0] < line)
+    if not moved.any():
+        return out
+    out[moved, 0] = line
+    if world.game_state in (GameState.FREE_KICK_THEM, GameState.KICKOFF_THEM, GameState.STOP):
+        radius = behaviour.restart_distance
+        bx, by = float(world.ball_pos[0]), float(world.ball_pos[1])
+        dx = line - bx
+        if abs(dx) < radius:
+            half = float(np.sqrt(radius * radius - dx * dx))
+            dy = out[:, 1] - by
+            close = moved & (np.abs(dy) < half)
+            out[close, 1] = by + np.where(dy[close] >= 0.0, half, -half)
+    return out
 
 
 def carrier_must_choose(tasks: Sequence[Task], now: float, hold_time: float) -> bool:
@@ -233,6 +267,7 @@ __all__ = [
     "assign_ball_getter",
     "carrier_must_choose",
     "default_task",
+    "defence_line",
     "expire",
     "free_receiver",
     "is_free",

@@ -56,6 +56,15 @@ class BehaviourConfig:
         positioning_step: how far a positioning target is moved from the anchor at most [m].
         max_hold_time: after holding the ball this long the carrier plays its best option even
             without a selected pass [s] (the rules limit dribbling and restarts in time, too).
+        restart_wait: at our kick-off or free kick the taker holds the ball up to this long
+            [s] before it must play (with no selected pass and no shot): the first decision
+            comes at the capture, with the ball still rolling, when the orientation check
+            (spec §8.2) rejects every pass and the forced play was a clearance at the goal
+            (docs/decisions.md "Two teams"); well within ``RulesConfig.restart_timeout``.
+        defence_line_margin: the field players' positioning targets stay this far [m] (plus
+            the robot radius) in front of their own penalty area's front line, never beside
+            or behind the area (robots parked at the area's side were pushed into it, a foul
+            and a free kick next to the goal; docs/decisions.md "Two teams").
     """
 
     shoot_threshold: float = 0.5
@@ -68,6 +77,8 @@ class BehaviourConfig:
     restart_distance: float = 0.7
     positioning_step: float = 1.0
     max_hold_time: float = 3.0
+    restart_wait: float = 1.0
+    defence_line_margin: float = 0.15
 
 
 class TaskKind(enum.Enum):
@@ -279,8 +290,13 @@ def task_command(
         return skills.intercept_ball(world, robot, config=skill_config)
     if kind is TaskKind.HOLD:
         pos = world.our_pos[robot]
-        goal = world.field.their_goal_center
-        facing = float(np.arctan2(goal[1] - pos[1], goal[0] - pos[0]))
+        if world.game_state.is_our_restart and world.our_orientation is not None:
+            # holding our restart ball: turning swings it past the referee's release distance
+            # and the kick becomes a double touch, so keep facing where the robot faces
+            facing = float(world.our_orientation[robot])
+        else:
+            goal = world.field.their_goal_center
+            facing = float(np.arctan2(goal[1] - pos[1], goal[0] - pos[0]))
         return skills.move_to(world, robot, pos, facing, dribble=True, config=skill_config)
     if kind is TaskKind.MOVE:
         return skills.move_to(world, robot, task.target, config=skill_config)

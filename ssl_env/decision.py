@@ -15,7 +15,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from heuristics.passes import Pass
-from heuristics.world import WorldState
+from heuristics.world import GameState, WorldState
 from ssl_env import behaviours as bh
 from ssl_env.actions import SlotTable, carrier_slots, receiver_slots
 from ssl_env.assignment import is_free
@@ -67,6 +67,19 @@ class Decision:
     heuristic: list[int]
     world: WorldState
     selected_pass: Pass | None
+
+
+def carrier_must_play(
+    state: GameState, is_keeper: bool, held_for: float, behaviour: BehaviourConfig
+) -> bool:
+    """Whether our carrier may not keep the ball (``heuristic_action``'s ``must_play``): it is
+    our keeper, it held the ball ``max_hold_time``, or it takes our kick-off / free kick and
+    held the ball ``restart_wait`` (``held_for`` [s] since it got the ball)."""
+    return (
+        (state.is_our_restart and held_for >= behaviour.restart_wait)
+        or is_keeper
+        or held_for >= behaviour.max_hold_time
+    )
 
 
 def inside_region(
@@ -217,10 +230,8 @@ def decide(
         shoot_target_y=float(shoot_target[1]),
     )
     observations = build_observations(layout, view, slots, features)
-    must_play = carrier is not None and (
-        world.game_state.is_our_restart
-        or carrier == our_keeper
-        or held_for >= behaviour.max_hold_time
+    must_play = carrier is not None and carrier_must_play(
+        world.game_state, carrier == our_keeper, held_for, behaviour
     )
     heuristic = [
         bh.heuristic_action(s, selected, shoot_score, config.shoot_threshold, must_play)
@@ -328,6 +339,7 @@ __all__ = [
     "active_robot",
     "agent_infos",
     "agent_observations",
+    "carrier_must_play",
     "decide",
     "inside_region",
     "numeric_agent_infos",
