@@ -212,9 +212,11 @@ def positions(
     robots = np.arange(world.n_ours, dtype=np.int64)
     anchors = anchors.copy()
     if follow_ball:
-        anchors[:, 0] = np.clip(anchors[:, 0] + world.ball_pos[0], box[0], box[1])
+        # with the ball the supporters move up ahead of it, so that forward passes exist
+        shift = behaviour.attack_shift if carrier is not None else 0.0
+        anchors[:, 0] = np.clip(anchors[:, 0] + world.ball_pos[0] + shift, box[0], box[1])
     targets = bh.positioning_targets(world, robots, anchors, carrier, box, behaviour)
-    targets = defence_line(world, targets, keeper, behaviour)
+    targets = defence_line(world, targets, keeper, behaviour, attacking=carrier is not None)
     if keeper is not None:
         targets[keeper] = bh.keeper_target(field, world.ball_pos, behaviour.keeper_distance)
     return targets
@@ -225,18 +227,28 @@ def defence_line(
     targets: NDArray[np.float64],
     keeper: int | None,
     behaviour: BehaviourConfig,
+    attacking: bool = False,
 ) -> NDArray[np.float64]:
     """The positioning ``targets`` (n, 2) [m] of the field players (all but ``keeper``) kept in
     front of the own penalty area's front line (``defence_line_margin`` plus the robot radius
-    away); during the opponents' restarts a target moved onto that line slides along it to keep
-    ``restart_distance`` from the ball. Returns a new array."""
+    away; ``attacking``, we have the ball: ``support_line_depth`` away, where they can be
+    passed to); during the opponents' restarts a target moved onto that line slides along it
+    to keep ``restart_distance`` from the ball. Their penalty area likewise: no target beyond
+    its front line (the same margin). Returns a new array."""
     field = world.field
-    line = -(field.half_length - field.penalty_area_depth) + ROBOT_RADIUS
-    line += behaviour.defence_line_margin
+    line = -(field.half_length - field.penalty_area_depth)
+    if attacking:
+        line += behaviour.support_line_depth
+    else:
+        line += ROBOT_RADIUS + behaviour.defence_line_margin
     out = targets.copy()
     players = np.ones(len(out), dtype=bool)
     if keeper is not None:
         players[keeper] = False
+    # and never beyond their penalty area's front line (attackers pushed into it: a foul)
+    front = field.half_length - field.penalty_area_depth - ROBOT_RADIUS
+    front -= behaviour.defence_line_margin
+    out[players, 0] = np.minimum(out[players, 0], front)
     moved = players & (out[:, 0] < line)
     if not moved.any():
         return out

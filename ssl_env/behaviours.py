@@ -61,10 +61,18 @@ class BehaviourConfig:
             comes at the capture, with the ball still rolling, when the orientation check
             (spec §8.2) rejects every pass and the forced play was a clearance at the goal
             (docs/decisions.md "Two teams"); well within ``RulesConfig.restart_timeout``.
+        forced_pass_safety: a forced play (``must_play``) passes to the most forward of the
+            carrier's candidates with at least this INTERCEPTION score (else to the safest).
         defence_line_margin: the field players' positioning targets stay this far [m] (plus
             the robot radius) in front of their own penalty area's front line, never beside
             or behind the area (robots parked at the area's side were pushed into it, a foul
             and a free kick next to the goal; docs/decisions.md "Two teams").
+        support_line_depth: while we have the ball the field players' positioning targets
+            stay this far [m] in front of their own penalty area: outside the pipeline's
+            no-pass zone (``FilterConfig.safety_distance_to_penalty_area``, 1.5 m), so a
+            carrier deep in its half has someone to pass to (the targets follow the ball).
+        attack_shift: in games (positions following the ball) the anchors move this far [m]
+            further towards their goal while we have the ball (supporters ahead of the ball).
     """
 
     shoot_threshold: float = 0.5
@@ -78,7 +86,10 @@ class BehaviourConfig:
     positioning_step: float = 1.0
     max_hold_time: float = 3.0
     restart_wait: float = 1.0
+    forced_pass_safety: float = 0.7
     defence_line_margin: float = 0.15
+    support_line_depth: float = 1.8
+    attack_shift: float = 2.5
 
 
 class TaskKind(enum.Enum):
@@ -164,12 +175,31 @@ def direct_shot(
     return float(min(width / PROBABLY_A_GOAL_ANGLE, 1.0)), target
 
 
+def forced_slot(slots: SlotTable, interception: FloatArray, safety: float) -> int:
+    """The carrier's slot of a forced play: of its valid slots whose pass has an INTERCEPTION
+    score (``interception``, (p,) per batch pass) of at least ``safety``, the one whose target
+    lies furthest towards their goal (+x); slot 0 (the safest pass) when none is that safe.
+
+    Why: the slots are ordered by INTERCEPTION, and the safest pass in a game is mostly
+    backwards (30 of 31 forced passes against the scripted team, docs/results.md §6.1)."""
+    if not slots.is_carrier:
+        return 0
+    valid = np.flatnonzero(slots.valid)
+    if valid.size == 0:
+        return 0
+    safe = valid[interception[slots.pass_index[valid]] >= safety]
+    if safe.size == 0:
+        return 0
+    return int(safe[np.argmax(slots.target[safe, 0])])
+
+
 def heuristic_action(
     slots: SlotTable,
     selected: int | None,
     shoot_score: float,
     threshold: float,
     must_play: bool = False,
+    forced_slot: int = 0,
 ) -> int:
     """The action the TIGERs strategy takes (module docstring), in ``Discrete(K + 2)``.
 
@@ -181,7 +211,9 @@ def heuristic_action(
         must_play: the carrier may not keep the ball (our kick-off or free kick has to be
             taken, it is our keeper, or it has held the ball for
             ``BehaviourConfig.max_hold_time``): with no shot and no selected pass it plays its
-            best candidate (slot 0), else shoots (towards their goal: a clearance).
+            best candidate (``forced_slot``, default slot 0: the safest), else shoots
+            (towards their goal: a clearance).
+        forced_slot: the carrier's slot of a forced play (:func:`forced_slot`).
     """
     k = int(slots.valid.shape[0])
     if not slots.is_carrier:
@@ -197,6 +229,8 @@ def heuristic_action(
         if hits.size:
             return int(hits[0])
     if must_play:
+        if 0 <= forced_slot < k and slots.valid[forced_slot]:
+            return forced_slot
         if slots.valid[0]:
             return 0
         if slots.shoot_valid:
@@ -320,6 +354,7 @@ __all__ = [
     "Task",
     "TaskKind",
     "direct_shot",
+    "forced_slot",
     "heuristic_action",
     "keeper_target",
     "positioning_targets",

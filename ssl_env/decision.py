@@ -17,7 +17,7 @@ from numpy.typing import NDArray
 from heuristics.passes import Pass
 from heuristics.world import GameState, WorldState
 from ssl_env import behaviours as bh
-from ssl_env.actions import SlotTable, carrier_slots, receiver_slots
+from ssl_env.actions import INTERCEPTION_COLUMN, SlotTable, carrier_slots, receiver_slots
 from ssl_env.assignment import is_free
 from ssl_env.behaviours import BehaviourConfig, Task, TaskKind
 from ssl_env.infos import NumericInfos
@@ -233,8 +233,12 @@ def decide(
     must_play = carrier is not None and carrier_must_play(
         world.game_state, carrier == our_keeper, held_for, behaviour
     )
+    forced = 0
+    if must_play and carrier is not None:
+        interception = scores[:, INTERCEPTION_COLUMN]
+        forced = bh.forced_slot(slots[carrier], interception, behaviour.forced_pass_safety)
     heuristic = [
-        bh.heuristic_action(s, selected, shoot_score, config.shoot_threshold, must_play)
+        bh.heuristic_action(s, selected, shoot_score, config.shoot_threshold, must_play, forced)
         for s in slots
     ]
     return Decision(

@@ -52,7 +52,7 @@ def test_defence_line_keeps_restart_distance() -> None:
     targets = np.array([[-4.2, 0.1], [-4.41, 1.19], [-3.9, 0.7], [-2.0, -1.0]])
     cfg = BehaviourConfig()
     out = assign.defence_line(world, targets, 0, cfg)
-    assert np.all(out[1:3, 0] == LINE)
+    np.testing.assert_allclose(out[1:3, 0], LINE)
     dist = np.hypot(out[1:3, 0] + 3.0, out[1:3, 1] - 1.0)
     np.testing.assert_allclose(dist, cfg.restart_distance)
     assert out[1, 1] > 1.0 > out[2, 1]  # slid along the line to the side they were on
@@ -98,3 +98,25 @@ def test_hold_at_our_restart_does_not_turn() -> None:
         assert cmd.dribble
     cmd = task_command(hold, _world((1.07, 2.0), ours, GameState.RUNNING), 1, ours[1], cfg)
     assert cmd.target_orientation == pytest.approx(np.arctan2(-2.0, 3.5))
+
+
+def test_lines_while_attacking_and_in_front_of_their_area() -> None:
+    cfg = BehaviourConfig()
+    world = _world((-3.0, 2.5), OURS, GameState.RUNNING)
+    targets = np.array([[-4.2, 0.1], [-3.2, 1.5], [4.2, 0.3], [-2.0, 0.5]])
+    out = assign.defence_line(world, targets, 0, cfg, attacking=True)
+    # with the ball: out of the pipeline's no-pass zone in front of our area
+    assert out[1, 0] == pytest.approx(-3.5 + cfg.support_line_depth)
+    assert out[3, 0] == pytest.approx(-3.5 + cfg.support_line_depth)
+    # never beyond their area's front line
+    assert out[2, 0] == pytest.approx(3.5 - ROBOT_RADIUS - cfg.defence_line_margin)
+    np.testing.assert_array_equal(out[0], targets[0])
+
+
+def test_supporters_move_ahead_of_the_ball_with_it() -> None:
+    cfg = BehaviourConfig()
+    world = _world((0.0, 0.0), OURS, GameState.RUNNING)
+    anchors = np.array([[-4.0, 0.0], [-2.5, 1.5], [-2.0, -1.5], [-1.0, 0.0]])
+    without = assign.positions(world, anchors, None, None, True, 0, cfg)
+    with_ball = assign.positions(world, anchors, 3, None, True, 0, cfg)
+    assert np.all(with_ball[1:3, 0] > without[1:3, 0] + 1.0)

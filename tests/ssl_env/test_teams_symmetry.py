@@ -74,7 +74,9 @@ def _yellow_decision(env: ssl_env.SslParallelEnv) -> Any:
     team = env.yellow_team
     assert team is not None
     assert world.game_state is GameState.RUNNING
-    return team._decide(world, sim.possession, None, env._pipeline, np.random.default_rng(7), sim.time)
+    return team._decide(
+        world, sim.possession, None, env._pipeline, np.random.default_rng(7), sim.time
+    )
 
 
 def test_mirrored_state_gives_mirrored_decisions() -> None:
