@@ -45,7 +45,7 @@ def play(scenario: str, mode: str, seed: int, length: float) -> dict[str, Any]:
 
 def _fmt(values: Sequence[float]) -> str:
     s = t_interval(np.asarray(values, dtype=np.float64))
-    return f"{s.mean:+.2f} [{s.low:+.2f}, {s.high:+.2f}]"
+    return f"{s.mean:+.2f} [{s.ci_low:+.2f}, {s.ci_high:+.2f}]"
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -75,7 +75,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         yellow_ko = [d for d, e in zip(diff, eps, strict=True) if e["seed"] % 2 == 1]
         print(
             f"| `{mode}` | {len(eps)} | {_fmt(goals)} | {_fmt(conceded)} | **{_fmt(diff)}** | "
-            f"{ps.mean:.3f} [{ps.low:.3f}, {ps.high:.3f}] ({done} / {att}) | "
+            f"{ps.mean:.3f} [{ps.ci_low:.3f}, {ps.ci_high:.3f}] ({done} / {att}) | "
             f"{np.mean(blue_ko):+.2f} / {np.mean(yellow_ko):+.2f} | {cpu:.0f} |",
             flush=True,
         )
