@@ -1,4 +1,4 @@
-"""CleanRL-style single-file PPO with action masking on ``ssl_env/PassSelectFlat-v2``.
+"""CleanRL-style single-file PPO with action masking on ``ssl_env/PassSelectFlat-v3``.
 
 Everything in one file (no RL library): a Gymnasium vector env, an actor-critic MLP in torch,
 GAE, the clipped PPO loss. The flat observation ends with the action mask (``K + 2`` entries
@@ -21,7 +21,7 @@ import torch
 from torch import nn
 from torch.distributions import Categorical
 
-import ssl_env  # noqa: F401  (registers the ids)
+import ssl_env  # registers the ids
 
 
 def parse_args() -> argparse.Namespace:
@@ -84,7 +84,7 @@ def main() -> None:
     envs = gym.vector.SyncVectorEnv(
         [
             lambda: gym.wrappers.RecordEpisodeStatistics(
-                gym.make("ssl_env/PassSelectFlat-v2", scenario=args.scenario)
+                gym.make(ssl_env.GYM_FLAT_ID, scenario=args.scenario)
             )
             for _ in range(args.num_envs)
         ]

@@ -1,4 +1,4 @@
-"""stable-baselines3 / sb3-contrib ``MaskablePPO`` on ``ssl_env/PassSelectFlat-v2``.
+"""stable-baselines3 / sb3-contrib ``MaskablePPO`` on ``ssl_env/PassSelectFlat-v3``.
 
 The flat env exposes ``action_masks()``, which ``MaskablePPO`` calls through the vector env, so
 no wrapper is needed. (``python -m train.ppo`` is the full trainer: every robot a learner,
@@ -19,7 +19,7 @@ from sb3_contrib import MaskablePPO
 from sb3_contrib.common.maskable.utils import get_action_masks
 from stable_baselines3.common.env_util import make_vec_env
 
-import ssl_env  # noqa: F401  (registers the ids)
+import ssl_env  # registers the ids
 
 
 def main() -> None:
@@ -32,7 +32,7 @@ def main() -> None:
     args = p.parse_args()
 
     venv = make_vec_env(
-        "ssl_env/PassSelectFlat-v2",
+        ssl_env.GYM_FLAT_ID,
         n_envs=args.n_envs,
         seed=args.seed,
         env_kwargs={"scenario": args.scenario},
@@ -47,7 +47,7 @@ def main() -> None:
     print(f"trained {model.num_timesteps} decisions; saved {args.out / 'model.zip'}")
 
     model = MaskablePPO.load(args.out / "model.zip")
-    env = gym.make("ssl_env/PassSelectFlat-v2", scenario=args.scenario)
+    env = gym.make(ssl_env.GYM_FLAT_ID, scenario=args.scenario)
     obs, _ = env.reset(seed=args.seed)
     episode_return, steps, done = 0.0, 0, False
     while not done:

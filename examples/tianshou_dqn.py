@@ -1,4 +1,4 @@
-"""Tianshou (2.x): masked DQN on ``ssl_env/PassSelect-v2`` with ``DummyVectorEnv``.
+"""Tianshou (2.x): masked DQN on ``ssl_env/PassSelect-v3`` with ``DummyVectorEnv``.
 
 Needs the ``ecosystem`` extra (``pip install -e ".[all,ecosystem]"``). Tianshou stacks infos into
 its buffers, so the envs use ``infos="numeric"``; its Q-learning policies mask actions from
@@ -24,7 +24,7 @@ from tianshou.env import DummyVectorEnv
 from tianshou.trainer import OffPolicyTrainerParams
 from tianshou.utils.net.common import Net
 
-import ssl_env  # noqa: F401  (registers the ids)
+import ssl_env  # registers the ids
 
 
 class ObsMask(gym.ObservationWrapper[dict[str, Any], int, dict[str, Any]]):
@@ -44,7 +44,7 @@ class ObsMask(gym.ObservationWrapper[dict[str, Any], int, dict[str, Any]]):
 
 
 def make_env(scenario: str) -> gym.Env[dict[str, Any], int]:
-    return ObsMask(gym.make("ssl_env/PassSelect-v2", scenario=scenario, infos="numeric"))
+    return ObsMask(gym.make(ssl_env.GYM_ID, scenario=scenario, infos="numeric"))
 
 
 def main() -> None:

@@ -1,4 +1,4 @@
-"""TorchRL: a multi-agent rollout through ``PettingZooWrapper`` and PPO on ``PassSelectFlat-v2``.
+"""TorchRL: a multi-agent rollout through ``PettingZooWrapper`` and PPO on ``PassSelectFlat-v3``.
 
 Needs the ``ecosystem`` extra (``pip install -e ".[all,ecosystem]"``). Both envs use
 ``infos="numeric"`` (TorchRL stacks infos into tensors: fixed-shape numbers only).
@@ -70,7 +70,7 @@ class MaskedLogits(nn.Module):
 
 def ppo(scenario: str, frames: int, frames_per_batch: int, seed: int) -> None:
     env = GymEnv(
-        "ssl_env/PassSelectFlat-v2",
+        ssl_env.GYM_FLAT_ID,
         scenario=scenario,
         infos="numeric",
         categorical_action_encoding=True,

@@ -1,8 +1,8 @@
 """SSL pass selection environment: PettingZoo parallel / AEC envs and Gymnasium ids.
 
-``import ssl_env`` registers ``ssl_env/PassSelect-v2`` (one agent: whichever of our robots has
+``import ssl_env`` registers ``ssl_env/PassSelect-v3`` (one agent: whichever of our robots has
 the ball; teammates heuristic; Dict observation with action mask) and
-``ssl_env/PassSelectFlat-v2`` (the same with one flat Box observation, for stable-baselines3).
+``ssl_env/PassSelectFlat-v3`` (the same with one flat Box observation, for stable-baselines3).
 The version is :data:`ssl_env.version.ENV_VERSION`; the ids derive from it.
 Pass ``scenario=...`` and overrides to ``gymnasium.make`` (``infos="numeric"`` for clients that
 stack infos into arrays, :mod:`ssl_env.infos`); an unknown keyword raises

@@ -1,4 +1,4 @@
-"""SSL pass selection: a PettingZoo environment of RoboCup SSL passing (``ssl_pass_v2``).
+"""SSL pass selection: a PettingZoo environment of RoboCup SSL passing (``ssl_pass_v3``).
 
 Our team (blue, attacking +x) plays against scripted opponents (yellow) in a pymunk simulation.
 At every decision step each of our robots picks one of the candidates the TIGERs Mannheim pass
@@ -7,7 +7,7 @@ holding the ball, every other robot a reception spot or the heuristic positionin
 
 ==================  ===========================================================================
 Import              ``ssl_env.parallel_env(scenario="pass_3v2", render_mode=None, **overrides)``;
-                    ``ssl_env.env(...)`` (AEC); Gymnasium ``ssl_env/PassSelect-v2``
+                    ``ssl_env.env(...)`` (AEC); Gymnasium ``ssl_env/PassSelect-v3``
 Agents              ``blue_0 ... blue_{n-1}``: all our robots (``blue_0`` is the keeper when the
                     scenario has one); the same spaces for all (parameter sharing)
 Action space        ``Discrete(K + 2)``, K = ``n_candidates`` (default 8)

@@ -7,6 +7,23 @@ entry. Old ids stay registered only if they still behave as before.
 
 Version history
 ---------------
+* v3 (December 2026), behaviour changes against v2 (commit ae06de2), issue 14 (the TIGERs team
+  as a real team; ``games2``): (1) in games (positions following the ball) our supporters move
+  ``BehaviourConfig.attack_shift`` (2.5 m) ahead while we have the ball, and the field players'
+  positioning targets stay in front of their own penalty area (``defence_line_margin``, and
+  while we have the ball ``support_line_depth`` = 1.8 m: out of the pipeline's no-pass zone)
+  and never beyond the opponents' area front line (``assignment.defence_line``); (2) at our
+  kick-off / free kick the taker holds the ball up to ``restart_wait`` (1 s) when no pass is
+  selected and no shot is on, and holds it without turning (the turn made double touches);
+  (3) a forced play (``must_play``) passes to the most forward candidate with INTERCEPTION
+  >= ``forced_pass_safety`` (0.7), else to the safest (slot 0, as before); (4) with
+  ``opponents="heuristic"`` / ``"heuristic_attack"`` / ``"agents"`` yellow re-plans its
+  prepared passes at ``replan_hz`` and rates with its own robots' commanded targets
+  (``our_targets``), as blue; its robots have blue's limits (``RobotLimits()``, not the
+  scripted opponents' ``RobotLimits.theirs()``), and blue's pipeline sees no man markers when
+  the TIGERs team defends for yellow. (1)–(3) change every scenario whose episodes reach
+  those situations (game_6v6, game_11v11, freekick_4v4; for both TIGERs sides), (4) only the
+  two-team modes.
 * v2 (December 2026), behaviour changes against v1 (commit 6dffb65): (1) the pass being prepared
   is re-planned at ``replan_hz`` (default 20 Hz): same receiver, target and kick moved to the
   best pass to it, ``pass_aborted`` event (numeric info ``events_pass_aborted``) when none
@@ -57,7 +74,7 @@ Version history
 
 from __future__ import annotations
 
-ENV_VERSION = 2
+ENV_VERSION = 3
 """Version of the environment's behaviour."""
 ENV_NAME = f"ssl_pass_v{ENV_VERSION}"
 """PettingZoo name (``metadata["name"]``)."""

@@ -1,11 +1,11 @@
 """Single-agent Gymnasium views of the parallel env.
 
-* :class:`PassSelectEnv` (``ssl_env/PassSelect-v2``): one agent, whichever of our robots must
+* :class:`PassSelectEnv` (``ssl_env/PassSelect-v3``): one agent, whichever of our robots must
   decide (:meth:`SslParallelEnv.active_agent`: the ball carrier, else the robot fetching the
   ball); every other robot plays ``info["heuristic_action"]`` (with ``opponents="agents"``
   yellow's agents too: the TIGERs team through the agents' interface). Observation: the Dict
   ``{"observation", "action_mask"}`` of that robot; reward: the team reward.
-* :class:`PassSelectFlatEnv` (``ssl_env/PassSelectFlat-v2``): the Dict flattened into one
+* :class:`PassSelectFlatEnv` (``ssl_env/PassSelectFlat-v3``): the Dict flattened into one
   float32 Box ``[observation, action_mask]`` for stable-baselines3; ``action_masks()`` serves
   sb3-contrib's ``MaskablePPO``. :class:`FlatMaskObservation` does the same as a wrapper.
 """
@@ -168,7 +168,7 @@ def flatten_observation(observation: ObsDict) -> NDArray[np.float32]:
 
 
 class PassSelectFlatEnv(gymnasium.Env[NDArray[np.float32], int]):
-    """``ssl_env/PassSelectFlat-v2``: :class:`PassSelectEnv` with one flat float32 Box
+    """``ssl_env/PassSelectFlat-v3``: :class:`PassSelectEnv` with one flat float32 Box
     observation ``[observation, action_mask]`` (a plain env, not a wrapper, so the checkers and
     SB3 see it unwrapped)."""
 
