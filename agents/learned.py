@@ -18,9 +18,9 @@ key                       value
 ``info["heuristic_action"]``),
 ``action_space`` (``{"type": "Discrete", "n": n}``), ``network`` (``{"hidden": [64, 64],
 "activation": "tanh"}``), ``scenario`` (name), ``env_version`` (:data:`ssl_env.ENV_VERSION` at
-training time; ``train.evaluate`` warns on a mismatch), ``env_overrides`` (dict), ``config`` (the training
-arguments), ``versions`` (package versions), ``timesteps`` (environment steps trained), and
-optionally ``metrics``. Only plain tensors and strings are stored, so loading uses
+training time; ``train.evaluate`` warns on a mismatch), ``env_overrides`` (dict), ``config``
+(the training arguments), ``versions`` (package versions), ``timesteps`` (environment steps
+trained), and optionally ``metrics``. Only plain tensors and strings are stored, so loading uses
 ``torch.load(weights_only=True)``: a checkpoint cannot run code.
 
 The actor is an MLP from the flat observation to one logit per action; masked actions get

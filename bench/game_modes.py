@@ -56,14 +56,17 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--episodes", type=int, default=40)
     parser.add_argument("--time", type=float, default=60.0, help="episode length [s]")
     parser.add_argument("--out", type=Path, default=None)
+    parser.add_argument("--log", type=Path, default=None, help="JSON lines, one per episode")
     args = parser.parse_args(argv)
     results: dict[str, Any] = {}
     for mode in args.opponents:
         t0 = time.process_time()
-        eps = [
-            play(args.scenario, mode, s, args.time)
-            for s in range(args.seeds, args.seeds + args.episodes)
-        ]
+        eps = []
+        for seed in range(args.seeds, args.seeds + args.episodes):
+            eps.append(play(args.scenario, mode, seed, args.time))
+            if args.log is not None:  # one line per episode: partial runs stay usable
+                with args.log.open("a") as log:
+                    log.write(json.dumps({"mode": mode, **eps[-1]}) + "\n")
         cpu = time.process_time() - t0
         goals = [e["goals"] for e in eps]
         conceded = [e["conceded"] for e in eps]

@@ -121,6 +121,6 @@ def test_replan_hz_zero_turns_yellow_replanning_off() -> None:
     for _ in range(20):
         if not env.agents:
             break
-        _, _, _, _, infos = env.step({a: 0 for a in env.agents})
+        env.step(dict.fromkeys(env.agents, 0))
         assert team.preparing is None
     assert team.replans == 0
