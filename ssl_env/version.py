@@ -21,9 +21,10 @@ Version history
   prepared passes at ``replan_hz`` and rates with its own robots' commanded targets
   (``our_targets``), as blue; its robots have blue's limits (``RobotLimits()``, not the
   scripted opponents' ``RobotLimits.theirs()``), and blue's pipeline sees no man markers when
-  the TIGERs team defends for yellow. (1)–(3) change every scenario whose episodes reach
-  those situations (game_6v6, game_11v11, freekick_4v4; for both TIGERs sides), (4) only the
-  two-team modes.
+  the TIGERs team defends for yellow. (1) changes the game scenarios (positions follow the
+  ball only there); (2) and (3) any scenario with our restarts or forced plays (a keeper with
+  the ball, a 3 s hold), i.e. possibly every scenario (not checked with
+  ``bench/episode_digest.py`` for lack of time); (4) only the two-team modes.
 * v2 (December 2026), behaviour changes against v1 (commit 6dffb65): (1) the pass being prepared
   is re-planned at ``replan_hz`` (default 20 Hz): same receiver, target and kick moved to the
   best pass to it, ``pass_aborted`` event (numeric info ``events_pass_aborted``) when none
