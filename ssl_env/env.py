@@ -394,6 +394,9 @@ class SslParallelEnv(PicklableEnv, ParallelEnv):  # type: ignore[misc]
             held_since=sim.time,
             last_weighted=reward_from_tally(StepTally(), cfg.reward)[1],
         )
+        # the last episode's decision must not steer this one's warm-up (its carrier shifts
+        # the positioning targets): a reset starts as from a fresh env
+        self._decision = None
         self._tracker.reset()
         self._tracker.statistics = self.pass_statistics if stats_source == "tracker" else None
         if self.yellow_team is not None:

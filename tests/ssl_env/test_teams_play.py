@@ -120,3 +120,23 @@ def test_supporters_move_ahead_of_the_ball_with_it() -> None:
     without = assign.positions(world, anchors, None, None, True, 0, cfg)
     with_ball = assign.positions(world, anchors, 3, None, True, 0, cfg)
     assert np.all(with_ball[1:3, 0] > without[1:3, 0] + 1.0)
+
+
+def test_reset_does_not_carry_the_last_decision() -> None:
+    """A reset plays as from a fresh env: the last episode's carrier shifted the warm-up's
+    positioning targets (found by gymnasium's step-determinism check on game_11v11)."""
+    import ssl_env
+
+    def run(env: ssl_env.SslParallelEnv, seed: int) -> list[bytes]:
+        obs, infos = env.reset(seed=seed)
+        out = [obs["blue_1"]["observation"].tobytes()]
+        for _ in range(4):
+            if not env.agents:
+                break
+            obs, _, _, _, infos = env.step({a: infos[a]["heuristic_action"] for a in env.agents})
+            out.append(obs["blue_1"]["observation"].tobytes())
+        return out
+
+    used = ssl_env.parallel_env("game_6v6", max_episode_time=20.0)
+    run(used, 5)
+    assert run(used, 2) == run(ssl_env.parallel_env("game_6v6", max_episode_time=20.0), 2)
