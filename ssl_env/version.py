@@ -24,7 +24,9 @@ Version history
   the TIGERs team defends for yellow. (1) changes the game scenarios (positions follow the
   ball only there); (2) and (3) any scenario with our restarts or forced plays (a keeper with
   the ball, a 3 s hold), i.e. possibly every scenario (not checked with
-  ``bench/episode_digest.py`` for lack of time); (4) only the two-team modes.
+  ``bench/episode_digest.py`` for lack of time); (4) only the two-team modes; (5) a reset
+  forgets the last episode's decision, so every reset plays as from a fresh env (its carrier
+  steered the warm-up's positions; an env reset twice with one seed could differ).
 * v2 (December 2026), behaviour changes against v1 (commit 6dffb65): (1) the pass being prepared
   is re-planned at ``replan_hz`` (default 20 Hz): same receiver, target and kick moved to the
   best pass to it, ``pass_aborted`` event (numeric info ``events_pass_aborted``) when none
