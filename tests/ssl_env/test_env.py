@@ -89,11 +89,11 @@ def test_stable_baselines3_check_env(name: str) -> None:
 def test_gymnasium_ids_are_registered_on_import() -> None:
     for gym_id in ssl_env.GYM_IDS:
         assert gym_id in gymnasium.envs.registration.registry
-    env = gymnasium.make("ssl_env/PassSelect-v2", scenario="keepaway_3v2", max_episode_time=2.0)
+    env = gymnasium.make(ssl_env.GYM_ID, scenario="keepaway_3v2", max_episode_time=2.0)
     obs, info = env.reset(seed=1)
     assert env.observation_space.contains(obs)
     assert info["agent"] == info["carrier"]
-    flat = gymnasium.make("ssl_env/PassSelectFlat-v2", max_episode_time=2.0)
+    flat = gymnasium.make(ssl_env.GYM_FLAT_ID, max_episode_time=2.0)
     obs, _ = flat.reset(seed=1)
     assert flat.observation_space.contains(obs) and obs.ndim == 1
     env.close()
