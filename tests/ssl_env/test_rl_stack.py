@@ -96,10 +96,10 @@ def test_state_before_reset_raises_the_reset_error() -> None:
     [
         lambda **kw: ssl_env.parallel_env("pass_3v2", **kw),
         lambda **kw: ssl_env.env("pass_3v2", **kw),
-        lambda **kw: gymnasium.make("ssl_env/PassSelect-v2", **kw),
-        lambda **kw: gymnasium.make("ssl_env/PassSelectFlat-v2", **kw),
+        lambda **kw: gymnasium.make(ssl_env.GYM_ID, **kw),
+        lambda **kw: gymnasium.make(ssl_env.GYM_FLAT_ID, **kw),
     ],
-    ids=["parallel_env", "env", "PassSelect-v2", "PassSelectFlat-v2"],
+    ids=["parallel_env", "env", "PassSelect", "PassSelectFlat"],
 )
 def test_unknown_keyword_is_value_and_type_error(factory: Any) -> None:
     with pytest.raises(ssl_env.UnknownOverrideError) as caught:
@@ -120,7 +120,7 @@ def test_infos_argument_is_validated() -> None:
     with pytest.raises(ValueError, match=r"infos must be one of \['full', 'numeric'\]"):
         ssl_env.parallel_env(infos="compact")
     with pytest.raises(ValueError, match="infos must be one of"):
-        gymnasium.make("ssl_env/PassSelect-v2", infos=None)
+        gymnasium.make(ssl_env.GYM_ID, infos=None)
 
 
 # ----------------------------------------------------------------------------- tensor actions
@@ -281,7 +281,7 @@ def test_numeric_infos_have_fixed_keys_and_scalar_numbers() -> None:
 
 
 def test_numeric_infos_through_the_gym_wrappers() -> None:
-    env = gymnasium.make("ssl_env/PassSelectFlat-v2", infos="numeric", **SHORT)
+    env = gymnasium.make(ssl_env.GYM_FLAT_ID, infos="numeric", **SHORT)
     _, info = env.reset(seed=2)
     inner = env.unwrapped
     assert isinstance(inner, PassSelectFlatEnv)
@@ -294,7 +294,7 @@ def test_numeric_infos_through_the_gym_wrappers() -> None:
         if terminated or truncated:
             break
     # default stays the full info with the agent id
-    _, full = gymnasium.make("ssl_env/PassSelect-v2", **SHORT).reset(seed=2)
+    _, full = gymnasium.make(ssl_env.GYM_ID, **SHORT).reset(seed=2)
     assert isinstance(full["agent"], str) and "action_mask" in full
 
 
@@ -364,10 +364,7 @@ def test_tianshou_dummy_vector_env_steps_and_resets() -> None:
     from tianshou.env import DummyVectorEnv
 
     venv = DummyVectorEnv(
-        [
-            lambda: gymnasium.make("ssl_env/PassSelectFlat-v2", infos="numeric", **SHORT)
-            for _ in range(2)
-        ]
+        [lambda: gymnasium.make(ssl_env.GYM_FLAT_ID, infos="numeric", **SHORT) for _ in range(2)]
     )
     venv.seed([0, 1])
     obs, info = venv.reset()
