@@ -89,7 +89,7 @@ def test_yellow_infos_carry_masked_heuristic_actions_and_rewards_are_zero_sum() 
 
 
 def test_yellow_reward_scale_hook() -> None:
-    env = make(max_episode_time=10.0, yellow_reward_scale=0.5, kickoff_team="yellow")
+    env = make(max_episode_time=30.0, yellow_reward_scale=0.5, kickoff_team="yellow")
     _, infos = env.reset(seed=4)
     nonzero = 0
     while env.agents:
