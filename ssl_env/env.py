@@ -1,4 +1,4 @@
-"""SSL pass selection: a PettingZoo environment of RoboCup SSL passing (``ssl_pass_v2``).
+"""SSL pass selection: a PettingZoo environment of RoboCup SSL passing (``ssl_pass_v3``).
 
 Our team (blue, attacking +x) plays against scripted opponents (yellow) in a pymunk simulation.
 At every decision step each of our robots picks one of the candidates the TIGERs Mannheim pass
@@ -7,7 +7,7 @@ holding the ball, every other robot a reception spot or the heuristic positionin
 
 ==================  ===========================================================================
 Import              ``ssl_env.parallel_env(scenario="pass_3v2", render_mode=None, **overrides)``;
-                    ``ssl_env.env(...)`` (AEC); Gymnasium ``ssl_env/PassSelect-v2``
+                    ``ssl_env.env(...)`` (AEC); Gymnasium ``ssl_env/PassSelect-v3``
 Agents              ``blue_0 ... blue_{n-1}``: all our robots (``blue_0`` is the keeper when the
                     scenario has one); the same spaces for all (parameter sharing)
 Action space        ``Discrete(K + 2)``, K = ``n_candidates`` (default 8)
@@ -379,7 +379,7 @@ class SslParallelEnv(PicklableEnv, ParallelEnv):  # type: ignore[misc]
         stats_source = cfg.statistics_source
         self._ep = Episode(
             opponents=opponents,
-            their_markers=marker_flags(opponents.roles, cfg.opponent_markers),
+            their_markers=self._their_markers(opponents),
             ledger=EpisodeLedger(
                 game=cfg.game,
                 tracking=self._tracking,
@@ -394,6 +394,9 @@ class SslParallelEnv(PicklableEnv, ParallelEnv):  # type: ignore[misc]
             held_since=sim.time,
             last_weighted=reward_from_tally(StepTally(), cfg.reward)[1],
         )
+        # the last episode's decision must not steer this one's warm-up (its carrier shifts
+        # the positioning targets): a reset starts as from a fresh env
+        self._decision = None
         self._tracker.reset()
         self._tracker.statistics = self.pass_statistics if stats_source == "tracker" else None
         if self.yellow_team is not None:
@@ -582,6 +585,14 @@ class SslParallelEnv(PicklableEnv, ParallelEnv):  # type: ignore[misc]
                 their_markers=self._episode().their_markers,
             )
         return self._observed
+
+    def _their_markers(self, opponents: OpponentTeam) -> NDArray[np.bool_]:
+        """(m,) the yellow robots our pipeline treats as man markers: the scripted markers,
+        none when the TIGERs team defends for yellow (it does not man-mark)."""
+        team = self.yellow_team
+        if team is not None and team.defence == "tigers":
+            return np.zeros(self.config.n_yellow, dtype=bool)
+        return marker_flags(opponents.roles, self.config.opponent_markers)
 
     def _worlds(self) -> tuple[WorldState, WorldState]:
         """The frame's snapshots for blue and yellow (each in its attacking frame)."""
