@@ -19,7 +19,7 @@ from heuristics.passes import KickType, Pass
 from heuristics.world import GameState, WorldState
 from ssl_env import behaviours as bh
 from ssl_env.actions import Intent, IntentKind
-from ssl_env.behaviours import BehaviourConfig, Task, TaskKind
+from ssl_env.behaviours import FREE, KICKING, BehaviourConfig, Task, TaskKind, is_free
 
 if TYPE_CHECKING:
     from ssl_env.decision import Decision
@@ -34,9 +34,6 @@ BALL_WORK = (
 )
 """Tasks whose skill is commanded every frame (the others at 20 Hz)."""
 RECEIVING = (TaskKind.RECEIVE, TaskKind.REDIRECT)
-KICKING = (TaskKind.PASS, TaskKind.SHOOT)
-FREE = (TaskKind.POSITION, TaskKind.MOVE, TaskKind.HOLD)
-"""Tasks of a robot (not the carrier) whose action is used: it is not busy."""
 GETTER_HYSTERESIS = 0.2
 """The ball getter is replaced only by a robot this much closer [m] to the ball."""
 _NOT_OUR_BALL = (GameState.FREE_KICK_THEM, GameState.KICKOFF_THEM, GameState.STOP)
@@ -47,13 +44,6 @@ def default_task(robot: int, keeper: int | None, now: float) -> Task:
     if keeper is not None and robot == keeper:
         return Task(TaskKind.KEEP_GOAL, since=now)
     return Task(TaskKind.POSITION, since=now)
-
-
-def is_free(task: Task, robot: int, carrier: int | None) -> bool:
-    """Whether the robot's action is used this step (otherwise it follows its task)."""
-    if robot == carrier:
-        return task.kind not in KICKING
-    return task.kind in FREE
 
 
 def assign(

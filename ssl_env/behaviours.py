@@ -129,6 +129,19 @@ class Task:
     aim: tuple[float, float] = (0.0, 0.0)
 
 
+KICKING = (TaskKind.PASS, TaskKind.SHOOT)
+"""Tasks of the carrier whose kick is under way: its action is not used."""
+FREE = (TaskKind.POSITION, TaskKind.MOVE, TaskKind.HOLD)
+"""Tasks of a robot (not the carrier) whose action is used: it is not busy."""
+
+
+def is_free(task: Task, robot: int, carrier: int | None) -> bool:
+    """Whether the robot's action is used this step (otherwise it follows its task)."""
+    if robot == carrier:
+        return task.kind not in KICKING
+    return task.kind in FREE
+
+
 # ---------------------------------------------------------------------------------- decisions
 def direct_shot(
     world: WorldState, shooter: int | None, samples: int = 41
@@ -349,6 +362,8 @@ def shoot_task(target: FloatArray, config: BehaviourConfig, since: float) -> Tas
 
 
 __all__ = [
+    "FREE",
+    "KICKING",
     "PROBABLY_A_GOAL_ANGLE",
     "BehaviourConfig",
     "Task",
@@ -356,6 +371,7 @@ __all__ = [
     "direct_shot",
     "forced_slot",
     "heuristic_action",
+    "is_free",
     "keeper_target",
     "positioning_targets",
     "shoot_task",

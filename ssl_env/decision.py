@@ -18,8 +18,7 @@ from heuristics.passes import Pass
 from heuristics.world import GameState, WorldState
 from ssl_env import behaviours as bh
 from ssl_env.actions import INTERCEPTION_COLUMN, SlotTable, carrier_slots, receiver_slots
-from ssl_env.assignment import is_free
-from ssl_env.behaviours import BehaviourConfig, Task, TaskKind
+from ssl_env.behaviours import BehaviourConfig, Task, TaskKind, is_free
 from ssl_env.infos import NumericInfos
 from ssl_env.observations import (
     N_RATINGS,

@@ -121,6 +121,21 @@ def test_library_has_no_runtime_import_cycle() -> None:
     assert _cycles(_graph(type_checking=False)) == []
 
 
+# Cycles that exist only through ``if TYPE_CHECKING:`` imports of a type (issue 11 §4, open):
+# each side needs the other's class for an annotation. No new one may appear; remove an entry
+# when its cycle goes (ssl_env.assignment <-> ssl_env.decision went with is_free into behaviours).
+KNOWN_TYPE_CHECKING_CYCLES = [
+    ["ssl_env.env", "ssl_env.team_agents"],
+    ["ssl_env.episode", "ssl_env.replan"],
+    ["ssl_env.scenarios", "ssl_env.starts"],
+]
+
+
+def test_library_has_no_new_import_cycle_for_type_checking() -> None:
+    cycles = sorted(sorted(c) for c in _cycles(_graph(type_checking=True)))
+    assert cycles == KNOWN_TYPE_CHECKING_CYCLES
+
+
 RATING_MODULES = sorted(
     m for m in _modules() if m.startswith("heuristics.rating.") and m.rsplit(".")[-1][0] != "_"
 )
