@@ -350,6 +350,7 @@ def write_dump(path: Path, rows: Sequence[Mapping[str, Any]]) -> None:
         "values": np.stack([r["values"] for r in rows]),
         "seed": np.array([r["seed"] for r in rows], dtype=np.int64),
         "step": np.array([r["step"] for r in rows], dtype=np.int64),
+        "env_version": np.array(ssl_env.version.ENV_VERSION, dtype=np.int64),
     }
     tmp = path.with_name(path.name + ".tmp.npz")
     np.savez_compressed(tmp, **arrays)

@@ -44,8 +44,11 @@ KEYS = ("obs", "mask", "heuristic", "values", "seed")
 
 
 def load_rows(paths: Sequence[Path]) -> dict[str, np.ndarray]:
-    """The rows of every file stacked; ``ValueError`` naming the file if one is unusable."""
+    """The rows of every file stacked, and ``env_version`` (the env version the data was
+    collected on, -1 if a file does not say); ``ValueError`` naming the file if one is
+    unusable, or if the files come from different env versions."""
     parts: list[dict[str, np.ndarray]] = []
+    versions: set[int] = set()
     for path in paths:
         if not Path(path).is_file():
             raise ValueError(f"data file {str(path)!r} does not exist")
@@ -57,6 +60,8 @@ def load_rows(paths: Sequence[Path]) -> dict[str, np.ndarray]:
                     "bench/oracle.py --fair --dump-choices"
                 )
             parts.append({k: np.asarray(data[k]) for k in KEYS})
+            # files written before the dump recorded it: -1 (unknown)
+            versions.add(int(data["env_version"]) if "env_version" in data else -1)
     dims = {p["obs"].shape[1:] for p in parts}
     widths = {p["mask"].shape[1] for p in parts}
     if len(dims) != 1 or len(widths) != 1:
@@ -64,6 +69,9 @@ def load_rows(paths: Sequence[Path]) -> dict[str, np.ndarray]:
     out = {k: np.concatenate([p[k] for p in parts]) for k in KEYS}
     if len(out["seed"]) == 0:
         raise ValueError("no rows in the data files")
+    if len(versions) != 1:
+        raise ValueError(f"the data files come from different env versions {sorted(versions)}")
+    out["env_version"] = np.array(versions.pop())
     return out
 
 
@@ -225,7 +233,8 @@ def train(args: argparse.Namespace) -> dict[str, Any]:
         "scenario": args.scenario,
         "env": "pass_select",
         "env_overrides": overrides,
-        "env_version": ENV_VERSION,
+        # the version the oracle's rollouts ran on, which is what the policy learned from
+        "env_version": int(data["env_version"]) if int(data["env_version"]) >= 0 else ENV_VERSION,
         "config": {k: (str(v) if isinstance(v, Path) else v) for k, v in vars(args).items()},
         "versions": versions(),
         "timesteps": report["rows"],

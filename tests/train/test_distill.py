@@ -109,3 +109,27 @@ def test_bad_input_fails_early(tmp_path: Path, capsys: pytest.CaptureFixture[str
     with pytest.raises(ValueError, match="another scenario"):
         distill.train(args)
     assert not (tmp_path / "p.pt").exists()
+
+
+def test_mixed_env_versions_are_refused(tmp_path: Path) -> None:
+    d, n = _spaces()
+    a = _data(tmp_path / "a.npz", 20, d, n)
+    b = tmp_path / "b.npz"
+    np.savez(b, **{**dict(np.load(a)), "env_version": np.array(99)})
+    with pytest.raises(ValueError, match="different env versions"):
+        distill.load_rows([a, b])
+    assert int(distill.load_rows([b])["env_version"]) == 99
+
+
+def test_the_committed_policy_loads_and_fits_the_env() -> None:
+    from ssl_env.version import ENV_VERSION
+
+    path = Path(__file__).resolve().parents[2] / "results" / "policies" / "attack_4v3_strong.pt"
+    agent = LearnedAgent.load(path)
+    assert agent.scenario == "attack_4v3"
+    assert agent.metadata["env_overrides"]["opponent_preset"] == "strong"
+    # trained on oracle data of env v2; evaluated on this env (docs/results.md §9)
+    assert agent.env_version is not None and agent.env_version <= ENV_VERSION
+    env = make_env("attack_4v3", "pass_select", opponent_preset="strong")
+    a = env.possible_agents[0]
+    agent.check_spaces(env.observation_space(a), env.action_space(a))
