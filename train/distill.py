@@ -124,10 +124,10 @@ def parse(argv: Sequence[str] | None) -> argparse.Namespace:
         "--opponent-preset", default=None, help="the data's opponent preset, e.g. strong"
     )
     p.add_argument("--out", type=Path, required=True, help="checkpoint path (.pt)")
-    p.add_argument("--temperature", type=float, default=0.1, help="soft-target temperature")
+    p.add_argument("--temperature", type=float, default=0.2, help="soft-target temperature")
     p.add_argument("--hidden", type=int, nargs="+", default=[64, 64], help="hidden layer widths")
     p.add_argument("--activation", choices=("tanh", "relu"), default="tanh")
-    p.add_argument("--epochs", type=int, default=300, help="passes over the training rows")
+    p.add_argument("--epochs", type=int, default=150, help="passes over the training rows")
     p.add_argument("--lr", type=float, default=1e-3, help="Adam learning rate")
     p.add_argument("--weight-decay", type=float, default=1e-4, help="Adam weight decay")
     p.add_argument("--val-fraction", type=float, default=0.25, help="share of episodes held out")
