@@ -77,7 +77,7 @@ def _live(observations: Mapping[str, Any], terms: Mapping[str, Any], truncs: Map
 
 
 def _sim_time(env: Any) -> float:
-    return float(env.unwrapped._sim.time)
+    return float(env.unwrapped._sim_time)
 
 
 def rollout(
@@ -170,7 +170,7 @@ def oracle_episode(
     n_actions = int(env.action_space(env.possible_agents[0]).n)
     while env.agents:
         actions = {a: agent.act(o, infos.get(a, {})) for a, o in observations.items()}
-        active = env.active_agent()
+        active = env.active_agent() if dump is not None else None
         choice = carrier_choice(env, observations, actions, agent, kind, rollouts, stream, horizon)
         if dump is not None and active in observations:
             values = np.full(n_actions, np.nan)

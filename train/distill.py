@@ -207,13 +207,8 @@ def train(args: argparse.Namespace) -> dict[str, Any]:
         )
         if gain > best[0] + 1e-12:
             best = (gain, epoch, {k: v.clone() for k, v in actor.state_dict().items()})
+    # the oracle's gain and the choice count do not depend on the logits: the last epoch's hold
     gain, epoch, state = best
-    _, oracle_gain, _, choices = gain_per_choice(
-        np.zeros((int(val.sum()), n)),
-        data["values"][val],
-        data["heuristic"][val],
-        data["mask"][val],
-    )
     report = {
         "rows": len(x),
         "choices": int((~np.isnan(data["values"])).any(axis=1).sum()),
